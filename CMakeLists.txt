@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.22)
+project(bodyschema VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)
+  set(BODYSCHEMA_TOP_LEVEL ON)
+else()
+  set(BODYSCHEMA_TOP_LEVEL OFF)
+endif()
+option(BODYSCHEMA_BUILD_TESTS "Build the tests" ${BODYSCHEMA_TOP_LEVEL})
+option(BODYSCHEMA_BUILD_BENCHMARKS "Build the benchmarks" ${BODYSCHEMA_TOP_LEVEL})
+option(BODYSCHEMA_BUILD_SIM "Build the MuJoCo simulator" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED CONFIG)
+
+# -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329)
+set(BODYSCHEMA_WARNINGS -Wall -Wextra -Wpedantic -Wno-restrict)
+
+# --- core: the method, no I/O ------------------------------------------------
+add_library(bodyschema_core
+  src/core/lag_search.cpp
+  src/core/estimator.cpp
+  src/core/mds.cpp
+  src/core/error_measures.cpp)
+add_library(bodyschema::core ALIAS bodyschema_core)
+target_include_directories(bodyschema_core
+  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
+target_compile_options(bodyschema_core PRIVATE ${BODYSCHEMA_WARNINGS})
+set_target_properties(bodyschema_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bodyschema_core
+  POSITION_INDEPENDENT_CODE ON)
+
+# --- io: file formats ----------------------------------------------------------
+add_library(bodyschema_io src/io/csv.cpp)
+add_library(bodyschema::io ALIAS bodyschema_io)
+target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
+target_compile_options(bodyschema_io PRIVATE ${BODYSCHEMA_WARNINGS})
+set_target_properties(bodyschema_io PROPERTIES EXPORT_NAME io OUTPUT_NAME bodyschema_io
+  POSITION_INDEPENDENT_CODE ON)
+
+# --- cli -----------------------------------------------------------------------
+find_package(CLI11 CONFIG REQUIRED)
+add_library(bodyschema_commands STATIC
+  src/cli/estimate_command.cpp
+  src/cli/progress.cpp)
+target_include_directories(bodyschema_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bodyschema_commands PUBLIC bodyschema_io)
+target_compile_options(bodyschema_commands PRIVATE ${BODYSCHEMA_WARNINGS})
+
+add_executable(bodyschema src/cli/main.cpp)
+target_link_libraries(bodyschema PRIVATE bodyschema_commands CLI11::CLI11)
+target_compile_options(bodyschema PRIVATE ${BODYSCHEMA_WARNINGS})
+set_target_properties(bodyschema PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_compile_definitions(bodyschema PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}")
+
+# --- install + export (find_package(bodyschema)) ---------------------------------
+install(TARGETS bodyschema_core bodyschema_io EXPORT bodyschemaTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS bodyschema RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/bodyschema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT bodyschemaTargets NAMESPACE bodyschema::
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bodyschema)
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/bodyschemaConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/bodyschemaConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bodyschema)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/bodyschemaConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/bodyschemaConfig.cmake
+  ${PROJECT_BINARY_DIR}/bodyschemaConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bodyschema)
+
+if(BODYSCHEMA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(BODYSCHEMA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

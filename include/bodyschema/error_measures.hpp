@@ -1,0 +1,62 @@
+// How far an estimated configuration is from the truth, up to the gauge MDS
+// cannot know (translation, rotation, reflection, scale).
+#ifndef BODYSCHEMA_ERROR_MEASURES_HPP_
+#define BODYSCHEMA_ERROR_MEASURES_HPP_
+
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// Relative error e_r of eq. (8), mirror-resolved. `truth` and `estimate` are
+// n x d with the same d (1, 2 or 3) and n >= 2.
+//
+// Both configurations are centred on their centroids, divided by the norm of
+// their reference sensor and rotated so that it lies on +x; in 3D they are
+// then rotated about x so that the second reference sensor lies in the x-y
+// plane with y >= 0. e_r = (1/n) sum_i ||x_i' - x_hat_i'||, the smaller of the
+// values for the estimate and its mirror image.
+//
+// The reference sensor is sensor 1 (row 0) as in the paper; if the truth has
+// it at the centroid, the first row that is not is used (and likewise for the
+// second reference in 3D: the first row not collinear with the first). An
+// estimate collapsed onto its centroid counts as all points at the origin, so
+// e_r = mean ||x_i'||. Never NaN.
+double RelativeError(const Matrix& truth, const Matrix& estimate);
+
+// The estimate moved onto the truth by the best similarity transform.
+struct ProcrustesAlignment {
+  double error = 0.0;  // RMS distance, truth scaled to unit RMS radius
+  Matrix aligned;      // the estimate in the truth's frame and scale (n x d)
+};
+
+// Procrustes error: truth centred and scaled to unit RMS radius about its
+// centroid; the estimate translated, rotated (reflection allowed) and scaled
+// to fit it best in least squares; the error is the RMS distance that remains.
+// 0 for a perfect estimate, 1 for an estimate collapsed onto a point.
+// `aligned` is returned in the truth's original frame and units.
+ProcrustesAlignment AlignProcrustes(const Matrix& truth, const Matrix& estimate);
+double ProcrustesError(const Matrix& truth, const Matrix& estimate);
+
+// Reduces an n x k configuration to its best-fitting n x dim one (principal
+// axes about the centroid), or pads it with zero columns when k < dim. Used
+// when a truth file has z but the estimate is 2D (a flat ring of sensors).
+Matrix ProjectToDimension(const Matrix& points, int dim);
+
+// Both errors over the sensors not listed in `excluded` (for example those
+// that never got a measurement and sit at the origin by convention). `truth`
+// and `estimate` are n x d with the same d. `valid` is false, and the numbers
+// 0, when fewer than two sensors remain or their true positions coincide.
+struct SchemaErrors {
+  bool valid = false;
+  double relative = 0.0;    // e_r, eq. (8)
+  double procrustes = 0.0;  // Procrustes error
+  int sensors_used = 0;
+};
+SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
+                            const std::vector<int>& excluded);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_ERROR_MEASURES_HPP_

@@ -1,0 +1,85 @@
+// File formats: recordings and sensor-position tables (CSV).
+//
+// Recording CSV: lines starting with '#' are comments and blank lines are
+// skipped. The first other line is the header. An optional first column named
+// `t` or `time` holds the time in seconds (strictly increasing); every other
+// column is one sensor, named by its header cell. Then one row per sample,
+// every cell a finite decimal number.
+//
+// Positions CSV: header `sensor,x,y` or `sensor,x,y,z` (`sensor,x` for 1D
+// estimates), then one row per
+// sensor: its name and coordinates (metres for truth files; arbitrary units
+// for estimates).
+#ifndef BODYSCHEMA_IO_HPP_
+#define BODYSCHEMA_IO_HPP_
+
+#include <iosfwd>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// Bad input at the edge of the program. what() is one line:
+// "FILE:LINE:COLUMN: message", or "FILE:LINE: message", or "FILE: message".
+// Lines and columns count from 1; a column is a CSV field.
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, int line, int column,
+             const std::string& message);
+  const std::string& file() const { return file_; }
+  int line() const { return line_; }
+  int column() const { return column_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+};
+
+struct Recording {
+  std::vector<std::string> sensor_names;
+  bool has_time = false;
+  std::vector<double> time;     // seconds, one per sample (when has_time)
+  std::vector<double> samples;  // row-major: samples[row * num_sensors + s]
+  int num_sensors() const { return static_cast<int>(sensor_names.size()); }
+  int num_samples() const {
+    return sensor_names.empty() ? 0 : static_cast<int>(samples.size() / sensor_names.size());
+  }
+};
+
+// Reads a recording. `path` "-" reads `std::cin`. Throws InputError.
+Recording ReadRecordingCsv(const std::string& path);
+Recording ReadRecordingCsv(std::istream& in, const std::string& name);
+
+struct SensorPositions {
+  std::vector<std::string> names;
+  std::vector<int> lines;  // the file line each sensor was read from
+  Matrix positions;        // names.size() x (1, 2 or 3)
+};
+
+// Reads a positions table. Throws InputError.
+SensorPositions ReadPositionsCsv(const std::string& path);
+SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name);
+
+// Reorders `table` to follow `sensor_names`. Throws InputError naming the
+// file if a sensor is missing from the table or the table names one the
+// recording does not have.
+Matrix MatchPositions(const SensorPositions& table,
+                      const std::vector<std::string>& sensor_names,
+                      const std::string& file);
+
+// Writes the header and one `name,x[,y[,z]]` row per sensor, 9 significant
+// digits.
+void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
+                       const Matrix& positions);
+
+// Formats a double with up to `digits` significant digits, shortest form
+// (deterministic, locale-independent).
+std::string FormatNumber(double value, int digits = 9);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_IO_HPP_

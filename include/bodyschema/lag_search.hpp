@@ -1,0 +1,88 @@
+// Similarity Extraction Module: all-pairs windowed normalised cross-correlation
+// with lag search (paper eqs. 1-6).
+#ifndef BODYSCHEMA_LAG_SEARCH_HPP_
+#define BODYSCHEMA_LAG_SEARCH_HPP_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace bodyschema {
+
+// The samples one SEM update looks at: for each of `num_sensors` channels the
+// newest L = window + 2 * max_lag samples, oldest first.
+//
+// Layout: samples[sensor * length() + k], k = 0 (oldest) .. L - 1 (newest).
+//
+// Window placement (method.md): sensor i's window is samples k = T .. T + w - 1
+// (the middle of the buffer); for lag dt in [-T, T] sensor j's window is
+// k = T - dt .. T - dt + w - 1, i.e. X_j(k - dt).
+struct SensorWindows {
+  int num_sensors = 0;
+  int window = 0;   // w, samples
+  int max_lag = 0;  // T, samples
+  std::vector<double> samples;
+
+  int length() const { return window + 2 * max_lag; }
+  const double* channel(int sensor) const {
+    return samples.data() + static_cast<size_t>(sensor) * length();
+  }
+};
+
+// The result of one SEM update, n x n row-major (entry i * n + j).
+//
+// Sign convention (eq. 3): tdoa[i][j] = argmax_dt R_ij(dt). A positive value
+// means sensor j sees a change tdoa[i][j] samples BEFORE sensor i; if channel
+// j is channel i delayed by k samples, tdoa[i][j] = -k and tdoa[j][i] = +k.
+// Ties go to the largest dt (the first maximum scanning dt from +T to -T).
+//
+// valid[i][j] is 0 when the pair has no measurement in this update: sensor
+// i's window, or every lagged window of sensor j, has (near) zero variance, so
+// the correlation is undefined. Then tdoa and peak hold 0 and must be ignored.
+// Lags whose lagged window of j is flat are skipped in the argmax.
+struct LagSearchResult {
+  int num_sensors = 0;
+  std::vector<int> tdoa;                // dT_ij, samples (eqs. 3, 4, 6)
+  std::vector<double> peak_correlation;  // R_ij(dT_ij), in [-1, 1] (eq. 5)
+  std::vector<uint8_t> valid;           // 1 = measured in this update
+
+  void Resize(int n);
+};
+
+// A window's variance counts as zero (the window is "flat") when it is at most
+//   kFlatVarianceRelative * (variance of the channel over the whole buffer)
+//   + kFlatVarianceRounding * (mean square of the channel over the buffer),
+// so a dead channel, or one constant for a whole window, gives no measurement;
+// the second term absorbs the rounding of a constant's two-pass variance.
+inline constexpr double kFlatVarianceRelative = 1e-12;
+inline constexpr double kFlatVarianceRounding = 1e-20;
+inline double FlatVarianceThreshold(double buffer_variance, double buffer_mean_square) {
+  return kFlatVarianceRelative * buffer_variance + kFlatVarianceRounding * buffer_mean_square;
+}
+
+// The lag-search backends. All compute the same quantity; they differ in speed.
+enum class LagSearchBackend {
+  kReference,  // direct from the definition: a Pearson correlation per lag
+  kDirect,     // normalised operands + vectorised sliding dot products
+};
+
+// Parses "reference" / "direct"; returns false for anything else.
+bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
+std::string LagSearchBackendName(LagSearchBackend backend);
+
+// One SEM update over a SensorWindows. Implementations may keep scratch memory
+// between calls, so one object must not be used from two threads at once.
+class LagSearch {
+ public:
+  virtual ~LagSearch() = default;
+  virtual LagSearchBackend backend() const = 0;
+  // Fills `result` (resized to windows.num_sensors).
+  virtual void Search(const SensorWindows& windows, LagSearchResult* result) = 0;
+};
+
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_LAG_SEARCH_HPP_

@@ -1,0 +1,29 @@
+// Classical (Torgerson) multidimensional scaling.
+#ifndef BODYSCHEMA_MDS_HPP_
+#define BODYSCHEMA_MDS_HPP_
+
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// Classical MDS of a symmetric n x n dissimilarity matrix D (zero diagonal):
+// B = -1/2 J D^2 J, J = I - 11^T / n; the top `dim` eigenpairs of B give
+// positions = V * sqrt(max(eigenvalue, 0)), an n x dim matrix centred on the
+// origin. Each eigenvector's sign is fixed so that its largest-magnitude
+// entry is positive, so equal inputs give equal outputs. Columns beyond the
+// rank of B are zero. Requires n >= 1 and dim >= 1.
+Matrix ClassicalMds(const Matrix& dissimilarity, int dim);
+
+// Classical MDS when some pairs are unknown (known[i * n + j] == 0).
+// Sensors with no known pair at all are placed at the origin and listed in
+// `*isolated`; the other unknown entries are filled with the mean of all known
+// off-diagonal entries before MDS runs on the remaining sensors.
+Matrix ClassicalMdsWithGaps(const Matrix& dissimilarity,
+                            const std::vector<unsigned char>& known, int dim,
+                            std::vector<int>* isolated);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_MDS_HPP_

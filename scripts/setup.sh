@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian packages bodyschema needs (when missing), then
+# configures and builds into build/. Sourced by scripts/main.sh and
+# scripts/test.sh; run it alone to just build.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+
+packages=(cmake g++ make libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+          nlohmann-json3-dev libmujoco-dev libqhull-dev libgl-dev libopengl-dev gnuplot-nox)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "bodyschema: missing Debian packages: ${missing[*]}" >&2
+    echo "bodyschema: run this script as root, or: sudo apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "bodyschema: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+jobs=${BODYSCHEMA_JOBS:-$(nproc)}
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build build -j "$jobs"

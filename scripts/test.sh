@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The README's test command: installs what is missing, builds, runs every test.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+scripts/setup.sh
+cd build
+ctest --output-on-failure -j "${BODYSCHEMA_JOBS:-$(nproc)}" --timeout 600

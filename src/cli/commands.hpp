@@ -1,0 +1,47 @@
+// The subcommands, as plain functions of plain argument structs, so that the
+// CLI11 parsing (a heavy header) stays in main.cpp alone.
+#ifndef BODYSCHEMA_SRC_CLI_COMMANDS_HPP_
+#define BODYSCHEMA_SRC_CLI_COMMANDS_HPP_
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+
+#include "bodyschema/estimator.hpp"
+
+namespace bodyschema::cli {
+
+// A bad command-line value: what() is "option --name VALUE: constraint".
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The estimator options a user typed, each unset unless given.
+struct EstimatorFlags {
+  std::string preset;  // "", "khepera" or "quadruped"
+  std::optional<int> window, max_lag, stride, dim;
+  std::optional<double> rate;
+  std::string backend = "direct";
+};
+
+// Preset (khepera when none) with explicit flags on top. Throws UsageError.
+EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags);
+// The flag that sets an EstimatorOptions field ("max_lag" -> "--max-lag").
+std::string FlagForField(const std::string& field);
+
+struct EstimateArgs {
+  std::string recording;  // "-" = standard input
+  EstimatorFlags flags;
+  std::string truth;      // optional
+  std::string output;     // optional, "-" = standard output
+  std::string history;    // optional
+  int history_every = 100;
+};
+
+// Returns the process exit code; throws InputError / UsageError on bad input.
+int RunEstimate(const EstimateArgs& args);
+
+}  // namespace bodyschema::cli
+
+#endif  // BODYSCHEMA_SRC_CLI_COMMANDS_HPP_

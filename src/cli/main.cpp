@@ -1,0 +1,89 @@
+// Command-line entry point: parses arguments (CLI11 lives only here) and
+// turns every error into one line on stderr and a non-zero exit code.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "bodyschema/io.hpp"
+#include "cli/commands.hpp"
+
+namespace {
+
+using bodyschema::cli::EstimatorFlags;
+
+void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
+  command->add_option("--preset", flags->preset,
+                      "Table 1 parameters: khepera (w 60, T 90, stride 10, lambda 0.001, "
+                      "dim 2; the default) or quadruped (w 80, T 200, stride 10, "
+                      "lambda 0.001, dim 3). Explicit options override it.");
+  command->add_option("--window,-w", flags->window,
+                      "Correlation window w, samples (>= 2)");
+  command->add_option("--max-lag,-T", flags->max_lag,
+                      "Largest lag searched T, samples (>= 0): lags -T..T");
+  command->add_option("--stride", flags->stride,
+                      "Samples between two TDOA updates (>= 1)");
+  command->add_option("--rate", flags->rate,
+                      "Learning rate lambda of eq. 7, per update (0 < lambda <= 1)");
+  command->add_option("--dim", flags->dim, "Dimension of the positions: 1, 2 or 3");
+  command->add_option("--backend", flags->backend,
+                      "Lag-search backend: direct (fast, default) or reference (slow, "
+                      "from the definition)");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bodyschema: learn where a robot's sensors are from the time differences of "
+      "arrival (TDOA) of the changes they see (Sugiura et al.)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("bodyschema ") + BODYSCHEMA_VERSION);
+
+  bodyschema::cli::EstimateArgs estimate;
+  CLI::App* estimate_command = app.add_subcommand(
+      "estimate",
+      "Estimate sensor positions from a recording CSV (header row, optional first column "
+      "t or time in seconds, one column per sensor). Positions are in arbitrary units "
+      "(TDOA samples), up to rotation, translation and mirror image.");
+  estimate_command->add_option("recording", estimate.recording,
+                               "Recording CSV, or - for standard input")
+      ->required();
+  AddEstimatorFlags(estimate_command, &estimate.flags);
+  estimate_command->add_option("--truth", estimate.truth,
+                               "True positions CSV (sensor,x,y[,z]); prints e_r (eq. 8) and "
+                               "the Procrustes error");
+  estimate_command->add_option("-o,--output", estimate.output,
+                               "Write positions CSV (sensor,x,y[,z]) here; - = stdout");
+  estimate_command->add_option("--history", estimate.history,
+                               "Write a CSV row every --history-every updates: step (samples), "
+                               "update, the errors with --truth, every sensor's position");
+  estimate_command->add_option("--history-every", estimate.history_every,
+                               "Updates between two history rows (>= 1)")
+      ->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "bodyschema: error: " << e.what() << "\n";
+    return 2;
+  }
+
+  try {
+    if (estimate_command->parsed()) return bodyschema::cli::RunEstimate(estimate);
+  } catch (const bodyschema::cli::UsageError& e) {
+    std::cerr << "bodyschema: error: " << e.what() << "\n";
+    return 2;
+  } catch (const bodyschema::InputError& e) {
+    std::cerr << "bodyschema: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "bodyschema: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,212 @@
+// Lag-search backends (eqs. 1-3) and their factory.
+#include "bodyschema/lag_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "core/window_statistics.hpp"
+
+namespace bodyschema {
+
+void LagSearchResult::Resize(int n) {
+  num_sensors = n;
+  const size_t nn = static_cast<size_t>(n) * n;
+  tdoa.assign(nn, 0);
+  peak_correlation.assign(nn, 0.0);
+  valid.assign(nn, 0);
+}
+
+bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
+  if (name == "reference") {
+    *backend = LagSearchBackend::kReference;
+  } else if (name == "direct") {
+    *backend = LagSearchBackend::kDirect;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string LagSearchBackendName(LagSearchBackend backend) {
+  switch (backend) {
+    case LagSearchBackend::kReference:
+      return "reference";
+    case LagSearchBackend::kDirect:
+      return "direct";
+  }
+  return "unknown";
+}
+
+namespace {
+
+// Straight from the definition: for every ordered pair and lag, the Pearson
+// correlation of sensor i's window with sensor j's lagged window, each
+// computed with its own two-pass mean and variance. O(n^2 (2T+1) w).
+class ReferenceLagSearch final : public LagSearch {
+ public:
+  LagSearchBackend backend() const override { return LagSearchBackend::kReference; }
+
+  void Search(const SensorWindows& windows, LagSearchResult* result) override {
+    const int n = windows.num_sensors, w = windows.window, T = windows.max_lag;
+    const int L = windows.length();
+    result->Resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double* xi = windows.channel(i);
+      const double flat_i = FlatThreshold(xi, L);
+      for (int j = 0; j < n; ++j) {
+        const double* xj = windows.channel(j);
+        const double flat_j = FlatThreshold(xj, L);
+        bool found = false;
+        double best = 0.0;
+        int best_lag = 0;
+        // scan dt from +T down to -T so that ties keep the largest dt
+        for (int dt = T; dt >= -T; --dt) {
+          const double* a = xi + T;       // X_i(k), k = 0..w-1
+          const double* b = xj + T - dt;  // X_j(k - dt)
+          const double mean_a = Mean(a, w), mean_b = Mean(b, w);
+          double cov = 0.0, var_a = 0.0, var_b = 0.0;
+          for (int k = 0; k < w; ++k) {
+            cov += (a[k] - mean_a) * (b[k] - mean_b);  // eq. (2)
+            var_a += (a[k] - mean_a) * (a[k] - mean_a);
+            var_b += (b[k] - mean_b) * (b[k] - mean_b);
+          }
+          cov /= w;
+          var_a /= w;
+          var_b /= w;
+          if (var_a <= flat_i || var_b <= flat_j) continue;
+          const double r = cov / std::sqrt(var_a * var_b);  // eq. (1)
+          if (!found || r > best) {  // eq. (3), first maximum kept
+            found = true;
+            best = r;
+            best_lag = dt;
+          }
+        }
+        const size_t ij = static_cast<size_t>(i) * n + j;
+        if (found) {
+          result->tdoa[ij] = best_lag;
+          result->peak_correlation[ij] = best;
+          result->valid[ij] = 1;
+        }
+      }
+    }
+  }
+
+ private:
+  static double Mean(const double* x, int count) {
+    double sum = 0.0;
+    for (int k = 0; k < count; ++k) sum += x[k];
+    return sum / count;
+  }
+  static double FlatThreshold(const double* x, int count) {
+    const double mean = Mean(x, count);
+    double var = 0.0, mean_square = 0.0;
+    for (int k = 0; k < count; ++k) {
+      var += (x[k] - mean) * (x[k] - mean);
+      mean_square += x[k] * x[k];
+    }
+    return FlatVarianceThreshold(var / count, mean_square / count);
+  }
+};
+
+// Normalises each template and each lagged window once, then every R_ij(dt)
+// is a plain sliding dot product A_i . X_j[s .. s + w) scaled by 1/sd_j(s).
+// Same O(n^2 (2T+1) w) work as the reference, but in a loop that vectorises
+// over lags and reuses each lagged channel for four templates at a time.
+class DirectLagSearch final : public LagSearch {
+ public:
+  LagSearchBackend backend() const override { return LagSearchBackend::kDirect; }
+
+  void Search(const SensorWindows& windows, LagSearchResult* result) override {
+    const int n = windows.num_sensors, T = windows.max_lag;
+    const int num_lags = 2 * T + 1;
+    result->Resize(n);
+    stats_.Compute(windows);
+    correlation_.resize(static_cast<size_t>(4) * num_lags);
+
+    for (int j = 0; j < n; ++j) {
+      const double* xj = stats_.centred(j);
+      const double* scale_j = stats_.lag_scale(j);
+      if (!stats_.any_lag_unflat(j)) continue;
+      for (int i0 = 0; i0 < n; i0 += 4) {
+        const int block = std::min(4, n - i0);
+        SlidingDots(i0, block, xj, windows.window, num_lags);
+        for (int b = 0; b < block; ++b) {
+          const int i = i0 + b;
+          if (!stats_.template_unflat(i)) continue;
+          const double* c = correlation_.data() + static_cast<size_t>(b) * num_lags;
+          // eq. (3): first maximum in s order, s = T - dt
+          int best_s = -1;
+          double best = 0.0;
+          for (int s = 0; s < num_lags; ++s) {
+            if (scale_j[s] == 0.0) continue;
+            const double r = c[s] * scale_j[s];
+            if (best_s < 0 || r > best) {
+              best_s = s;
+              best = r;
+            }
+          }
+          if (best_s < 0) continue;
+          const size_t ij = static_cast<size_t>(i) * n + j;
+          result->tdoa[ij] = T - best_s;
+          result->peak_correlation[ij] = std::clamp(best, -1.0, 1.0);
+          result->valid[ij] = 1;
+        }
+      }
+    }
+  }
+
+ private:
+  // correlation_[b][s] = sum_k A_{i0+b}[k] * xj[s + k], for b < block.
+  void SlidingDots(int i0, int block, const double* xj, int w, int num_lags) {
+    double* c0 = correlation_.data();
+    std::fill(c0, c0 + static_cast<size_t>(block) * num_lags, 0.0);
+    if (block == 4) {
+      double* c1 = c0 + num_lags;
+      double* c2 = c1 + num_lags;
+      double* c3 = c2 + num_lags;
+      const double *a0 = stats_.normalised_template(i0),
+                   *a1 = stats_.normalised_template(i0 + 1),
+                   *a2 = stats_.normalised_template(i0 + 2),
+                   *a3 = stats_.normalised_template(i0 + 3);
+      for (int k = 0; k < w; ++k) {
+        const double* x = xj + k;
+        const double v0 = a0[k], v1 = a1[k], v2 = a2[k], v3 = a3[k];
+        for (int s = 0; s < num_lags; ++s) {
+          const double xs = x[s];
+          c0[s] += v0 * xs;
+          c1[s] += v1 * xs;
+          c2[s] += v2 * xs;
+          c3[s] += v3 * xs;
+        }
+      }
+      return;
+    }
+    for (int b = 0; b < block; ++b) {
+      double* c = c0 + static_cast<size_t>(b) * num_lags;
+      const double* a = stats_.normalised_template(i0 + b);
+      for (int k = 0; k < w; ++k) {
+        const double* x = xj + k;
+        const double v = a[k];
+        for (int s = 0; s < num_lags; ++s) c[s] += v * x[s];
+      }
+    }
+  }
+
+  WindowStatistics stats_;
+  std::vector<double> correlation_;
+};
+
+}  // namespace
+
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend) {
+  switch (backend) {
+    case LagSearchBackend::kReference:
+      return std::make_unique<ReferenceLagSearch>();
+    case LagSearchBackend::kDirect:
+      return std::make_unique<DirectLagSearch>();
+  }
+  throw std::invalid_argument("unknown lag-search backend");
+}
+
+}  // namespace bodyschema

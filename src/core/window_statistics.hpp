@@ -1,0 +1,100 @@
+// Per-update window statistics shared by the fast lag-search backends.
+#ifndef BODYSCHEMA_SRC_CORE_WINDOW_STATISTICS_HPP_
+#define BODYSCHEMA_SRC_CORE_WINDOW_STATISTICS_HPP_
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "bodyschema/lag_search.hpp"
+
+namespace bodyschema {
+
+// For every channel: the buffer centred on its mean; the template (sensor
+// i's middle window) made zero-mean and scaled so that its dot product with a
+// window of unit standard deviation is a Pearson correlation; and for every
+// slide s = T - dt the factor 1 / (sqrt(w) * sd_j(s)), or 0 where that window
+// is flat. Then R_ij(dt) = (A_i . X_j[s .. s + w)) * scale_j(s), exactly
+// (A_i sums to zero, so X_j needs no per-window centring).
+//
+// Variances are two-pass per window, so a constant window is exactly flat.
+class WindowStatistics {
+ public:
+  void Compute(const SensorWindows& windows) {
+    n_ = windows.num_sensors;
+    w_ = windows.window;
+    T_ = windows.max_lag;
+    L_ = windows.length();
+    num_lags_ = 2 * T_ + 1;
+    centred_.resize(static_cast<size_t>(n_) * L_);
+    template_.resize(static_cast<size_t>(n_) * w_);
+    scale_.resize(static_cast<size_t>(n_) * num_lags_);
+    template_unflat_.assign(n_, 0);
+    any_lag_unflat_.assign(n_, 0);
+    const double sqrt_w = std::sqrt(static_cast<double>(w_));
+
+    for (int c = 0; c < n_; ++c) {
+      const double* x = windows.channel(c);
+      double* xc = centred_.data() + static_cast<size_t>(c) * L_;
+      double mean = 0.0;
+      for (int k = 0; k < L_; ++k) mean += x[k];
+      mean /= L_;
+      double buffer_var = 0.0, mean_square = 0.0;
+      for (int k = 0; k < L_; ++k) {
+        xc[k] = x[k] - mean;
+        buffer_var += xc[k] * xc[k];
+        mean_square += x[k] * x[k];
+      }
+      const double flat = FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
+
+      // lagged windows of this channel, slide s = 0..2T
+      double* scale = scale_.data() + static_cast<size_t>(c) * num_lags_;
+      for (int s = 0; s < num_lags_; ++s) {
+        const double var = WindowVariance(xc + s, nullptr);
+        scale[s] = var > flat ? 1.0 / (sqrt_w * std::sqrt(var)) : 0.0;
+        if (scale[s] != 0.0) any_lag_unflat_[c] = 1;
+      }
+
+      // the template: sensor c's own window in the middle of the buffer
+      double* a = template_.data() + static_cast<size_t>(c) * w_;
+      double window_mean = 0.0;
+      const double var = WindowVariance(xc + T_, &window_mean);
+      if (var > flat) {
+        template_unflat_[c] = 1;
+        const double inv = 1.0 / (sqrt_w * std::sqrt(var));
+        for (int k = 0; k < w_; ++k) a[k] = (xc[T_ + k] - window_mean) * inv;
+      } else {
+        std::fill(a, a + w_, 0.0);
+      }
+    }
+  }
+
+  const double* centred(int c) const { return centred_.data() + static_cast<size_t>(c) * L_; }
+  const double* normalised_template(int c) const {
+    return template_.data() + static_cast<size_t>(c) * w_;
+  }
+  const double* lag_scale(int c) const {
+    return scale_.data() + static_cast<size_t>(c) * num_lags_;
+  }
+  bool template_unflat(int c) const { return template_unflat_[c] != 0; }
+  bool any_lag_unflat(int c) const { return any_lag_unflat_[c] != 0; }
+
+ private:
+  double WindowVariance(const double* x, double* mean_out) const {
+    double mean = 0.0;
+    for (int k = 0; k < w_; ++k) mean += x[k];
+    mean /= w_;
+    double var = 0.0;
+    for (int k = 0; k < w_; ++k) var += (x[k] - mean) * (x[k] - mean);
+    if (mean_out) *mean_out = mean;
+    return var / w_;
+  }
+
+  int n_ = 0, w_ = 0, T_ = 0, L_ = 0, num_lags_ = 0;
+  std::vector<double> centred_, template_, scale_;
+  std::vector<unsigned char> template_unflat_, any_lag_unflat_;
+};
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_SRC_CORE_WINDOW_STATISTICS_HPP_

@@ -1,0 +1,251 @@
+// Recording and positions CSV files.
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "bodyschema/io.hpp"
+
+namespace bodyschema {
+
+namespace {
+
+std::string Location(const std::string& file, int line, int column) {
+  std::string where = file;
+  if (line > 0) where += ":" + std::to_string(line);
+  if (line > 0 && column > 0) where += ":" + std::to_string(column);
+  return where;
+}
+
+std::string Trim(std::string_view s) {
+  size_t begin = 0, end = s.size();
+  while (begin < end && (s[begin] == ' ' || s[begin] == '\t')) ++begin;
+  while (end > begin && (s[end - 1] == ' ' || s[end - 1] == '\t' || s[end - 1] == '\r')) --end;
+  return std::string(s.substr(begin, end - begin));
+}
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    if (comma == std::string::npos) {
+      cells.push_back(Trim(std::string_view(line).substr(start)));
+      return cells;
+    }
+    cells.push_back(Trim(std::string_view(line).substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+// Reads the next line that is neither blank nor a comment.
+bool NextDataLine(std::istream& in, std::string* line, int* line_number) {
+  while (std::getline(in, *line)) {
+    ++*line_number;
+    const std::string trimmed = Trim(*line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    return true;
+  }
+  return false;
+}
+
+// A finite decimal number, or InputError naming the place.
+double ParseCell(const std::string& cell, const std::string& file, int line, int column,
+                 const std::string& what) {
+  if (cell.empty()) throw InputError(file, line, column, "empty cell (" + what + ")");
+  const char* begin = cell.data();
+  const char* end = cell.data() + cell.size();
+  if (*begin == '+') ++begin;
+  double value = 0.0;
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (ec == std::errc::result_out_of_range) {
+    throw InputError(file, line, column, "number '" + cell + "' is out of range (" + what + ")");
+  }
+  if (ec != std::errc() || ptr != end) {
+    throw InputError(file, line, column, "'" + cell + "' is not a number (" + what + ")");
+  }
+  if (!std::isfinite(value)) {
+    throw InputError(file, line, column,
+                     "'" + cell + "' is NaN or infinite; gaps are not supported (" + what + ")");
+  }
+  return value;
+}
+
+void CheckCellCount(const std::vector<std::string>& cells, size_t expected,
+                    const std::string& file, int line) {
+  if (cells.size() != expected) {
+    throw InputError(file, line, 0,
+                     std::string(cells.size() < expected ? "too few" : "too many") + " cells: " +
+                         std::to_string(cells.size()) + " where the header has " +
+                         std::to_string(expected));
+  }
+}
+
+void CheckNames(const std::vector<std::string>& names, size_t first_column,
+                const std::string& file, int line) {
+  std::unordered_map<std::string, size_t> seen;
+  for (size_t k = 0; k < names.size(); ++k) {
+    const int column = static_cast<int>(first_column + k + 1);
+    if (names[k].empty()) throw InputError(file, line, column, "empty sensor name in the header");
+    const auto [it, inserted] = seen.emplace(names[k], column);
+    if (!inserted) {
+      throw InputError(file, line, column,
+                       "duplicate sensor name '" + names[k] + "' (also column " +
+                           std::to_string(it->second) + ")");
+    }
+  }
+}
+
+template <typename Reader>
+auto WithFile(const std::string& path, Reader reader) {
+  if (path == "-") return reader(std::cin, std::string("<stdin>"));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open file");
+  return reader(in, path);
+}
+
+}  // namespace
+
+InputError::InputError(const std::string& file, int line, int column, const std::string& message)
+    : std::runtime_error(Location(file, line, column) + ": " + message),
+      file_(file),
+      line_(line),
+      column_(column) {}
+
+Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
+  std::string line;
+  int line_number = 0;
+  if (!NextDataLine(in, &line, &line_number)) {
+    throw InputError(name, 0, 0, "empty file: expected a header row of sensor names");
+  }
+  const std::vector<std::string> header = SplitCells(line);
+  Recording recording;
+  recording.has_time = header[0] == "t" || header[0] == "time";
+  const size_t first_sensor = recording.has_time ? 1 : 0;
+  recording.sensor_names.assign(header.begin() + first_sensor, header.end());
+  if (recording.sensor_names.empty()) {
+    throw InputError(name, line_number, 0, "the header names no sensor column");
+  }
+  CheckNames(recording.sensor_names, first_sensor, name, line_number);
+
+  const size_t n = recording.sensor_names.size();
+  while (NextDataLine(in, &line, &line_number)) {
+    const std::vector<std::string> cells = SplitCells(line);
+    CheckCellCount(cells, header.size(), name, line_number);
+    if (recording.has_time) {
+      const double t = ParseCell(cells[0], name, line_number, 1, "time");
+      if (!recording.time.empty() && !(t > recording.time.back())) {
+        throw InputError(name, line_number, 1, "time " + cells[0] + " does not increase");
+      }
+      recording.time.push_back(t);
+    }
+    for (size_t s = 0; s < n; ++s) {
+      const int column = static_cast<int>(first_sensor + s + 1);
+      recording.samples.push_back(ParseCell(cells[first_sensor + s], name, line_number, column,
+                                            "sensor " + recording.sensor_names[s]));
+    }
+  }
+  if (in.bad()) throw InputError(name, line_number, 0, "read error");
+  if (recording.samples.empty()) {
+    throw InputError(name, line_number, 0, "header only: the file has no samples");
+  }
+  return recording;
+}
+
+Recording ReadRecordingCsv(const std::string& path) {
+  return WithFile(path, [](std::istream& in, const std::string& name) {
+    return ReadRecordingCsv(in, name);
+  });
+}
+
+SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
+  std::string line;
+  int line_number = 0;
+  if (!NextDataLine(in, &line, &line_number)) {
+    throw InputError(name, 0, 0, "empty file: expected the header sensor,x,y[,z]");
+  }
+  const std::vector<std::string> header = SplitCells(line);
+  static const char* kAxes[] = {"x", "y", "z"};
+  bool header_ok = header.size() >= 2 && header.size() <= 4 && header[0] == "sensor";
+  for (size_t c = 1; header_ok && c < header.size(); ++c) header_ok = header[c] == kAxes[c - 1];
+  if (!header_ok) {
+    throw InputError(name, line_number, 0, "expected the header sensor,x,y or sensor,x,y,z");
+  }
+  const int dim = static_cast<int>(header.size()) - 1;
+  SensorPositions table;
+  std::vector<double> coordinates;
+  while (NextDataLine(in, &line, &line_number)) {
+    const std::vector<std::string> cells = SplitCells(line);
+    CheckCellCount(cells, header.size(), name, line_number);
+    table.names.push_back(cells[0]);
+    table.lines.push_back(line_number);
+    for (int c = 0; c < dim; ++c) {
+      coordinates.push_back(ParseCell(cells[c + 1], name, line_number, c + 2,
+                                      "sensor " + cells[0] + " " + header[c + 1]));
+    }
+    try {
+      CheckNames(table.names, 0, name, line_number);
+    } catch (const InputError&) {
+      throw InputError(name, line_number, 1, "sensor '" + cells[0] + "' is listed twice");
+    }
+  }
+  if (table.names.empty()) throw InputError(name, line_number, 0, "header only: no sensors");
+  table.positions = Matrix(static_cast<int>(table.names.size()), dim);
+  table.positions.data = std::move(coordinates);
+  return table;
+}
+
+SensorPositions ReadPositionsCsv(const std::string& path) {
+  return WithFile(path, [](std::istream& in, const std::string& name) {
+    return ReadPositionsCsv(in, name);
+  });
+}
+
+Matrix MatchPositions(const SensorPositions& table, const std::vector<std::string>& sensor_names,
+                      const std::string& file) {
+  std::unordered_map<std::string, int> row_of;
+  for (size_t r = 0; r < table.names.size(); ++r) row_of[table.names[r]] = static_cast<int>(r);
+  const std::unordered_set<std::string> wanted(sensor_names.begin(), sensor_names.end());
+  for (size_t r = 0; r < table.names.size(); ++r) {
+    if (!wanted.count(table.names[r])) {
+      throw InputError(file, table.lines[r], 1,
+                       "sensor '" + table.names[r] + "' is not in the recording");
+    }
+  }
+  Matrix out(static_cast<int>(sensor_names.size()), table.positions.cols);
+  for (size_t s = 0; s < sensor_names.size(); ++s) {
+    const auto it = row_of.find(sensor_names[s]);
+    if (it == row_of.end()) {
+      throw InputError(file, 0, 0, "sensor '" + sensor_names[s] + "' of the recording is missing");
+    }
+    for (int c = 0; c < out.cols; ++c) out(static_cast<int>(s), c) = table.positions(it->second, c);
+  }
+  return out;
+}
+
+std::string FormatNumber(double value, int digits) {
+  if (value == 0.0) return "0";  // also folds -0
+  char buffer[64];
+  const auto [ptr, ec] =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits);
+  if (ec != std::errc()) return "0";
+  return std::string(buffer, ptr);
+}
+
+void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
+                       const Matrix& positions) {
+  static const char* kAxes[] = {"x", "y", "z"};
+  out << "sensor";
+  for (int c = 0; c < positions.cols; ++c) out << ',' << kAxes[c];
+  out << '\n';
+  for (int r = 0; r < positions.rows; ++r) {
+    out << names[r];
+    for (int c = 0; c < positions.cols; ++c) out << ',' << FormatNumber(positions(r, c));
+    out << '\n';
+  }
+}
+
+}  // namespace bodyschema

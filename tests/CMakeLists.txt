@@ -1,0 +1,27 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# one executable per component, mirroring src/
+function(bodyschema_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${BODYSCHEMA_WARNINGS})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+bodyschema_test(core_test
+  SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/mds_test.cpp
+          core/error_measures_test.cpp
+  LIBS bodyschema_core)
+bodyschema_test(io_test SOURCES io/csv_test.cpp LIBS bodyschema_io)
+bodyschema_test(cli_test SOURCES cli/estimate_cli_test.cpp LIBS bodyschema_io)
+target_compile_definitions(cli_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
+add_dependencies(cli_test bodyschema)
+
+# the synthetic recording of the end-to-end test, as files (used by scripts/main.sh
+# until the simulator exists)
+add_executable(make_sweep_recording support/make_sweep_recording.cpp)
+target_include_directories(make_sweep_recording PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(make_sweep_recording PRIVATE bodyschema_io)

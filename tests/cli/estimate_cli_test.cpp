@@ -1,0 +1,244 @@
+// `bodyschema estimate` end to end: the real binary, its output and exit codes.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+
+#include "bodyschema/io.hpp"
+#include "support/run_command.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::WriteFile;
+
+const std::string kCli = BODYSCHEMA_CLI;
+
+std::string RecordingCsv(const Matrix& layout, const std::vector<double>& rows,
+                         bool with_time = true) {
+  std::ostringstream out;
+  const int n = layout.rows;
+  if (with_time) out << "t,";
+  for (int i = 0; i < n; ++i) out << (i ? "," : "") << "s" << i + 1;
+  out << "\n";
+  for (size_t t = 0; t < rows.size() / n; ++t) {
+    if (with_time) out << FormatNumber(t * 0.064) << ",";
+    for (int i = 0; i < n; ++i) out << (i ? "," : "") << FormatNumber(rows[t * n + i]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string TruthCsv(const Matrix& layout) {
+  std::vector<std::string> names;
+  for (int i = 0; i < layout.rows; ++i) names.push_back("s" + std::to_string(i + 1));
+  std::ostringstream out;
+  WritePositionsCsv(out, names, layout);
+  return out.str();
+}
+
+double SummaryNumber(const std::string& text, const std::string& label) {
+  const std::regex pattern(label + ": ([-0-9.e+]+)");
+  std::smatch match;
+  if (!std::regex_search(text, match, pattern)) return -1.0;
+  return std::stod(match[1]);
+}
+
+class EstimateCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    layout_ = testing::RandomLayout(10, 2, 4);
+    WriteFile(dir_ / "rec.csv", RecordingCsv(layout_, testing::SweepRecording(layout_, 20000, 21)));
+    WriteFile(dir_ / "truth.csv", TruthCsv(layout_));
+  }
+  CommandResult Run(const std::string& arguments) {
+    return RunCommand(kCli + " " + arguments, dir_);
+  }
+  Matrix layout_;
+  TempDir dir_;
+};
+
+TEST_F(EstimateCli, RecoversTheSweptLayout) {
+  const CommandResult r = Run("estimate " + dir_ / "rec.csv" + " --truth " + dir_ / "truth.csv" +
+                              " -o " + dir_ / "out.csv" + " --history " + dir_ / "hist.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double relative = SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)");
+  const double procrustes = SummaryNumber(r.out, "procrustes error");
+  std::cout << "end-to-end synthetic sweep (10 sensors, 20000 samples): e_r " << relative
+            << ", procrustes " << procrustes << "\n";
+  RecordProperty("relative_error", std::to_string(relative));
+  RecordProperty("procrustes_error", std::to_string(procrustes));
+  EXPECT_GE(procrustes, 0.0);
+  EXPECT_LT(procrustes, 0.05);
+  // e_r hangs on sensor 1, which sits near the centroid in this layout (0.24 of
+  // an RMS radius of 0.65), so it amplifies errors; it is checked on a ring in
+  // the core tests
+  EXPECT_GT(relative, 0.0);
+  EXPECT_NE(r.out.find("updates: 1977"), std::string::npos) << r.out;  // (20000 - 240) / 10 + 1
+  EXPECT_NE(r.out.find("sensors never measured: none"), std::string::npos);
+
+  // positions in the recording's order, and they score the same when re-read
+  std::istringstream positions_text(ReadFile(dir_ / "out.csv"));
+  const SensorPositions positions = ReadPositionsCsv(positions_text, "out.csv");
+  ASSERT_EQ(positions.names.size(), 10u);
+  for (int i = 0; i < 10; ++i) EXPECT_EQ(positions.names[i], "s" + std::to_string(i + 1));
+
+  // history: a row every 100 updates, with the errors and 2 columns per sensor
+  const std::string history = ReadFile(dir_ / "hist.csv");
+  std::istringstream lines(history);
+  std::string header, line, last;
+  std::getline(lines, header);
+  EXPECT_EQ(header.rfind("step,update,relative_error,procrustes_error,s1_x,s1_y,s2_x", 0), 0u);
+  int rows = 0;
+  while (std::getline(lines, line)) {
+    ++rows;
+    last = line;
+  }
+  EXPECT_EQ(rows, 19);
+  EXPECT_EQ(last.rfind("19230,1900,", 0), 0u) << last;  // 240 + 1899 x 10
+  EXPECT_EQ(history.find("nan"), std::string::npos);
+}
+
+TEST_F(EstimateCli, SameInputGivesByteIdenticalOutputAndStdinWorks) {
+  ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "a.csv").exit_code, 0);
+  ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "b.csv").exit_code, 0);
+  const CommandResult piped =
+      RunCommand("cat " + dir_ / "rec.csv" + " | " + kCli + " estimate - -o -", dir_);
+  ASSERT_EQ(piped.exit_code, 0) << piped.err;
+  const std::string a = ReadFile(dir_ / "a.csv");
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, ReadFile(dir_ / "b.csv"));
+  EXPECT_EQ(piped.out, a);  // summary went to stderr
+  EXPECT_NE(piped.err.find("recording: <stdin>"), std::string::npos);
+}
+
+TEST_F(EstimateCli, ExplicitOptionsOverrideThePreset) {
+  const CommandResult r = Run("estimate " + dir_ / "rec.csv" + " --preset quadruped --dim 2 "
+                              "--window 50");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("options: window 50, max-lag 200, stride 10, rate 0.001, dim 2"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(EstimateCli, DeadChannelWarnsAndStaysFinite) {
+  std::vector<double> rows = testing::SweepRecording(layout_, 3000, 2);
+  for (size_t t = 0; t < rows.size() / 10; ++t) rows[t * 10 + 3] = 0.0;
+  WriteFile(dir_ / "dead.csv", RecordingCsv(layout_, rows));
+  const CommandResult r = Run("estimate " + dir_ / "dead.csv" + " --truth " + dir_ / "truth.csv" +
+                              " -o " + dir_ / "out.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: sensor 's4' never got a measurement"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("sensors never measured: s4"), std::string::npos);
+  EXPECT_NE(r.out.find("(errors over 9 of 10 sensors)"), std::string::npos);
+  const std::string out = ReadFile(dir_ / "out.csv");
+  EXPECT_EQ(out.find("nan"), std::string::npos);
+  EXPECT_NE(out.find("s4,0,0\n"), std::string::npos) << out;
+}
+
+TEST_F(EstimateCli, HelpExplainsOptionsWithUnits) {
+  const CommandResult top = Run("--help");
+  EXPECT_EQ(top.exit_code, 0);
+  EXPECT_NE(top.out.find("estimate"), std::string::npos);
+  const CommandResult r = Run("estimate --help");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* text : {"--preset", "--window", "samples", "--max-lag", "--stride", "--rate",
+                           "--dim", "--truth", "--history", "--history-every", "-o"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text;
+  }
+}
+
+struct BadInput {
+  std::string name;
+  std::string file_text;  // written as bad.csv when not empty
+  std::string arguments;  // $D is the temp dir
+  int exit_code;
+  std::string message;    // expected on stderr ($D replaced)
+};
+
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
+std::string Substitute(std::string text, const std::string& dir) {
+  for (size_t at; (at = text.find("$D")) != std::string::npos;) text.replace(at, 2, dir);
+  return text;
+}
+
+class EstimateCliBadInput : public EstimateCli, public ::testing::WithParamInterface<BadInput> {};
+
+TEST_P(EstimateCliBadInput, OneLineErrorAndNonZeroExit) {
+  const BadInput& c = GetParam();
+  if (!c.file_text.empty()) WriteFile(dir_ / "bad.csv", c.file_text);
+  const std::string dir = dir_.path().string();
+  const CommandResult r = Run(Substitute(c.arguments, dir));
+  EXPECT_EQ(r.exit_code, c.exit_code) << r.err;
+  const std::string expected = "bodyschema: error: " + Substitute(c.message, dir);
+  EXPECT_EQ(r.err.substr(0, expected.size()), expected) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_EQ(r.out, "");
+}
+
+std::string ShortRecording(int samples) {
+  std::ostringstream out;
+  out << "t,a,b,c\n";
+  for (int t = 0; t < samples; ++t) out << t << "," << t % 7 << "," << t % 5 << "," << t % 3 << "\n";
+  return out.str();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, EstimateCliBadInput,
+    ::testing::Values(
+        BadInput{"MissingFile", "", "estimate $D/nope.csv", 1, "$D/nope.csv: cannot open file"},
+        BadInput{"EmptyFile", "\n", "estimate $D/bad.csv", 1, "$D/bad.csv: empty file"},
+        BadInput{"HeaderOnly", "t,a,b\n", "estimate $D/bad.csv", 1, "$D/bad.csv:1: header only"},
+        BadInput{"TooFewCells", "t,a,b\n0,1,2\n1,2\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:3: too few cells: 2 where the header has 3"},
+        BadInput{"TooManyCells", "t,a,b\n0,1,2,3\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:2: too many cells"},
+        BadInput{"NonNumeric", "t,a,b\n0,1,2\n1,2,abc\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:3:3: 'abc' is not a number (sensor b)"},
+        BadInput{"NaN", "t,a,b\n0,NaN,2\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:2:2: 'NaN' is NaN or infinite"},
+        BadInput{"Inf", "t,a,b\n0,1,inf\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:2:3: 'inf' is NaN or infinite"},
+        BadInput{"DuplicateNames", "t,a,b,a\n0,1,2,3\n", "estimate $D/bad.csv", 1,
+                 "$D/bad.csv:1:4: duplicate sensor name 'a'"},
+        BadInput{"TooFewSamples", ShortRecording(239), "estimate $D/bad.csv", 1,
+                 "$D/bad.csv: 239 samples, but window 60 + 2 x max-lag 90 needs at least 240"},
+        BadInput{"TooFewSensors", ShortRecording(300), "estimate $D/bad.csv --dim 3", 1,
+                 "$D/bad.csv: 3 sensors are too few for dim 3 (need at least 4)"},
+        BadInput{"Window", "", "estimate $D/rec.csv --window 1", 2,
+                 "option --window: window 1 must be >= 2"},
+        BadInput{"MaxLag", "", "estimate $D/rec.csv --max-lag -3", 2,
+                 "option --max-lag: max_lag -3 must be >= 0"},
+        BadInput{"Stride", "", "estimate $D/rec.csv --stride 0", 2,
+                 "option --stride: stride 0 must be >= 1"},
+        BadInput{"RateZero", "", "estimate $D/rec.csv --rate 0", 2,
+                 "option --rate: rate 0 must satisfy 0 < rate <= 1"},
+        BadInput{"RateAboveOne", "", "estimate $D/rec.csv --rate 1.5", 2,
+                 "option --rate: rate 1.5 must satisfy 0 < rate <= 1"},
+        BadInput{"Dim", "", "estimate $D/rec.csv --dim 4", 2,
+                 "option --dim: dim 4 must be 1, 2 or 3"},
+        BadInput{"Preset", "", "estimate $D/rec.csv --preset aibo", 2,
+                 "option --preset aibo: must be khepera or quadruped"},
+        BadInput{"HistoryEvery", "", "estimate $D/rec.csv --history-every 0", 2,
+                 "option --history-every 0: must be >= 1"},
+        BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
+                 "Could not convert: --window = ten"},
+        BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",
+                 "estimate $D/rec.csv --truth $D/bad.csv", 1,
+                 "$D/bad.csv: sensor 's3' of the recording is missing"},
+        BadInput{"TruthUnknownSensor",
+                 "sensor,x,y\ns1,0,0\ns2,1,0\ns3,0,1\ns4,1,1\ns5,2,2\ns6,3,3\ns7,4,4\n"
+                 "s8,5,5\ns9,6,6\ns10,7,7\nelbow,9,9\n",
+                 "estimate $D/rec.csv --truth $D/bad.csv", 1,
+                 "$D/bad.csv:12:1: sensor 'elbow' is not in the recording"}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace bodyschema

@@ -1,0 +1,207 @@
+// The streaming estimator: option checks, update schedule, eq. (7), flat
+// channels, state round trip.
+#include "bodyschema/estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "bodyschema/error_measures.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+TEST(EstimatorOptions, PresetsAreTableOne) {
+  const EstimatorOptions k = EstimatorOptions::Khepera();
+  EXPECT_EQ(k.window, 60);
+  EXPECT_EQ(k.max_lag, 90);
+  EXPECT_EQ(k.stride, 10);
+  EXPECT_EQ(k.rate, 0.001);
+  EXPECT_EQ(k.dim, 2);
+  const EstimatorOptions q = EstimatorOptions::Quadruped();
+  EXPECT_EQ(q.window, 80);
+  EXPECT_EQ(q.max_lag, 200);
+  EXPECT_EQ(q.stride, 10);
+  EXPECT_EQ(q.rate, 0.001);
+  EXPECT_EQ(q.dim, 3);
+  EXPECT_EQ(q.buffer_length(), 480);
+}
+
+TEST(EstimatorOptions, EachConstraintIsNamed) {
+  struct Case {
+    void (*mutate)(EstimatorOptions&);
+    int sensors;
+    const char* field;
+    const char* text;
+  };
+  const Case cases[] = {
+      {[](EstimatorOptions& o) { o.window = 1; }, 8, "window", "window 1 must be >= 2"},
+      {[](EstimatorOptions& o) { o.max_lag = -1; }, 8, "max_lag", "max_lag -1 must be >= 0"},
+      {[](EstimatorOptions& o) { o.stride = 0; }, 8, "stride", "stride 0 must be >= 1"},
+      {[](EstimatorOptions& o) { o.rate = 0.0; }, 8, "rate", "0 < rate <= 1"},
+      {[](EstimatorOptions& o) { o.rate = 1.5; }, 8, "rate", "rate 1.5"},
+      {[](EstimatorOptions& o) { o.rate = std::nan(""); }, 8, "rate", "0 < rate <= 1"},
+      {[](EstimatorOptions& o) { o.dim = 4; }, 8, "dim", "dim 4 must be 1, 2 or 3"},
+      {[](EstimatorOptions& o) { o.dim = 0; }, 8, "dim", "dim 0"},
+      {[](EstimatorOptions& o) { o.dim = 3; }, 3, "num_sensors", "need at least 4"},
+  };
+  for (const Case& c : cases) {
+    EstimatorOptions options;
+    c.mutate(options);
+    const auto error = ValidateOptions(options, c.sensors);
+    ASSERT_TRUE(error.has_value()) << c.text;
+    EXPECT_EQ(error->field, c.field);
+    EXPECT_NE(error->message.find(c.text), std::string::npos) << error->message;
+    EXPECT_THROW(TdoaEstimator(c.sensors, options), std::invalid_argument);
+  }
+  EXPECT_FALSE(ValidateOptions(EstimatorOptions{}, 3).has_value());
+  EstimatorOptions edge;
+  edge.window = 2;
+  edge.max_lag = 0;
+  edge.rate = 1.0;
+  edge.dim = 1;
+  EXPECT_FALSE(ValidateOptions(edge, 2).has_value());
+}
+
+TEST(TdoaEstimator, UpdatesWhenBufferFullThenEveryStride) {
+  EstimatorOptions options;
+  options.window = 5;
+  options.max_lag = 3;
+  options.stride = 4;
+  TdoaEstimator estimator(3, options);
+  std::mt19937_64 rng(1);
+  std::normal_distribution<double> gauss;
+  std::vector<int> update_at;
+  for (int t = 1; t <= 40; ++t) {
+    const double row[3] = {gauss(rng), gauss(rng), gauss(rng)};
+    if (estimator.AddSample(row)) update_at.push_back(t);
+  }
+  // L = 11: updates after samples 11, 15, 19, ...
+  EXPECT_EQ(update_at, (std::vector<int>{11, 15, 19, 23, 27, 31, 35, 39}));
+  EXPECT_EQ(estimator.updates(), 8);
+  EXPECT_EQ(estimator.samples_seen(), 40);
+}
+
+// A recording whose every update sees the same TDOAs: channel c is a
+// white-noise stream delayed by delays[c] samples.
+std::vector<double> DelayedStream(const std::vector<int>& delays, int num_samples, unsigned seed) {
+  const int n = static_cast<int>(delays.size()), pad = 64;
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss;
+  std::vector<double> base(num_samples + 2 * pad);
+  for (double& v : base) v = gauss(rng);
+  std::vector<double> rows(static_cast<size_t>(num_samples) * n);
+  for (int t = 0; t < num_samples; ++t) {
+    for (int c = 0; c < n; ++c) rows[static_cast<size_t>(t) * n + c] = base[pad + t - delays[c]];
+  }
+  return rows;
+}
+
+TEST(TdoaEstimator, AverageOfAConstantIsThatConstant) {
+  EstimatorOptions options;
+  options.window = 40;
+  options.max_lag = 20;
+  options.stride = 5;
+  options.rate = 0.05;
+  const std::vector<int> delays = {0, 3, -7, 12};
+  TdoaEstimator estimator(4, options);
+  estimator.AddBlock(DelayedStream(delays, 2000, 9));
+  const Snapshot snapshot = estimator.TakeSnapshot();
+  const int64_t k = estimator.updates();
+  ASSERT_GT(k, 300);
+  const double weight = 1.0 - std::pow(1.0 - options.rate, static_cast<double>(k));
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) {
+      if (i == j) continue;
+      const double dt = std::abs(delays[i] - delays[j]);
+      EXPECT_EQ(snapshot.valid_count[i * 4 + j], k);
+      // eq. (7) from zero: the constant times the accumulated weight
+      EXPECT_NEAR(snapshot.tdoa_average(i, j), dt * weight, 1e-9);
+      // bias-corrected and symmetrised: exactly the constant
+      EXPECT_NEAR(snapshot.dissimilarity(i, j), dt, 1e-9);
+      EXPECT_NEAR(snapshot.correlation_average(i, j), weight, 1e-9);
+    }
+  }
+  EXPECT_EQ(estimator.last_lag_search().tdoa[0 * 4 + 1], -3);
+}
+
+TEST(TdoaEstimator, RecoversSweptLayout) {
+  const Matrix layout = testing::RandomLayout(10, 2, 4);
+  TdoaEstimator estimator(10, EstimatorOptions::Khepera());
+  estimator.AddBlock(testing::SweepRecording(layout, 20000, 21));
+  const Matrix positions = estimator.Positions();
+  ASSERT_EQ(positions.rows, 10);
+  ASSERT_EQ(positions.cols, 2);
+  EXPECT_LT(ProcrustesError(layout, positions), 0.05);
+}
+
+TEST(TdoaEstimator, RecoversARingWithBothErrorsSmall) {
+  // eight sensors on a circle, as on the Khepera: sensor 1 is far from the
+  // centroid, so eq. (8) is well conditioned
+  Matrix ring(8, 2);
+  for (int i = 0; i < 8; ++i) {
+    ring(i, 0) = std::cos(0.8 * i + 0.1 * i * i);
+    ring(i, 1) = std::sin(0.8 * i + 0.1 * i * i);
+  }
+  TdoaEstimator estimator(8, EstimatorOptions::Khepera());
+  estimator.AddBlock(testing::SweepRecording(ring, 20000, 8));
+  const Matrix positions = estimator.Positions();
+  EXPECT_LT(ProcrustesError(ring, positions), 0.05);
+  EXPECT_LT(RelativeError(ring, positions), 0.1);
+}
+
+TEST(TdoaEstimator, DeadChannelIsLeftOutWithoutNan) {
+  const Matrix layout = testing::RandomLayout(6, 2, 8);
+  std::vector<double> rows = testing::SweepRecording(layout, 3000, 3);
+  for (size_t t = 0; t < rows.size() / 6; ++t) rows[t * 6 + 2] = 0.5;  // sensor 2 dead
+  TdoaEstimator estimator(6, EstimatorOptions::Khepera());
+  estimator.AddBlock(rows);
+  const Snapshot snapshot = estimator.TakeSnapshot();
+  EXPECT_EQ(snapshot.unmeasured_sensors, std::vector<int>{2});
+  for (double v : snapshot.positions.data) EXPECT_TRUE(std::isfinite(v));
+  for (double v : snapshot.dissimilarity.data) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(snapshot.positions(2, 0), 0.0);
+  EXPECT_EQ(snapshot.positions(2, 1), 0.0);
+  for (int j = 0; j < 6; ++j) EXPECT_EQ(snapshot.valid_count[2 * 6 + j], 0);
+  const SchemaErrors errors = EvaluateSchema(layout, snapshot.positions, {2});
+  EXPECT_TRUE(errors.valid);
+  EXPECT_EQ(errors.sensors_used, 5);
+}
+
+TEST(TdoaEstimator, NoSampleYetGivesCollapsedFinitePositions) {
+  TdoaEstimator estimator(4, EstimatorOptions::Khepera());
+  const Snapshot snapshot = estimator.TakeSnapshot();
+  EXPECT_EQ(snapshot.updates, 0);
+  EXPECT_EQ(snapshot.unmeasured_sensors.size(), 4u);
+  for (double v : snapshot.positions.data) EXPECT_EQ(v, 0.0);
+}
+
+TEST(TdoaEstimator, StateRoundTripResumesExactly) {
+  const Matrix layout = testing::RandomLayout(5, 2, 12);
+  const std::vector<double> rows = testing::SweepRecording(layout, 1500, 5);
+  const size_t half = 737 * 5;
+  TdoaEstimator whole(5, EstimatorOptions::Khepera());
+  whole.AddBlock(rows);
+  TdoaEstimator first(5, EstimatorOptions::Khepera());
+  first.AddBlock(std::span(rows).first(half));
+  const EstimatorState saved = first.state();  // plain data: a copy
+  TdoaEstimator resumed(saved);
+  resumed.AddBlock(std::span(rows).subspan(half));
+  EXPECT_EQ(resumed.state().tdoa_average, whole.state().tdoa_average);
+  EXPECT_EQ(resumed.state().valid_count, whole.state().valid_count);
+  EXPECT_EQ(resumed.Positions(), whole.Positions());
+  EstimatorState broken = saved;
+  broken.ring.pop_back();
+  EXPECT_THROW(TdoaEstimator{broken}, std::invalid_argument);
+}
+
+TEST(TdoaEstimator, WrongRowSizeThrows) {
+  TdoaEstimator estimator(3, EstimatorOptions::Khepera());
+  const double row[2] = {1, 2};
+  EXPECT_THROW(estimator.AddSample(row), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bodyschema

@@ -1,0 +1,108 @@
+// Classical MDS reproduces exact Euclidean configurations.
+#include "bodyschema/mds.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bodyschema/error_measures.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+Matrix Distances(const Matrix& p) {
+  Matrix d(p.rows, p.rows);
+  for (int i = 0; i < p.rows; ++i) {
+    for (int j = 0; j < p.rows; ++j) {
+      double s = 0.0;
+      for (int c = 0; c < p.cols; ++c) s += (p(i, c) - p(j, c)) * (p(i, c) - p(j, c));
+      d(i, j) = std::sqrt(s);
+    }
+  }
+  return d;
+}
+
+class MdsDimensionTest : public ::testing::TestWithParam<int> {};
+
+TEST_P(MdsDimensionTest, ExactDistancesReproduceTheConfiguration) {
+  const int dim = GetParam();
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const int n = dim + 1 + static_cast<int>(seed) * 3;
+    const Matrix truth = testing::RandomLayout(n, dim, seed);
+    const Matrix estimate = ClassicalMds(Distances(truth), dim);
+    ASSERT_EQ(estimate.rows, n);
+    ASSERT_EQ(estimate.cols, dim);
+    EXPECT_LT(ProcrustesError(truth, estimate), 1e-9);
+    // same scale too: the pairwise distances themselves come back
+    const Matrix d0 = Distances(truth), d1 = Distances(estimate);
+    for (size_t e = 0; e < d0.data.size(); ++e) EXPECT_NEAR(d1.data[e], d0.data[e], 1e-9);
+    // centred on the origin
+    for (int c = 0; c < dim; ++c) {
+      double mean = 0.0;
+      for (int i = 0; i < n; ++i) mean += estimate(i, c) / n;
+      EXPECT_NEAR(mean, 0.0, 1e-9);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(OneTwoThree, MdsDimensionTest, ::testing::Values(1, 2, 3));
+
+TEST(ClassicalMds, ColumnsBeyondTheRankAreZero) {
+  const Matrix line = testing::RandomLayout(6, 1, 3);
+  const Matrix estimate = ClassicalMds(Distances(line), 3);
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_NEAR(estimate(i, 1), 0.0, 1e-6);
+    EXPECT_NEAR(estimate(i, 2), 0.0, 1e-6);
+  }
+  EXPECT_LT(ProcrustesError(ProjectToDimension(line, 3), estimate), 1e-6);
+}
+
+TEST(ClassicalMds, SignIsDeterministic) {
+  const Matrix truth = testing::RandomLayout(7, 2, 9);
+  const Matrix a = ClassicalMds(Distances(truth), 2);
+  const Matrix b = ClassicalMds(Distances(truth), 2);
+  EXPECT_EQ(a, b);
+  for (int c = 0; c < 2; ++c) {
+    int largest = 0;
+    for (int i = 0; i < 7; ++i) {
+      if (std::abs(a(i, c)) > std::abs(a(largest, c))) largest = i;
+    }
+    EXPECT_GT(a(largest, c), 0.0);
+  }
+}
+
+TEST(ClassicalMdsWithGaps, IsolatedSensorsSitAtTheOrigin) {
+  const Matrix truth = testing::RandomLayout(5, 2, 2);
+  const Matrix d = Distances(truth);
+  std::vector<unsigned char> known(25, 1);
+  for (int j = 0; j < 5; ++j) known[3 * 5 + j] = known[j * 5 + 3] = 0;
+  std::vector<int> isolated;
+  const Matrix estimate = ClassicalMdsWithGaps(d, known, 2, &isolated);
+  EXPECT_EQ(isolated, std::vector<int>{3});
+  EXPECT_EQ(estimate(3, 0), 0.0);
+  EXPECT_EQ(estimate(3, 1), 0.0);
+  // the other four are exact
+  Matrix truth4(4, 2), est4(4, 2);
+  int k = 0;
+  for (int i = 0; i < 5; ++i) {
+    if (i == 3) continue;
+    for (int c = 0; c < 2; ++c) {
+      truth4(k, c) = truth(i, c);
+      est4(k, c) = estimate(i, c);
+    }
+    ++k;
+  }
+  EXPECT_LT(ProcrustesError(truth4, est4), 1e-9);
+}
+
+TEST(ClassicalMdsWithGaps, NothingKnownGivesZeros) {
+  std::vector<int> isolated;
+  const Matrix estimate = ClassicalMdsWithGaps(Matrix(4, 4), std::vector<unsigned char>(16, 0), 2,
+                                               &isolated);
+  EXPECT_EQ(isolated.size(), 4u);
+  for (double v : estimate.data) EXPECT_EQ(v, 0.0);
+}
+
+}  // namespace
+}  // namespace bodyschema
