@@ -47,13 +47,31 @@ target_compile_options(bodyschema_io PRIVATE ${BODYSCHEMA_WARNINGS})
 set_target_properties(bodyschema_io PROPERTIES EXPORT_NAME io OUTPUT_NAME bodyschema_io
   POSITION_INDEPENDENT_CODE ON)
 
+# --- sim: MuJoCo worlds, sensors, behaviours -----------------------------------
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(mujoco CONFIG REQUIRED)
+add_library(bodyschema_sim
+  src/sim/scenario.cpp
+  src/sim/simulation.cpp
+  src/sim/behaviours.cpp)
+add_library(bodyschema::sim ALIAS bodyschema_sim)
+target_include_directories(bodyschema_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bodyschema_sim PUBLIC bodyschema_io PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json)
+target_compile_options(bodyschema_sim PRIVATE ${BODYSCHEMA_WARNINGS})
+target_compile_definitions(bodyschema_sim PRIVATE
+  BODYSCHEMA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+set_target_properties(bodyschema_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME bodyschema_sim
+  POSITION_INDEPENDENT_CODE ON)
+install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bodyschema/models)
+
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
 add_library(bodyschema_commands STATIC
   src/cli/estimate_command.cpp
+  src/cli/simulate_command.cpp
   src/cli/progress.cpp)
 target_include_directories(bodyschema_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema_commands PUBLIC bodyschema_io)
+target_link_libraries(bodyschema_commands PUBLIC bodyschema_io bodyschema_sim)
 target_compile_options(bodyschema_commands PRIVATE ${BODYSCHEMA_WARNINGS})
 
 add_executable(bodyschema src/cli/main.cpp)

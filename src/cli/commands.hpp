@@ -42,6 +42,19 @@ struct EstimateArgs {
 // Returns the process exit code; throws InputError / UsageError on bad input.
 int RunEstimate(const EstimateArgs& args);
 
+struct SimulateArgs {
+  std::string scenario;  // built-in name or path
+  std::optional<int64_t> steps;
+  std::optional<uint64_t> seed;
+  std::optional<double> noise;
+  std::string output;      // recording CSV, "-" = standard output
+  std::string truth;       // optional positions CSV
+  std::string trajectory;  // optional poses CSV
+  bool list = false;
+};
+
+int RunSimulate(const SimulateArgs& args);
+
 }  // namespace bodyschema::cli
 
 #endif  // BODYSCHEMA_SRC_CLI_COMMANDS_HPP_

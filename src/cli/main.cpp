@@ -60,6 +60,28 @@ int main(int argc, char** argv) {
                                "Updates between two history rows (>= 1)")
       ->capture_default_str();
 
+  bodyschema::cli::SimulateArgs simulate;
+  CLI::App* simulate_command = app.add_subcommand(
+      "simulate",
+      "Simulate a scenario in MuJoCo and write a recording CSV (time column in seconds, one "
+      "column per light sensor, readings in [0, 1] plus noise).");
+  simulate_command->add_option("scenario", simulate.scenario,
+                               "A built-in scenario name (see --list) or a scenario JSON file");
+  simulate_command->add_flag("--list", simulate.list, "List the built-in scenarios and exit");
+  simulate_command->add_option("--steps", simulate.steps,
+                               "Control steps to record (default: the scenario's)");
+  simulate_command->add_option("--seed", simulate.seed,
+                               "Random seed: start pose, behaviour, terrain, noise (default: the "
+                               "scenario's)");
+  simulate_command->add_option("--noise", simulate.noise,
+                               "Gaussian noise sigma, fraction of full scale (0.1 = 10%; 0 = none)");
+  simulate_command->add_option("-o,--output", simulate.output, "Recording CSV; - = stdout");
+  simulate_command->add_option("--truth", simulate.truth,
+                               "Write each sensor's position in its body's frame (m): "
+                               "sensor,x,y,z");
+  simulate_command->add_option("--trajectory", simulate.trajectory,
+                               "Write the robot's pose per step: step,t (s),x,y,z (m),qw,qx,qy,qz");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -75,6 +97,7 @@ int main(int argc, char** argv) {
 
   try {
     if (estimate_command->parsed()) return bodyschema::cli::RunEstimate(estimate);
+    if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
   } catch (const bodyschema::cli::UsageError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 2;

@@ -1,0 +1,129 @@
+// The simulator: MuJoCo worlds, light sensors and behaviours, described by
+// scenario files. MuJoCo itself stays out of this header.
+//
+// Example:
+//   bodyschema::Scenario scenario = bodyschema::LoadScenario("khepera-rotate");
+//   bodyschema::Simulation sim(scenario);
+//   for (int64_t k = 0; k < scenario.steps; ++k) {
+//     sim.Step();
+//     use(sim.readings());  // one value per light sensor, in [0, 1] plus noise
+//   }
+#ifndef BODYSCHEMA_SIM_HPP_
+#define BODYSCHEMA_SIM_HPP_
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// A pose of a free body at one time for scripted motion.
+struct Keyframe {
+  double time = 0.0;                   // s
+  std::array<double, 3> position{};    // m, world frame
+  std::array<double, 3> euler{};       // degrees: rotations about x, y, z (extrinsic x-y-z)
+};
+
+// Per-actuator sinusoid: ctrl = offset + amplitude * sin(2 pi frequency t + phase).
+struct Sinusoid {
+  double amplitude = 0.0;  // actuator control units (rad for position servos)
+  double frequency = 0.0;  // Hz
+  double phase = 0.0;      // rad
+  double offset = 0.0;
+};
+
+struct BehaviourConfig {
+  // khepera-rotate, khepera-random, khepera-avoid, khepera-follow,
+  // quadruped-walk, free-body-script, sinusoid
+  std::string type;
+  std::map<std::string, double> parameters;  // numeric parameters by name
+  std::vector<Keyframe> keyframes;           // free-body-script
+  bool loop = false;                         // free-body-script: repeat the keyframes
+  std::map<std::string, Sinusoid> actuators; // sinusoid: per-actuator overrides
+};
+
+// A scenario file (JSON), resolved. See the README for the schema.
+struct Scenario {
+  std::string name;         // file stem, e.g. "khepera-rotate"
+  std::string description;
+  std::string file;         // where it was read from
+  std::vector<std::string> model_files;  // MJCF files, composed in this order
+  std::string base_body;    // the robot's body; "" = root body of the first sensor
+  std::array<double, 3> light{0.0, 0.0, 0.5};  // point light, m, world frame
+  double step = 0.064;      // control and recording step, s
+  int physics_substeps = 8; // physics steps per control step
+  int64_t steps = 10000;    // control steps to record
+  double noise = 0.1;       // Gaussian noise sigma, fraction of full scale (1)
+  uint64_t seed = 1;
+  // height fields whose heights are drawn from the seed ("" = none)
+  std::string terrain_hfield;
+  double terrain_bump_height = 1.0;  // fraction of the hfield's elevation range
+  BehaviourConfig behaviour;
+};
+
+// Loads a scenario: a built-in name (see BuiltInScenarios) or a path to a
+// JSON file. Model paths resolve against the scenario's folder, then the
+// models folder. Throws InputError naming the file, line and column.
+Scenario LoadScenario(const std::string& name_or_path);
+
+struct BuiltInScenario {
+  std::string name;
+  std::string description;
+};
+std::vector<BuiltInScenario> BuiltInScenarios();
+
+// Where built-in models and scenarios are: $BODYSCHEMA_MODELS, else the
+// installed share folder next to the executable, else the source tree's.
+std::string ModelsDirectory();
+
+struct Pose {
+  std::array<double, 3> position{};    // m, world frame
+  std::array<double, 4> quaternion{};  // w, x, y, z
+};
+
+// One running simulation. Not copyable; each instance owns its MuJoCo model.
+class Simulation {
+ public:
+  // Throws InputError (bad model file or scenario) or std::runtime_error.
+  explicit Simulation(const Scenario& scenario);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // The light sensors: sites whose name starts with "light", in model order.
+  const std::vector<std::string>& sensor_names() const;
+  // Each sensor's position in the frame of the body it sits on (m), n x 3.
+  Matrix SensorPositionsInBody() const;
+  // The body each sensor sits on.
+  const std::vector<std::string>& sensor_bodies() const;
+
+  // Advances one control step: behaviour, physics substeps, sensor readings.
+  void Step();
+  int64_t steps_done() const;
+  double time() const;  // s, = steps_done * step
+
+  // Readings after the last Step: max(0, n . l) if the path to the light is
+  // clear, else 0, plus noise (clean_readings: without the noise).
+  std::span<const double> readings() const;
+  std::span<const double> clean_readings() const;
+
+  Pose base_pose() const;
+  // The z component of the base body's z axis: 1 upright, < 0 upside down.
+  double base_uprightness() const;
+  // MuJoCo warnings raised so far (instabilities, contact overflow), one line each.
+  std::vector<std::string> warnings() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_SIM_HPP_

@@ -1,0 +1,115 @@
+<mujoco model="quadruped">
+  <!-- An Aibo-like quadruped (ERS-7 proportions: about 32 cm long with the head, 18 cm
+       wide, 28 cm tall to the top of the head, 1.6 kg). Torso, four legs with a hip roll,
+       a hip pitch and a knee joint each, a neck tilt, a head pan and a head tilt joint.
+       Frame: x forward, y left, z up. Eight light sensors on the head in a left-right
+       symmetric layout (Fig. 4), light7 under the chin; a sensor's outward normal is
+       its site's z axis. Actuators are joint-position servos (rad). -->
+  <compiler autolimits="true" angle="radian"/>
+  <option integrator="implicit"/>
+  <default>
+    <default class="quadruped">
+      <geom group="1" contype="0" conaffinity="0" condim="3" friction="1 0.01 0.001"
+            rgba="0.85 0.85 0.88 1"/>
+      <joint damping="0.05" armature="0.002"/>
+      <position kp="12" forcerange="-4 4"/>
+      <default class="foot">
+        <geom type="sphere" size="0.013" contype="1" conaffinity="1" friction="1.2 0.01 0.001"
+              rgba="0.2 0.2 0.2 1"/>
+      </default>
+      <default class="upper">
+        <geom type="capsule" size="0.013" fromto="0 0 0 0 0 -0.065" mass="0.06"/>
+      </default>
+      <default class="lower">
+        <geom type="capsule" size="0.011" fromto="0 0 0 0 0 -0.065" mass="0.04"/>
+      </default>
+    </default>
+  </default>
+  <worldbody>
+    <body name="torso" pos="0 0 0.2" childclass="quadruped">
+      <freejoint name="torso_root"/>
+      <!-- the torso collides too, so that it could never sink through the terrain -->
+      <geom name="torso" type="box" size="0.1 0.055 0.035" mass="0.95" contype="1" conaffinity="1"/>
+      <site name="torso_centre" size="0.002"/>
+
+      <body name="leg_fl" pos="0.08 0.06 -0.02">
+        <joint name="fl_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.4"/>
+        <joint name="fl_hip_pitch" type="hinge" axis="0 1 0" range="-1.2 1.2"/>
+        <geom class="upper"/>
+        <body name="leg_fl_lower" pos="0 0 -0.065">
+          <joint name="fl_knee" type="hinge" axis="0 1 0" range="-1.8 0.2"/>
+          <geom class="lower"/>
+          <geom class="foot" name="foot_fl" pos="0 0 -0.065" mass="0.01"/>
+        </body>
+      </body>
+      <body name="leg_fr" pos="0.08 -0.06 -0.02">
+        <joint name="fr_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.4"/>
+        <joint name="fr_hip_pitch" type="hinge" axis="0 1 0" range="-1.2 1.2"/>
+        <geom class="upper"/>
+        <body name="leg_fr_lower" pos="0 0 -0.065">
+          <joint name="fr_knee" type="hinge" axis="0 1 0" range="-1.8 0.2"/>
+          <geom class="lower"/>
+          <geom class="foot" name="foot_fr" pos="0 0 -0.065" mass="0.01"/>
+        </body>
+      </body>
+      <body name="leg_rl" pos="-0.08 0.06 -0.02">
+        <joint name="rl_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.4"/>
+        <joint name="rl_hip_pitch" type="hinge" axis="0 1 0" range="-1.2 1.2"/>
+        <geom class="upper"/>
+        <body name="leg_rl_lower" pos="0 0 -0.065">
+          <joint name="rl_knee" type="hinge" axis="0 1 0" range="-0.2 1.8"/>
+          <geom class="lower"/>
+          <geom class="foot" name="foot_rl" pos="0 0 -0.065" mass="0.01"/>
+        </body>
+      </body>
+      <body name="leg_rr" pos="-0.08 -0.06 -0.02">
+        <joint name="rr_hip_roll" type="hinge" axis="1 0 0" range="-0.4 0.4"/>
+        <joint name="rr_hip_pitch" type="hinge" axis="0 1 0" range="-1.2 1.2"/>
+        <geom class="upper"/>
+        <body name="leg_rr_lower" pos="0 0 -0.065">
+          <joint name="rr_knee" type="hinge" axis="0 1 0" range="-0.2 1.8"/>
+          <geom class="lower"/>
+          <geom class="foot" name="foot_rr" pos="0 0 -0.065" mass="0.01"/>
+        </body>
+      </body>
+
+      <body name="neck" pos="0.09 0 0.03">
+        <joint name="neck_tilt" type="hinge" axis="0 1 0" range="-0.8 0.5"/>
+        <geom type="capsule" size="0.014" fromto="0 0 0 0.02 0 0.06" mass="0.05"/>
+        <body name="head" pos="0.02 0 0.075">
+          <joint name="head_pan" type="hinge" axis="0 0 1" range="-1.2 1.2"/>
+          <joint name="head_tilt" type="hinge" axis="0 1 0" range="-0.6 0.6"/>
+          <geom name="head" type="box" pos="0.03 0 0" size="0.045 0.04 0.035" mass="0.12"/>
+          <geom name="muzzle" type="box" pos="0.085 0 -0.015" size="0.02 0.022 0.015" mass="0.02"/>
+          <geom name="ear_left" type="box" pos="0.0 0.045 0.02" size="0.015 0.006 0.02" mass="0.005"/>
+          <geom name="ear_right" type="box" pos="0.0 -0.045 0.02" size="0.015 0.006 0.02" mass="0.005"/>
+          <site name="light0" pos="0.04 0.022 0.0352" zaxis="0 0.3 1" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light1" pos="0.04 -0.022 0.0352" zaxis="0 -0.3 1" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light2" pos="0.0752 0.025 0.015" zaxis="1 0.3 0.3" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light3" pos="0.0752 -0.025 0.015" zaxis="1 -0.3 0.3" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light4" pos="0.035 0.0402 -0.005" zaxis="0 1 0.2" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light5" pos="0.035 -0.0402 -0.005" zaxis="0 -1 0.2" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light6" pos="-0.0152 0 0.02" zaxis="-1 0 0.8" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light7" pos="0.06 0 -0.0352" zaxis="1 0 -0.6" size="0.004" rgba="1 0.8 0 1"/>
+        </body>
+      </body>
+    </body>
+  </worldbody>
+  <actuator>
+    <position class="quadruped" name="fl_hip_roll" joint="fl_hip_roll"/>
+    <position class="quadruped" name="fl_hip_pitch" joint="fl_hip_pitch"/>
+    <position class="quadruped" name="fl_knee" joint="fl_knee"/>
+    <position class="quadruped" name="fr_hip_roll" joint="fr_hip_roll"/>
+    <position class="quadruped" name="fr_hip_pitch" joint="fr_hip_pitch"/>
+    <position class="quadruped" name="fr_knee" joint="fr_knee"/>
+    <position class="quadruped" name="rl_hip_roll" joint="rl_hip_roll"/>
+    <position class="quadruped" name="rl_hip_pitch" joint="rl_hip_pitch"/>
+    <position class="quadruped" name="rl_knee" joint="rl_knee"/>
+    <position class="quadruped" name="rr_hip_roll" joint="rr_hip_roll"/>
+    <position class="quadruped" name="rr_hip_pitch" joint="rr_hip_pitch"/>
+    <position class="quadruped" name="rr_knee" joint="rr_knee"/>
+    <position class="quadruped" name="neck_tilt" joint="neck_tilt" kp="4"/>
+    <position class="quadruped" name="head_pan" joint="head_pan" kp="2"/>
+    <position class="quadruped" name="head_tilt" joint="head_tilt" kp="2"/>
+  </actuator>
+</mujoco>

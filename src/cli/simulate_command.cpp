@@ -1,0 +1,84 @@
+// `bodyschema simulate`: a scenario in, a recording (and truth, trajectory) out.
+#include <cmath>
+#include <fstream>
+#include <iostream>
+
+#include "bodyschema/io.hpp"
+#include "bodyschema/sim.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+
+namespace bodyschema::cli {
+namespace {
+
+std::ostream* OpenOutput(const std::string& path, std::ofstream* file) {
+  if (path == "-") return &std::cout;
+  file->open(path, std::ios::binary);
+  if (!*file) throw InputError(path, 0, 0, "cannot write file");
+  return file;
+}
+
+}  // namespace
+
+int RunSimulate(const SimulateArgs& args) {
+  if (args.list) {
+    for (const BuiltInScenario& s : BuiltInScenarios()) {
+      std::cout << s.name << std::string(s.name.size() < 18 ? 18 - s.name.size() : 1, ' ')
+                << s.description << "\n";
+    }
+    return 0;
+  }
+  if (args.scenario.empty()) throw UsageError("simulate needs a SCENARIO (or --list)");
+  if (args.output.empty()) throw UsageError("simulate needs -o RECORDING.csv (- = stdout)");
+  Scenario scenario = LoadScenario(args.scenario);
+  if (args.steps) {
+    if (*args.steps < 1) throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= 1");
+    scenario.steps = *args.steps;
+  }
+  if (args.seed) scenario.seed = *args.seed;
+  if (args.noise) {
+    if (!(*args.noise >= 0.0) || !std::isfinite(*args.noise)) {
+      throw UsageError("option --noise " + FormatNumber(*args.noise) + ": must be >= 0");
+    }
+    scenario.noise = *args.noise;
+  }
+  Simulation simulation(scenario);
+  const auto& names = simulation.sensor_names();
+
+  if (!args.truth.empty()) {
+    std::ofstream file;
+    WritePositionsCsv(*OpenOutput(args.truth, &file), names, simulation.SensorPositionsInBody());
+  }
+  std::ofstream recording_file, trajectory_file;
+  std::ostream& recording = *OpenOutput(args.output, &recording_file);
+  std::ostream* trajectory =
+      args.trajectory.empty() ? nullptr : OpenOutput(args.trajectory, &trajectory_file);
+  recording << "t";
+  for (const std::string& name : names) recording << ',' << name;
+  recording << '\n';
+  if (trajectory) *trajectory << "step,t,x,y,z,qw,qx,qy,qz\n";
+
+  Progress progress("simulate " + scenario.name, scenario.steps);
+  std::string line;
+  for (int64_t k = 0; k < scenario.steps; ++k) {
+    if (k > 0) simulation.Step();
+    line = FormatNumber(simulation.time());
+    for (double v : simulation.readings()) line += ',' + FormatNumber(v, 6);
+    recording << line << '\n';
+    if (trajectory) {
+      const Pose pose = simulation.base_pose();
+      *trajectory << k << ',' << FormatNumber(simulation.time());
+      for (double v : pose.position) *trajectory << ',' << FormatNumber(v, 7);
+      for (double v : pose.quaternion) *trajectory << ',' << FormatNumber(v, 7);
+      *trajectory << '\n';
+    }
+    if (k % 256 == 0) progress.Update(k);
+  }
+  progress.Finish();
+  for (const std::string& warning : simulation.warnings()) std::cerr << "warning: " << warning << "\n";
+  recording.flush();
+  if (!recording) throw InputError(args.output, 0, 0, "write failed");
+  return 0;
+}
+
+}  // namespace bodyschema::cli

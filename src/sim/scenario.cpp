@@ -1,0 +1,262 @@
+// Scenario files (JSON) and where the built-in models live.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bodyschema/io.hpp"
+#include "bodyschema/sim.hpp"
+
+namespace bodyschema {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string ModelsDirectory() {
+  if (const char* env = std::getenv("BODYSCHEMA_MODELS"); env && *env) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / "share" / "bodyschema" / "models";
+    if (fs::is_directory(installed / "scenarios", ec)) return installed.string();
+  }
+  return BODYSCHEMA_SOURCE_MODELS_DIR;
+}
+
+namespace {
+
+// 1-based line and column of a byte offset.
+std::pair<int, int> LineColumn(const std::string& text, size_t offset) {
+  int line = 1, column = 1;
+  for (size_t k = 0; k < offset && k < text.size(); ++k) {
+    if (text[k] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return {line, column};
+}
+
+// Typed access to a JSON object with errors naming the key; rejects unknown keys.
+class Fields {
+ public:
+  Fields(const json& object, std::string file, std::string where)
+      : object_(object), file_(std::move(file)), where_(std::move(where)) {
+    if (!object_.is_object()) {
+      throw InputError(file_, 0, 0,
+                       (where_.empty() ? "the file" : "'" + where_ + "'") + " must be a JSON object");
+    }
+  }
+  [[noreturn]] void Fail(const std::string& key, const std::string& message) const {
+    throw InputError(file_, 0, 0, Path(key) + ": " + message);
+  }
+  std::string Path(const std::string& key) const {
+    return where_.empty() ? "'" + key + "'" : "'" + where_ + "." + key + "'";
+  }
+  bool Has(const std::string& key) const { return object_.contains(key); }
+  const json& Get(const std::string& key) const { return object_.at(key); }
+  double Number(const std::string& key, double fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_number()) Fail(key, "expected a number");
+    const double value = v.get<double>();
+    if (!std::isfinite(value)) Fail(key, "must be finite");
+    return value;
+  }
+  double Positive(const std::string& key, double fallback) const {
+    const double value = Number(key, fallback);
+    if (!(value > 0.0)) Fail(key, "must be > 0");
+    return value;
+  }
+  int64_t Integer(const std::string& key, int64_t fallback, int64_t min) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_number_integer()) Fail(key, "expected an integer");
+    const int64_t value = v.get<int64_t>();
+    if (value < min) Fail(key, "must be >= " + std::to_string(min));
+    return value;
+  }
+  std::string String(const std::string& key, const std::string& fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_string()) Fail(key, "expected a string");
+    return v.get<std::string>();
+  }
+  bool Bool(const std::string& key, bool fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_boolean()) Fail(key, "expected true or false");
+    return v.get<bool>();
+  }
+  std::array<double, 3> Vector3(const std::string& key, std::array<double, 3> fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_array() || v.size() != 3) Fail(key, "expected an array of 3 numbers");
+    std::array<double, 3> out{};
+    for (int k = 0; k < 3; ++k) {
+      if (!v[k].is_number()) Fail(key, "expected an array of 3 numbers");
+      out[k] = v[k].get<double>();
+    }
+    return out;
+  }
+  void RejectUnknown(std::initializer_list<const char*> known) const {
+    for (auto it = object_.begin(); it != object_.end(); ++it) {
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; })) {
+        Fail(it.key(), "unknown key");
+      }
+    }
+  }
+
+ private:
+  const json& object_;
+  std::string file_;
+  std::string where_;
+};
+
+std::string ResolveModel(const std::string& model, const fs::path& scenario_dir,
+                         const std::string& file) {
+  const fs::path candidates[] = {scenario_dir / model, fs::path(ModelsDirectory()) / model};
+  for (const fs::path& p : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return fs::absolute(p).lexically_normal().string();
+  }
+  throw InputError(file, 0, 0,
+                   "model file '" + model + "' not found next to the scenario or in the models "
+                   "folder");
+}
+
+const char* const kBehaviours[] = {"khepera-rotate", "khepera-random", "khepera-avoid",
+                                   "khepera-follow", "quadruped-walk", "free-body-script",
+                                   "sinusoid"};
+
+BehaviourConfig ParseBehaviour(const json& value, const std::string& file) {
+  const Fields fields(value, file, "behaviour");
+  BehaviourConfig config;
+  config.type = fields.String("type", "");
+  if (std::none_of(std::begin(kBehaviours), std::end(kBehaviours),
+                   [&](const char* b) { return config.type == b; })) {
+    std::string list;
+    for (const char* b : kBehaviours) list += std::string(list.empty() ? "" : ", ") + b;
+    fields.Fail("type", "'" + config.type + "' is not one of " + list);
+  }
+  for (auto it = value.begin(); it != value.end(); ++it) {
+    const std::string& key = it.key();
+    if (key == "type") continue;
+    if (key == "keyframes") {
+      if (!it->is_array() || it->empty()) fields.Fail(key, "expected a non-empty array");
+      for (size_t k = 0; k < it->size(); ++k) {
+        const Fields frame((*it)[k], file, "behaviour.keyframes[" + std::to_string(k) + "]");
+        frame.RejectUnknown({"time", "position", "euler"});
+        Keyframe keyframe;
+        keyframe.time = frame.Number("time", 0.0);
+        keyframe.position = frame.Vector3("position", {0, 0, 0});
+        keyframe.euler = frame.Vector3("euler", {0, 0, 0});
+        if (!config.keyframes.empty() && !(keyframe.time > config.keyframes.back().time)) {
+          frame.Fail("time", "keyframe times must increase");
+        }
+        config.keyframes.push_back(keyframe);
+      }
+    } else if (key == "loop") {
+      config.loop = fields.Bool("loop", false);
+    } else if (key == "actuators") {
+      if (!it->is_object()) fields.Fail(key, "expected an object of actuator names");
+      for (auto a = it->begin(); a != it->end(); ++a) {
+        const Fields s(*a, file, "behaviour.actuators." + a.key());
+        s.RejectUnknown({"amplitude", "frequency", "phase", "offset"});
+        config.actuators[a.key()] = Sinusoid{s.Number("amplitude", 0.0), s.Number("frequency", 0.0),
+                                             s.Number("phase", 0.0), s.Number("offset", 0.0)};
+      }
+    } else {
+      config.parameters[key] = fields.Number(key, 0.0);
+    }
+  }
+  return config;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::string& name_or_path) {
+  std::error_code ec;
+  fs::path path = name_or_path;
+  if (!fs::is_regular_file(path, ec)) {
+    const fs::path built_in = fs::path(ModelsDirectory()) / "scenarios" / (name_or_path + ".json");
+    if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(built_in, ec)) {
+      path = built_in;
+    } else {
+      throw InputError(name_or_path, 0, 0,
+                       "no such scenario file or built-in scenario (see simulate --list)");
+    }
+  }
+  const std::string file = path.string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(file, 0, 0, "cannot open file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  json root;
+  try {
+    root = json::parse(text);
+  } catch (const json::parse_error& e) {
+    const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
+    std::string message = e.what();
+    if (const size_t at = message.find("syntax error"); at != std::string::npos) {
+      message = message.substr(at);
+    }
+    throw InputError(file, line, column, "invalid JSON: " + message);
+  }
+
+  const Fields fields(root, file, "");
+  fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
+                        "steps", "noise", "seed", "terrain", "behaviour"});
+  Scenario scenario;
+  scenario.file = file;
+  scenario.name = path.stem().string();
+  scenario.description = fields.String("description", "");
+  if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
+    fields.Fail("models", "expected a non-empty array of MJCF file names");
+  }
+  for (const json& model : fields.Get("models")) {
+    if (!model.is_string()) fields.Fail("models", "expected a non-empty array of MJCF file names");
+    scenario.model_files.push_back(ResolveModel(model.get<std::string>(), path.parent_path(), file));
+  }
+  scenario.base_body = fields.String("base_body", "");
+  scenario.light = fields.Vector3("light", scenario.light);
+  scenario.step = fields.Positive("step", scenario.step);
+  scenario.physics_substeps =
+      static_cast<int>(fields.Integer("physics_substeps", scenario.physics_substeps, 1));
+  scenario.steps = fields.Integer("steps", scenario.steps, 1);
+  scenario.noise = fields.Number("noise", scenario.noise);
+  if (scenario.noise < 0.0) fields.Fail("noise", "must be >= 0");
+  scenario.seed = static_cast<uint64_t>(fields.Integer("seed", 1, 0));
+  if (fields.Has("terrain")) {
+    const Fields terrain(fields.Get("terrain"), file, "terrain");
+    terrain.RejectUnknown({"hfield", "bump_height"});
+    scenario.terrain_hfield = terrain.String("hfield", "");
+    scenario.terrain_bump_height = terrain.Positive("bump_height", 1.0);
+  }
+  if (!fields.Has("behaviour")) fields.Fail("behaviour", "missing");
+  scenario.behaviour = ParseBehaviour(fields.Get("behaviour"), file);
+  return scenario;
+}
+
+std::vector<BuiltInScenario> BuiltInScenarios() {
+  std::vector<BuiltInScenario> list;
+  std::error_code ec;
+  const fs::path dir = fs::path(ModelsDirectory()) / "scenarios";
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    if (entry.path().extension() != ".json") continue;
+    const Scenario scenario = LoadScenario(entry.path().string());
+    list.push_back({scenario.name, scenario.description});
+  }
+  std::sort(list.begin(), list.end(),
+            [](const BuiltInScenario& a, const BuiltInScenario& b) { return a.name < b.name; });
+  return list;
+}
+
+}  // namespace bodyschema

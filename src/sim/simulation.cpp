@@ -1,0 +1,265 @@
+// One simulation: the scenario's MJCF files composed into one model, the
+// light sensor model, and the control loop.
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+
+#include "bodyschema/io.hpp"
+#include "bodyschema/sim.hpp"
+#include "sim/behaviour.hpp"
+#include "sim/random.hpp"
+
+namespace bodyschema {
+namespace {
+
+// MuJoCo's default error handler waits for Enter and exits; ours throws, and
+// warnings are counted in mjData instead of printed.
+[[noreturn]] void ThrowMujocoError(const char* message) {
+  throw std::runtime_error(std::string("MuJoCo: ") + message);
+}
+void IgnoreMujocoWarning(const char*) {}
+
+void InstallMujocoHandlers() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    mju_user_error = ThrowMujocoError;
+    mju_user_warning = IgnoreMujocoWarning;
+  });
+}
+
+// A ray that starts on a surface hits it at once: start this far out.
+constexpr double kRayOffset = 1e-4;  // m
+
+// Streams of the scenario seed.
+enum Stream : uint64_t { kNoise = 1, kBehaviour = 2, kTerrain = 3 };
+
+// Smooth random heights in [0, bump_height]: a sum of Gaussian bumps, drawn
+// from the seed. Row r of the height field maps to y, column c to x.
+void FillTerrain(mjModel* m, int hfield, double bump_height, uint64_t seed) {
+  sim::Random random(seed, kTerrain);
+  const int rows = m->hfield_nrow[hfield], cols = m->hfield_ncol[hfield];
+  float* data = m->hfield_data + m->hfield_adr[hfield];
+  struct Bump { double x, y, sigma, height; };
+  std::vector<Bump> bumps(40);
+  for (Bump& b : bumps) {
+    b = {random.Uniform(-1.1, 1.1), random.Uniform(-1.1, 1.1), random.Uniform(0.08, 0.25),
+         random.Uniform(-1.0, 1.0)};
+  }
+  std::vector<double> h(static_cast<size_t>(rows) * cols, 0.0);
+  double lo = 1e300, hi = -1e300;
+  for (int r = 0; r < rows; ++r) {
+    for (int c = 0; c < cols; ++c) {
+      const double x = -1.0 + 2.0 * c / (cols - 1), y = -1.0 + 2.0 * r / (rows - 1);
+      double v = 0.0;
+      for (const Bump& b : bumps) {
+        v += b.height * std::exp(-((x - b.x) * (x - b.x) + (y - b.y) * (y - b.y)) /
+                                 (2 * b.sigma * b.sigma));
+      }
+      h[static_cast<size_t>(r) * cols + c] = v;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  }
+  for (size_t k = 0; k < h.size(); ++k) {
+    data[k] = static_cast<float>(hi > lo ? bump_height * (h[k] - lo) / (hi - lo) : 0.0);
+  }
+}
+
+}  // namespace
+
+struct Simulation::Impl {
+  Scenario scenario;
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  std::vector<int> sites;
+  std::vector<std::string> names, bodies;
+  int base_body = -1;
+  std::unique_ptr<sim::Behaviour> behaviour;
+  sim::Random noise_random{0, kNoise};
+  sim::Random behaviour_random{0, kBehaviour};
+  std::vector<double> readings, clean;
+  int64_t steps_done = 0;
+
+  ~Impl() {
+    if (data) mj_deleteData(data);
+    if (model) mj_deleteModel(model);
+  }
+
+  void Load() {
+    // compose: one file including every model file of the scenario
+    std::string xml = "<mujoco model=\"" + scenario.name + "\">\n";
+    for (const std::string& file : scenario.model_files) {
+      xml += "  <include file=\"" + file + "\"/>\n";
+    }
+    xml += "</mujoco>\n";
+    auto vfs = std::make_unique<mjVFS>();  // ~2 MB: on the heap
+    mj_defaultVFS(vfs.get());
+    const char* kMain = "scenario.xml";
+    if (mj_makeEmptyFileVFS(vfs.get(), kMain, static_cast<int>(xml.size())) != 0) {
+      throw std::runtime_error("MuJoCo: cannot create the virtual model file");
+    }
+    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), kMain)], xml.data(), xml.size());
+    char error[1024] = "";
+    model = mj_loadXML(kMain, vfs.get(), error, sizeof error);
+    mj_deleteVFS(vfs.get());
+    if (!model) throw InputError(scenario.file, 0, 0, std::string("MuJoCo: ") + error);
+    model->opt.timestep = scenario.step / scenario.physics_substeps;
+
+    if (!scenario.terrain_hfield.empty()) {
+      const int hfield = mj_name2id(model, mjOBJ_HFIELD, scenario.terrain_hfield.c_str());
+      if (hfield < 0) {
+        throw InputError(scenario.file, 0, 0,
+                         "'terrain.hfield': no height field named '" + scenario.terrain_hfield + "'");
+      }
+      FillTerrain(model, hfield, scenario.terrain_bump_height, scenario.seed);
+    }
+    data = mj_makeData(model);
+
+    for (int s = 0; s < model->nsite; ++s) {
+      const char* name = mj_id2name(model, mjOBJ_SITE, s);
+      if (name && std::strncmp(name, "light", 5) == 0) {
+        sites.push_back(s);
+        names.push_back(name);
+        bodies.push_back(mj_id2name(model, mjOBJ_BODY, model->site_bodyid[s]));
+      }
+    }
+    if (sites.empty()) {
+      throw InputError(scenario.file, 0, 0, "the model has no light sensor (a site named light*)");
+    }
+    if (!scenario.base_body.empty()) {
+      base_body = mj_name2id(model, mjOBJ_BODY, scenario.base_body.c_str());
+      if (base_body <= 0) {
+        throw InputError(scenario.file, 0, 0,
+                         "'base_body': no body named '" + scenario.base_body + "'");
+      }
+    } else {
+      base_body = model->site_bodyid[sites[0]];
+      while (model->body_parentid[base_body] != 0) base_body = model->body_parentid[base_body];
+    }
+    if (base_body == 0) {
+      throw InputError(scenario.file, 0, 0, "the light sensors sit on the world body, not a robot");
+    }
+    noise_random = sim::Random(scenario.seed, kNoise);
+    behaviour_random = sim::Random(scenario.seed, kBehaviour);
+    behaviour = sim::CreateBehaviour(scenario.behaviour, model, base_body, scenario.file);
+    readings.assign(sites.size(), 0.0);
+    clean.assign(sites.size(), 0.0);
+
+    sim::BehaviourContext context = Context();
+    behaviour->Reset(context);
+    mj_forward(model, data);
+    ReadSensors();
+  }
+
+  sim::BehaviourContext Context() {
+    sim::BehaviourContext c;
+    c.model = model;
+    c.data = data;
+    c.random = &behaviour_random;
+    c.base_body = base_body;
+    c.time = static_cast<double>(steps_done) * scenario.step;
+    c.step = scenario.step;
+    return c;
+  }
+
+  // reading = max(0, n . l) if the segment to the light is clear, else 0
+  void ReadSensors() {
+    const double* light = scenario.light.data();
+    for (size_t k = 0; k < sites.size(); ++k) {
+      const int s = sites[k];
+      const mjtNum* p = data->site_xpos + 3 * s;
+      const mjtNum* r = data->site_xmat + 9 * s;
+      const mjtNum normal[3] = {r[2], r[5], r[8]};  // the site's z axis
+      mjtNum to_light[3] = {light[0] - p[0], light[1] - p[1], light[2] - p[2]};
+      const double distance = mju_norm3(to_light);
+      double value = 0.0;
+      if (distance > 0.0) {
+        const double cosine = mju_dot3(normal, to_light) / distance;
+        if (cosine > 0.0) {
+          const mjtNum start[3] = {p[0] + kRayOffset * normal[0], p[1] + kRayOffset * normal[1],
+                                   p[2] + kRayOffset * normal[2]};
+          const mjtNum vec[3] = {light[0] - start[0], light[1] - start[1], light[2] - start[2]};
+          int geom = -1;
+          const mjtNum hit = mj_ray(model, data, start, vec, nullptr, 1, -1, &geom);
+          const bool blocked = hit >= 0.0 && hit < 1.0;
+          value = blocked ? 0.0 : cosine;
+        }
+      }
+      clean[k] = value;
+      readings[k] = value + (scenario.noise > 0.0 ? scenario.noise * noise_random.Normal() : 0.0);
+    }
+  }
+
+  void Step() {
+    sim::BehaviourContext context = Context();
+    behaviour->Control(context);
+    if (behaviour->kinematic()) {
+      mj_forward(model, data);
+      data->time += scenario.step;
+    } else {
+      for (int k = 0; k < scenario.physics_substeps; ++k) mj_step(model, data);
+      mj_kinematics(model, data);  // mj_step leaves the poses of before the step
+    }
+    ++steps_done;
+    ReadSensors();
+  }
+};
+
+Simulation::Simulation(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
+  InstallMujocoHandlers();
+  impl_->scenario = scenario;
+  impl_->Load();
+}
+
+Simulation::~Simulation() = default;
+
+const std::vector<std::string>& Simulation::sensor_names() const { return impl_->names; }
+const std::vector<std::string>& Simulation::sensor_bodies() const { return impl_->bodies; }
+
+Matrix Simulation::SensorPositionsInBody() const {
+  Matrix out(static_cast<int>(impl_->sites.size()), 3);
+  for (size_t k = 0; k < impl_->sites.size(); ++k) {
+    for (int c = 0; c < 3; ++c) out(static_cast<int>(k), c) = impl_->model->site_pos[3 * impl_->sites[k] + c];
+  }
+  return out;
+}
+
+void Simulation::Step() { impl_->Step(); }
+int64_t Simulation::steps_done() const { return impl_->steps_done; }
+double Simulation::time() const {
+  return static_cast<double>(impl_->steps_done) * impl_->scenario.step;
+}
+std::span<const double> Simulation::readings() const { return impl_->readings; }
+std::span<const double> Simulation::clean_readings() const { return impl_->clean; }
+
+Pose Simulation::base_pose() const {
+  Pose pose;
+  const int b = impl_->base_body;
+  for (int c = 0; c < 3; ++c) pose.position[c] = impl_->data->xpos[3 * b + c];
+  for (int c = 0; c < 4; ++c) pose.quaternion[c] = impl_->data->xquat[4 * b + c];
+  return pose;
+}
+
+double Simulation::base_uprightness() const {
+  return impl_->data->xmat[9 * impl_->base_body + 8];
+}
+
+std::vector<std::string> Simulation::warnings() const {
+  static const char* kNames[mjNWARNING] = {
+      "inertia matrix is too close to singular", "contact buffer is full",
+      "constraint buffer is full", "VS buffer is full", "bad qpos (NaN or too large)",
+      "bad qvel (NaN or too large)", "bad qacc (NaN or too large)", "bad ctrl (NaN or too large)"};
+  std::vector<std::string> out;
+  for (int k = 0; k < mjNWARNING; ++k) {
+    if (impl_->data->warning[k].number > 0) {
+      out.push_back(std::string("MuJoCo warning: ") + kNames[k] + " (" +
+                    std::to_string(impl_->data->warning[k].number) + " times)");
+    }
+  }
+  return out;
+}
+
+}  // namespace bodyschema

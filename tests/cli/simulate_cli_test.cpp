@@ -1,0 +1,171 @@
+// `bodyschema simulate` end to end, alone and piped into estimate.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <regex>
+#include <sstream>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/io.hpp"
+#include "support/run_command.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::WriteFile;
+
+const std::string kCli = BODYSCHEMA_CLI;
+
+double SummaryNumber(const std::string& text, const std::string& label) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(label + ": ([-0-9.e+]+)"))) return -1.0;
+  return std::stod(match[1]);
+}
+
+Matrix ReadPositions(const std::string& path) {
+  std::istringstream in(ReadFile(path));
+  return ReadPositionsCsv(in, path).positions;
+}
+
+TEST(SimulateCli, ListsTheBuiltInScenarios) {
+  TempDir dir;
+  const CommandResult r = RunCommand(kCli + " simulate --list", dir);
+  ASSERT_EQ(r.exit_code, 0);
+  for (const char* name : {"khepera-rotate ", "khepera-random ", "khepera-avoid ",
+                           "khepera-follow ", "quadruped-walk "}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5);
+}
+
+TEST(SimulateCli, WritesRecordingTruthAndTrajectory) {
+  TempDir dir;
+  const CommandResult r =
+      RunCommand(kCli + " simulate khepera-random --steps 50 -o " + dir / "r.csv" + " --truth " +
+                     dir / "t.csv" + " --trajectory " + dir / "p.csv",
+                 dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string recording = ReadFile(dir / "r.csv");
+  EXPECT_EQ(recording.rfind("t,light0,light1,light2,light3,light4,light5,light6,light7\n0,", 0), 0u);
+  EXPECT_EQ(std::count(recording.begin(), recording.end(), '\n'), 51);
+  EXPECT_NE(recording.find("\n0.064,"), std::string::npos);
+  const std::string truth = ReadFile(dir / "t.csv");
+  EXPECT_EQ(truth.rfind("sensor,x,y,z\nlight0,0.0103,0.0255,0.006\n", 0), 0u) << truth;
+  const std::string poses = ReadFile(dir / "p.csv");
+  EXPECT_EQ(poses.rfind("step,t,x,y,z,qw,qx,qy,qz\n0,0,", 0), 0u);
+  EXPECT_EQ(std::count(poses.begin(), poses.end(), '\n'), 51);
+}
+
+// Rotating in place, a sensor's reading depends on where it points, so the
+// TDOAs give the layout of the pointing directions (method.md: 90, 45, 10,
+// -10, -45, -90, 180, 180 degrees), not of the rim positions: the two rear
+// sensors both look straight back. MDS of those directions is 0.25 from the
+// rim layout in Procrustes error whatever the estimator does, so the rim
+// truth is checked against that bound and the directions against 0.1.
+TEST(SimulateCli, RotationPipedIntoEstimateRecoversTheKheperaLayout) {
+  TempDir dir;
+  const CommandResult r = RunCommand(
+      kCli + " simulate khepera-rotate -o - --truth " + dir / "truth.csv" + " | " + kCli +
+          " estimate - --truth " + dir / "truth.csv" + " -o " + dir / "est.csv",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double procrustes = SummaryNumber(r.out, "procrustes error");
+  const double relative = SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)");
+  std::cout << "khepera-rotate piped: e_r " << relative << ", procrustes " << procrustes << "\n";
+  EXPECT_GE(procrustes, 0.0);
+  EXPECT_LT(procrustes, 0.3);
+  Matrix directions(8, 2);
+  const double degrees[8] = {90, 45, 10, -10, -45, -90, 180, 180};
+  for (int i = 0; i < 8; ++i) {
+    directions(i, 0) = std::cos(degrees[i] * M_PI / 180);
+    directions(i, 1) = std::sin(degrees[i] * M_PI / 180);
+  }
+  const double to_directions = ProcrustesError(directions, ReadPositions(dir / "est.csv"));
+  std::cout << "khepera-rotate vs pointing directions: procrustes " << to_directions << "\n";
+  EXPECT_LT(to_directions, 0.1);
+}
+
+// The user's own robot: an MJCF file with light* sites and a scenario next
+// to it, using the built-in arena. This one is the Khepera with radially
+// pointing sensors (models/examples), whose rim layout rotation recovers.
+TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {
+  TempDir dir;
+  WriteFile(dir / "my_robot.xml", ReadFile(std::string(BODYSCHEMA_MODELS) +
+                                           "/examples/khepera_radial.xml"));
+  WriteFile(dir / "mine.json",
+            "{\"models\": [\"arena.xml\", \"my_robot.xml\"], \"light\": [0, 0, 0.5],"
+            " \"steps\": 10000, \"behaviour\": {\"type\": \"khepera-rotate\"}}");
+  const CommandResult r = RunCommand(
+      kCli + " simulate " + dir / "mine.json" + " -o " + dir / "r.csv" + " --truth " +
+          dir / "t.csv" + " && " + kCli + " estimate " + dir / "r.csv" + " --truth " + dir / "t.csv",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double procrustes = SummaryNumber(r.out, "procrustes error");
+  std::cout << "radial khepera rotating: procrustes " << procrustes << "\n";
+  EXPECT_GE(procrustes, 0.0);
+  EXPECT_LT(procrustes, 0.1);
+}
+
+TEST(SimulateCli, GenericBehavioursRunOnTheExamples) {
+  TempDir dir;
+  for (const char* example : {"tumbling-cube", "waving-arm"}) {
+    const CommandResult r = RunCommand(kCli + " simulate " + std::string(BODYSCHEMA_MODELS) +
+                                           "/examples/" + example + ".json --steps 600 -o " +
+                                           dir / "r.csv",
+                                       dir);
+    ASSERT_EQ(r.exit_code, 0) << example << ": " << r.err;
+    EXPECT_EQ(r.err, "") << example;
+    const std::string recording = ReadFile(dir / "r.csv");
+    EXPECT_EQ(std::count(recording.begin(), recording.end(), '\n'), 601) << example;
+    EXPECT_EQ(recording.find("nan"), std::string::npos);
+  }
+}
+
+struct BadSimulate {
+  std::string name, arguments, message;
+  int exit_code;
+};
+void PrintTo(const BadSimulate& c, std::ostream* os) { *os << c.name; }
+
+class SimulateCliBadInput : public ::testing::TestWithParam<BadSimulate> {};
+
+TEST_P(SimulateCliBadInput, OneLineErrorAndNonZeroExit) {
+  TempDir dir;
+  WriteFile(dir / "broken.json", "{\"models\": [\"arena.xml\"]");
+  WriteFile(dir / "nolight.json",
+            "{\"models\": [\"arena.xml\"], \"behaviour\": {\"type\": \"sinusoid\"}}");
+  std::string arguments = GetParam().arguments, message = GetParam().message;
+  for (std::string* s : {&arguments, &message}) {
+    for (size_t at; (at = s->find("$D")) != std::string::npos;) s->replace(at, 2, dir.path().string());
+  }
+  const CommandResult r = RunCommand(kCli + " simulate " + arguments, dir);
+  EXPECT_EQ(r.exit_code, GetParam().exit_code) << r.err;
+  const std::string expected = "bodyschema: error: " + message;
+  EXPECT_EQ(r.err.substr(0, expected.size()), expected) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    AllKinds, SimulateCliBadInput,
+    ::testing::Values(
+        BadSimulate{"UnknownScenario", "khepera-dance -o $D/r.csv",
+                    "khepera-dance: no such scenario file or built-in scenario", 1},
+        BadSimulate{"NoOutput", "khepera-rotate", "simulate needs -o RECORDING.csv", 2},
+        BadSimulate{"Steps", "khepera-rotate --steps 0 -o $D/r.csv",
+                    "option --steps 0: must be >= 1", 2},
+        BadSimulate{"Noise", "khepera-rotate --noise -1 -o $D/r.csv",
+                    "option --noise -1: must be >= 0", 2},
+        BadSimulate{"BrokenJson", "$D/broken.json -o $D/r.csv",
+                    "$D/broken.json:1:25: invalid JSON: syntax error", 1},
+        BadSimulate{"NoLightSensor", "$D/nolight.json -o $D/r.csv",
+                    "$D/nolight.json: the model has no light sensor", 1},
+        BadSimulate{"UnwritableOutput", "khepera-rotate --steps 5 -o /nonexistent/dir/r.csv",
+                    "/nonexistent/dir/r.csv: cannot write file", 1}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace bodyschema

@@ -1,0 +1,101 @@
+// Every built-in scenario over its full length: the robot stays in its world
+// and upright, its sensors see light and dark, and seeds behave.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "bodyschema/sim.hpp"
+#include "support/run_command.hpp"
+
+namespace bodyschema {
+namespace {
+
+struct WorldLimits {
+  double half_extent;     // |x|, |y| of the base body stay below this (m)
+  double min_uprightness; // z component of the body's z axis
+};
+
+// The arena's walls are at 0.5 m; the terrain ends at 1 m.
+WorldLimits LimitsFor(const std::string& name) {
+  if (name == "quadruped-walk") return {0.9, 0.5};
+  return {0.48, 0.9};  // walls at 0.5 m, the robot 27.5 mm in radius
+}
+
+// Sensors that cannot be both lit and dark in a scenario, and why.
+std::map<std::string, std::string> Exceptions(const std::string& name) {
+  if (name != "quadruped-walk") return {};
+  return {{"light0", "on top of the head, facing a light 2 m overhead: always lit"},
+          {"light1", "on top of the head, facing a light 2 m overhead: always lit"},
+          {"light7", "under the chin, facing the ground: never lit (the paper's sensor)"}};
+}
+
+class BuiltInScenarioTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BuiltInScenarioTest, StaysInItsWorldUprightAndEverySensorSeesLightAndDark) {
+  const Scenario scenario = LoadScenario(GetParam());
+  Simulation sim(scenario);
+  const WorldLimits limits = LimitsFor(scenario.name);
+  const size_t n = sim.sensor_names().size();
+  ASSERT_GE(n, 8u);
+  std::vector<bool> lit(n, false), dark(n, false);
+  double worst_up = 1.0, widest = 0.0;
+  for (int64_t k = 0; k < scenario.steps; ++k) {
+    if (k > 0) sim.Step();
+    const Pose pose = sim.base_pose();
+    widest = std::max({widest, std::abs(pose.position[0]), std::abs(pose.position[1])});
+    worst_up = std::min(worst_up, sim.base_uprightness());
+    for (size_t s = 0; s < n; ++s) {
+      const double v = sim.clean_readings()[s];
+      ASSERT_TRUE(std::isfinite(sim.readings()[s]));
+      ASSERT_GE(v, 0.0);
+      ASSERT_LE(v, 1.0);
+      (v > 0.0 ? lit : dark)[s] = true;
+    }
+  }
+  EXPECT_LT(widest, limits.half_extent) << "left its world";
+  EXPECT_GT(worst_up, limits.min_uprightness) << "fell over";
+  EXPECT_EQ(sim.warnings(), std::vector<std::string>{});
+  const auto exceptions = Exceptions(scenario.name);
+  for (size_t s = 0; s < n; ++s) {
+    const std::string& name = sim.sensor_names()[s];
+    if (exceptions.count(name)) {
+      // the exception must be real: exactly one of the two is seen
+      EXPECT_NE(lit[s], dark[s]) << name << ": " << exceptions.at(name);
+      continue;
+    }
+    EXPECT_TRUE(lit[s]) << name << " never lit";
+    EXPECT_TRUE(dark[s]) << name << " never dark";
+  }
+  std::cout << scenario.name << ": stayed within |x|,|y| < " << widest
+            << " m, uprightness >= " << worst_up << "\n";
+}
+
+TEST_P(BuiltInScenarioTest, SameSeedSameBytesOtherSeedOtherBytes) {
+  testing::TempDir dir;
+  const std::string cli = BODYSCHEMA_CLI;
+  const std::string base = cli + " simulate " + GetParam() + " -o ";
+  ASSERT_EQ(testing::RunCommand(base + dir / "a.csv" + " --trajectory " + dir / "a.traj", dir)
+                .exit_code, 0);
+  ASSERT_EQ(testing::RunCommand(base + dir / "b.csv" + " --trajectory " + dir / "b.traj", dir)
+                .exit_code, 0);
+  ASSERT_EQ(testing::RunCommand(base + dir / "c.csv" + " --seed 7", dir).exit_code, 0);
+  const std::string a = testing::ReadFile(dir / "a.csv");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_EQ(a, testing::ReadFile(dir / "b.csv"));
+  EXPECT_EQ(testing::ReadFile(dir / "a.traj"), testing::ReadFile(dir / "b.traj"));
+  EXPECT_NE(a, testing::ReadFile(dir / "c.csv"));
+}
+
+INSTANTIATE_TEST_SUITE_P(All, BuiltInScenarioTest,
+                         ::testing::Values("khepera-rotate", "khepera-random", "khepera-avoid",
+                                           "khepera-follow", "quadruped-walk"),
+                         [](const auto& info) {
+                           std::string name = info.param;
+                           for (char& c : name) c = c == '-' ? '_' : c;
+                           return name;
+                         });
+
+}  // namespace
+}  // namespace bodyschema

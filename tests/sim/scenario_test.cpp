@@ -1,0 +1,112 @@
+// Scenario files: what they hold, and the errors for bad ones.
+#include <gtest/gtest.h>
+
+#include "bodyschema/io.hpp"
+#include "bodyschema/sim.hpp"
+#include "support/run_command.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::TempDir;
+using testing::WriteFile;
+
+TEST(BuiltInScenarios, AreTheFiveOfThePaper) {
+  std::vector<std::string> names;
+  for (const BuiltInScenario& s : BuiltInScenarios()) {
+    names.push_back(s.name);
+    EXPECT_FALSE(s.description.empty()) << s.name;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"khepera-avoid", "khepera-follow", "khepera-random",
+                                             "khepera-rotate", "quadruped-walk"}));
+}
+
+TEST(LoadScenario, BuiltInsHaveThePapersTiming) {
+  for (const char* name : {"khepera-rotate", "khepera-random", "khepera-avoid", "khepera-follow"}) {
+    const Scenario s = LoadScenario(name);
+    EXPECT_EQ(s.step, 0.064) << name;
+    EXPECT_EQ(s.steps, 10000) << name;
+    EXPECT_EQ(s.noise, 0.1) << name;
+    EXPECT_EQ(s.light, (std::array<double, 3>{0, 0, 0.5})) << name;
+  }
+  const Scenario q = LoadScenario("quadruped-walk");
+  EXPECT_EQ(q.step, 0.016);
+  EXPECT_EQ(q.steps, 40000);
+  EXPECT_EQ(q.light, (std::array<double, 3>{0, 0, 2.0}));
+  EXPECT_EQ(q.terrain_hfield, "terrain");
+}
+
+std::string ErrorOf(const std::string& json, const TempDir& dir) {
+  WriteFile(dir / "s.json", json);
+  try {
+    LoadScenario(dir / "s.json");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(LoadScenario, ErrorsNameTheFileAndTheKey) {
+  TempDir dir;
+  const std::string f = dir / "s.json";
+  const std::string ok_start = "{\"models\": [\"arena.xml\", \"khepera.xml\"], ";
+  struct Case { std::string json, message; };
+  const Case cases[] = {
+      {"{\"models\": [\"arena.xml\",\n  ]}", f + ":2:3: invalid JSON: syntax error"},
+      {"[1, 2]", f + ": the file must be a JSON object"},
+      {ok_start + "\"behaviour\": 3}", f + ": 'behaviour' must be a JSON object"},
+      {"{\"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'models': expected a non-empty array of MJCF file names"},
+      {"{\"models\": [\"nope.xml\"], \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": model file 'nope.xml' not found next to the scenario or in the models folder"},
+      {ok_start + "\"colour\": 3, \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'colour': unknown key"},
+      {ok_start + "\"steps\": 0, \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'steps': must be >= 1"},
+      {ok_start + "\"steps\": 2.5, \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'steps': expected an integer"},
+      {ok_start + "\"step\": -1, \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'step': must be > 0"},
+      {ok_start + "\"noise\": -0.1, \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'noise': must be >= 0"},
+      {ok_start + "\"light\": [0, 1], \"behaviour\": {\"type\": \"khepera-rotate\"}}",
+       f + ": 'light': expected an array of 3 numbers"},
+      {ok_start + "\"behaviour\": {\"type\": \"fly\"}}",
+       f + ": 'behaviour.type': 'fly' is not one of khepera-rotate"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\", \"speed\": \"fast\"}}",
+       f + ": 'behaviour.speed': expected a number"},
+      {"{\"models\": [\"arena.xml\", \"khepera.xml\"]}", f + ": 'behaviour': missing"},
+  };
+  for (const Case& c : cases) {
+    const std::string message = ErrorOf(c.json, dir);
+    EXPECT_EQ(message.substr(0, c.message.size()), c.message) << c.json;
+  }
+}
+
+TEST(LoadScenario, BehaviourParametersAreCheckedAgainstTheBehaviour) {
+  TempDir dir;
+  WriteFile(dir / "s.json",
+            "{\"models\": [\"arena.xml\", \"khepera.xml\"], \"base_body\": \"khepera\","
+            " \"behaviour\": {\"type\": \"khepera-rotate\", \"wheel_speed\": 3}}");
+  const Scenario scenario = LoadScenario(dir / "s.json");
+  try {
+    Simulation sim(scenario);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              dir / "s.json" + ": 'behaviour.wheel_speed': unknown parameter for khepera-rotate");
+  }
+}
+
+TEST(LoadScenario, UnknownNameIsAnInputError) {
+  try {
+    LoadScenario("khepera-dance");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "khepera-dance: no such scenario file or built-in scenario (see simulate --list)");
+  }
+}
+
+}  // namespace
+}  // namespace bodyschema
