@@ -64,14 +64,25 @@ set_target_properties(bodyschema_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME body
   POSITION_INDEPENDENT_CODE ON)
 install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bodyschema/models)
 
+# --- report: the paper's experiment, figures, report ---------------------------
+add_library(bodyschema_report
+  src/report/experiment.cpp
+  src/report/report_writer.cpp)
+target_include_directories(bodyschema_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bodyschema_report PUBLIC bodyschema_sim)
+target_compile_options(bodyschema_report PRIVATE ${BODYSCHEMA_WARNINGS})
+find_package(Threads REQUIRED)
+target_link_libraries(bodyschema_report PRIVATE Threads::Threads)
+
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
 add_library(bodyschema_commands STATIC
   src/cli/estimate_command.cpp
   src/cli/simulate_command.cpp
+  src/cli/experiment_command.cpp
   src/cli/progress.cpp)
 target_include_directories(bodyschema_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema_commands PUBLIC bodyschema_io bodyschema_sim)
+target_link_libraries(bodyschema_commands PUBLIC bodyschema_io bodyschema_sim bodyschema_report)
 target_compile_options(bodyschema_commands PRIVATE ${BODYSCHEMA_WARNINGS})
 
 add_executable(bodyschema src/cli/main.cpp)

@@ -20,11 +20,6 @@ bodyschema_test(cli_test SOURCES cli/estimate_cli_test.cpp LIBS bodyschema_io)
 target_compile_definitions(cli_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
 add_dependencies(cli_test bodyschema)
 
-# the synthetic recording of the end-to-end test, as files (used by scripts/main.sh
-# until the simulator exists)
-add_executable(make_sweep_recording support/make_sweep_recording.cpp)
-target_include_directories(make_sweep_recording PRIVATE ${PROJECT_SOURCE_DIR}/tests)
-target_link_libraries(make_sweep_recording PRIVATE bodyschema_io)
 
 bodyschema_test(sim_test
   SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
@@ -33,3 +28,7 @@ target_compile_definitions(sim_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodysc
 add_dependencies(sim_test bodyschema)
 target_sources(cli_test PRIVATE cli/simulate_cli_test.cpp)
 target_compile_definitions(cli_test PRIVATE BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models")
+
+bodyschema_test(report_test SOURCES report/experiment_test.cpp LIBS bodyschema_io)
+target_compile_definitions(report_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
+add_dependencies(report_test bodyschema)

@@ -42,6 +42,8 @@ double ProcrustesError(const Matrix& truth, const Matrix& estimate);
 // Reduces an n x k configuration to its best-fitting n x dim one (principal
 // axes about the centroid), or pads it with zero columns when k < dim. Used
 // when a truth file has z but the estimate is 2D (a flat ring of sensors).
+// If the coordinates beyond `dim` are constant they are simply dropped, so
+// the configuration keeps its frame.
 Matrix ProjectToDimension(const Matrix& points, int dim);
 
 // Both errors over the sensors not listed in `excluded` (for example those

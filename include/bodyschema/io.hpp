@@ -80,6 +80,12 @@ void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
 // (deterministic, locale-independent).
 std::string FormatNumber(double value, int digits = 9);
 
+// The value FormatNumber(value, digits) reads back as.
+double RoundToDigits(double value, int digits);
+
+// Significant digits of sensor readings in recordings that bodyschema writes.
+inline constexpr int kReadingDigits = 6;
+
 }  // namespace bodyschema
 
 #endif  // BODYSCHEMA_IO_HPP_

@@ -113,6 +113,11 @@ class Simulation {
   std::span<const double> readings() const;
   std::span<const double> clean_readings() const;
 
+  // Of all readings so far where a sensor faced the light (n . l > 0), the
+  // fraction whose path to the light was blocked: how much of the signal is
+  // shadow rather than orientation.
+  double shadowed_fraction() const;
+
   Pose base_pose() const;
   // The z component of the base body's z axis: 1 upright, < 0 upside down.
   double base_uprightness() const;

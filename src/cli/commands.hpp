@@ -55,6 +55,18 @@ struct SimulateArgs {
 
 int RunSimulate(const SimulateArgs& args);
 
+struct ExperimentArgs {
+  std::string which = "all";  // khepera, quadruped or all
+  int runs = 10;
+  int jobs = 0;               // 0 = one per core
+  std::string out = "report";
+  std::optional<int64_t> steps;  // shorter runs (tests); default the paper's
+  uint64_t seed = 1;             // first seed
+  std::string command;           // the command line, quoted in the report
+};
+
+int RunExperimentCommand(const ExperimentArgs& args);
+
 }  // namespace bodyschema::cli
 
 #endif  // BODYSCHEMA_SRC_CLI_COMMANDS_HPP_

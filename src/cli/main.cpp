@@ -82,6 +82,27 @@ int main(int argc, char** argv) {
   simulate_command->add_option("--trajectory", simulate.trajectory,
                                "Write the robot's pose per step: step,t (s),x,y,z (m),qw,qx,qy,qz");
 
+  bodyschema::cli::ExperimentArgs experiment;
+  CLI::App* experiment_command = app.add_subcommand(
+      "experiment",
+      "Reproduce the paper's experiment I (Figures 5-8): simulate every condition for several "
+      "seeds, estimate the body schema as the robot moves, write a report.");
+  experiment_command->add_option("robots", experiment.which,
+                                 "khepera (conditions a, b, c and following), quadruped (d) or "
+                                 "all")
+      ->capture_default_str();
+  experiment_command->add_option("--runs", experiment.runs, "Seeds per condition (>= 1)")
+      ->capture_default_str();
+  experiment_command->add_option("--jobs", experiment.jobs,
+                                 "Runs simulated at once (default: one per core)");
+  experiment_command->add_option("--out", experiment.out, "Report folder")->capture_default_str();
+  experiment_command->add_option("--steps", experiment.steps,
+                                 "Steps per run instead of the paper's 10,000 / 40,000 (shorter "
+                                 "runs for a quick look)");
+  experiment_command->add_option("--seed", experiment.seed,
+                                 "First seed; run r uses seed + r - 1")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -98,6 +119,11 @@ int main(int argc, char** argv) {
   try {
     if (estimate_command->parsed()) return bodyschema::cli::RunEstimate(estimate);
     if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
+    if (experiment_command->parsed()) {
+      experiment.command = "bodyschema";
+      for (int k = 1; k < argc; ++k) experiment.command += std::string(" ") + argv[k];
+      return bodyschema::cli::RunExperimentCommand(experiment);
+    }
   } catch (const bodyschema::cli::UsageError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 2;

@@ -63,7 +63,7 @@ int RunSimulate(const SimulateArgs& args) {
   for (int64_t k = 0; k < scenario.steps; ++k) {
     if (k > 0) simulation.Step();
     line = FormatNumber(simulation.time());
-    for (double v : simulation.readings()) line += ',' + FormatNumber(v, 6);
+    for (double v : simulation.readings()) line += ',' + FormatNumber(v, kReadingDigits);
     recording << line << '\n';
     if (trajectory) {
       const Pose pose = simulation.base_pose();

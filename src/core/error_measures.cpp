@@ -190,6 +190,14 @@ Matrix ProjectToDimension(const Matrix& points, int dim) {
     return out;
   }
   const Eigen::MatrixXd x = Centred(points);
+  // the extra coordinates are constant (a flat ring given with its height):
+  // drop them and keep the frame
+  if (x.rightCols(points.cols - dim).norm() == 0.0) {
+    for (int r = 0; r < points.rows; ++r) {
+      for (int c = 0; c < dim; ++c) out(r, c) = points(r, c);
+    }
+    return out;
+  }
   // principal axes: eigenvectors of the scatter matrix, largest first
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(x.transpose() * x);
   const int k = static_cast<int>(x.cols());

@@ -40,6 +40,41 @@ std::string LagSearchBackendName(LagSearchBackend backend) {
 
 namespace {
 
+// out[b][s] = sum_k templates[b][k] * x[s + k] for b < block (<= 4), s < num_lags.
+// Four templates share each load of x; the loop over s vectorises. Built for
+// AVX2 + FMA as well where the compiler can, chosen at run time.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=haswell", "default")))
+#endif
+void SlidingDotProducts(const double* const templates[4], int block, const double* x, int w,
+                        int num_lags, double* out) {
+  std::fill(out, out + static_cast<size_t>(block) * num_lags, 0.0);
+  if (block == 4) {
+    double *c0 = out, *c1 = out + num_lags, *c2 = c1 + num_lags, *c3 = c2 + num_lags;
+    for (int k = 0; k < w; ++k) {
+      const double* xs = x + k;
+      const double v0 = templates[0][k], v1 = templates[1][k], v2 = templates[2][k],
+                   v3 = templates[3][k];
+      for (int s = 0; s < num_lags; ++s) {
+        const double value = xs[s];
+        c0[s] += v0 * value;
+        c1[s] += v1 * value;
+        c2[s] += v2 * value;
+        c3[s] += v3 * value;
+      }
+    }
+    return;
+  }
+  for (int b = 0; b < block; ++b) {
+    double* c = out + static_cast<size_t>(b) * num_lags;
+    for (int k = 0; k < w; ++k) {
+      const double* xs = x + k;
+      const double v = templates[b][k];
+      for (int s = 0; s < num_lags; ++s) c[s] += v * xs[s];
+    }
+  }
+}
+
 // Straight from the definition: for every ordered pair and lag, the Pearson
 // correlation of sensor i's window with sensor j's lagged window, each
 // computed with its own two-pass mean and variance. O(n^2 (2T+1) w).
@@ -157,40 +192,10 @@ class DirectLagSearch final : public LagSearch {
   }
 
  private:
-  // correlation_[b][s] = sum_k A_{i0+b}[k] * xj[s + k], for b < block.
   void SlidingDots(int i0, int block, const double* xj, int w, int num_lags) {
-    double* c0 = correlation_.data();
-    std::fill(c0, c0 + static_cast<size_t>(block) * num_lags, 0.0);
-    if (block == 4) {
-      double* c1 = c0 + num_lags;
-      double* c2 = c1 + num_lags;
-      double* c3 = c2 + num_lags;
-      const double *a0 = stats_.normalised_template(i0),
-                   *a1 = stats_.normalised_template(i0 + 1),
-                   *a2 = stats_.normalised_template(i0 + 2),
-                   *a3 = stats_.normalised_template(i0 + 3);
-      for (int k = 0; k < w; ++k) {
-        const double* x = xj + k;
-        const double v0 = a0[k], v1 = a1[k], v2 = a2[k], v3 = a3[k];
-        for (int s = 0; s < num_lags; ++s) {
-          const double xs = x[s];
-          c0[s] += v0 * xs;
-          c1[s] += v1 * xs;
-          c2[s] += v2 * xs;
-          c3[s] += v3 * xs;
-        }
-      }
-      return;
-    }
-    for (int b = 0; b < block; ++b) {
-      double* c = c0 + static_cast<size_t>(b) * num_lags;
-      const double* a = stats_.normalised_template(i0 + b);
-      for (int k = 0; k < w; ++k) {
-        const double* x = xj + k;
-        const double v = a[k];
-        for (int s = 0; s < num_lags; ++s) c[s] += v * x[s];
-      }
-    }
+    const double* templates[4] = {};
+    for (int b = 0; b < block; ++b) templates[b] = stats_.normalised_template(i0 + b);
+    SlidingDotProducts(templates, block, xj, w, num_lags, correlation_.data());
   }
 
   WindowStatistics stats_;

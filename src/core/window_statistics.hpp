@@ -17,7 +17,9 @@ namespace bodyschema {
 // is flat. Then R_ij(dt) = (A_i . X_j[s .. s + w)) * scale_j(s), exactly
 // (A_i sums to zero, so X_j needs no per-window centring).
 //
-// Variances are two-pass per window, so a constant window is exactly flat.
+// Lagged-window variances come from running sums over the centred buffer,
+// recomputed two-pass wherever they fall below 1e-3 of the buffer's variance,
+// so a constant window is exactly flat and rounding stays ~1e-13 relative.
 class WindowStatistics {
  public:
   void Compute(const SensorWindows& windows) {
@@ -47,10 +49,27 @@ class WindowStatistics {
       }
       const double flat = FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
 
-      // lagged windows of this channel, slide s = 0..2T
+      // lagged windows of this channel, slide s = 0..2T: running sums, and
+      // an exact two-pass variance wherever the running one is small enough
+      // for its rounding to matter (so flat windows are decided exactly)
       double* scale = scale_.data() + static_cast<size_t>(c) * num_lags_;
+      double sum = 0.0, sum2 = 0.0;
+      const double recheck = 1e-3 * buffer_var / L_;
       for (int s = 0; s < num_lags_; ++s) {
-        const double var = WindowVariance(xc + s, nullptr);
+        if (s % 64 == 0) {  // afresh now and then, so rounding does not pile up
+          sum = sum2 = 0.0;
+          for (int k = s; k < s + w_; ++k) {
+            sum += xc[k];
+            sum2 += xc[k] * xc[k];
+          }
+        } else {
+          const double out = xc[s - 1], in = xc[s + w_ - 1];
+          sum += in - out;
+          sum2 += in * in - out * out;
+        }
+        const double mean = sum / w_;
+        double var = sum2 / w_ - mean * mean;
+        if (var <= recheck) var = WindowVariance(xc + s, nullptr);
         scale[s] = var > flat ? 1.0 / (sqrt_w * std::sqrt(var)) : 0.0;
         if (scale[s] != 0.0) any_lag_unflat_[c] = 1;
       }

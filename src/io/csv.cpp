@@ -235,6 +235,13 @@ std::string FormatNumber(double value, int digits) {
   return std::string(buffer, ptr);
 }
 
+double RoundToDigits(double value, int digits) {
+  const std::string text = FormatNumber(value, digits);
+  double out = 0.0;
+  std::from_chars(text.data(), text.data() + text.size(), out);
+  return out;
+}
+
 void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
                        const Matrix& positions) {
   static const char* kAxes[] = {"x", "y", "z"};

@@ -82,6 +82,7 @@ struct Simulation::Impl {
   sim::Random behaviour_random{0, kBehaviour};
   std::vector<double> readings, clean;
   int64_t steps_done = 0;
+  int64_t facing = 0, shadowed = 0;  // readings with n . l > 0, and of those blocked
 
   ~Impl() {
     if (data) mj_deleteData(data);
@@ -103,7 +104,12 @@ struct Simulation::Impl {
     }
     std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), kMain)], xml.data(), xml.size());
     char error[1024] = "";
-    model = mj_loadXML(kMain, vfs.get(), error, sizeof error);
+    {
+      // the MJCF parser of MuJoCo 2.2 is not documented as thread-safe
+      static std::mutex parser;
+      std::lock_guard<std::mutex> lock(parser);
+      model = mj_loadXML(kMain, vfs.get(), error, sizeof error);
+    }
     mj_deleteVFS(vfs.get());
     if (!model) throw InputError(scenario.file, 0, 0, std::string("MuJoCo: ") + error);
     model->opt.timestep = scenario.step / scenario.physics_substeps;
@@ -186,6 +192,8 @@ struct Simulation::Impl {
           const mjtNum hit = mj_ray(model, data, start, vec, nullptr, 1, -1, &geom);
           const bool blocked = hit >= 0.0 && hit < 1.0;
           value = blocked ? 0.0 : cosine;
+          ++facing;
+          shadowed += blocked ? 1 : 0;
         }
       }
       clean[k] = value;
@@ -234,6 +242,10 @@ double Simulation::time() const {
 }
 std::span<const double> Simulation::readings() const { return impl_->readings; }
 std::span<const double> Simulation::clean_readings() const { return impl_->clean; }
+
+double Simulation::shadowed_fraction() const {
+  return impl_->facing > 0 ? static_cast<double>(impl_->shadowed) / impl_->facing : 0.0;
+}
 
 Pose Simulation::base_pose() const {
   Pose pose;

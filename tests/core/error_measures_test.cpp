@@ -220,6 +220,13 @@ TEST(ProjectToDimension, FlatRingKeepsItsDistances) {
   }
 }
 
+TEST(ProjectToDimension, ConstantHeightIsDroppedKeepingTheFrame) {
+  Matrix ring(3, 3);
+  ring.data = {1, 2, 0.5, 3, 4, 0.5, 5, 7, 0.5};
+  const Matrix flat = ProjectToDimension(ring, 2);
+  EXPECT_EQ(flat.data, (std::vector<double>{1, 2, 3, 4, 5, 7}));
+}
+
 TEST(EvaluateSchema, LeavesOutExcludedSensors) {
   const Matrix truth = testing::RandomLayout(5, 2, 6);
   Matrix estimate = Similarity(truth, 0.4, 2, false, 0, 0);

@@ -1,0 +1,62 @@
+// `bodyschema experiment`: the paper's Figures 5-8 as a report.
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "bodyschema/io.hpp"
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "report/experiment.hpp"
+#include "report/report_writer.hpp"
+
+namespace bodyschema::cli {
+
+int RunExperimentCommand(const ExperimentArgs& args) {
+  if (args.which != "khepera" && args.which != "quadruped" && args.which != "all") {
+    throw UsageError("argument " + args.which + ": must be khepera, quadruped or all");
+  }
+  if (args.runs < 1) throw UsageError("option --runs " + std::to_string(args.runs) + ": must be >= 1");
+  if (args.jobs < 0) throw UsageError("option --jobs " + std::to_string(args.jobs) + ": must be >= 1");
+  report::ExperimentOptions options;
+  for (const report::Condition& c : report::PaperConditions()) {
+    if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
+  }
+  if (args.steps) {
+    // every condition needs at least one TDOA update
+    int needed = 0;
+    for (const report::Condition& c : options.conditions) {
+      needed = std::max(needed, c.options.buffer_length());
+    }
+    if (*args.steps < needed) {
+      throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
+                       std::to_string(needed) + " (window + 2 x max-lag)");
+    }
+  }
+  options.runs = args.runs;
+  options.first_seed = args.seed;
+  options.steps = args.steps;
+  options.jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  const auto start = std::chrono::steady_clock::now();
+  const int total = static_cast<int>(options.conditions.size()) * options.runs;
+  Progress progress("experiment: runs", total);
+  report::ReportInputs inputs;
+  inputs.options = options;
+  inputs.results = report::RunExperiment(options, [&](int done, int) { progress.Update(done); });
+  progress.Finish();
+  inputs.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  inputs.command = args.command;
+  report::WriteReport(args.out, inputs);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "experiment: " << total << " runs (" << options.conditions.size()
+            << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs) in "
+            << FormatNumber(seconds, 3) << " s\n"
+            << "report: " << args.out << "/report.html (also report.md, errors.csv, "
+            << "fig5-fig8 .png/.svg)\n";
+  return 0;
+}
+
+}  // namespace bodyschema::cli

@@ -1,0 +1,84 @@
+// The paper's experiment I: simulate each condition for several seeds and
+// estimate the body schema as the robot moves, in one process.
+#ifndef BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_
+#define BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/estimator.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema::report {
+
+// One condition of the paper: a built-in scenario with a Table 1 preset.
+struct Condition {
+  std::string name;      // "rotate", "random", "avoid", "follow", "quadruped"
+  std::string label;     // "(a) rotation", ...
+  std::string scenario;  // built-in scenario name
+  std::string robot;     // "khepera" or "quadruped"
+  EstimatorOptions options;
+};
+
+// rotate, random, avoid, follow (khepera preset) and quadruped (quadruped preset).
+std::vector<Condition> PaperConditions();
+
+struct ExperimentOptions {
+  std::vector<Condition> conditions;
+  int runs = 10;               // seeds first_seed .. first_seed + runs - 1
+  uint64_t first_seed = 1;
+  int jobs = 1;                // runs simulated at once
+  std::optional<int64_t> steps;  // override every scenario's length
+  int checkpoint_every = 100;  // steps between two error rows
+  // steps at which the aligned positions are kept, per robot, as fractions
+  // of the run length: Fig. 5 at 0, 2,000 and 10,000 of 10,000 steps; Fig. 8
+  // at 0, 5,000 and 40,000 of 40,000
+  std::map<std::string, std::vector<double>> snapshot_fractions = {
+      {"khepera", {0.0, 0.2, 1.0}}, {"quadruped", {0.0, 0.125, 1.0}}};
+};
+
+struct Checkpoint {
+  int64_t step = 0;
+  SchemaErrors errors;  // not valid before the first update
+};
+
+// The estimate at one step, aligned onto the truth (Procrustes: translation,
+// rotation, reflection and scale), in the truth's frame and metres.
+struct PositionSnapshot {
+  int64_t step = 0;
+  Matrix aligned;
+};
+
+struct RunResult {
+  std::string condition;
+  int run = 0;  // 1-based
+  uint64_t seed = 0;
+  int64_t steps = 0;
+  std::vector<std::string> sensor_names;
+  Matrix truth;  // n x dim, in the body frame (metres), reduced to the estimate's dim
+  std::vector<Checkpoint> checkpoints;
+  std::vector<PositionSnapshot> snapshots;
+  std::vector<int> unmeasured_sensors;  // at the end of the run
+  Matrix final_dissimilarity;           // n x n, TDOA samples, at the end of the run
+  double shadowed_fraction = 0.0;       // Simulation::shadowed_fraction at the end
+};
+
+// Runs every condition x run, `jobs` at a time; the results come back in
+// condition then run order whatever `jobs` is. `progress(done, total)` is
+// called from the calling thread after each run.
+std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
+                                     const std::function<void(int, int)>& progress);
+
+// One run; deterministic in (condition, seed, steps).
+RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
+                       std::optional<int64_t> steps, int checkpoint_every,
+                       const std::vector<double>& snapshot_fractions);
+
+}  // namespace bodyschema::report
+
+#endif  // BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_

@@ -1,0 +1,170 @@
+// `bodyschema experiment` on a reduced run: every file, the right columns,
+// errors equal to `estimate --truth` on the same recording, and independent
+// of --jobs.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <sstream>
+
+#include "support/run_command.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::RunCommand;
+using testing::TempDir;
+
+const std::string kCli = BODYSCHEMA_CLI;
+constexpr int kSteps = 600;  // the quadruped needs w + 2T = 480 before its first update
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// One shared reduced experiment (2 runs of every condition) for the tests.
+class ReducedExperiment : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    result_ = new CommandResult(RunCommand(kCli + " experiment all --runs 2 --steps " +
+                                               std::to_string(kSteps) + " --jobs 2 --out " +
+                                               *dir_ / "report",
+                                           *dir_));
+  }
+  static void TearDownTestSuite() {
+    delete result_;
+    delete dir_;
+  }
+  static std::string File(const std::string& name) { return ReadFile(*dir_ / ("report/" + name)); }
+  static TempDir* dir_;
+  static CommandResult* result_;
+};
+TempDir* ReducedExperiment::dir_ = nullptr;
+CommandResult* ReducedExperiment::result_ = nullptr;
+
+TEST_F(ReducedExperiment, WritesEveryFile) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  EXPECT_NE(result_->out.find("report.html"), std::string::npos);
+  for (const char* figure : {"fig5", "fig6", "fig7", "fig8"}) {
+    const std::string png = File(std::string(figure) + ".png");
+    ASSERT_GT(png.size(), 20000u) << figure;  // a drawn figure, not an empty canvas
+    EXPECT_EQ(png.substr(1, 3), "PNG") << figure;
+    const std::string svg = File(std::string(figure) + ".svg");
+    EXPECT_NE(svg.find("<svg"), std::string::npos) << figure;
+    EXPECT_TRUE(svg.find("steps (") != std::string::npos || svg.find("(mm") != std::string::npos)
+        << figure << ": axes without units";
+  }
+  // figures carry their labelled axes and legends
+  EXPECT_NE(File("fig6.svg").find("relative error e"), std::string::npos);
+  EXPECT_NE(File("fig6.svg").find("(a) rotation"), std::string::npos);
+  EXPECT_NE(File("fig6.svg").find("following"), std::string::npos);
+  EXPECT_NE(File("fig7.svg").find("(d) quadruped walking"), std::string::npos);
+  EXPECT_NE(File("fig8.svg").find("side view"), std::string::npos);
+  EXPECT_NE(File("fig5.svg").find("estimated (x)"), std::string::npos);
+}
+
+TEST_F(ReducedExperiment, ErrorsCsvHasARowPerConditionRunAndCheckpoint) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::vector<std::string> lines = Lines(File("errors.csv"));
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines[0], "condition,run,step,e_r,procrustes");
+  const int checkpoints = kSteps / 100 + 1;
+  ASSERT_EQ(lines.size(), 1u + 5 * 2 * checkpoints);
+  const std::regex row("(rotate|random|avoid|follow|quadruped),[12],[0-9]+,([0-9.e-]*),([0-9.e-]*)");
+  int with_errors = 0;
+  for (size_t k = 1; k < lines.size(); ++k) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(lines[k], m, row)) << lines[k];
+    EXPECT_EQ(m[2].str().empty(), m[3].str().empty()) << lines[k];
+    with_errors += m[2].str().empty() ? 0 : 1;
+  }
+  // khepera runs have estimates from step 300 (240 samples), the quadruped from 500
+  EXPECT_EQ(with_errors, 4 * 2 * (checkpoints - 3) + 2 * (checkpoints - 5));
+  EXPECT_EQ(File("errors.csv").find("nan"), std::string::npos);
+}
+
+TEST_F(ReducedExperiment, ReportHasTheTablesStatementsAndEmbeddedFigures) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::string md = File("report.md");
+  for (const char* text : {"## Parameters (Table 1)", "| window w | 60 | 80 |",
+                           "| max lag T | 90 | 200 |", "| learning rate λ | 0.001 | 0.001 |",
+                           "Rotation converges first", "higher than rotation's",
+                           "reaches about 0.2 by 10,000", "under the chin", "fig5.png", "fig8.png",
+                           "facing readings in shadow"}) {
+    EXPECT_NE(md.find(text), std::string::npos) << text;
+  }
+  const std::string html = File("report.html");
+  size_t images = 0;
+  for (size_t at = 0; (at = html.find("src=\"data:image/png;base64,", at)) != std::string::npos; ++at) {
+    ++images;
+  }
+  EXPECT_EQ(images, 4u);
+  EXPECT_EQ(html.find("src=\"fig"), std::string::npos);  // nothing outside the page
+  EXPECT_NE(html.find("<table>"), std::string::npos);
+}
+
+std::string ErrorsRow(const std::string& csv, const std::string& prefix) {
+  for (const std::string& line : Lines(csv)) {
+    if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
+  }
+  return "missing";
+}
+
+std::string SummaryValue(const std::string& text, const std::string& label) {
+  std::smatch m;
+  if (!std::regex_search(text, m, std::regex(label + ": ([-0-9.e+]+)"))) return "missing";
+  return m[1];
+}
+
+TEST_F(ReducedExperiment, ErrorsMatchEstimateOnTheSameRecording) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const std::string csv = File("errors.csv");
+  struct Case { std::string condition, scenario, preset; int run; };
+  for (const Case& c : {Case{"avoid", "khepera-avoid", "khepera", 2},
+                        Case{"quadruped", "quadruped-walk", "quadruped", 1}}) {
+    const std::string rec = *dir_ / (c.condition + ".csv"), truth = *dir_ / (c.condition + "_t.csv");
+    const CommandResult r = RunCommand(
+        kCli + " simulate " + c.scenario + " --seed " + std::to_string(c.run) + " --steps " +
+            std::to_string(kSteps) + " -o " + rec + " --truth " + truth + " && " + kCli +
+            " estimate " + rec + " --preset " + c.preset + " --truth " + truth,
+        *dir_);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const std::string expected = SummaryValue(r.out, "relative error e_r \\(eq. 8\\)") + "," +
+                                 SummaryValue(r.out, "procrustes error");
+    const std::string row = ErrorsRow(csv, c.condition + "," + std::to_string(c.run) + "," +
+                                               std::to_string(kSteps) + ",");
+    EXPECT_EQ(row, expected) << c.condition;
+  }
+}
+
+TEST_F(ReducedExperiment, SameSeedsGiveTheSameErrorsWhateverTheJobs) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  const CommandResult one = RunCommand(kCli + " experiment all --runs 2 --steps " +
+                                           std::to_string(kSteps) + " --jobs 1 --out " +
+                                           *dir_ / "one_job",
+                                       *dir_);
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(ReadFile(*dir_ / "one_job/errors.csv"), File("errors.csv"));
+}
+
+TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
+  TempDir dir;
+  struct Case { std::string arguments, message; };
+  for (const Case& c : {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped or all"},
+                        Case{"experiment --runs 0", "option --runs 0: must be >= 1"},
+                        Case{"experiment --jobs -2", "option --jobs -2: must be >= 1"},
+                        Case{"experiment quadruped --steps 100",
+                             "option --steps 100: must be >= 480 (window + 2 x max-lag)"}}) {
+    const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
+    EXPECT_EQ(r.exit_code, 2) << c.arguments;
+    EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;
+  }
+}
+
+}  // namespace
+}  // namespace bodyschema
