@@ -32,3 +32,8 @@ target_compile_definitions(cli_test PRIVATE BODYSCHEMA_MODELS="${PROJECT_SOURCE_
 bodyschema_test(report_test SOURCES report/experiment_test.cpp LIBS bodyschema_io)
 target_compile_definitions(report_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
 add_dependencies(report_test bodyschema)
+
+# install + find_package(bodyschema) from a separate project
+add_test(NAME find_package_consumer
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.sh ${PROJECT_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch)

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -73,6 +74,10 @@ RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
     }
     if (s == scenario.steps) break;
     if (s > 0) simulation.Step();
+    const Pose pose = simulation.base_pose();
+    result.min_uprightness = std::min(result.min_uprightness, simulation.base_uprightness());
+    result.max_extent = std::max(
+        {result.max_extent, std::abs(pose.position[0]), std::abs(pose.position[1])});
     // the values a recording file would hold, so that `estimate` on the
     // recording of this run gives the same errors
     const auto readings = simulation.readings();

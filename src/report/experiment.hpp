@@ -66,6 +66,8 @@ struct RunResult {
   std::vector<int> unmeasured_sensors;  // at the end of the run
   Matrix final_dissimilarity;           // n x n, TDOA samples, at the end of the run
   double shadowed_fraction = 0.0;       // Simulation::shadowed_fraction at the end
+  double min_uprightness = 1.0;         // lowest z component of the robot's z axis
+  double max_extent = 0.0;              // largest |x| or |y| of the robot (m)
 };
 
 // Runs every condition x run, `jobs` at a time; the results come back in

@@ -569,6 +569,20 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                   "light (n . l > 0), the share whose path to the light was blocked (mean over "
                   "runs). The rest of the change is the sensors turning with the robot.");
     doc.Table({"condition", "facing readings in shadow"}, shadow_rows);
+    std::vector<std::vector<std::string>> health_rows;
+    for (const Condition& c : conditions) {
+      double upright = 1.0, extent = 0.0;
+      for (const RunResult* r : RunsOf(results, c.name)) {
+        upright = std::min(upright, r->min_uprightness);
+        extent = std::max(extent, r->max_extent);
+      }
+      health_rows.push_back({c.label, Fixed(upright, 3), Fixed(extent, 3) + " m",
+                             c.robot == "khepera" ? "walls at 0.5 m" : "terrain edge at 1 m"});
+    }
+    doc.Paragraph("The robots over every run: the lowest uprightness (z component of the "
+                  "body's z axis; 1 is upright, 0 on its side) and the farthest |x| or |y| from "
+                  "the world's centre.");
+    doc.Table({"condition", "lowest uprightness", "farthest", "world"}, health_rows);
   }
 
   // ---- statements

@@ -1,0 +1,7 @@
+# A tiny consumer of the installed library: proves find_package(bodyschema).
+cmake_minimum_required(VERSION 3.22)
+project(bodyschema_consumer LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+find_package(bodyschema REQUIRED CONFIG)
+add_executable(consumer consumer.cpp)
+target_link_libraries(consumer PRIVATE bodyschema::io)

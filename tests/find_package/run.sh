@@ -1,0 +1,10 @@
+#!/usr/bin/env bash
+# Installs the build tree into a scratch prefix, then configures, builds and
+# runs the consumer against it. usage: run.sh BUILD_DIR SCRATCH_DIR
+set -euo pipefail
+build=$1; scratch=$2; here=$(cd "$(dirname "$0")" && pwd)
+rm -rf "$scratch" && mkdir -p "$scratch"
+cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
+cmake -S "$here" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
+cmake --build "$scratch/build" >/dev/null
+"$scratch/build/consumer"
