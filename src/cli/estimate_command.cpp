@@ -9,6 +9,7 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/io.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_file.hpp"
 #include "cli/progress.hpp"
 
 namespace bodyschema::cli {
@@ -44,13 +45,6 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
 }
 
 namespace {
-
-std::ostream* OpenOutput(const std::string& path, std::ofstream* file) {
-  if (path == "-") return &std::cout;
-  file->open(path, std::ios::binary);
-  if (!*file) throw InputError(path, 0, 0, "cannot write file");
-  return file;
-}
 
 std::string ErrorCell(const SchemaErrors& errors, double value) {
   return errors.valid ? FormatNumber(value, 6) : "";

@@ -6,19 +6,10 @@
 #include "bodyschema/io.hpp"
 #include "bodyschema/sim.hpp"
 #include "cli/commands.hpp"
+#include "cli/output_file.hpp"
 #include "cli/progress.hpp"
 
 namespace bodyschema::cli {
-namespace {
-
-std::ostream* OpenOutput(const std::string& path, std::ofstream* file) {
-  if (path == "-") return &std::cout;
-  file->open(path, std::ios::binary);
-  if (!*file) throw InputError(path, 0, 0, "cannot write file");
-  return file;
-}
-
-}  // namespace
 
 int RunSimulate(const SimulateArgs& args) {
   if (args.list) {

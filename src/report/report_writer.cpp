@@ -728,12 +728,20 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                   "comes from the follower's own turning.");
   }
 
+  // "0, 2000 and 10000": the steps of a run's position snapshots
+  auto snapshot_steps = [](const RunResult& run) {
+    std::string text;
+    for (size_t k = 0; k < run.snapshots.size(); ++k) {
+      text += (k == 0 ? "" : k + 1 == run.snapshots.size() ? " and " : ", ") +
+              std::to_string(run.snapshots[k].step);
+    }
+    return text;
+  };
   doc.Heading(2, "Figures");
   if (avoid_run) {
     doc.Figure("fig5.png",
                "Fig. 5: true (o) and estimated (x) sensor positions of run 1 under (c) obstacle "
-               "avoidance at 0, " + std::to_string(avoid_run->snapshots[1].step) + " and " +
-                   std::to_string(avoid_run->snapshots[2].step) +
+               "avoidance at " + snapshot_steps(*avoid_run) +
                    " steps, in the robot's frame (mm, x forward). The estimate is aligned to the "
                    "truth by the best similarity transform (translation, rotation, reflection, "
                    "scale; Procrustes); grey lines join each sensor's two positions. Before the "
@@ -750,8 +758,7 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
   if (quadruped_run) {
     doc.Figure("fig8.png",
                "Fig. 8: true (o) and estimated (x) positions of the head sensors of run 1 under "
-               "(d) walking at 0, " + std::to_string(quadruped_run->snapshots[1].step) + " and " +
-                   std::to_string(quadruped_run->snapshots[2].step) +
+               "(d) walking at " + snapshot_steps(*quadruped_run) +
                    " steps (rows), seen from the front, the side and the top (columns), in the "
                    "head's frame (mm); aligned as in Fig. 5. light7 is under the chin.");
   }

@@ -118,7 +118,6 @@ double Heading(const mjData* d, int body) {
 class WheelDrive {
  public:
   static constexpr double kWheelBase = 0.053, kWheelRadius = 0.0075;
-  WheelDrive() = default;
   WheelDrive(const mjModel* m, const std::string& body, const std::string& file,
              const std::string& behaviour)
       : left_(FindActuator(m, body + "_wheel_left", file, behaviour)),
@@ -131,6 +130,20 @@ class WheelDrive {
 
  private:
   int left_ = -1, right_ = -1;
+};
+
+// A Khepera-like robot to drive: its free joint and its wheels.
+struct KheperaBody {
+  KheperaBody(const mjModel* m, int body_id, const std::string& file, const std::string& behaviour)
+      : body(body_id),
+        joint(FindFreeJoint(m, body_id, file, behaviour)),
+        drive(m, mj_id2name(m, mjOBJ_BODY, body_id), file, behaviour) {}
+  void Place(const mjModel* m, mjData* d, double x, double y, double heading) const {
+    SetPlanarPose(m, d, joint, x, y, m->qpos0[joint.qpos + 2], heading);
+  }
+  int body;
+  FreeJoint joint;
+  WheelDrive drive;
 };
 
 // Random wandering inside a square arena: forward speed and turn rate redrawn
@@ -184,7 +197,7 @@ class RandomWander {
 class KheperaRotate final : public Behaviour {
  public:
   KheperaRotate(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
-      : body_(body) {
+      : robot_(m, body, file, config.type) {
     const Parameters p(config, file,
                        {{"turn_period", 11.52}, {"direction", 1.0}, {"start_radius_min", 0.25},
                         {"start_radius_max", 0.4}});
@@ -192,21 +205,16 @@ class KheperaRotate final : public Behaviour {
     radius_min_ = p.NonNegative("start_radius_min");
     radius_max_ = p.Positive("start_radius_max");
     if (radius_min_ > radius_max_) p.Fail("start_radius_min", "must be <= start_radius_max");
-    joint_ = FindFreeJoint(m, body, file, config.type);
-    drive_ = WheelDrive(m, mj_id2name(m, mjOBJ_BODY, body), file, config.type);
   }
   void Reset(BehaviourContext& c) override {
     const double r = c.random->Uniform(radius_min_, radius_max_);
     const double a = c.random->Uniform(0, 2 * kPi);
-    SetPlanarPose(c.model, c.data, joint_, r * std::cos(a), r * std::sin(a),
-                  c.model->qpos0[joint_.qpos + 2], c.random->Uniform(0, 2 * kPi));
+    robot_.Place(c.model, c.data, r * std::cos(a), r * std::sin(a), c.random->Uniform(0, 2 * kPi));
   }
-  void Control(BehaviourContext& c) override { drive_.Set(c.data, 0.0, turn_rate_); }
+  void Control(BehaviourContext& c) override { robot_.drive.Set(c.data, 0.0, turn_rate_); }
 
  private:
-  int body_;
-  FreeJoint joint_;
-  WheelDrive drive_;
+  KheperaBody robot_;
   double turn_rate_, radius_min_, radius_max_;
 };
 
@@ -214,23 +222,20 @@ class KheperaRotate final : public Behaviour {
 class KheperaRandom final : public Behaviour {
  public:
   KheperaRandom(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
-      : body_(body) {
+      : robot_(m, body, file, config.type) {
     const Parameters p(config, file, {BODYSCHEMA_WANDER_DEFAULTS});
     wander_ = RandomWander(p);
-    joint_ = FindFreeJoint(m, body, file, config.type);
-    drive_ = WheelDrive(m, mj_id2name(m, mjOBJ_BODY, body), file, config.type);
   }
   void Reset(BehaviourContext& c) override {
-    SetPlanarPose(c.model, c.data, joint_, c.random->Uniform(-0.3, 0.3),
-                  c.random->Uniform(-0.3, 0.3), c.model->qpos0[joint_.qpos + 2],
-                  c.random->Uniform(0, 2 * kPi));
+    // one draw per statement: argument evaluation order is unspecified
+    const double x = c.random->Uniform(-0.3, 0.3), y = c.random->Uniform(-0.3, 0.3);
+    const double heading = c.random->Uniform(0, 2 * kPi);
+    robot_.Place(c.model, c.data, x, y, heading);
   }
-  void Control(BehaviourContext& c) override { wander_.Control(c, body_, drive_); }
+  void Control(BehaviourContext& c) override { wander_.Control(c, robot_.body, robot_.drive); }
 
  private:
-  int body_;
-  FreeJoint joint_;
-  WheelDrive drive_;
+  KheperaBody robot_;
   RandomWander wander_;
 };
 
@@ -240,7 +245,7 @@ class KheperaRandom final : public Behaviour {
 class KheperaAvoid final : public Behaviour {
  public:
   KheperaAvoid(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
-      : body_(body) {
+      : robot_(m, body, file, config.type) {
     const Parameters p(config, file,
                        {{"speed", 0.06}, {"proximity_range", 0.06}, {"turn_gain", 4.0},
                         {"wander", 0.4}, {"arena_half", 0.5}});
@@ -249,8 +254,6 @@ class KheperaAvoid final : public Behaviour {
     turn_gain_ = p.NonNegative("turn_gain");
     wander_sigma_ = p.NonNegative("wander");
     arena_half_ = p.Positive("arena_half");
-    joint_ = FindFreeJoint(m, body, file, config.type);
-    drive_ = WheelDrive(m, mj_id2name(m, mjOBJ_BODY, body), file, config.type);
     for (int s = 0; s < m->nsite; ++s) {
       const char* name = mj_id2name(m, mjOBJ_SITE, s);
       if (name && std::string(name).rfind("light", 0) == 0 && m->site_bodyid[s] == body) {
@@ -265,13 +268,13 @@ class KheperaAvoid final : public Behaviour {
     // a free spot: away from every obstacle (checked with the proximity rays
     // after placing), tried in a deterministic random order
     for (int attempt = 0; attempt < 200; ++attempt) {
-      SetPlanarPose(c.model, c.data, joint_, c.random->Uniform(-0.4, 0.4),
-                    c.random->Uniform(-0.4, 0.4), c.model->qpos0[joint_.qpos + 2],
-                    c.random->Uniform(0, 2 * kPi));
+      const double x = c.random->Uniform(-0.4, 0.4), y = c.random->Uniform(-0.4, 0.4);
+      const double heading = c.random->Uniform(0, 2 * kPi);
+      robot_.Place(c.model, c.data, x, y, heading);
       mj_kinematics(c.model, c.data);
       if (Clear(c)) break;
     }
-    last_position_ = {c.data->qpos[joint_.qpos], c.data->qpos[joint_.qpos + 1]};
+    last_position_ = {c.data->qpos[robot_.joint.qpos], c.data->qpos[robot_.joint.qpos + 1]};
   }
   void Control(BehaviourContext& c) override {
     // slowly varying wander (Ornstein-Uhlenbeck, 2 s time constant)
@@ -288,7 +291,7 @@ class KheperaAvoid final : public Behaviour {
     double speed = speed_ * std::max(0.0, 1.0 - 1.5 * front);
     if (front > 0.7) speed = -0.3 * speed_;
     // unstick: if it has hardly moved for 4 s, spin for a while
-    const double x = c.data->qpos[joint_.qpos], y = c.data->qpos[joint_.qpos + 1];
+    const double x = c.data->qpos[robot_.joint.qpos], y = c.data->qpos[robot_.joint.qpos + 1];
     if (c.time >= next_stuck_check_) {
       if (std::hypot(x - last_position_[0], y - last_position_[1]) < 0.01) {
         spin_until_ = c.time + 1.5;
@@ -301,7 +304,7 @@ class KheperaAvoid final : public Behaviour {
       speed = 0.0;
       turn = 2.0 * spin_direction_;
     }
-    drive_.Set(c.data, speed, std::clamp(turn, -3.0, 3.0));
+    robot_.drive.Set(c.data, speed, std::clamp(turn, -3.0, 3.0));
   }
 
  private:
@@ -320,7 +323,7 @@ class KheperaAvoid final : public Behaviour {
     if (len < 1e-9) return 0.0;
     const mjtNum vec[3] = {nx / len * range_, ny / len * range_, 0.0};
     int geom = -1;
-    const mjtNum hit = mj_ray(c.model, c.data, p, vec, nullptr, 1, body_, &geom);
+    const mjtNum hit = mj_ray(c.model, c.data, p, vec, nullptr, 1, robot_.body, &geom);
     if (hit < 0 || hit > 1) return 0.0;
     return 1.0 - hit;
   }
@@ -332,9 +335,7 @@ class KheperaAvoid final : public Behaviour {
     return true;
   }
 
-  int body_;
-  FreeJoint joint_;
-  WheelDrive drive_;
+  KheperaBody robot_;
   std::vector<int> proximity_sites_;
   double speed_, range_, turn_gain_, wander_sigma_, arena_half_;
   double wander_ = 0.0, next_stuck_check_ = 4.0, spin_until_ = -1.0, spin_direction_ = 1.0;
@@ -348,7 +349,8 @@ class KheperaAvoid final : public Behaviour {
 class KheperaFollow final : public Behaviour {
  public:
   KheperaFollow(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
-      : body_(body) {
+      : robot_(m, body, file, config.type),
+        leader_(m, FindBody(m, "leader", file, config.type), file, config.type) {
     const Parameters p(config, file,
                        {BODYSCHEMA_WANDER_DEFAULTS, {"follow_distance", 0.12}, {"follow_gain", 1.5},
                         {"follow_turn_gain", 3.0}, {"follow_speed_max", 0.12}});
@@ -357,35 +359,27 @@ class KheperaFollow final : public Behaviour {
     gain_ = p.Positive("follow_gain");
     turn_gain_ = p.Positive("follow_turn_gain");
     speed_max_ = p.Positive("follow_speed_max");
-    joint_ = FindFreeJoint(m, body, file, config.type);
-    drive_ = WheelDrive(m, mj_id2name(m, mjOBJ_BODY, body), file, config.type);
-    leader_ = FindBody(m, "leader", file, config.type);
-    leader_joint_ = FindFreeJoint(m, leader_, file, config.type);
-    leader_drive_ = WheelDrive(m, "leader", file, config.type);
   }
   void Reset(BehaviourContext& c) override {
     const double x = c.random->Uniform(-0.25, 0.25), y = c.random->Uniform(-0.25, 0.25);
     const double heading = c.random->Uniform(0, 2 * kPi);
-    SetPlanarPose(c.model, c.data, leader_joint_, x, y, c.model->qpos0[leader_joint_.qpos + 2],
-                  heading);
-    SetPlanarPose(c.model, c.data, joint_, x - 0.15 * std::cos(heading),
-                  y - 0.15 * std::sin(heading), c.model->qpos0[joint_.qpos + 2], heading);
+    leader_.Place(c.model, c.data, x, y, heading);
+    robot_.Place(c.model, c.data, x - 0.15 * std::cos(heading), y - 0.15 * std::sin(heading),
+                 heading);
   }
   void Control(BehaviourContext& c) override {
-    wander_.Control(c, leader_, leader_drive_);
-    const mjtNum* me = c.data->xpos + 3 * body_;
-    const mjtNum* leader = c.data->xpos + 3 * leader_;
+    wander_.Control(c, leader_.body, leader_.drive);
+    const mjtNum* me = c.data->xpos + 3 * robot_.body;
+    const mjtNum* leader = c.data->xpos + 3 * leader_.body;
     const double dx = leader[0] - me[0], dy = leader[1] - me[1];
-    const double error = WrapAngle(std::atan2(dy, dx) - Heading(c.data, body_));
+    const double error = WrapAngle(std::atan2(dy, dx) - Heading(c.data, robot_.body));
     const double speed = std::clamp(gain_ * (std::hypot(dx, dy) - distance_), 0.0, speed_max_) *
                          std::max(0.0, std::cos(error));
-    drive_.Set(c.data, speed, std::clamp(turn_gain_ * error, -3.0, 3.0));
+    robot_.drive.Set(c.data, speed, std::clamp(turn_gain_ * error, -3.0, 3.0));
   }
 
  private:
-  int body_, leader_ = -1;
-  FreeJoint joint_, leader_joint_;
-  WheelDrive drive_, leader_drive_;
+  KheperaBody robot_, leader_;
   RandomWander wander_;
   double distance_, gain_, turn_gain_, speed_max_;
 };

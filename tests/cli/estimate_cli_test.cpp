@@ -14,6 +14,7 @@ namespace {
 using testing::CommandResult;
 using testing::ReadFile;
 using testing::RunCommand;
+using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
@@ -40,13 +41,6 @@ std::string TruthCsv(const Matrix& layout) {
   std::ostringstream out;
   WritePositionsCsv(out, names, layout);
   return out.str();
-}
-
-double SummaryNumber(const std::string& text, const std::string& label) {
-  const std::regex pattern(label + ": ([-0-9.e+]+)");
-  std::smatch match;
-  if (!std::regex_search(text, match, pattern)) return -1.0;
-  return std::stod(match[1]);
 }
 
 class EstimateCli : public ::testing::Test {

@@ -15,16 +15,11 @@ namespace {
 using testing::CommandResult;
 using testing::ReadFile;
 using testing::RunCommand;
+using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
 const std::string kCli = BODYSCHEMA_CLI;
-
-double SummaryNumber(const std::string& text, const std::string& label) {
-  std::smatch match;
-  if (!std::regex_search(text, match, std::regex(label + ": ([-0-9.e+]+)"))) return -1.0;
-  return std::stod(match[1]);
-}
 
 Matrix ReadPositions(const std::string& path) {
   std::istringstream in(ReadFile(path));

@@ -115,12 +115,6 @@ std::string ErrorsRow(const std::string& csv, const std::string& prefix) {
   return "missing";
 }
 
-std::string SummaryValue(const std::string& text, const std::string& label) {
-  std::smatch m;
-  if (!std::regex_search(text, m, std::regex(label + ": ([-0-9.e+]+)"))) return "missing";
-  return m[1];
-}
-
 TEST_F(ReducedExperiment, ErrorsMatchEstimateOnTheSameRecording) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const std::string csv = File("errors.csv");
@@ -134,8 +128,8 @@ TEST_F(ReducedExperiment, ErrorsMatchEstimateOnTheSameRecording) {
             " estimate " + rec + " --preset " + c.preset + " --truth " + truth,
         *dir_);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    const std::string expected = SummaryValue(r.out, "relative error e_r \\(eq. 8\\)") + "," +
-                                 SummaryValue(r.out, "procrustes error");
+    const std::string expected = testing::SummaryText(r.out, "relative error e_r \\(eq. 8\\)") + "," +
+                                 testing::SummaryText(r.out, "procrustes error");
     const std::string row = ErrorsRow(csv, c.condition + "," + std::to_string(c.run) + "," +
                                                std::to_string(kSteps) + ",");
     EXPECT_EQ(row, expected) << c.condition;

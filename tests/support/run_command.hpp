@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 
@@ -63,6 +64,18 @@ inline CommandResult RunCommand(const std::string& command, const TempDir& dir) 
   result.out = ReadFile(out);
   result.err = ReadFile(err);
   return result;
+}
+
+// The number after "label: " in a command's summary, as printed, or "".
+inline std::string SummaryText(const std::string& text, const std::string& label) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(label + ": ([-0-9.e+]+)"))) return "";
+  return match[1];
+}
+// The same as a number, -1 when it is missing.
+inline double SummaryNumber(const std::string& text, const std::string& label) {
+  const std::string value = SummaryText(text, label);
+  return value.empty() ? -1.0 : std::stod(value);
 }
 
 }  // namespace bodyschema::testing
