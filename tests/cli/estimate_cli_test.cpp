@@ -1,6 +1,7 @@
 // `bodyschema estimate` end to end: the real binary, its output and exit codes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <regex>
 #include <sstream>
 
@@ -120,6 +121,23 @@ TEST_F(EstimateCli, ExplicitOptionsOverrideThePreset) {
       << r.out;
 }
 
+TEST_F(EstimateCli, ReferenceBackendAgreesWithTheDirectOne) {
+  // a shorter recording: the reference backend is ~9x slower
+  const Matrix layout = testing::RandomLayout(6, 2, 5);
+  WriteFile(dir_ / "short.csv", RecordingCsv(layout, testing::SweepRecording(layout, 2000, 3)));
+  ASSERT_EQ(Run("estimate " + dir_ / "short.csv" + " -o " + dir_ / "direct.csv").exit_code, 0);
+  const CommandResult r =
+      Run("estimate " + dir_ / "short.csv" + " --backend reference -o " + dir_ / "reference.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::istringstream a(ReadFile(dir_ / "direct.csv")), b(ReadFile(dir_ / "reference.csv"));
+  const Matrix direct = ReadPositionsCsv(a, "direct.csv").positions;
+  const Matrix reference = ReadPositionsCsv(b, "reference.csv").positions;
+  ASSERT_EQ(direct.data.size(), reference.data.size());
+  for (size_t k = 0; k < direct.data.size(); ++k) {
+    EXPECT_NEAR(direct.data[k], reference.data[k], 1e-6 * (1 + std::abs(reference.data[k])));
+  }
+}
+
 TEST_F(EstimateCli, DeadChannelWarnsAndStaysFinite) {
   std::vector<double> rows = testing::SweepRecording(layout_, 3000, 2);
   for (size_t t = 0; t < rows.size() / 10; ++t) rows[t * 10 + 3] = 0.0;
@@ -222,6 +240,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --preset aibo: must be khepera or quadruped"},
         BadInput{"HistoryEvery", "", "estimate $D/rec.csv --history-every 0", 2,
                  "option --history-every 0: must be >= 1"},
+        BadInput{"Backend", "", "estimate $D/rec.csv --backend fft", 2,
+                 "option --backend fft: must be direct or reference"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
                  "Could not convert: --window = ten"},
         BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",
