@@ -35,7 +35,6 @@ std::optional<OptionError> ValidateOptions(const EstimatorOptions& options,
   auto fail = [](const char* field, const std::string& message) {
     return std::optional<OptionError>(OptionError{field, message});
   };
-  std::ostringstream value;
   if (options.window < 2) {
     return fail("window", "window " + std::to_string(options.window) + " must be >= 2");
   }
@@ -47,6 +46,7 @@ std::optional<OptionError> ValidateOptions(const EstimatorOptions& options,
   }
   // written so that NaN fails too
   if (!(options.rate > 0.0 && options.rate <= 1.0)) {
+    std::ostringstream value;
     value << options.rate;
     return fail("rate", "rate " + value.str() + " must satisfy 0 < rate <= 1");
   }
@@ -58,10 +58,12 @@ std::optional<OptionError> ValidateOptions(const EstimatorOptions& options,
                                    std::to_string(options.dim) + " (need at least " +
                                    std::to_string(options.dim + 1) + ")");
   }
-  // a buffer length that overflows int is surely a mistake
+  // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
+  constexpr int64_t kMaxBuffer = int64_t{1} << 26;
   if (static_cast<int64_t>(options.window) + 2 * static_cast<int64_t>(options.max_lag) >
-      (int64_t{1} << 26)) {
-    return fail("max_lag", "window + 2 * max_lag must be at most 67108864 samples");
+      kMaxBuffer) {
+    return fail(options.window > kMaxBuffer / 2 ? "window" : "max_lag",
+                "window + 2 * max_lag must be at most 67108864 samples");
   }
   return std::nullopt;
 }

@@ -46,6 +46,8 @@ TEST(EstimatorOptions, EachConstraintIsNamed) {
       {[](EstimatorOptions& o) { o.dim = 4; }, 8, "dim", "dim 4 must be 1, 2 or 3"},
       {[](EstimatorOptions& o) { o.dim = 0; }, 8, "dim", "dim 0"},
       {[](EstimatorOptions& o) { o.dim = 3; }, 3, "num_sensors", "need at least 4"},
+      {[](EstimatorOptions& o) { o.max_lag = 40000000; }, 8, "max_lag", "at most 67108864"},
+      {[](EstimatorOptions& o) { o.window = 70000000; }, 8, "window", "at most 67108864"},
   };
   for (const Case& c : cases) {
     EstimatorOptions options;
