@@ -79,13 +79,11 @@ int RunEstimate(const EstimateArgs& args) {
     const SensorPositions table = ReadPositionsCsv(args.truth);
     truth = ProjectToDimension(MatchPositions(table, recording.sensor_names, args.truth),
                                options.dim);
-    double spread = 0.0;
-    for (int c = 0; c < truth.cols; ++c) {
-      double mean = 0.0;
-      for (int r = 0; r < n; ++r) mean += truth(r, c) / n;
-      for (int r = 0; r < n; ++r) spread += std::abs(truth(r, c) - mean);
+    bool spread = false;  // some sensor away from the first
+    for (int r = 1; r < n && !spread; ++r) {
+      for (int c = 0; c < truth.cols; ++c) spread = spread || truth(r, c) != truth(0, c);
     }
-    if (!(spread > 0.0)) throw InputError(args.truth, 0, 0, "all sensors at the same position");
+    if (!spread) throw InputError(args.truth, 0, 0, "all sensors at the same position");
   }
 
   // summary goes to stderr when the positions take stdout

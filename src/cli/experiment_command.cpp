@@ -1,6 +1,7 @@
 // `bodyschema experiment`: the paper's Figures 5-8 as a report.
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <thread>
 
@@ -37,6 +38,11 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   options.first_seed = args.seed;
   options.steps = args.steps;
   options.jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  // the report folder first, so that a bad --out fails before minutes of runs
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(args.out) / "data", ec);
+  if (ec) throw InputError(args.out, 0, 0, "cannot create the report folder: " + ec.message());
 
   const auto start = std::chrono::steady_clock::now();
   const int total = static_cast<int>(options.conditions.size()) * options.runs;

@@ -44,7 +44,7 @@ MeanSd Summarise(const std::vector<double>& values) {
 struct Curve {
   std::vector<int64_t> steps;
   std::vector<MeanSd> relative, procrustes;
-  // the checkpoint closest to `step` (at most half a checkpoint away), or -1
+  // the index of the checkpoint at exactly `step`, or -1
   int IndexAt(int64_t step) const {
     for (size_t k = 0; k < steps.size(); ++k) {
       if (steps[k] == step) return static_cast<int>(k);

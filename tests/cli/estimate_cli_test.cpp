@@ -251,7 +251,12 @@ INSTANTIATE_TEST_SUITE_P(
                  "sensor,x,y\ns1,0,0\ns2,1,0\ns3,0,1\ns4,1,1\ns5,2,2\ns6,3,3\ns7,4,4\n"
                  "s8,5,5\ns9,6,6\ns10,7,7\nelbow,9,9\n",
                  "estimate $D/rec.csv --truth $D/bad.csv", 1,
-                 "$D/bad.csv:12:1: sensor 'elbow' is not in the recording"}),
+                 "$D/bad.csv:12:1: sensor 'elbow' is not in the recording"},
+        BadInput{"TruthAllAtOnePoint",
+                 "sensor,x,y\ns1,1,2\ns2,1,2\ns3,1,2\ns4,1,2\ns5,1,2\ns6,1,2\ns7,1,2\n"
+                 "s8,1,2\ns9,1,2\ns10,1,2\n",
+                 "estimate $D/rec.csv --truth $D/bad.csv", 1,
+                 "$D/bad.csv: all sensors at the same position"}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace

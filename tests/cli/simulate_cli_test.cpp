@@ -150,6 +150,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadSimulate{"UnknownScenario", "khepera-dance -o $D/r.csv",
                     "khepera-dance: no such scenario file or built-in scenario", 1},
         BadSimulate{"NoOutput", "khepera-rotate", "simulate needs -o RECORDING.csv", 2},
+        BadSimulate{"NoScenario", "-o $D/r.csv", "simulate needs a SCENARIO (or --list)", 2},
         BadSimulate{"Steps", "khepera-rotate --steps 0 -o $D/r.csv",
                     "option --steps 0: must be >= 1", 2},
         BadSimulate{"Noise", "khepera-rotate --noise -1 -o $D/r.csv",

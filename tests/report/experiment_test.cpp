@@ -160,5 +160,18 @@ TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
   }
 }
 
+TEST(ExperimentCli, UnusableReportFolderFailsBeforeAnyRun) {
+  TempDir dir;
+  testing::WriteFile(dir / "a_file", "x");
+  const CommandResult r =
+      RunCommand(kCli + " experiment --out " + dir / "a_file/report", dir);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err.rfind("bodyschema: error: " + dir / "a_file/report" +
+                            ": cannot create the report folder: ", 0),
+            0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+}
+
 }  // namespace
 }  // namespace bodyschema
