@@ -2,10 +2,12 @@
   <!-- A Khepera-like robot: a 55 mm cylinder on two driven wheels 53 mm apart and two
        frictionless casters. Frame: x forward (heading), y left, z up; origin at the
        centre of the chassis cylinder.
-       Light sensors light0..light7 sit on the rim at 68, 43, 13, -13, -43, -68, -158, 158
-       degrees from the heading (positive to the left) and point at 90, 45, 10, -10, -45,
-       -90, 180, 180 degrees (the KiKS parametrisation of the real robot); a sensor's
-       outward normal is its site's z axis. -->
+       Light sensors light0..light7 sit on the rim at the Khepera's angles, 68, 43, 13,
+       -13, -43, -68, -158, 158 degrees from the heading (positive to the left), six in
+       front and two at the back, and each faces straight out of the rim: its outward
+       normal (the site's z axis) is the cylinder's. The real robot's sensors point at
+       90, 45, 10, -10, -45, -90, 180, 180 degrees instead (KiKS); that variant is
+       models/examples/khepera_kiks.xml, and the README says why it is not the default. -->
   <compiler autolimits="true" angle="radian"/>
   <default>
     <default class="khepera">
@@ -24,14 +26,14 @@
             condim="1" priority="1" friction="0 0 0"/>
       <geom name="khepera_caster_back" type="sphere" pos="-0.02 0 -0.015" size="0.003" mass="0.001"
             condim="1" priority="1" friction="0 0 0"/>
-      <site name="light0" pos="0.01030 0.02550 0.006" zaxis="0.00000 1.00000 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light1" pos="0.02011 0.01875 0.006" zaxis="0.70711 0.70711 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light2" pos="0.02680 0.00619 0.006" zaxis="0.98481 0.17365 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light3" pos="0.02680 -0.00619 0.006" zaxis="0.98481 -0.17365 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light4" pos="0.02011 -0.01875 0.006" zaxis="0.70711 -0.70711 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light5" pos="0.01030 -0.02550 0.006" zaxis="0.00000 -1.00000 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light6" pos="-0.02550 -0.01030 0.006" zaxis="-1.00000 0.00000 0" size="0.002" rgba="1 0.8 0 1"/>
-      <site name="light7" pos="-0.02550 0.01030 0.006" zaxis="-1.00000 0.00000 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light0" pos="0.01030 0.02550 0.006" zaxis="0.37452 0.92722 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light1" pos="0.02011 0.01875 0.006" zaxis="0.73141 0.68194 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light2" pos="0.02680 0.00619 0.006" zaxis="0.97435 0.22505 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light3" pos="0.02680 -0.00619 0.006" zaxis="0.97435 -0.22505 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light4" pos="0.02011 -0.01875 0.006" zaxis="0.73141 -0.68194 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light5" pos="0.01030 -0.02550 0.006" zaxis="0.37452 -0.92722 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light6" pos="-0.02550 -0.01030 0.006" zaxis="-0.92722 -0.37452 0" size="0.002" rgba="1 0.8 0 1"/>
+      <site name="light7" pos="-0.02550 0.01030 0.006" zaxis="-0.92722 0.37452 0" size="0.002" rgba="1 0.8 0 1"/>
       <site name="khepera_centre" pos="0 0 0" size="0.001"/>
       <body name="khepera_wheel_left" pos="0 0.0265 -0.0105">
         <joint name="khepera_wheel_left" type="hinge" axis="0 1 0" damping="0.0001"/>

@@ -1,10 +1,13 @@
 <mujoco model="quadruped">
   <!-- An Aibo-like quadruped (ERS-7 proportions: about 32 cm long with the head, 18 cm
        wide, 28 cm tall to the top of the head, 1.6 kg). Torso, four legs with a hip roll,
-       a hip pitch and a knee joint each, a neck tilt, a head pan and a head tilt joint.
-       Frame: x forward, y left, z up. Eight light sensors on the head in a left-right
-       symmetric layout (Fig. 4), light7 under the chin; a sensor's outward normal is
-       its site's z axis. Actuators are joint-position servos (rad). -->
+       a hip pitch and a knee joint each, a neck tilt (> 0 = nose down), a head pan and a
+       head tilt joint (> 0 = nose down). Frame: x forward, y left, z up. The head is
+       round (a 45 mm sphere with a muzzle and ears), so that its sensors face many
+       directions. Eight light sensors on it in a left-right symmetric layout (Fig. 4),
+       each pointing straight out of the sphere: light0/1 top, left and right; light2/3
+       brow; light4/5 cheeks; light6 back of the head; light7 under the chin. A sensor's
+       outward normal is its site's z axis. Actuators are joint-position servos (rad). -->
   <compiler autolimits="true" angle="radian"/>
   <option integrator="implicit"/>
   <default>
@@ -74,23 +77,23 @@
       </body>
 
       <body name="neck" pos="0.09 0 0.03">
-        <joint name="neck_tilt" type="hinge" axis="0 1 0" range="-0.8 0.5"/>
+        <joint name="neck_tilt" type="hinge" axis="0 1 0" range="-0.4 1.5"/>
         <geom type="capsule" size="0.014" fromto="0 0 0 0.02 0 0.06" mass="0.05"/>
         <body name="head" pos="0.02 0 0.075">
-          <joint name="head_pan" type="hinge" axis="0 0 1" range="-1.2 1.2"/>
-          <joint name="head_tilt" type="hinge" axis="0 1 0" range="-0.6 0.6"/>
-          <geom name="head" type="box" pos="0.03 0 0" size="0.045 0.04 0.035" mass="0.12"/>
-          <geom name="muzzle" type="box" pos="0.085 0 -0.015" size="0.02 0.022 0.015" mass="0.02"/>
-          <geom name="ear_left" type="box" pos="0.0 0.045 0.02" size="0.015 0.006 0.02" mass="0.005"/>
-          <geom name="ear_right" type="box" pos="0.0 -0.045 0.02" size="0.015 0.006 0.02" mass="0.005"/>
-          <site name="light0" pos="0.04 0.022 0.0352" zaxis="0 0.3 1" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light1" pos="0.04 -0.022 0.0352" zaxis="0 -0.3 1" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light2" pos="0.0752 0.025 0.015" zaxis="1 0.3 0.3" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light3" pos="0.0752 -0.025 0.015" zaxis="1 -0.3 0.3" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light4" pos="0.035 0.0402 -0.005" zaxis="0 1 0.2" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light5" pos="0.035 -0.0402 -0.005" zaxis="0 -1 0.2" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light6" pos="-0.0152 0 0.02" zaxis="-1 0 0.8" size="0.004" rgba="1 0.8 0 1"/>
-          <site name="light7" pos="0.06 0 -0.0352" zaxis="1 0 -0.6" size="0.004" rgba="1 0.8 0 1"/>
+          <joint name="head_pan" type="hinge" axis="0 0 1" range="-1.6 1.6"/>
+          <joint name="head_tilt" type="hinge" axis="0 1 0" range="-1.6 0.9"/>
+          <geom name="head" type="sphere" pos="0.03 0 0.005" size="0.045" mass="0.12"/>
+          <geom name="muzzle" type="box" pos="0.085 0 -0.018" size="0.02 0.022 0.014" mass="0.02"/>
+          <geom name="ear_left" type="box" pos="-0.005 0.042 0.03" size="0.012 0.004 0.016" mass="0.005"/>
+          <geom name="ear_right" type="box" pos="-0.005 -0.042 0.03" size="0.012 0.004 0.016" mass="0.005"/>
+          <site name="light0" pos="0.0483 0.0183 0.0419" zaxis="0.4056 0.4056 0.8192" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light1" pos="0.0483 -0.0183 0.0419" zaxis="0.4056 -0.4056 0.8192" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light2" pos="0.0702 0.0187 0.0128" zaxis="0.8925 0.4162 0.1736" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light3" pos="0.0702 -0.0187 0.0128" zaxis="0.8925 -0.4162 0.1736" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light4" pos="0.0262 0.0433 0.0166" zaxis="-0.0842 0.9623 0.2588" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light5" pos="0.0262 -0.0433 0.0166" zaxis="-0.0842 -0.9623 0.2588" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light6" pos="-0.0018 0.0000 0.0368" zaxis="-0.7071 0.0000 0.7071" size="0.004" rgba="1 0.8 0 1"/>
+          <site name="light7" pos="0.0490 0.0000 -0.0358" zaxis="0.4226 0.0000 -0.9063" size="0.004" rgba="1 0.8 0 1"/>
         </body>
       </body>
     </body>

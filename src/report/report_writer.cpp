@@ -637,16 +637,15 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                Fixed(q.relative.back().mean) + " at " + std::to_string(q.steps.back()) + ".",
            about && high_first
                ? "**Agrees**."
-               : std::string("**Does not agree**: ") +
-                     (high_first ? "the error does fall after 5,000 steps, but it" : "it") +
-                     " stays well above 0.2. The head's readings change slowly and "
-                     "smoothly with its rotations (gait, pan, tilt, turning; the light is 2 m "
-                     "overhead), so within an 80-sample window the change is small against the "
-                     "10% noise and most pairs' correlation peaks fall almost anywhere in the "
-                     "lag range (their average |TDOA| is near T/2, see the next row). Even "
-                     "without noise it stays high: a rigid head turning under a distant light "
-                     "changes its sensors' readings in shape rather than by a delay. The two top "
-                     "sensors are always lit and the chin sensor never."});
+               : high_first
+                     ? "**Partly agrees**: the error is high early and falls after 5,000 steps, "
+                       "but it gets near 0.2 later than 10,000. The head scans in sweeps of "
+                       "one joint at a time; a sweep gives true delays only to the sensors the "
+                       "light passes over, so the averaged TDOAs need many sweeps, and with "
+                       "lambda = 0.001 per update the average has a time constant of 1,000 "
+                       "updates (10,000 steps)."
+                     : "**Does not agree**: the error does not fall after 5,000 steps as the "
+                       "paper's does (see Fig. 7)."});
     } else {
       statements.push_back({"The quadruped's e_r stays high until about 5,000 steps and "
                             "reaches about 0.2 by 10,000 (Fig. 7).",
@@ -701,16 +700,14 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                " ± " + Fixed(ratio.sd, 2) +
                " times as far from the centroid as it truly is (aligned estimate)." + lags,
            ratio.mean > 1.2
-               ? "**Agrees**: it faces the ground, is never lit, and reads noise only; the lag "
-                 "that maximises a correlation with noise is anywhere in [-T, T], so its average "
-                 "|TDOA| to every other sensor is large (about T/2) and MDS pushes it out."
-               : "**Does not agree**: the chin sensor faces the ground, is never lit and reads "
-                 "noise only, so its lags are random, about T/2 on average, as the paper's "
-                 "explanation predicts. But here the other head sensors' lags are nearly as "
-                 "random: their readings change slowly and smoothly with the head's rotations, "
-                 "so within an 80-sample window the change is small against 10% noise and the "
-                 "correlation peaks fall almost anywhere in the lag range. With every pair "
-                 "near T/2, the chin is not singled out."});
+               ? "**Agrees**: it faces the ground and its readings hardly change; the lag that "
+                 "maximises a correlation with noise is anywhere in [-T, T], so its average "
+                 "|TDOA| to every other sensor is large and MDS pushes it out."
+               : "**Does not agree**: here the head scan tilts the head far enough nose up "
+                 "(quadruped-walk's neck_tilt_min and head_tilt_min) to bring the chin "
+                 "sensor into the light now and then, so its readings change like the others' "
+                 "and its lags are about as consistent (compare the two averages). The "
+                 "paper's Aibo, by its account, gave that sensor little change."});
     }
   }
   if (statements.empty()) {

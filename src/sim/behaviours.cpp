@@ -1,6 +1,7 @@
 // The built-in behaviours: the paper's four Khepera conditions, the quadruped
 // walk, and two generic ones for a user's own robot.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -199,7 +200,7 @@ class KheperaRotate final : public Behaviour {
   KheperaRotate(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
       : robot_(m, body, file, config.type) {
     const Parameters p(config, file,
-                       {{"turn_period", 11.52}, {"direction", 1.0}, {"start_radius_min", 0.25},
+                       {{"turn_period", 13.44}, {"direction", 1.0}, {"start_radius_min", 0.25},
                         {"start_radius_max", 0.4}});
     turn_rate_ = 2 * kPi / p.Positive("turn_period") * (p["direction"] < 0 ? -1.0 : 1.0);
     radius_min_ = p.NonNegative("start_radius_min");
@@ -386,7 +387,7 @@ class KheperaFollow final : public Behaviour {
 
 // (d) a trot (see Posture). It turns
 // towards the centre when it gets near the terrain's edge, and to a random
-// new heading now and then. The head nods with the gait and scans slowly.
+// new heading now and then. Meanwhile the head looks around (see ScanHead).
 class QuadrupedWalk final : public Behaviour {
  public:
   QuadrupedWalk(const BehaviourConfig& config, const mjModel* m, int body, const std::string& file)
@@ -395,9 +396,9 @@ class QuadrupedWalk final : public Behaviour {
                        {{"frequency", 0.8}, {"hip_amplitude", 0.25}, {"knee_bend", 0.7},
                         {"knee_lift", 0.5}, {"hip_splay", 0.06}, {"turn_roll", 0.3}, {"turn_slowdown", 0.7}, {"turn_gain", 0.8},
                         {"turn_max", 0.25}, {"edge_radius", 0.4}, {"wander_interval", 15.0},
-                        {"neck_tilt", -0.1}, {"neck_nod", 0.1}, {"head_pan", 0.5},
-                        {"head_pan_period", 7.3}, {"head_tilt", 0.25},
-                        {"head_tilt_period", 4.1}, {"ramp", 1.0}});
+                        {"neck_nod", 0.0}, {"neck_tilt_min", -0.3}, {"neck_tilt_max", 1.4},
+                        {"head_pan_max", 1.5}, {"head_tilt_min", -1.5}, {"head_tilt_max", 0.8},
+                        {"head_scan_speed", 1.8}, {"ramp", 1.0}});
     frequency_ = p.Positive("frequency");
     hip_amplitude_ = p.NonNegative("hip_amplitude");
     knee_bend_ = p.NonNegative("knee_bend");
@@ -410,12 +411,12 @@ class QuadrupedWalk final : public Behaviour {
     turn_max_ = p.NonNegative("turn_max");
     edge_radius_ = p.Positive("edge_radius");
     wander_interval_ = p.Positive("wander_interval");
-    neck_tilt_ = p["neck_tilt"];
     neck_nod_ = p["neck_nod"];
-    head_pan_ = p["head_pan"];
-    head_pan_period_ = p.Positive("head_pan_period");
-    head_tilt_ = p["head_tilt"];
-    head_tilt_period_ = p.Positive("head_tilt_period");
+    head_low_ = {p["neck_tilt_min"], -p.NonNegative("head_pan_max"), p["head_tilt_min"]};
+    head_high_ = {p["neck_tilt_max"], p["head_pan_max"], p["head_tilt_max"]};
+    if (head_low_[0] > head_high_[0]) p.Fail("neck_tilt_max", "must be >= neck_tilt_min");
+    if (head_low_[2] > head_high_[2]) p.Fail("head_tilt_max", "must be >= head_tilt_min");
+    head_scan_speed_ = p.Positive("head_scan_speed");
     ramp_ = p.Positive("ramp");
     joint_ = FindFreeJoint(m, body, file, config.type);
     for (int leg = 0; leg < 4; ++leg) {
@@ -444,6 +445,8 @@ class QuadrupedWalk final : public Behaviour {
       }
     }
     next_wander_ = wander_interval_;
+    for (int k = 0; k < 3; ++k) head_[k] = (head_low_[k] + head_high_[k]) / 2;
+    DrawHeadTarget(c);
   }
 
   void Control(BehaviourContext& c) override {
@@ -458,11 +461,37 @@ class QuadrupedWalk final : public Behaviour {
     const double turn =
         std::clamp(turn_gain_ * WrapAngle(target_heading_ - heading), -turn_max_, turn_max_);
     const double ramp = std::min(1.0, c.time / ramp_);
+    if (ramp >= 1.0) ScanHead(c);
     Posture(c, 2 * kPi * frequency_ * c.time, ramp, turn);
   }
 
  private:
   static constexpr const char* kLegs[4] = {"fl", "fr", "rl", "rr"};
+
+  // The next sweep: one head joint, chosen at random, goes to the far end of
+  // its range; the others hold.
+  void DrawHeadTarget(BehaviourContext& c) {
+    head_joint_ = std::min(2, static_cast<int>(c.random->Uniform(0.0, 3.0)));
+    const int k = head_joint_;
+    head_target_ = head_[k] - head_low_[k] > head_high_[k] - head_[k] ? head_low_[k] : head_high_[k];
+  }
+
+  // The head looks around in sweeps of one joint at a time at a constant
+  // head_scan_speed. One joint turning at a constant rate turns the head about
+  // a fixed axis (in the head's frame), so every sensor sees the same change
+  // delayed by its angle about that axis: a TDOA, as rotation in place gives
+  // the Khepera. Several joints at once, or a sinusoid repeating within T,
+  // would blur the lags.
+  void ScanHead(BehaviourContext& c) {
+    const int k = head_joint_;
+    const double move = head_scan_speed_ * c.step;
+    if (std::abs(head_target_ - head_[k]) <= move) {
+      head_[k] = head_target_;
+      DrawHeadTarget(c);
+      return;
+    }
+    head_[k] += head_target_ > head_[k] ? move : -move;
+  }
 
   // A trot: diagonal legs (front left with rear right, front right with rear
   // left) in phase, half a cycle apart. Hip pitch > 0 swings a leg backwards
@@ -490,9 +519,9 @@ class QuadrupedWalk final : public Behaviour {
       c.data->ctrl[roll_[leg]] = (left ? hip_splay_ : -hip_splay_) -
                                  (front ? 1.0 : -1.0) * ramp * turn_roll_ * turn * stride;
     }
-    c.data->ctrl[neck_] = neck_tilt_ + ramp * neck_nod_ * std::sin(2 * phase);
-    c.data->ctrl[pan_] = ramp * head_pan_ * std::sin(2 * kPi * c.time / head_pan_period_);
-    c.data->ctrl[tilt_] = ramp * head_tilt_ * std::sin(2 * kPi * c.time / head_tilt_period_);
+    c.data->ctrl[neck_] = head_[0] + ramp * neck_nod_ * std::sin(2 * phase);
+    c.data->ctrl[pan_] = head_[1];
+    c.data->ctrl[tilt_] = head_[2];
   }
 
   int body_;
@@ -501,9 +530,13 @@ class QuadrupedWalk final : public Behaviour {
   double frequency_, hip_amplitude_, knee_bend_, knee_lift_, hip_splay_, turn_roll_,
       turn_slowdown_, turn_gain_,
       turn_max_,
-      edge_radius_, wander_interval_, neck_tilt_, neck_nod_, head_pan_, head_pan_period_,
-      head_tilt_, head_tilt_period_, ramp_;
+      edge_radius_, wander_interval_, neck_nod_, head_scan_speed_, ramp_;
   double target_heading_ = 0.0, next_wander_ = 0.0;
+  // head joints (neck tilt, pan, head tilt), rad: their scan ranges and the
+  // commanded positions
+  std::array<double, 3> head_low_{}, head_high_{}, head_{};
+  int head_joint_ = 1;        // the joint sweeping now
+  double head_target_ = 0.0;  // where it stops, rad
 };
 
 // Scripted motion of a free body: the pose is interpolated between keyframes

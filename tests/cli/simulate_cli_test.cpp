@@ -55,24 +55,41 @@ TEST(SimulateCli, WritesRecordingTruthAndTrajectory) {
   EXPECT_EQ(std::count(poses.begin(), poses.end(), '\n'), 51);
 }
 
-// Rotating in place, a sensor's reading depends on where it points, so the
-// TDOAs give the layout of the pointing directions (method.md: 90, 45, 10,
-// -10, -45, -90, 180, 180 degrees), not of the rim positions: the two rear
-// sensors both look straight back. MDS of those directions is 0.25 from the
-// rim layout in Procrustes error whatever the estimator does, so the rim
-// truth is checked against that bound and the directions against 0.1.
 TEST(SimulateCli, RotationPipedIntoEstimateRecoversTheKheperaLayout) {
   TempDir dir;
   const CommandResult r = RunCommand(
       kCli + " simulate khepera-rotate -o - --truth " + dir / "truth.csv" + " | " + kCli +
-          " estimate - --truth " + dir / "truth.csv" + " -o " + dir / "est.csv",
+          " estimate - --truth " + dir / "truth.csv",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double procrustes = SummaryNumber(r.out, "procrustes error");
   const double relative = SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)");
   std::cout << "khepera-rotate piped: e_r " << relative << ", procrustes " << procrustes << "\n";
   EXPECT_GE(procrustes, 0.0);
-  EXPECT_LT(procrustes, 0.3);
+  EXPECT_LT(procrustes, 0.1);
+}
+
+// The user's own robot: an MJCF file with light* sites and a scenario next
+// to it, using the built-in arena. This one is the Khepera with the KiKS
+// sensor directions (models/examples). Rotating in place, a reading depends on
+// where a sensor points, so the TDOAs give the layout of those directions
+// (90, 45, 10, -10, -45, -90, 180, 180 degrees), not of the rim positions: the
+// two rear sensors look the same way. MDS of the direction arcs is 0.25 from
+// the rim layout (Procrustes) whatever the estimator does.
+TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {
+  TempDir dir;
+  WriteFile(dir / "my_robot.xml", ReadFile(std::string(BODYSCHEMA_MODELS) +
+                                           "/examples/khepera_kiks.xml"));
+  WriteFile(dir / "mine.json",
+            "{\"models\": [\"arena.xml\", \"my_robot.xml\"], \"light\": [0, 0, 0.5],"
+            " \"steps\": 10000, \"behaviour\": {\"type\": \"khepera-rotate\"}}");
+  const CommandResult r = RunCommand(
+      kCli + " simulate " + dir / "mine.json" + " -o " + dir / "r.csv" + " --truth " +
+          dir / "t.csv" + " && " + kCli + " estimate " + dir / "r.csv" + " --truth " +
+          dir / "t.csv" + " -o " + dir / "est.csv",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double to_rim = SummaryNumber(r.out, "procrustes error");
   Matrix directions(8, 2);
   const double degrees[8] = {90, 45, 10, -10, -45, -90, 180, 180};
   for (int i = 0; i < 8; ++i) {
@@ -80,30 +97,51 @@ TEST(SimulateCli, RotationPipedIntoEstimateRecoversTheKheperaLayout) {
     directions(i, 1) = std::sin(degrees[i] * M_PI / 180);
   }
   const double to_directions = ProcrustesError(directions, ReadPositions(dir / "est.csv"));
-  std::cout << "khepera-rotate vs pointing directions: procrustes " << to_directions << "\n";
+  std::cout << "KiKS khepera rotating: procrustes " << to_rim << " to the rim, "
+            << to_directions << " to the pointing directions\n";
   EXPECT_LT(to_directions, 0.1);
+  EXPECT_GT(to_rim, 0.15);
+  EXPECT_LT(to_rim, 0.35);
 }
 
-// The user's own robot: an MJCF file with light* sites and a scenario next
-// to it, using the built-in arena. This one is the Khepera with radially
-// pointing sensors (models/examples), whose rim layout rotation recovers.
-TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {
+// Done-when of the simulator: estimate on each built-in scenario's recording
+// (default length, seed 1) gives a sensible layout. The bounds sit above
+// what seeds 1-8 give (README), below what a scrambled layout gets (about 1).
+struct SensibleLayout {
+  std::string scenario, preset;
+  double max_procrustes;
+};
+void PrintTo(const SensibleLayout& c, std::ostream* os) { *os << c.scenario; }
+
+class SimulateEstimateLayout : public ::testing::TestWithParam<SensibleLayout> {};
+
+TEST_P(SimulateEstimateLayout, EstimateOnTheRecordingGivesASensibleLayout) {
   TempDir dir;
-  WriteFile(dir / "my_robot.xml", ReadFile(std::string(BODYSCHEMA_MODELS) +
-                                           "/examples/khepera_radial.xml"));
-  WriteFile(dir / "mine.json",
-            "{\"models\": [\"arena.xml\", \"my_robot.xml\"], \"light\": [0, 0, 0.5],"
-            " \"steps\": 10000, \"behaviour\": {\"type\": \"khepera-rotate\"}}");
+  const SensibleLayout& c = GetParam();
   const CommandResult r = RunCommand(
-      kCli + " simulate " + dir / "mine.json" + " -o " + dir / "r.csv" + " --truth " +
-          dir / "t.csv" + " && " + kCli + " estimate " + dir / "r.csv" + " --truth " + dir / "t.csv",
+      kCli + " simulate " + c.scenario + " -o " + dir / "r.csv" + " --truth " + dir / "t.csv" +
+          " && " + kCli + " estimate " + dir / "r.csv" + " --preset " + c.preset + " --truth " +
+          dir / "t.csv",
       dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double procrustes = SummaryNumber(r.out, "procrustes error");
-  std::cout << "radial khepera rotating: procrustes " << procrustes << "\n";
+  const double relative = SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)");
+  std::cout << c.scenario << ": e_r " << relative << ", procrustes " << procrustes << "\n";
   EXPECT_GE(procrustes, 0.0);
-  EXPECT_LT(procrustes, 0.1);
+  EXPECT_LT(procrustes, c.max_procrustes);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    BuiltIn, SimulateEstimateLayout,
+    ::testing::Values(SensibleLayout{"khepera-random", "khepera", 0.2},
+                      SensibleLayout{"khepera-avoid", "khepera", 0.2},
+                      SensibleLayout{"khepera-follow", "khepera", 0.3},
+                      SensibleLayout{"quadruped-walk", "quadruped", 0.3}),
+    [](const auto& info) {
+      std::string name = info.param.scenario;
+      for (char& ch : name) ch = ch == '-' ? '_' : ch;
+      return name;
+    });
 
 TEST(SimulateCli, GenericBehavioursRunOnTheExamples) {
   TempDir dir;

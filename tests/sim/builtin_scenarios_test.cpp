@@ -3,7 +3,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <set>
 
 #include "bodyschema/sim.hpp"
@@ -21,14 +20,6 @@ struct WorldLimits {
 WorldLimits LimitsFor(const std::string& name) {
   if (name == "quadruped-walk") return {0.9, 0.5};
   return {0.48, 0.9};  // walls at 0.5 m, the robot 27.5 mm in radius
-}
-
-// Sensors that cannot be both lit and dark in a scenario, and why.
-std::map<std::string, std::string> Exceptions(const std::string& name) {
-  if (name != "quadruped-walk") return {};
-  return {{"light0", "on top of the head, facing a light 2 m overhead: always lit"},
-          {"light1", "on top of the head, facing a light 2 m overhead: always lit"},
-          {"light7", "under the chin, facing the ground: never lit (the paper's sensor)"}};
 }
 
 class BuiltInScenarioTest : public ::testing::TestWithParam<std::string> {};
@@ -57,14 +48,10 @@ TEST_P(BuiltInScenarioTest, StaysInItsWorldUprightAndEverySensorSeesLightAndDark
   EXPECT_LT(widest, limits.half_extent) << "left its world";
   EXPECT_GT(worst_up, limits.min_uprightness) << "fell over";
   EXPECT_EQ(sim.warnings(), std::vector<std::string>{});
-  const auto exceptions = Exceptions(scenario.name);
+  // every sensor, the quadruped's chin one included (the head scan tips it
+  // into the light now and then)
   for (size_t s = 0; s < n; ++s) {
     const std::string& name = sim.sensor_names()[s];
-    if (exceptions.count(name)) {
-      // the exception must be real: exactly one of the two is seen
-      EXPECT_NE(lit[s], dark[s]) << name << ": " << exceptions.at(name);
-      continue;
-    }
     EXPECT_TRUE(lit[s]) << name << " never lit";
     EXPECT_TRUE(dark[s]) << name << " never dark";
   }

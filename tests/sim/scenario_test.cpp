@@ -98,6 +98,27 @@ TEST(LoadScenario, BehaviourParametersAreCheckedAgainstTheBehaviour) {
   }
 }
 
+// The head scan's ranges: an empty range names the parameter.
+TEST(LoadScenario, QuadrupedHeadRangesMustNotBeEmpty) {
+  TempDir dir;
+  for (const auto& [joint, message] :
+       {std::pair<std::string, std::string>{"neck_tilt", "must be >= neck_tilt_min"},
+        {"head_tilt", "must be >= head_tilt_min"}}) {
+    WriteFile(dir / "q.json",
+              "{\"models\": [\"terrain.xml\", \"quadruped.xml\"], \"step\": 0.016,"
+              " \"behaviour\": {\"type\": \"quadruped-walk\", \"" + joint + "_min\": 0.5, \"" +
+                  joint + "_max\": 0.2}}");
+    const Scenario scenario = LoadScenario(dir / "q.json");
+    try {
+      Simulation sim(scenario);
+      FAIL() << joint;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                dir / "q.json" + ": 'behaviour." + joint + "_max': " + message);
+    }
+  }
+}
+
 TEST(LoadScenario, UnknownNameIsAnInputError) {
   try {
     LoadScenario("khepera-dance");
