@@ -641,9 +641,8 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                      ? "**Partly agrees**: the error is high early and falls after 5,000 steps, "
                        "but it gets near 0.2 later than 10,000. The head scans in sweeps of "
                        "one joint at a time; a sweep gives true delays only to the sensors the "
-                       "light passes over, so the averaged TDOAs need many sweeps, and with "
-                       "lambda = 0.001 per update the average has a time constant of 1,000 "
-                       "updates (10,000 steps)."
+                       "light passes over, and the other pairs' lags in that window are "
+                       "mostly noise, so the averaged TDOAs keep improving as sweeps add up."
                      : "**Does not agree**: the error does not fall after 5,000 steps as the "
                        "paper's does (see Fig. 7)."});
     } else {
