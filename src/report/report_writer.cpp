@@ -639,7 +639,8 @@ void WriteReport(const std::string& directory_name, const ReportInputs& inputs) 
                ? "**Agrees**."
                : high_first
                      ? "**Partly agrees**: the error is high early and falls after 5,000 steps, "
-                       "but it gets near 0.2 later than 10,000. The head scans in sweeps of "
+                       "but at 10,000 it is still above 0.2, and it keeps falling to the end "
+                       "of the runs. The head scans in sweeps of "
                        "one joint at a time; a sweep gives true delays only to the sensors the "
                        "light passes over, and the other pairs' lags in that window are "
                        "mostly noise, so the averaged TDOAs keep improving as sweeps add up."
