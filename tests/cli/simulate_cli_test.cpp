@@ -171,6 +171,9 @@ TEST_P(SimulateCliBadInput, OneLineErrorAndNonZeroExit) {
   WriteFile(dir / "broken.json", "{\"models\": [\"arena.xml\"]");
   WriteFile(dir / "nolight.json",
             "{\"models\": [\"arena.xml\"], \"behaviour\": {\"type\": \"sinusoid\"}}");
+  WriteFile(dir / "head.json",
+            "{\"models\": [\"terrain.xml\", \"quadruped.xml\"], \"behaviour\": {\"type\":"
+            " \"quadruped-walk\", \"neck_tilt_min\": 1, \"neck_tilt_max\": 0}}");
   std::string arguments = GetParam().arguments, message = GetParam().message;
   for (std::string* s : {&arguments, &message}) {
     for (size_t at; (at = s->find("$D")) != std::string::npos;) s->replace(at, 2, dir.path().string());
@@ -197,6 +200,8 @@ INSTANTIATE_TEST_SUITE_P(
                     "$D/broken.json:1:25: invalid JSON: syntax error", 1},
         BadSimulate{"NoLightSensor", "$D/nolight.json -o $D/r.csv",
                     "$D/nolight.json: the model has no light sensor", 1},
+        BadSimulate{"EmptyHeadRange", "$D/head.json -o $D/r.csv",
+                    "$D/head.json: 'behaviour.neck_tilt_max': must be >= neck_tilt_min", 1},
         BadSimulate{"UnwritableOutput", "khepera-rotate --steps 5 -o /nonexistent/dir/r.csv",
                     "/nonexistent/dir/r.csv: cannot write file", 1}),
     [](const auto& info) { return info.param.name; });

@@ -98,23 +98,24 @@ TEST(LoadScenario, BehaviourParametersAreCheckedAgainstTheBehaviour) {
   }
 }
 
-// The head scan's ranges: an empty range names the parameter.
+// The head scan's ranges: an empty or negative range names the parameter.
 TEST(LoadScenario, QuadrupedHeadRangesMustNotBeEmpty) {
   TempDir dir;
-  for (const auto& [joint, message] :
-       {std::pair<std::string, std::string>{"neck_tilt", "must be >= neck_tilt_min"},
-        {"head_tilt", "must be >= head_tilt_min"}}) {
+  for (const auto& [parameters, message] :
+       {std::pair<std::string, std::string>{"\"neck_tilt_min\": 0.5, \"neck_tilt_max\": 0.2",
+                                            "'behaviour.neck_tilt_max': must be >= neck_tilt_min"},
+        {"\"head_tilt_min\": 0.5, \"head_tilt_max\": 0.2",
+         "'behaviour.head_tilt_max': must be >= head_tilt_min"},
+        {"\"head_pan_max\": -0.1", "'behaviour.head_pan_max': must be >= 0"}}) {
     WriteFile(dir / "q.json",
               "{\"models\": [\"terrain.xml\", \"quadruped.xml\"], \"step\": 0.016,"
-              " \"behaviour\": {\"type\": \"quadruped-walk\", \"" + joint + "_min\": 0.5, \"" +
-                  joint + "_max\": 0.2}}");
+              " \"behaviour\": {\"type\": \"quadruped-walk\", " + parameters + "}}");
     const Scenario scenario = LoadScenario(dir / "q.json");
     try {
       Simulation sim(scenario);
-      FAIL() << joint;
+      FAIL() << parameters;
     } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()),
-                dir / "q.json" + ": 'behaviour." + joint + "_max': " + message);
+      EXPECT_EQ(std::string(e.what()), dir / "q.json" + ": " + message);
     }
   }
 }
