@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Outputs that must stay byte-identical across refactors: simulate
+# recordings, truth and trajectory files, estimate positions, history and
+# summary (both backends, a dead channel, stdout), and the experiment's
+# errors.csv, over several scenarios and seeds. Compares their SHA-256 sums
+# with golden.sha256 (captured from the code before the layout change).
+#
+# usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
+set -euo pipefail
+bin=$1
+work=$2
+golden="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/golden.sha256"
+rm -rf "$work"
+mkdir -p "$work"
+cd "$work"
+
+for scenario in khepera-rotate khepera-random khepera-avoid khepera-follow quadruped-walk; do
+  preset=khepera
+  [[ $scenario == quadruped-walk ]] && preset=quadruped
+  for seed in 1 7; do
+    tag=$scenario-$seed
+    "$bin" simulate "$scenario" --steps 1500 --seed "$seed" -o "$tag.rec.csv" \
+      --truth "$tag.truth.csv" --trajectory "$tag.traj.csv" 2>/dev/null
+    "$bin" estimate "$tag.rec.csv" --preset "$preset" --truth "$tag.truth.csv" \
+      -o "$tag.pos.csv" --history "$tag.hist.csv" --history-every 10 > "$tag.summary.txt"
+  done
+done
+# the slow reference backend, positions on stdout, a dead channel
+"$bin" estimate khepera-random-1.rec.csv --backend reference --truth khepera-random-1.truth.csv \
+  > reference.summary.txt
+"$bin" estimate quadruped-walk-7.rec.csv --preset quadruped --backend reference -o - \
+  > reference.stdout.csv 2>/dev/null
+awk -F, 'BEGIN { OFS = "," } NR > 1 { $4 = "0.5" } { print }' khepera-avoid-1.rec.csv > dead.rec.csv
+"$bin" estimate dead.rec.csv --truth khepera-avoid-1.truth.csv --dim 2 --window 40 --max-lag 60 \
+  --rate 0.01 -o dead.pos.csv > dead.summary.txt 2>dead.warnings.txt
+# the user examples
+for example in tumbling-cube waving-arm khepera-kiks-rotate; do
+  "$bin" simulate "$(dirname "$golden")/../../models/examples/$example.json" --steps 600 \
+    -o "example-$example.csv" --truth "example-$example.truth.csv" 2>/dev/null
+done
+# the experiment
+"$bin" experiment all --runs 2 --jobs 2 --steps 700 --seed 3 --out experiment >/dev/null
+cp experiment/errors.csv experiment.errors.csv
+rm -rf experiment
+
+sha256sum -- *.csv *.txt | LC_ALL=C sort -k2 > actual.sha256
+if [[ ${3:-} == --write ]]; then
+  cp actual.sha256 "$golden"
+  echo "wrote $golden"
+  exit 0
+fi
+if ! diff -u "$golden" actual.sha256; then
+  echo "outputs changed (lines with - are the golden ones; files kept in $work)" >&2
+  exit 1
+fi
+echo "all $(wc -l < actual.sha256) outputs byte-identical"
