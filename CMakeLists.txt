@@ -15,88 +15,120 @@ else()
 endif()
 option(BODYSCHEMA_BUILD_TESTS "Build the tests" ${BODYSCHEMA_TOP_LEVEL})
 option(BODYSCHEMA_BUILD_BENCHMARKS "Build the benchmarks" ${BODYSCHEMA_TOP_LEVEL})
-option(BODYSCHEMA_BUILD_SIM "Build the MuJoCo simulator" ON)
+option(BODYSCHEMA_BUILD_SIM
+  "Build the MuJoCo simulator, the experiment and its report (needs MuJoCo, nlohmann-json, gnuplot at run time)"
+  ON)
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 # -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329)
 set(BODYSCHEMA_WARNINGS -Wall -Wextra -Wpedantic -Wno-restrict)
 
-# --- core: the method, no I/O ------------------------------------------------
-add_library(bodyschema_core
+# A library of this project: target bodyschema_NAME, alias bodyschema::NAME,
+# src/ on its PRIVATE include path only.
+function(bodyschema_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+  add_library(bodyschema_${name} ${ARG_SOURCES})
+  add_library(bodyschema::${name} ALIAS bodyschema_${name})
+  target_include_directories(bodyschema_${name}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(bodyschema_${name} PRIVATE ${BODYSCHEMA_WARNINGS})
+  set_target_properties(bodyschema_${name} PROPERTIES EXPORT_NAME ${name}
+    OUTPUT_NAME bodyschema_${name} POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# --- core: the method, errors and number formatting; no I/O ----------------
+bodyschema_library(core SOURCES
+  src/core/error.cpp
+  src/core/format.cpp
   src/core/lag_search.cpp
+  src/core/estimator_options.cpp
   src/core/estimator.cpp
+  src/core/mapping.cpp
+  src/core/classical_mds_mapper.cpp
   src/core/mds.cpp
-  src/core/error_measures.cpp)
-add_library(bodyschema::core ALIAS bodyschema_core)
-target_include_directories(bodyschema_core
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  src/core/error_measures.cpp
+  src/core/evaluation.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
-target_compile_options(bodyschema_core PRIVATE ${BODYSCHEMA_WARNINGS})
-set_target_properties(bodyschema_core PROPERTIES EXPORT_NAME core OUTPUT_NAME bodyschema_core
-  POSITION_INDEPENDENT_CODE ON)
 
 # --- io: file formats ----------------------------------------------------------
-add_library(bodyschema_io src/io/csv.cpp)
-add_library(bodyschema::io ALIAS bodyschema_io)
+bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
-target_compile_options(bodyschema_io PRIVATE ${BODYSCHEMA_WARNINGS})
-set_target_properties(bodyschema_io PROPERTIES EXPORT_NAME io OUTPUT_NAME bodyschema_io
-  POSITION_INDEPENDENT_CODE ON)
 
-# --- sim: MuJoCo worlds, sensors, behaviours -----------------------------------
-find_package(nlohmann_json 3 CONFIG REQUIRED)
-find_package(mujoco CONFIG REQUIRED)
-add_library(bodyschema_sim
-  src/sim/scenario.cpp
-  src/sim/simulation.cpp
-  src/sim/behaviours.cpp)
-add_library(bodyschema::sim ALIAS bodyschema_sim)
-target_include_directories(bodyschema_sim PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema_sim PUBLIC bodyschema_io PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json)
-target_compile_options(bodyschema_sim PRIVATE ${BODYSCHEMA_WARNINGS})
-target_compile_definitions(bodyschema_sim PRIVATE
-  BODYSCHEMA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
-set_target_properties(bodyschema_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME bodyschema_sim
-  POSITION_INDEPENDENT_CODE ON)
-install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bodyschema/models)
+set(BODYSCHEMA_EXPORTED bodyschema_core bodyschema_io)
 
-# --- report: the paper's experiment, figures, report ---------------------------
-add_library(bodyschema_report
-  src/report/experiment.cpp
-  src/report/report_writer.cpp)
-target_include_directories(bodyschema_report PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema_report PUBLIC bodyschema_sim)
-target_compile_options(bodyschema_report PRIVATE ${BODYSCHEMA_WARNINGS})
-find_package(Threads REQUIRED)
-target_link_libraries(bodyschema_report PRIVATE Threads::Threads)
+if(BODYSCHEMA_BUILD_SIM)
+  # --- sim: MuJoCo worlds, sensors, behaviours (core only) ---------------------
+  find_package(nlohmann_json 3 CONFIG REQUIRED)
+  find_package(mujoco CONFIG REQUIRED)
+  bodyschema_library(sim SOURCES
+    src/sim/scenario.cpp
+    src/sim/simulation.cpp
+    src/sim/model_helpers.cpp
+    src/sim/behaviour_registry.cpp
+    src/sim/khepera_behaviours.cpp
+    src/sim/quadruped_behaviours.cpp
+    src/sim/generic_behaviours.cpp)
+  target_link_libraries(bodyschema_sim PUBLIC bodyschema_core
+    PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json)
+  target_compile_definitions(bodyschema_sim PRIVATE
+    BODYSCHEMA_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+    BODYSCHEMA_INSTALLED_MODELS_DIR="${CMAKE_INSTALL_FULL_DATADIR}/bodyschema/models")
+  install(DIRECTORY models/ DESTINATION ${CMAKE_INSTALL_DATADIR}/bodyschema/models)
+  list(APPEND BODYSCHEMA_EXPORTED bodyschema_sim)
+
+  # --- experiment: the paper's conditions and runner (sim, io, core) ------------
+  bodyschema_library(experiment SOURCES src/experiment/conditions.cpp src/experiment/runner.cpp)
+  target_link_libraries(bodyschema_experiment PUBLIC bodyschema_core
+    PRIVATE bodyschema_sim bodyschema_io Threads::Threads)
+
+  # --- report: statistics, document, figures, findings (results + core) --------
+  bodyschema_library(report SOURCES
+    src/report/statistics.cpp
+    src/report/document.cpp
+    src/report/figures.cpp
+    src/report/findings.cpp
+    src/report/report_writer.cpp)
+  target_link_libraries(bodyschema_report PUBLIC bodyschema_core)
+endif()
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
-add_library(bodyschema_commands STATIC
-  src/cli/estimate_command.cpp
-  src/cli/simulate_command.cpp
-  src/cli/experiment_command.cpp
-  src/cli/progress.cpp)
-target_include_directories(bodyschema_commands PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema_commands PUBLIC bodyschema_io bodyschema_sim bodyschema_report)
-target_compile_options(bodyschema_commands PRIVATE ${BODYSCHEMA_WARNINGS})
+set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/progress.cpp)
+if(BODYSCHEMA_BUILD_SIM)
+  list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
+endif()
+bodyschema_library(cli SOURCES ${BODYSCHEMA_CLI_SOURCES})
+set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+target_link_libraries(bodyschema_cli PUBLIC bodyschema_io)
+if(BODYSCHEMA_BUILD_SIM)
+  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment bodyschema_report)
+endif()
 
 add_executable(bodyschema src/cli/main.cpp)
-target_link_libraries(bodyschema PRIVATE bodyschema_commands CLI11::CLI11)
+target_include_directories(bodyschema PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(bodyschema PRIVATE bodyschema_cli CLI11::CLI11)
 target_compile_options(bodyschema PRIVATE ${BODYSCHEMA_WARNINGS})
 set_target_properties(bodyschema PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_compile_definitions(bodyschema PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(bodyschema PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}"
+  BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
 
 # --- install + export (find_package(bodyschema)) ---------------------------------
-install(TARGETS bodyschema_core bodyschema_io EXPORT bodyschemaTargets
+install(TARGETS ${BODYSCHEMA_EXPORTED} EXPORT bodyschemaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS bodyschema RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/bodyschema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# sim.hpp only with the library it declares
+set(BODYSCHEMA_SIM_HEADER_EXCLUDE)
+if(NOT BODYSCHEMA_BUILD_SIM)
+  set(BODYSCHEMA_SIM_HEADER_EXCLUDE PATTERN sim.hpp EXCLUDE)
+endif()
+install(DIRECTORY include/bodyschema DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  ${BODYSCHEMA_SIM_HEADER_EXCLUDE})
 install(EXPORT bodyschemaTargets NAMESPACE bodyschema::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bodyschema)
 include(CMakePackageConfigHelpers)

@@ -3,13 +3,17 @@ find_package(benchmark CONFIG REQUIRED)
 add_executable(lag_search_benchmark lag_search_benchmark.cpp)
 target_link_libraries(lag_search_benchmark PRIVATE bodyschema_core benchmark::benchmark_main)
 
-add_executable(sim_benchmark sim_benchmark.cpp)
-target_link_libraries(sim_benchmark PRIVATE bodyschema_sim benchmark::benchmark_main)
+if(BODYSCHEMA_BUILD_SIM)
+  add_executable(sim_benchmark sim_benchmark.cpp)
+  target_link_libraries(sim_benchmark PRIVATE bodyschema_sim benchmark::benchmark_main)
+endif()
 
 if(BODYSCHEMA_BUILD_TESTS)
   # keep the benchmarks running, not just building: one short pass each
   add_test(NAME benchmarks_smoke_lag_search
     COMMAND lag_search_benchmark --benchmark_filter=/8/60/90 --benchmark_min_time=0.01)
-  add_test(NAME benchmarks_smoke_sim
-    COMMAND sim_benchmark --benchmark_filter=khepera_rotate --benchmark_min_time=0.01)
+  if(BODYSCHEMA_BUILD_SIM)
+    add_test(NAME benchmarks_smoke_sim
+      COMMAND sim_benchmark --benchmark_filter=khepera_rotate --benchmark_min_time=0.01)
+  endif()
 endif()

@@ -8,32 +8,51 @@ function(bodyschema_test name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${BODYSCHEMA_WARNINGS})
+  target_compile_definitions(${name} PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
+    BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models"
+    BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} bodyschema)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
 bodyschema_test(core_test
   SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/mds_test.cpp
-          core/error_measures_test.cpp
+          core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
+          core/format_test.cpp
   LIBS bodyschema_core)
-bodyschema_test(io_test SOURCES io/csv_test.cpp LIBS bodyschema_io)
-bodyschema_test(cli_test SOURCES cli/estimate_cli_test.cpp LIBS bodyschema_io)
-target_compile_definitions(cli_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
-add_dependencies(cli_test bodyschema)
+bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp LIBS bodyschema_io)
+set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp)
 
+if(BODYSCHEMA_BUILD_SIM)
+  bodyschema_test(sim_test
+    SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
+            sim/behaviour_registry_test.cpp
+    LIBS bodyschema_sim bodyschema_io)
+  bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
+    LIBS bodyschema_experiment bodyschema_sim bodyschema_io)
+  bodyschema_test(report_test
+    SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
+    LIBS bodyschema_report)
+  list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp)
 
-bodyschema_test(sim_test
-  SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
-  LIBS bodyschema_sim)
-target_compile_definitions(sim_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
-add_dependencies(sim_test bodyschema)
-target_sources(cli_test PRIVATE cli/simulate_cli_test.cpp)
-target_compile_definitions(cli_test PRIVATE BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models")
-
-bodyschema_test(report_test SOURCES report/experiment_test.cpp LIBS bodyschema_io)
-target_compile_definitions(report_test PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>")
-add_dependencies(report_test bodyschema)
+  # simulate, estimate and experiment outputs byte-identical to the golden sums
+  add_test(NAME outputs_unchanged
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compat/outputs_unchanged.sh $<TARGET_FILE:bodyschema>
+            ${CMAKE_CURRENT_BINARY_DIR}/outputs_unchanged_scratch)
+endif()
+bodyschema_test(cli_test SOURCES ${BODYSCHEMA_CLI_TESTS} LIBS bodyschema_io)
 
 # install + find_package(bodyschema) from a separate project
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch)
+
+# the core alone: configure, build and test with BODYSCHEMA_BUILD_SIM=OFF, with
+# MuJoCo and nlohmann-json made unfindable (only from the full build, so that
+# the core-only build does not recurse)
+if(BODYSCHEMA_BUILD_SIM)
+  add_test(NAME core_only_build
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/core_only_scratch)
+  set_tests_properties(core_only_build PROPERTIES TIMEOUT 900)
+endif()

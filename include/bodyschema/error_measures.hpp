@@ -46,6 +46,12 @@ double ProcrustesError(const Matrix& truth, const Matrix& estimate);
 // the configuration keeps its frame.
 Matrix ProjectToDimension(const Matrix& points, int dim);
 
+// A truth ready to compare with estimates of dimension `dim`: reduced (or
+// padded) by ProjectToDimension. Throws std::invalid_argument("all sensors
+// at the same position") when no sensor differs from the first, since no
+// error is defined against such a truth.
+Matrix TruthForEstimate(const Matrix& truth, int dim);
+
 // Both errors over the sensors not listed in `excluded` (for example those
 // that never got a measurement and sit at the origin by convention). `truth`
 // and `estimate` are n x d with the same d. `valid` is false, and the numbers

@@ -1,11 +1,13 @@
 // The streaming body-schema estimator: SEM (eqs. 1-6) every `stride` samples,
-// then the Incremental Mapping Module (eq. 7) and classical MDS on request.
+// the Incremental Mapping Module (eq. 7), then the mapping stage (mapping.hpp)
+// on request.
 //
 // Example:
 //   bodyschema::EstimatorOptions options = bodyschema::EstimatorOptions::Khepera();
-//   bodyschema::TdoaEstimator estimator(8, options);   // throws on bad options
-//   for (const auto& row : samples) estimator.AddSample(row);  // 8 values each
-//   bodyschema::Matrix positions = estimator.Positions();      // 8 x 2
+//   bodyschema::TdoaEstimator estimator(8, options);   // throws OptionError on bad options
+//   for (const auto& row : samples) estimator.AddSample(row);  // 8 finite values each
+//   bodyschema::Snapshot snapshot = estimator.TakeSnapshot();
+//   if (snapshot.status == bodyschema::MappingStatus::kOk) use(snapshot.positions);  // 8 x 2
 #ifndef BODYSCHEMA_ESTIMATOR_HPP_
 #define BODYSCHEMA_ESTIMATOR_HPP_
 
@@ -16,19 +18,23 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/error.hpp"
 #include "bodyschema/lag_search.hpp"
+#include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
 
-// Parameters of Table 1. All lengths are in samples.
+// Parameters of Table 1, and the stages' implementations. All lengths are in
+// samples.
 struct EstimatorOptions {
   int window = 60;      // w: correlation window, >= 2
   int max_lag = 90;     // T: lags searched are [-T, T], >= 0
   int stride = 10;      // run the SEM every `stride` samples, >= 1
   double rate = 0.001;  // lambda of eq. 7, in (0, 1]
-  int dim = 2;          // MDS output dimension, 1..3
+  int dim = 2;          // dimension of the positions, 1..3
   LagSearchBackend backend = LagSearchBackend::kDirect;
+  MapperKind mapper = MapperKind::kClassicalMds;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -36,19 +42,18 @@ struct EstimatorOptions {
 
   // Samples needed before the first update: w + 2T.
   int buffer_length() const { return window + 2 * max_lag; }
-};
 
-// Which constraint an option broke. `field` is the option's name as spelled in
-// EstimatorOptions ("window", "max_lag", "stride", "rate", "dim") or
-// "num_sensors"; `message` is a sentence naming the value and the constraint.
-struct OptionError {
-  std::string field;
-  std::string message;
+  // The first constraint broken by the options alone (field and sentence,
+  // e.g. "window 1 must be >= 2"), or nothing.
+  std::optional<OptionError> Validate() const;
+  // The constraints against the data's sensor count (at least dim + 1
+  // sensors; field "num_sensors"), or nothing. Assumes Validate() passed.
+  std::optional<OptionError> ValidateFor(int num_sensors) const;
+  // Why a recording of `num_samples` samples is too short for one update
+  // ("239 samples, but window 60 + 2 x max-lag 90 needs at least 240"), or
+  // nothing.
+  std::optional<std::string> CheckRecordingLength(int64_t num_samples) const;
 };
-
-// Checks every constraint; returns the first one broken, or nothing.
-std::optional<OptionError> ValidateOptions(const EstimatorOptions& options,
-                                           int num_sensors);
 
 // The estimator's whole state, as plain data: copy it, store it, and resume
 // with TdoaEstimator(state). Matrices are n x n row-major.
@@ -56,7 +61,8 @@ struct EstimatorState {
   EstimatorOptions options;
   int num_sensors = 0;
   // ring buffer of the newest buffer_length() samples, sample-major:
-  // ring[slot * num_sensors + sensor]; `ring_head` is the slot written next.
+  // ring[slot * num_sensors + sensor]; `ring_head` is the slot written next
+  // (= samples_seen mod buffer_length()).
   std::vector<double> ring;
   int ring_head = 0;
   int64_t samples_seen = 0;
@@ -77,12 +83,14 @@ struct Snapshot {
   Matrix tdoa_average;
   // EMA of R_ij (zero start), n x n
   Matrix correlation_average;
-  // symmetrised, bias-corrected dissimilarity fed to MDS, samples:
-  // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2 with c = 1 - (1 - lambda)^count;
-  // pairs never measured are filled in (see ClassicalMdsWithGaps)
-  Matrix dissimilarity;
   std::vector<int64_t> valid_count;  // n x n, row-major
-  // positions from classical MDS, n x dim (only when asked for)
+  // what the mapping stage got: the symmetrised, bias-corrected averages
+  // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2, c = 1 - (1 - lambda)^count
+  // (over the ordered pairs that were measured), samples
+  Dissimilarities dissimilarities;
+  // the mapping stage's outcome: positions n x dim, zeros unless status kOk
+  MappingStatus status = MappingStatus::kNotEnoughData;
+  std::string message;  // why, when status != kOk
   Matrix positions;
   // sensors that never got a measurement with any other sensor; they sit at
   // the origin (the centroid of the others) in `positions`
@@ -91,17 +99,20 @@ struct Snapshot {
 
 class TdoaEstimator {
  public:
-  // Throws std::invalid_argument with OptionError's message on bad options.
+  // Throws OptionError on bad options or too few sensors.
   TdoaEstimator(int num_sensors, const EstimatorOptions& options);
-  // Resumes from a state. Throws std::invalid_argument if it is inconsistent.
+  // Resumes from a state. Throws OptionError on bad options, and
+  // std::invalid_argument naming the field if the state is inconsistent.
   explicit TdoaEstimator(EstimatorState state);
   ~TdoaEstimator();
   TdoaEstimator(TdoaEstimator&&) noexcept;
   TdoaEstimator& operator=(TdoaEstimator&&) noexcept;
 
-  // Adds one sample (num_sensors values, finite). Returns true if an update
-  // (SEM + EMA) ran: first when buffer_length() samples have been seen, then
-  // every `stride` samples.
+  // Adds one sample (num_sensors values). Returns true if an update (SEM +
+  // eq. 7) ran: first when buffer_length() samples have been seen, then every
+  // `stride` samples. Throws std::invalid_argument, and leaves the state as it
+  // was, if the size is wrong or a value is NaN or infinite (the message names
+  // the sensor and the sample).
   bool AddSample(std::span<const double> values);
   // Adds num_rows samples stored row-major; returns the number of updates run.
   int AddBlock(std::span<const double> rows);
@@ -114,15 +125,20 @@ class TdoaEstimator {
   // The SEM result of the latest update (empty before the first).
   const LagSearchResult& last_lag_search() const { return last_; }
 
-  // Runs classical MDS on the current dissimilarity: n x dim.
+  // The dissimilarities the mapping stage would get now.
+  Dissimilarities CurrentDissimilarities() const;
+  // The averages, the dissimilarities and the mapping stage's positions. Not
+  // to be called from two threads at once (the mapper may keep a warm start).
+  Snapshot TakeSnapshot() const;
+  // TakeSnapshot().positions.
   Matrix Positions() const;
-  Snapshot TakeSnapshot(bool with_positions = true) const;
 
  private:
   void RunUpdate();
 
   EstimatorState state_;
   std::unique_ptr<LagSearch> lag_search_;
+  std::unique_ptr<Mapper> mapper_;
   SensorWindows windows_;
   LagSearchResult last_;
 };

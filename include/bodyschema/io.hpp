@@ -14,30 +14,15 @@
 #define BODYSCHEMA_IO_HPP_
 
 #include <iosfwd>
-#include <stdexcept>
+#include <span>
 #include <string>
 #include <vector>
 
+#include "bodyschema/error.hpp"
+#include "bodyschema/format.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
-
-// Bad input at the edge of the program. what() is one line:
-// "FILE:LINE:COLUMN: message", or "FILE:LINE: message", or "FILE: message".
-// Lines and columns count from 1; a column is a CSV field.
-class InputError : public std::runtime_error {
- public:
-  InputError(const std::string& file, int line, int column,
-             const std::string& message);
-  const std::string& file() const { return file_; }
-  int line() const { return line_; }
-  int column() const { return column_; }
-
- private:
-  std::string file_;
-  int line_;
-  int column_;
-};
 
 struct Recording {
   std::vector<std::string> sensor_names;
@@ -51,6 +36,7 @@ struct Recording {
 };
 
 // Reads a recording. `path` "-" reads `std::cin`. Throws InputError.
+// num_samples() >= 1.
 Recording ReadRecordingCsv(const std::string& path);
 Recording ReadRecordingCsv(std::istream& in, const std::string& name);
 
@@ -76,15 +62,27 @@ Matrix MatchPositions(const SensorPositions& table,
 void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
                        const Matrix& positions);
 
-// Formats a double with up to `digits` significant digits, shortest form
-// (deterministic, locale-independent).
-std::string FormatNumber(double value, int digits = 9);
+// Writes a recording: the header `t,<names>`, then one row per sample, the
+// time with up to 9 significant digits and each reading with kReadingDigits
+// (format.hpp). `simulate` writes its recordings with it, and the experiment
+// feeds its estimator QuantiseReading(reading), the value such a file
+// holds, so the two cannot drift apart.
+class RecordingWriter {
+ public:
+  // Writes the header.
+  RecordingWriter(std::ostream& out, const std::vector<std::string>& sensor_names);
+  // One row: the time (s) and one reading per sensor.
+  void WriteRow(double time, std::span<const double> readings);
 
-// The value FormatNumber(value, digits) reads back as.
-double RoundToDigits(double value, int digits);
+  // The text of one reading in a recording, and the value it reads back as.
+  static std::string FormatReading(double reading);
+  static double QuantiseReading(double reading);
 
-// Significant digits of sensor readings in recordings that bodyschema writes.
-inline constexpr int kReadingDigits = 6;
+ private:
+  std::ostream& out_;
+  size_t num_sensors_;
+  std::string line_;
+};
 
 }  // namespace bodyschema
 

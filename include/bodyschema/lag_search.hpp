@@ -15,7 +15,7 @@ namespace bodyschema {
 //
 // Layout: samples[sensor * length() + k], k = 0 (oldest) .. L - 1 (newest).
 //
-// Window placement (method.md): sensor i's window is samples k = T .. T + w - 1
+// Window placement (docs/method.md): sensor i's window is samples k = T .. T + w - 1
 // (the middle of the buffer); for lag dt in [-T, T] sensor j's window is
 // k = T - dt .. T - dt + w - 1, i.e. X_j(k - dt).
 struct SensorWindows {
@@ -50,16 +50,11 @@ struct LagSearchResult {
   void Resize(int n);
 };
 
-// A window's variance counts as zero (the window is "flat") when it is at most
-//   kFlatVarianceRelative * (variance of the channel over the whole buffer)
-//   + kFlatVarianceRounding * (mean square of the channel over the buffer),
-// so a dead channel, or one constant for a whole window, gives no measurement;
-// the second term absorbs the rounding of a constant's two-pass variance.
-inline constexpr double kFlatVarianceRelative = 1e-12;
-inline constexpr double kFlatVarianceRounding = 1e-20;
-inline double FlatVarianceThreshold(double buffer_variance, double buffer_mean_square) {
-  return kFlatVarianceRelative * buffer_variance + kFlatVarianceRounding * buffer_mean_square;
-}
+// A window counts as flat (zero variance, no defined correlation) when its
+// variance is at most 1e-12 of its channel's variance over the whole buffer,
+// plus 1e-20 of the channel's mean square there (to absorb the rounding of a
+// constant's two-pass variance): so a dead channel, or one constant for a
+// whole window, gives no measurement. docs/method.md, "Flat windows".
 
 // The lag-search backends. All compute the same quantity; they differ in speed.
 enum class LagSearchBackend {

@@ -1,9 +1,9 @@
-// Classical (Torgerson) multidimensional scaling.
+// Classical (Torgerson) multidimensional scaling, the paper's mapping
+// (docs/method.md, "Incremental Mapping Module").
 #ifndef BODYSCHEMA_MDS_HPP_
 #define BODYSCHEMA_MDS_HPP_
 
-#include <vector>
-
+#include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
@@ -13,16 +13,17 @@ namespace bodyschema {
 // positions = V * sqrt(max(eigenvalue, 0)), an n x dim matrix centred on the
 // origin. Each eigenvector's sign is fixed so that its largest-magnitude
 // entry is positive, so equal inputs give equal outputs. Columns beyond the
-// rank of B are zero. Requires n >= 1 and dim >= 1.
-Matrix ClassicalMds(const Matrix& dissimilarity, int dim);
+// rank of B are zero. Requires n >= 1 and dim >= 1 (std::invalid_argument).
+// A non-finite D, or an eigen-solver that fails, gives status kFailed with a
+// message and zero positions.
+MappingResult ClassicalMds(const Matrix& dissimilarity, int dim);
 
-// Classical MDS when some pairs are unknown (known[i * n + j] == 0).
-// Sensors with no known pair at all are placed at the origin and listed in
-// `*isolated`; the other unknown entries are filled with the mean of all known
-// off-diagonal entries before MDS runs on the remaining sensors.
-Matrix ClassicalMdsWithGaps(const Matrix& dissimilarity,
-                            const std::vector<unsigned char>& known, int dim,
-                            std::vector<int>* isolated);
+// Classical MDS when some pairs are unknown. Sensors with no known pair at
+// all are placed at the origin and listed in `isolated_sensors`; the other
+// unknown entries are filled with the mean of all known off-diagonal entries
+// before MDS runs on the remaining sensors. Fewer than two such sensors give
+// status kNotEnoughData.
+MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int dim);
 
 }  // namespace bodyschema
 

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/error.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
@@ -39,8 +40,7 @@ struct Sinusoid {
 };
 
 struct BehaviourConfig {
-  // khepera-rotate, khepera-random, khepera-avoid, khepera-follow,
-  // quadruped-walk, free-body-script, sinusoid
+  // one of BuiltInBehaviours()' names
   std::string type;
   std::map<std::string, double> parameters;  // numeric parameters by name
   std::vector<Keyframe> keyframes;           // free-body-script
@@ -48,7 +48,22 @@ struct BehaviourConfig {
   std::map<std::string, Sinusoid> actuators; // sinusoid: per-actuator overrides
 };
 
-// A scenario file (JSON), resolved. See the README for the schema.
+// A built-in behaviour and its numeric parameters, as scenario files name
+// them (docs/scenarios.md lists the same table).
+struct BehaviourParameterInfo {
+  std::string name;
+  double default_value = 0.0;
+  std::string meaning;  // unit first, then what it does
+};
+struct BehaviourInfo {
+  std::string name;     // "khepera-rotate", ...
+  std::string summary;  // one paragraph: what it does, what the model needs
+  std::vector<BehaviourParameterInfo> parameters;
+};
+// Every built-in behaviour, in a fixed order.
+std::vector<BehaviourInfo> BuiltInBehaviours();
+
+// A scenario file (JSON), resolved. See docs/scenarios.md for the schema.
 struct Scenario {
   std::string name;         // file stem, e.g. "khepera-rotate"
   std::string description;
@@ -79,7 +94,8 @@ struct BuiltInScenario {
 std::vector<BuiltInScenario> BuiltInScenarios();
 
 // Where built-in models and scenarios are: $BODYSCHEMA_MODELS, else the
-// installed share folder next to the executable, else the source tree's.
+// share folder next to the executable (bin/../share/bodyschema/models), else
+// the install prefix's, else the source tree's.
 std::string ModelsDirectory();
 
 struct Pose {

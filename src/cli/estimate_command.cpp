@@ -1,12 +1,11 @@
 // `bodyschema estimate`: a recording in, sensor positions out.
-#include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <iostream>
-#include <sstream>
+#include <stdexcept>
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
+#include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
 #include "cli/commands.hpp"
 #include "cli/output_file.hpp"
@@ -37,9 +36,8 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   if (!ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend + ": must be direct or reference");
   }
-  // option constraints that do not depend on the data
-  if (auto error = ValidateOptions(options, options.dim + 1)) {
-    throw UsageError("option " + FlagForField(error->field) + ": " + error->message);
+  if (auto error = options.Validate()) {
+    throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
   }
   return options;
 }
@@ -48,6 +46,71 @@ namespace {
 
 std::string ErrorCell(const SchemaErrors& errors, double value) {
   return errors.valid ? FormatNumber(value, 6) : "";
+}
+
+void ThrowIfMappingFailed(const Snapshot& snapshot) {
+  if (snapshot.status == MappingStatus::kFailed) {
+    throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
+                             " samples: " + snapshot.message);
+  }
+}
+
+// The history CSV: a header, then one row per evaluation.
+class HistoryWriter {
+ public:
+  HistoryWriter(std::ostream& out, const std::vector<std::string>& names, int dim, bool with_errors)
+      : out_(out), with_errors_(with_errors) {
+    static const char* kAxes[] = {"x", "y", "z"};
+    out_ << "step,update";
+    if (with_errors_) out_ << ",relative_error,procrustes_error";
+    for (const std::string& name : names) {
+      for (int c = 0; c < dim; ++c) out_ << ',' << name << '_' << kAxes[c];
+    }
+    out_ << '\n';
+  }
+  void Write(const Evaluation& e) {
+    ThrowIfMappingFailed(e.snapshot);
+    out_ << e.snapshot.samples_seen << ',' << e.snapshot.updates;
+    if (with_errors_) {
+      out_ << ',' << ErrorCell(e.errors, e.errors.relative) << ','
+           << ErrorCell(e.errors, e.errors.procrustes);
+    }
+    for (double v : e.snapshot.positions.data) out_ << ',' << FormatNumber(v);
+    out_ << '\n';
+  }
+
+ private:
+  std::ostream& out_;
+  bool with_errors_;
+};
+
+void PrintSummary(std::ostream& summary, const std::string& recording_name,
+                  const Recording& recording, const EstimatorOptions& options,
+                  const Snapshot& snapshot, const Matrix* truth) {
+  const int n = recording.num_sensors();
+  summary << "recording: " << recording_name << " (" << n << " sensors, "
+          << recording.num_samples() << " samples)\n";
+  summary << "options: window " << options.window << ", max-lag " << options.max_lag
+          << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
+          << ", dim " << options.dim << "\n";
+  summary << "updates: " << snapshot.updates << "\n";
+  summary << "sensors never measured: ";
+  if (snapshot.unmeasured_sensors.empty()) summary << "none";
+  for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
+    summary << (k ? ", " : "") << recording.sensor_names[snapshot.unmeasured_sensors[k]];
+  }
+  summary << "\n";
+  if (!truth) return;
+  const SchemaErrors errors = EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors);
+  if (errors.valid) {
+    summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
+    summary << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
+    if (errors.sensors_used < n) {
+      summary << "(errors over " << errors.sensors_used << " of " << n << " sensors)\n";
+    }
+  } else {
+    summary << "errors: not defined (fewer than two measured sensors)\n";
+  }
 }
 
 }  // namespace
@@ -61,15 +124,14 @@ int RunEstimate(const EstimateArgs& args) {
   const Recording recording = ReadRecordingCsv(args.recording);
   const std::string recording_name = args.recording == "-" ? "<stdin>" : args.recording;
   const int n = recording.num_sensors();
-  if (auto error = ValidateOptions(options, n)) {
-    throw InputError(recording_name, 0, 0, error->message);
+  std::optional<TdoaEstimator> estimator;
+  try {
+    estimator.emplace(n, options);
+  } catch (const OptionError& e) {
+    throw InputError(recording_name, 0, 0, e.what());  // the options alone passed
   }
-  if (recording.num_samples() < options.buffer_length()) {
-    throw InputError(recording_name, 0, 0,
-                     std::to_string(recording.num_samples()) + " samples, but window " +
-                         std::to_string(options.window) + " + 2 x max-lag " +
-                         std::to_string(options.max_lag) + " needs at least " +
-                         std::to_string(options.buffer_length()));
+  if (auto too_short = options.CheckRecordingLength(recording.num_samples())) {
+    throw InputError(recording_name, 0, 0, *too_short);
   }
 
   // truth, in the recording's sensor order and the estimate's dimension
@@ -77,84 +139,52 @@ int RunEstimate(const EstimateArgs& args) {
   const bool has_truth = !args.truth.empty();
   if (has_truth) {
     const SensorPositions table = ReadPositionsCsv(args.truth);
-    truth = ProjectToDimension(MatchPositions(table, recording.sensor_names, args.truth),
+    try {
+      truth = TruthForEstimate(MatchPositions(table, recording.sensor_names, args.truth),
                                options.dim);
-    bool spread = false;  // some sensor away from the first
-    for (int r = 1; r < n && !spread; ++r) {
-      for (int c = 0; c < truth.cols; ++c) spread = spread || truth(r, c) != truth(0, c);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(args.truth, 0, 0, e.what());
     }
-    if (!spread) throw InputError(args.truth, 0, 0, "all sensors at the same position");
   }
 
   // summary goes to stderr when the positions take stdout
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
 
   std::ofstream history_file;
-  std::ostream* history = nullptr;
+  std::optional<HistoryWriter> history;
+  std::optional<EvaluationLoop> loop;
   if (!args.history.empty()) {
-    history = OpenOutput(args.history, &history_file);
-    static const char* kAxes[] = {"x", "y", "z"};
-    *history << "step,update";
-    if (has_truth) *history << ",relative_error,procrustes_error";
-    for (const std::string& name : recording.sensor_names) {
-      for (int c = 0; c < options.dim; ++c) *history << ',' << name << '_' << kAxes[c];
-    }
-    *history << '\n';
+    history.emplace(*OpenOutput(args.history, &history_file), recording.sensor_names, options.dim,
+                    has_truth);
+    EvaluationSchedule schedule;
+    schedule.unit = EvaluationSchedule::Unit::kUpdates;
+    schedule.every = args.history_every;
+    loop.emplace(&*estimator, schedule, has_truth ? &truth : nullptr,
+                 [&](const Evaluation& e) { history->Write(e); });
   }
 
-  TdoaEstimator estimator(n, options);
   Progress progress("estimate", recording.num_samples());
   const std::span<const double> all(recording.samples);
   for (int row = 0; row < recording.num_samples(); ++row) {
-    const bool updated = estimator.AddSample(all.subspan(static_cast<size_t>(row) * n, n));
-    if (history && updated && estimator.updates() % args.history_every == 0) {
-      const Snapshot snapshot = estimator.TakeSnapshot();
-      *history << snapshot.samples_seen << ',' << snapshot.updates;
-      if (has_truth) {
-        const SchemaErrors errors =
-            EvaluateSchema(truth, snapshot.positions, snapshot.unmeasured_sensors);
-        *history << ',' << ErrorCell(errors, errors.relative) << ','
-                 << ErrorCell(errors, errors.procrustes);
-      }
-      for (double v : snapshot.positions.data) *history << ',' << FormatNumber(v);
-      *history << '\n';
+    const auto sample = all.subspan(static_cast<size_t>(row) * n, n);
+    if (loop) {
+      loop->AddSample(sample);
+    } else {
+      estimator->AddSample(sample);
     }
     if (row % 1024 == 0) progress.Update(row);
   }
+  if (loop) loop->Finish();
   progress.Finish();
 
-  const Snapshot snapshot = estimator.TakeSnapshot();
+  const Snapshot snapshot = estimator->TakeSnapshot();
+  ThrowIfMappingFailed(snapshot);
   for (int s : snapshot.unmeasured_sensors) {
     std::cerr << "warning: sensor '" << recording.sensor_names[s]
               << "' never got a measurement (its signal is flat); it is placed at the "
                  "centroid and left out of the errors\n";
   }
-
-  summary << "recording: " << recording_name << " (" << n << " sensors, "
-          << recording.num_samples() << " samples)\n";
-  summary << "options: window " << options.window << ", max-lag " << options.max_lag
-          << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
-          << ", dim " << options.dim << "\n";
-  summary << "updates: " << snapshot.updates << "\n";
-  summary << "sensors never measured: ";
-  if (snapshot.unmeasured_sensors.empty()) summary << "none";
-  for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
-    summary << (k ? ", " : "") << recording.sensor_names[snapshot.unmeasured_sensors[k]];
-  }
-  summary << "\n";
-  if (has_truth) {
-    const SchemaErrors errors =
-        EvaluateSchema(truth, snapshot.positions, snapshot.unmeasured_sensors);
-    if (errors.valid) {
-      summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
-      summary << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
-      if (errors.sensors_used < n) {
-        summary << "(errors over " << errors.sensors_used << " of " << n << " sensors)\n";
-      }
-    } else {
-      summary << "errors: not defined (fewer than two measured sensors)\n";
-    }
-  }
+  PrintSummary(summary, recording_name, recording, options, snapshot, has_truth ? &truth : nullptr);
   if (args.output.empty()) {
     summary << "positions:\n";
     WritePositionsCsv(summary, recording.sensor_names, snapshot.positions);
@@ -164,7 +194,7 @@ int RunEstimate(const EstimateArgs& args) {
     WritePositionsCsv(*out, recording.sensor_names, snapshot.positions);
     if (args.output != "-") summary << "positions written to " << args.output << "\n";
   }
-  if (history) history->flush();
+  if (history) history_file.flush();
   return 0;
 }
 

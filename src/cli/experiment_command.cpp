@@ -5,10 +5,12 @@
 #include <iostream>
 #include <thread>
 
-#include "bodyschema/io.hpp"
+#include "bodyschema/error.hpp"
+#include "bodyschema/format.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
-#include "report/experiment.hpp"
+#include "experiment/conditions.hpp"
+#include "experiment/runner.hpp"
 #include "report/report_writer.hpp"
 
 namespace bodyschema::cli {
@@ -19,14 +21,14 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   }
   if (args.runs < 1) throw UsageError("option --runs " + std::to_string(args.runs) + ": must be >= 1");
   if (args.jobs < 0) throw UsageError("option --jobs " + std::to_string(args.jobs) + ": must be >= 1");
-  report::ExperimentOptions options;
-  for (const report::Condition& c : report::PaperConditions()) {
+  experiment::ExperimentOptions options;
+  for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
   }
   if (args.steps) {
     // every condition needs at least one TDOA update
     int needed = 0;
-    for (const report::Condition& c : options.conditions) {
+    for (const experiment::Condition& c : options.conditions) {
       needed = std::max(needed, c.options.buffer_length());
     }
     if (*args.steps < needed) {
@@ -47,14 +49,14 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const int total = static_cast<int>(options.conditions.size()) * options.runs;
   Progress progress("experiment: runs", total);
-  report::ReportInputs inputs;
-  inputs.options = options;
-  inputs.results = report::RunExperiment(options, [&](int done, int) { progress.Update(done); });
+  experiment::ExperimentResults results;
+  results.options = options;
+  results.runs = experiment::RunExperiment(options, [&](int done, int) { progress.Update(done); });
   progress.Finish();
-  inputs.wall_seconds =
+  results.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  inputs.command = args.command;
-  report::WriteReport(args.out, inputs);
+  results.command = args.command;
+  report::WriteReport(args.out, results);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "experiment: " << total << " runs (" << options.conditions.size()

@@ -1,9 +1,11 @@
 // Command-line entry point: parses arguments (CLI11 lives only here) and
 // turns every error into one line on stderr and a non-zero exit code.
+// `simulate` and `experiment` exist when the simulator is built
+// (BODYSCHEMA_WITH_SIM).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
-#include "bodyschema/io.hpp"
+#include "bodyschema/error.hpp"
 #include "cli/commands.hpp"
 
 namespace {
@@ -60,6 +62,7 @@ int main(int argc, char** argv) {
                                "Updates between two history rows (>= 1)")
       ->capture_default_str();
 
+#if BODYSCHEMA_WITH_SIM
   bodyschema::cli::SimulateArgs simulate;
   CLI::App* simulate_command = app.add_subcommand(
       "simulate",
@@ -103,6 +106,8 @@ int main(int argc, char** argv) {
                                  "First seed; run r uses seed + r - 1")
       ->capture_default_str();
 
+#endif
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -118,12 +123,14 @@ int main(int argc, char** argv) {
 
   try {
     if (estimate_command->parsed()) return bodyschema::cli::RunEstimate(estimate);
+#if BODYSCHEMA_WITH_SIM
     if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
     if (experiment_command->parsed()) {
       experiment.command = "bodyschema";
       for (int k = 1; k < argc; ++k) experiment.command += std::string(" ") + argv[k];
       return bodyschema::cli::RunExperimentCommand(experiment);
     }
+#endif
   } catch (const bodyschema::cli::UsageError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 2;

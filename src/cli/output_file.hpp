@@ -6,7 +6,7 @@
 #include <iostream>
 #include <string>
 
-#include "bodyschema/io.hpp"
+#include "bodyschema/error.hpp"
 
 namespace bodyschema::cli {
 

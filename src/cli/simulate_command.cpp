@@ -13,9 +13,21 @@ namespace bodyschema::cli {
 
 int RunSimulate(const SimulateArgs& args) {
   if (args.list) {
+    auto padded = [](const std::string& name) {
+      return name + std::string(name.size() < 18 ? 18 - name.size() : 1, ' ');
+    };
+    std::cout << "scenarios:\n";
     for (const BuiltInScenario& s : BuiltInScenarios()) {
-      std::cout << s.name << std::string(s.name.size() < 18 ? 18 - s.name.size() : 1, ' ')
-                << s.description << "\n";
+      std::cout << "  " << padded(s.name) << s.description << "\n";
+    }
+    std::cout << "behaviours (parameter=default; docs/scenarios.md has their units):\n";
+    for (const BehaviourInfo& b : BuiltInBehaviours()) {
+      std::cout << "  " << padded(b.name);
+      for (size_t k = 0; k < b.parameters.size(); ++k) {
+        std::cout << (k ? " " : "") << b.parameters[k].name << '='
+                  << FormatNumber(b.parameters[k].default_value);
+      }
+      std::cout << (b.parameters.empty() ? "(no numeric parameters)" : "") << "\n";
     }
     return 0;
   }
@@ -44,18 +56,13 @@ int RunSimulate(const SimulateArgs& args) {
   std::ostream& recording = *OpenOutput(args.output, &recording_file);
   std::ostream* trajectory =
       args.trajectory.empty() ? nullptr : OpenOutput(args.trajectory, &trajectory_file);
-  recording << "t";
-  for (const std::string& name : names) recording << ',' << name;
-  recording << '\n';
+  RecordingWriter writer(recording, names);
   if (trajectory) *trajectory << "step,t,x,y,z,qw,qx,qy,qz\n";
 
   Progress progress("simulate " + scenario.name, scenario.steps);
-  std::string line;
   for (int64_t k = 0; k < scenario.steps; ++k) {
     if (k > 0) simulation.Step();
-    line = FormatNumber(simulation.time());
-    for (double v : simulation.readings()) line += ',' + FormatNumber(v, kReadingDigits);
-    recording << line << '\n';
+    writer.WriteRow(simulation.time(), simulation.readings());
     if (trajectory) {
       const Pose pose = simulation.base_pose();
       *trajectory << k << ',' << FormatNumber(simulation.time());

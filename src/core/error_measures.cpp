@@ -206,4 +206,14 @@ Matrix ProjectToDimension(const Matrix& points, int dim) {
   return FromEigen(x * axes);
 }
 
+Matrix TruthForEstimate(const Matrix& truth, int dim) {
+  Matrix projected = ProjectToDimension(truth, dim);
+  bool spread = false;  // some sensor away from the first
+  for (int r = 1; r < projected.rows && !spread; ++r) {
+    for (int c = 0; c < projected.cols; ++c) spread = spread || projected(r, c) != projected(0, c);
+  }
+  if (!spread) throw std::invalid_argument("all sensors at the same position");
+  return projected;
+}
+
 }  // namespace bodyschema

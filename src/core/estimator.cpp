@@ -1,79 +1,66 @@
 // Streaming estimator: ring buffer, SEM every stride samples, EMA (eq. 7),
-// classical MDS on request.
+// the mapping stage on request.
 #include "bodyschema/estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
 
-#include "bodyschema/mds.hpp"
-
 namespace bodyschema {
-
-EstimatorOptions EstimatorOptions::Khepera() {
-  EstimatorOptions options;
-  options.window = 60;
-  options.max_lag = 90;
-  options.stride = 10;
-  options.rate = 0.001;
-  options.dim = 2;
-  return options;
-}
-
-EstimatorOptions EstimatorOptions::Quadruped() {
-  EstimatorOptions options;
-  options.window = 80;
-  options.max_lag = 200;
-  options.stride = 10;
-  options.rate = 0.001;
-  options.dim = 3;
-  return options;
-}
-
-std::optional<OptionError> ValidateOptions(const EstimatorOptions& options,
-                                           int num_sensors) {
-  auto fail = [](const char* field, const std::string& message) {
-    return std::optional<OptionError>(OptionError{field, message});
-  };
-  if (options.window < 2) {
-    return fail("window", "window " + std::to_string(options.window) + " must be >= 2");
-  }
-  if (options.max_lag < 0) {
-    return fail("max_lag", "max_lag " + std::to_string(options.max_lag) + " must be >= 0");
-  }
-  if (options.stride < 1) {
-    return fail("stride", "stride " + std::to_string(options.stride) + " must be >= 1");
-  }
-  // written so that NaN fails too
-  if (!(options.rate > 0.0 && options.rate <= 1.0)) {
-    std::ostringstream value;
-    value << options.rate;
-    return fail("rate", "rate " + value.str() + " must satisfy 0 < rate <= 1");
-  }
-  if (options.dim < 1 || options.dim > 3) {
-    return fail("dim", "dim " + std::to_string(options.dim) + " must be 1, 2 or 3");
-  }
-  if (num_sensors < options.dim + 1) {
-    return fail("num_sensors", std::to_string(num_sensors) + " sensors are too few for dim " +
-                                   std::to_string(options.dim) + " (need at least " +
-                                   std::to_string(options.dim + 1) + ")");
-  }
-  // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
-  constexpr int64_t kMaxBuffer = int64_t{1} << 26;
-  if (static_cast<int64_t>(options.window) + 2 * static_cast<int64_t>(options.max_lag) >
-      kMaxBuffer) {
-    return fail(options.window > kMaxBuffer / 2 ? "window" : "max_lag",
-                "window + 2 * max_lag must be at most 67108864 samples");
-  }
-  return std::nullopt;
-}
-
 namespace {
 
 void ThrowIfInvalid(const EstimatorOptions& options, int num_sensors) {
-  if (auto error = ValidateOptions(options, num_sensors)) {
-    throw std::invalid_argument(error->message);
+  if (auto error = options.Validate()) throw *error;
+  if (auto error = options.ValidateFor(num_sensors)) throw *error;
+}
+
+[[noreturn]] void Inconsistent(const std::string& what) {
+  throw std::invalid_argument("estimator state: " + what);
+}
+
+// The checks a resumed state must pass beyond its options: sizes, counters
+// that agree with each other, and averages that eq. (7) can produce.
+void CheckState(const EstimatorState& s) {
+  const size_t n = s.num_sensors, nn = n * n;
+  const int L = s.options.buffer_length();
+  if (s.ring.size() != static_cast<size_t>(L) * n) Inconsistent("ring has the wrong size");
+  if (s.tdoa_average.size() != nn || s.correlation_average.size() != nn ||
+      s.valid_count.size() != nn) {
+    Inconsistent("averages are not num_sensors x num_sensors");
   }
+  if (s.samples_seen < 0) Inconsistent("samples_seen is negative");
+  if (s.ring_head != s.samples_seen % L) Inconsistent("ring_head disagrees with samples_seen");
+  const int64_t expected_updates =
+      s.samples_seen >= L ? (s.samples_seen - L) / s.options.stride + 1 : 0;
+  if (s.updates != expected_updates) Inconsistent("updates disagrees with samples_seen");
+  if (!std::all_of(s.ring.begin(), s.ring.end(), [](double v) { return std::isfinite(v); })) {
+    Inconsistent("ring holds a value that is not finite");
+  }
+  // |dT| <= T and |R| <= 1, so their zero-start averages are too (up to rounding)
+  const double tdoa_limit = s.options.max_lag * (1.0 + 1e-9), correlation_limit = 1.0 + 1e-9;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      const size_t ij = i * n + j;
+      const double f = s.tdoa_average[ij], r = s.correlation_average[ij];
+      const int64_t count = s.valid_count[ij];
+      if (count < 0 || count > s.updates || (i == j && count != 0)) {
+        Inconsistent("valid_count out of range");
+      }
+      if (!(f >= 0.0 && f <= tdoa_limit) || (i == j && f != 0.0)) {
+        Inconsistent("tdoa_average out of range");
+      }
+      if (!(std::abs(r) <= correlation_limit) || (i == j && r != 0.0)) {
+        Inconsistent("correlation_average out of range");
+      }
+    }
+  }
+}
+
+// 1 - (1 - lambda)^count: the weight an EMA started at zero has accumulated.
+double AccumulatedWeight(double lambda, int64_t count) {
+  if (count <= 0) return 0.0;
+  if (lambda >= 1.0) return 1.0;
+  return -std::expm1(static_cast<double>(count) * std::log1p(-lambda));
 }
 
 }  // namespace
@@ -88,19 +75,14 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   state_.correlation_average.assign(nn, 0.0);
   state_.valid_count.assign(nn, 0);
   lag_search_ = CreateLagSearch(options.backend);
+  mapper_ = CreateMapper(options.mapper);
 }
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
-  const size_t n = state_.num_sensors, nn = n * n;
-  const int L = state_.options.buffer_length();
-  if (state_.ring.size() != static_cast<size_t>(L) * n || state_.ring_head < 0 ||
-      state_.ring_head >= L || state_.samples_seen < 0 || state_.updates < 0 ||
-      state_.tdoa_average.size() != nn || state_.correlation_average.size() != nn ||
-      state_.valid_count.size() != nn) {
-    throw std::invalid_argument("estimator state has inconsistent sizes");
-  }
+  CheckState(state_);
   lag_search_ = CreateLagSearch(state_.options.backend);
+  mapper_ = CreateMapper(state_.options.mapper);
 }
 
 TdoaEstimator::~TdoaEstimator() = default;
@@ -112,6 +94,15 @@ bool TdoaEstimator::AddSample(std::span<const double> values) {
   if (static_cast<int>(values.size()) != n) {
     throw std::invalid_argument("AddSample: expected " + std::to_string(n) + " values, got " +
                                 std::to_string(values.size()));
+  }
+  // checked before anything is stored: one NaN would poison the averages for good
+  for (int s = 0; s < n; ++s) {
+    if (!std::isfinite(values[s])) {
+      throw std::invalid_argument(
+          "AddSample: sensor " + std::to_string(s) + " of sample " +
+          std::to_string(state_.samples_seen) + " is " + (std::isnan(values[s]) ? "NaN" : "infinite") +
+          " (sensors and samples count from 0); values must be finite");
+    }
   }
   const int L = state_.options.buffer_length();
   std::copy(values.begin(), values.end(),
@@ -167,33 +158,16 @@ void TdoaEstimator::RunUpdate() {
   ++state_.updates;
 }
 
-namespace {
-
-// 1 - (1 - lambda)^count: the weight an EMA started at zero has accumulated.
-double AccumulatedWeight(double lambda, int64_t count) {
-  if (count <= 0) return 0.0;
-  if (lambda >= 1.0) return 1.0;
-  return -std::expm1(static_cast<double>(count) * std::log1p(-lambda));
-}
-
-}  // namespace
-
-Snapshot TdoaEstimator::TakeSnapshot(bool with_positions) const {
+Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
   const int n = state_.num_sensors;
   const double lambda = state_.options.rate;
-  Snapshot snapshot;
-  snapshot.num_sensors = n;
-  snapshot.samples_seen = state_.samples_seen;
-  snapshot.updates = state_.updates;
-  snapshot.tdoa_average = Matrix(n, n);
-  snapshot.correlation_average = Matrix(n, n);
-  snapshot.dissimilarity = Matrix(n, n);
-  snapshot.valid_count = state_.valid_count;
-  snapshot.tdoa_average.data = state_.tdoa_average;
-  snapshot.correlation_average.data = state_.correlation_average;
-
+  const size_t nn = static_cast<size_t>(n) * n;
+  Dissimilarities d;
+  d.num_sensors = n;
+  d.values = Matrix(n, n);
+  d.weights.assign(nn, 0.0);
+  d.known.assign(nn, 0);
   // symmetrised, bias-corrected |TDOA|: the two ordered pairs' averages
-  std::vector<unsigned char> known(static_cast<size_t>(n) * n, 0);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
@@ -207,23 +181,35 @@ Snapshot TdoaEstimator::TakeSnapshot(bool with_positions) const {
         }
       }
       if (terms == 0) continue;
-      snapshot.dissimilarity(i, j) = snapshot.dissimilarity(j, i) = sum / terms;
-      known[ij] = known[ji] = 1;
+      d.values(i, j) = d.values(j, i) = sum / terms;
+      d.weights[ij] = d.weights[ji] =
+          static_cast<double>(state_.valid_count[ij] + state_.valid_count[ji]);
+      d.known[ij] = d.known[ji] = 1;
     }
   }
-  if (with_positions) {
-    snapshot.positions = ClassicalMdsWithGaps(snapshot.dissimilarity, known,
-                                              state_.options.dim, &snapshot.unmeasured_sensors);
-  } else {
-    for (int i = 0; i < n; ++i) {
-      bool any = false;
-      for (int j = 0; j < n; ++j) any = any || known[static_cast<size_t>(i) * n + j];
-      if (!any) snapshot.unmeasured_sensors.push_back(i);
-    }
-  }
+  return d;
+}
+
+Snapshot TdoaEstimator::TakeSnapshot() const {
+  const int n = state_.num_sensors;
+  Snapshot snapshot;
+  snapshot.num_sensors = n;
+  snapshot.samples_seen = state_.samples_seen;
+  snapshot.updates = state_.updates;
+  snapshot.tdoa_average = Matrix(n, n);
+  snapshot.correlation_average = Matrix(n, n);
+  snapshot.valid_count = state_.valid_count;
+  snapshot.tdoa_average.data = state_.tdoa_average;
+  snapshot.correlation_average.data = state_.correlation_average;
+  snapshot.dissimilarities = CurrentDissimilarities();
+  MappingResult mapping = mapper_->Map(snapshot.dissimilarities, state_.options.dim);
+  snapshot.status = mapping.status;
+  snapshot.message = std::move(mapping.message);
+  snapshot.positions = std::move(mapping.positions);
+  snapshot.unmeasured_sensors = std::move(mapping.isolated_sensors);
   return snapshot;
 }
 
-Matrix TdoaEstimator::Positions() const { return TakeSnapshot(true).positions; }
+Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
 
 }  // namespace bodyschema

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/flat_variance.hpp"
 #include "core/window_statistics.hpp"
 
 namespace bodyschema {
@@ -140,7 +141,7 @@ class ReferenceLagSearch final : public LagSearch {
       var += (x[k] - mean) * (x[k] - mean);
       mean_square += x[k] * x[k];
     }
-    return FlatVarianceThreshold(var / count, mean_square / count);
+    return internal::FlatVarianceThreshold(var / count, mean_square / count);
   }
 };
 

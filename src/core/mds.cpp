@@ -7,15 +7,25 @@
 
 namespace bodyschema {
 
-Matrix ClassicalMds(const Matrix& dissimilarity, int dim) {
+MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
   const int n = dissimilarity.rows;
   if (n < 1 || dissimilarity.cols != n || dim < 1) {
     throw std::invalid_argument("ClassicalMds: need a square matrix and dim >= 1");
   }
+  MappingResult result;
+  result.positions = Matrix(n, dim);
   // B = -1/2 J D^2 J, without forming J
   Eigen::MatrixXd d2(n, n);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) d2(i, j) = dissimilarity(i, j) * dissimilarity(i, j);
+    for (int j = 0; j < n; ++j) {
+      d2(i, j) = dissimilarity(i, j) * dissimilarity(i, j);
+      if (!std::isfinite(d2(i, j))) {
+        result.status = MappingStatus::kFailed;
+        result.message = "classical MDS: dissimilarity (" + std::to_string(i) + ", " +
+                         std::to_string(j) + ") is not finite, or too large to square";
+        return result;
+      }
+    }
   }
   const Eigen::VectorXd row_mean = d2.rowwise().mean();
   const double total_mean = row_mean.mean();
@@ -28,8 +38,11 @@ Matrix ClassicalMds(const Matrix& dissimilarity, int dim) {
 
   // eigenvalues come sorted ascending: the top `dim` are at the end
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(b);
-  Matrix positions(n, dim);
-  if (solver.info() != Eigen::Success) return positions;
+  if (solver.info() != Eigen::Success) {
+    result.status = MappingStatus::kFailed;
+    result.message = "classical MDS: the eigen-solver did not converge";
+    return result;
+  }
   for (int c = 0; c < dim && c < n; ++c) {
     const int k = n - 1 - c;
     const double value = solver.eigenvalues()(k);
@@ -39,31 +52,35 @@ Matrix ClassicalMds(const Matrix& dissimilarity, int dim) {
     v.cwiseAbs().maxCoeff(&largest);
     if (v(largest) < 0.0) v = -v;
     const double length = std::sqrt(value);
-    for (int i = 0; i < n; ++i) positions(i, c) = v(i) * length;
+    for (int i = 0; i < n; ++i) result.positions(i, c) = v(i) * length;
   }
-  return positions;
+  return result;
 }
 
-Matrix ClassicalMdsWithGaps(const Matrix& dissimilarity, const std::vector<unsigned char>& known,
-                            int dim, std::vector<int>* isolated) {
-  const int n = dissimilarity.rows;
-  isolated->clear();
+MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int dim) {
+  const int n = dissimilarities.num_sensors;
+  const Matrix& values = dissimilarities.values;
+  MappingResult result;
   std::vector<int> active;
   double known_sum = 0.0;
   int64_t known_count = 0;
   for (int i = 0; i < n; ++i) {
     bool any = false;
     for (int j = 0; j < n; ++j) {
-      if (i != j && known[static_cast<size_t>(i) * n + j]) {
+      if (i != j && dissimilarities.is_known(i, j)) {
         any = true;
-        known_sum += dissimilarity(i, j);
+        known_sum += values(i, j);
         ++known_count;
       }
     }
-    (any ? active : *isolated).push_back(i);
+    (any ? active : result.isolated_sensors).push_back(i);
   }
-  Matrix positions(n, dim);
-  if (active.size() < 2) return positions;
+  result.positions = Matrix(n, dim);
+  if (active.size() < 2) {
+    result.status = MappingStatus::kNotEnoughData;
+    result.message = "fewer than two sensors have a measured pair: no positions yet";
+    return result;
+  }
   const double fill = known_sum / static_cast<double>(known_count);
   const int m = static_cast<int>(active.size());
   Matrix sub(m, m);
@@ -71,14 +88,17 @@ Matrix ClassicalMdsWithGaps(const Matrix& dissimilarity, const std::vector<unsig
     for (int b = 0; b < m; ++b) {
       const int i = active[a], j = active[b];
       if (i == j) continue;
-      sub(a, b) = known[static_cast<size_t>(i) * n + j] ? dissimilarity(i, j) : fill;
+      sub(a, b) = dissimilarities.is_known(i, j) ? values(i, j) : fill;
     }
   }
-  const Matrix sub_positions = ClassicalMds(sub, dim);
+  const MappingResult sub_result = ClassicalMds(sub, dim);
+  result.status = sub_result.status;
+  result.message = sub_result.message;
+  if (sub_result.status != MappingStatus::kOk) return result;
   for (int a = 0; a < m; ++a) {
-    for (int c = 0; c < dim; ++c) positions(active[a], c) = sub_positions(a, c);
+    for (int c = 0; c < dim; ++c) result.positions(active[a], c) = sub_result.positions(a, c);
   }
-  return positions;
+  return result;
 }
 
 }  // namespace bodyschema

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bodyschema/lag_search.hpp"
+#include "core/flat_variance.hpp"
 
 namespace bodyschema {
 
@@ -47,7 +48,7 @@ class WindowStatistics {
         buffer_var += xc[k] * xc[k];
         mean_square += x[k] * x[k];
       }
-      const double flat = FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
+      const double flat = internal::FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
 
       // lagged windows of this channel, slide s = 0..2T: running sums, and
       // an exact two-pass variance wherever the running one is small enough

@@ -13,13 +13,6 @@ namespace bodyschema {
 
 namespace {
 
-std::string Location(const std::string& file, int line, int column) {
-  std::string where = file;
-  if (line > 0) where += ":" + std::to_string(line);
-  if (line > 0 && column > 0) where += ":" + std::to_string(column);
-  return where;
-}
-
 std::string Trim(std::string_view s) {
   size_t begin = 0, end = s.size();
   while (begin < end && (s[begin] == ' ' || s[begin] == '\t')) ++begin;
@@ -108,12 +101,6 @@ auto WithFile(const std::string& path, Reader reader) {
 }
 
 }  // namespace
-
-InputError::InputError(const std::string& file, int line, int column, const std::string& message)
-    : std::runtime_error(Location(file, line, column) + ": " + message),
-      file_(file),
-      line_(line),
-      column_(column) {}
 
 Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
   std::string line;
@@ -223,22 +210,6 @@ Matrix MatchPositions(const SensorPositions& table, const std::vector<std::strin
     }
     for (int c = 0; c < out.cols; ++c) out(static_cast<int>(s), c) = table.positions(it->second, c);
   }
-  return out;
-}
-
-std::string FormatNumber(double value, int digits) {
-  if (value == 0.0) return "0";  // also folds -0
-  char buffer[64];
-  const auto [ptr, ec] =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, digits);
-  if (ec != std::errc()) return "0";
-  return std::string(buffer, ptr);
-}
-
-double RoundToDigits(double value, int digits) {
-  const std::string text = FormatNumber(value, digits);
-  double out = 0.0;
-  std::from_chars(text.data(), text.data() + text.size(), out);
   return out;
 }
 

@@ -1,29 +1,24 @@
 // The experiment's outputs: errors.csv, Figures 5-8 (PNG and SVG, drawn by
-// gnuplot), report.md and a self-contained report.html.
+// gnuplot), report.md and a self-contained report.html, all from the
+// results alone.
 #ifndef BODYSCHEMA_SRC_REPORT_REPORT_WRITER_HPP_
 #define BODYSCHEMA_SRC_REPORT_REPORT_WRITER_HPP_
 
 #include <string>
 #include <vector>
 
-#include "report/experiment.hpp"
+#include "experiment/results.hpp"
 
 namespace bodyschema::report {
 
-struct ReportInputs {
-  ExperimentOptions options;
-  std::vector<RunResult> results;  // condition then run order
-  double wall_seconds = 0.0;
-  std::string command;             // how it was invoked, for the report
-};
-
-// condition,run,step,e_r,procrustes: one row per checkpoint; the error cells
-// are empty before the first update (there is no estimate yet).
-void WriteErrorsCsv(const std::string& path, const std::vector<RunResult>& results);
+// condition,run,step,e_r,procrustes: one row per error row of every run; the
+// error cells are empty before the first update (there is no estimate yet).
+void WriteErrorsCsv(const std::string& path, const std::vector<experiment::RunResult>& runs);
 
 // Writes everything into `directory` (created if needed). Throws
-// std::runtime_error if gnuplot is missing or fails.
-void WriteReport(const std::string& directory, const ReportInputs& inputs);
+// std::runtime_error if gnuplot is missing or fails, or a file cannot be
+// written.
+void WriteReport(const std::string& directory, const experiment::ExperimentResults& results);
 
 }  // namespace bodyschema::report
 

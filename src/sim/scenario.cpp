@@ -8,8 +8,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "bodyschema/io.hpp"
+#include "bodyschema/error.hpp"
 #include "bodyschema/sim.hpp"
+#include "sim/behaviour.hpp"
+#include "sim/config_error.hpp"
 
 namespace bodyschema {
 
@@ -23,6 +25,9 @@ std::string ModelsDirectory() {
   if (!ec) {
     const fs::path installed = exe.parent_path().parent_path() / "share" / "bodyschema" / "models";
     if (fs::is_directory(installed / "scenarios", ec)) return installed.string();
+  }
+  if (fs::is_directory(fs::path(BODYSCHEMA_INSTALLED_MODELS_DIR) / "scenarios", ec)) {
+    return BODYSCHEMA_INSTALLED_MODELS_DIR;
   }
   return BODYSCHEMA_SOURCE_MODELS_DIR;
 }
@@ -43,18 +48,18 @@ std::pair<int, int> LineColumn(const std::string& text, size_t offset) {
   return {line, column};
 }
 
-// Typed access to a JSON object with errors naming the key; rejects unknown keys.
+// Typed access to a JSON object with errors naming the key (ConfigError);
+// rejects unknown keys.
 class Fields {
  public:
-  Fields(const json& object, std::string file, std::string where)
-      : object_(object), file_(std::move(file)), where_(std::move(where)) {
+  Fields(const json& object, std::string where) : object_(object), where_(std::move(where)) {
     if (!object_.is_object()) {
-      throw InputError(file_, 0, 0,
-                       (where_.empty() ? "the file" : "'" + where_ + "'") + " must be a JSON object");
+      throw sim::ConfigError((where_.empty() ? "the file" : "'" + where_ + "'") +
+                             " must be a JSON object");
     }
   }
   [[noreturn]] void Fail(const std::string& key, const std::string& message) const {
-    throw InputError(file_, 0, 0, Path(key) + ": " + message);
+    throw sim::ConfigError(Path(key) + ": " + message);
   }
   std::string Path(const std::string& key) const {
     return where_.empty() ? "'" + key + "'" : "'" + where_ + "." + key + "'";
@@ -115,34 +120,28 @@ class Fields {
 
  private:
   const json& object_;
-  std::string file_;
   std::string where_;
 };
 
-std::string ResolveModel(const std::string& model, const fs::path& scenario_dir,
-                         const std::string& file) {
+std::string ResolveModel(const std::string& model, const fs::path& scenario_dir) {
   const fs::path candidates[] = {scenario_dir / model, fs::path(ModelsDirectory()) / model};
   for (const fs::path& p : candidates) {
     std::error_code ec;
     if (fs::is_regular_file(p, ec)) return fs::absolute(p).lexically_normal().string();
   }
-  throw InputError(file, 0, 0,
-                   "model file '" + model + "' not found next to the scenario or in the models "
-                   "folder");
+  throw sim::ConfigError("model file '" + model +
+                         "' not found next to the scenario or in the models folder");
 }
 
-const char* const kBehaviours[] = {"khepera-rotate", "khepera-random", "khepera-avoid",
-                                   "khepera-follow", "quadruped-walk", "free-body-script",
-                                   "sinusoid"};
-
-BehaviourConfig ParseBehaviour(const json& value, const std::string& file) {
-  const Fields fields(value, file, "behaviour");
+BehaviourConfig ParseBehaviour(const json& value) {
+  const Fields fields(value, "behaviour");
   BehaviourConfig config;
   config.type = fields.String("type", "");
-  if (std::none_of(std::begin(kBehaviours), std::end(kBehaviours),
-                   [&](const char* b) { return config.type == b; })) {
+  const auto& registry = sim::BehaviourRegistry();
+  if (std::none_of(registry.begin(), registry.end(),
+                   [&](const sim::BehaviourEntry& b) { return config.type == b.info.name; })) {
     std::string list;
-    for (const char* b : kBehaviours) list += std::string(list.empty() ? "" : ", ") + b;
+    for (const auto& b : registry) list += (list.empty() ? "" : ", ") + b.info.name;
     fields.Fail("type", "'" + config.type + "' is not one of " + list);
   }
   for (auto it = value.begin(); it != value.end(); ++it) {
@@ -151,7 +150,7 @@ BehaviourConfig ParseBehaviour(const json& value, const std::string& file) {
     if (key == "keyframes") {
       if (!it->is_array() || it->empty()) fields.Fail(key, "expected a non-empty array");
       for (size_t k = 0; k < it->size(); ++k) {
-        const Fields frame((*it)[k], file, "behaviour.keyframes[" + std::to_string(k) + "]");
+        const Fields frame((*it)[k], "behaviour.keyframes[" + std::to_string(k) + "]");
         frame.RejectUnknown({"time", "position", "euler"});
         Keyframe keyframe;
         keyframe.time = frame.Number("time", 0.0);
@@ -167,7 +166,7 @@ BehaviourConfig ParseBehaviour(const json& value, const std::string& file) {
     } else if (key == "actuators") {
       if (!it->is_object()) fields.Fail(key, "expected an object of actuator names");
       for (auto a = it->begin(); a != it->end(); ++a) {
-        const Fields s(*a, file, "behaviour.actuators." + a.key());
+        const Fields s(*a, "behaviour.actuators." + a.key());
         s.RejectUnknown({"amplitude", "frequency", "phase", "offset"});
         config.actuators[a.key()] = Sinusoid{s.Number("amplitude", 0.0), s.Number("frequency", 0.0),
                                              s.Number("phase", 0.0), s.Number("offset", 0.0)};
@@ -177,6 +176,40 @@ BehaviourConfig ParseBehaviour(const json& value, const std::string& file) {
     }
   }
   return config;
+}
+
+// The scenario's fields, checked; model files resolved against its folder.
+Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
+  const Fields fields(root, "");
+  fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
+                        "steps", "noise", "seed", "terrain", "behaviour"});
+  Scenario scenario;
+  scenario.description = fields.String("description", "");
+  if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
+    fields.Fail("models", "expected a non-empty array of MJCF file names");
+  }
+  for (const json& model : fields.Get("models")) {
+    if (!model.is_string()) fields.Fail("models", "expected a non-empty array of MJCF file names");
+    scenario.model_files.push_back(ResolveModel(model.get<std::string>(), scenario_dir));
+  }
+  scenario.base_body = fields.String("base_body", "");
+  scenario.light = fields.Vector3("light", scenario.light);
+  scenario.step = fields.Positive("step", scenario.step);
+  scenario.physics_substeps =
+      static_cast<int>(fields.Integer("physics_substeps", scenario.physics_substeps, 1));
+  scenario.steps = fields.Integer("steps", scenario.steps, 1);
+  scenario.noise = fields.Number("noise", scenario.noise);
+  if (scenario.noise < 0.0) fields.Fail("noise", "must be >= 0");
+  scenario.seed = static_cast<uint64_t>(fields.Integer("seed", 1, 0));
+  if (fields.Has("terrain")) {
+    const Fields terrain(fields.Get("terrain"), "terrain");
+    terrain.RejectUnknown({"hfield", "bump_height"});
+    scenario.terrain_hfield = terrain.String("hfield", "");
+    scenario.terrain_bump_height = terrain.Positive("bump_height", 1.0);
+  }
+  if (!fields.Has("behaviour")) fields.Fail("behaviour", "missing");
+  scenario.behaviour = ParseBehaviour(fields.Get("behaviour"));
+  return scenario;
 }
 
 }  // namespace
@@ -211,38 +244,14 @@ Scenario LoadScenario(const std::string& name_or_path) {
     throw InputError(file, line, column, "invalid JSON: " + message);
   }
 
-  const Fields fields(root, file, "");
-  fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
-                        "steps", "noise", "seed", "terrain", "behaviour"});
-  Scenario scenario;
-  scenario.file = file;
-  scenario.name = path.stem().string();
-  scenario.description = fields.String("description", "");
-  if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
-    fields.Fail("models", "expected a non-empty array of MJCF file names");
+  try {
+    Scenario scenario = ParseScenario(root, path.parent_path());
+    scenario.file = file;
+    scenario.name = path.stem().string();
+    return scenario;
+  } catch (const sim::ConfigError& e) {
+    throw InputError(file, 0, 0, e.what());
   }
-  for (const json& model : fields.Get("models")) {
-    if (!model.is_string()) fields.Fail("models", "expected a non-empty array of MJCF file names");
-    scenario.model_files.push_back(ResolveModel(model.get<std::string>(), path.parent_path(), file));
-  }
-  scenario.base_body = fields.String("base_body", "");
-  scenario.light = fields.Vector3("light", scenario.light);
-  scenario.step = fields.Positive("step", scenario.step);
-  scenario.physics_substeps =
-      static_cast<int>(fields.Integer("physics_substeps", scenario.physics_substeps, 1));
-  scenario.steps = fields.Integer("steps", scenario.steps, 1);
-  scenario.noise = fields.Number("noise", scenario.noise);
-  if (scenario.noise < 0.0) fields.Fail("noise", "must be >= 0");
-  scenario.seed = static_cast<uint64_t>(fields.Integer("seed", 1, 0));
-  if (fields.Has("terrain")) {
-    const Fields terrain(fields.Get("terrain"), file, "terrain");
-    terrain.RejectUnknown({"hfield", "bump_height"});
-    scenario.terrain_hfield = terrain.String("hfield", "");
-    scenario.terrain_bump_height = terrain.Positive("bump_height", 1.0);
-  }
-  if (!fields.Has("behaviour")) fields.Fail("behaviour", "missing");
-  scenario.behaviour = ParseBehaviour(fields.Get("behaviour"), file);
-  return scenario;
 }
 
 std::vector<BuiltInScenario> BuiltInScenarios() {

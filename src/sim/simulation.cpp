@@ -7,9 +7,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "bodyschema/io.hpp"
+#include "bodyschema/error.hpp"
 #include "bodyschema/sim.hpp"
 #include "sim/behaviour.hpp"
+#include "sim/config_error.hpp"
 #include "sim/random.hpp"
 
 namespace bodyschema {
@@ -111,14 +112,13 @@ struct Simulation::Impl {
       model = mj_loadXML(kMain, vfs.get(), error, sizeof error);
     }
     mj_deleteVFS(vfs.get());
-    if (!model) throw InputError(scenario.file, 0, 0, std::string("MuJoCo: ") + error);
+    if (!model) throw sim::ConfigError(std::string("MuJoCo: ") + error);
     model->opt.timestep = scenario.step / scenario.physics_substeps;
 
     if (!scenario.terrain_hfield.empty()) {
       const int hfield = mj_name2id(model, mjOBJ_HFIELD, scenario.terrain_hfield.c_str());
       if (hfield < 0) {
-        throw InputError(scenario.file, 0, 0,
-                         "'terrain.hfield': no height field named '" + scenario.terrain_hfield + "'");
+        throw sim::ConfigError("'terrain.hfield': no height field named '" + scenario.terrain_hfield + "'");
       }
       FillTerrain(model, hfield, scenario.terrain_bump_height, scenario.seed);
     }
@@ -133,24 +133,23 @@ struct Simulation::Impl {
       }
     }
     if (sites.empty()) {
-      throw InputError(scenario.file, 0, 0, "the model has no light sensor (a site named light*)");
+      throw sim::ConfigError("the model has no light sensor (a site named light*)");
     }
     if (!scenario.base_body.empty()) {
       base_body = mj_name2id(model, mjOBJ_BODY, scenario.base_body.c_str());
       if (base_body <= 0) {
-        throw InputError(scenario.file, 0, 0,
-                         "'base_body': no body named '" + scenario.base_body + "'");
+        throw sim::ConfigError("'base_body': no body named '" + scenario.base_body + "'");
       }
     } else {
       base_body = model->site_bodyid[sites[0]];
       while (model->body_parentid[base_body] != 0) base_body = model->body_parentid[base_body];
     }
     if (base_body == 0) {
-      throw InputError(scenario.file, 0, 0, "the light sensors sit on the world body, not a robot");
+      throw sim::ConfigError("the light sensors sit on the world body, not a robot");
     }
     noise_random = sim::Random(scenario.seed, kNoise);
     behaviour_random = sim::Random(scenario.seed, kBehaviour);
-    behaviour = sim::CreateBehaviour(scenario.behaviour, model, base_body, scenario.file);
+    behaviour = sim::CreateBehaviour(scenario.behaviour, model, base_body);
     readings.assign(sites.size(), 0.0);
     clean.assign(sites.size(), 0.0);
 
@@ -219,7 +218,11 @@ struct Simulation::Impl {
 Simulation::Simulation(const Scenario& scenario) : impl_(std::make_unique<Impl>()) {
   InstallMujocoHandlers();
   impl_->scenario = scenario;
-  impl_->Load();
+  try {
+    impl_->Load();
+  } catch (const sim::ConfigError& e) {
+    throw InputError(scenario.file, 0, 0, e.what());  // the file named once, here
+  }
 }
 
 Simulation::~Simulation() = default;

@@ -34,7 +34,9 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
                            "khepera-follow ", "quadruped-walk "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
-  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 5);
+  // a heading and five scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
+  EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 6);
 }
 
 TEST(SimulateCli, WritesRecordingTruthAndTrajectory) {

@@ -42,6 +42,10 @@ done
 "$bin" experiment all --runs 2 --jobs 2 --steps 700 --seed 3 --out experiment >/dev/null
 cp experiment/errors.csv experiment.errors.csv
 rm -rf experiment
+# a length that is no multiple of the error rows' spacing (the last row is extra)
+"$bin" experiment khepera --runs 1 --jobs 1 --steps 555 --seed 5 --out experiment >/dev/null
+cp experiment/errors.csv experiment-555.errors.csv
+rm -rf experiment
 
 sha256sum -- *.csv *.txt | LC_ALL=C sort -k2 > actual.sha256
 if [[ ${3:-} == --write ]]; then

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "bodyschema/error_measures.hpp"
@@ -52,19 +53,30 @@ TEST(EstimatorOptions, EachConstraintIsNamed) {
   for (const Case& c : cases) {
     EstimatorOptions options;
     c.mutate(options);
-    const auto error = ValidateOptions(options, c.sensors);
+    // the options alone, then against the sensor count: one of them fails
+    std::optional<OptionError> error = options.Validate();
+    if (!error) error = options.ValidateFor(c.sensors);
     ASSERT_TRUE(error.has_value()) << c.text;
-    EXPECT_EQ(error->field, c.field);
-    EXPECT_NE(error->message.find(c.text), std::string::npos) << error->message;
-    EXPECT_THROW(TdoaEstimator(c.sensors, options), std::invalid_argument);
+    EXPECT_EQ(error->field(), c.field);
+    EXPECT_NE(std::string(error->what()).find(c.text), std::string::npos) << error->what();
+    // the sensor count is no concern of Validate()
+    EXPECT_EQ(options.Validate().has_value(), std::string(c.field) != "num_sensors") << c.text;
+    try {
+      TdoaEstimator estimator(c.sensors, options);
+      ADD_FAILURE() << "no error for " << c.text;
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.field(), c.field);
+    }
   }
-  EXPECT_FALSE(ValidateOptions(EstimatorOptions{}, 3).has_value());
+  EXPECT_FALSE(EstimatorOptions{}.Validate().has_value());
+  EXPECT_FALSE(EstimatorOptions{}.ValidateFor(3).has_value());
   EstimatorOptions edge;
   edge.window = 2;
   edge.max_lag = 0;
   edge.rate = 1.0;
   edge.dim = 1;
-  EXPECT_FALSE(ValidateOptions(edge, 2).has_value());
+  EXPECT_FALSE(edge.Validate().has_value());
+  EXPECT_FALSE(edge.ValidateFor(2).has_value());
 }
 
 TEST(TdoaEstimator, UpdatesWhenBufferFullThenEveryStride) {
@@ -122,7 +134,7 @@ TEST(TdoaEstimator, AverageOfAConstantIsThatConstant) {
       // eq. (7) from zero: the constant times the accumulated weight
       EXPECT_NEAR(snapshot.tdoa_average(i, j), dt * weight, 1e-9);
       // bias-corrected and symmetrised: exactly the constant
-      EXPECT_NEAR(snapshot.dissimilarity(i, j), dt, 1e-9);
+      EXPECT_NEAR(snapshot.dissimilarities.values(i, j), dt, 1e-9);
       EXPECT_NEAR(snapshot.correlation_average(i, j), weight, 1e-9);
     }
   }
@@ -163,7 +175,7 @@ TEST(TdoaEstimator, DeadChannelIsLeftOutWithoutNan) {
   const Snapshot snapshot = estimator.TakeSnapshot();
   EXPECT_EQ(snapshot.unmeasured_sensors, std::vector<int>{2});
   for (double v : snapshot.positions.data) EXPECT_TRUE(std::isfinite(v));
-  for (double v : snapshot.dissimilarity.data) EXPECT_TRUE(std::isfinite(v));
+  for (double v : snapshot.dissimilarities.values.data) EXPECT_TRUE(std::isfinite(v));
   EXPECT_EQ(snapshot.positions(2, 0), 0.0);
   EXPECT_EQ(snapshot.positions(2, 1), 0.0);
   for (int j = 0; j < 6; ++j) EXPECT_EQ(snapshot.valid_count[2 * 6 + j], 0);
@@ -177,6 +189,8 @@ TEST(TdoaEstimator, NoSampleYetGivesCollapsedFinitePositions) {
   const Snapshot snapshot = estimator.TakeSnapshot();
   EXPECT_EQ(snapshot.updates, 0);
   EXPECT_EQ(snapshot.unmeasured_sensors.size(), 4u);
+  EXPECT_EQ(snapshot.status, MappingStatus::kNotEnoughData);
+  EXPECT_FALSE(snapshot.message.empty());
   for (double v : snapshot.positions.data) EXPECT_EQ(v, 0.0);
 }
 
@@ -194,9 +208,91 @@ TEST(TdoaEstimator, StateRoundTripResumesExactly) {
   EXPECT_EQ(resumed.state().tdoa_average, whole.state().tdoa_average);
   EXPECT_EQ(resumed.state().valid_count, whole.state().valid_count);
   EXPECT_EQ(resumed.Positions(), whole.Positions());
-  EstimatorState broken = saved;
-  broken.ring.pop_back();
-  EXPECT_THROW(TdoaEstimator{broken}, std::invalid_argument);
+}
+
+// Every way a saved state can contradict itself is refused, with the field named.
+TEST(TdoaEstimator, InconsistentStateIsRefused) {
+  const Matrix layout = testing::RandomLayout(5, 2, 12);
+  TdoaEstimator first(5, EstimatorOptions::Khepera());
+  first.AddBlock(testing::SweepRecording(layout, 900, 5));
+  const EstimatorState saved = first.state();
+  EXPECT_NO_THROW(TdoaEstimator{saved});
+  struct Case {
+    const char* what;
+    void (*corrupt)(EstimatorState&);
+  };
+  const Case cases[] = {
+      {"ring", [](EstimatorState& s) { s.ring.pop_back(); }},
+      {"ring", [](EstimatorState& s) { s.ring[7] = std::nan(""); }},
+      {"ring_head", [](EstimatorState& s) { s.ring_head = (s.ring_head + 1) % 240; }},
+      {"updates", [](EstimatorState& s) { ++s.updates; }},
+      {"samples_seen", [](EstimatorState& s) { s.samples_seen = -1; }},
+      {"averages", [](EstimatorState& s) { s.correlation_average.pop_back(); }},
+      {"valid_count", [](EstimatorState& s) { s.valid_count[1] = s.updates + 1; }},
+      {"valid_count", [](EstimatorState& s) { s.valid_count[0] = 1; }},
+      {"tdoa_average", [](EstimatorState& s) { s.tdoa_average[1] = 91.0; }},
+      {"tdoa_average", [](EstimatorState& s) { s.tdoa_average[2] = -1.0; }},
+      {"correlation_average", [](EstimatorState& s) { s.correlation_average[3] = std::nan(""); }},
+  };
+  for (const Case& c : cases) {
+    EstimatorState broken = saved;
+    c.corrupt(broken);
+    try {
+      TdoaEstimator estimator(broken);
+      ADD_FAILURE() << "accepted a state with bad " << c.what;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
+    }
+  }
+  EstimatorState bad_options = saved;
+  bad_options.options.window = 1;
+  EXPECT_THROW(TdoaEstimator{bad_options}, OptionError);
+}
+
+// A NaN or an infinity is refused before it reaches the averages, naming the
+// sensor and the sample, and the estimator goes on exactly as if it had never
+// been offered: with every backend.
+class NonFiniteSampleTest : public ::testing::TestWithParam<LagSearchBackend> {};
+
+TEST_P(NonFiniteSampleTest, IsRefusedAndLeavesTheStateAsItWas) {
+  const Matrix layout = testing::RandomLayout(4, 2, 21);
+  const std::vector<double> rows = testing::SweepRecording(layout, 700, 2);
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.backend = GetParam();
+  TdoaEstimator clean(4, options), offered(4, options);
+  for (size_t t = 0; t < rows.size() / 4; ++t) {
+    const std::span<const double> row(rows.data() + t * 4, 4);
+    clean.AddSample(row);
+    if (t == 300 || t == 450) {
+      std::vector<double> bad(row.begin(), row.end());
+      bad[2] = t == 300 ? std::nan("") : -std::numeric_limits<double>::infinity();
+      try {
+        offered.AddSample(bad);
+        ADD_FAILURE() << "accepted a non-finite value";
+      } catch (const std::invalid_argument& e) {
+        const std::string message = e.what();
+        EXPECT_NE(message.find("sensor 2"), std::string::npos) << message;
+        EXPECT_NE(message.find("sample " + std::to_string(t) + " "), std::string::npos) << message;
+        EXPECT_NE(message.find(t == 300 ? "NaN" : "infinite"), std::string::npos) << message;
+      }
+    }
+    offered.AddSample(row);
+  }
+  EXPECT_EQ(offered.state().tdoa_average, clean.state().tdoa_average);
+  EXPECT_EQ(offered.state().ring, clean.state().ring);
+  EXPECT_EQ(offered.Positions(), clean.Positions());
+  for (double v : offered.state().tdoa_average) EXPECT_TRUE(std::isfinite(v));
+}
+
+INSTANTIATE_TEST_SUITE_P(AllBackends, NonFiniteSampleTest,
+                         ::testing::Values(LagSearchBackend::kReference, LagSearchBackend::kDirect),
+                         [](const auto& info) { return LagSearchBackendName(info.param); });
+
+TEST(EstimatorOptions, RecordingLengthCheckNamesWhatItNeeds) {
+  const EstimatorOptions k = EstimatorOptions::Khepera();
+  EXPECT_FALSE(k.CheckRecordingLength(240).has_value());
+  EXPECT_EQ(k.CheckRecordingLength(239).value(),
+            "239 samples, but window 60 + 2 x max-lag 90 needs at least 240");
 }
 
 TEST(TdoaEstimator, WrongRowSizeThrows) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "bodyschema/error_measures.hpp"
 #include "support/synthetic.hpp"
@@ -30,7 +31,7 @@ TEST_P(MdsDimensionTest, ExactDistancesReproduceTheConfiguration) {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const int n = dim + 1 + static_cast<int>(seed) * 3;
     const Matrix truth = testing::RandomLayout(n, dim, seed);
-    const Matrix estimate = ClassicalMds(Distances(truth), dim);
+    const Matrix estimate = ClassicalMds(Distances(truth), dim).positions;
     ASSERT_EQ(estimate.rows, n);
     ASSERT_EQ(estimate.cols, dim);
     EXPECT_LT(ProcrustesError(truth, estimate), 1e-9);
@@ -50,7 +51,7 @@ INSTANTIATE_TEST_SUITE_P(OneTwoThree, MdsDimensionTest, ::testing::Values(1, 2, 
 
 TEST(ClassicalMds, ColumnsBeyondTheRankAreZero) {
   const Matrix line = testing::RandomLayout(6, 1, 3);
-  const Matrix estimate = ClassicalMds(Distances(line), 3);
+  const Matrix estimate = ClassicalMds(Distances(line), 3).positions;
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(estimate(i, 1), 0.0, 1e-6);
     EXPECT_NEAR(estimate(i, 2), 0.0, 1e-6);
@@ -60,8 +61,8 @@ TEST(ClassicalMds, ColumnsBeyondTheRankAreZero) {
 
 TEST(ClassicalMds, SignIsDeterministic) {
   const Matrix truth = testing::RandomLayout(7, 2, 9);
-  const Matrix a = ClassicalMds(Distances(truth), 2);
-  const Matrix b = ClassicalMds(Distances(truth), 2);
+  const Matrix a = ClassicalMds(Distances(truth), 2).positions;
+  const Matrix b = ClassicalMds(Distances(truth), 2).positions;
   EXPECT_EQ(a, b);
   for (int c = 0; c < 2; ++c) {
     int largest = 0;
@@ -75,11 +76,12 @@ TEST(ClassicalMds, SignIsDeterministic) {
 TEST(ClassicalMdsWithGaps, IsolatedSensorsSitAtTheOrigin) {
   const Matrix truth = testing::RandomLayout(5, 2, 2);
   const Matrix d = Distances(truth);
-  std::vector<unsigned char> known(25, 1);
-  for (int j = 0; j < 5; ++j) known[3 * 5 + j] = known[j * 5 + 3] = 0;
-  std::vector<int> isolated;
-  const Matrix estimate = ClassicalMdsWithGaps(d, known, 2, &isolated);
-  EXPECT_EQ(isolated, std::vector<int>{3});
+  Dissimilarities dissimilarities{5, d, std::vector<double>(25, 1.0), std::vector<uint8_t>(25, 1)};
+  for (int j = 0; j < 5; ++j) dissimilarities.known[3 * 5 + j] = dissimilarities.known[j * 5 + 3] = 0;
+  const MappingResult result = ClassicalMdsWithGaps(dissimilarities, 2);
+  EXPECT_EQ(result.status, MappingStatus::kOk);
+  EXPECT_EQ(result.isolated_sensors, std::vector<int>{3});
+  const Matrix& estimate = result.positions;
   EXPECT_EQ(estimate(3, 0), 0.0);
   EXPECT_EQ(estimate(3, 1), 0.0);
   // the other four are exact
@@ -96,12 +98,48 @@ TEST(ClassicalMdsWithGaps, IsolatedSensorsSitAtTheOrigin) {
   EXPECT_LT(ProcrustesError(truth4, est4), 1e-9);
 }
 
-TEST(ClassicalMdsWithGaps, NothingKnownGivesZeros) {
-  std::vector<int> isolated;
-  const Matrix estimate = ClassicalMdsWithGaps(Matrix(4, 4), std::vector<unsigned char>(16, 0), 2,
-                                               &isolated);
-  EXPECT_EQ(isolated.size(), 4u);
-  for (double v : estimate.data) EXPECT_EQ(v, 0.0);
+TEST(ClassicalMdsWithGaps, NothingKnownSaysSoAndGivesZeros) {
+  const Dissimilarities nothing{4, Matrix(4, 4), std::vector<double>(16, 0.0),
+                                std::vector<uint8_t>(16, 0)};
+  const MappingResult result = ClassicalMdsWithGaps(nothing, 2);
+  EXPECT_EQ(result.status, MappingStatus::kNotEnoughData);
+  EXPECT_FALSE(result.message.empty());
+  EXPECT_EQ(result.isolated_sensors.size(), 4u);
+  for (double v : result.positions.data) EXPECT_EQ(v, 0.0);
+}
+
+// The unknown pairs get the mean of the known off-diagonal entries, computed
+// here directly, and MDS of that filled matrix is what comes back.
+TEST(ClassicalMdsWithGaps, FillsUnknownPairsWithTheMeanOfTheKnownOnes) {
+  const Matrix truth = testing::RandomLayout(6, 2, 4);
+  Dissimilarities d{6, Distances(truth), std::vector<double>(36, 1.0), std::vector<uint8_t>(36, 1)};
+  for (int i = 0; i < 6; ++i) d.known[i * 6 + i] = 0;
+  d.known[0 * 6 + 4] = d.known[4 * 6 + 0] = 0;
+  d.known[2 * 6 + 5] = d.known[5 * 6 + 2] = 0;
+  double sum = 0.0;
+  int count = 0;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      if (i != j && d.is_known(i, j)) {
+        sum += d.values(i, j);
+        ++count;
+      }
+    }
+  }
+  Matrix filled = d.values;
+  filled(0, 4) = filled(4, 0) = filled(2, 5) = filled(5, 2) = sum / count;
+  EXPECT_EQ(ClassicalMdsWithGaps(d, 2).positions, ClassicalMds(filled, 2).positions);
+}
+
+TEST(ClassicalMds, NonFiniteInputIsAFailureNotZeros) {
+  Matrix d = Distances(testing::RandomLayout(5, 2, 6));
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), 1e200}) {
+    d(1, 3) = d(3, 1) = bad;
+    const MappingResult result = ClassicalMds(d, 2);
+    EXPECT_EQ(result.status, MappingStatus::kFailed) << bad;
+    EXPECT_NE(result.message.find("(1, 3)"), std::string::npos) << result.message;
+    for (double v : result.positions.data) EXPECT_EQ(v, 0.0);
+  }
 }
 
 }  // namespace

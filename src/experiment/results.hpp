@@ -1,10 +1,10 @@
-// The paper's experiment I: simulate each condition for several seeds and
-// estimate the body schema as the robot moves, in one process.
-#ifndef BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_
-#define BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_
+// The experiment's plain data: what was run and what came out. The report
+// reads only this header (and the core's), never the runner or the simulator.
+#ifndef BODYSCHEMA_SRC_EXPERIMENT_RESULTS_HPP_
+#define BODYSCHEMA_SRC_EXPERIMENT_RESULTS_HPP_
 
+#include <array>
 #include <cstdint>
-#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -14,7 +14,7 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/matrix.hpp"
 
-namespace bodyschema::report {
+namespace bodyschema::experiment {
 
 // One condition of the paper: a built-in scenario with a Table 1 preset.
 struct Condition {
@@ -25,16 +25,13 @@ struct Condition {
   EstimatorOptions options;
 };
 
-// rotate, random, avoid, follow (khepera preset) and quadruped (quadruped preset).
-std::vector<Condition> PaperConditions();
-
 struct ExperimentOptions {
   std::vector<Condition> conditions;
-  int runs = 10;               // seeds first_seed .. first_seed + runs - 1
+  int runs = 10;                 // seeds first_seed .. first_seed + runs - 1
   uint64_t first_seed = 1;
-  int jobs = 1;                // runs simulated at once
+  int jobs = 1;                  // runs simulated at once
   std::optional<int64_t> steps;  // override every scenario's length
-  int checkpoint_every = 100;  // steps between two error rows
+  int error_every = 100;         // steps between two error rows
   // steps at which the aligned positions are kept, per robot, as fractions
   // of the run length: Fig. 5 at 0, 2,000 and 10,000 of 10,000 steps; Fig. 8
   // at 0, 5,000 and 40,000 of 40,000
@@ -42,7 +39,8 @@ struct ExperimentOptions {
       {"khepera", {0.0, 0.2, 1.0}}, {"quadruped", {0.0, 0.125, 1.0}}};
 };
 
-struct Checkpoint {
+// Both errors at one step of a run (a row of errors.csv).
+struct ErrorRow {
   int64_t step = 0;
   SchemaErrors errors;  // not valid before the first update
 };
@@ -54,14 +52,22 @@ struct PositionSnapshot {
   Matrix aligned;
 };
 
+// The world a run used, from its scenario.
+struct RunSetting {
+  double step_seconds = 0.0;        // control and recording step, s
+  double noise = 0.0;               // sensor noise sigma, fraction of full scale
+  std::array<double, 3> light{};    // the point light, m, world frame
+};
+
 struct RunResult {
   std::string condition;
   int run = 0;  // 1-based
   uint64_t seed = 0;
   int64_t steps = 0;
+  RunSetting setting;
   std::vector<std::string> sensor_names;
   Matrix truth;  // n x dim, in the body frame (metres), reduced to the estimate's dim
-  std::vector<Checkpoint> checkpoints;
+  std::vector<ErrorRow> error_rows;
   std::vector<PositionSnapshot> snapshots;
   std::vector<int> unmeasured_sensors;  // at the end of the run
   Matrix final_dissimilarity;           // n x n, TDOA samples, at the end of the run
@@ -70,17 +76,14 @@ struct RunResult {
   double max_extent = 0.0;              // largest |x| or |y| of the robot (m)
 };
 
-// Runs every condition x run, `jobs` at a time; the results come back in
-// condition then run order whatever `jobs` is. `progress(done, total)` is
-// called from the calling thread after each run.
-std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
-                                     const std::function<void(int, int)>& progress);
+// Everything the report needs.
+struct ExperimentResults {
+  ExperimentOptions options;
+  std::vector<RunResult> runs;  // condition then run order
+  double wall_seconds = 0.0;    // of the runs
+  std::string command;          // how it was invoked
+};
 
-// One run; deterministic in (condition, seed, steps).
-RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
-                       std::optional<int64_t> steps, int checkpoint_every,
-                       const std::vector<double>& snapshot_fractions);
+}  // namespace bodyschema::experiment
 
-}  // namespace bodyschema::report
-
-#endif  // BODYSCHEMA_SRC_REPORT_EXPERIMENT_HPP_
+#endif  // BODYSCHEMA_SRC_EXPERIMENT_RESULTS_HPP_

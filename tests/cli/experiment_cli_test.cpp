@@ -68,13 +68,13 @@ TEST_F(ReducedExperiment, WritesEveryFile) {
   EXPECT_NE(File("fig5.svg").find("estimated (x)"), std::string::npos);
 }
 
-TEST_F(ReducedExperiment, ErrorsCsvHasARowPerConditionRunAndCheckpoint) {
+TEST_F(ReducedExperiment, ErrorsCsvHasARowPerConditionRunAndErrorStep) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const std::vector<std::string> lines = Lines(File("errors.csv"));
   ASSERT_FALSE(lines.empty());
   EXPECT_EQ(lines[0], "condition,run,step,e_r,procrustes");
-  const int checkpoints = kSteps / 100 + 1;
-  ASSERT_EQ(lines.size(), 1u + 5 * 2 * checkpoints);
+  const int rows_per_run = kSteps / 100 + 1;
+  ASSERT_EQ(lines.size(), 1u + 5 * 2 * rows_per_run);
   const std::regex row("(rotate|random|avoid|follow|quadruped),[12],[0-9]+,([0-9.e-]*),([0-9.e-]*)");
   int with_errors = 0;
   for (size_t k = 1; k < lines.size(); ++k) {
@@ -84,7 +84,7 @@ TEST_F(ReducedExperiment, ErrorsCsvHasARowPerConditionRunAndCheckpoint) {
     with_errors += m[2].str().empty() ? 0 : 1;
   }
   // khepera runs have estimates from step 300 (240 samples), the quadruped from 500
-  EXPECT_EQ(with_errors, 4 * 2 * (checkpoints - 3) + 2 * (checkpoints - 5));
+  EXPECT_EQ(with_errors, 4 * 2 * (rows_per_run - 3) + 2 * (rows_per_run - 5));
   EXPECT_EQ(File("errors.csv").find("nan"), std::string::npos);
 }
 

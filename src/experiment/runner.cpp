@@ -1,6 +1,6 @@
-// Experiment runner: simulation feeding the estimator directly, runs in
+// Experiment runner: one simulation feeding one estimator per run, runs in
 // parallel on a small pool of threads.
-#include "report/experiment.hpp"
+#include "experiment/runner.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -8,27 +8,17 @@
 #include <condition_variable>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
+#include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/sim.hpp"
 
-namespace bodyschema::report {
-
-std::vector<Condition> PaperConditions() {
-  const EstimatorOptions khepera = EstimatorOptions::Khepera();
-  const EstimatorOptions quadruped = EstimatorOptions::Quadruped();
-  return {
-      {"rotate", "(a) rotation", "khepera-rotate", "khepera", khepera},
-      {"random", "(b) random", "khepera-random", "khepera", khepera},
-      {"avoid", "(c) obstacle avoidance", "khepera-avoid", "khepera", khepera},
-      {"follow", "following", "khepera-follow", "khepera", khepera},
-      {"quadruped", "(d) quadruped walking", "quadruped-walk", "quadruped", quadruped},
-  };
-}
+namespace bodyschema::experiment {
 
 RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
-                       std::optional<int64_t> steps, int checkpoint_every,
+                       std::optional<int64_t> steps, int error_every,
                        const std::vector<double>& snapshot_fractions) {
   Scenario scenario = LoadScenario(condition.scenario);
   scenario.seed = seed;
@@ -40,39 +30,41 @@ RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
   result.run = run;
   result.seed = seed;
   result.steps = scenario.steps;
+  result.setting = {scenario.step, scenario.noise, scenario.light};
   result.sensor_names = simulation.sensor_names();
   // the truth as `estimate --truth` reads it: reduced to the estimate's dimension
-  result.truth = ProjectToDimension(simulation.SensorPositionsInBody(), condition.options.dim);
+  result.truth = TruthForEstimate(simulation.SensorPositionsInBody(), condition.options.dim);
   const int n = static_cast<int>(result.sensor_names.size());
 
-  std::vector<int64_t> snapshot_steps;
+  EvaluationSchedule schedule;
+  schedule.unit = EvaluationSchedule::Unit::kSamples;
+  schedule.every = error_every;
+  schedule.at_end = true;
   for (double f : snapshot_fractions) {
-    snapshot_steps.push_back(static_cast<int64_t>(f * static_cast<double>(scenario.steps) + 0.5));
+    schedule.extra_samples.push_back(
+        static_cast<int64_t>(f * static_cast<double>(scenario.steps) + 0.5));
   }
 
   TdoaEstimator estimator(n, condition.options);
-  std::vector<double> row(n);
-  // step s: the estimator has seen the readings of rows 0 .. s-1
-  for (int64_t s = 0; s <= scenario.steps; ++s) {
-    const bool checkpoint = s % checkpoint_every == 0 || s == scenario.steps;
-    const bool snapshot =
-        std::find(snapshot_steps.begin(), snapshot_steps.end(), s) != snapshot_steps.end();
-    if (checkpoint || snapshot) {
-      const Snapshot state = estimator.TakeSnapshot();
-      if (checkpoint) {
-        result.checkpoints.push_back(
-            {s, EvaluateSchema(result.truth, state.positions, state.unmeasured_sensors)});
-      }
-      if (snapshot) {
-        result.snapshots.push_back({s, AlignProcrustes(result.truth, state.positions).aligned});
-      }
-      if (s == scenario.steps) {
-        result.unmeasured_sensors = state.unmeasured_sensors;
-        result.final_dissimilarity = state.dissimilarity;
-        result.shadowed_fraction = simulation.shadowed_fraction();
-      }
+  // step s of a run: the estimator has seen the readings of steps 0 .. s-1
+  EvaluationLoop loop(&estimator, schedule, &result.truth, [&](const Evaluation& e) {
+    const int64_t step = e.snapshot.samples_seen;
+    if (e.snapshot.status == MappingStatus::kFailed) {
+      throw std::runtime_error(condition.name + " run " + std::to_string(run) + ", step " +
+                               std::to_string(step) + ": " + e.snapshot.message);
     }
-    if (s == scenario.steps) break;
+    if (e.on_schedule) result.error_rows.push_back({step, e.errors});
+    if (e.extra) {
+      result.snapshots.push_back({step, AlignProcrustes(result.truth, e.snapshot.positions).aligned});
+    }
+    if (step == scenario.steps) {
+      result.unmeasured_sensors = e.snapshot.unmeasured_sensors;
+      result.final_dissimilarity = e.snapshot.dissimilarities.values;
+      result.shadowed_fraction = simulation.shadowed_fraction();
+    }
+  });
+  std::vector<double> row(n);
+  for (int64_t s = 0; s < scenario.steps; ++s) {
     if (s > 0) simulation.Step();
     const Pose pose = simulation.base_pose();
     result.min_uprightness = std::min(result.min_uprightness, simulation.base_uprightness());
@@ -81,9 +73,10 @@ RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
     // the values a recording file would hold, so that `estimate` on the
     // recording of this run gives the same errors
     const auto readings = simulation.readings();
-    for (int i = 0; i < n; ++i) row[i] = RoundToDigits(readings[i], kReadingDigits);
-    estimator.AddSample(row);
+    for (int i = 0; i < n; ++i) row[i] = RecordingWriter::QuantiseReading(readings[i]);
+    loop.AddSample(row);
   }
+  loop.Finish();
   return result;
 }
 
@@ -125,7 +118,7 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
           const std::vector<double>& fractions = options.snapshot_fractions.at(condition.robot);
           results[order[k]] = RunCondition(condition, job.run,
                                            options.first_seed + static_cast<uint64_t>(job.run - 1),
-                                           options.steps, options.checkpoint_every, fractions);
+                                           options.steps, options.error_every, fractions);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);
           if (!failure) failure = std::current_exception();
@@ -158,4 +151,4 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
   return results;
 }
 
-}  // namespace bodyschema::report
+}  // namespace bodyschema::experiment

@@ -1,0 +1,73 @@
+// The mapping stage: from pairwise dissimilarities to sensor positions.
+//
+// The estimator turns its averaged TDOAs into Dissimilarities (one step),
+// then hands them to a Mapper chosen by EstimatorOptions::mapper (the next).
+// A new mapper (weighted, robust) is one new implementation of Mapper plus
+// an entry in MapperKind and CreateMapper.
+#ifndef BODYSCHEMA_MAPPING_HPP_
+#define BODYSCHEMA_MAPPING_HPP_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// What the mapping stage gets: n x n, symmetric, zero diagonal.
+struct Dissimilarities {
+  int num_sensors = 0;
+  // D_ij, TDOA samples; 0 where the pair is unknown
+  Matrix values;
+  // the evidence behind D_ij: updates in which either ordered pair was
+  // measured (valid_count_ij + valid_count_ji); 0 where unknown
+  std::vector<double> weights;
+  // 1 where D_ij is known (at least one ordered pair measured), else 0
+  std::vector<uint8_t> known;
+
+  bool is_known(int i, int j) const {
+    return known[static_cast<size_t>(i) * num_sensors + j] != 0;
+  }
+};
+
+enum class MappingStatus {
+  kOk,               // positions for every sensor that has a known pair
+  kNotEnoughData,    // fewer than two sensors have a known pair: all at the origin
+  kFailed,           // numerical failure (e.g. the eigen-solver did not converge)
+};
+
+// Positions and how they came about. Never silently zero: a failure says so.
+struct MappingResult {
+  MappingStatus status = MappingStatus::kOk;
+  std::string message;  // one sentence when status != kOk, else empty
+  Matrix positions;     // n x dim, centred on the origin; zeros unless kOk
+  // sensors with no known pair at all: at the origin (the centroid of the
+  // others) in `positions`
+  std::vector<int> isolated_sensors;
+};
+
+enum class MapperKind {
+  kClassicalMds,  // classical (Torgerson) MDS, unknown pairs filled (mds.hpp)
+};
+
+// Parses "classical-mds"; returns false for anything else.
+bool ParseMapperKind(const std::string& name, MapperKind* kind);
+std::string MapperKindName(MapperKind kind);
+
+// One mapping algorithm. Implementations may keep state between calls (a warm
+// start), so one object must not be used from two threads at once.
+class Mapper {
+ public:
+  virtual ~Mapper() = default;
+  virtual MapperKind kind() const = 0;
+  // Positions in `dim` (1..3) dimensions for `dissimilarities`.
+  virtual MappingResult Map(const Dissimilarities& dissimilarities, int dim) = 0;
+};
+
+std::unique_ptr<Mapper> CreateMapper(MapperKind kind);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_MAPPING_HPP_

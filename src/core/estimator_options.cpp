@@ -1,0 +1,69 @@
+// Table 1's presets and the options' constraints.
+#include <sstream>
+
+#include "bodyschema/estimator.hpp"
+
+namespace bodyschema {
+
+EstimatorOptions EstimatorOptions::Khepera() {
+  EstimatorOptions options;
+  options.window = 60;
+  options.max_lag = 90;
+  options.stride = 10;
+  options.rate = 0.001;
+  options.dim = 2;
+  return options;
+}
+
+EstimatorOptions EstimatorOptions::Quadruped() {
+  EstimatorOptions options;
+  options.window = 80;
+  options.max_lag = 200;
+  options.stride = 10;
+  options.rate = 0.001;
+  options.dim = 3;
+  return options;
+}
+
+std::optional<OptionError> EstimatorOptions::Validate() const {
+  auto fail = [](const char* field, const std::string& message) {
+    return std::optional<OptionError>(OptionError(field, message));
+  };
+  if (window < 2) return fail("window", "window " + std::to_string(window) + " must be >= 2");
+  if (max_lag < 0) {
+    return fail("max_lag", "max_lag " + std::to_string(max_lag) + " must be >= 0");
+  }
+  if (stride < 1) return fail("stride", "stride " + std::to_string(stride) + " must be >= 1");
+  // written so that NaN fails too
+  if (!(rate > 0.0 && rate <= 1.0)) {
+    std::ostringstream value;
+    value << rate;
+    return fail("rate", "rate " + value.str() + " must satisfy 0 < rate <= 1");
+  }
+  if (dim < 1 || dim > 3) return fail("dim", "dim " + std::to_string(dim) + " must be 1, 2 or 3");
+  // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
+  constexpr int64_t kMaxBuffer = int64_t{1} << 26;
+  if (static_cast<int64_t>(window) + 2 * static_cast<int64_t>(max_lag) > kMaxBuffer) {
+    return fail(window > kMaxBuffer / 2 ? "window" : "max_lag",
+                "window + 2 * max_lag must be at most 67108864 samples");
+  }
+  return std::nullopt;
+}
+
+std::optional<OptionError> EstimatorOptions::ValidateFor(int num_sensors) const {
+  if (num_sensors < dim + 1) {
+    return OptionError("num_sensors", std::to_string(num_sensors) +
+                                          " sensors are too few for dim " + std::to_string(dim) +
+                                          " (need at least " + std::to_string(dim + 1) + ")");
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> EstimatorOptions::CheckRecordingLength(int64_t num_samples) const {
+  if (num_samples >= buffer_length()) return std::nullopt;
+  return std::to_string(num_samples) + " samples, but window " + std::to_string(window) +
+         " + 2 x max-lag " + std::to_string(max_lag) + " needs at least " +
+         std::to_string(buffer_length());
+}
+
+}  // namespace bodyschema

@@ -1,0 +1,17 @@
+#include "experiment/conditions.hpp"
+
+namespace bodyschema::experiment {
+
+std::vector<Condition> PaperConditions() {
+  const EstimatorOptions khepera = EstimatorOptions::Khepera();
+  const EstimatorOptions quadruped = EstimatorOptions::Quadruped();
+  return {
+      {"rotate", "(a) rotation", "khepera-rotate", "khepera", khepera},
+      {"random", "(b) random", "khepera-random", "khepera", khepera},
+      {"avoid", "(c) obstacle avoidance", "khepera-avoid", "khepera", khepera},
+      {"follow", "following", "khepera-follow", "khepera", khepera},
+      {"quadruped", "(d) quadruped walking", "quadruped-walk", "quadruped", quadruped},
+  };
+}
+
+}  // namespace bodyschema::experiment

@@ -1,0 +1,28 @@
+// Running the experiment: the simulation feeds the estimator directly, runs
+// in parallel on a small pool of threads.
+#ifndef BODYSCHEMA_SRC_EXPERIMENT_RUNNER_HPP_
+#define BODYSCHEMA_SRC_EXPERIMENT_RUNNER_HPP_
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "experiment/results.hpp"
+
+namespace bodyschema::experiment {
+
+// Runs every condition x run, `jobs` at a time; the results come back in
+// condition then run order whatever `jobs` is. `progress(done, total)` is
+// called from the calling thread after each run.
+std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
+                                     const std::function<void(int, int)>& progress);
+
+// One run; deterministic in (condition, seed, steps).
+RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
+                       std::optional<int64_t> steps, int error_every,
+                       const std::vector<double>& snapshot_fractions);
+
+}  // namespace bodyschema::experiment
+
+#endif  // BODYSCHEMA_SRC_EXPERIMENT_RUNNER_HPP_

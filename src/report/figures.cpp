@@ -1,0 +1,162 @@
+// The report's figures: data files and gnuplot scripts under data/, drawn
+// to PNG and SVG.
+#include "report/figures.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "bodyschema/format.hpp"
+
+namespace bodyschema::report {
+
+namespace fs = std::filesystem;
+
+void WriteReportFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": cannot write file");
+}
+
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+void RunGnuplot(const fs::path& directory, const std::string& script_name) {
+  if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
+    throw std::runtime_error("gnuplot not found: install Debian's gnuplot-nox");
+  }
+  const std::string command = "cd " + ShellQuote(directory.string()) + " && gnuplot " +
+                              ShellQuote("data/" + script_name) + " 2> " +
+                              ShellQuote("data/" + script_name + ".log");
+  const fs::path log = directory / "data" / (script_name + ".log");
+  if (std::system(command.c_str()) != 0) {
+    throw std::runtime_error("gnuplot failed on " + (directory / "data" / script_name).string() +
+                             " (see " + log.string() + ")");
+  }
+  std::error_code ec;
+  if (fs::file_size(log, ec) == 0) fs::remove(log, ec);
+}
+
+// Both terminals from one plot body: PNG first, then SVG.
+std::string BothTerminals(const std::string& name, int width, int height, const std::string& body) {
+  std::ostringstream out;
+  out << "set terminal pngcairo size " << width << "," << height
+      << " enhanced font 'DejaVu Sans,11'\nset output '" << name << ".png'\n" << body
+      << "set terminal svg size " << width << "," << height
+      << " enhanced font 'DejaVu Sans,11' background rgb 'white'\nset output '" << name
+      << ".svg'\n" << body << "set output\n";
+  return out.str();
+}
+
+const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
+
+}  // namespace
+
+// Error curves: e_r on the left, Procrustes on the right; mean line with a
+// band of one s.d. for each condition.
+void ErrorFigure(const fs::path& directory, const std::string& name, const std::string& title,
+                 const std::string& step_unit,
+                 const std::vector<const experiment::Condition*>& conditions,
+                 const std::map<std::string, Curve>& curves, int runs) {
+  std::string plots[2];
+  for (size_t c = 0; c < conditions.size(); ++c) {
+    const std::string data = "data/" + name + "_" + conditions[c]->name + ".dat";
+    std::ostringstream table;
+    table << "# step e_r_mean e_r_sd procrustes_mean procrustes_sd runs_with_estimate\n";
+    const Curve& curve = curves.at(conditions[c]->name);
+    for (size_t k = 0; k < curve.steps.size(); ++k) {
+      table << curve.steps[k];
+      for (const MeanSd* m : {&curve.relative[k], &curve.procrustes[k]}) {
+        if (m->count == 0) {
+          table << " ? ?";
+        } else {
+          table << ' ' << FormatNumber(m->mean, 6) << ' ' << FormatNumber(m->sd, 6);
+        }
+      }
+      table << ' ' << curve.relative[k].count << "\n";
+    }
+    WriteReportFile(directory / data, table.str());
+    const std::string colour = kColours[c % 5];
+    for (int panel = 0; panel < 2; ++panel) {
+      const int mean = panel == 0 ? 2 : 4, sd = mean + 1;
+      plots[panel] += std::string(plots[panel].empty() ? "plot " : ", \\\n     ") + "'" + data +
+                      "' using 1:($" + std::to_string(mean) + "-$" + std::to_string(sd) + "):($" +
+                      std::to_string(mean) + "+$" + std::to_string(sd) +
+                      ") with filledcurves lc rgb '" + colour + "' notitle, '" + data +
+                      "' using 1:" + std::to_string(mean) + " with lines lw 2 lc rgb '" + colour +
+                      "' title '" + conditions[c]->label + "'";
+    }
+  }
+  std::ostringstream body;
+  body << "set datafile missing '?'\nset multiplot layout 1,2 title '" << title << " (mean of "
+       << runs << " runs; band: ±1 s.d.)'\n"
+       << "set grid\nset key top right\nset style fill transparent solid 0.18 noborder\n"
+       << "set xlabel 'steps (" << step_unit << ")'\nset xrange [0:*]\nset yrange [0:*]\n"
+       << "set ylabel 'relative error e_r (eq. 8)'\nset title 'relative error e_r'\n"
+       << plots[0] << "\n"
+       << "set ylabel 'Procrustes error (truth at unit RMS radius)'\n"
+       << "set title 'Procrustes error'\n" << plots[1] << "\nunset multiplot\n";
+  WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, 1400, 560, body.str()));
+  RunGnuplot(directory, name + ".gp");
+}
+
+// True (o) and aligned estimated (x) positions, in millimetres, one panel per
+// (snapshot, view). `views` are pairs of coordinate indices.
+void PositionFigure(const fs::path& directory, const std::string& name, const std::string& title,
+                    const experiment::RunResult& run, const std::vector<std::pair<int, int>>& views,
+                    const std::vector<std::string>& view_names) {
+  static const char* kAxis[] = {"x (mm, forward)", "y (mm, left)", "z (mm, up)"};
+  const int n = static_cast<int>(run.sensor_names.size());
+  // one view: the snapshots side by side (the paper's left, middle, right);
+  // several views: a row per snapshot, a column per view
+  const bool single = views.size() == 1;
+  const size_t layout_rows = single ? 1 : run.snapshots.size();
+  const size_t layout_cols = single ? run.snapshots.size() : views.size();
+  std::ostringstream body;
+  body << "set multiplot layout " << layout_rows << "," << layout_cols << " title '" << title
+       << "'\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n";
+  for (size_t s = 0; s < run.snapshots.size(); ++s) {
+    const experiment::PositionSnapshot& snapshot = run.snapshots[s];
+    const std::string data = "data/" + name + "_step" + std::to_string(snapshot.step) + ".dat";
+    std::ostringstream table;
+    table << "# sensor truth(mm) estimate aligned onto the truth(mm), x y [z] each\n";
+    for (int i = 0; i < n; ++i) {
+      table << run.sensor_names[i];
+      for (int c = 0; c < run.truth.cols; ++c) table << ' ' << FormatNumber(1000 * run.truth(i, c), 6);
+      for (int c = 0; c < run.truth.cols; ++c) {
+        table << ' ' << FormatNumber(1000 * snapshot.aligned(i, c), 6);
+      }
+      table << "\n";
+    }
+    WriteReportFile(directory / data, table.str());
+    const int d = run.truth.cols;
+    for (size_t v = 0; v < views.size(); ++v) {
+      const int a = views[v].first + 2, b = views[v].second + 2;  // gnuplot columns
+      const int ea = a + d, eb = b + d;
+      body << "set title 'step " << snapshot.step << (view_names.empty() ? "" : ", " + view_names[v])
+           << "'\nset xlabel '" << kAxis[views[v].first] << "'\nset ylabel '"
+           << kAxis[views[v].second] << "'\n"
+           << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a << "):($"
+           << eb << "-$" << b << ") with vectors nohead lc rgb '#aaaaaa' notitle, \\\n"
+           << "     '' using " << a << ":" << b << " with points pt 6 ps 1.6 lw 2 lc rgb '#1f77b4' "
+           << "title 'true (o)', \\\n"
+           << "     '' using " << ea << ":" << eb << " with points pt 2 ps 1.6 lw 2 lc rgb '#d62728' "
+           << "title 'estimated (x)', \\\n"
+           << "     '' using " << a << ":" << b << ":1 with labels offset 1.2,0.8 font ',8' notitle\n";
+      if (s == 0 && v == 0) body << "set key off\n";  // the legend on the first panel only
+    }
+  }
+  body << "unset multiplot\n";
+  const int width = static_cast<int>(layout_cols) * 460 + 40;
+  const int height = static_cast<int>(layout_rows) * 420 + 60;
+  WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, width, height, body.str()));
+  RunGnuplot(directory, name + ".gp");
+}
+
+}  // namespace bodyschema::report

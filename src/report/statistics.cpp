@@ -1,0 +1,83 @@
+#include "report/statistics.hpp"
+
+#include <cmath>
+
+namespace bodyschema::report {
+
+MeanSd Summarise(const std::vector<double>& values) {
+  MeanSd m;
+  m.count = static_cast<int>(values.size());
+  if (values.empty()) return m;
+  for (double v : values) m.mean += v / m.count;
+  if (m.count > 1) {
+    double sum = 0.0;
+    for (double v : values) sum += (v - m.mean) * (v - m.mean);
+    m.sd = std::sqrt(sum / (m.count - 1));
+  }
+  return m;
+}
+
+int Curve::IndexAt(int64_t step) const {
+  for (size_t k = 0; k < steps.size(); ++k) {
+    if (steps[k] == step) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs) {
+  Curve curve;
+  if (runs.empty()) return curve;
+  for (size_t k = 0; k < runs[0]->error_rows.size(); ++k) {
+    std::vector<double> relative, procrustes;
+    for (const experiment::RunResult* r : runs) {
+      const experiment::ErrorRow& row = r->error_rows[k];
+      if (!row.errors.valid) continue;
+      relative.push_back(row.errors.relative);
+      procrustes.push_back(row.errors.procrustes);
+    }
+    curve.steps.push_back(runs[0]->error_rows[k].step);
+    curve.relative.push_back(Summarise(relative));
+    curve.procrustes.push_back(Summarise(procrustes));
+  }
+  return curve;
+}
+
+int64_t SettlingStep(const Curve& curve, double absolute_band, double relative_band) {
+  if (curve.steps.empty()) return 0;
+  const double final_value = curve.relative.back().mean;
+  const double band = absolute_band + relative_band * std::abs(final_value);
+  int64_t step = curve.steps.back();
+  for (size_t k = curve.steps.size(); k-- > 0;) {
+    if (curve.relative[k].count == 0 || std::abs(curve.relative[k].mean - final_value) > band) {
+      break;
+    }
+    step = curve.steps[k];
+  }
+  return step;
+}
+
+std::vector<const experiment::RunResult*> RunsOf(const std::vector<experiment::RunResult>& runs,
+                                                 const std::string& condition) {
+  std::vector<const experiment::RunResult*> out;
+  for (const experiment::RunResult& r : runs) {
+    if (r.condition == condition) out.push_back(&r);
+  }
+  return out;
+}
+
+const experiment::RunResult* ExperimentSummary::FirstRun(const std::string& condition) const {
+  const auto runs = RunsOf(results->runs, condition);
+  return runs.empty() ? nullptr : runs.front();
+}
+
+ExperimentSummary SummariseExperiment(const experiment::ExperimentResults& results) {
+  ExperimentSummary summary;
+  summary.results = &results;
+  for (const experiment::Condition& c : results.options.conditions) {
+    summary.curves[c.name] = MakeCurve(RunsOf(results.runs, c.name));
+    summary.conditions[c.name] = &c;
+  }
+  return summary;
+}
+
+}  // namespace bodyschema::report

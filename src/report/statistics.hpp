@@ -1,0 +1,56 @@
+// Statistics over the runs of the experiment: means and spreads per step,
+// when a curve settles. Plain functions of the results, unit-tested.
+#ifndef BODYSCHEMA_SRC_REPORT_STATISTICS_HPP_
+#define BODYSCHEMA_SRC_REPORT_STATISTICS_HPP_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "experiment/results.hpp"
+
+namespace bodyschema::report {
+
+// Mean and sample standard deviation (n - 1) of `count` values; sd 0 for
+// fewer than two, mean 0 for none.
+struct MeanSd {
+  double mean = 0.0, sd = 0.0;
+  int count = 0;
+};
+MeanSd Summarise(const std::vector<double>& values);
+
+// Mean and s.d. over the runs of one condition at each error row's step;
+// runs without an estimate at a step (before the first update) are left out
+// of that step's statistics.
+struct Curve {
+  std::vector<int64_t> steps;
+  std::vector<MeanSd> relative, procrustes;
+  // the index of the step equal to `step`, or -1
+  int IndexAt(int64_t step) const;
+};
+Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs);
+
+// The first step from which the mean e_r stays within
+// absolute_band + relative_band * |final value| of its final value; the last
+// step when it never settles, 0 for an empty curve.
+int64_t SettlingStep(const Curve& curve, double absolute_band, double relative_band);
+
+// The runs of one condition, in run order.
+std::vector<const experiment::RunResult*> RunsOf(const std::vector<experiment::RunResult>& runs,
+                                                 const std::string& condition);
+
+// The results with their curves, by condition name.
+struct ExperimentSummary {
+  const experiment::ExperimentResults* results = nullptr;
+  std::map<std::string, Curve> curves;
+  std::map<std::string, const experiment::Condition*> conditions;
+  bool has(const std::string& condition) const { return conditions.count(condition) > 0; }
+  // the first run of a condition, or nullptr
+  const experiment::RunResult* FirstRun(const std::string& condition) const;
+};
+ExperimentSummary SummariseExperiment(const experiment::ExperimentResults& results);
+
+}  // namespace bodyschema::report
+
+#endif  // BODYSCHEMA_SRC_REPORT_STATISTICS_HPP_

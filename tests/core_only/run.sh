@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# The core builds alone: configures with -DBODYSCHEMA_BUILD_SIM=OFF while
+# find_package(mujoco) and find_package(nlohmann_json) are disabled (so any
+# use of them fails the configure), builds core, io, the estimate command and
+# their tests, runs those tests, and checks that simulate is not offered.
+# usage: run.sh SOURCE_DIR SCRATCH_DIR
+set -euo pipefail
+source=$1
+scratch=$2
+rm -rf "$scratch"
+cmake -S "$source" -B "$scratch" -DCMAKE_BUILD_TYPE=Release -DBODYSCHEMA_BUILD_SIM=OFF \
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON >/dev/null
+cmake --build "$scratch" -j "${BODYSCHEMA_JOBS:-2}" >/dev/null
+# nothing of the simulator was built or linked
+if ls "$scratch"/libbodyschema_sim* "$scratch"/libbodyschema_experiment* >/dev/null 2>&1; then
+  echo "core-only build produced a simulator library" >&2
+  exit 1
+fi
+if ldd "$scratch/bodyschema" | grep -q mujoco; then
+  echo "core-only bodyschema links MuJoCo" >&2
+  exit 1
+fi
+if "$scratch/bodyschema" simulate --list >/dev/null 2>&1; then
+  echo "core-only bodyschema offers simulate" >&2
+  exit 1
+fi
+cd "$scratch"
+ctest --output-on-failure -j "${BODYSCHEMA_JOBS:-2}" 2>&1 | tail -n 3

@@ -1,0 +1,91 @@
+// The experiment runner on short runs: deterministic, errors where the
+// schedule says, figure snapshots at their fractions, and the same numbers
+// as feeding the quantised readings to an estimator by hand.
+#include "experiment/runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/io.hpp"
+#include "bodyschema/sim.hpp"
+#include "experiment/conditions.hpp"
+
+namespace bodyschema::experiment {
+namespace {
+
+const Condition& ConditionNamed(const std::string& name) {
+  static const std::vector<Condition> conditions = PaperConditions();
+  for (const Condition& c : conditions) {
+    if (c.name == name) return c;
+  }
+  throw std::invalid_argument(name);
+}
+
+TEST(RunCondition, ErrorRowsSnapshotsAndFinalStateFollowTheSchedule) {
+  const RunResult r = RunCondition(ConditionNamed("rotate"), 1, 4, 550, 100, {0.0, 0.5, 1.0});
+  EXPECT_EQ(r.steps, 550);
+  std::vector<int64_t> steps;
+  for (const ErrorRow& row : r.error_rows) steps.push_back(row.step);
+  EXPECT_EQ(steps, (std::vector<int64_t>{0, 100, 200, 300, 400, 500, 550}));
+  // no estimate before the first update (240 samples)
+  EXPECT_FALSE(r.error_rows[2].errors.valid);
+  EXPECT_TRUE(r.error_rows[3].errors.valid);
+  std::vector<int64_t> snapshot_steps;
+  for (const PositionSnapshot& p : r.snapshots) snapshot_steps.push_back(p.step);
+  EXPECT_EQ(snapshot_steps, (std::vector<int64_t>{0, 275, 550}));
+  EXPECT_EQ(r.final_dissimilarity.rows, 8);
+  EXPECT_EQ(r.setting.step_seconds, 0.064);
+  EXPECT_EQ(r.setting.light[2], 0.5);
+  EXPECT_GT(r.min_uprightness, 0.9);
+}
+
+TEST(RunCondition, SameSeedSameResultAndTheNumbersOfAnEstimateByHand) {
+  const Condition& avoid = ConditionNamed("avoid");
+  const RunResult a = RunCondition(avoid, 1, 9, 400, 50, {});
+  const RunResult b = RunCondition(avoid, 1, 9, 400, 50, {});
+  ASSERT_EQ(a.error_rows.size(), b.error_rows.size());
+  for (size_t k = 0; k < a.error_rows.size(); ++k) {
+    EXPECT_EQ(a.error_rows[k].errors.procrustes, b.error_rows[k].errors.procrustes);
+  }
+  // by hand: the scenario's readings as a recording holds them
+  Scenario scenario = LoadScenario("khepera-avoid");
+  scenario.seed = 9;
+  Simulation simulation(scenario);
+  TdoaEstimator estimator(8, avoid.options);
+  std::vector<double> row(8);
+  for (int s = 0; s < 400; ++s) {
+    if (s > 0) simulation.Step();
+    for (int i = 0; i < 8; ++i) row[i] = RecordingWriter::QuantiseReading(simulation.readings()[i]);
+    estimator.AddSample(row);
+  }
+  const Snapshot snapshot = estimator.TakeSnapshot();
+  const SchemaErrors errors = EvaluateSchema(
+      TruthForEstimate(simulation.SensorPositionsInBody(), 2), snapshot.positions,
+      snapshot.unmeasured_sensors);
+  EXPECT_EQ(a.error_rows.back().step, 400);
+  EXPECT_EQ(a.error_rows.back().errors.procrustes, errors.procrustes);
+  EXPECT_EQ(a.error_rows.back().errors.relative, errors.relative);
+}
+
+TEST(RunExperiment, ResultsComeBackInConditionThenRunOrder) {
+  ExperimentOptions options;
+  options.conditions = {ConditionNamed("random"), ConditionNamed("rotate")};
+  options.runs = 2;
+  options.jobs = 2;
+  options.steps = 260;
+  int last_done = -1;
+  const std::vector<RunResult> runs = RunExperiment(options, [&](int done, int total) {
+    EXPECT_EQ(total, 4);
+    EXPECT_GE(done, last_done);
+    last_done = done;
+  });
+  EXPECT_EQ(last_done, 4);
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[0].condition, "random");
+  EXPECT_EQ(runs[1].run, 2);
+  EXPECT_EQ(runs[1].seed, 2u);
+  EXPECT_EQ(runs[2].condition, "rotate");
+}
+
+}  // namespace
+}  // namespace bodyschema::experiment
