@@ -1,11 +1,16 @@
-// Umbrella header: the whole public API of bodyschema.
+// Umbrella header: the core's and io's public API (the simulator's is
+// bodyschema/sim.hpp, in bodyschema::sim when it was built).
 #ifndef BODYSCHEMA_BODYSCHEMA_HPP_
 #define BODYSCHEMA_BODYSCHEMA_HPP_
 
+#include "bodyschema/error.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
+#include "bodyschema/evaluation.hpp"
+#include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/lag_search.hpp"
+#include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
 #include "bodyschema/mds.hpp"
 

@@ -70,7 +70,9 @@ int main(int argc, char** argv) {
       "column per light sensor, readings in [0, 1] plus noise).");
   simulate_command->add_option("scenario", simulate.scenario,
                                "A built-in scenario name (see --list) or a scenario JSON file");
-  simulate_command->add_flag("--list", simulate.list, "List the built-in scenarios and exit");
+  simulate_command->add_flag("--list", simulate.list,
+                            "List the built-in scenarios and behaviours (with their parameters' "
+                            "defaults) and exit");
   simulate_command->add_option("--steps", simulate.steps,
                                "Control steps to record (default: the scenario's)");
   simulate_command->add_option("--seed", simulate.seed,

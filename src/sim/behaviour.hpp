@@ -56,6 +56,14 @@ using BehaviourFactory = std::unique_ptr<Behaviour> (*)(const BehaviourConfig& c
                                                          const Parameters& parameters,
                                                          const mjModel* model, int base_body);
 
+// The factory of a behaviour class constructed from (config, parameters,
+// model, base_body).
+template <typename T>
+std::unique_ptr<Behaviour> MakeBehaviour(const BehaviourConfig& config, const Parameters& parameters,
+                                         const mjModel* model, int base_body) {
+  return std::make_unique<T>(config, parameters, model, base_body);
+}
+
 // One built-in behaviour: what BuiltInBehaviours() shows, and how to build it.
 struct BehaviourEntry {
   BehaviourInfo info;

@@ -110,12 +110,6 @@ class SinusoidCommands final : public Behaviour {
   std::vector<Sinusoid> commands_;
 };
 
-template <typename T>
-std::unique_ptr<Behaviour> Make(const BehaviourConfig& config, const Parameters& parameters,
-                                const mjModel* model, int base_body) {
-  return std::make_unique<T>(config, parameters, model, base_body);
-}
-
 }  // namespace
 
 std::vector<BehaviourEntry> GenericBehaviours() {
@@ -126,7 +120,7 @@ std::vector<BehaviourEntry> GenericBehaviours() {
         "interpolated linearly (orientation by slerp), held after the last or repeated with "
         "\"loop\": true. Kinematic: physics is not stepped.",
         {}},
-       Make<FreeBodyScript>},
+       MakeBehaviour<FreeBodyScript>},
       {{"sinusoid",
         "every actuator k gets offset + amplitude sin(2 pi frequency t + k phase_step), "
         "clamped to its control range; \"actuators\": {\"NAME\": {\"amplitude\", "
@@ -135,7 +129,7 @@ std::vector<BehaviourEntry> GenericBehaviours() {
          {"frequency", 0.5, "Hz"},
          {"phase_step", 0.7, "rad, phase added per actuator index"},
          {"offset", 0.0, "actuator control units"}}},
-       Make<SinusoidCommands>},
+       MakeBehaviour<SinusoidCommands>},
   };
 }
 

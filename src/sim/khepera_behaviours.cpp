@@ -275,12 +275,6 @@ class KheperaFollow final : public Behaviour {
   double distance_, gain_, turn_gain_, speed_max_;
 };
 
-template <typename T>
-std::unique_ptr<Behaviour> Make(const BehaviourConfig& config, const Parameters& parameters,
-                                const mjModel* model, int base_body) {
-  return std::make_unique<T>(config, parameters, model, base_body);
-}
-
 }  // namespace
 
 std::vector<BehaviourEntry> KheperaBehaviours() {
@@ -301,12 +295,12 @@ std::vector<BehaviourEntry> KheperaBehaviours() {
          {"direction", 1.0, "1 = counter-clockwise, -1 = clockwise"},
          {"start_radius_min", 0.25, "m, nearest start to the arena's centre"},
          {"start_radius_max", 0.4, "m, farthest start from the arena's centre"}}},
-       Make<KheperaRotate>},
+       MakeBehaviour<KheperaRotate>},
       {{"khepera-random",
         "(b) random motion: forward speed and turn rate redrawn at random intervals; near a "
         "wall and heading out, it first turns in place towards the centre. " + wheels,
         WanderParameters()},
-       Make<KheperaRandom>},
+       MakeBehaviour<KheperaRandom>},
       {{"khepera-avoid",
         "(c) Braitenberg obstacle avoidance from proximity rays along the base body's light "
         "sites, plus a slow random wander; spins free when stuck. " + wheels,
@@ -315,13 +309,13 @@ std::vector<BehaviourEntry> KheperaBehaviours() {
          {"turn_gain", 4.0, "rad/s, turn rate per unit of proximity reading"},
          {"wander", 0.4, "rad/s, strength of the random wander"},
          {"arena_half", 0.5, "m, half the arena's side"}}},
-       Make<KheperaAvoid>},
+       MakeBehaviour<KheperaAvoid>},
       {{"khepera-follow",
         "the abstract's robot that follows another: a body `leader` (with actuators "
         "`leader_wheel_left` / `_right`) wanders like khepera-random, and the robot follows it, "
         "steering on the leader's true position. " + wheels,
         follow},
-       Make<KheperaFollow>},
+       MakeBehaviour<KheperaFollow>},
   };
 }
 

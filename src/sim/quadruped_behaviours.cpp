@@ -185,10 +185,7 @@ std::vector<BehaviourEntry> QuadrupedBehaviours() {
          {"head_tilt_max", 0.8, "rad, head tilt range, high end"},
          {"head_scan_speed", 1.8, "rad/s, speed of a head sweep"},
          {"ramp", 1.0, "s, time over which the gait starts"}}},
-       [](const BehaviourConfig& config, const Parameters& parameters, const mjModel* model,
-          int base_body) -> std::unique_ptr<Behaviour> {
-         return std::make_unique<QuadrupedWalk>(config, parameters, model, base_body);
-       }},
+       MakeBehaviour<QuadrupedWalk>},
   };
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the build tree into a scratch prefix, then configures, builds and
-# runs the consumer against it. usage: run.sh BUILD_DIR SCRATCH_DIR
+# runs the consumers against it. usage: run.sh BUILD_DIR SCRATCH_DIR
 set -euo pipefail
 build=$1; scratch=$2; here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$scratch" && mkdir -p "$scratch"
@@ -8,3 +8,10 @@ cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
 cmake -S "$here" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
 cmake --build "$scratch/build" >/dev/null
 "$scratch/build/consumer"
+if [[ -x "$scratch/build/sim_consumer" ]]; then
+  # the installed models, as an installed program would find them
+  BODYSCHEMA_MODELS="$scratch/prefix/share/bodyschema/models" "$scratch/build/sim_consumer"
+elif [[ -f "$scratch/prefix/include/bodyschema/sim.hpp" ]]; then
+  echo "sim.hpp installed without bodyschema::sim" >&2
+  exit 1
+fi
