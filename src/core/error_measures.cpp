@@ -25,6 +25,25 @@ Matrix FromEigen(const Eigen::MatrixXd& m) {
   return out;
 }
 
+// `m` times 2^shift, exactly (ldexp), where the shift brings the largest
+// |entry| into [0.5, 1); `*shift` returns it. Scaling by a power of two
+// commutes with rounding, so the measures give the same bits as on the raw
+// data whenever that neither overflows nor underflows, and finite data of any
+// scale never does. All-zero or non-finite data is left as it is.
+Matrix Normalised(const Matrix& m, int* shift) {
+  double largest = 0.0;
+  for (double v : m.data) largest = std::max(largest, std::abs(v));
+  *shift = largest > 0.0 && std::isfinite(largest) ? -std::ilogb(largest) - 1 : 0;
+  Matrix out = m;
+  for (double& v : out.data) v = std::ldexp(v, *shift);
+  return out;
+}
+
+Matrix Normalised(const Matrix& m) {
+  int shift = 0;
+  return Normalised(m, &shift);
+}
+
 Eigen::MatrixXd Centred(const Matrix& m) {
   Eigen::MatrixXd x = ToEigen(m);
   x.rowwise() -= x.colwise().mean();
@@ -48,10 +67,13 @@ struct References {
 
 References PickReferences(const Eigen::MatrixXd& truth) {
   const double scale = truth.rowwise().norm().maxCoeff();
-  if (!(scale > 0.0)) throw std::invalid_argument("truth positions all coincide");
+  if (!(scale > 0.0) || !std::isfinite(scale)) {
+    throw std::invalid_argument("truth positions all coincide");
+  }
   const double tiny = 1e-9 * scale;
   References refs;
-  while (truth.row(refs.first).norm() <= tiny) ++refs.first;
+  // stops at the row of largest norm at the latest
+  while (refs.first + 1 < truth.rows() && truth.row(refs.first).norm() <= tiny) ++refs.first;
   if (truth.cols() == 3) {
     const Eigen::Vector3d e1 = truth.row(refs.first).transpose().normalized();
     refs.second = -1;
@@ -109,10 +131,11 @@ double MeanDistance(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
 
 double RelativeError(const Matrix& truth, const Matrix& estimate) {
   CheckShapes(truth, estimate);
-  const Eigen::MatrixXd x = Centred(truth);
+  // e_r divides each configuration by its own reference norm: each is normalised alone
+  const Eigen::MatrixXd x = Centred(Normalised(truth));
   const References refs = PickReferences(x);
   const Eigen::MatrixXd a = CanonicalFrame(x, refs);
-  Eigen::MatrixXd y = Centred(estimate);
+  Eigen::MatrixXd y = Centred(Normalised(estimate));
   const double direct = MeanDistance(a, CanonicalFrame(y, refs));
   // the mirror image: flip the last axis, then canonicalise again
   y.col(y.cols() - 1) *= -1.0;
@@ -122,14 +145,17 @@ double RelativeError(const Matrix& truth, const Matrix& estimate) {
 
 ProcrustesAlignment AlignProcrustes(const Matrix& truth, const Matrix& estimate) {
   CheckShapes(truth, estimate);
-  const Eigen::MatrixXd truth_raw = ToEigen(truth);
+  // the truth is scaled to unit RMS radius and the estimate's scale is fitted,
+  // so each is normalised alone; `aligned` is scaled back to the truth's units
+  int truth_shift = 0;
+  const Eigen::MatrixXd truth_raw = ToEigen(Normalised(truth, &truth_shift));
   const Eigen::RowVectorXd centroid = truth_raw.colwise().mean();
   Eigen::MatrixXd x = truth_raw.rowwise() - centroid;
   const double n = static_cast<double>(x.rows());
   const double radius = std::sqrt(x.squaredNorm() / n);
   if (!(radius > 0.0)) throw std::invalid_argument("truth positions all coincide");
   x /= radius;
-  const Eigen::MatrixXd y = Centred(estimate);
+  const Eigen::MatrixXd y = Centred(Normalised(estimate));
 
   ProcrustesAlignment result;
   const double y_norm2 = y.squaredNorm();
@@ -145,6 +171,7 @@ ProcrustesAlignment AlignProcrustes(const Matrix& truth, const Matrix& estimate)
   }
   result.error = std::sqrt((x - fitted).squaredNorm() / n);
   result.aligned = FromEigen((fitted * radius).rowwise() + centroid);
+  for (double& v : result.aligned.data) v = std::ldexp(v, -truth_shift);
   return result;
 }
 
@@ -171,7 +198,7 @@ SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
       e(k, c) = estimate(keep[k], c);
     }
   }
-  const Eigen::MatrixXd centred = Centred(t);
+  const Eigen::MatrixXd centred = Centred(Normalised(t));
   if (!(centred.norm() > 0.0)) return errors;
   errors.valid = true;
   errors.relative = RelativeError(t, e);
@@ -189,7 +216,8 @@ Matrix ProjectToDimension(const Matrix& points, int dim) {
     }
     return out;
   }
-  const Eigen::MatrixXd x = Centred(points);
+  int shift = 0;
+  const Eigen::MatrixXd x = Centred(Normalised(points, &shift));
   // the extra coordinates are constant (a flat ring given with its height):
   // drop them and keep the frame
   if (x.rightCols(points.cols - dim).norm() == 0.0) {
@@ -203,7 +231,9 @@ Matrix ProjectToDimension(const Matrix& points, int dim) {
   const int k = static_cast<int>(x.cols());
   Eigen::MatrixXd axes(k, dim);
   for (int c = 0; c < dim; ++c) axes.col(c) = solver.eigenvectors().col(k - 1 - c);
-  return FromEigen(x * axes);
+  Matrix projected = FromEigen(x * axes);
+  for (double& v : projected.data) v = std::ldexp(v, -shift);
+  return projected;
 }
 
 Matrix TruthForEstimate(const Matrix& truth, int dim) {

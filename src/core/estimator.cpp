@@ -56,6 +56,42 @@ void CheckState(const EstimatorState& s) {
   }
 }
 
+// Brings one channel's buffer to a size where its statistics can neither
+// overflow nor underflow, without changing any correlation (Pearson's is
+// invariant to an offset and a positive scale):
+// - a channel whose spread is tiny against its magnitude (a signal riding on
+//   a large offset) has its first value subtracted, exactly (Sterbenz: the
+//   values are within a factor 2 of it), or rounding would call it flat;
+// - then it is scaled by the power of two that brings its largest |value|
+//   into [0.5, 1), which is exact and commutes with rounding, so buffers of
+//   ordinary size give the same bits as unscaled ones.
+void ConditionChannel(double* x, int count) {
+  double lo = x[0], hi = x[0], largest = 0.0;
+  for (int k = 0; k < count; ++k) {
+    lo = std::min(lo, x[k]);
+    hi = std::max(hi, x[k]);
+    largest = std::max(largest, std::abs(x[k]));
+  }
+  if (!(largest > 0.0)) return;
+  if (hi - lo <= std::ldexp(largest, -20)) {
+    const double offset = x[0];
+    largest = 0.0;
+    for (int k = 0; k < count; ++k) {
+      x[k] -= offset;
+      largest = std::max(largest, std::abs(x[k]));
+    }
+    if (!(largest > 0.0)) return;
+  }
+  const int shift = -std::ilogb(largest) - 1;
+  if (shift == 0) return;
+  if (std::abs(shift) < 1000) {
+    const double scale = std::ldexp(1.0, shift);
+    for (int k = 0; k < count; ++k) x[k] *= scale;
+  } else {  // 2^shift itself is not representable
+    for (int k = 0; k < count; ++k) x[k] = std::ldexp(x[k], shift);
+  }
+}
+
 // 1 - (1 - lambda)^count: the weight an EMA started at zero has accumulated.
 double AccumulatedWeight(double lambda, int64_t count) {
   if (count <= 0) return 0.0;
@@ -140,6 +176,7 @@ void TdoaEstimator::RunUpdate() {
     const double* row = state_.ring.data() + static_cast<size_t>((state_.ring_head + k) % L) * n;
     for (int c = 0; c < n; ++c) windows_.samples[static_cast<size_t>(c) * L + k] = row[c];
   }
+  for (int c = 0; c < n; ++c) ConditionChannel(windows_.samples.data() + static_cast<size_t>(c) * L, L);
   lag_search_->Search(windows_, &last_);
 
   // eq. (7) on |dT| and on R, per ordered pair, where the pair was measured

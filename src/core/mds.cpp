@@ -2,6 +2,7 @@
 #include "bodyschema/mds.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -14,17 +15,27 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
   }
   MappingResult result;
   result.positions = Matrix(n, dim);
+  double largest = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (!std::isfinite(dissimilarity(i, j))) {
+        result.status = MappingStatus::kFailed;
+        result.message = "classical MDS: dissimilarity (" + std::to_string(i) + ", " +
+                         std::to_string(j) + ") is not finite";
+        return result;
+      }
+      largest = std::max(largest, std::abs(dissimilarity(i, j)));
+    }
+  }
+  // normalised by a power of two before squaring, so any finite D works and D
+  // of ordinary size gives the same bits (scaling by 2^k commutes with rounding)
+  const int shift = largest > 0.0 ? -std::ilogb(largest) - 1 : 0;
   // B = -1/2 J D^2 J, without forming J
   Eigen::MatrixXd d2(n, n);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      d2(i, j) = dissimilarity(i, j) * dissimilarity(i, j);
-      if (!std::isfinite(d2(i, j))) {
-        result.status = MappingStatus::kFailed;
-        result.message = "classical MDS: dissimilarity (" + std::to_string(i) + ", " +
-                         std::to_string(j) + ") is not finite, or too large to square";
-        return result;
-      }
+      const double d = std::ldexp(dissimilarity(i, j), shift);
+      d2(i, j) = d * d;
     }
   }
   const Eigen::VectorXd row_mean = d2.rowwise().mean();
@@ -52,7 +63,7 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
     v.cwiseAbs().maxCoeff(&largest);
     if (v(largest) < 0.0) v = -v;
     const double length = std::sqrt(value);
-    for (int i = 0; i < n; ++i) result.positions(i, c) = v(i) * length;
+    for (int i = 0; i < n; ++i) result.positions(i, c) = std::ldexp(v(i) * length, -shift);
   }
   return result;
 }

@@ -118,7 +118,8 @@ struct Simulation::Impl {
     if (!scenario.terrain_hfield.empty()) {
       const int hfield = mj_name2id(model, mjOBJ_HFIELD, scenario.terrain_hfield.c_str());
       if (hfield < 0) {
-        throw sim::ConfigError("'terrain.hfield': no height field named '" + scenario.terrain_hfield + "'");
+        throw sim::ConfigError("'terrain.hfield': no height field named '" +
+                               scenario.terrain_hfield + "'");
       }
       FillTerrain(model, hfield, scenario.terrain_bump_height, scenario.seed);
     }

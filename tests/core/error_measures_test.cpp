@@ -238,5 +238,34 @@ TEST(EvaluateSchema, LeavesOutExcludedSensors) {
   EXPECT_FALSE(EvaluateSchema(truth, estimate, {0, 1, 2, 3}).valid);
 }
 
+// Any finite scale of the truth or the estimate gives the errors of ordinary
+// sizes: no overflow past 1e154 (whose squares overflow), no "not defined"
+// for a truth of 1e-200 (whose squares underflow), never a NaN.
+TEST(ErrorMeasures, AnyFiniteScaleGivesTheSameErrors) {
+  const Matrix truth = testing::RandomLayout(7, 3, 61);
+  Matrix estimate = truth;
+  for (double& v : estimate.data) v = 40.0 * v + 0.01 * std::sin(17.0 * v);
+  const SchemaErrors ordinary = EvaluateSchema(truth, estimate, {});
+  ASSERT_TRUE(ordinary.valid);
+  for (double truth_scale : {1e-200, 1e154, 1e300, 1.0}) {
+    for (double estimate_scale : {1e-300, 1e200, 1.0}) {
+      Matrix t = truth, e = estimate;
+      for (double& v : t.data) v *= truth_scale;
+      for (double& v : e.data) v *= estimate_scale;
+      const SchemaErrors errors = EvaluateSchema(t, e, {});
+      ASSERT_TRUE(errors.valid) << truth_scale << " " << estimate_scale;
+      EXPECT_NEAR(errors.relative, ordinary.relative, 1e-9) << truth_scale << " " << estimate_scale;
+      EXPECT_NEAR(errors.procrustes, ordinary.procrustes, 1e-9) << truth_scale;
+      const ProcrustesAlignment aligned = AlignProcrustes(t, e);
+      for (size_t k = 0; k < t.data.size(); ++k) {
+        EXPECT_NEAR(aligned.aligned.data[k] / truth_scale,
+                    AlignProcrustes(truth, estimate).aligned.data[k], 1e-9);
+      }
+      const Matrix projected = ProjectToDimension(t, 2);
+      for (double v : projected.data) EXPECT_TRUE(std::isfinite(v));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace bodyschema

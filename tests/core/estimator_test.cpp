@@ -303,3 +303,42 @@ TEST(TdoaEstimator, WrongRowSizeThrows) {
 
 }  // namespace
 }  // namespace bodyschema
+
+namespace bodyschema {
+namespace {
+
+// Readings of any finite size, or on a large offset, are not flat: the same
+// layout comes back as from the plain signal (the exact power-of-two scalings
+// give the very same bits).
+TEST(TdoaEstimator, AnyFiniteScaleOrOffsetOfTheReadingsWorks) {
+  const Matrix layout = testing::RandomLayout(6, 2, 51);
+  const std::vector<double> rows = testing::SweepRecording(layout, 4000, 9);
+  TdoaEstimator plain(6, EstimatorOptions::Khepera());
+  plain.AddBlock(rows);
+  const Matrix expected = plain.Positions();
+  ASSERT_LT(ProcrustesError(layout, expected), 0.05);
+  struct Case {
+    const char* what;
+    double scale, offset;
+    bool same_bits;
+  };
+  for (const Case& c : {Case{"x 2^-900", std::ldexp(1.0, -900), 0.0, true},
+                        Case{"x 2^1000", std::ldexp(1.0, 1000), 0.0, true},
+                        Case{"x 1e-300", 1e-300, 0.0, false}, Case{"x 1e307", 1e307, 0.0, false},
+                        Case{"+ 1e15", 1.0, 1e15, false}, Case{"- 3e9", 1.0, -3e9, false}}) {
+    std::vector<double> transformed = rows;
+    for (double& v : transformed) v = v * c.scale + c.offset;
+    TdoaEstimator estimator(6, EstimatorOptions::Khepera());
+    estimator.AddBlock(transformed);
+    const Snapshot snapshot = estimator.TakeSnapshot();
+    EXPECT_TRUE(snapshot.unmeasured_sensors.empty()) << c.what;
+    if (c.same_bits) {
+      EXPECT_EQ(snapshot.positions, expected) << c.what;
+    } else {
+      EXPECT_LT(ProcrustesError(layout, snapshot.positions), 0.06) << c.what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace bodyschema

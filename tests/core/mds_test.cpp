@@ -133,13 +133,36 @@ TEST(ClassicalMdsWithGaps, FillsUnknownPairsWithTheMeanOfTheKnownOnes) {
 
 TEST(ClassicalMds, NonFiniteInputIsAFailureNotZeros) {
   Matrix d = Distances(testing::RandomLayout(5, 2, 6));
-  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity(), 1e200}) {
+  for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     d(1, 3) = d(3, 1) = bad;
     const MappingResult result = ClassicalMds(d, 2);
     EXPECT_EQ(result.status, MappingStatus::kFailed) << bad;
     EXPECT_NE(result.message.find("(1, 3)"), std::string::npos) << result.message;
     for (double v : result.positions.data) EXPECT_EQ(v, 0.0);
   }
+}
+
+// Distances of any finite size: squared after a power-of-two normalisation,
+// so 1e200 does not overflow and 1e-200 does not underflow.
+TEST(ClassicalMds, AnyFiniteScaleReproducesTheConfiguration) {
+  const Matrix truth = testing::RandomLayout(6, 2, 8);
+  const Matrix d = Distances(truth);
+  const Matrix ordinary = ClassicalMds(d, 2).positions;
+  for (double scale : {1e200, 1e-200, 1e300, 1e-300}) {
+    Matrix scaled = d;
+    for (double& v : scaled.data) v *= scale;
+    const MappingResult result = ClassicalMds(scaled, 2);
+    ASSERT_EQ(result.status, MappingStatus::kOk) << scale;
+    for (size_t k = 0; k < ordinary.data.size(); ++k) {
+      EXPECT_NEAR(result.positions.data[k] / scale, ordinary.data[k], 1e-9) << scale;
+    }
+  }
+  // a power of two changes no bit
+  Matrix doubled = d;
+  for (double& v : doubled.data) v *= 1024.0;
+  Matrix back = ClassicalMds(doubled, 2).positions;
+  for (double& v : back.data) v /= 1024.0;
+  EXPECT_EQ(back, ordinary);
 }
 
 }  // namespace
