@@ -56,7 +56,7 @@ bodyschema_library(core SOURCES
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 
 # --- io: file formats ----------------------------------------------------------
-bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp)
+bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp src/io/output_file.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
 
 set(BODYSCHEMA_EXPORTED bodyschema_core bodyschema_io)
@@ -93,12 +93,12 @@ if(BODYSCHEMA_BUILD_SIM)
     src/report/figures.cpp
     src/report/findings.cpp
     src/report/report_writer.cpp)
-  target_link_libraries(bodyschema_report PUBLIC bodyschema_core)
+  target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschema_io)
 endif()
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
-set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/progress.cpp)
+set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/outputs.cpp src/cli/progress.cpp)
 if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
 endif()

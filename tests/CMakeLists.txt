@@ -20,7 +20,8 @@ bodyschema_test(core_test
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
           core/format_test.cpp
   LIBS bodyschema_core)
-bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp LIBS bodyschema_io)
+bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
+  LIBS bodyschema_io)
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)

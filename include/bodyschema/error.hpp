@@ -3,6 +3,7 @@
 #ifndef BODYSCHEMA_ERROR_HPP_
 #define BODYSCHEMA_ERROR_HPP_
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -13,14 +14,14 @@ namespace bodyschema {
 // Lines and columns count from 1 (0 = not known); a CSV column is a field.
 class InputError : public std::runtime_error {
  public:
-  InputError(const std::string& file, int line, int column, const std::string& message);
+  InputError(const std::string& file, int64_t line, int column, const std::string& message);
   const std::string& file() const { return file_; }
-  int line() const { return line_; }
+  int64_t line() const { return line_; }
   int column() const { return column_; }
 
  private:
   std::string file_;
-  int line_;
+  int64_t line_;
   int column_;
 };
 

@@ -115,7 +115,7 @@ class TdoaEstimator {
   // the sensor and the sample).
   bool AddSample(std::span<const double> values);
   // Adds num_rows samples stored row-major; returns the number of updates run.
-  int AddBlock(std::span<const double> rows);
+  int64_t AddBlock(std::span<const double> rows);
 
   int num_sensors() const { return state_.num_sensors; }
   int64_t samples_seen() const { return state_.samples_seen; }

@@ -1,10 +1,13 @@
 // File formats: recordings and sensor-position tables (CSV).
 //
 // Recording CSV: lines starting with '#' are comments and blank lines are
-// skipped. The first other line is the header. An optional first column named
-// `t` or `time` holds the time in seconds (strictly increasing); every other
-// column is one sensor, named by its header cell. Then one row per sample,
-// every cell a finite decimal number.
+// skipped; a UTF-8 byte-order mark is dropped. The first other line is the
+// header (unquoted: a quoted cell is an error). An optional first column
+// named `t`, `T`, `time` or `Time` holds the time in seconds (strictly
+// increasing); every other column is one sensor, named by its header cell.
+// Then one row per sample, every cell a finite decimal number. Lines are at
+// most kMaxLineBytes and cells kMaxCellBytes long; error messages quote at
+// most 40 bytes of a cell.
 //
 // Positions CSV: header `sensor,x,y` or `sensor,x,y,z` (`sensor,x` for 1D
 // estimates), then one row per
@@ -13,6 +16,8 @@
 #ifndef BODYSCHEMA_IO_HPP_
 #define BODYSCHEMA_IO_HPP_
 
+#include <cstddef>
+#include <cstdint>
 #include <iosfwd>
 #include <span>
 #include <string>
@@ -24,14 +29,17 @@
 
 namespace bodyschema {
 
+inline constexpr size_t kMaxLineBytes = size_t{1} << 22;  // 4 MiB
+inline constexpr size_t kMaxCellBytes = 4096;
+
 struct Recording {
   std::vector<std::string> sensor_names;
   bool has_time = false;
   std::vector<double> time;     // seconds, one per sample (when has_time)
   std::vector<double> samples;  // row-major: samples[row * num_sensors + s]
   int num_sensors() const { return static_cast<int>(sensor_names.size()); }
-  int num_samples() const {
-    return sensor_names.empty() ? 0 : static_cast<int>(samples.size() / sensor_names.size());
+  int64_t num_samples() const {
+    return sensor_names.empty() ? 0 : static_cast<int64_t>(samples.size() / sensor_names.size());
   }
 };
 
@@ -42,7 +50,7 @@ Recording ReadRecordingCsv(std::istream& in, const std::string& name);
 
 struct SensorPositions {
   std::vector<std::string> names;
-  std::vector<int> lines;  // the file line each sensor was read from
+  std::vector<int64_t> lines;  // the file line each sensor was read from
   Matrix positions;        // names.size() x (1, 2 or 3)
 };
 

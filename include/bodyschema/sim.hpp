@@ -63,6 +63,11 @@ struct BehaviourInfo {
 // Every built-in behaviour, in a fixed order.
 std::vector<BehaviourInfo> BuiltInBehaviours();
 
+// Limits of a scenario file's values (larger ones are refused).
+inline constexpr int kMaxPhysicsSubsteps = 1000;
+inline constexpr int64_t kMaxScenarioSteps = 10'000'000'000;
+inline constexpr double kMaxScenarioNoise = 1000.0;
+
 // A scenario file (JSON), resolved. See docs/scenarios.md for the schema.
 struct Scenario {
   std::string name;         // file stem, e.g. "khepera-rotate"

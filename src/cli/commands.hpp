@@ -3,6 +3,7 @@
 #ifndef BODYSCHEMA_SRC_CLI_COMMANDS_HPP_
 #define BODYSCHEMA_SRC_CLI_COMMANDS_HPP_
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -41,6 +42,12 @@ struct EstimateArgs {
 
 // Returns the process exit code; throws InputError / UsageError on bad input.
 int RunEstimate(const EstimateArgs& args);
+
+// The most steps a simulation or an experiment run may have (a larger count
+// is surely a typo: 10^10 steps of 64 ms are 20 years), and the most noise.
+inline constexpr int64_t kMaxSteps = 10'000'000'000;
+inline constexpr double kMaxNoise = 1000.0;
+inline constexpr int kMaxRuns = 100'000;
 
 struct SimulateArgs {
   std::string scenario;  // built-in name or path

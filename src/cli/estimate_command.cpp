@@ -1,5 +1,4 @@
 // `bodyschema estimate`: a recording in, sensor positions out.
-#include <fstream>
 #include <iostream>
 #include <stdexcept>
 
@@ -7,8 +6,9 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/output_file.hpp"
 #include "cli/commands.hpp"
-#include "cli/output_file.hpp"
+#include "cli/outputs.hpp"
 #include "cli/progress.hpp"
 
 namespace bodyschema::cli {
@@ -121,6 +121,8 @@ int RunEstimate(const EstimateArgs& args) {
                      ": must be >= 1");
   }
   const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  CheckOutputs({{"-o", args.output}, {"--history", args.history}},
+               {{"the input recording", args.recording}, {"the truth", args.truth}});
   const Recording recording = ReadRecordingCsv(args.recording);
   const std::string recording_name = args.recording == "-" ? "<stdin>" : args.recording;
   const int n = recording.num_sensors();
@@ -150,12 +152,13 @@ int RunEstimate(const EstimateArgs& args) {
   // summary goes to stderr when the positions take stdout
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
 
-  std::ofstream history_file;
+  // the history is written to a temporary file and replaces the old one at the end
+  std::optional<OutputFile> history_file;
   std::optional<HistoryWriter> history;
   std::optional<EvaluationLoop> loop;
   if (!args.history.empty()) {
-    history.emplace(*OpenOutput(args.history, &history_file), recording.sensor_names, options.dim,
-                    has_truth);
+    history_file.emplace(args.history);
+    history.emplace(history_file->stream(), recording.sensor_names, options.dim, has_truth);
     EvaluationSchedule schedule;
     schedule.unit = EvaluationSchedule::Unit::kUpdates;
     schedule.every = args.history_every;
@@ -165,7 +168,7 @@ int RunEstimate(const EstimateArgs& args) {
 
   Progress progress("estimate", recording.num_samples());
   const std::span<const double> all(recording.samples);
-  for (int row = 0; row < recording.num_samples(); ++row) {
+  for (int64_t row = 0; row < recording.num_samples(); ++row) {
     const auto sample = all.subspan(static_cast<size_t>(row) * n, n);
     if (loop) {
       loop->AddSample(sample);
@@ -186,15 +189,17 @@ int RunEstimate(const EstimateArgs& args) {
   }
   PrintSummary(summary, recording_name, recording, options, snapshot, has_truth ? &truth : nullptr);
   if (args.output.empty()) {
+    if (history_file) history_file->Commit();
     summary << "positions:\n";
     WritePositionsCsv(summary, recording.sensor_names, snapshot.positions);
-  } else {
-    std::ofstream file;
-    std::ostream* out = OpenOutput(args.output, &file);
-    WritePositionsCsv(*out, recording.sensor_names, snapshot.positions);
-    if (args.output != "-") summary << "positions written to " << args.output << "\n";
+    return 0;
   }
-  if (history) history_file.flush();
+  OutputFile out(args.output);
+  WritePositionsCsv(out.stream(), recording.sensor_names, snapshot.positions);
+  out.Check();
+  if (history_file) history_file->Commit();
+  out.Commit();
+  if (args.output != "-") summary << "positions written to " << args.output << "\n";
   return 0;
 }
 

@@ -7,6 +7,7 @@
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
+#include "bodyschema/output_file.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "experiment/conditions.hpp"
@@ -20,6 +21,10 @@ int RunExperimentCommand(const ExperimentArgs& args) {
     throw UsageError("argument " + args.which + ": must be khepera, quadruped or all");
   }
   if (args.runs < 1) throw UsageError("option --runs " + std::to_string(args.runs) + ": must be >= 1");
+  if (args.runs > kMaxRuns) {
+    throw UsageError("option --runs " + std::to_string(args.runs) + ": must be at most " +
+                     std::to_string(kMaxRuns));
+  }
   if (args.jobs < 0) throw UsageError("option --jobs " + std::to_string(args.jobs) + ": must be >= 1");
   experiment::ExperimentOptions options;
   for (const experiment::Condition& c : experiment::PaperConditions()) {
@@ -31,6 +36,10 @@ int RunExperimentCommand(const ExperimentArgs& args) {
     for (const experiment::Condition& c : options.conditions) {
       needed = std::max(needed, c.options.buffer_length());
     }
+    if (*args.steps > kMaxSteps) {
+      throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
+                       std::to_string(kMaxSteps));
+    }
     if (*args.steps < needed) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
                        std::to_string(needed) + " (window + 2 x max-lag)");
@@ -41,10 +50,10 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   options.steps = args.steps;
   options.jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  // the report folder first, so that a bad --out fails before minutes of runs
-  std::error_code ec;
-  std::filesystem::create_directories(std::filesystem::path(args.out) / "data", ec);
-  if (ec) throw InputError(args.out, 0, 0, "cannot create the report folder: " + ec.message());
+  // the report is written into a fresh folder beside --out and swapped in at
+  // the end, so --out holds one run's files only; made first, so that a bad
+  // --out fails before minutes of runs
+  OutputFolder folder(args.out);
 
   const auto start = std::chrono::steady_clock::now();
   const int total = static_cast<int>(options.conditions.size()) * options.runs;
@@ -56,7 +65,8 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   results.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   results.command = args.command;
-  report::WriteReport(args.out, results);
+  report::WriteReport(folder.staging(), results);
+  folder.Commit();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "experiment: " << total << " runs (" << options.conditions.size()

@@ -3,7 +3,13 @@
 // `simulate` and `experiment` exist when the simulator is built
 // (BODYSCHEMA_WITH_SIM).
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <functional>
 #include <iostream>
+#include <limits>
+#include <list>
 
 #include "bodyschema/error.hpp"
 #include "cli/commands.hpp"
@@ -11,21 +17,78 @@
 namespace {
 
 using bodyschema::cli::EstimatorFlags;
+using bodyschema::cli::UsageError;
+
+// `text` as a T, or UsageError naming the option: the whole text must be an
+// integer within T's range (out-of-range values are refused, never clamped).
+template <typename T>
+T ParseInteger(const std::string& flag, const std::string& text) {
+  const char* begin = text.data();
+  const char* end = begin + text.size();
+  if (begin != end && *begin == '+') ++begin;
+  T value{};
+  const auto [ptr, ec] = std::from_chars(begin, end, value);
+  if (begin == end || ec != std::errc() || ptr != end) {
+    const std::string shown = text.size() <= 40 ? text : text.substr(0, 40) + "...";
+    throw UsageError("option " + flag + " " + shown + ": not an integer in " +
+                     std::to_string(std::numeric_limits<T>::min()) + ".." +
+                     std::to_string(std::numeric_limits<T>::max()));
+  }
+  return value;
+}
+
+// Integer options are taken as text and parsed by ParseInteger after CLI11 is
+// done: CLI11 2.1 clamps out-of-range integers (99999999999999999999 becomes
+// INT64_MAX) and wraps negative ones into unsigned (-1 becomes 2^64 - 1).
+class IntegerOptions {
+ public:
+  template <typename T>
+  CLI::Option* Add(CLI::App* command, const std::string& names, std::optional<T>* target,
+                   const std::string& help) {
+    std::string& text = texts_.emplace_back();
+    const std::string flag = names.substr(0, names.find(','));
+    parsers_.push_back([&text, flag, target] {
+      if (!text.empty()) *target = ParseInteger<T>(flag, text);
+    });
+    return command->add_option(names, text, help)->type_name("INT");
+  }
+  template <typename T>
+  CLI::Option* Add(CLI::App* command, const std::string& names, T* target,
+                   const std::string& help) {
+    std::string& text = texts_.emplace_back();
+    const std::string flag = names.substr(0, names.find(','));
+    parsers_.push_back([&text, flag, target] {
+      if (!text.empty()) *target = ParseInteger<T>(flag, text);
+    });
+    return command->add_option(names, text, help)->type_name("INT")->default_str(
+        std::to_string(*target));
+  }
+  // Throws UsageError on the first bad value.
+  void ParseAll() const {
+    for (const auto& parse : parsers_) parse();
+  }
+
+ private:
+  std::list<std::string> texts_;  // stable addresses for CLI11
+  std::vector<std::function<void()>> parsers_;
+};
+
+IntegerOptions integer_options;
 
 void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
   command->add_option("--preset", flags->preset,
                       "Table 1 parameters: khepera (w 60, T 90, stride 10, lambda 0.001, "
                       "dim 2; the default) or quadruped (w 80, T 200, stride 10, "
                       "lambda 0.001, dim 3). Explicit options override it.");
-  command->add_option("--window,-w", flags->window,
+  integer_options.Add(command, "--window,-w", &flags->window,
                       "Correlation window w, samples (>= 2)");
-  command->add_option("--max-lag,-T", flags->max_lag,
+  integer_options.Add(command, "--max-lag,-T", &flags->max_lag,
                       "Largest lag searched T, samples (>= 0): lags -T..T");
-  command->add_option("--stride", flags->stride,
+  integer_options.Add(command, "--stride", &flags->stride,
                       "Samples between two TDOA updates (>= 1)");
   command->add_option("--rate", flags->rate,
                       "Learning rate lambda of eq. 7, per update (0 < lambda <= 1)");
-  command->add_option("--dim", flags->dim, "Dimension of the positions: 1, 2 or 3");
+  integer_options.Add(command, "--dim", &flags->dim, "Dimension of the positions: 1, 2 or 3");
   command->add_option("--backend", flags->backend,
                       "Lag-search backend: direct (fast, default) or reference (slow, "
                       "from the definition)");
@@ -58,9 +121,8 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--history", estimate.history,
                                "Write a CSV row every --history-every updates: step (samples), "
                                "update, the errors with --truth, every sensor's position");
-  estimate_command->add_option("--history-every", estimate.history_every,
-                               "Updates between two history rows (>= 1)")
-      ->capture_default_str();
+  integer_options.Add(estimate_command, "--history-every", &estimate.history_every,
+                      "Updates between two history rows (>= 1)");
 
 #if BODYSCHEMA_WITH_SIM
   bodyschema::cli::SimulateArgs simulate;
@@ -73,9 +135,9 @@ int main(int argc, char** argv) {
   simulate_command->add_flag("--list", simulate.list,
                             "List the built-in scenarios and behaviours (with their parameters' "
                             "defaults) and exit");
-  simulate_command->add_option("--steps", simulate.steps,
+  integer_options.Add(simulate_command, "--steps", &simulate.steps,
                                "Control steps to record (default: the scenario's)");
-  simulate_command->add_option("--seed", simulate.seed,
+  integer_options.Add(simulate_command, "--seed", &simulate.seed,
                                "Random seed: start pose, behaviour, terrain, noise (default: the "
                                "scenario's)");
   simulate_command->add_option("--noise", simulate.noise,
@@ -96,17 +158,16 @@ int main(int argc, char** argv) {
                                  "khepera (conditions a, b, c and following), quadruped (d) or "
                                  "all")
       ->capture_default_str();
-  experiment_command->add_option("--runs", experiment.runs, "Seeds per condition (>= 1)")
-      ->capture_default_str();
-  experiment_command->add_option("--jobs", experiment.jobs,
+  integer_options.Add(experiment_command, "--runs", &experiment.runs,
+                      "Seeds per condition (1 to 100000)");
+  integer_options.Add(experiment_command, "--jobs", &experiment.jobs,
                                  "Runs simulated at once (default: one per core)");
   experiment_command->add_option("--out", experiment.out, "Report folder")->capture_default_str();
-  experiment_command->add_option("--steps", experiment.steps,
+  integer_options.Add(experiment_command, "--steps", &experiment.steps,
                                  "Steps per run instead of the paper's 10,000 / 40,000 (shorter "
                                  "runs for a quick look)");
-  experiment_command->add_option("--seed", experiment.seed,
-                                 "First seed; run r uses seed + r - 1")
-      ->capture_default_str();
+  integer_options.Add(experiment_command, "--seed", &experiment.seed,
+                      "First seed; run r uses seed + r - 1");
 
 #endif
 
@@ -123,14 +184,16 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  int code = 0;
   try {
-    if (estimate_command->parsed()) return bodyschema::cli::RunEstimate(estimate);
+    integer_options.ParseAll();
+    if (estimate_command->parsed()) code = bodyschema::cli::RunEstimate(estimate);
 #if BODYSCHEMA_WITH_SIM
-    if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
+    if (simulate_command->parsed()) code = bodyschema::cli::RunSimulate(simulate);
     if (experiment_command->parsed()) {
       experiment.command = "bodyschema";
       for (int k = 1; k < argc; ++k) experiment.command += std::string(" ") + argv[k];
-      return bodyschema::cli::RunExperimentCommand(experiment);
+      code = bodyschema::cli::RunExperimentCommand(experiment);
     }
 #endif
   } catch (const bodyschema::cli::UsageError& e) {
@@ -143,5 +206,13 @@ int main(int argc, char** argv) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 1;
   }
-  return 0;
+  // the summary and any output on standard output: a full or closed stdout is an error
+  errno = 0;
+  std::cout.flush();
+  if (!std::cout) {
+    std::cerr << "bodyschema: error: <stdout>: write failed"
+              << (errno ? std::string(": ") + std::strerror(errno) : std::string()) << "\n";
+    return 1;
+  }
+  return code;
 }

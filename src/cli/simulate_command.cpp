@@ -1,12 +1,13 @@
 // `bodyschema simulate`: a scenario in, a recording (and truth, trajectory) out.
 #include <cmath>
-#include <fstream>
+#include <optional>
 #include <iostream>
 
 #include "bodyschema/io.hpp"
+#include "bodyschema/output_file.hpp"
 #include "bodyschema/sim.hpp"
 #include "cli/commands.hpp"
-#include "cli/output_file.hpp"
+#include "cli/outputs.hpp"
 #include "cli/progress.hpp"
 
 namespace bodyschema::cli {
@@ -33,9 +34,15 @@ int RunSimulate(const SimulateArgs& args) {
   }
   if (args.scenario.empty()) throw UsageError("simulate needs a SCENARIO (or --list)");
   if (args.output.empty()) throw UsageError("simulate needs -o RECORDING.csv (- = stdout)");
+  CheckOutputs({{"-o", args.output}, {"--truth", args.truth}, {"--trajectory", args.trajectory}},
+               {{"the scenario", args.scenario}});
   Scenario scenario = LoadScenario(args.scenario);
   if (args.steps) {
     if (*args.steps < 1) throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= 1");
+    if (*args.steps > kMaxSteps) {
+      throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
+                       std::to_string(kMaxSteps));
+    }
     scenario.steps = *args.steps;
   }
   if (args.seed) scenario.seed = *args.seed;
@@ -43,20 +50,25 @@ int RunSimulate(const SimulateArgs& args) {
     if (!(*args.noise >= 0.0) || !std::isfinite(*args.noise)) {
       throw UsageError("option --noise " + FormatNumber(*args.noise) + ": must be >= 0");
     }
+    if (*args.noise > kMaxNoise) {
+      throw UsageError("option --noise " + FormatNumber(*args.noise) + ": must be at most " +
+                       FormatNumber(kMaxNoise));
+    }
     scenario.noise = *args.noise;
   }
   Simulation simulation(scenario);
   const auto& names = simulation.sensor_names();
 
+  // every file is written aside and replaces its target only once complete
+  std::optional<OutputFile> truth_file, trajectory_file;
   if (!args.truth.empty()) {
-    std::ofstream file;
-    WritePositionsCsv(*OpenOutput(args.truth, &file), names, simulation.SensorPositionsInBody());
+    truth_file.emplace(args.truth);
+    WritePositionsCsv(truth_file->stream(), names, simulation.SensorPositionsInBody());
   }
-  std::ofstream recording_file, trajectory_file;
-  std::ostream& recording = *OpenOutput(args.output, &recording_file);
-  std::ostream* trajectory =
-      args.trajectory.empty() ? nullptr : OpenOutput(args.trajectory, &trajectory_file);
-  RecordingWriter writer(recording, names);
+  OutputFile recording_file(args.output);
+  if (!args.trajectory.empty()) trajectory_file.emplace(args.trajectory);
+  std::ostream* trajectory = trajectory_file ? &trajectory_file->stream() : nullptr;
+  RecordingWriter writer(recording_file.stream(), names);
   if (trajectory) *trajectory << "step,t,x,y,z,qw,qx,qy,qz\n";
 
   Progress progress("simulate " + scenario.name, scenario.steps);
@@ -74,8 +86,12 @@ int RunSimulate(const SimulateArgs& args) {
   }
   progress.Finish();
   for (const std::string& warning : simulation.warnings()) std::cerr << "warning: " << warning << "\n";
-  recording.flush();
-  if (!recording) throw InputError(args.output, 0, 0, "write failed");
+  if (truth_file) truth_file->Check();
+  recording_file.Check();
+  if (trajectory_file) trajectory_file->Check();
+  if (truth_file) truth_file->Commit();
+  recording_file.Commit();
+  if (trajectory_file) trajectory_file->Commit();
   return 0;
 }
 

@@ -152,12 +152,12 @@ bool TdoaEstimator::AddSample(std::span<const double> values) {
   return false;
 }
 
-int TdoaEstimator::AddBlock(std::span<const double> rows) {
+int64_t TdoaEstimator::AddBlock(std::span<const double> rows) {
   const size_t n = state_.num_sensors;
   if (rows.size() % n != 0) {
     throw std::invalid_argument("AddBlock: size is not a multiple of the sensor count");
   }
-  int updates = 0;
+  int64_t updates = 0;
   for (size_t offset = 0; offset < rows.size(); offset += n) {
     updates += AddSample(rows.subspan(offset, n)) ? 1 : 0;
   }

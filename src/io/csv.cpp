@@ -34,10 +34,33 @@ std::vector<std::string> SplitCells(const std::string& line) {
   }
 }
 
-// Reads the next line that is neither blank nor a comment.
-bool NextDataLine(std::istream& in, std::string* line, int* line_number) {
-  while (std::getline(in, *line)) {
+// One line (without its '\n') of at most kMaxLineBytes; false at the end of
+// the input. A longer line is an error, so endless input without a newline
+// (/dev/zero) cannot eat the memory.
+bool ReadLine(std::istream& in, std::string* line, const std::string& file, int64_t line_number) {
+  line->clear();
+  std::streambuf* buffer = in.rdbuf();
+  for (int c = buffer->sbumpc();; c = buffer->sbumpc()) {
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line->empty();
+    }
+    if (c == '\n') return true;
+    if (line->size() >= kMaxLineBytes) {
+      throw InputError(file, line_number, 0,
+                       "line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+    }
+    line->push_back(static_cast<char>(c));
+  }
+}
+
+// Reads the next line that is neither blank nor a comment. A UTF-8 byte-order
+// mark at the start of the file is dropped.
+bool NextDataLine(std::istream& in, std::string* line, int64_t* line_number,
+                  const std::string& file) {
+  while (ReadLine(in, line, file, *line_number + 1)) {
     ++*line_number;
+    if (*line_number == 1 && line->rfind("\xEF\xBB\xBF", 0) == 0) line->erase(0, 3);
     const std::string trimmed = Trim(*line);
     if (trimmed.empty() || trimmed[0] == '#') continue;
     return true;
@@ -45,8 +68,45 @@ bool NextDataLine(std::istream& in, std::string* line, int* line_number) {
   return false;
 }
 
+// A cell as an error message quotes it: at most 40 bytes of it.
+std::string Echo(const std::string& cell) {
+  constexpr size_t kShown = 40;
+  return cell.size() <= kShown ? cell : cell.substr(0, kShown) + "...";
+}
+
+// Every cell at most kMaxCellBytes long.
+void CheckCellLengths(const std::vector<std::string>& cells, const std::string& file,
+                      int64_t line) {
+  for (size_t k = 0; k < cells.size(); ++k) {
+    if (cells[k].size() > kMaxCellBytes) {
+      throw InputError(file, line, static_cast<int>(k + 1),
+                       "cell longer than " + std::to_string(kMaxCellBytes) + " bytes ('" +
+                           Echo(cells[k]) + "')");
+    }
+  }
+}
+
+// The cells of a data line, checked for their length.
+std::vector<std::string> Cells(const std::string& line, const std::string& file, int64_t number) {
+  std::vector<std::string> cells = SplitCells(line);
+  CheckCellLengths(cells, file, number);
+  return cells;
+}
+
+// A header cell in quotes: the reader does not unquote, so say so.
+void RejectQuotedHeader(const std::vector<std::string>& header, const std::string& file,
+                        int64_t line) {
+  for (size_t k = 0; k < header.size(); ++k) {
+    const std::string& cell = header[k];
+    if (!cell.empty() && (cell.front() == '"' || cell.front() == '\'')) {
+      throw InputError(file, line, static_cast<int>(k + 1),
+                       "quoted header cell " + Echo(cell) + ": quoting is not supported");
+    }
+  }
+}
+
 // A finite decimal number, or InputError naming the place.
-double ParseCell(const std::string& cell, const std::string& file, int line, int column,
+double ParseCell(const std::string& cell, const std::string& file, int64_t line, int column,
                  const std::string& what) {
   if (cell.empty()) throw InputError(file, line, column, "empty cell (" + what + ")");
   const char* begin = cell.data();
@@ -55,20 +115,20 @@ double ParseCell(const std::string& cell, const std::string& file, int line, int
   double value = 0.0;
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec == std::errc::result_out_of_range) {
-    throw InputError(file, line, column, "number '" + cell + "' is out of range (" + what + ")");
+    throw InputError(file, line, column, "number '" + Echo(cell) + "' is out of range (" + what + ")");
   }
   if (ec != std::errc() || ptr != end) {
-    throw InputError(file, line, column, "'" + cell + "' is not a number (" + what + ")");
+    throw InputError(file, line, column, "'" + Echo(cell) + "' is not a number (" + what + ")");
   }
   if (!std::isfinite(value)) {
     throw InputError(file, line, column,
-                     "'" + cell + "' is NaN or infinite; gaps are not supported (" + what + ")");
+                     "'" + Echo(cell) + "' is NaN or infinite; gaps are not supported (" + what + ")");
   }
   return value;
 }
 
 void CheckCellCount(const std::vector<std::string>& cells, size_t expected,
-                    const std::string& file, int line) {
+                    const std::string& file, int64_t line) {
   if (cells.size() != expected) {
     throw InputError(file, line, 0,
                      std::string(cells.size() < expected ? "too few" : "too many") + " cells: " +
@@ -78,7 +138,7 @@ void CheckCellCount(const std::vector<std::string>& cells, size_t expected,
 }
 
 void CheckNames(const std::vector<std::string>& names, size_t first_column,
-                const std::string& file, int line) {
+                const std::string& file, int64_t line) {
   std::unordered_map<std::string, size_t> seen;
   for (size_t k = 0; k < names.size(); ++k) {
     const int column = static_cast<int>(first_column + k + 1);
@@ -86,7 +146,7 @@ void CheckNames(const std::vector<std::string>& names, size_t first_column,
     const auto [it, inserted] = seen.emplace(names[k], column);
     if (!inserted) {
       throw InputError(file, line, column,
-                       "duplicate sensor name '" + names[k] + "' (also column " +
+                       "duplicate sensor name '" + Echo(names[k]) + "' (also column " +
                            std::to_string(it->second) + ")");
     }
   }
@@ -104,13 +164,15 @@ auto WithFile(const std::string& path, Reader reader) {
 
 Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
   std::string line;
-  int line_number = 0;
-  if (!NextDataLine(in, &line, &line_number)) {
+  int64_t line_number = 0;
+  if (!NextDataLine(in, &line, &line_number, name)) {
     throw InputError(name, 0, 0, "empty file: expected a header row of sensor names");
   }
-  const std::vector<std::string> header = SplitCells(line);
+  const std::vector<std::string> header = Cells(line, name, line_number);
+  RejectQuotedHeader(header, name, line_number);
   Recording recording;
-  recording.has_time = header[0] == "t" || header[0] == "time";
+  recording.has_time =
+      header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time";
   const size_t first_sensor = recording.has_time ? 1 : 0;
   recording.sensor_names.assign(header.begin() + first_sensor, header.end());
   if (recording.sensor_names.empty()) {
@@ -119,13 +181,13 @@ Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
   CheckNames(recording.sensor_names, first_sensor, name, line_number);
 
   const size_t n = recording.sensor_names.size();
-  while (NextDataLine(in, &line, &line_number)) {
-    const std::vector<std::string> cells = SplitCells(line);
+  while (NextDataLine(in, &line, &line_number, name)) {
+    const std::vector<std::string> cells = Cells(line, name, line_number);
     CheckCellCount(cells, header.size(), name, line_number);
     if (recording.has_time) {
       const double t = ParseCell(cells[0], name, line_number, 1, "time");
       if (!recording.time.empty() && !(t > recording.time.back())) {
-        throw InputError(name, line_number, 1, "time " + cells[0] + " does not increase");
+        throw InputError(name, line_number, 1, "time " + Echo(cells[0]) + " does not increase");
       }
       recording.time.push_back(t);
     }
@@ -150,11 +212,12 @@ Recording ReadRecordingCsv(const std::string& path) {
 
 SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   std::string line;
-  int line_number = 0;
-  if (!NextDataLine(in, &line, &line_number)) {
+  int64_t line_number = 0;
+  if (!NextDataLine(in, &line, &line_number, name)) {
     throw InputError(name, 0, 0, "empty file: expected the header sensor,x,y[,z]");
   }
-  const std::vector<std::string> header = SplitCells(line);
+  const std::vector<std::string> header = Cells(line, name, line_number);
+  RejectQuotedHeader(header, name, line_number);
   static const char* kAxes[] = {"x", "y", "z"};
   bool header_ok = header.size() >= 2 && header.size() <= 4 && header[0] == "sensor";
   for (size_t c = 1; header_ok && c < header.size(); ++c) header_ok = header[c] == kAxes[c - 1];
@@ -164,19 +227,19 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   const int dim = static_cast<int>(header.size()) - 1;
   SensorPositions table;
   std::vector<double> coordinates;
-  while (NextDataLine(in, &line, &line_number)) {
-    const std::vector<std::string> cells = SplitCells(line);
+  while (NextDataLine(in, &line, &line_number, name)) {
+    const std::vector<std::string> cells = Cells(line, name, line_number);
     CheckCellCount(cells, header.size(), name, line_number);
     table.names.push_back(cells[0]);
     table.lines.push_back(line_number);
     for (int c = 0; c < dim; ++c) {
       coordinates.push_back(ParseCell(cells[c + 1], name, line_number, c + 2,
-                                      "sensor " + cells[0] + " " + header[c + 1]));
+                                      "sensor " + Echo(cells[0]) + " " + header[c + 1]));
     }
     try {
       CheckNames(table.names, 0, name, line_number);
     } catch (const InputError&) {
-      throw InputError(name, line_number, 1, "sensor '" + cells[0] + "' is listed twice");
+      throw InputError(name, line_number, 1, "sensor '" + Echo(cells[0]) + "' is listed twice");
     }
   }
   if (table.names.empty()) throw InputError(name, line_number, 0, "header only: no sensors");
@@ -199,14 +262,14 @@ Matrix MatchPositions(const SensorPositions& table, const std::vector<std::strin
   for (size_t r = 0; r < table.names.size(); ++r) {
     if (!wanted.count(table.names[r])) {
       throw InputError(file, table.lines[r], 1,
-                       "sensor '" + table.names[r] + "' is not in the recording");
+                       "sensor '" + Echo(table.names[r]) + "' is not in the recording");
     }
   }
   Matrix out(static_cast<int>(sensor_names.size()), table.positions.cols);
   for (size_t s = 0; s < sensor_names.size(); ++s) {
     const auto it = row_of.find(sensor_names[s]);
     if (it == row_of.end()) {
-      throw InputError(file, 0, 0, "sensor '" + sensor_names[s] + "' of the recording is missing");
+      throw InputError(file, 0, 0, "sensor '" + Echo(sensor_names[s]) + "' of the recording is missing");
     }
     for (int c = 0; c < out.cols; ++c) out(static_cast<int>(s), c) = table.positions(it->second, c);
   }

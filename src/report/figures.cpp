@@ -8,15 +8,14 @@
 #include <stdexcept>
 
 #include "bodyschema/format.hpp"
+#include "bodyschema/output_file.hpp"
 
 namespace bodyschema::report {
 
 namespace fs = std::filesystem;
 
 void WriteReportFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw std::runtime_error(path.string() + ": cannot write file");
+  WriteFileAtomically(path.string(), text);
 }
 
 namespace {
@@ -31,7 +30,8 @@ void RunGnuplot(const fs::path& directory, const std::string& script_name) {
   if (std::system("command -v gnuplot >/dev/null 2>&1") != 0) {
     throw std::runtime_error("gnuplot not found: install Debian's gnuplot-nox");
   }
-  const std::string command = "cd " + ShellQuote(directory.string()) + " && gnuplot " +
+  // "--": a folder whose name starts with '-' is not an option of cd
+  const std::string command = "cd -- " + ShellQuote(directory.string()) + " && gnuplot " +
                               ShellQuote("data/" + script_name) + " 2> " +
                               ShellQuote("data/" + script_name + ".log");
   const fs::path log = directory / "data" / (script_name + ".log");

@@ -101,6 +101,7 @@ class KheperaRotate final : public Behaviour {
  public:
   KheperaRotate(const BehaviourConfig& config, const Parameters& p, const mjModel* m, int body)
       : robot_(m, body, config.type) {
+    if (p["direction"] != 1.0 && p["direction"] != -1.0) p.Fail("direction", "must be 1 or -1");
     turn_rate_ = 2 * kPi / p.Positive("turn_period") * (p["direction"] < 0 ? -1.0 : 1.0);
     radius_min_ = p.NonNegative("start_radius_min");
     radius_max_ = p.Positive("start_radius_max");

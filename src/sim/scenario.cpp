@@ -79,13 +79,26 @@ class Fields {
     if (!(value > 0.0)) Fail(key, "must be > 0");
     return value;
   }
-  int64_t Integer(const std::string& key, int64_t fallback, int64_t min) const {
+  // An integer in [min, max]; values beyond are refused, never clamped or wrapped.
+  int64_t Integer(const std::string& key, int64_t fallback, int64_t min, int64_t max) const {
     if (!Has(key)) return fallback;
     const json& v = object_.at(key);
     if (!v.is_number_integer()) Fail(key, "expected an integer");
+    if (v.is_number_unsigned() && v.get<uint64_t>() > static_cast<uint64_t>(max)) {
+      Fail(key, "must be at most " + std::to_string(max));
+    }
     const int64_t value = v.get<int64_t>();
     if (value < min) Fail(key, "must be >= " + std::to_string(min));
+    if (value > max) Fail(key, "must be at most " + std::to_string(max));
     return value;
+  }
+  // Any integer in 0 .. 2^64 - 1.
+  uint64_t Unsigned(const std::string& key, uint64_t fallback) const {
+    if (!Has(key)) return fallback;
+    const json& v = object_.at(key);
+    if (!v.is_number_integer()) Fail(key, "expected an integer");
+    if (!v.is_number_unsigned()) Fail(key, "must be >= 0");
+    return v.get<uint64_t>();
   }
   std::string String(const std::string& key, const std::string& fallback) const {
     if (!Has(key)) return fallback;
@@ -195,12 +208,15 @@ Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
   scenario.base_body = fields.String("base_body", "");
   scenario.light = fields.Vector3("light", scenario.light);
   scenario.step = fields.Positive("step", scenario.step);
-  scenario.physics_substeps =
-      static_cast<int>(fields.Integer("physics_substeps", scenario.physics_substeps, 1));
-  scenario.steps = fields.Integer("steps", scenario.steps, 1);
+  scenario.physics_substeps = static_cast<int>(
+      fields.Integer("physics_substeps", scenario.physics_substeps, 1, kMaxPhysicsSubsteps));
+  scenario.steps = fields.Integer("steps", scenario.steps, 1, kMaxScenarioSteps);
   scenario.noise = fields.Number("noise", scenario.noise);
   if (scenario.noise < 0.0) fields.Fail("noise", "must be >= 0");
-  scenario.seed = static_cast<uint64_t>(fields.Integer("seed", 1, 0));
+  if (scenario.noise > kMaxScenarioNoise) {
+    fields.Fail("noise", "must be at most " + std::to_string(static_cast<int>(kMaxScenarioNoise)));
+  }
+  scenario.seed = fields.Unsigned("seed", 1);
   if (fields.Has("terrain")) {
     const Fields terrain(fields.Get("terrain"), "terrain");
     terrain.RejectUnknown({"hfield", "bump_height"});
@@ -232,9 +248,26 @@ Scenario LoadScenario(const std::string& name_or_path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  // duplicate keys would silently take the last value: found while parsing
+  std::vector<std::vector<std::string>> keys;
+  std::string duplicate;
+  const json::parser_callback_t find_duplicates = [&](int, json::parse_event_t event,
+                                                      json& parsed) {
+    if (event == json::parse_event_t::object_start) {
+      keys.emplace_back();
+    } else if (event == json::parse_event_t::object_end) {
+      keys.pop_back();
+    } else if (event == json::parse_event_t::key && duplicate.empty()) {
+      const std::string key = parsed.get<std::string>();
+      auto& seen = keys.back();
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) duplicate = key;
+      seen.push_back(key);
+    }
+    return true;
+  };
   json root;
   try {
-    root = json::parse(text);
+    root = json::parse(text, find_duplicates);
   } catch (const json::parse_error& e) {
     const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
     std::string message = e.what();
@@ -242,6 +275,9 @@ Scenario LoadScenario(const std::string& name_or_path) {
       message = message.substr(at);
     }
     throw InputError(file, line, column, "invalid JSON: " + message);
+  }
+  if (!duplicate.empty()) {
+    throw InputError(file, 0, 0, "duplicate key '" + duplicate + "' (keys must be unique)");
   }
 
   try {

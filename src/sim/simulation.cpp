@@ -31,6 +31,22 @@ void InstallMujocoHandlers() {
   });
 }
 
+// `text` safe inside an XML attribute value.
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&apos;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 // A ray that starts on a surface hits it at once: start this far out.
 constexpr double kRayOffset = 1e-4;  // m
 
@@ -92,9 +108,9 @@ struct Simulation::Impl {
 
   void Load() {
     // compose: one file including every model file of the scenario
-    std::string xml = "<mujoco model=\"" + scenario.name + "\">\n";
+    std::string xml = "<mujoco model=\"" + XmlEscape(scenario.name) + "\">\n";
     for (const std::string& file : scenario.model_files) {
-      xml += "  <include file=\"" + file + "\"/>\n";
+      xml += "  <include file=\"" + XmlEscape(file) + "\"/>\n";
     }
     xml += "</mujoco>\n";
     auto vfs = std::make_unique<mjVFS>();  // ~2 MB: on the heap
@@ -135,6 +151,14 @@ struct Simulation::Impl {
     }
     if (sites.empty()) {
       throw sim::ConfigError("the model has no light sensor (a site named light*)");
+    }
+    for (size_t k = 0; k < sites.size(); ++k) {
+      const mjtNum* pos = model->site_pos + 3 * sites[k];
+      const mjtNum* quat = model->site_quat + 4 * sites[k];
+      if (!std::isfinite(pos[0] + pos[1] + pos[2]) ||
+          !std::isfinite(quat[0] + quat[1] + quat[2] + quat[3])) {
+        throw sim::ConfigError("site '" + names[k] + "' has a non-finite position or orientation");
+      }
     }
     if (!scenario.base_body.empty()) {
       base_body = mj_name2id(model, mjOBJ_BODY, scenario.base_body.c_str());
@@ -198,6 +222,12 @@ struct Simulation::Impl {
       }
       clean[k] = value;
       readings[k] = value + (scenario.noise > 0.0 ? scenario.noise * noise_random.Normal() : 0.0);
+      // a simulation gone wrong (NaN poses) must not reach a recording
+      if (!std::isfinite(readings[k])) {
+        throw std::runtime_error("sensor '" + names[k] + "' read a non-finite value at step " +
+                                 std::to_string(steps_done) +
+                                 " (the simulation is unstable; see MuJoCo's warnings)");
+      }
     }
   }
 

@@ -85,7 +85,7 @@ TEST(RecordingCsv, MissingFileIsAnInputError) {
 TEST(PositionsCsv, ReadsAndMatchesByName) {
   std::istringstream in("sensor,x,y\nb,1,2\na,3,4\n");
   const SensorPositions table = ReadPositionsCsv(in, "truth.csv");
-  EXPECT_EQ(table.lines, (std::vector<int>{2, 3}));
+  EXPECT_EQ(table.lines, (std::vector<int64_t>{2, 3}));
   const Matrix m = MatchPositions(table, {"a", "b"}, "truth.csv");
   EXPECT_EQ(m.data, (std::vector<double>{3, 4, 1, 2}));
 }
