@@ -34,7 +34,8 @@ if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(report_test
     SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
     LIBS bodyschema_report)
-  list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp)
+  list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
+       cli/reliability_cli_test.cpp)
 
   # simulate, estimate and experiment outputs byte-identical to the golden sums
   add_test(NAME outputs_unchanged

@@ -243,7 +243,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fft", 2,
                  "option --backend fft: must be direct or reference"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
-                 "Could not convert: --window = ten"},
+                 "option --window ten: not an integer in -2147483648..2147483647"},
         BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",
                  "estimate $D/rec.csv --truth $D/bad.csv", 1,
                  "$D/bad.csv: sensor 's3' of the recording is missing"},
