@@ -23,8 +23,13 @@ include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-# -Wno-restrict: GCC 12 false positive on std::string concatenation (GCC bug 105329)
-set(BODYSCHEMA_WARNINGS -Wall -Wextra -Wpedantic -Wno-restrict)
+option(BODYSCHEMA_FUZZ "Build the libFuzzer targets (clang; see scripts/sanitize.sh)" OFF)
+
+set(BODYSCHEMA_WARNINGS -Wall -Wextra -Wpedantic)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positive on std::string concatenation (GCC bug 105329)
+  list(APPEND BODYSCHEMA_WARNINGS -Wno-restrict)
+endif()
 
 # A library of this project: target bodyschema_NAME, alias bodyschema::NAME,
 # src/ on its PRIVATE include path only.
@@ -147,4 +152,7 @@ if(BODYSCHEMA_BUILD_TESTS)
 endif()
 if(BODYSCHEMA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(BODYSCHEMA_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

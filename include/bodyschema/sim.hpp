@@ -91,6 +91,9 @@ struct Scenario {
 // JSON file. Model paths resolve against the scenario's folder, then the
 // models folder. Throws InputError naming the file, line and column.
 Scenario LoadScenario(const std::string& name_or_path);
+// The same from the text of a scenario file; `file` names it in errors and
+// its folder is where model paths resolve first.
+Scenario ParseScenarioText(const std::string& text, const std::string& file);
 
 struct BuiltInScenario {
   std::string name;

@@ -247,7 +247,11 @@ Scenario LoadScenario(const std::string& name_or_path) {
   if (!in) throw InputError(file, 0, 0, "cannot open file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  const std::string text = buffer.str();
+  return ParseScenarioText(buffer.str(), file);
+}
+
+Scenario ParseScenarioText(const std::string& text, const std::string& file) {
+  const fs::path path(file);
   // duplicate keys would silently take the last value: found while parsing
   std::vector<std::vector<std::string>> keys;
   std::string duplicate;
@@ -275,17 +279,22 @@ Scenario LoadScenario(const std::string& name_or_path) {
       message = message.substr(at);
     }
     throw InputError(file, line, column, "invalid JSON: " + message);
+  } catch (const json::exception& e) {  // e.g. a number beyond double's range
+    throw InputError(file, 0, 0, std::string("invalid JSON: ") + e.what());
   }
   if (!duplicate.empty()) {
     throw InputError(file, 0, 0, "duplicate key '" + duplicate + "' (keys must be unique)");
   }
 
   try {
-    Scenario scenario = ParseScenario(root, path.parent_path());
+    const fs::path folder = path.has_parent_path() ? path.parent_path() : fs::path(".");
+    Scenario scenario = ParseScenario(root, folder);
     scenario.file = file;
     scenario.name = path.stem().string();
     return scenario;
   } catch (const sim::ConfigError& e) {
+    throw InputError(file, 0, 0, e.what());
+  } catch (const json::exception& e) {
     throw InputError(file, 0, 0, e.what());
   }
 }

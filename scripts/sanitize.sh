@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The second half of the README's test command (scripts/test.sh runs it):
+#  1. the whole test suite built with clang under ASan + UBSan (every report
+#     is fatal), with the libFuzzer targets and a short fuzz run of each;
+#  2. a parallel experiment under TSan (clang: GCC's TSan breaks on the
+#     target_clones resolvers of the lag search).
+# Build folders: build-asan/, build-tsan/.
+set -euo pipefail
+cd "$(dirname "${BASH_SOURCE[0]}")/.."
+jobs=${BODYSCHEMA_JOBS:-$(nproc)}
+
+asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON \
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-asan -j "$jobs"
+# not here: the golden sums (bits of the GCC build), the core-only build and
+# the installed-package consumer (both rebuild without the sanitizers)
+(cd build-asan &&
+  ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
+  ctest --output-on-failure -j "$jobs" --timeout 900 \
+    -E '^(outputs_unchanged|core_only_build|find_package_consumer)$')
+
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF \
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-tsan -j "$jobs" --target bodyschema
+TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all --runs 2 \
+  --steps 600 --jobs 2 --out build-tsan/experiment >/dev/null
+echo "sanitizers: ASan+UBSan suite and fuzz runs passed; TSan: parallel experiment clean"

@@ -1,0 +1,26 @@
+# libFuzzer targets (clang only): the CSV readers and the scenario loader.
+# Each gets a short smoke run in ctest; docs/architecture.md has the command
+# for a long run.
+if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "BODYSCHEMA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+endif()
+set(BODYSCHEMA_FUZZ_SECONDS 8 CACHE STRING "Seconds of each fuzz smoke test")
+
+function(bodyschema_fuzzer name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name}_fuzz ${name}_fuzz.cpp)
+  target_link_libraries(${name}_fuzz PRIVATE ${ARG_LIBS})
+  target_compile_options(${name}_fuzz PRIVATE -fsanitize=fuzzer ${BODYSCHEMA_WARNINGS})
+  target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+  if(BODYSCHEMA_BUILD_TESTS)
+    add_test(NAME fuzz_smoke_${name}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${name}_fuzz> ${BODYSCHEMA_FUZZ_SECONDS}
+              ${CMAKE_CURRENT_BINARY_DIR}/${name}_scratch ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+  endif()
+endfunction()
+
+bodyschema_fuzzer(recording LIBS bodyschema_io)
+bodyschema_fuzzer(positions LIBS bodyschema_io)
+if(BODYSCHEMA_BUILD_SIM)
+  bodyschema_fuzzer(scenario LIBS bodyschema_sim)
+endif()
