@@ -155,6 +155,22 @@ TEST_F(Reliability, ASecondExperimentLeavesOnlyItsOwnFiles) {
   }
 }
 
+TEST_F(Reliability, AKilledExperimentLeavesTheOldReport) {
+  const std::string out = dir_ / "report";
+  ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --out " + out).exit_code, 0);
+  const std::string before = ReadFile(out + "/errors.csv");
+  const CommandResult killed = RunCommand(
+      "timeout -s KILL 1 " + kCli + " experiment khepera --runs 4 --jobs 1 --out " + out, dir_);
+  EXPECT_NE(killed.exit_code, 0);
+  EXPECT_EQ(ReadFile(out + "/errors.csv"), before);
+  EXPECT_TRUE(std::filesystem::exists(out + "/report.html"));
+}
+
+TEST_F(Reliability, EndlessInputWithoutANewlineIsRefused) {
+  ExpectOneLineError(Run("estimate /dev/zero"), 1,
+                     "/dev/zero:1: line longer than " + std::to_string(kMaxLineBytes) + " bytes");
+}
+
 TEST_F(Reliability, AReportFolderNamedLikeAnOptionWorks) {
   const CommandResult r = Run("experiment khepera --runs 1 --steps 300 --out=-rep");
   ASSERT_EQ(r.exit_code, 0) << r.err;
