@@ -61,7 +61,8 @@ bodyschema_library(core SOURCES
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 
 # --- io: file formats ----------------------------------------------------------
-bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp src/io/output_file.cpp)
+bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp src/io/output_file.cpp
+  src/io/state_file.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
 
 set(BODYSCHEMA_EXPORTED bodyschema_core bodyschema_io)

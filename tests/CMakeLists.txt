@@ -21,6 +21,7 @@ bodyschema_test(core_test
           core/format_test.cpp
   LIBS bodyschema_core)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
+          io/state_file_test.cpp
   LIBS bodyschema_io)
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp)
 
@@ -35,7 +36,7 @@ if(BODYSCHEMA_BUILD_SIM)
     SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
     LIBS bodyschema_report)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
-       cli/reliability_cli_test.cpp)
+       cli/reliability_cli_test.cpp cli/resume_cli_test.cpp)
 
   # simulate, estimate and experiment outputs byte-identical to the golden sums
   add_test(NAME outputs_unchanged

@@ -23,7 +23,7 @@ struct EstimatorFlags {
   std::string preset;  // "", "khepera" or "quadruped"
   std::optional<int> window, max_lag, stride, dim;
   std::optional<double> rate;
-  std::string backend = "direct";
+  std::string backend;  // "" = direct
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.
@@ -38,6 +38,9 @@ struct EstimateArgs {
   std::string output;     // optional, "-" = standard output
   std::string history;    // optional
   int history_every = 100;
+  std::string save_state;  // optional: write the estimator state here at the end
+  std::optional<int64_t> save_every;  // ... and every N samples seen
+  std::string resume;      // optional: start from this state file
 };
 
 // Returns the process exit code; throws InputError / UsageError on bad input.

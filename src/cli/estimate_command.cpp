@@ -7,6 +7,7 @@
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/output_file.hpp"
+#include "bodyschema/state_file.hpp"
 #include "cli/commands.hpp"
 #include "cli/outputs.hpp"
 #include "cli/progress.hpp"
@@ -33,7 +34,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   if (flags.stride) options.stride = *flags.stride;
   if (flags.rate) options.rate = *flags.rate;
   if (flags.dim) options.dim = *flags.dim;
-  if (!ParseLagSearchBackend(flags.backend, &options.backend)) {
+  if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend + ": must be direct or reference");
   }
   if (auto error = options.Validate()) {
@@ -43,6 +44,56 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
 }
 
 namespace {
+
+// The options of a resumed state, checked against the flags the user gave:
+// a flag that contradicts the state is an error (the state's options are the
+// ones that produced its averages).
+EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const EstimatorOptions& saved,
+                                     const std::string& file) {
+  const EstimatorOptions given = ResolveEstimatorOptions(flags);
+  auto check = [&](bool asked, const std::string& flag, const std::string& value,
+                   const std::string& saved_value) {
+    if (asked && value != saved_value) {
+      throw UsageError("option " + flag + " " + value + ": the state in " + file + " has " +
+                       saved_value);
+    }
+  };
+  const bool preset = !flags.preset.empty();
+  check(preset || flags.window.has_value(), "--window", std::to_string(given.window),
+        std::to_string(saved.window));
+  check(preset || flags.max_lag.has_value(), "--max-lag", std::to_string(given.max_lag),
+        std::to_string(saved.max_lag));
+  check(preset || flags.stride.has_value(), "--stride", std::to_string(given.stride),
+        std::to_string(saved.stride));
+  check(preset || flags.rate.has_value(), "--rate", FormatNumber(given.rate, 17),
+        FormatNumber(saved.rate, 17));
+  check(preset || flags.dim.has_value(), "--dim", std::to_string(given.dim),
+        std::to_string(saved.dim));
+  check(!flags.backend.empty(), "--backend", LagSearchBackendName(given.backend),
+        LagSearchBackendName(saved.backend));
+  return saved;
+}
+
+// The saved state, for these sensors: the names must be the recording's.
+TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::string>& names,
+                              const std::string& file) {
+  if (saved.sensor_names != names) {
+    auto list = [](const std::vector<std::string>& v) {
+      std::string text;
+      for (size_t k = 0; k < v.size() && k < 8; ++k) text += (k ? ", " : "") + v[k];
+      return text + (v.size() > 8 ? ", ..." : "");
+    };
+    throw InputError(file, 0, 0,
+                     "the state is of " + std::to_string(saved.sensor_names.size()) +
+                         " sensors (" + list(saved.sensor_names) + ") but the recording has " +
+                         std::to_string(names.size()) + " (" + list(names) + ")");
+  }
+  try {
+    return TdoaEstimator(saved.state);
+  } catch (const std::invalid_argument& e) {  // OptionError too
+    throw InputError(file, 0, 0, e.what());
+  }
+}
 
 std::string ErrorCell(const SchemaErrors& errors, double value) {
   return errors.valid ? FormatNumber(value, 6) : "";
@@ -120,21 +171,43 @@ int RunEstimate(const EstimateArgs& args) {
     throw UsageError("option --history-every " + std::to_string(args.history_every) +
                      ": must be >= 1");
   }
-  const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
-  CheckOutputs({{"-o", args.output}, {"--history", args.history}},
+  if (args.save_every && *args.save_every < 1) {
+    throw UsageError("option --save-every " + std::to_string(*args.save_every) + ": must be >= 1");
+  }
+  if (args.save_every && args.save_state.empty()) {
+    throw UsageError("option --save-every needs --save-state FILE");
+  }
+  EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state}},
                {{"the input recording", args.recording}, {"the truth", args.truth}});
+  std::optional<SavedState> resumed;
+  if (!args.resume.empty()) {
+    resumed = ReadStateFile(args.resume);
+    options = CheckResumedOptions(args.flags, resumed->state.options, args.resume);
+  }
   const Recording recording = ReadRecordingCsv(args.recording);
   const std::string recording_name = args.recording == "-" ? "<stdin>" : args.recording;
   const int n = recording.num_sensors();
   std::optional<TdoaEstimator> estimator;
-  try {
-    estimator.emplace(n, options);
-  } catch (const OptionError& e) {
-    throw InputError(recording_name, 0, 0, e.what());  // the options alone passed
+  if (resumed) {
+    estimator.emplace(ResumeEstimator(*resumed, recording.sensor_names, args.resume));
+  } else {
+    try {
+      estimator.emplace(n, options);
+    } catch (const OptionError& e) {
+      throw InputError(recording_name, 0, 0, e.what());  // the options alone passed
+    }
   }
-  if (auto too_short = options.CheckRecordingLength(recording.num_samples())) {
-    throw InputError(recording_name, 0, 0, *too_short);
+  const int64_t seen_before = estimator->samples_seen();
+  if (auto too_short = options.CheckRecordingLength(seen_before + recording.num_samples())) {
+    // saving the state of a start is fine: the rest of the recording comes later
+    if (args.save_state.empty()) throw InputError(recording_name, 0, 0, *too_short);
+    std::cerr << "warning: " << recording_name << ": " << *too_short
+              << "; no update yet, the state is saved for --resume\n";
   }
+  auto save_state = [&] {
+    WriteStateFile(args.save_state, SavedState{estimator->state(), recording.sensor_names});
+  };
 
   // truth, in the recording's sensor order and the estimate's dimension
   Matrix truth;
@@ -175,6 +248,7 @@ int RunEstimate(const EstimateArgs& args) {
     } else {
       estimator->AddSample(sample);
     }
+    if (args.save_every && estimator->samples_seen() % *args.save_every == 0) save_state();
     if (row % 1024 == 0) progress.Update(row);
   }
   if (loop) loop->Finish();
@@ -188,6 +262,11 @@ int RunEstimate(const EstimateArgs& args) {
                  "centroid and left out of the errors\n";
   }
   PrintSummary(summary, recording_name, recording, options, snapshot, has_truth ? &truth : nullptr);
+  if (!args.save_state.empty()) save_state();
+  if (resumed) {
+    summary << "resumed: " << args.resume << " (" << seen_before << " samples seen before)\n";
+  }
+  if (!args.save_state.empty()) summary << "state saved to " << args.save_state << "\n";
   if (args.output.empty()) {
     if (history_file) history_file->Commit();
     summary << "positions:\n";

@@ -123,6 +123,14 @@ int main(int argc, char** argv) {
                                "update, the errors with --truth, every sensor's position");
   integer_options.Add(estimate_command, "--history-every", &estimate.history_every,
                       "Updates between two history rows (>= 1)");
+  estimate_command->add_option("--save-state", estimate.save_state,
+                               "Write the whole estimator state (options included) to this file "
+                               "at the end (atomically; see --resume)");
+  integer_options.Add(estimate_command, "--save-every", &estimate.save_every,
+                      "With --save-state: also every N samples seen (>= 1)");
+  estimate_command->add_option("--resume", estimate.resume,
+                               "Start from a state file written by --save-state, then read the "
+                               "rest of the recording (same sensors; options from the file)");
 
 #if BODYSCHEMA_WITH_SIM
   bodyschema::cli::SimulateArgs simulate;

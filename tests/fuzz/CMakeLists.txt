@@ -21,6 +21,7 @@ endfunction()
 
 bodyschema_fuzzer(recording LIBS bodyschema_io)
 bodyschema_fuzzer(positions LIBS bodyschema_io)
+bodyschema_fuzzer(state LIBS bodyschema_io)
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_fuzzer(scenario LIBS bodyschema_sim)
 endif()

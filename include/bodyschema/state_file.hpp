@@ -1,0 +1,45 @@
+// Saved estimator state: a versioned, checksummed binary file holding the
+// whole EstimatorState (options included) and the sensors' names, so that a
+// run can stop and resume with the very same numbers.
+//
+// Layout (little-endian): the 8 bytes "BSSTATE\n", a uint32 version
+// (kStateFileVersion), a uint64 payload length, the payload, and the
+// FNV-1a-64 hash of the payload. The payload holds the options (window,
+// max_lag, stride as int32; rate as float64; dim as int32; the backend and
+// mapper names as strings), the sensor names, num_sensors, ring_head,
+// samples_seen, updates, then the ring, the two averages (float64) and the
+// counts (int64). Strings are a uint32 length and bytes. Doubles are stored
+// bit for bit.
+#ifndef BODYSCHEMA_STATE_FILE_HPP_
+#define BODYSCHEMA_STATE_FILE_HPP_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bodyschema/estimator.hpp"
+
+namespace bodyschema {
+
+inline constexpr uint32_t kStateFileVersion = 1;
+
+struct SavedState {
+  EstimatorState state;
+  std::vector<std::string> sensor_names;  // state.num_sensors of them
+};
+
+// The file's bytes. Throws std::invalid_argument if the names do not match
+// the state's sensor count.
+std::string SerializeState(const SavedState& saved);
+// Reads the bytes back. Throws InputError naming `name` for anything that is
+// not a whole, intact state file of this version: another file, a truncated
+// or corrupted one (checksum), another version, or sizes that disagree.
+SavedState ParseState(const std::string& bytes, const std::string& name);
+
+// The same through files; writing is atomic (OutputFile).
+void WriteStateFile(const std::string& path, const SavedState& saved);
+SavedState ReadStateFile(const std::string& path);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_STATE_FILE_HPP_

@@ -1,0 +1,198 @@
+// The state file: explicit little-endian encoding, so a file is the same
+// bytes on every machine, and a hash that catches truncation and corruption.
+#include "bodyschema/state_file.hpp"
+
+#include <bit>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "bodyschema/error.hpp"
+#include "bodyschema/output_file.hpp"
+
+namespace bodyschema {
+namespace {
+
+constexpr char kMagic[8] = {'B', 'S', 'S', 'T', 'A', 'T', 'E', '\n'};
+constexpr size_t kHeaderBytes = sizeof kMagic + 4 + 8;
+// a payload larger than this is no state of ours (2^26 samples x a few sensors)
+constexpr uint64_t kMaxPayloadBytes = uint64_t{1} << 40;
+
+uint64_t Fnv1a64(const std::string& bytes, size_t begin, size_t end) {
+  uint64_t hash = 0xcbf29ce484222325ull;
+  for (size_t k = begin; k < end; ++k) {
+    hash ^= static_cast<unsigned char>(bytes[k]);
+    hash *= 0x100000001b3ull;
+  }
+  return hash;
+}
+
+class Writer {
+ public:
+  void U32(uint32_t v) { Bytes(v, 4); }
+  void U64(uint64_t v) { Bytes(v, 8); }
+  void I32(int32_t v) { U32(static_cast<uint32_t>(v)); }
+  void I64(int64_t v) { U64(static_cast<uint64_t>(v)); }
+  void F64(double v) { U64(std::bit_cast<uint64_t>(v)); }
+  void String(const std::string& s) {
+    U32(static_cast<uint32_t>(s.size()));
+    out_ += s;
+  }
+  std::string& bytes() { return out_; }
+
+ private:
+  void Bytes(uint64_t v, int count) {
+    for (int k = 0; k < count; ++k) out_ += static_cast<char>((v >> (8 * k)) & 0xff);
+  }
+  std::string out_;
+};
+
+class Reader {
+ public:
+  Reader(const std::string& bytes, size_t begin, size_t end, const std::string& name)
+      : bytes_(bytes), at_(begin), end_(end), name_(name) {}
+  uint32_t U32() { return static_cast<uint32_t>(Bytes(4)); }
+  uint64_t U64() { return Bytes(8); }
+  int32_t I32() { return static_cast<int32_t>(U32()); }
+  int64_t I64() { return static_cast<int64_t>(U64()); }
+  double F64() { return std::bit_cast<double>(U64()); }
+  std::string String() {
+    const uint32_t size = U32();
+    Need(size);
+    std::string s = bytes_.substr(at_, size);
+    at_ += size;
+    return s;
+  }
+  // `count` values read by `read`, after checking that they fit the payload
+  template <typename T, typename F>
+  std::vector<T> Values(uint64_t count, size_t bytes_each, F read) {
+    if (count > (end_ - at_) / bytes_each) Fail("sizes disagree with the file's length");
+    std::vector<T> out(count);
+    for (T& v : out) v = read();
+    return out;
+  }
+  bool done() const { return at_ == end_; }
+  [[noreturn]] void Fail(const std::string& what) const {
+    throw InputError(name_, 0, 0, "bad state file: " + what);
+  }
+
+ private:
+  void Need(uint64_t count) const {
+    if (count > end_ - at_) Fail("sizes disagree with the file's length");
+  }
+  uint64_t Bytes(int count) {
+    Need(count);
+    uint64_t v = 0;
+    for (int k = 0; k < count; ++k) {
+      v |= static_cast<uint64_t>(static_cast<unsigned char>(bytes_[at_ + k])) << (8 * k);
+    }
+    at_ += count;
+    return v;
+  }
+  const std::string& bytes_;
+  size_t at_, end_;
+  const std::string& name_;
+};
+
+}  // namespace
+
+std::string SerializeState(const SavedState& saved) {
+  const EstimatorState& s = saved.state;
+  if (static_cast<int>(saved.sensor_names.size()) != s.num_sensors) {
+    throw std::invalid_argument("SerializeState: one name per sensor is needed");
+  }
+  Writer payload;
+  payload.I32(s.options.window);
+  payload.I32(s.options.max_lag);
+  payload.I32(s.options.stride);
+  payload.F64(s.options.rate);
+  payload.I32(s.options.dim);
+  payload.String(LagSearchBackendName(s.options.backend));
+  payload.String(MapperKindName(s.options.mapper));
+  payload.I32(s.num_sensors);
+  for (const std::string& name : saved.sensor_names) payload.String(name);
+  payload.I32(s.ring_head);
+  payload.I64(s.samples_seen);
+  payload.I64(s.updates);
+  payload.U64(s.ring.size());
+  for (double v : s.ring) payload.F64(v);
+  payload.U64(s.tdoa_average.size());
+  for (double v : s.tdoa_average) payload.F64(v);
+  for (double v : s.correlation_average) payload.F64(v);
+  for (int64_t v : s.valid_count) payload.I64(v);
+
+  Writer file;
+  file.bytes().append(kMagic, sizeof kMagic);
+  file.U32(kStateFileVersion);
+  file.U64(payload.bytes().size());
+  file.bytes() += payload.bytes();
+  file.U64(Fnv1a64(payload.bytes(), 0, payload.bytes().size()));
+  return std::move(file.bytes());
+}
+
+SavedState ParseState(const std::string& bytes, const std::string& name) {
+  if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
+    throw InputError(name, 0, 0, "not a bodyschema state file");
+  }
+  if (bytes.size() < kHeaderBytes) throw InputError(name, 0, 0, "truncated state file");
+  Reader header(bytes, sizeof kMagic, kHeaderBytes, name);
+  const uint32_t version = header.U32();
+  if (version != kStateFileVersion) {
+    throw InputError(name, 0, 0,
+                     "state file version " + std::to_string(version) + "; this bodyschema reads "
+                     "version " + std::to_string(kStateFileVersion));
+  }
+  const uint64_t length = header.U64();
+  if (length > kMaxPayloadBytes || bytes.size() < kHeaderBytes + length + 8) {
+    throw InputError(name, 0, 0, "truncated state file");
+  }
+  if (bytes.size() > kHeaderBytes + length + 8) {
+    throw InputError(name, 0, 0, "bad state file: bytes after the end");
+  }
+  Reader hash(bytes, kHeaderBytes + length, bytes.size(), name);
+  if (hash.U64() != Fnv1a64(bytes, kHeaderBytes, kHeaderBytes + length)) {
+    throw InputError(name, 0, 0, "corrupted state file (checksum mismatch)");
+  }
+
+  Reader in(bytes, kHeaderBytes, kHeaderBytes + length, name);
+  SavedState saved;
+  EstimatorState& s = saved.state;
+  s.options.window = in.I32();
+  s.options.max_lag = in.I32();
+  s.options.stride = in.I32();
+  s.options.rate = in.F64();
+  s.options.dim = in.I32();
+  const std::string backend = in.String(), mapper = in.String();
+  if (!ParseLagSearchBackend(backend, &s.options.backend)) in.Fail("unknown backend " + backend);
+  if (!ParseMapperKind(mapper, &s.options.mapper)) in.Fail("unknown mapper " + mapper);
+  s.num_sensors = in.I32();
+  if (s.num_sensors < 1) in.Fail("no sensors");
+  saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
+                                              [&] { return in.String(); });
+  s.ring_head = in.I32();
+  s.samples_seen = in.I64();
+  s.updates = in.I64();
+  s.ring = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
+  const uint64_t pairs = in.U64();
+  s.tdoa_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
+  s.correlation_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
+  s.valid_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
+  if (!in.done()) in.Fail("bytes after the state");
+  return saved;
+}
+
+void WriteStateFile(const std::string& path, const SavedState& saved) {
+  WriteFileAtomically(path, SerializeState(saved));
+}
+
+SavedState ReadStateFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, 0, "cannot open file");
+  std::stringstream bytes;
+  bytes << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, 0, "read error");
+  return ParseState(bytes.str(), path);
+}
+
+}  // namespace bodyschema

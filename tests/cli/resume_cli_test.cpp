@@ -1,0 +1,140 @@
+// Saved state through the binary: stopping at step k and resuming on the rest
+// of the recording gives the bytes of one uninterrupted run, and every kind of
+// bad state file is a one-line error.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "bodyschema/io.hpp"
+#include "support/run_command.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::WriteFile;
+
+const std::string kCli = BODYSCHEMA_CLI;
+
+// rows [begin, end) of a 6-sensor sweep as a recording
+std::string Rows(const std::vector<double>& rows, size_t begin, size_t end) {
+  std::ostringstream out;
+  out << "t,a,b,c,d,e,f\n";
+  for (size_t t = begin; t < end; ++t) {
+    out << t;
+    for (int i = 0; i < 6; ++i) out << ',' << FormatNumber(rows[t * 6 + i]);
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::vector<std::string> LinesAfterStep(const std::string& history, int64_t step) {
+  std::vector<std::string> out;
+  std::istringstream in(history);
+  std::string line;
+  std::getline(in, line);  // header
+  out.push_back(line);
+  while (std::getline(in, line)) {
+    if (std::stoll(line.substr(0, line.find(','))) > step) out.push_back(line);
+  }
+  return out;
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    rows_ = testing::SweepRecording(testing::RandomLayout(6, 2, 91), 3000, 6);
+    WriteFile(dir_ / "whole.csv", Rows(rows_, 0, 3000));
+  }
+  CommandResult Run(const std::string& arguments) {
+    return RunCommand("cd '" + dir_.path().string() + "' && " + kCli + " " + arguments, dir_);
+  }
+  std::vector<double> rows_;
+  TempDir dir_;
+};
+
+TEST_F(Resume, SaveAtStepKThenResumeIsByteIdenticalToOneRun) {
+  ASSERT_EQ(Run("estimate whole.csv --rate 0.01 -o whole_pos.csv --history whole_hist.csv "
+                "--history-every 7").exit_code, 0);
+  for (size_t k : {100u, 240u, 1234u, 2999u}) {
+    WriteFile(dir_ / "first.csv", Rows(rows_, 0, k));
+    WriteFile(dir_ / "rest.csv", Rows(rows_, k, 3000));
+    // k = 100 is before the first update (w + 2T = 240): still a state to resume
+    const CommandResult first = Run("estimate first.csv --rate 0.01 --save-state s.bin -o /dev/null");
+    ASSERT_EQ(first.exit_code, 0) << first.err;
+    EXPECT_EQ(first.err.find("no update yet") != std::string::npos, k < 240) << first.err;
+    const CommandResult rest = Run("estimate rest.csv --resume s.bin -o rest_pos.csv --history "
+                                   "rest_hist.csv --history-every 7");
+    ASSERT_EQ(rest.exit_code, 0) << rest.err;
+    EXPECT_NE(rest.out.find("resumed: s.bin (" + std::to_string(k) + " samples seen before)"),
+              std::string::npos) << rest.out;
+    EXPECT_EQ(ReadFile(dir_ / "rest_pos.csv"), ReadFile(dir_ / "whole_pos.csv")) << k;
+    EXPECT_EQ(LinesAfterStep(ReadFile(dir_ / "rest_hist.csv"), 0),
+              LinesAfterStep(ReadFile(dir_ / "whole_hist.csv"), static_cast<int64_t>(k))) << k;
+  }
+}
+
+TEST_F(Resume, SaveEveryNWritesTheStateOfTheLastMultiple) {
+  ASSERT_EQ(Run("estimate whole.csv --save-state every.bin --save-every 1000 -o /dev/null")
+                .exit_code, 0);
+  // at the end the file holds the final state (3000 = a multiple, and the end)
+  WriteFile(dir_ / "first.csv", Rows(rows_, 0, 2000));
+  ASSERT_EQ(Run("estimate first.csv --save-state every2.bin --save-every 1000 -o /dev/null")
+                .exit_code, 0);
+  WriteFile(dir_ / "rest.csv", Rows(rows_, 2000, 3000));
+  ASSERT_EQ(Run("estimate rest.csv --resume every2.bin --save-state again.bin -o /dev/null")
+                .exit_code, 0);
+  EXPECT_EQ(ReadFile(dir_ / "again.bin"), ReadFile(dir_ / "every.bin"));
+}
+
+TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
+  ASSERT_EQ(Run("estimate whole.csv --save-state s.bin -o /dev/null").exit_code, 0);
+  const std::string state = ReadFile(dir_ / "s.bin");
+  WriteFile(dir_ / "truncated.bin", state.substr(0, state.size() / 2));
+  std::string corrupted = state;
+  corrupted[200] ^= 0x40;
+  WriteFile(dir_ / "corrupted.bin", corrupted);
+  std::string version = state;
+  version[8] = 7;
+  WriteFile(dir_ / "version.bin", version);
+  std::string four = "t,a,b,c,d\n";
+  for (int t = 0; t < 300; ++t) four += std::to_string(t) + ",1,2,3," + std::to_string(t % 7) + "\n";
+  WriteFile(dir_ / "four.csv", four);
+  struct Case {
+    std::string arguments, message;
+    int code;
+  };
+  for (const Case& c : {
+           Case{"whole.csv --resume truncated.bin", "truncated.bin: truncated state file", 1},
+           Case{"whole.csv --resume corrupted.bin",
+                "corrupted.bin: corrupted state file (checksum mismatch)", 1},
+           Case{"whole.csv --resume version.bin",
+                "version.bin: state file version 7; this bodyschema reads version 1", 1},
+           Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
+           Case{"four.csv --resume s.bin",
+                "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "
+                "(a, b, c, d)", 1},
+           Case{"whole.csv --resume s.bin --window 50", "option --window 50: the state in s.bin "
+                "has 60", 2},
+           Case{"whole.csv --resume s.bin --preset quadruped",
+                "option --window 80: the state in s.bin has 60", 2},
+           Case{"whole.csv --save-every 100", "option --save-every needs --save-state FILE", 2},
+           Case{"whole.csv --save-state x.bin --save-every 0", "option --save-every 0: must be >= 1",
+                2},
+           Case{"whole.csv --save-state whole.csv", "option --save-state whole.csv: is the input "
+                "recording", 2},
+       }) {
+    const CommandResult r = Run("estimate " + c.arguments);
+    EXPECT_EQ(r.exit_code, c.code) << c.arguments;
+    EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;
+  }
+  // the saved options come back without being given again, and agreeing ones are fine
+  EXPECT_EQ(Run("estimate whole.csv --resume s.bin --window 60 --preset khepera").exit_code, 0);
+}
+
+}  // namespace
+}  // namespace bodyschema

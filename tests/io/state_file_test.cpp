@@ -1,0 +1,96 @@
+// The state file: a round trip gives the very same state, and anything that is
+// not a whole, intact file of this version is refused with a one-line error.
+#include "bodyschema/state_file.hpp"
+
+#include <gtest/gtest.h>
+
+#include "bodyschema/error.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+SavedState SomeState() {
+  const Matrix layout = testing::RandomLayout(5, 2, 81);
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.rate = 0.0123;
+  options.backend = LagSearchBackend::kReference;
+  TdoaEstimator estimator(5, options);
+  estimator.AddBlock(testing::SweepRecording(layout, 777, 4));
+  return {estimator.state(), {"a", "b", "c", "d", "e"}};
+}
+
+void ExpectSameState(const EstimatorState& a, const EstimatorState& b) {
+  EXPECT_EQ(a.options.window, b.options.window);
+  EXPECT_EQ(a.options.max_lag, b.options.max_lag);
+  EXPECT_EQ(a.options.stride, b.options.stride);
+  EXPECT_EQ(a.options.rate, b.options.rate);
+  EXPECT_EQ(a.options.dim, b.options.dim);
+  EXPECT_EQ(a.options.backend, b.options.backend);
+  EXPECT_EQ(a.options.mapper, b.options.mapper);
+  EXPECT_EQ(a.num_sensors, b.num_sensors);
+  EXPECT_EQ(a.ring, b.ring);
+  EXPECT_EQ(a.ring_head, b.ring_head);
+  EXPECT_EQ(a.samples_seen, b.samples_seen);
+  EXPECT_EQ(a.updates, b.updates);
+  EXPECT_EQ(a.tdoa_average, b.tdoa_average);
+  EXPECT_EQ(a.correlation_average, b.correlation_average);
+  EXPECT_EQ(a.valid_count, b.valid_count);
+}
+
+TEST(StateFile, RoundTripGivesTheSameStateAndTheSameBytes) {
+  const SavedState saved = SomeState();
+  const std::string bytes = SerializeState(saved);
+  EXPECT_EQ(bytes.substr(0, 8), "BSSTATE\n");
+  const SavedState back = ParseState(bytes, "s.bin");
+  ExpectSameState(back.state, saved.state);
+  EXPECT_EQ(back.sensor_names, saved.sensor_names);
+  EXPECT_EQ(SerializeState(back), bytes);
+  // and the estimator resumed from it goes on as the original
+  TdoaEstimator resumed(back.state);
+  EXPECT_EQ(resumed.Positions(), TdoaEstimator(saved.state).Positions());
+}
+
+std::string ErrorOf(const std::string& bytes) {
+  try {
+    ParseState(bytes, "s.bin");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
+  const std::string bytes = SerializeState(SomeState());
+  for (size_t length = 0; length < bytes.size(); length += 1 + length / 50) {
+    const std::string message = ErrorOf(bytes.substr(0, length));
+    EXPECT_FALSE(message.empty()) << length;
+    EXPECT_EQ(message.rfind("s.bin: ", 0), 0u) << message;
+  }
+  for (size_t at = 0; at < bytes.size(); at += 1 + at / 40) {
+    std::string corrupted = bytes;
+    corrupted[at] = static_cast<char>(corrupted[at] ^ 0x10);
+    EXPECT_FALSE(ErrorOf(corrupted).empty()) << at;
+  }
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 1;
+  EXPECT_EQ(ErrorOf(flipped), "s.bin: corrupted state file (checksum mismatch)");
+  EXPECT_EQ(ErrorOf(bytes.substr(0, 30)), "s.bin: truncated state file");
+  EXPECT_EQ(ErrorOf(bytes + "x"), "s.bin: bad state file: bytes after the end");
+  EXPECT_EQ(ErrorOf("sensor,x,y\n"), "s.bin: not a bodyschema state file");
+}
+
+TEST(StateFile, AnotherVersionIsNamed) {
+  std::string bytes = SerializeState(SomeState());
+  bytes[8] = 2;  // the version's low byte
+  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 2; this bodyschema reads version 1");
+}
+
+TEST(StateFile, NamesMustMatchTheSensorCount) {
+  SavedState saved = SomeState();
+  saved.sensor_names.pop_back();
+  EXPECT_THROW(SerializeState(saved), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bodyschema
