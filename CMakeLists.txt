@@ -123,6 +123,38 @@ set_target_properties(bodyschema PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_B
 target_compile_definitions(bodyschema PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}"
   BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
 
+# --- python: the module bodyschema (pybind11), into build/python/bodyschema -------
+option(BODYSCHEMA_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)
+if(BODYSCHEMA_BUILD_PYTHON)
+  # Debian's interpreter: the one with numpy and pytest from Debian's packages
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 2.10 CONFIG REQUIRED)
+  pybind11_add_module(bodyschema_python NO_EXTRAS src/python/module.cpp)
+  target_include_directories(bodyschema_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(bodyschema_python PRIVATE bodyschema_io bodyschema_core)
+  if(BODYSCHEMA_BUILD_SIM)
+    target_link_libraries(bodyschema_python PRIVATE bodyschema_sim)
+  endif()
+  target_compile_definitions(bodyschema_python PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}"
+    BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
+  set(BODYSCHEMA_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/bodyschema)
+  set_target_properties(bodyschema_python PROPERTIES OUTPUT_NAME _core
+    LIBRARY_OUTPUT_DIRECTORY ${BODYSCHEMA_PYTHON_DIR})
+  foreach(file __init__.py py.typed _core.pyi)
+    configure_file(src/python/bodyschema/${file} ${BODYSCHEMA_PYTHON_DIR}/${file} COPYONLY)
+  endforeach()
+  set(BODYSCHEMA_PYTHON_INSTALL_DIR
+    "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/dist-packages/bodyschema"
+    CACHE STRING "Where cmake --install puts the Python package (relative to the prefix)")
+  install(TARGETS bodyschema_python LIBRARY DESTINATION ${BODYSCHEMA_PYTHON_INSTALL_DIR})
+  install(FILES src/python/bodyschema/__init__.py src/python/bodyschema/py.typed
+    src/python/bodyschema/_core.pyi DESTINATION ${BODYSCHEMA_PYTHON_INSTALL_DIR})
+endif()
+
 # --- install + export (find_package(bodyschema)) ---------------------------------
 install(TARGETS ${BODYSCHEMA_EXPORTED} EXPORT bodyschemaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

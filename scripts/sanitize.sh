@@ -11,7 +11,7 @@ jobs=${BODYSCHEMA_JOBS:-$(nproc)}
 
 asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
 cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON \
+  -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 # not here: the golden sums (bits of the GCC build), the core-only build and
@@ -22,7 +22,7 @@ cmake --build build-asan -j "$jobs"
     -E '^(outputs_unchanged|core_only_build|find_package_consumer)$')
 
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-tsan -j "$jobs" --target bodyschema
 TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all --runs 2 \

@@ -45,6 +45,14 @@ if(BODYSCHEMA_BUILD_SIM)
 endif()
 bodyschema_test(cli_test SOURCES ${BODYSCHEMA_CLI_TESTS} LIBS bodyschema_io)
 
+# the Python module, with Debian's pytest, against the binary
+if(BODYSCHEMA_BUILD_PYTHON)
+  add_test(NAME python_module
+    COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BODYSCHEMA_CLI=$<TARGET_FILE:bodyschema>;BODYSCHEMA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
 # install + find_package(bodyschema) from a separate project
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.sh ${PROJECT_BINARY_DIR}

@@ -1,0 +1,56 @@
+"""bodyschema: where a robot's sensors are, from the time differences of arrival (TDOA)
+of the changes they see (Sugiura, Matsubara and Katai). See docs/python.md.
+
+    import bodyschema
+    readings, names, truth = bodyschema.simulate("khepera-rotate", steps=5000, seed=1)
+    positions = bodyschema.estimate(readings)
+    print(bodyschema.procrustes_error(bodyschema.truth_for_estimate(truth, 2), positions))
+"""
+from typing import List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from ._core import (HAS_SIM, Estimator, __version__, align, procrustes_error, read_positions,
+                    read_recording, relative_error, truth_for_estimate)
+
+__all__ = ["Estimator", "estimate", "simulate", "relative_error", "procrustes_error", "align",
+           "truth_for_estimate", "read_recording", "read_positions", "HAS_SIM", "__version__"]
+
+
+def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
+             preset: str = "khepera", **options) -> np.ndarray:
+    """Positions (n x dim, TDOA samples, centred) from a whole recording.
+
+    `samples` is rows x sensors (float64); `options` are Estimator's keywords (window,
+    max_lag, stride, rate, dim, backend). The same numbers as `bodyschema estimate` on the
+    same data. Raises ValueError for a recording shorter than w + 2T, a NaN, or a bad option.
+    """
+    samples = np.ascontiguousarray(samples, dtype=np.float64)
+    if samples.ndim != 2:
+        raise ValueError("samples must be a 2-D array (rows x sensors)")
+    estimator = Estimator(samples.shape[1], preset,
+                          names=list(names) if names is not None else None, **options)
+    too_short = estimator.recording_too_short(samples.shape[0])
+    if too_short:
+        raise ValueError(too_short)
+    estimator.add_samples(samples)
+    snapshot = estimator.snapshot()
+    if snapshot["status"] == "failed":
+        raise ValueError(snapshot["message"])
+    return snapshot["positions"]
+
+
+def simulate(scenario: str, steps: Optional[int] = None, seed: Optional[int] = None,
+             noise: Optional[float] = None) -> Tuple[np.ndarray, List[str], np.ndarray]:
+    """(readings, names, truth) of a scenario run in MuJoCo.
+
+    `scenario` is a built-in name ("khepera-rotate", ...) or a scenario file; steps, seed
+    and noise override the scenario's. readings is steps x sensors, each value as a recording
+    written by `bodyschema simulate` holds it (6 significant digits); truth is sensors x 3,
+    each sensor in its body's frame (m). Raises RuntimeError when bodyschema was built without
+    the simulator, ValueError for a bad scenario.
+    """
+    if not HAS_SIM:
+        raise RuntimeError("bodyschema was built without the simulator (BODYSCHEMA_BUILD_SIM=OFF)")
+    from ._core import _simulate
+    return _simulate(scenario, steps, seed, noise)

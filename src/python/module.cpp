@@ -1,0 +1,304 @@
+// The Python module `bodyschema._core`: the estimator, the error measures
+// and (when built) the simulator, with numpy arrays in and out. Errors become
+// ValueError with the same one-line message as the command line's.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bodyschema/error.hpp"
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/estimator.hpp"
+#include "bodyschema/io.hpp"
+#include "bodyschema/state_file.hpp"
+#if BODYSCHEMA_WITH_SIM
+#include "bodyschema/sim.hpp"
+#endif
+
+namespace py = pybind11;
+using namespace bodyschema;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// A Matrix as a new numpy array (rows x cols).
+py::array_t<double> ToNumpy(const Matrix& m) {
+  py::array_t<double> out({m.rows, m.cols});
+  std::copy(m.data.begin(), m.data.end(), out.mutable_data());
+  return out;
+}
+
+// A 2-D float64 array (rows x cols) as a Matrix; ValueError naming `what`.
+Matrix ToMatrix(const Array& a, const std::string& what) {
+  if (a.ndim() != 2) throw py::value_error(what + " must be a 2-D array (sensors x coordinates)");
+  Matrix m(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)));
+  std::copy(a.data(), a.data() + a.size(), m.data.begin());
+  for (double v : m.data) {
+    if (!std::isfinite(v)) throw py::value_error(what + " holds a NaN or infinite value");
+  }
+  return m;
+}
+
+// Options: a preset, then keyword overrides, validated like the CLI's.
+EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> window,
+                             std::optional<int> max_lag, std::optional<int> stride,
+                             std::optional<double> rate, std::optional<int> dim,
+                             const std::string& backend) {
+  EstimatorOptions options;
+  if (preset == "khepera") {
+    options = EstimatorOptions::Khepera();
+  } else if (preset == "quadruped") {
+    options = EstimatorOptions::Quadruped();
+  } else {
+    throw py::value_error("preset " + preset + ": must be khepera or quadruped");
+  }
+  if (window) options.window = *window;
+  if (max_lag) options.max_lag = *max_lag;
+  if (stride) options.stride = *stride;
+  if (rate) options.rate = *rate;
+  if (dim) options.dim = *dim;
+  if (!ParseLagSearchBackend(backend, &options.backend)) {
+    throw py::value_error("backend " + backend + ": must be direct or reference");
+  }
+  if (auto error = options.Validate()) throw py::value_error(error->what());
+  return options;
+}
+
+std::vector<std::string> DefaultNames(int n) {
+  std::vector<std::string> names;
+  for (int i = 0; i < n; ++i) names.push_back("s" + std::to_string(i + 1));
+  return names;
+}
+
+// The estimator with its sensors' names (kept for saved state).
+class PyEstimator {
+ public:
+  PyEstimator(int num_sensors, const EstimatorOptions& options, std::vector<std::string> names)
+      : estimator_(Make(num_sensors, options)), names_(std::move(names)) {
+    if (names_.empty()) names_ = DefaultNames(num_sensors);
+    if (static_cast<int>(names_.size()) != num_sensors) {
+      throw py::value_error("names: " + std::to_string(names_.size()) + " names for " +
+                            std::to_string(num_sensors) + " sensors");
+    }
+  }
+  explicit PyEstimator(SavedState saved)
+      : estimator_(saved.state), names_(std::move(saved.sensor_names)) {}
+
+  // One row (n,) or a block (rows, n), float64, row-major; no copy when the
+  // array is already C-contiguous float64. Returns the updates that ran.
+  int64_t AddSamples(const Array& samples) {
+    const int n = estimator_.num_sensors();
+    if (samples.ndim() == 1 && samples.shape(0) == n) {
+      return estimator_.AddSample(std::span<const double>(samples.data(), n)) ? 1 : 0;
+    }
+    if (samples.ndim() != 2 || samples.shape(1) != n) {
+      throw py::value_error("samples must have shape (" + std::to_string(n) + ",) or (rows, " +
+                            std::to_string(n) + ")");
+    }
+    py::gil_scoped_release release;
+    return estimator_.AddBlock(std::span<const double>(samples.data(), samples.size()));
+  }
+
+  py::dict Snapshot() const {
+    const bodyschema::Snapshot s = estimator_.TakeSnapshot();
+    const int n = s.num_sensors;
+    py::dict d;
+    d["positions"] = ToNumpy(s.positions);
+    d["tdoa_average"] = ToNumpy(s.tdoa_average);
+    d["correlation_average"] = ToNumpy(s.correlation_average);
+    py::array_t<int64_t> counts({n, n});
+    std::copy(s.valid_count.begin(), s.valid_count.end(), counts.mutable_data());
+    d["counts"] = counts;
+    d["dissimilarities"] = ToNumpy(s.dissimilarities.values);
+    py::array_t<bool> known({n, n});
+    for (size_t k = 0; k < s.dissimilarities.known.size(); ++k) {
+      known.mutable_data()[k] = s.dissimilarities.known[k] != 0;
+    }
+    d["known"] = known;
+    d["unmeasured_sensors"] = s.unmeasured_sensors;
+    d["samples_seen"] = s.samples_seen;
+    d["updates"] = s.updates;
+    d["status"] = s.status == MappingStatus::kOk            ? "ok"
+                  : s.status == MappingStatus::kNotEnoughData ? "not enough data"
+                                                              : "failed";
+    d["message"] = s.message;
+    return d;
+  }
+
+  py::bytes State() const {
+    return py::bytes(SerializeState(SavedState{estimator_.state(), names_}));
+  }
+  static PyEstimator FromState(const py::bytes& bytes) {
+    return PyEstimator(ParseState(std::string(bytes), "<state>"));
+  }
+
+  const TdoaEstimator& estimator() const { return estimator_; }
+  const std::vector<std::string>& names() const { return names_; }
+
+ private:
+  static TdoaEstimator Make(int num_sensors, const EstimatorOptions& options) {
+    return TdoaEstimator(num_sensors, options);
+  }
+  TdoaEstimator estimator_;
+  std::vector<std::string> names_;
+};
+
+py::dict OptionsDict(const EstimatorOptions& o) {
+  py::dict d;
+  d["window"] = o.window;
+  d["max_lag"] = o.max_lag;
+  d["stride"] = o.stride;
+  d["rate"] = o.rate;
+  d["dim"] = o.dim;
+  d["backend"] = LagSearchBackendName(o.backend);
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "bodyschema: sensor positions from the time differences of arrival of the changes "
+            "they see (Sugiura et al.). See docs/python.md.";
+  // the library's errors carry the CLI's one-line messages
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const std::invalid_argument& e) {  // OptionError, AddSample's NaN, bad state
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+  m.attr("HAS_SIM") = static_cast<bool>(BODYSCHEMA_WITH_SIM);
+  m.attr("__version__") = BODYSCHEMA_VERSION;
+
+  py::class_<PyEstimator>(m, "Estimator", R"doc(
+The streaming estimator (paper eqs. 1-7, then classical MDS).
+
+Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
+          rate=None, dim=None, backend="direct", names=None)
+
+Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
+dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
+option, with the command line's message.)doc")
+      .def(py::init([](int num_sensors, const std::string& preset, std::optional<int> window,
+                       std::optional<int> max_lag, std::optional<int> stride,
+                       std::optional<double> rate, std::optional<int> dim,
+                       const std::string& backend, std::optional<std::vector<std::string>> names) {
+             return PyEstimator(num_sensors,
+                                MakeOptions(preset, window, max_lag, stride, rate, dim, backend),
+                                names.value_or(std::vector<std::string>{}));
+           }),
+           py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
+           py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
+           py::arg("stride") = py::none(), py::arg("rate") = py::none(),
+           py::arg("dim") = py::none(), py::arg("backend") = "direct",
+           py::arg("names") = py::none())
+      .def("add_samples", &PyEstimator::AddSamples, py::arg("samples"),
+           "Add one sample (shape (n,)) or a block (shape (rows, n)), float64. Returns the number "
+           "of updates that ran. A NaN or infinite value raises ValueError naming the sensor and "
+           "the sample, and nothing of that sample is kept.")
+      .def("snapshot", &PyEstimator::Snapshot,
+           "What the estimator knows now, as a dict of numpy arrays: positions (n x dim, TDOA "
+           "samples, centred), tdoa_average and correlation_average (eq. 7, n x n), counts "
+           "(measured updates per ordered pair), dissimilarities and known (what MDS got), "
+           "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
+           "'failed') and message.")
+      .def_property_readonly("num_sensors", [](const PyEstimator& e) { return e.estimator().num_sensors(); })
+      .def_property_readonly("samples_seen", [](const PyEstimator& e) { return e.estimator().samples_seen(); })
+      .def_property_readonly("updates", [](const PyEstimator& e) { return e.estimator().updates(); })
+      .def_property_readonly("names", &PyEstimator::names)
+      .def_property_readonly("options", [](const PyEstimator& e) { return OptionsDict(e.estimator().options()); })
+      .def_property_readonly("state", &PyEstimator::State,
+                             "The whole state as bytes (the format of `estimate --save-state`).")
+      .def("recording_too_short",
+           [](const PyEstimator& e, int64_t num_samples) {
+             return e.estimator().options().CheckRecordingLength(num_samples);
+           },
+           py::arg("num_samples"),
+           "Why `num_samples` samples are too few for one update (w + 2T), or None.")
+      .def_static("from_state", &PyEstimator::FromState, py::arg("state"),
+                  "An estimator resumed from `state` bytes (or a --save-state file's contents).")
+      .def(py::pickle([](const PyEstimator& e) { return e.State(); },
+                      [](const py::bytes& bytes) { return PyEstimator::FromState(bytes); }));
+
+  m.def("relative_error",
+        [](const Array& truth, const Array& estimate) {
+          return RelativeError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+        },
+        py::arg("truth"), py::arg("estimate"),
+        "e_r of the paper's eq. 8 (mirror-resolved): both n x d, d in 1..3.");
+  m.def("procrustes_error",
+        [](const Array& truth, const Array& estimate) {
+          return ProcrustesError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+        },
+        py::arg("truth"), py::arg("estimate"),
+        "RMS distance after the best similarity transform, the truth at unit RMS radius: 0 is "
+        "perfect, 1 a collapsed estimate.");
+  m.def("align",
+        [](const Array& truth, const Array& estimate) {
+          const ProcrustesAlignment a =
+              AlignProcrustes(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+          return py::make_tuple(ToNumpy(a.aligned), a.error);
+        },
+        py::arg("truth"), py::arg("estimate"),
+        "(aligned, error): the estimate moved onto the truth (its frame and units) by the best "
+        "similarity transform, and the Procrustes error.");
+  m.def("truth_for_estimate",
+        [](const Array& truth, int dim) { return ToNumpy(TruthForEstimate(ToMatrix(truth, "truth"), dim)); },
+        py::arg("truth"), py::arg("dim"),
+        "The truth reduced to `dim` dimensions as `estimate --truth` compares it.");
+  m.def("read_recording",
+        [](const std::string& path) {
+          const Recording r = ReadRecordingCsv(path);
+          py::array_t<double> samples({r.num_samples(), static_cast<int64_t>(r.num_sensors())});
+          std::copy(r.samples.begin(), r.samples.end(), samples.mutable_data());
+          return py::make_tuple(samples, r.sensor_names);
+        },
+        py::arg("path"), "(samples (rows x n), names) of a recording CSV.");
+  m.def("read_positions",
+        [](const std::string& path, const std::vector<std::string>& names) {
+          const SensorPositions table = ReadPositionsCsv(path);
+          return ToNumpy(MatchPositions(table, names, path));
+        },
+        py::arg("path"), py::arg("names"),
+        "A positions CSV (sensor,x,y[,z]) in the order of `names`.");
+#if BODYSCHEMA_WITH_SIM
+  m.def("_simulate",
+        [](const std::string& scenario_name, std::optional<int64_t> steps,
+           std::optional<uint64_t> seed, std::optional<double> noise) {
+          Scenario scenario = LoadScenario(scenario_name);
+          if (steps) {
+            if (*steps < 1) throw py::value_error("steps must be >= 1");
+            scenario.steps = *steps;
+          }
+          if (seed) scenario.seed = *seed;
+          if (noise) {
+            if (!(*noise >= 0.0 && *noise <= kMaxScenarioNoise)) {
+              throw py::value_error("noise must be in 0..1000");
+            }
+            scenario.noise = *noise;
+          }
+          Simulation simulation(scenario);
+          const int n = static_cast<int>(simulation.sensor_names().size());
+          py::array_t<double> readings({scenario.steps, static_cast<int64_t>(n)});
+          double* out = readings.mutable_data();
+          {
+            py::gil_scoped_release release;
+            for (int64_t k = 0; k < scenario.steps; ++k) {
+              if (k > 0) simulation.Step();
+              const auto values = simulation.readings();
+              for (int i = 0; i < n; ++i) out[k * n + i] = RecordingWriter::QuantiseReading(values[i]);
+            }
+          }
+          return py::make_tuple(readings, simulation.sensor_names(),
+                                ToNumpy(simulation.SensorPositionsInBody()));
+        },
+        py::arg("scenario"), py::arg("steps") = py::none(), py::arg("seed") = py::none(),
+        py::arg("noise") = py::none());
+#endif
+}

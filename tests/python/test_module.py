@@ -1,0 +1,163 @@
+"""The Python module against the command line: the same numbers on the same data,
+the same one-line errors, a picklable state, and the example of docs/python.md."""
+import os
+import pickle
+import re
+import subprocess
+
+import numpy as np
+import pytest
+
+import bodyschema
+
+CLI = os.environ["BODYSCHEMA_CLI"]
+SOURCE = os.environ["BODYSCHEMA_SOURCE_DIR"]
+needs_sim = pytest.mark.skipif(not bodyschema.HAS_SIM, reason="built without the simulator")
+
+
+def format_number(value: float) -> str:
+    """The CLI's FormatNumber: up to 9 significant digits, shortest form, -0 as 0."""
+    return "0" if value == 0 else "%.9g" % value
+
+
+def positions_csv(names, positions) -> str:
+    axes = "xyz"[: positions.shape[1]]
+    lines = ["sensor," + ",".join(axes)]
+    for name, row in zip(names, positions):
+        lines.append(name + "," + ",".join(format_number(v) for v in row))
+    return "\n".join(lines) + "\n"
+
+
+def sweep(n=6, rows=3000, seed=5):
+    rng = np.random.default_rng(seed)
+    layout = rng.uniform(-1, 1, size=(n, 2))
+    t = np.arange(rows)[:, None]
+    angle = 2 * np.pi * t / 2000.0
+    direction = np.concatenate([np.cos(angle), np.sin(angle)], axis=1)
+    delay = 30.0 * (direction @ layout.T)
+    phase = rng.uniform(0, 2 * np.pi, 6)
+    omega = 2 * np.pi / rng.uniform(40, 400, 6)
+    samples = sum(np.sin(w * (t - delay) + p) for w, p in zip(omega, phase))
+    return layout, np.round(samples, 6)
+
+
+@pytest.fixture
+def recording(tmp_path):
+    layout, samples = sweep()
+    names = ["a", "b", "c", "d", "e", "f"]
+    path = tmp_path / "rec.csv"
+    with open(path, "w") as f:
+        f.write("t," + ",".join(names) + "\n")
+        for k, row in enumerate(samples):
+            f.write(str(k) + "," + ",".join(format_number(v) for v in row) + "\n")
+    return path, names, layout
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([CLI, *map(str, args)], capture_output=True, text=True, cwd=cwd)
+
+
+def test_estimate_gives_the_numbers_of_the_command_line(recording, tmp_path):
+    path, names, _ = recording
+    out = tmp_path / "pos.csv"
+    assert cli("estimate", path, "--rate", "0.01", "-o", out).returncode == 0
+    samples, read_names = bodyschema.read_recording(str(path))
+    assert read_names == names
+    positions = bodyschema.estimate(samples, names, rate=0.01)
+    assert positions.shape == (6, 2)
+    assert positions_csv(names, positions) == out.read_text()
+
+
+def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):
+    path, names, layout = recording
+    samples, _ = bodyschema.read_recording(str(path))
+    estimator = bodyschema.Estimator(6, "khepera", names=names)
+    updates = sum(estimator.add_samples(block) for block in np.array_split(samples, 7))
+    estimator.add_samples(samples[0])  # one row
+    snapshot = estimator.snapshot()
+    assert updates == snapshot["updates"] - (1 if (3001 - 240) % 10 == 0 else 0)
+    assert snapshot["status"] == "ok" and snapshot["message"] == ""
+    for key, shape in [("positions", (6, 2)), ("tdoa_average", (6, 6)),
+                       ("correlation_average", (6, 6)), ("counts", (6, 6)),
+                       ("dissimilarities", (6, 6)), ("known", (6, 6))]:
+        assert snapshot[key].shape == shape, key
+    assert snapshot["samples_seen"] == 3001
+    assert snapshot["unmeasured_sensors"] == []
+    # a sensible layout (a scrambled one scores about 1)
+    assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
+
+
+def test_errors_are_value_errors_with_the_command_lines_messages(recording):
+    with pytest.raises(ValueError, match=r"^window 1 must be >= 2$"):
+        bodyschema.Estimator(6, window=1)
+    with pytest.raises(ValueError, match=r"3 sensors are too few for dim 3 \(need at least 4\)"):
+        bodyschema.Estimator(3, "quadruped")
+    with pytest.raises(ValueError, match=r"^10 samples, but window 60 \+ 2 x max-lag 90 needs "
+                                         r"at least 240$"):
+        bodyschema.estimate(np.zeros((10, 4)))
+    estimator = bodyschema.Estimator(4)
+    estimator.add_samples(np.ones(4))
+    with pytest.raises(ValueError, match=r"sensor 2 of sample 1 is NaN"):
+        estimator.add_samples(np.array([1.0, 2.0, np.nan, 4.0]))
+    assert estimator.samples_seen == 1  # nothing of the bad sample was kept
+    with pytest.raises(ValueError, match="shape"):
+        estimator.add_samples(np.ones((3, 5)))
+    with pytest.raises(ValueError, match=r"cannot open file"):
+        bodyschema.read_recording("/nonexistent.csv")
+
+
+def test_state_pickles_and_reads_the_command_lines_state_files(recording, tmp_path):
+    path, names, _ = recording
+    samples, _ = bodyschema.read_recording(str(path))
+    estimator = bodyschema.Estimator(6, rate=0.02, names=names)
+    estimator.add_samples(samples[:1700])
+    copy = pickle.loads(pickle.dumps(estimator))
+    for e in (estimator, copy):
+        e.add_samples(samples[1700:])
+    assert np.array_equal(copy.snapshot()["positions"], estimator.snapshot()["positions"])
+    assert copy.names == names and copy.options["rate"] == 0.02
+    # a state written by the command line, resumed here
+    state = tmp_path / "s.bin"
+    assert cli("estimate", path, "--rate", "0.02", "--save-state", state, "-o",
+               "/dev/null").returncode == 0
+    resumed = bodyschema.Estimator.from_state(state.read_bytes())
+    assert np.array_equal(resumed.snapshot()["positions"], estimator.snapshot()["positions"])
+    with pytest.raises(ValueError, match="corrupted state file"):
+        broken = bytearray(state.read_bytes())
+        broken[100] ^= 1
+        bodyschema.Estimator.from_state(bytes(broken))
+
+
+def test_error_measures():
+    truth = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 2.0], [1.0, 1.0]])
+    rotated = truth @ np.array([[0.0, -1.0], [1.0, 0.0]]) * 3.0 + 5.0
+    assert bodyschema.procrustes_error(truth, rotated) < 1e-12
+    assert bodyschema.relative_error(truth, rotated) < 1e-12
+    aligned, error = bodyschema.align(truth, rotated)
+    assert error < 1e-12 and np.allclose(aligned, truth)
+    with pytest.raises(ValueError, match="NaN"):
+        bodyschema.procrustes_error(truth, np.full((4, 2), np.nan))
+
+
+@needs_sim
+def test_simulate_gives_the_recording_and_truth_of_the_command_line(tmp_path):
+    rec, truth_file = tmp_path / "r.csv", tmp_path / "t.csv"
+    assert cli("simulate", "khepera-rotate", "--steps", 600, "--seed", 3, "-o", rec, "--truth",
+               truth_file).returncode == 0
+    readings, names, truth = bodyschema.simulate("khepera-rotate", steps=600, seed=3)
+    samples, cli_names = bodyschema.read_recording(str(rec))
+    assert names == cli_names
+    assert np.array_equal(readings, samples)
+    assert np.array_equal(truth, bodyschema.read_positions(str(truth_file), names))
+    with pytest.raises(ValueError, match="no such scenario"):
+        bodyschema.simulate("khepera-dance")
+
+
+@needs_sim
+def test_the_example_of_docs_python_md_runs():
+    text = open(os.path.join(SOURCE, "docs", "python.md")).read()
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks, "docs/python.md has no python example"
+    namespace = {}
+    exec(compile(blocks[0], "docs/python.md", "exec"), namespace)
+    assert namespace["error"] < 0.1
