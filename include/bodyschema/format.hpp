@@ -13,6 +13,10 @@ std::string FormatNumber(double value, int digits = 9);
 // The value FormatNumber(value, digits) reads back as.
 double RoundToDigits(double value, int digits);
 
+// `text` safe inside XML or HTML text and attribute values: & < > " ' as
+// entities.
+std::string EscapeXml(const std::string& text);
+
 // Significant digits of the sensor readings in the recordings bodyschema
 // writes (see RecordingWriter in io.hpp).
 inline constexpr int kReadingDigits = 6;

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bodyschema/format.hpp"
+
 namespace bodyschema::report {
 namespace {
 
@@ -123,19 +125,7 @@ std::string Document::Html(const std::string& directory, const std::string& titl
   return out.str();
 }
 
-std::string HtmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
+std::string HtmlEscape(const std::string& text) { return EscapeXml(text); }
 
 std::string InlineHtml(const std::string& text) {
   const std::string escaped = HtmlEscape(text);

@@ -37,7 +37,7 @@ class Document {
 };
 
 // Helpers of the renderers, exposed for their tests.
-std::string HtmlEscape(const std::string& text);        // & < > "
+std::string HtmlEscape(const std::string& text);        // & < > " ' (EscapeXml)
 std::string InlineHtml(const std::string& text);        // escaped, `code` and **bold** tagged
 std::string EscapeTablePipes(const std::string& cell);  // | -> \| in a Markdown cell
 std::string Base64(const std::string& bytes);           // RFC 4648, with padding

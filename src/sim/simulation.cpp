@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "bodyschema/error.hpp"
+#include "bodyschema/format.hpp"
 #include "bodyschema/sim.hpp"
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
@@ -29,22 +30,6 @@ void InstallMujocoHandlers() {
     mju_user_error = ThrowMujocoError;
     mju_user_warning = IgnoreMujocoWarning;
   });
-}
-
-// `text` safe inside an XML attribute value.
-std::string XmlEscape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 // A ray that starts on a surface hits it at once: start this far out.
@@ -108,9 +93,9 @@ struct Simulation::Impl {
 
   void Load() {
     // compose: one file including every model file of the scenario
-    std::string xml = "<mujoco model=\"" + XmlEscape(scenario.name) + "\">\n";
+    std::string xml = "<mujoco model=\"" + EscapeXml(scenario.name) + "\">\n";
     for (const std::string& file : scenario.model_files) {
-      xml += "  <include file=\"" + XmlEscape(file) + "\"/>\n";
+      xml += "  <include file=\"" + EscapeXml(file) + "\"/>\n";
     }
     xml += "</mujoco>\n";
     auto vfs = std::make_unique<mjVFS>();  // ~2 MB: on the heap

@@ -58,3 +58,14 @@ TEST(OptionError, CarriesTheFieldAndTheSentence) {
 
 }  // namespace
 }  // namespace bodyschema
+
+namespace bodyschema {
+namespace {
+
+TEST(EscapeXml, EscapesTheFiveSpecialCharacters) {
+  EXPECT_EQ(EscapeXml("a\"b&c<d>e'f"), "a&quot;b&amp;c&lt;d&gt;e&apos;f");
+  EXPECT_EQ(EscapeXml("plain/path.xml"), "plain/path.xml");
+}
+
+}  // namespace
+}  // namespace bodyschema
