@@ -92,15 +92,18 @@ if(BODYSCHEMA_BUILD_SIM)
   target_link_libraries(bodyschema_experiment PUBLIC bodyschema_core
     PRIVATE bodyschema_sim bodyschema_io Threads::Threads)
 
-  # --- report: statistics, document, figures, findings (results + core) --------
-  bodyschema_library(report SOURCES
-    src/report/statistics.cpp
-    src/report/document.cpp
-    src/report/figures.cpp
-    src/report/findings.cpp
-    src/report/report_writer.cpp)
-  target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschema_io)
 endif()
+
+# --- report: statistics, document, figures, findings (results, io, core) ------
+# gnuplot is needed only at run time, so the core-only build has it too
+bodyschema_library(report SOURCES
+  src/report/statistics.cpp
+  src/report/document.cpp
+  src/report/figures.cpp
+  src/report/findings.cpp
+  src/report/report_writer.cpp
+  src/report/estimate_report.cpp)
+target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschema_io)
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
@@ -110,9 +113,9 @@ if(BODYSCHEMA_BUILD_SIM)
 endif()
 bodyschema_library(cli SOURCES ${BODYSCHEMA_CLI_SOURCES})
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
-target_link_libraries(bodyschema_cli PUBLIC bodyschema_io)
+target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)
-  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment bodyschema_report)
+  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment)
 endif()
 
 add_executable(bodyschema src/cli/main.cpp)

@@ -23,7 +23,10 @@ bodyschema_test(core_test
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp
   LIBS bodyschema_io)
-set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp)
+bodyschema_test(report_test
+  SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
+  LIBS bodyschema_report)
+set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test
@@ -32,9 +35,6 @@ if(BODYSCHEMA_BUILD_SIM)
     LIBS bodyschema_sim bodyschema_io)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io)
-  bodyschema_test(report_test
-    SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
-    LIBS bodyschema_report)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
        cli/reliability_cli_test.cpp cli/resume_cli_test.cpp)
 

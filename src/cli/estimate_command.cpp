@@ -1,5 +1,6 @@
 // `bodyschema estimate`: a recording in, sensor positions out.
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 #include "bodyschema/error_measures.hpp"
@@ -11,6 +12,7 @@
 #include "cli/commands.hpp"
 #include "cli/outputs.hpp"
 #include "cli/progress.hpp"
+#include "report/estimate_report.hpp"
 
 namespace bodyschema::cli {
 
@@ -177,9 +179,16 @@ int RunEstimate(const EstimateArgs& args) {
   if (args.save_every && args.save_state.empty()) {
     throw UsageError("option --save-every needs --save-state FILE");
   }
+  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
+    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
+  }
   EstimatorOptions options = ResolveEstimatorOptions(args.flags);
-  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state}},
+  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state},
+                {"--plot", args.plot}, {"--report", args.report}},
                {{"the input recording", args.recording}, {"the truth", args.truth}});
+  // made first, so that a bad --report fails before the work
+  std::optional<OutputFolder> report_folder;
+  if (!args.report.empty()) report_folder.emplace(args.report);
   std::optional<SavedState> resumed;
   if (!args.resume.empty()) {
     resumed = ReadStateFile(args.resume);
@@ -229,14 +238,17 @@ int RunEstimate(const EstimateArgs& args) {
   std::optional<OutputFile> history_file;
   std::optional<HistoryWriter> history;
   std::optional<EvaluationLoop> loop;
+  std::vector<experiment::ErrorRow> error_history;  // for the report's error curves
   if (!args.history.empty()) {
     history_file.emplace(args.history);
     history.emplace(history_file->stream(), recording.sensor_names, options.dim, has_truth);
     EvaluationSchedule schedule;
     schedule.unit = EvaluationSchedule::Unit::kUpdates;
     schedule.every = args.history_every;
-    loop.emplace(&*estimator, schedule, has_truth ? &truth : nullptr,
-                 [&](const Evaluation& e) { history->Write(e); });
+    loop.emplace(&*estimator, schedule, has_truth ? &truth : nullptr, [&](const Evaluation& e) {
+      history->Write(e);
+      if (has_truth) error_history.push_back({e.snapshot.samples_seen, e.errors});
+    });
   }
 
   Progress progress("estimate", recording.num_samples());
@@ -261,7 +273,34 @@ int RunEstimate(const EstimateArgs& args) {
               << "' never got a measurement (its signal is flat); it is placed at the "
                  "centroid and left out of the errors\n";
   }
-  PrintSummary(summary, recording_name, recording, options, snapshot, has_truth ? &truth : nullptr);
+  std::ostringstream summary_text;
+  PrintSummary(summary_text, recording_name, recording, options, snapshot,
+               has_truth ? &truth : nullptr);
+  summary << summary_text.str();
+  if (!args.plot.empty() || report_folder) {
+    report::EstimateReportData data;
+    data.recording = recording_name;
+    data.names = recording.sensor_names;
+    data.positions = snapshot.positions;
+    if (has_truth) {
+      data.truth = truth;
+      data.errors = EvaluateSchema(truth, snapshot.positions, snapshot.unmeasured_sensors);
+    }
+    data.unmeasured = snapshot.unmeasured_sensors;
+    data.dissimilarities = snapshot.dissimilarities.values;
+    data.history = error_history;
+    data.summary = summary_text.str();
+    data.command = args.command;
+    if (!args.plot.empty()) {
+      report::WriteLayoutPlot(args.plot, data);
+      summary << "plot written to " << args.plot << "\n";
+    }
+    if (report_folder) {
+      report::WriteEstimateReport(report_folder->staging(), data);
+      report_folder->Commit();
+      summary << "report: " << args.report << "/report.html\n";
+    }
+  }
   if (!args.save_state.empty()) save_state();
   if (resumed) {
     summary << "resumed: " << args.resume << " (" << seen_before << " samples seen before)\n";

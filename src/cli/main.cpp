@@ -128,6 +128,13 @@ int main(int argc, char** argv) {
                                "at the end (atomically; see --resume)");
   integer_options.Add(estimate_command, "--save-every", &estimate.save_every,
                       "With --save-state: also every N samples seen (>= 1)");
+  estimate_command->add_option("--plot", estimate.plot,
+                               "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
+                               "onto the truth, both errors in the title; 3D as three views)");
+  estimate_command->add_option("--report", estimate.report,
+                               "Write a report folder: report.html (self-contained) with the "
+                               "layout, the averaged TDOA matrix, the error curves (with --truth "
+                               "and --history) and the summary");
   estimate_command->add_option("--resume", estimate.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");
@@ -195,7 +202,11 @@ int main(int argc, char** argv) {
   int code = 0;
   try {
     integer_options.ParseAll();
-    if (estimate_command->parsed()) code = bodyschema::cli::RunEstimate(estimate);
+    if (estimate_command->parsed()) {
+      estimate.command = "bodyschema";
+      for (int k = 1; k < argc; ++k) estimate.command += std::string(" ") + argv[k];
+      code = bodyschema::cli::RunEstimate(estimate);
+    }
 #if BODYSCHEMA_WITH_SIM
     if (simulate_command->parsed()) code = bodyschema::cli::RunSimulate(simulate);
     if (experiment_command->parsed()) {

@@ -2,6 +2,7 @@
 // to PNG and SVG.
 #include "report/figures.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -36,8 +37,14 @@ void RunGnuplot(const fs::path& directory, const std::string& script_name) {
                               ShellQuote("data/" + script_name + ".log");
   const fs::path log = directory / "data" / (script_name + ".log");
   if (std::system(command.c_str()) != 0) {
+    // gnuplot's last complaint, so the message stands alone
+    std::ifstream in(log);
+    std::string line, last;
+    while (std::getline(in, line)) {
+      if (!line.empty()) last = line;
+    }
     throw std::runtime_error("gnuplot failed on " + (directory / "data" / script_name).string() +
-                             " (see " + log.string() + ")");
+                             (last.empty() ? "" : ": " + last));
   }
   std::error_code ec;
   if (fs::file_size(log, ec) == 0) fs::remove(log, ec);
@@ -52,6 +59,13 @@ std::string BothTerminals(const std::string& name, int width, int height, const 
       << " enhanced font 'DejaVu Sans,11' background rgb 'white'\nset output '" << name
       << ".svg'\n" << body << "set output\n";
   return out.str();
+}
+
+// `text` as a gnuplot single-quoted string (a quote inside is doubled).
+std::string Quoted(const std::string& text) {
+  std::string out = "'";
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  return out + "'";
 }
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
@@ -94,8 +108,8 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
     }
   }
   std::ostringstream body;
-  body << "set datafile missing '?'\nset multiplot layout 1,2 title '" << title << " (mean of "
-       << runs << " runs; band: ±1 s.d.)'\n"
+  body << "set datafile missing '?'\nset multiplot layout 1,2 title '" << title
+       << (runs > 1 ? " (mean of " + std::to_string(runs) + " runs; band: ±1 s.d.)" : "") << "'\n"
        << "set grid\nset key top right\nset style fill transparent solid 0.18 noborder\n"
        << "set xlabel 'steps (" << step_unit << ")'\nset xrange [0:*]\nset yrange [0:*]\n"
        << "set ylabel 'relative error e_r (eq. 8)'\nset title 'relative error e_r'\n"
@@ -106,49 +120,64 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
   RunGnuplot(directory, name + ".gp");
 }
 
-// True (o) and aligned estimated (x) positions, in millimetres, one panel per
-// (snapshot, view). `views` are pairs of coordinate indices.
+PositionPlot RunPositions(const experiment::RunResult& run) {
+  PositionPlot plot;
+  plot.names = run.sensor_names;
+  plot.truth = run.truth;
+  for (const experiment::PositionSnapshot& snapshot : run.snapshots) {
+    plot.panels.emplace_back("step " + std::to_string(snapshot.step), snapshot.aligned);
+  }
+  plot.scale = 1000.0;
+  plot.axis_labels = {"x (mm, forward)", "y (mm, left)", "z (mm, up)"};
+  return plot;
+}
+
 void PositionFigure(const fs::path& directory, const std::string& name, const std::string& title,
-                    const experiment::RunResult& run, const std::vector<std::pair<int, int>>& views,
+                    const PositionPlot& plot, const std::vector<std::pair<int, int>>& views,
                     const std::vector<std::string>& view_names) {
-  static const char* kAxis[] = {"x (mm, forward)", "y (mm, left)", "z (mm, up)"};
-  const int n = static_cast<int>(run.sensor_names.size());
-  // one view: the snapshots side by side (the paper's left, middle, right);
-  // several views: a row per snapshot, a column per view
+  const int n = static_cast<int>(plot.names.size());
+  const bool has_truth = plot.truth.rows > 0;
   const bool single = views.size() == 1;
-  const size_t layout_rows = single ? 1 : run.snapshots.size();
-  const size_t layout_cols = single ? run.snapshots.size() : views.size();
+  const size_t layout_rows = single ? 1 : plot.panels.size();
+  const size_t layout_cols = single ? plot.panels.size() : views.size();
   std::ostringstream body;
-  body << "set multiplot layout " << layout_rows << "," << layout_cols << " title '" << title
-       << "'\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n";
-  for (size_t s = 0; s < run.snapshots.size(); ++s) {
-    const experiment::PositionSnapshot& snapshot = run.snapshots[s];
-    const std::string data = "data/" + name + "_step" + std::to_string(snapshot.step) + ".dat";
+  body << "set multiplot layout " << layout_rows << "," << layout_cols << " title " << Quoted(title)
+       << "\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n";
+  for (size_t s = 0; s < plot.panels.size(); ++s) {
+    const auto& [panel_title, estimate] = plot.panels[s];
+    const int d = estimate.cols;
+    const std::string data = "data/" + name + "_" + std::to_string(s) + ".dat";
     std::ostringstream table;
-    table << "# sensor truth(mm) estimate aligned onto the truth(mm), x y [z] each\n";
+    table << "# sensor" << (has_truth ? " truth" : "") << " estimate"
+          << (has_truth ? " (aligned onto the truth)" : "") << ", x y [z] each\n";
     for (int i = 0; i < n; ++i) {
-      table << run.sensor_names[i];
-      for (int c = 0; c < run.truth.cols; ++c) table << ' ' << FormatNumber(1000 * run.truth(i, c), 6);
-      for (int c = 0; c < run.truth.cols; ++c) {
-        table << ' ' << FormatNumber(1000 * snapshot.aligned(i, c), 6);
+      table << '"' << plot.names[i] << '"';  // quoted: a name may hold spaces
+      if (has_truth) {
+        for (int c = 0; c < d; ++c) table << ' ' << FormatNumber(plot.scale * plot.truth(i, c), 6);
       }
+      for (int c = 0; c < d; ++c) table << ' ' << FormatNumber(plot.scale * estimate(i, c), 6);
       table << "\n";
     }
     WriteReportFile(directory / data, table.str());
-    const int d = run.truth.cols;
     for (size_t v = 0; v < views.size(); ++v) {
-      const int a = views[v].first + 2, b = views[v].second + 2;  // gnuplot columns
-      const int ea = a + d, eb = b + d;
-      body << "set title 'step " << snapshot.step << (view_names.empty() ? "" : ", " + view_names[v])
-           << "'\nset xlabel '" << kAxis[views[v].first] << "'\nset ylabel '"
-           << kAxis[views[v].second] << "'\n"
-           << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a << "):($"
-           << eb << "-$" << b << ") with vectors nohead lc rgb '#aaaaaa' notitle, \\\n"
-           << "     '' using " << a << ":" << b << " with points pt 6 ps 1.6 lw 2 lc rgb '#1f77b4' "
-           << "title 'true (o)', \\\n"
-           << "     '' using " << ea << ":" << eb << " with points pt 2 ps 1.6 lw 2 lc rgb '#d62728' "
+      // gnuplot columns: the truth's from 2, the estimate's after it
+      const int a = views[v].first + 2, b = views[v].second + 2;
+      const int ea = has_truth ? a + d : a, eb = has_truth ? b + d : b;
+      body << "set title " << Quoted(panel_title + (view_names.empty() ? "" : ", " + view_names[v]))
+           << "\nset xlabel " << Quoted(plot.axis_labels[views[v].first]) << "\nset ylabel "
+           << Quoted(plot.axis_labels[views[v].second]) << "\n";
+      if (has_truth) {
+        body << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a
+             << "):($" << eb << "-$" << b << ") with vectors nohead lc rgb '#aaaaaa' notitle, \\\n"
+             << "     '' using " << a << ":" << b << " with points pt 6 ps 1.6 lw 2 lc rgb "
+             << "'#1f77b4' title 'true (o)', \\\n     '' using ";
+      } else {
+        body << "plot '" << data << "' using ";
+      }
+      body << ea << ":" << eb << " with points pt 2 ps 1.6 lw 2 lc rgb '#d62728' "
            << "title 'estimated (x)', \\\n"
-           << "     '' using " << a << ":" << b << ":1 with labels offset 1.2,0.8 font ',8' notitle\n";
+           << "     '' using " << (has_truth ? a : ea) << ":" << (has_truth ? b : eb)
+           << ":1 with labels offset 1.2,0.8 font ',8' notitle\n";
       if (s == 0 && v == 0) body << "set key off\n";  // the legend on the first panel only
     }
   }
@@ -156,6 +185,29 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
   const int width = static_cast<int>(layout_cols) * 460 + 40;
   const int height = static_cast<int>(layout_rows) * 420 + 60;
   WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, width, height, body.str()));
+  RunGnuplot(directory, name + ".gp");
+}
+
+void MatrixFigure(const fs::path& directory, const std::string& name, const std::string& title,
+                  const std::vector<std::string>& names, const Matrix& values,
+                  const std::string& value_label) {
+  const std::string data = "data/" + name + ".dat";
+  std::ostringstream table, tics;
+  for (int i = 0; i < values.rows; ++i) {
+    for (int j = 0; j < values.cols; ++j) table << (j ? " " : "") << FormatNumber(values(i, j), 6);
+    table << "\n";
+    tics << (i ? ", " : "") << Quoted(names[i]) << " " << i;
+  }
+  WriteReportFile(directory / data, table.str());
+  const int size = std::min(900, 240 + 40 * values.rows);
+  std::ostringstream body;
+  body << "set title " << Quoted(title) << "\nset size ratio -1\nset xtics (" << tics.str()
+       << ") rotate by 45 right font ',9'\nset ytics (" << tics.str() << ") font ',9'\n"
+       << "set yrange [" << values.rows - 0.5 << ":-0.5]\nset xrange [-0.5:" << values.cols - 0.5
+       << "]\nset cblabel " << Quoted(value_label) << "\nset palette rgb 33,13,10\n"
+       << "plot '" << data << "' matrix with image notitle\n";
+  WriteReportFile(directory / "data" / (name + ".gp"),
+                  BothTerminals(name, size + 160, size, body.str()));
   RunGnuplot(directory, name + ".gp");
 }
 

@@ -26,13 +26,33 @@ void ErrorFigure(const std::filesystem::path& directory, const std::string& name
                  const std::vector<const experiment::Condition*>& conditions,
                  const std::map<std::string, Curve>& curves, int runs);
 
-// True (o) and aligned estimated (x) positions of one run, in millimetres,
-// one panel per (snapshot, view). `views` are pairs of coordinate indices
-// (0 x, 1 y, 2 z) with a name each (or no names for a single view).
+// What a position figure shows: estimated (x) positions, one panel per
+// snapshot, with the true ones (o) and a grey line from each sensor's true
+// to its estimated position when there is a truth.
+struct PositionPlot {
+  std::vector<std::string> names;
+  Matrix truth;  // n x d, or 0 x 0 for none
+  // (panel title, estimate n x d: aligned onto the truth when there is one)
+  std::vector<std::pair<std::string, Matrix>> panels;
+  double scale = 1.0;                    // every coordinate is multiplied by it (1000: m to mm)
+  std::vector<std::string> axis_labels;  // one per coordinate, units included
+};
+
+// The run's snapshots as a PositionPlot: in millimetres, "step N" panels.
+PositionPlot RunPositions(const experiment::RunResult& run);
+
+// One panel per (snapshot, view). `views` are pairs of coordinate indices
+// (0 x, 1 y, 2 z) with a name each (or no names for a single view): a single
+// view puts the snapshots side by side, several give a row per snapshot.
 void PositionFigure(const std::filesystem::path& directory, const std::string& name,
-                    const std::string& title, const experiment::RunResult& run,
+                    const std::string& title, const PositionPlot& plot,
                     const std::vector<std::pair<int, int>>& views,
                     const std::vector<std::string>& view_names);
+
+// An n x n matrix as a heat map with the sensors' names on both axes.
+void MatrixFigure(const std::filesystem::path& directory, const std::string& name,
+                  const std::string& title, const std::vector<std::string>& names,
+                  const Matrix& values, const std::string& value_label);
 
 }  // namespace bodyschema::report
 

@@ -191,7 +191,7 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
   const auto khepera = ConditionsOf(s, "khepera"), quadruped = ConditionsOf(s, "quadruped");
   if (const RunResult* avoid = s.has("avoid") ? s.FirstRun("avoid") : nullptr) {
     PositionFigure(directory, "fig5", "Fig. 5: sensor positions under (c) obstacle avoidance, run 1",
-                   *avoid, {{0, 1}}, {});
+                   RunPositions(*avoid), {{0, 1}}, {});
     doc.Figure("fig5.png",
                "Fig. 5: true (o) and estimated (x) sensor positions of run 1 under (c) obstacle "
                "avoidance at " + SnapshotSteps(*avoid) +
@@ -214,7 +214,7 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
   }
   if (const RunResult* walk = s.has("quadruped") ? s.FirstRun("quadruped") : nullptr) {
     PositionFigure(directory, "fig8", "Fig. 8: head sensor positions under (d) walking, run 1",
-                   *walk, {{1, 2}, {0, 2}, {0, 1}},
+                   RunPositions(*walk), {{1, 2}, {0, 2}, {0, 1}},
                    {"front view (y-z)", "side view (x-z)", "top view (x-y)"});
     doc.Figure("fig8.png",
                "Fig. 8: true (o) and estimated (x) positions of the head sensors of run 1 under "

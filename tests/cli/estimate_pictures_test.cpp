@@ -1,0 +1,114 @@
+// Pictures of every estimate: --plot draws the layout, --report writes a
+// self-contained page, through the real binary.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "bodyschema/format.hpp"
+#include "support/run_command.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::RunCommand;
+using testing::TempDir;
+using testing::WriteFile;
+
+const std::string kCli = BODYSCHEMA_CLI;
+
+// A sweep across `layout` as a recording, and the layout as its truth.
+void WriteSweep(const TempDir& dir, const Matrix& layout, int rows) {
+  const std::vector<double> samples = testing::SweepRecording(layout, rows, 3);
+  const int n = layout.rows;
+  std::ostringstream rec, truth;
+  rec << "t";
+  truth << "sensor,x,y" << (layout.cols == 3 ? ",z" : "") << "\n";
+  for (int i = 0; i < n; ++i) {
+    rec << ",s" << i;
+    truth << "s" << i;
+    for (int c = 0; c < layout.cols; ++c) truth << ',' << FormatNumber(layout(i, c));
+    truth << "\n";
+  }
+  rec << "\n";
+  for (int t = 0; t < rows; ++t) {
+    rec << t;
+    for (int i = 0; i < n; ++i) rec << ',' << FormatNumber(samples[t * n + i]);
+    rec << "\n";
+  }
+  WriteFile(dir / "rec.csv", rec.str());
+  WriteFile(dir / "truth.csv", truth.str());
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t count = 0;
+  for (size_t at = 0; (at = text.find(what, at)) != std::string::npos; at += what.size()) ++count;
+  return count;
+}
+
+TEST(EstimatePictures, PlotDrawsTheLayoutAlignedOntoTheTruthWithItsErrors) {
+  TempDir dir;
+  WriteSweep(dir, testing::RandomLayout(6, 2, 5), 3000);
+  const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --truth " +
+                                         dir / "truth.csv" + " --plot " + dir / "l.svg" +
+                                         " -o " + dir / "p.csv", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = ReadFile(dir / "l.svg");
+  EXPECT_NE(svg.find("<svg"), std::string::npos);
+  EXPECT_NE(svg.find("Procrustes error 0.0"), std::string::npos);  // the errors in the title
+  EXPECT_NE(svg.find("true (o)"), std::string::npos);
+  EXPECT_NE(svg.find("estimated (x)"), std::string::npos);
+  ASSERT_EQ(RunCommand(kCli + " estimate " + dir / "rec.csv" + " --plot " + dir / "l.png", dir)
+                .exit_code, 0);
+  const std::string png = ReadFile(dir / "l.png");
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  EXPECT_GT(png.size(), 10000u);  // drawn, not an empty canvas
+  EXPECT_FALSE(std::filesystem::exists(dir / "data"));  // nothing else left beside it
+}
+
+TEST(EstimatePictures, ThreeDimensionsGiveThreeViews) {
+  TempDir dir;
+  WriteSweep(dir, testing::RandomLayout(7, 3, 6), 4000);
+  const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --dim 3 --truth " +
+                                         dir / "truth.csv" + " --plot " + dir / "l.svg", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = ReadFile(dir / "l.svg");
+  for (const char* view : {"front (y-z)", "side (x-z)", "top (x-y)"}) {
+    EXPECT_NE(svg.find(view), std::string::npos) << view;
+  }
+}
+
+TEST(EstimatePictures, ReportIsOneSelfContainedPage) {
+  TempDir dir;
+  WriteSweep(dir, testing::RandomLayout(6, 2, 7), 3000);
+  const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --truth " +
+                                         dir / "truth.csv" + " --history " + dir / "h.csv" +
+                                         " --history-every 20 --report " + dir / "report", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("report: " + dir / "report" + "/report.html"), std::string::npos);
+  const std::string html = ReadFile(dir / "report/report.html");
+  EXPECT_EQ(Count(html, "src=\"data:image/png;base64,"), 3u);  // layout, TDOA matrix, errors
+  EXPECT_EQ(html.find("src=\"layout"), std::string::npos);     // nothing outside the page
+  EXPECT_NE(html.find("procrustes error"), std::string::npos);  // the summary
+  EXPECT_NE(ReadFile(dir / "report/tdoa.svg").find("averaged |TDOA|"), std::string::npos);
+  // without --history there is no curve to draw
+  ASSERT_EQ(RunCommand(kCli + " estimate " + dir / "rec.csv" + " --report " + dir / "plain", dir)
+                .exit_code, 0);
+  EXPECT_EQ(Count(ReadFile(dir / "plain/report.html"), "src=\"data:image/png;base64,"), 2u);
+}
+
+TEST(EstimatePictures, APlotThatIsNoPngOrSvgIsRefusedBeforeTheWork) {
+  TempDir dir;
+  WriteSweep(dir, testing::RandomLayout(4, 2, 8), 400);
+  const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --plot " +
+                                         dir / "l.jpg", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bodyschema: error: option --plot " + dir / "l.jpg" +
+                       ": must end in .png or .svg\n");
+}
+
+}  // namespace
+}  // namespace bodyschema
