@@ -7,7 +7,8 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 packages=(cmake g++ make libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           nlohmann-json3-dev libmujoco-dev libqhull-dev libgl-dev libopengl-dev gnuplot-nox
-          clang libclang-rt-14-dev pybind11-dev python3-dev python3-numpy python3-pytest)
+          clang libclang-rt-14-dev pybind11-dev python3-dev python3-numpy python3-pytest
+          chromium chromium-driver)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

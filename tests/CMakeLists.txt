@@ -38,6 +38,12 @@ if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
        cli/reliability_cli_test.cpp cli/resume_cli_test.cpp)
 
+  # the experiment's and an estimate's report.html in headless Chromium
+  add_test(NAME browser_reports
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_reports.py
+            $<TARGET_FILE:bodyschema> ${CMAKE_CURRENT_BINARY_DIR}/browser_reports)
+  set_tests_properties(browser_reports PROPERTIES TIMEOUT 300)
+
   # simulate, estimate and experiment outputs byte-identical to the golden sums
   add_test(NAME outputs_unchanged
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compat/outputs_unchanged.sh $<TARGET_FILE:bodyschema>

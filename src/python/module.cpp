@@ -14,6 +14,7 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/state_file.hpp"
+#include "report/estimate_report.hpp"
 #if BODYSCHEMA_WITH_SIM
 #include "bodyschema/sim.hpp"
 #endif
@@ -252,6 +253,32 @@ option, with the command line's message.)doc")
         [](const Array& truth, int dim) { return ToNumpy(TruthForEstimate(ToMatrix(truth, "truth"), dim)); },
         py::arg("truth"), py::arg("dim"),
         "The truth reduced to `dim` dimensions as `estimate --truth` compares it.");
+  m.def("plot",
+        [](const Array& positions, const std::string& path,
+           std::optional<std::vector<std::string>> names, std::optional<Array> truth) {
+          report::EstimateReportData data;
+          data.positions = ToMatrix(positions, "positions");
+          const int n = data.positions.rows;
+          if (n < 2 || data.positions.cols < 1 || data.positions.cols > 3) {
+            throw py::value_error("positions must be n x 1..3 with n >= 2");
+          }
+          data.names = names.value_or(DefaultNames(n));
+          if (static_cast<int>(data.names.size()) != n) {
+            throw py::value_error("names: one per sensor");
+          }
+          data.recording = "the estimate";
+          if (truth) {
+            data.truth = TruthForEstimate(ToMatrix(*truth, "truth"), data.positions.cols);
+            if (data.truth.rows != n) throw py::value_error("truth: one row per sensor");
+            data.errors = EvaluateSchema(data.truth, data.positions, {});
+          }
+          if (!report::IsPlotPath(path)) throw py::value_error(path + ": must end in .png or .svg");
+          report::WriteLayoutPlot(path, data);
+        },
+        py::arg("positions"), py::arg("path"), py::arg("names") = py::none(),
+        py::arg("truth") = py::none(),
+        "Draw a layout into PATH.png or PATH.svg (gnuplot), as `estimate --plot` does: with "
+        "`truth`, the estimate aligned onto it and both errors in the title; 3D as three views.");
   m.def("read_recording",
         [](const std::string& path) {
           const Recording r = ReadRecordingCsv(path);

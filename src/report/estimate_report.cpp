@@ -107,7 +107,7 @@ void WriteEstimateReport(const std::string& directory_name, const EstimateReport
     if (colon == std::string::npos) continue;
     rows.push_back({line.substr(0, colon), line.substr(colon + 2)});
   }
-  doc.Table({"", ""}, rows);
+  doc.Table({"item", "value"}, rows);
 
   doc.Heading(2, "Figures");
   PositionFigure(directory, "layout", "sensor layout", LayoutPlot(data), Views(dim), ViewNames(dim));

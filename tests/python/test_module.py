@@ -161,3 +161,25 @@ def test_the_example_of_docs_python_md_runs():
     namespace = {}
     exec(compile(blocks[0], "docs/python.md", "exec"), namespace)
     assert namespace["error"] < 0.1
+
+
+def test_plot_draws_a_png_and_an_svg(tmp_path, recording):
+    path, names, layout = recording
+    samples, _ = bodyschema.read_recording(str(path))
+    positions = bodyschema.estimate(samples, names)
+    bodyschema.plot(positions, str(tmp_path / "l.png"), names)
+    assert (tmp_path / "l.png").read_bytes()[1:4] == b"PNG"
+    bodyschema.plot(positions, str(tmp_path / "l.svg"), names, truth=layout)
+    svg = (tmp_path / "l.svg").read_text()
+    assert "Procrustes error" in svg and "true (o)" in svg
+    with pytest.raises(ValueError, match="must end in .png or .svg"):
+        bodyschema.plot(positions, str(tmp_path / "l.jpg"))
+
+
+@needs_sim
+def test_examples_notebook_runs(tmp_path):
+    result = subprocess.run(["/usr/bin/python3", os.path.join(SOURCE, "examples", "notebook.py")],
+                            capture_output=True, text=True, cwd=tmp_path)
+    assert result.returncode == 0, result.stderr
+    assert "Procrustes error" in result.stdout
+    assert (tmp_path / "khepera_layout.png").read_bytes()[1:4] == b"PNG"
