@@ -7,8 +7,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 packages=(cmake g++ make libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           nlohmann-json3-dev libmujoco-dev libqhull-dev libgl-dev libopengl-dev gnuplot-nox
-          clang libclang-rt-14-dev pybind11-dev python3-dev python3-numpy python3-pytest
-          chromium chromium-driver)
+          pybind11-dev python3-dev python3-numpy)
+# what only the tests need (scripts/test.sh passes --with-test-tools): pytest, the
+# sanitizers' and fuzzers' clang, the browser check's Chromium
+if [[ ${1:-} == --with-test-tools ]]; then
+  packages+=(python3-pytest clang libclang-rt-14-dev chromium chromium-driver)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -4,6 +4,6 @@
 # parallel experiment under TSan (scripts/sanitize.sh).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-scripts/setup.sh
+scripts/setup.sh --with-test-tools
 (cd build && ctest --output-on-failure -j "${BODYSCHEMA_JOBS:-$(nproc)}" --timeout 600)
 scripts/sanitize.sh

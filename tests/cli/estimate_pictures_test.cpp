@@ -2,6 +2,7 @@
 // self-contained page, through the real binary.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -43,6 +44,12 @@ void WriteSweep(const TempDir& dir, const Matrix& layout, int rows) {
   WriteFile(dir / "truth.csv", truth.str());
 }
 
+// Pictures are drawn by gnuplot, a run-time need only: a core-only build may
+// lack it, and then says so (tested below) instead of drawing.
+bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+#define SKIP_WITHOUT_GNUPLOT() \
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed"
+
 size_t Count(const std::string& text, const std::string& what) {
   size_t count = 0;
   for (size_t at = 0; (at = text.find(what, at)) != std::string::npos; at += what.size()) ++count;
@@ -50,6 +57,7 @@ size_t Count(const std::string& text, const std::string& what) {
 }
 
 TEST(EstimatePictures, PlotDrawsTheLayoutAlignedOntoTheTruthWithItsErrors) {
+  SKIP_WITHOUT_GNUPLOT();
   TempDir dir;
   WriteSweep(dir, testing::RandomLayout(6, 2, 5), 3000);
   const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --truth " +
@@ -70,6 +78,7 @@ TEST(EstimatePictures, PlotDrawsTheLayoutAlignedOntoTheTruthWithItsErrors) {
 }
 
 TEST(EstimatePictures, ThreeDimensionsGiveThreeViews) {
+  SKIP_WITHOUT_GNUPLOT();
   TempDir dir;
   WriteSweep(dir, testing::RandomLayout(7, 3, 6), 4000);
   const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --dim 3 --truth " +
@@ -82,6 +91,7 @@ TEST(EstimatePictures, ThreeDimensionsGiveThreeViews) {
 }
 
 TEST(EstimatePictures, ReportIsOneSelfContainedPage) {
+  SKIP_WITHOUT_GNUPLOT();
   TempDir dir;
   WriteSweep(dir, testing::RandomLayout(6, 2, 7), 3000);
   const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --truth " +

@@ -8,6 +8,15 @@ cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
 cmake -S "$here" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
 cmake --build "$scratch/build" >/dev/null
 "$scratch/build/consumer"
+# the Python package, installed where Debian's python3 looks under a prefix
+package=$(ls -d "$scratch"/prefix/lib/python3*/dist-packages/bodyschema 2>/dev/null || true)
+if [[ -n "$package" ]]; then
+  PYTHONPATH=$(dirname "$package") /usr/bin/python3 -c \
+    'import bodyschema, numpy; print("python", bodyschema.__version__, bodyschema.procrustes_error(numpy.eye(3), numpy.eye(3)))'
+elif grep -q "BODYSCHEMA_BUILD_PYTHON:BOOL=ON" "$build/CMakeCache.txt"; then
+  echo "the Python package was not installed" >&2
+  exit 1
+fi
 if [[ -x "$scratch/build/sim_consumer" ]]; then
   # the installed models, as an installed program would find them
   BODYSCHEMA_MODELS="$scratch/prefix/share/bodyschema/models" "$scratch/build/sim_consumer"

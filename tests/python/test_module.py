@@ -3,6 +3,7 @@ the same one-line errors, a picklable state, and the example of docs/python.md."
 import os
 import pickle
 import re
+import shutil
 import subprocess
 
 import numpy as np
@@ -163,6 +164,7 @@ def test_the_example_of_docs_python_md_runs():
     assert namespace["error"] < 0.1
 
 
+@pytest.mark.skipif(shutil.which("gnuplot") is None, reason="gnuplot is not installed")
 def test_plot_draws_a_png_and_an_svg(tmp_path, recording):
     path, names, layout = recording
     samples, _ = bodyschema.read_recording(str(path))
