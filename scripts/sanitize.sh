@@ -10,7 +10,9 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs=${BODYSCHEMA_JOBS:-$(nproc)}
 
 asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+# -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work anyway
+cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
@@ -21,7 +23,8 @@ cmake --build build-asan -j "$jobs"
   ctest --output-on-failure -j "$jobs" --timeout 900 \
     -E '^(outputs_unchanged|core_only_build|find_package_consumer)$')
 
-cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++ \
+cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-tsan -j "$jobs" --target bodyschema

@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <iosfwd>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -43,7 +44,42 @@ struct Recording {
   }
 };
 
-// Reads a recording. `path` "-" reads `std::cin`. Throws InputError.
+// Reads a recording row by row, so memory does not grow with its length:
+// the header when constructed, then one sample per Next(). The same format
+// and the same errors as ReadRecordingCsv (which is built on it).
+class RecordingReader {
+ public:
+  // `path` "-" reads std::cin. Throws InputError (a missing file, a bad header).
+  explicit RecordingReader(const std::string& path);
+  RecordingReader(std::istream& in, std::string name);
+  ~RecordingReader();
+  RecordingReader(const RecordingReader&) = delete;
+
+  const std::string& name() const { return name_; }  // "<stdin>" for "-"
+  const std::vector<std::string>& sensor_names() const { return sensor_names_; }
+  int num_sensors() const { return static_cast<int>(sensor_names_.size()); }
+  bool has_time() const { return has_time_; }
+  int64_t samples_read() const { return samples_; }
+
+  // The next sample's values (num_sensors) and time (when has_time); false at
+  // the end. Throws InputError for a bad row, or at the end when there was no
+  // sample at all.
+  bool Next(std::vector<double>* values, double* time = nullptr);
+
+ private:
+  void ReadHeader();
+  std::unique_ptr<std::istream> owned_;
+  std::istream& in_;
+  std::string name_;
+  std::vector<std::string> sensor_names_;
+  bool has_time_ = false;
+  size_t columns_ = 0;
+  int64_t line_number_ = 0, samples_ = 0;
+  double last_time_ = 0.0;
+  std::string line_;
+};
+
+// Reads a whole recording. `path` "-" reads `std::cin`. Throws InputError.
 // num_samples() >= 1.
 Recording ReadRecordingCsv(const std::string& path);
 Recording ReadRecordingCsv(std::istream& in, const std::string& name);

@@ -137,12 +137,11 @@ class HistoryWriter {
   bool with_errors_;
 };
 
-void PrintSummary(std::ostream& summary, const std::string& recording_name,
-                  const Recording& recording, const EstimatorOptions& options,
-                  const Snapshot& snapshot, const Matrix* truth) {
+void PrintSummary(std::ostream& summary, const RecordingReader& recording,
+                  const EstimatorOptions& options, const Snapshot& snapshot, const Matrix* truth) {
   const int n = recording.num_sensors();
-  summary << "recording: " << recording_name << " (" << n << " sensors, "
-          << recording.num_samples() << " samples)\n";
+  summary << "recording: " << recording.name() << " (" << n << " sensors, "
+          << recording.samples_read() << " samples)\n";
   summary << "options: window " << options.window << ", max-lag " << options.max_lag
           << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
           << ", dim " << options.dim << "\n";
@@ -150,7 +149,7 @@ void PrintSummary(std::ostream& summary, const std::string& recording_name,
   summary << "sensors never measured: ";
   if (snapshot.unmeasured_sensors.empty()) summary << "none";
   for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
-    summary << (k ? ", " : "") << recording.sensor_names[snapshot.unmeasured_sensors[k]];
+    summary << (k ? ", " : "") << recording.sensor_names()[snapshot.unmeasured_sensors[k]];
   }
   summary << "\n";
   if (!truth) return;
@@ -194,12 +193,18 @@ int RunEstimate(const EstimateArgs& args) {
     resumed = ReadStateFile(args.resume);
     options = CheckResumedOptions(args.flags, resumed->state.options, args.resume);
   }
-  const Recording recording = ReadRecordingCsv(args.recording);
-  const std::string recording_name = args.recording == "-" ? "<stdin>" : args.recording;
+  // read as a stream: memory stays flat whatever the number of rows
+  RecordingReader recording(args.recording);
+  const std::string& recording_name = recording.name();
+  const std::vector<std::string>& names = recording.sensor_names();
   const int n = recording.num_sensors();
+  // the first row before anything else, so that a header-only file or a bad
+  // first row is reported as such
+  std::vector<double> sample;
+  recording.Next(&sample);
   std::optional<TdoaEstimator> estimator;
   if (resumed) {
-    estimator.emplace(ResumeEstimator(*resumed, recording.sensor_names, args.resume));
+    estimator.emplace(ResumeEstimator(*resumed, names, args.resume));
   } else {
     try {
       estimator.emplace(n, options);
@@ -208,15 +213,7 @@ int RunEstimate(const EstimateArgs& args) {
     }
   }
   const int64_t seen_before = estimator->samples_seen();
-  if (auto too_short = options.CheckRecordingLength(seen_before + recording.num_samples())) {
-    // saving the state of a start is fine: the rest of the recording comes later
-    if (args.save_state.empty()) throw InputError(recording_name, 0, 0, *too_short);
-    std::cerr << "warning: " << recording_name << ": " << *too_short
-              << "; no update yet, the state is saved for --resume\n";
-  }
-  auto save_state = [&] {
-    WriteStateFile(args.save_state, SavedState{estimator->state(), recording.sensor_names});
-  };
+  auto save_state = [&] { WriteStateFile(args.save_state, SavedState{estimator->state(), names}); };
 
   // truth, in the recording's sensor order and the estimate's dimension
   Matrix truth;
@@ -224,7 +221,7 @@ int RunEstimate(const EstimateArgs& args) {
   if (has_truth) {
     const SensorPositions table = ReadPositionsCsv(args.truth);
     try {
-      truth = TruthForEstimate(MatchPositions(table, recording.sensor_names, args.truth),
+      truth = TruthForEstimate(MatchPositions(table, names, args.truth),
                                options.dim);
     } catch (const std::invalid_argument& e) {
       throw InputError(args.truth, 0, 0, e.what());
@@ -241,7 +238,7 @@ int RunEstimate(const EstimateArgs& args) {
   std::vector<experiment::ErrorRow> error_history;  // for the report's error curves
   if (!args.history.empty()) {
     history_file.emplace(args.history);
-    history.emplace(history_file->stream(), recording.sensor_names, options.dim, has_truth);
+    history.emplace(history_file->stream(), names, options.dim, has_truth);
     EvaluationSchedule schedule;
     schedule.unit = EvaluationSchedule::Unit::kUpdates;
     schedule.every = args.history_every;
@@ -251,10 +248,8 @@ int RunEstimate(const EstimateArgs& args) {
     });
   }
 
-  Progress progress("estimate", recording.num_samples());
-  const std::span<const double> all(recording.samples);
-  for (int64_t row = 0; row < recording.num_samples(); ++row) {
-    const auto sample = all.subspan(static_cast<size_t>(row) * n, n);
+  Progress progress("estimate: samples", 0);
+  for (int64_t row = 0; row == 0 || recording.Next(&sample); ++row) {
     if (loop) {
       loop->AddSample(sample);
     } else {
@@ -265,22 +260,27 @@ int RunEstimate(const EstimateArgs& args) {
   }
   if (loop) loop->Finish();
   progress.Finish();
+  if (auto too_short = options.CheckRecordingLength(estimator->samples_seen())) {
+    // saving the state of a start is fine: the rest of the recording comes later
+    if (args.save_state.empty()) throw InputError(recording_name, 0, 0, *too_short);
+    std::cerr << "warning: " << recording_name << ": " << *too_short
+              << "; no update yet, the state is saved for --resume\n";
+  }
 
   const Snapshot snapshot = estimator->TakeSnapshot();
   ThrowIfMappingFailed(snapshot);
   for (int s : snapshot.unmeasured_sensors) {
-    std::cerr << "warning: sensor '" << recording.sensor_names[s]
+    std::cerr << "warning: sensor '" << names[s]
               << "' never got a measurement (its signal is flat); it is placed at the "
                  "centroid and left out of the errors\n";
   }
   std::ostringstream summary_text;
-  PrintSummary(summary_text, recording_name, recording, options, snapshot,
-               has_truth ? &truth : nullptr);
+  PrintSummary(summary_text, recording, options, snapshot, has_truth ? &truth : nullptr);
   summary << summary_text.str();
   if (!args.plot.empty() || report_folder) {
     report::EstimateReportData data;
     data.recording = recording_name;
-    data.names = recording.sensor_names;
+    data.names = names;
     data.positions = snapshot.positions;
     if (has_truth) {
       data.truth = truth;
@@ -309,11 +309,11 @@ int RunEstimate(const EstimateArgs& args) {
   if (args.output.empty()) {
     if (history_file) history_file->Commit();
     summary << "positions:\n";
-    WritePositionsCsv(summary, recording.sensor_names, snapshot.positions);
+    WritePositionsCsv(summary, names, snapshot.positions);
     return 0;
   }
   OutputFile out(args.output);
-  WritePositionsCsv(out.stream(), recording.sensor_names, snapshot.positions);
+  WritePositionsCsv(out.stream(), names, snapshot.positions);
   out.Check();
   if (history_file) history_file->Commit();
   out.Commit();

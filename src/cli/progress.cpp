@@ -8,7 +8,7 @@ namespace bodyschema::cli {
 
 Progress::Progress(std::string label, int64_t total)
     : label_(std::move(label)),
-      total_(total > 0 ? total : 1),
+      total_(total),
       enabled_(isatty(STDERR_FILENO) != 0),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_ - std::chrono::seconds(1)) {}
@@ -18,8 +18,15 @@ Progress::~Progress() { Finish(); }
 void Progress::Update(int64_t done) {
   if (!enabled_ || finished_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_draw_ < std::chrono::milliseconds(100) && done < total_) return;
+  if (now - last_draw_ < std::chrono::milliseconds(100) && (total_ <= 0 || done < total_)) return;
   last_draw_ = now;
+  if (total_ <= 0) {  // a stream: a count and a rate, no bar
+    const double elapsed = std::chrono::duration<double>(now - start_).count();
+    std::fprintf(stderr, "\r%s %lld (%.0f/s)   ", label_.c_str(), static_cast<long long>(done),
+                 elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0);
+    std::fflush(stderr);
+    return;
+  }
   const double fraction = static_cast<double>(done) / static_cast<double>(total_);
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   constexpr int kWidth = 30;

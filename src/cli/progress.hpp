@@ -10,7 +10,8 @@ namespace bodyschema::cli {
 
 class Progress {
  public:
-  // `total` units of work; shown on stderr only if it is a terminal.
+  // `total` units of work (0: not known, as for a stream: a count is shown);
+  // shown on stderr only if it is a terminal.
   Progress(std::string label, int64_t total);
   ~Progress();
   // Sets the units done; redraws at most ten times a second.

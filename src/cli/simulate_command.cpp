@@ -59,11 +59,14 @@ int RunSimulate(const SimulateArgs& args) {
   Simulation simulation(scenario);
   const auto& names = simulation.sensor_names();
 
-  // every file is written aside and replaces its target only once complete
-  std::optional<OutputFile> truth_file, trajectory_file;
+  // every file is written aside and replaces its target only once complete;
+  // the truth is known before the run, so it comes first and whole, and
+  // `simulate -o - --truth t.csv | estimate - --truth t.csv` finds it
+  std::optional<OutputFile> trajectory_file;
   if (!args.truth.empty()) {
-    truth_file.emplace(args.truth);
-    WritePositionsCsv(truth_file->stream(), names, simulation.SensorPositionsInBody());
+    OutputFile truth_file(args.truth);
+    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsInBody());
+    truth_file.Commit();
   }
   OutputFile recording_file(args.output);
   if (!args.trajectory.empty()) trajectory_file.emplace(args.trajectory);
@@ -86,10 +89,8 @@ int RunSimulate(const SimulateArgs& args) {
   }
   progress.Finish();
   for (const std::string& warning : simulation.warnings()) std::cerr << "warning: " << warning << "\n";
-  if (truth_file) truth_file->Check();
   recording_file.Check();
   if (trajectory_file) trajectory_file->Check();
-  if (truth_file) truth_file->Commit();
   recording_file.Commit();
   if (trajectory_file) trajectory_file->Commit();
   return 0;

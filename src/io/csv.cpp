@@ -162,44 +162,77 @@ auto WithFile(const std::string& path, Reader reader) {
 
 }  // namespace
 
-Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
-  std::string line;
-  int64_t line_number = 0;
-  if (!NextDataLine(in, &line, &line_number, name)) {
-    throw InputError(name, 0, 0, "empty file: expected a header row of sensor names");
-  }
-  const std::vector<std::string> header = Cells(line, name, line_number);
-  RejectQuotedHeader(header, name, line_number);
-  Recording recording;
-  recording.has_time =
-      header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time";
-  const size_t first_sensor = recording.has_time ? 1 : 0;
-  recording.sensor_names.assign(header.begin() + first_sensor, header.end());
-  if (recording.sensor_names.empty()) {
-    throw InputError(name, line_number, 0, "the header names no sensor column");
-  }
-  CheckNames(recording.sensor_names, first_sensor, name, line_number);
+RecordingReader::RecordingReader(std::istream& in, std::string name)
+    : in_(in), name_(std::move(name)) {
+  ReadHeader();
+}
 
-  const size_t n = recording.sensor_names.size();
-  while (NextDataLine(in, &line, &line_number, name)) {
-    const std::vector<std::string> cells = Cells(line, name, line_number);
-    CheckCellCount(cells, header.size(), name, line_number);
-    if (recording.has_time) {
-      const double t = ParseCell(cells[0], name, line_number, 1, "time");
-      if (!recording.time.empty() && !(t > recording.time.back())) {
-        throw InputError(name, line_number, 1, "time " + Echo(cells[0]) + " does not increase");
-      }
-      recording.time.push_back(t);
-    }
-    for (size_t s = 0; s < n; ++s) {
-      const int column = static_cast<int>(first_sensor + s + 1);
-      recording.samples.push_back(ParseCell(cells[first_sensor + s], name, line_number, column,
-                                            "sensor " + recording.sensor_names[s]));
-    }
+RecordingReader::RecordingReader(const std::string& path)
+    : owned_(path == "-" ? nullptr : std::make_unique<std::ifstream>(path, std::ios::binary)),
+      in_(owned_ ? static_cast<std::istream&>(*owned_) : std::cin),
+      name_(path == "-" ? "<stdin>" : path) {
+  if (owned_ && !*owned_) throw InputError(path, 0, 0, "cannot open file");
+  ReadHeader();
+}
+
+void RecordingReader::ReadHeader() {
+  std::string line;
+  if (!NextDataLine(in_, &line, &line_number_, name_)) {
+    throw InputError(name_, 0, 0, "empty file: expected a header row of sensor names");
   }
-  if (in.bad()) throw InputError(name, line_number, 0, "read error");
-  if (recording.samples.empty()) {
-    throw InputError(name, line_number, 0, "header only: the file has no samples");
+  const std::vector<std::string> header = Cells(line, name_, line_number_);
+  RejectQuotedHeader(header, name_, line_number_);
+  has_time_ = header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time";
+  const size_t first_sensor = has_time_ ? 1 : 0;
+  sensor_names_.assign(header.begin() + first_sensor, header.end());
+  if (sensor_names_.empty()) {
+    throw InputError(name_, line_number_, 0, "the header names no sensor column");
+  }
+  CheckNames(sensor_names_, first_sensor, name_, line_number_);
+  columns_ = header.size();
+}
+
+RecordingReader::~RecordingReader() = default;
+
+bool RecordingReader::Next(std::vector<double>* values, double* time) {
+  if (!NextDataLine(in_, &line_, &line_number_, name_)) {
+    if (in_.bad()) throw InputError(name_, line_number_, 0, "read error");
+    if (samples_ == 0) {
+      throw InputError(name_, line_number_, 0, "header only: the file has no samples");
+    }
+    return false;
+  }
+  const std::vector<std::string> cells = Cells(line_, name_, line_number_);
+  CheckCellCount(cells, columns_, name_, line_number_);
+  const size_t first_sensor = has_time_ ? 1 : 0;
+  if (has_time_) {
+    const double t = ParseCell(cells[0], name_, line_number_, 1, "time");
+    if (samples_ > 0 && !(t > last_time_)) {
+      throw InputError(name_, line_number_, 1, "time " + Echo(cells[0]) + " does not increase");
+    }
+    last_time_ = t;
+    if (time) *time = t;
+  }
+  values->resize(sensor_names_.size());
+  for (size_t s = 0; s < sensor_names_.size(); ++s) {
+    const int column = static_cast<int>(first_sensor + s + 1);
+    (*values)[s] = ParseCell(cells[first_sensor + s], name_, line_number_, column,
+                             "sensor " + sensor_names_[s]);
+  }
+  ++samples_;
+  return true;
+}
+
+Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
+  RecordingReader reader(in, name);
+  Recording recording;
+  recording.sensor_names = reader.sensor_names();
+  recording.has_time = reader.has_time();
+  std::vector<double> row;
+  double t = 0.0;
+  while (reader.Next(&row, &t)) {
+    if (recording.has_time) recording.time.push_back(t);
+    recording.samples.insert(recording.samples.end(), row.begin(), row.end());
   }
   return recording;
 }
@@ -209,6 +242,7 @@ Recording ReadRecordingCsv(const std::string& path) {
     return ReadRecordingCsv(in, name);
   });
 }
+
 
 SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   std::string line;
