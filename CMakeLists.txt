@@ -107,7 +107,8 @@ target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschem
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
-set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/outputs.cpp src/cli/progress.cpp)
+set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
+  src/cli/progress.cpp)
 if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
 endif()

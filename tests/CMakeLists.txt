@@ -26,7 +26,7 @@ bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/
 bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
   LIBS bodyschema_report)
-set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp)
+set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test

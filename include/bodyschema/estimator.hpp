@@ -35,6 +35,9 @@ struct EstimatorOptions {
   int dim = 2;          // dimension of the positions, 1..3
   LagSearchBackend backend = LagSearchBackend::kDirect;
   MapperKind mapper = MapperKind::kClassicalMds;
+  // threads a lag search may use, 1..1024; changes the speed, never a result
+  // (and is not kept in a saved state)
+  int threads = 1;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();

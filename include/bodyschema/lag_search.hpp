@@ -76,7 +76,10 @@ class LagSearch {
   virtual void Search(const SensorWindows& windows, LagSearchResult* result) = 0;
 };
 
-std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend);
+// `threads`: how many threads one Search may use (direct: over the lagged
+// channels, for searches large enough to gain; reference: always one). The
+// result is the same bits for any thread count.
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads = 1);
 
 }  // namespace bodyschema
 

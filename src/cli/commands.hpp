@@ -23,6 +23,7 @@ struct EstimatorFlags {
   std::string preset;  // "", "khepera" or "quadruped"
   std::optional<int> window, max_lag, stride, dim;
   std::optional<double> rate;
+  std::optional<int> threads;  // unset: one per core
   std::string backend;  // "" = direct
 };
 
@@ -54,6 +55,20 @@ int RunEstimate(const EstimateArgs& args);
 inline constexpr int64_t kMaxSteps = 10'000'000'000;
 inline constexpr double kMaxNoise = 1000.0;
 inline constexpr int kMaxRuns = 100'000;
+
+struct BenchArgs {
+  int sensors = 8;
+  int window = 60;
+  int max_lag = 90;
+  int stride = 10;
+  std::string backend = "direct";
+  std::optional<int> threads;  // unset: one per core
+  double seconds = 1.0;        // time spent on each stage
+};
+
+// `bodyschema bench`: times one lag search and one whole update on synthetic
+// data; the last line is machine-readable.
+int RunBench(const BenchArgs& args);
 
 struct SimulateArgs {
   std::string scenario;  // built-in name or path

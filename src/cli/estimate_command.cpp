@@ -2,6 +2,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
@@ -36,6 +37,8 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   if (flags.stride) options.stride = *flags.stride;
   if (flags.rate) options.rate = *flags.rate;
   if (flags.dim) options.dim = *flags.dim;
+  options.threads = flags.threads ? *flags.threads
+                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend + ": must be direct or reference");
   }
@@ -73,7 +76,9 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.dim));
   check(!flags.backend.empty(), "--backend", LagSearchBackendName(given.backend),
         LagSearchBackendName(saved.backend));
-  return saved;
+  EstimatorOptions resumed = saved;
+  resumed.threads = given.threads;  // a speed, not part of the state
+  return resumed;
 }
 
 // The saved state, for these sensors: the names must be the recording's.
@@ -192,6 +197,7 @@ int RunEstimate(const EstimateArgs& args) {
   if (!args.resume.empty()) {
     resumed = ReadStateFile(args.resume);
     options = CheckResumedOptions(args.flags, resumed->state.options, args.resume);
+    resumed->state.options.threads = options.threads;
   }
   // read as a stream: memory stays flat whatever the number of rows
   RecordingReader recording(args.recording);

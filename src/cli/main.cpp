@@ -89,6 +89,9 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
   command->add_option("--rate", flags->rate,
                       "Learning rate lambda of eq. 7, per update (0 < lambda <= 1)");
   integer_options.Add(command, "--dim", &flags->dim, "Dimension of the positions: 1, 2 or 3");
+  integer_options.Add(command, "--threads", &flags->threads,
+                      "Threads a lag search may use (default: one per core); never changes a "
+                      "result");
   command->add_option("--backend", flags->backend,
                       "Lag-search backend: direct (fast, default) or reference (slow, "
                       "from the definition)");
@@ -138,6 +141,22 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--resume", estimate.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");
+
+  bodyschema::cli::BenchArgs bench;
+  CLI::App* bench_command = app.add_subcommand(
+      "bench",
+      "Time one lag search and one whole update on synthetic data (fixed seed) at a given size, "
+      "to choose a backend and a thread count. The last line is machine-readable.");
+  integer_options.Add(bench_command, "--sensors", &bench.sensors, "Sensors");
+  integer_options.Add(bench_command, "--window,-w", &bench.window, "Correlation window w, samples");
+  integer_options.Add(bench_command, "--max-lag,-T", &bench.max_lag, "Largest lag T, samples");
+  integer_options.Add(bench_command, "--stride", &bench.stride, "Samples between two updates");
+  bench_command->add_option("--backend", bench.backend, "Lag-search backend: direct or reference")
+      ->capture_default_str();
+  integer_options.Add(bench_command, "--threads", &bench.threads,
+                      "Threads a lag search may use (default: one per core)");
+  bench_command->add_option("--seconds", bench.seconds, "Seconds spent timing each stage")
+      ->capture_default_str();
 
 #if BODYSCHEMA_WITH_SIM
   bodyschema::cli::SimulateArgs simulate;
@@ -207,6 +226,7 @@ int main(int argc, char** argv) {
       for (int k = 1; k < argc; ++k) estimate.command += std::string(" ") + argv[k];
       code = bodyschema::cli::RunEstimate(estimate);
     }
+    if (bench_command->parsed()) code = bodyschema::cli::RunBench(bench);
 #if BODYSCHEMA_WITH_SIM
     if (simulate_command->parsed()) code = bodyschema::cli::RunSimulate(simulate);
     if (experiment_command->parsed()) {

@@ -110,14 +110,14 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   state_.tdoa_average.assign(nn, 0.0);
   state_.correlation_average.assign(nn, 0.0);
   state_.valid_count.assign(nn, 0);
-  lag_search_ = CreateLagSearch(options.backend);
+  lag_search_ = CreateLagSearch(options.backend, options.threads);
   mapper_ = CreateMapper(options.mapper);
 }
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
   CheckState(state_);
-  lag_search_ = CreateLagSearch(state_.options.backend);
+  lag_search_ = CreateLagSearch(state_.options.backend, state_.options.threads);
   mapper_ = CreateMapper(state_.options.mapper);
 }
 

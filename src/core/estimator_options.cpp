@@ -41,6 +41,9 @@ std::optional<OptionError> EstimatorOptions::Validate() const {
     return fail("rate", "rate " + value.str() + " must satisfy 0 < rate <= 1");
   }
   if (dim < 1 || dim > 3) return fail("dim", "dim " + std::to_string(dim) + " must be 1, 2 or 3");
+  if (threads < 1 || threads > 1024) {
+    return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
+  }
   // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
   constexpr int64_t kMaxBuffer = int64_t{1} << 26;
   if (static_cast<int64_t>(window) + 2 * static_cast<int64_t>(max_lag) > kMaxBuffer) {

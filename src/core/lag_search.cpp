@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 #include "core/flat_variance.hpp"
 #include "core/window_statistics.hpp"
@@ -151,6 +152,7 @@ class ReferenceLagSearch final : public LagSearch {
 // over lags and reuses each lagged channel for four templates at a time.
 class DirectLagSearch final : public LagSearch {
  public:
+  explicit DirectLagSearch(int threads) : threads_(std::max(1, threads)) {}
   LagSearchBackend backend() const override { return LagSearchBackend::kDirect; }
 
   void Search(const SensorWindows& windows, LagSearchResult* result) override {
@@ -158,19 +160,46 @@ class DirectLagSearch final : public LagSearch {
     const int num_lags = 2 * T + 1;
     result->Resize(n);
     stats_.Compute(windows);
-    correlation_.resize(static_cast<size_t>(4) * num_lags);
+    // threads over the lagged channels j: each writes its own column of the
+    // result, so any thread count gives the same bits; small searches stay on
+    // one thread (starting threads would cost more than they save)
+    const double work = static_cast<double>(n) * n * num_lags * windows.window;
+    const int threads = work < kWorkPerThread ? 1 : std::min(threads_, n);
+    scratch_.resize(threads);
+    for (auto& correlation : scratch_) correlation.resize(static_cast<size_t>(4) * num_lags);
+    if (threads == 1) {
+      SearchChannels(windows, 0, n, 1, scratch_[0].data(), result);
+      return;
+    }
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) {
+      pool.emplace_back([&, t] { SearchChannels(windows, t, n, threads, scratch_[t].data(), result); });
+    }
+    SearchChannels(windows, 0, n, threads, scratch_[0].data(), result);
+    for (std::thread& thread : pool) thread.join();
+  }
 
-    for (int j = 0; j < n; ++j) {
+ private:
+  // multiply-adds below which one thread does the whole search
+  static constexpr double kWorkPerThread = 4e6;
+
+  // the lagged channels j = first, first + step, ... against every template
+  void SearchChannels(const SensorWindows& windows, int first, int n, int step,
+                      double* correlation, LagSearchResult* result) const {
+    const int T = windows.max_lag, num_lags = 2 * T + 1;
+    for (int j = first; j < n; j += step) {
       const double* xj = stats_.centred(j);
       const double* scale_j = stats_.lag_scale(j);
       if (!stats_.any_lag_unflat(j)) continue;
       for (int i0 = 0; i0 < n; i0 += 4) {
         const int block = std::min(4, n - i0);
-        SlidingDots(i0, block, xj, windows.window, num_lags);
+        const double* templates[4] = {};
+        for (int b = 0; b < block; ++b) templates[b] = stats_.normalised_template(i0 + b);
+        SlidingDotProducts(templates, block, xj, windows.window, num_lags, correlation);
         for (int b = 0; b < block; ++b) {
           const int i = i0 + b;
           if (!stats_.template_unflat(i)) continue;
-          const double* c = correlation_.data() + static_cast<size_t>(b) * num_lags;
+          const double* c = correlation + static_cast<size_t>(b) * num_lags;
           // eq. (3): first maximum in s order, s = T - dt
           int best_s = -1;
           double best = 0.0;
@@ -192,25 +221,19 @@ class DirectLagSearch final : public LagSearch {
     }
   }
 
- private:
-  void SlidingDots(int i0, int block, const double* xj, int w, int num_lags) {
-    const double* templates[4] = {};
-    for (int b = 0; b < block; ++b) templates[b] = stats_.normalised_template(i0 + b);
-    SlidingDotProducts(templates, block, xj, w, num_lags, correlation_.data());
-  }
-
+  int threads_;
   WindowStatistics stats_;
-  std::vector<double> correlation_;
+  std::vector<std::vector<double>> scratch_;  // one correlation buffer per thread
 };
 
 }  // namespace
 
-std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend) {
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads) {
   switch (backend) {
     case LagSearchBackend::kReference:
       return std::make_unique<ReferenceLagSearch>();
     case LagSearchBackend::kDirect:
-      return std::make_unique<DirectLagSearch>();
+      return std::make_unique<DirectLagSearch>(threads);
   }
   throw std::invalid_argument("unknown lag-search backend");
 }

@@ -49,6 +49,7 @@ TEST(EstimatorOptions, EachConstraintIsNamed) {
       {[](EstimatorOptions& o) { o.dim = 3; }, 3, "num_sensors", "need at least 4"},
       {[](EstimatorOptions& o) { o.max_lag = 40000000; }, 8, "max_lag", "at most 67108864"},
       {[](EstimatorOptions& o) { o.window = 70000000; }, 8, "window", "at most 67108864"},
+      {[](EstimatorOptions& o) { o.threads = 0; }, 8, "threads", "threads 0 must be 1..1024"},
   };
   for (const Case& c : cases) {
     EstimatorOptions options;

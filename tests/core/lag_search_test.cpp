@@ -167,5 +167,23 @@ TEST(LagSearchBackendNames, RoundTrip) {
   EXPECT_FALSE(ParseLagSearchBackend("fft", &backend));
 }
 
+// Threads change the speed, never a bit: a search large enough to be split
+// gives exactly the one-thread result, dead channels included.
+TEST(DirectLagSearch, AnyThreadCountGivesTheSameBits) {
+  for (unsigned seed : {1u, 2u}) {
+    SensorWindows windows = RandomWindows(24, 60, 90, seed);  // 6e6 multiply-adds: split
+    for (int k = 0; k < windows.length(); ++k) windows.samples[5 * windows.length() + k] = 2.0;
+    LagSearchResult one, many;
+    CreateLagSearch(LagSearchBackend::kDirect, 1)->Search(windows, &one);
+    for (int threads : {2, 3, 7}) {
+      CreateLagSearch(LagSearchBackend::kDirect, threads)->Search(windows, &many);
+      EXPECT_EQ(many.tdoa, one.tdoa) << threads;
+      EXPECT_EQ(many.peak_correlation, one.peak_correlation) << threads;
+      EXPECT_EQ(many.valid, one.valid) << threads;
+    }
+    EXPECT_EQ(one.valid[5 * 24 + 3], 0);  // the dead channel
+  }
+}
+
 }  // namespace
 }  // namespace bodyschema
