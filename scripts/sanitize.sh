@@ -2,8 +2,8 @@
 # The second half of the README's test command (scripts/test.sh runs it):
 #  1. the whole test suite built with clang under ASan + UBSan (every report
 #     is fatal), with the libFuzzer targets and a short fuzz run of each;
-#  2. a parallel experiment under TSan (clang: GCC's TSan breaks on the
-#     target_clones resolvers of the lag search).
+#  2. a parallel experiment and a threaded lag search under TSan (clang:
+#     GCC's TSan breaks on the target_clones resolvers of the lag search).
 # Build folders: build-asan/, build-tsan/.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -30,4 +30,7 @@ cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-
 cmake --build build-tsan -j "$jobs" --target bodyschema
 TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all --runs 2 \
   --steps 600 --jobs 2 --out build-tsan/experiment >/dev/null
-echo "sanitizers: ASan+UBSan suite and fuzz runs passed; TSan: parallel experiment clean"
+# and the lag search split over threads (64 sensors: large enough to split)
+TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema bench --sensors 64 \
+  --window 40 --max-lag 40 --threads 2 --seconds 0.2 >/dev/null
+echo "sanitizers: ASan+UBSan suite and fuzz runs passed; TSan: parallel experiment and threaded lag search clean"
