@@ -46,6 +46,13 @@ double ProcrustesError(const Matrix& truth, const Matrix& estimate);
 // the configuration keeps its frame.
 Matrix ProjectToDimension(const Matrix& points, int dim);
 
+// The factor that makes sensors `a` and `b` of `positions` (n x d, rows) lie
+// `distance` apart: distance / ||p_a - p_b||. A schema is known up to a
+// similarity; one known distance fixes its scale (in the distance's unit).
+// Throws std::invalid_argument if a or b is out of range, a == b, the
+// distance is not finite and > 0, or the two sensors coincide in `positions`.
+double KnownDistanceScale(const Matrix& positions, int a, int b, double distance);
+
 // A truth ready to compare with estimates of dimension `dim`: reduced (or
 // padded) by ProjectToDimension. Throws std::invalid_argument("all sensors
 // at the same position") when no sensor differs from the first, since no

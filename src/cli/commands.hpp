@@ -42,6 +42,7 @@ struct EstimateArgs {
   std::string save_state;  // optional: write the estimator state here at the end
   std::optional<int64_t> save_every;  // ... and every N samples seen
   std::string resume;      // optional: start from this state file
+  std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
   std::string plot;        // optional: the layout as FILE.png or FILE.svg
   std::string report;      // optional: a report folder for this estimate
   std::string command;     // the command line, quoted in the report

@@ -1,4 +1,6 @@
 // `bodyschema estimate`: a recording in, sensor positions out.
+#include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -100,6 +102,39 @@ TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::st
   } catch (const std::invalid_argument& e) {  // OptionError too
     throw InputError(file, 0, 0, e.what());
   }
+}
+
+// "A,B,D" of --known-distance: two sensors of the recording and their distance.
+struct KnownDistance {
+  int a = -1, b = -1;
+  double distance = 0.0;
+};
+
+KnownDistance ParseKnownDistance(const std::string& text, const std::vector<std::string>& names) {
+  const std::string flag = "option --known-distance " + text + ": ";
+  const size_t first = text.find(','), last = text.rfind(',');
+  if (first == std::string::npos || first == last) {
+    throw UsageError(flag + "expected A,B,D (two sensors and their distance)");
+  }
+  const std::string a = text.substr(0, first), b = text.substr(first + 1, last - first - 1);
+  KnownDistance known;
+  for (const auto& [name, index] : {std::pair{a, &known.a}, std::pair{b, &known.b}}) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw UsageError(flag + "no sensor '" + name + "' in the recording");
+    *index = static_cast<int>(it - names.begin());
+  }
+  if (known.a == known.b) throw UsageError(flag + "needs two different sensors");
+  const std::string d = text.substr(last + 1);
+  size_t used = 0;
+  try {
+    known.distance = std::stod(d, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != d.size() || d.empty() || !(known.distance > 0.0) || !std::isfinite(known.distance)) {
+    throw UsageError(flag + "the distance must be a number > 0");
+  }
+  return known;
 }
 
 std::string ErrorCell(const SchemaErrors& errors, double value) {
@@ -219,6 +254,8 @@ int RunEstimate(const EstimateArgs& args) {
     }
   }
   const int64_t seen_before = estimator->samples_seen();
+  std::optional<KnownDistance> known_distance;
+  if (!args.known_distance.empty()) known_distance = ParseKnownDistance(args.known_distance, names);
   auto save_state = [&] { WriteStateFile(args.save_state, SavedState{estimator->state(), names}); };
 
   // truth, in the recording's sensor order and the estimate's dimension
@@ -273,8 +310,28 @@ int RunEstimate(const EstimateArgs& args) {
               << "; no update yet, the state is saved for --resume\n";
   }
 
-  const Snapshot snapshot = estimator->TakeSnapshot();
+  Snapshot snapshot = estimator->TakeSnapshot();
   ThrowIfMappingFailed(snapshot);
+  double scale = 1.0;  // TDOA samples to the known distance's unit
+  if (known_distance) {
+    for (int sensor : {known_distance->a, known_distance->b}) {
+      const auto& unmeasured = snapshot.unmeasured_sensors;
+      if (std::find(unmeasured.begin(), unmeasured.end(), sensor) != unmeasured.end()) {
+        throw InputError(recording_name, 0, 0,
+                         "--known-distance " + args.known_distance + ": sensor '" + names[sensor] +
+                             "' was never measured, so there is no scale");
+      }
+    }
+    try {
+      scale = KnownDistanceScale(snapshot.positions, known_distance->a, known_distance->b,
+                                 known_distance->distance);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(recording_name, 0, 0,
+                       "--known-distance " + args.known_distance + ": " + e.what() +
+                           ", so there is no scale");
+    }
+    for (double& v : snapshot.positions.data) v *= scale;
+  }
   for (int s : snapshot.unmeasured_sensors) {
     std::cerr << "warning: sensor '" << names[s]
               << "' never got a measurement (its signal is flat); it is placed at the "
@@ -282,6 +339,11 @@ int RunEstimate(const EstimateArgs& args) {
   }
   std::ostringstream summary_text;
   PrintSummary(summary_text, recording, options, snapshot, has_truth ? &truth : nullptr);
+  if (known_distance) {
+    summary_text << "scale: " << FormatNumber(scale, 6) << " per TDOA sample ("
+                 << names[known_distance->a] << " and " << names[known_distance->b] << " are "
+                 << FormatNumber(known_distance->distance) << " apart)\n";
+  }
   summary << summary_text.str();
   if (!args.plot.empty() || report_folder) {
     report::EstimateReportData data;

@@ -131,6 +131,9 @@ int main(int argc, char** argv) {
                                "at the end (atomically; see --resume)");
   integer_options.Add(estimate_command, "--save-every", &estimate.save_every,
                       "With --save-state: also every N samples seen (>= 1)");
+  estimate_command->add_option("--known-distance", estimate.known_distance,
+                               "A,B,D: sensors A and B are D apart (say in metres): the positions "
+                               "(-o, the summary, --plot, --report) come out in D's unit");
   estimate_command->add_option("--plot", estimate.plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");

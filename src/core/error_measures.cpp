@@ -236,6 +236,27 @@ Matrix ProjectToDimension(const Matrix& points, int dim) {
   return projected;
 }
 
+double KnownDistanceScale(const Matrix& positions, int a, int b, double distance) {
+  if (a < 0 || b < 0 || a >= positions.rows || b >= positions.rows || a == b) {
+    throw std::invalid_argument("a known distance needs two different sensors");
+  }
+  if (!(distance > 0.0) || !std::isfinite(distance)) {
+    throw std::invalid_argument("the known distance must be finite and > 0");
+  }
+  // the difference normalised first, so huge or tiny coordinates cannot overflow
+  Matrix difference(1, positions.cols);
+  for (int c = 0; c < positions.cols; ++c) difference(0, c) = positions(a, c) - positions(b, c);
+  int shift = 0;
+  const Matrix normalised = Normalised(difference, &shift);
+  double squared = 0.0;
+  for (double v : normalised.data) squared += v * v;
+  const double estimated = std::ldexp(std::sqrt(squared), -shift);
+  if (!(estimated > 0.0) || !std::isfinite(estimated)) {
+    throw std::invalid_argument("the two sensors are at the same estimated position");
+  }
+  return distance / estimated;
+}
+
 Matrix TruthForEstimate(const Matrix& truth, int dim) {
   Matrix projected = ProjectToDimension(truth, dim);
   bool spread = false;  // some sensor away from the first

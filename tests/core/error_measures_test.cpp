@@ -267,5 +267,18 @@ TEST(ErrorMeasures, AnyFiniteScaleGivesTheSameErrors) {
   }
 }
 
+TEST(KnownDistanceScale, MakesTheTwoSensorsThatFarApart) {
+  const Matrix estimate = testing::RandomLayout(6, 3, 71);
+  const double scale = KnownDistanceScale(estimate, 1, 4, 0.25);
+  double squared = 0.0;
+  for (int c = 0; c < 3; ++c) squared += std::pow(scale * (estimate(1, c) - estimate(4, c)), 2);
+  EXPECT_NEAR(std::sqrt(squared), 0.25, 1e-15);
+  EXPECT_THROW(KnownDistanceScale(estimate, 2, 2, 1.0), std::invalid_argument);
+  EXPECT_THROW(KnownDistanceScale(estimate, 0, 6, 1.0), std::invalid_argument);
+  EXPECT_THROW(KnownDistanceScale(estimate, 0, 1, 0.0), std::invalid_argument);
+  EXPECT_THROW(KnownDistanceScale(estimate, 0, 1, std::nan("")), std::invalid_argument);
+  EXPECT_THROW(KnownDistanceScale(Matrix(3, 2), 0, 1, 1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace bodyschema
