@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bodyschema/io.hpp"
+#include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic.hpp"
 
@@ -23,25 +24,11 @@ const std::string kCli = BODYSCHEMA_CLI;
 
 std::string RecordingCsv(const Matrix& layout, const std::vector<double>& rows,
                          bool with_time = true) {
-  std::ostringstream out;
-  const int n = layout.rows;
-  if (with_time) out << "t,";
-  for (int i = 0; i < n; ++i) out << (i ? "," : "") << "s" << i + 1;
-  out << "\n";
-  for (size_t t = 0; t < rows.size() / n; ++t) {
-    if (with_time) out << FormatNumber(t * 0.064) << ",";
-    for (int i = 0; i < n; ++i) out << (i ? "," : "") << FormatNumber(rows[t * n + i]);
-    out << "\n";
-  }
-  return out.str();
+  return testing::RecordingCsv(testing::SensorNames(layout.rows), rows, with_time ? 0.064 : 0.0);
 }
 
 std::string TruthCsv(const Matrix& layout) {
-  std::vector<std::string> names;
-  for (int i = 0; i < layout.rows; ++i) names.push_back("s" + std::to_string(i + 1));
-  std::ostringstream out;
-  WritePositionsCsv(out, names, layout);
-  return out.str();
+  return testing::PositionsCsv(testing::SensorNames(layout.rows), layout);
 }
 
 class EstimateCli : public ::testing::Test {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bodyschema/format.hpp"
+#include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic.hpp"
 
@@ -22,27 +23,13 @@ using testing::WriteFile;
 
 const std::string kCli = BODYSCHEMA_CLI;
 
-// A sweep across `layout` as a recording, and the layout as its truth.
+// A sweep across `layout` as a recording, and the layout as its truth
+// (sensors s0, s1, ...).
 void WriteSweep(const TempDir& dir, const Matrix& layout, int rows) {
-  const std::vector<double> samples = testing::SweepRecording(layout, rows, 3);
-  const int n = layout.rows;
-  std::ostringstream rec, truth;
-  rec << "t";
-  truth << "sensor,x,y" << (layout.cols == 3 ? ",z" : "") << "\n";
-  for (int i = 0; i < n; ++i) {
-    rec << ",s" << i;
-    truth << "s" << i;
-    for (int c = 0; c < layout.cols; ++c) truth << ',' << FormatNumber(layout(i, c));
-    truth << "\n";
-  }
-  rec << "\n";
-  for (int t = 0; t < rows; ++t) {
-    rec << t;
-    for (int i = 0; i < n; ++i) rec << ',' << FormatNumber(samples[t * n + i]);
-    rec << "\n";
-  }
-  WriteFile(dir / "rec.csv", rec.str());
-  WriteFile(dir / "truth.csv", truth.str());
+  const std::vector<std::string> names = testing::SensorNames(layout.rows, "s", 0);
+  WriteFile(dir / "rec.csv",
+            testing::RecordingCsv(names, testing::SweepRecording(layout, rows, 3), 1.0));
+  WriteFile(dir / "truth.csv", testing::PositionsCsv(names, layout));
 }
 
 // Pictures are drawn by gnuplot, a run-time need only: a core-only build may

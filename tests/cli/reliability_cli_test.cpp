@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "bodyschema/io.hpp"
+#include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic.hpp"
 
@@ -24,30 +25,20 @@ using testing::WriteFile;
 const std::string kCli = BODYSCHEMA_CLI;
 const std::string kModels = BODYSCHEMA_MODELS;
 
-// A recording of a sweep across 6 sensors, each value mapped by `transform`.
+const std::vector<std::string> kNames = {"a", "b", "c", "d", "e", "f"};
+
+// A recording of a sweep across 6 sensors, each value times `scale` plus
+// `offset` (17 digits, so that an offset does not round the signal away).
 std::string SweepCsv(double scale, double offset) {
-  const Matrix layout = testing::RandomLayout(6, 2, 71);
-  const std::vector<double> rows = testing::SweepRecording(layout, 3000, 5);
-  std::ostringstream out;
-  out << "t,a,b,c,d,e,f\n";
-  for (size_t t = 0; t < rows.size() / 6; ++t) {
-    out << t;
-    for (int i = 0; i < 6; ++i) out << ',' << FormatNumber(rows[t * 6 + i] * scale + offset, 17);
-    out << '\n';
-  }
-  return out.str();
+  std::vector<double> rows = testing::SweepRecording(testing::RandomLayout(6, 2, 71), 3000, 5);
+  for (double& v : rows) v = v * scale + offset;
+  return testing::RecordingCsv(kNames, rows, 1.0, 17);
 }
 
 std::string TruthCsv(double scale) {
-  const Matrix layout = testing::RandomLayout(6, 2, 71);
-  std::ostringstream out;
-  out << "sensor,x,y\n";
-  const char* names[] = {"a", "b", "c", "d", "e", "f"};
-  for (int i = 0; i < 6; ++i) {
-    out << names[i] << ',' << FormatNumber(layout(i, 0) * scale, 17) << ','
-        << FormatNumber(layout(i, 1) * scale, 17) << '\n';
-  }
-  return out.str();
+  Matrix layout = testing::RandomLayout(6, 2, 71);
+  for (double& v : layout.data) v *= scale;
+  return testing::PositionsCsv(kNames, layout);
 }
 
 class Reliability : public ::testing::Test {

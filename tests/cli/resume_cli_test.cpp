@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bodyschema/io.hpp"
+#include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic.hpp"
 
@@ -22,14 +23,7 @@ const std::string kCli = BODYSCHEMA_CLI;
 
 // rows [begin, end) of a 6-sensor sweep as a recording
 std::string Rows(const std::vector<double>& rows, size_t begin, size_t end) {
-  std::ostringstream out;
-  out << "t,a,b,c,d,e,f\n";
-  for (size_t t = begin; t < end; ++t) {
-    out << t;
-    for (int i = 0; i < 6; ++i) out << ',' << FormatNumber(rows[t * 6 + i]);
-    out << '\n';
-  }
-  return out.str();
+  return testing::RecordingCsv({"a", "b", "c", "d", "e", "f"}, rows, 1.0, 9, begin, end);
 }
 
 std::vector<std::string> LinesAfterStep(const std::string& history, int64_t step) {
