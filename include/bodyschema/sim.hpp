@@ -63,7 +63,8 @@ struct BehaviourInfo {
 // Every built-in behaviour, in a fixed order.
 std::vector<BehaviourInfo> BuiltInBehaviours();
 
-// Limits of a scenario file's values (larger ones are refused).
+// Limits of a scenario's values, in files and on the command line (larger
+// ones are refused: 10^10 steps of 64 ms are 20 years).
 inline constexpr int kMaxPhysicsSubsteps = 1000;
 inline constexpr int64_t kMaxScenarioSteps = 10'000'000'000;
 inline constexpr double kMaxScenarioNoise = 1000.0;

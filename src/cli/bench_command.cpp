@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <iostream>
 #include <random>
-#include <thread>
 #include <vector>
 
 #include "bodyschema/estimator.hpp"
@@ -75,18 +74,9 @@ int RunBench(const BenchArgs& args) {
   if (!(args.seconds > 0.0 && args.seconds <= 3600.0)) {
     throw UsageError("option --seconds " + FormatNumber(args.seconds) + ": must be in (0, 3600]");
   }
-  EstimatorOptions options;
-  options.window = args.window;
-  options.max_lag = args.max_lag;
-  options.stride = args.stride;
-  options.dim = 2;
-  options.threads = args.threads ? *args.threads
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!ParseLagSearchBackend(args.backend, &options.backend)) {
-    throw UsageError("option --backend " + args.backend + ": must be direct or reference");
-  }
-  if (auto error = options.Validate()) {
-    throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
+  const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  if (auto error = options.ValidateFor(args.sensors)) {
+    throw UsageError("option --sensors " + std::to_string(args.sensors) + ": " + error->what());
   }
   const int n = args.sensors, L = options.buffer_length();
   const std::vector<double> rows = SyntheticRows(n, L + 64 * options.stride);

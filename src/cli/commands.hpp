@@ -51,20 +51,14 @@ struct EstimateArgs {
 // Returns the process exit code; throws InputError / UsageError on bad input.
 int RunEstimate(const EstimateArgs& args);
 
-// The most steps a simulation or an experiment run may have (a larger count
-// is surely a typo: 10^10 steps of 64 ms are 20 years), and the most noise.
-inline constexpr int64_t kMaxSteps = 10'000'000'000;
-inline constexpr double kMaxNoise = 1000.0;
+// The most seeds an experiment may run per condition (the most steps and noise
+// are the scenario files', kMaxScenarioSteps and kMaxScenarioNoise in sim.hpp).
 inline constexpr int kMaxRuns = 100'000;
 
 struct BenchArgs {
   int sensors = 8;
-  int window = 60;
-  int max_lag = 90;
-  int stride = 10;
-  std::string backend = "direct";
-  std::optional<int> threads;  // unset: one per core
-  double seconds = 1.0;        // time spent on each stage
+  EstimatorFlags flags;   // the estimator's options, as for estimate
+  double seconds = 1.0;   // time spent on each stage
 };
 
 // `bodyschema bench`: times one lag search and one whole update on synthetic

@@ -8,6 +8,7 @@
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
 #include "bodyschema/output_file.hpp"
+#include "bodyschema/sim.hpp"
 #include "cli/commands.hpp"
 #include "cli/progress.hpp"
 #include "experiment/conditions.hpp"
@@ -36,9 +37,9 @@ int RunExperimentCommand(const ExperimentArgs& args) {
     for (const experiment::Condition& c : options.conditions) {
       needed = std::max(needed, c.options.buffer_length());
     }
-    if (*args.steps > kMaxSteps) {
+    if (*args.steps > kMaxScenarioSteps) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
-                       std::to_string(kMaxSteps));
+                       std::to_string(kMaxScenarioSteps));
     }
     if (*args.steps < needed) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +

@@ -10,6 +10,8 @@
 #include <iostream>
 #include <limits>
 #include <list>
+#include <optional>
+#include <type_traits>
 
 #include "bodyschema/error.hpp"
 #include "cli/commands.hpp"
@@ -41,27 +43,30 @@ T ParseInteger(const std::string& flag, const std::string& text) {
 // done: CLI11 2.1 clamps out-of-range integers (99999999999999999999 becomes
 // INT64_MAX) and wraps negative ones into unsigned (-1 becomes 2^64 - 1).
 class IntegerOptions {
+  template <typename T>
+  struct ValueOf {
+    using type = T;
+  };
+  template <typename T>
+  struct ValueOf<std::optional<T>> {
+    using type = T;
+  };
+  template <typename T>
+  using Value = typename ValueOf<T>::type;
+
  public:
-  template <typename T>
-  CLI::Option* Add(CLI::App* command, const std::string& names, std::optional<T>* target,
+  // `target` is an integer (its value shown as the default) or an optional one.
+  template <typename Target>
+  CLI::Option* Add(CLI::App* command, const std::string& names, Target* target,
                    const std::string& help) {
     std::string& text = texts_.emplace_back();
     const std::string flag = names.substr(0, names.find(','));
     parsers_.push_back([&text, flag, target] {
-      if (!text.empty()) *target = ParseInteger<T>(flag, text);
+      if (!text.empty()) *target = ParseInteger<Value<Target>>(flag, text);
     });
-    return command->add_option(names, text, help)->type_name("INT");
-  }
-  template <typename T>
-  CLI::Option* Add(CLI::App* command, const std::string& names, T* target,
-                   const std::string& help) {
-    std::string& text = texts_.emplace_back();
-    const std::string flag = names.substr(0, names.find(','));
-    parsers_.push_back([&text, flag, target] {
-      if (!text.empty()) *target = ParseInteger<T>(flag, text);
-    });
-    return command->add_option(names, text, help)->type_name("INT")->default_str(
-        std::to_string(*target));
+    CLI::Option* option = command->add_option(names, text, help)->type_name("INT");
+    if constexpr (std::is_integral_v<Target>) option->default_str(std::to_string(*target));
+    return option;
   }
   // Throws UsageError on the first bad value.
   void ParseAll() const {
@@ -151,13 +156,7 @@ int main(int argc, char** argv) {
       "Time one lag search and one whole update on synthetic data (fixed seed) at a given size, "
       "to choose a backend and a thread count. The last line is machine-readable.");
   integer_options.Add(bench_command, "--sensors", &bench.sensors, "Sensors");
-  integer_options.Add(bench_command, "--window,-w", &bench.window, "Correlation window w, samples");
-  integer_options.Add(bench_command, "--max-lag,-T", &bench.max_lag, "Largest lag T, samples");
-  integer_options.Add(bench_command, "--stride", &bench.stride, "Samples between two updates");
-  bench_command->add_option("--backend", bench.backend, "Lag-search backend: direct or reference")
-      ->capture_default_str();
-  integer_options.Add(bench_command, "--threads", &bench.threads,
-                      "Threads a lag search may use (default: one per core)");
+  AddEstimatorFlags(bench_command, &bench.flags);
   bench_command->add_option("--seconds", bench.seconds, "Seconds spent timing each stage")
       ->capture_default_str();
 

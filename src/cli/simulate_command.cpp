@@ -39,9 +39,9 @@ int RunSimulate(const SimulateArgs& args) {
   Scenario scenario = LoadScenario(args.scenario);
   if (args.steps) {
     if (*args.steps < 1) throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= 1");
-    if (*args.steps > kMaxSteps) {
+    if (*args.steps > kMaxScenarioSteps) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
-                       std::to_string(kMaxSteps));
+                       std::to_string(kMaxScenarioSteps));
     }
     scenario.steps = *args.steps;
   }
@@ -50,9 +50,9 @@ int RunSimulate(const SimulateArgs& args) {
     if (!(*args.noise >= 0.0) || !std::isfinite(*args.noise)) {
       throw UsageError("option --noise " + FormatNumber(*args.noise) + ": must be >= 0");
     }
-    if (*args.noise > kMaxNoise) {
+    if (*args.noise > kMaxScenarioNoise) {
       throw UsageError("option --noise " + FormatNumber(*args.noise) + ": must be at most " +
-                       FormatNumber(kMaxNoise));
+                       FormatNumber(kMaxScenarioNoise));
     }
     scenario.noise = *args.noise;
   }

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/scaling.hpp"
+
 namespace bodyschema {
 namespace {
 
@@ -26,14 +28,13 @@ Matrix FromEigen(const Eigen::MatrixXd& m) {
 }
 
 // `m` times 2^shift, exactly (ldexp), where the shift brings the largest
-// |entry| into [0.5, 1); `*shift` returns it. Scaling by a power of two
-// commutes with rounding, so the measures give the same bits as on the raw
-// data whenever that neither overflows nor underflows, and finite data of any
-// scale never does. All-zero or non-finite data is left as it is.
+// |entry| into [0.5, 1) (NormalisingShift); `*shift` returns it. Finite data of
+// any scale then neither overflows nor underflows. All-zero or non-finite data
+// is left as it is.
 Matrix Normalised(const Matrix& m, int* shift) {
   double largest = 0.0;
   for (double v : m.data) largest = std::max(largest, std::abs(v));
-  *shift = largest > 0.0 && std::isfinite(largest) ? -std::ilogb(largest) - 1 : 0;
+  *shift = internal::NormalisingShift(largest);
   Matrix out = m;
   for (double& v : out.data) v = std::ldexp(v, *shift);
   return out;

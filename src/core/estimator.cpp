@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/scaling.hpp"
+
 namespace bodyschema {
 namespace {
 
@@ -82,7 +84,7 @@ void ConditionChannel(double* x, int count) {
     }
     if (!(largest > 0.0)) return;
   }
-  const int shift = -std::ilogb(largest) - 1;
+  const int shift = internal::NormalisingShift(largest);
   if (shift == 0) return;
   if (std::abs(shift) < 1000) {
     const double scale = std::ldexp(1.0, shift);

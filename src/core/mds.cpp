@@ -6,6 +6,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/scaling.hpp"
+
 namespace bodyschema {
 
 MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
@@ -29,7 +31,7 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
   }
   // normalised by a power of two before squaring, so any finite D works and D
   // of ordinary size gives the same bits (scaling by 2^k commutes with rounding)
-  const int shift = largest > 0.0 ? -std::ilogb(largest) - 1 : 0;
+  const int shift = internal::NormalisingShift(largest);
   // B = -1/2 J D^2 J, without forming J
   Eigen::MatrixXd d2(n, n);
   for (int i = 0; i < n; ++i) {

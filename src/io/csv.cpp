@@ -223,8 +223,10 @@ bool RecordingReader::Next(std::vector<double>* values, double* time) {
   return true;
 }
 
-Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
-  RecordingReader reader(in, name);
+namespace {
+
+// Every row of a reader, held in memory.
+Recording ReadAll(RecordingReader& reader) {
   Recording recording;
   recording.sensor_names = reader.sensor_names();
   recording.has_time = reader.has_time();
@@ -237,12 +239,17 @@ Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
   return recording;
 }
 
-Recording ReadRecordingCsv(const std::string& path) {
-  return WithFile(path, [](std::istream& in, const std::string& name) {
-    return ReadRecordingCsv(in, name);
-  });
+}  // namespace
+
+Recording ReadRecordingCsv(std::istream& in, const std::string& name) {
+  RecordingReader reader(in, name);
+  return ReadAll(reader);
 }
 
+Recording ReadRecordingCsv(const std::string& path) {
+  RecordingReader reader(path);  // opens the file, or standard input for "-"
+  return ReadAll(reader);
+}
 
 SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   std::string line;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "bodyschema/format.hpp"
+#include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
 #include "support/synthetic.hpp"
 
@@ -42,6 +43,7 @@ TEST(BenchCli, BadSizesAreOneLineErrors) {
   TempDir dir;
   for (const auto& [arguments, message] :
        {std::pair<std::string, std::string>{"--sensors 1", "option --sensors 1: must be 2..100000"},
+        {"--sensors 2", "option --sensors 2: 2 sensors are too few for dim 2 (need at least 3)"},
         {"--threads 0", "option --threads: threads 0 must be 1..1024"},
         {"--window 1", "option --window: window 1 must be >= 2"},
         {"--seconds 0", "option --seconds 0: must be in (0, 3600]"},
@@ -56,14 +58,8 @@ TEST(EstimateThreads, AnyThreadCountWritesTheSameBytes) {
   TempDir dir;
   const Matrix layout = testing::RandomLayout(24, 2, 3);  // large enough to split the search
   const std::vector<double> rows = testing::SweepRecording(layout, 1200, 2);
-  std::ostringstream csv;
-  for (int i = 0; i < 24; ++i) csv << (i ? "," : "") << "s" << i;
-  csv << "\n";
-  for (size_t t = 0; t < 1200; ++t) {
-    for (int i = 0; i < 24; ++i) csv << (i ? "," : "") << FormatNumber(rows[t * 24 + i]);
-    csv << "\n";
-  }
-  testing::WriteFile(dir / "rec.csv", csv.str());
+  testing::WriteFile(dir / "rec.csv",
+                     testing::RecordingCsv(testing::SensorNames(24, "s", 0), rows, 0.0));
   for (int threads : {1, 2, 4}) {
     const CommandResult r = RunCommand(kCli + " estimate " + dir / "rec.csv" + " --threads " +
                                            std::to_string(threads) + " -o " + dir / "p" +
