@@ -57,11 +57,14 @@ bodyschema_library(core SOURCES
   src/core/classical_mds_mapper.cpp
   src/core/mds.cpp
   src/core/error_measures.cpp
-  src/core/evaluation.cpp)
+  src/core/evaluation.cpp
+  src/core/streaming_quantile.cpp
+  src/core/arrivals.cpp
+  src/core/far_field.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 
 # --- io: file formats ----------------------------------------------------------
-bodyschema_library(io SOURCES src/io/csv.cpp src/io/recording_writer.cpp src/io/output_file.cpp
+bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp
   src/io/state_file.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
 
@@ -108,7 +111,7 @@ target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschem
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
 set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
-  src/cli/progress.cpp)
+  src/cli/progress.cpp src/cli/arrivals_command.cpp src/cli/estimate_output.cpp)
 if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
 endif()

@@ -18,8 +18,8 @@ endfunction()
 bodyschema_test(core_test
   SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/mds_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
-          core/format_test.cpp
-  LIBS bodyschema_core)
+          core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
+  LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp
   LIBS bodyschema_io)

@@ -9,6 +9,8 @@
 // most kMaxLineBytes and cells kMaxCellBytes long; error messages quote at
 // most 40 bytes of a cell.
 //
+// Arrival-time CSV: see ArrivalReader.
+//
 // Positions CSV: header `sensor,x,y` or `sensor,x,y,z` (`sensor,x` for 1D
 // estimates), then one row per
 // sensor: its name and coordinates (metres for truth files; arbitrary units
@@ -83,6 +85,42 @@ class RecordingReader {
 // num_samples() >= 1.
 Recording ReadRecordingCsv(const std::string& path);
 Recording ReadRecordingCsv(std::istream& in, const std::string& name);
+
+// Arrival-time CSV (`estimate --format arrivals`): comments, blank lines, the
+// byte-order mark and the limits as for recordings. The header names the
+// sensors, after an optional first column `event` (a free-text label). Then
+// one row per event: each cell the time at which that sensor saw the event
+// (any unit, the same for all), or empty where it did not.
+class ArrivalReader {
+ public:
+  // `path` "-" reads std::cin. Throws InputError (a missing file, a bad header).
+  explicit ArrivalReader(const std::string& path);
+  ArrivalReader(std::istream& in, std::string name);
+  ~ArrivalReader();
+  ArrivalReader(const ArrivalReader&) = delete;
+
+  const std::string& name() const { return name_; }
+  const std::vector<std::string>& sensor_names() const { return sensor_names_; }
+  int num_sensors() const { return static_cast<int>(sensor_names_.size()); }
+  bool has_event_column() const { return has_event_; }
+  int64_t events_read() const { return events_; }
+  int64_t line_number() const { return line_number_; }  // of the last row read
+
+  // The next event's times (num_sensors; NaN for an empty cell) and its label
+  // (the `event` cell, else its 1-based row number); false at the end. Throws
+  // InputError for a bad row, or at the end when there was no event at all.
+  bool Next(std::vector<double>* times, std::string* event = nullptr);
+
+ private:
+  void ReadHeader();
+  std::unique_ptr<std::istream> owned_;
+  std::istream& in_;
+  std::string name_;
+  std::vector<std::string> sensor_names_;
+  bool has_event_ = false;
+  int64_t line_number_ = 0, events_ = 0;
+  std::string line_;
+};
 
 struct SensorPositions {
   std::vector<std::string> names;

@@ -43,6 +43,12 @@ struct EstimateArgs {
   std::optional<int64_t> save_every;  // ... and every N samples seen
   std::string resume;      // optional: start from this state file
   std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
+  std::string input_format = "series";  // "series" (a recording) or "arrivals"
+  std::string model;           // arrivals: "" (pairwise statistics) or "far-field"
+  std::optional<double> speed;  // far-field: wave speed, distance per time unit
+  std::string statistic = "auto";  // arrivals without a model: auto, mean or upper
+  std::string output_format;   // "" = by -o's extension (csv for stdout)
+  std::string parent_frame = "base_link";  // URDF output: the sensors' parent link
   std::string plot;        // optional: the layout as FILE.png or FILE.svg
   std::string report;      // optional: a report folder for this estimate
   std::string command;     // the command line, quoted in the report
@@ -50,6 +56,8 @@ struct EstimateArgs {
 
 // Returns the process exit code; throws InputError / UsageError on bad input.
 int RunEstimate(const EstimateArgs& args);
+// The --format arrivals path of RunEstimate (arrivals_command.cpp).
+int RunEstimateArrivals(const EstimateArgs& args);
 
 // The most seeds an experiment may run per condition (the most steps and noise
 // are the scenario files', kMaxScenarioSteps and kMaxScenarioNoise in sim.hpp).

@@ -13,6 +13,7 @@
 #include "bodyschema/output_file.hpp"
 #include "bodyschema/state_file.hpp"
 #include "cli/commands.hpp"
+#include "cli/estimate_output.hpp"
 #include "cli/outputs.hpp"
 #include "cli/progress.hpp"
 #include "report/estimate_report.hpp"
@@ -104,39 +105,6 @@ TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::st
   }
 }
 
-// "A,B,D" of --known-distance: two sensors of the recording and their distance.
-struct KnownDistance {
-  int a = -1, b = -1;
-  double distance = 0.0;
-};
-
-KnownDistance ParseKnownDistance(const std::string& text, const std::vector<std::string>& names) {
-  const std::string flag = "option --known-distance " + text + ": ";
-  const size_t first = text.find(','), last = text.rfind(',');
-  if (first == std::string::npos || first == last) {
-    throw UsageError(flag + "expected A,B,D (two sensors and their distance)");
-  }
-  const std::string a = text.substr(0, first), b = text.substr(first + 1, last - first - 1);
-  KnownDistance known;
-  for (const auto& [name, index] : {std::pair{a, &known.a}, std::pair{b, &known.b}}) {
-    const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw UsageError(flag + "no sensor '" + name + "' in the recording");
-    *index = static_cast<int>(it - names.begin());
-  }
-  if (known.a == known.b) throw UsageError(flag + "needs two different sensors");
-  const std::string d = text.substr(last + 1);
-  size_t used = 0;
-  try {
-    known.distance = std::stod(d, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != d.size() || d.empty() || !(known.distance > 0.0) || !std::isfinite(known.distance)) {
-    throw UsageError(flag + "the distance must be a number > 0");
-  }
-  return known;
-}
-
 std::string ErrorCell(const SchemaErrors& errors, double value) {
   return errors.valid ? FormatNumber(value, 6) : "";
 }
@@ -208,6 +176,15 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
 }  // namespace
 
 int RunEstimate(const EstimateArgs& args) {
+  if (args.input_format == "arrivals") return RunEstimateArrivals(args);
+  if (args.input_format != "series") {
+    throw UsageError("option --format " + args.input_format + ": must be series or arrivals");
+  }
+  for (const auto& [given, flag] : {std::pair{!args.model.empty(), "--model"},
+                                    std::pair{args.speed.has_value(), "--speed"},
+                                    std::pair{args.statistic != "auto", "--statistic"}}) {
+    if (given) throw UsageError(std::string("option ") + flag + ": only with --format arrivals");
+  }
   if (args.history_every < 1) {
     throw UsageError("option --history-every " + std::to_string(args.history_every) +
                      ": must be >= 1");
@@ -222,6 +199,9 @@ int RunEstimate(const EstimateArgs& args) {
     throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
   }
   EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  const PositionsUnits units{args.known_distance.empty() ? "TDOA samples" : "m",
+                             !args.known_distance.empty()};
+  const PositionsFormat output_format = ResolveOutputFormat(args, units);
   CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state},
                 {"--plot", args.plot}, {"--report", args.report}},
                {{"the input recording", args.recording}, {"the truth", args.truth}});
@@ -255,7 +235,9 @@ int RunEstimate(const EstimateArgs& args) {
   }
   const int64_t seen_before = estimator->samples_seen();
   std::optional<KnownDistance> known_distance;
-  if (!args.known_distance.empty()) known_distance = ParseKnownDistance(args.known_distance, names);
+  if (!args.known_distance.empty()) {
+    known_distance = ParseKnownDistance(args.known_distance, names, "recording");
+  }
   auto save_state = [&] { WriteStateFile(args.save_state, SavedState{estimator->state(), names}); };
 
   // truth, in the recording's sensor order and the estimate's dimension
@@ -314,23 +296,8 @@ int RunEstimate(const EstimateArgs& args) {
   ThrowIfMappingFailed(snapshot);
   double scale = 1.0;  // TDOA samples to the known distance's unit
   if (known_distance) {
-    for (int sensor : {known_distance->a, known_distance->b}) {
-      const auto& unmeasured = snapshot.unmeasured_sensors;
-      if (std::find(unmeasured.begin(), unmeasured.end(), sensor) != unmeasured.end()) {
-        throw InputError(recording_name, 0, 0,
-                         "--known-distance " + args.known_distance + ": sensor '" + names[sensor] +
-                             "' was never measured, so there is no scale");
-      }
-    }
-    try {
-      scale = KnownDistanceScale(snapshot.positions, known_distance->a, known_distance->b,
-                                 known_distance->distance);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(recording_name, 0, 0,
-                       "--known-distance " + args.known_distance + ": " + e.what() +
-                           ", so there is no scale");
-    }
-    for (double& v : snapshot.positions.data) v *= scale;
+    scale = ApplyKnownDistance(*known_distance, args.known_distance, names,
+                               snapshot.unmeasured_sensors, recording_name, &snapshot.positions);
   }
   for (int s : snapshot.unmeasured_sensors) {
     std::cerr << "warning: sensor '" << names[s]
@@ -381,7 +348,7 @@ int RunEstimate(const EstimateArgs& args) {
     return 0;
   }
   OutputFile out(args.output);
-  WritePositionsCsv(out.stream(), names, snapshot.positions);
+  WriteEstimatePositions(out.stream(), output_format, args, names, snapshot.positions, units);
   out.Check();
   if (history_file) history_file->Commit();
   out.Commit();

@@ -146,6 +146,24 @@ int main(int argc, char** argv) {
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "
                                "and --history) and the summary");
+  estimate_command->add_option("--format", estimate.input_format,
+                               "Input: series (a recording, the default) or arrivals (one row per "
+                               "event, the time each sensor saw it; empty where it did not)");
+  estimate_command->add_option("--model", estimate.model,
+                               "Arrivals: far-field (plane waves from unknown directions: metric "
+                               "positions, 3D with --dim 3)");
+  estimate_command->add_option("--speed", estimate.speed,
+                               "With --model far-field: the wave speed, distance per time unit "
+                               "(343 for sound in m/s): positions in metres");
+  estimate_command->add_option("--statistic", estimate.statistic,
+                               "Arrivals without a model: auto (default), mean or upper: how a "
+                               "pair's |t_j - t_i| become its dissimilarity");
+  estimate_command->add_option("--output-format", estimate.output_format,
+                               "csv, json, yaml, urdf or odas (default: by -o's extension: .csv "
+                               ".json .yaml .urdf .cfg)");
+  estimate_command->add_option("--parent-frame", estimate.parent_frame,
+                               "URDF output: the link the sensors are fixed to")
+      ->capture_default_str();
   estimate_command->add_option("--resume", estimate.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");

@@ -1,0 +1,52 @@
+// Sensor positions in the formats other tools read (issue 12): CSV (the
+// default), JSON, YAML, URDF and an ODAS `mics` block. docs/cli.md shows each.
+//
+// Frame: the schema's own, the one the estimate came out in: origin at the
+// sensors' centroid, axes of the estimate (classical MDS: principal axes),
+// known only up to a rotation and a mirror image. It is not the robot's
+// base frame; URDF and ODAS users place it with one transform of their own.
+#ifndef BODYSCHEMA_POSITIONS_FORMATS_HPP_
+#define BODYSCHEMA_POSITIONS_FORMATS_HPP_
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+enum class PositionsFormat { kCsv, kJson, kYaml, kUrdf, kOdas };
+
+// "csv", "json", "yaml", "urdf" or "odas"; false for anything else.
+bool ParsePositionsFormat(const std::string& name, PositionsFormat* format);
+std::string PositionsFormatName(PositionsFormat format);
+// By extension: .csv, .json, .yaml or .yml, .urdf, .cfg (an ODAS config);
+// nullopt for any other (and for "-", standard output).
+std::optional<PositionsFormat> PositionsFormatForPath(const std::string& path);
+// URDF and ODAS positions are metres by definition.
+bool FormatIsMetric(PositionsFormat format);
+
+// What the numbers are.
+struct PositionsUnits {
+  std::string name = "TDOA samples";  // "m" for metres
+  bool metres = false;
+};
+
+struct PositionsDocument {
+  std::vector<std::string> names;  // one per row of positions
+  Matrix positions;                // sensors x 1..3; 2D and 1D get z (and y) = 0 in URDF, ODAS
+  PositionsUnits units;
+  std::string parent_frame = "base_link";  // URDF: the link the sensors hang from
+  std::string robot_name = "bodyschema";   // URDF: the robot element's name
+};
+
+// Writes `document` in `format`, numbers with up to 9 significant digits.
+// std::invalid_argument for a metric format (URDF, ODAS) of non-metric
+// positions.
+void WritePositions(std::ostream& out, PositionsFormat format, const PositionsDocument& document);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_POSITIONS_FORMATS_HPP_

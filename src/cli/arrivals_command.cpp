@@ -1,0 +1,308 @@
+// `bodyschema estimate FILE --format arrivals`: arrival times of events in,
+// sensor positions out (issue 12).
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <optional>
+#include <sstream>
+
+#include "bodyschema/arrivals.hpp"
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/far_field.hpp"
+#include "bodyschema/io.hpp"
+#include "bodyschema/output_file.hpp"
+#include "cli/commands.hpp"
+#include "cli/estimate_output.hpp"
+#include "cli/outputs.hpp"
+#include "cli/progress.hpp"
+#include "report/estimate_report.hpp"
+
+namespace bodyschema::cli {
+
+namespace {
+
+// The options of the recording path that mean nothing for events.
+void RejectSeriesOptions(const EstimateArgs& args) {
+  const EstimatorFlags& f = args.flags;
+  const std::pair<bool, const char*> series_only[] = {
+      {!f.preset.empty(), "--preset"},        {f.window.has_value(), "--window"},
+      {f.max_lag.has_value(), "--max-lag"},   {f.stride.has_value(), "--stride"},
+      {f.rate.has_value(), "--rate"},         {!f.backend.empty(), "--backend"},
+      {f.threads.has_value(), "--threads"},   {!args.save_state.empty(), "--save-state"},
+      {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"}};
+  for (const auto& [given, flag] : series_only) {
+    if (given) {
+      throw UsageError(std::string("option ") + flag +
+                       ": only for recordings, not with --format arrivals");
+    }
+  }
+}
+
+struct ArrivalPlan {
+  bool far_field = false;
+  ArrivalStatistic statistic = ArrivalStatistic::kAuto;
+  int dim = 2;
+  double speed = 1.0;
+  PositionsUnits units;
+};
+
+ArrivalPlan PlanArrivals(const EstimateArgs& args) {
+  RejectSeriesOptions(args);
+  ArrivalPlan plan;
+  if (!args.model.empty() && args.model != "far-field") {
+    throw UsageError("option --model " + args.model + ": must be far-field");
+  }
+  plan.far_field = !args.model.empty();
+  if (!ParseArrivalStatistic(args.statistic, &plan.statistic)) {
+    throw UsageError("option --statistic " + args.statistic + ": must be auto, mean or upper");
+  }
+  if (plan.far_field && args.statistic != "auto") {
+    throw UsageError("option --statistic " + args.statistic +
+                     ": not with --model far-field (the model uses every event, not a statistic)");
+  }
+  if (args.speed) {
+    const std::string flag = "option --speed " + FormatNumber(*args.speed) + ": ";
+    if (!plan.far_field) {
+      throw UsageError(flag + "needs --model far-field (a pairwise statistic has no metric "
+                              "scale; give --known-distance A,B,D instead)");
+    }
+    if (!(*args.speed > 0.0) || !std::isfinite(*args.speed)) {
+      throw UsageError(flag + "must be a number > 0 (343 for sound in air, in m/s)");
+    }
+    plan.speed = *args.speed;
+  }
+  if (args.flags.dim) {
+    if (*args.flags.dim < 1 || *args.flags.dim > 3) {
+      throw UsageError("option --dim " + std::to_string(*args.flags.dim) + ": must be 1, 2 or 3");
+    }
+    plan.dim = *args.flags.dim;
+  }
+  if (plan.far_field && !args.history.empty()) {
+    throw UsageError("option --history: not with --model far-field (one fit of all events)");
+  }
+  const bool metric = !args.known_distance.empty() || args.speed.has_value();
+  plan.units = {metric ? "m" : plan.far_field ? "arrival-time units" : "arrival-time units, up to scale",
+                metric};
+  return plan;
+}
+
+// The history CSV of the statistics path: a row every --history-every events.
+class EventHistoryWriter {
+ public:
+  EventHistoryWriter(std::ostream& out, const std::vector<std::string>& names, int dim,
+                     const Matrix* truth)
+      : out_(out), truth_(truth) {
+    static const char* kAxes[] = {"x", "y", "z"};
+    out_ << "event,statistic";
+    if (truth_) out_ << ",relative_error,procrustes_error";
+    for (const std::string& name : names) {
+      for (int c = 0; c < dim; ++c) out_ << ',' << name << '_' << kAxes[c];
+    }
+    out_ << '\n';
+  }
+  void Write(const ArrivalSnapshot& s) {
+    if (s.status != MappingStatus::kOk) return;  // too early: no row
+    out_ << s.events_seen << ',' << ArrivalStatisticName(s.statistic);
+    if (truth_) {
+      const SchemaErrors e = EvaluateSchema(*truth_, s.positions, s.unmeasured_sensors);
+      out_ << ',' << (e.valid ? FormatNumber(e.relative, 6) : "") << ','
+           << (e.valid ? FormatNumber(e.procrustes, 6) : "");
+    }
+    for (double v : s.positions.data) out_ << ',' << FormatNumber(v);
+    out_ << '\n';
+  }
+
+ private:
+  std::ostream& out_;
+  const Matrix* truth_;
+};
+
+struct ArrivalOutcome {
+  Matrix positions;
+  std::vector<int> unmeasured;
+  Matrix dissimilarities;  // n x n; zeros for the far-field model
+  std::string method;      // the summary's line
+};
+
+}  // namespace
+
+int RunEstimateArrivals(const EstimateArgs& args) {
+  if (args.history_every < 1) {
+    throw UsageError("option --history-every " + std::to_string(args.history_every) +
+                     ": must be >= 1");
+  }
+  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
+    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
+  }
+  const ArrivalPlan plan = PlanArrivals(args);
+  const PositionsFormat output_format = ResolveOutputFormat(args, plan.units);
+  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
+                {"--report", args.report}},
+               {{"the input arrival times", args.recording}, {"the truth", args.truth}});
+  std::optional<OutputFolder> report_folder;
+  if (!args.report.empty()) report_folder.emplace(args.report);
+
+  ArrivalReader reader(args.recording);
+  const std::string& input = reader.name();
+  const std::vector<std::string>& names = reader.sensor_names();
+  const int n = reader.num_sensors();
+  std::optional<KnownDistance> known_distance;
+  if (!args.known_distance.empty()) {
+    known_distance = ParseKnownDistance(args.known_distance, names, "input");
+  }
+  Matrix truth;
+  const bool has_truth = !args.truth.empty();
+  if (has_truth) {
+    try {
+      truth = TruthForEstimate(MatchPositions(ReadPositionsCsv(args.truth), names, args.truth),
+                               plan.dim);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(args.truth, 0, 0, e.what());
+    }
+  }
+  std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
+
+  std::optional<ArrivalEstimator> estimator;
+  if (!plan.far_field) estimator.emplace(n, plan.dim, plan.statistic);
+  std::vector<double> all_times;  // far-field: event-major, n per event
+  std::vector<int64_t> sensor_events(n, 0);
+  int64_t events = 0, skipped = 0;
+  std::optional<OutputFile> history_file;
+  std::optional<EventHistoryWriter> history;
+  if (!args.history.empty()) {
+    history_file.emplace(args.history);
+    history.emplace(history_file->stream(), names, plan.dim, has_truth ? &truth : nullptr);
+  }
+  Progress progress("estimate: events", 0);
+  std::vector<double> times;
+  while (reader.Next(&times)) {
+    ++events;
+    int seen = 0;
+    for (int s = 0; s < n; ++s) {
+      if (!std::isnan(times[s])) ++sensor_events[s], ++seen;
+    }
+    if (seen < 2) ++skipped;
+    if (estimator) {
+      estimator->AddEvent(times);  // counts a skipped event too
+    } else if (seen >= 2) {
+      all_times.insert(all_times.end(), times.begin(), times.end());
+    }
+    if (history && events % args.history_every == 0) history->Write(estimator->TakeSnapshot());
+    if (events % 1024 == 0) progress.Update(events);
+  }
+  progress.Finish();
+  for (int s = 0; s < n; ++s) {
+    if (sensor_events[s] == 0) {
+      throw InputError(input, 0, static_cast<int>(s + 1 + reader.has_event_column()),
+                       "sensor '" + names[s] + "' saw no event (its column is empty in every row)");
+    }
+  }
+  if (events == skipped) {
+    throw InputError(input, 0, 0, "no event was seen by two or more sensors");
+  }
+
+  ArrivalOutcome outcome;
+  std::ostringstream method;
+  if (estimator) {
+    const ArrivalSnapshot snapshot = estimator->TakeSnapshot();
+    if (history && events % args.history_every != 0) history->Write(snapshot);
+    if (snapshot.status != MappingStatus::kOk) {
+      throw InputError(input, 0, 0, "after " + std::to_string(events) + " events: " + snapshot.message);
+    }
+    outcome.positions = snapshot.positions;
+    outcome.unmeasured = snapshot.unmeasured_sensors;
+    outcome.dissimilarities = snapshot.dissimilarities.values;
+    method << "statistic: " << ArrivalStatisticName(snapshot.statistic);
+    if (plan.statistic == ArrivalStatistic::kAuto) {
+      method << " (auto: stress " << FormatNumber(snapshot.mean_stress, 3) << " for mean, "
+             << FormatNumber(snapshot.upper_stress, 3) << " for upper; the lower wins)";
+    }
+  } else {
+    const int m = static_cast<int>(all_times.size() / n);
+    Matrix matrix(n, m);
+    for (int k = 0; k < m; ++k) {
+      for (int s = 0; s < n; ++s) matrix(s, k) = all_times[static_cast<size_t>(k) * n + s];
+    }
+    FarFieldOptions options;
+    options.dim = plan.dim;
+    options.speed = plan.speed;
+    const FarFieldResult fit = FitFarField(matrix, options);
+    if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+    outcome.positions = fit.positions;
+    outcome.unmeasured = fit.unmeasured_sensors;
+    outcome.dissimilarities = Matrix(n, n);
+    const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
+    method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
+           << "; events used " << used << " of " << m << "; cells rejected as wild "
+           << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
+           << FormatNumber(fit.residual_rms, 3) << " (time units)";
+  }
+  double scale = 1.0;
+  if (known_distance) {
+    scale = ApplyKnownDistance(*known_distance, args.known_distance, names, outcome.unmeasured,
+                               input, &outcome.positions);
+  }
+  for (int s : outcome.unmeasured) {
+    std::cerr << "warning: sensor '" << names[s]
+              << "' shares too few events with the others; it is placed at the centroid and left "
+                 "out of the errors\n";
+  }
+
+  std::ostringstream text;
+  text << "arrivals: " << input << " (" << n << " sensors, " << events << " events";
+  if (skipped) text << ", " << skipped << " skipped: seen by fewer than two sensors";
+  text << ")\n" << method.str() << "\nunits: " << plan.units.name << "\n";
+  SchemaErrors errors;
+  if (has_truth) {
+    errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);
+    if (errors.valid) {
+      text << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
+      text << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
+    }
+  }
+  if (known_distance) {
+    text << "scale: " << FormatNumber(scale, 6) << " per unit (" << names[known_distance->a]
+         << " and " << names[known_distance->b] << " are " << FormatNumber(known_distance->distance)
+         << " apart)\n";
+  }
+  summary << text.str();
+  if (!args.plot.empty() || report_folder) {
+    report::EstimateReportData data;
+    data.recording = input;
+    data.names = names;
+    data.positions = outcome.positions;
+    if (has_truth) {
+      data.truth = truth;
+      data.errors = errors;
+    }
+    data.unmeasured = outcome.unmeasured;
+    data.dissimilarities = outcome.dissimilarities;
+    data.summary = text.str();
+    data.command = args.command;
+    if (!args.plot.empty()) {
+      report::WriteLayoutPlot(args.plot, data);
+      summary << "plot written to " << args.plot << "\n";
+    }
+    if (report_folder) {
+      report::WriteEstimateReport(report_folder->staging(), data);
+      report_folder->Commit();
+      summary << "report: " << args.report << "/report.html\n";
+    }
+  }
+  if (args.output.empty()) {
+    if (history_file) history_file->Commit();
+    summary << "positions:\n";
+    WritePositionsCsv(summary, names, outcome.positions);
+    return 0;
+  }
+  OutputFile out(args.output);
+  WriteEstimatePositions(out.stream(), output_format, args, names, outcome.positions, plan.units);
+  out.Check();
+  if (history_file) history_file->Commit();
+  out.Commit();
+  if (args.output != "-") summary << "positions written to " << args.output << "\n";
+  return 0;
+}
+
+}  // namespace bodyschema::cli

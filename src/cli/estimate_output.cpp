@@ -1,0 +1,101 @@
+#include "cli/estimate_output.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "bodyschema/error.hpp"
+#include "bodyschema/error_measures.hpp"
+
+namespace bodyschema::cli {
+
+KnownDistance ParseKnownDistance(const std::string& text, const std::vector<std::string>& names,
+                                 const std::string& input) {
+  const std::string flag = "option --known-distance " + text + ": ";
+  const size_t first = text.find(','), last = text.rfind(',');
+  if (first == std::string::npos || first == last) {
+    throw UsageError(flag + "expected A,B,D (two sensors and their distance)");
+  }
+  const std::string a = text.substr(0, first), b = text.substr(first + 1, last - first - 1);
+  KnownDistance known;
+  for (const auto& [name, index] : {std::pair{a, &known.a}, std::pair{b, &known.b}}) {
+    const auto it = std::find(names.begin(), names.end(), name);
+    if (it == names.end()) throw UsageError(flag + "no sensor '" + name + "' in the " + input);
+    *index = static_cast<int>(it - names.begin());
+  }
+  if (known.a == known.b) throw UsageError(flag + "needs two different sensors");
+  const std::string d = text.substr(last + 1);
+  size_t used = 0;
+  try {
+    known.distance = std::stod(d, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != d.size() || d.empty() || !(known.distance > 0.0) || !std::isfinite(known.distance)) {
+    throw UsageError(flag + "the distance must be a number > 0");
+  }
+  return known;
+}
+
+double ApplyKnownDistance(const KnownDistance& known, const std::string& text,
+                          const std::vector<std::string>& names, const std::vector<int>& unmeasured,
+                          const std::string& input, Matrix* positions) {
+  for (int sensor : {known.a, known.b}) {
+    if (std::find(unmeasured.begin(), unmeasured.end(), sensor) != unmeasured.end()) {
+      throw InputError(input, 0, 0,
+                       "--known-distance " + text + ": sensor '" + names[sensor] +
+                           "' was never measured, so there is no scale");
+    }
+  }
+  double scale = 1.0;
+  try {
+    scale = KnownDistanceScale(*positions, known.a, known.b, known.distance);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(input, 0, 0,
+                     "--known-distance " + text + ": " + e.what() + ", so there is no scale");
+  }
+  for (double& v : positions->data) v *= scale;
+  return scale;
+}
+
+PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUnits& units) {
+  PositionsFormat format = PositionsFormat::kCsv;
+  std::string flag;
+  if (!args.output_format.empty()) {
+    if (!ParsePositionsFormat(args.output_format, &format)) {
+      throw UsageError("option --output-format " + args.output_format +
+                       ": must be csv, json, yaml, urdf or odas");
+    }
+    flag = "option --output-format " + args.output_format;
+  } else if (!args.output.empty() && args.output != "-") {
+    const auto by_extension = PositionsFormatForPath(args.output);
+    if (!by_extension) {
+      throw UsageError("option -o " + args.output +
+                       ": unknown extension; use .csv, .json, .yaml, .urdf or .cfg (ODAS), or "
+                       "name the format with --output-format");
+    }
+    format = *by_extension;
+    flag = "option -o " + args.output;
+  }
+  if (FormatIsMetric(format) && !units.metres) {
+    const bool arrivals = args.input_format == "arrivals";
+    throw UsageError(flag + ": " + PositionsFormatName(format) +
+                     " positions are in metres, but these would be in " + units.name +
+                     ": give --known-distance A,B,D (D in metres)" +
+                     (arrivals ? " or, for plane waves, --model far-field --speed C (m/s)" : ""));
+  }
+  return format;
+}
+
+void WriteEstimatePositions(std::ostream& out, PositionsFormat format, const EstimateArgs& args,
+                            const std::vector<std::string>& names, const Matrix& positions,
+                            const PositionsUnits& units) {
+  PositionsDocument document;
+  document.names = names;
+  document.positions = positions;
+  document.units = units;
+  document.parent_frame = args.parent_frame;
+  WritePositions(out, format, document);
+}
+
+}  // namespace bodyschema::cli

@@ -1,0 +1,159 @@
+// Sensor positions as CSV, JSON, YAML, URDF or an ODAS mics block.
+#include "bodyschema/positions_formats.hpp"
+
+#include <ostream>
+#include <stdexcept>
+
+#include "bodyschema/format.hpp"
+#include "bodyschema/io.hpp"
+
+namespace bodyschema {
+
+namespace {
+
+constexpr const char* kAxes[] = {"x", "y", "z"};
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() &&
+         text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A JSON (and YAML double-quoted) string literal.
+std::string Quoted(const std::string& text) {
+  static const char* kHex = "0123456789abcdef";
+  std::string out = "\"";
+  for (unsigned char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c == 0x7f) {
+      out += "\\u00";
+      out += kHex[c >> 4];
+      out += kHex[c & 15];
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+// The position padded to 3D (URDF and ODAS have no 2D form).
+double Coordinate(const Matrix& positions, int row, int axis) {
+  return axis < positions.cols ? positions(row, axis) : 0.0;
+}
+
+std::string Frame(const PositionsDocument& d) {
+  return "the schema's own: origin at the sensors' centroid, axes of the estimate, up to a "
+         "rotation and a mirror image; " + std::to_string(d.positions.cols) + "D";
+}
+
+void WriteJson(std::ostream& out, const PositionsDocument& d) {
+  out << "{\n  \"units\": " << Quoted(d.units.name) << ",\n  \"metres\": "
+      << (d.units.metres ? "true" : "false") << ",\n  \"dimensions\": " << d.positions.cols
+      << ",\n  \"frame\": " << Quoted(Frame(d)) << ",\n  \"sensors\": [";
+  for (int r = 0; r < d.positions.rows; ++r) {
+    out << (r ? ",\n" : "\n") << "    {\"name\": " << Quoted(d.names[r]) << ", \"position\": [";
+    for (int c = 0; c < d.positions.cols; ++c) {
+      out << (c ? ", " : "") << FormatNumber(d.positions(r, c));
+    }
+    out << "]}";
+  }
+  out << "\n  ]\n}\n";
+}
+
+void WriteYaml(std::ostream& out, const PositionsDocument& d) {
+  out << "units: " << Quoted(d.units.name) << "\nmetres: " << (d.units.metres ? "true" : "false")
+      << "\ndimensions: " << d.positions.cols << "\nframe: " << Quoted(Frame(d))
+      << "\nsensors:\n";
+  for (int r = 0; r < d.positions.rows; ++r) {
+    out << "  - name: " << Quoted(d.names[r]) << "\n    position: [";
+    for (int c = 0; c < d.positions.cols; ++c) {
+      out << (c ? ", " : "") << FormatNumber(d.positions(r, c));
+    }
+    out << "]\n";
+  }
+}
+
+// One link per sensor, fixed to the parent at its position (REP-103: metres).
+void WriteUrdf(std::ostream& out, const PositionsDocument& d) {
+  out << "<?xml version=\"1.0\"?>\n<!-- sensor positions from bodyschema, in metres; frame: "
+      << EscapeXml(Frame(d)) << " -->\n<robot name=\"" << EscapeXml(d.robot_name) << "\">\n"
+      << "  <link name=\"" << EscapeXml(d.parent_frame) << "\"/>\n";
+  for (int r = 0; r < d.positions.rows; ++r) {
+    const std::string link = EscapeXml(d.names[r]);
+    out << "  <link name=\"" << link << "\"/>\n  <joint name=\"" << link
+        << "_joint\" type=\"fixed\">\n    <parent link=\"" << EscapeXml(d.parent_frame)
+        << "\"/>\n    <child link=\"" << link << "\"/>\n    <origin xyz=\"";
+    for (int c = 0; c < 3; ++c) out << (c ? " " : "") << FormatNumber(Coordinate(d.positions, r, c));
+    out << "\" rpy=\"0 0 0\"/>\n  </joint>\n";
+  }
+  out << "</robot>\n";
+}
+
+// The `mics` setting of an ODAS configuration (libconfig syntax).
+void WriteOdas(std::ostream& out, const PositionsDocument& d) {
+  out << "# ODAS microphone positions from bodyschema, in metres; frame: " << Frame(d)
+      << ".\n# direction and angle are ODAS's directivity, not estimated: omnidirectional "
+         "defaults.\nmics = (\n";
+  for (int r = 0; r < d.positions.rows; ++r) {
+    out << "    # " << d.names[r] << "\n    {\n        mu = ( ";
+    for (int c = 0; c < 3; ++c) out << (c ? ", " : "") << FormatNumber(Coordinate(d.positions, r, c));
+    out << " );\n        sigma2 = ( 0.0, 0.0, 0.0 );\n        direction = ( 0.0, 0.0, 1.0 );\n"
+           "        angle = ( 80.0, 90.0 );\n    }"
+        << (r + 1 < d.positions.rows ? "," : "") << "\n";
+  }
+  out << ");\n";
+}
+
+}  // namespace
+
+bool ParsePositionsFormat(const std::string& name, PositionsFormat* format) {
+  for (PositionsFormat f : {PositionsFormat::kCsv, PositionsFormat::kJson, PositionsFormat::kYaml,
+                            PositionsFormat::kUrdf, PositionsFormat::kOdas}) {
+    if (name == PositionsFormatName(f)) {
+      *format = f;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string PositionsFormatName(PositionsFormat format) {
+  switch (format) {
+    case PositionsFormat::kCsv: return "csv";
+    case PositionsFormat::kJson: return "json";
+    case PositionsFormat::kYaml: return "yaml";
+    case PositionsFormat::kUrdf: return "urdf";
+    case PositionsFormat::kOdas: return "odas";
+  }
+  return "?";
+}
+
+std::optional<PositionsFormat> PositionsFormatForPath(const std::string& path) {
+  if (EndsWith(path, ".csv")) return PositionsFormat::kCsv;
+  if (EndsWith(path, ".json")) return PositionsFormat::kJson;
+  if (EndsWith(path, ".yaml") || EndsWith(path, ".yml")) return PositionsFormat::kYaml;
+  if (EndsWith(path, ".urdf")) return PositionsFormat::kUrdf;
+  if (EndsWith(path, ".cfg")) return PositionsFormat::kOdas;
+  return std::nullopt;
+}
+
+bool FormatIsMetric(PositionsFormat format) {
+  return format == PositionsFormat::kUrdf || format == PositionsFormat::kOdas;
+}
+
+void WritePositions(std::ostream& out, PositionsFormat format, const PositionsDocument& document) {
+  if (FormatIsMetric(format) && !document.units.metres) {
+    throw std::invalid_argument(PositionsFormatName(format) + " positions are in metres, but these are in " +
+                                document.units.name);
+  }
+  switch (format) {
+    case PositionsFormat::kCsv: WritePositionsCsv(out, document.names, document.positions); break;
+    case PositionsFormat::kJson: WriteJson(out, document); break;
+    case PositionsFormat::kYaml: WriteYaml(out, document); break;
+    case PositionsFormat::kUrdf: WriteUrdf(out, document); break;
+    case PositionsFormat::kOdas: WriteOdas(out, document); break;
+  }
+}
+
+}  // namespace bodyschema

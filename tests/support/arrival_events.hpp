@@ -1,0 +1,106 @@
+// Synthetic arrival-time events for tests: plane waves crossing an array (far
+// field) and touches on a skin patch (near field), with timing noise,
+// missing cells and wild values.
+#ifndef BODYSCHEMA_TESTS_SUPPORT_ARRIVAL_EVENTS_HPP_
+#define BODYSCHEMA_TESTS_SUPPORT_ARRIVAL_EVENTS_HPP_
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <random>
+#include <vector>
+
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema::testing {
+
+struct EventSet {
+  Matrix layout;      // sensors x dim, the truth
+  Matrix times;       // sensors x events; NaN = missing
+  Matrix directions;  // events x dim (far field), else empty
+  Matrix wild;        // sensors x events: 1 where a wild value was put
+};
+
+struct EventNoise {
+  double sigma = 0.0;     // timing noise, time units
+  double missing = 0.0;   // fraction of cells left empty
+  double wild = 0.0;      // fraction of cells replaced by a wild value
+  double wild_scale = 100.0;  // wild values: +- up to this many time units
+};
+
+inline Matrix UniformLayout(int n, int dim, double size, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, size);
+  Matrix layout(n, dim);
+  for (double& v : layout.data) v = u(rng);
+  return layout;
+}
+
+inline void Spoil(EventSet& set, const EventNoise& noise, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  set.wild = Matrix(set.times.rows, set.times.cols);
+  for (int i = 0; i < set.times.rows; ++i) {
+    for (int k = 0; k < set.times.cols; ++k) {
+      double& t = set.times(i, k);
+      t += noise.sigma * gauss(rng);
+      if (u(rng) < noise.wild) {
+        t += noise.wild_scale * (2 * u(rng) - 1);
+        set.wild(i, k) = 1;
+      }
+      if (u(rng) < noise.missing) t = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+}
+
+// Plane waves from uniformly random directions (on the circle in 2D, the
+// sphere in 3D), speed `speed`, each event at a random time offset in [0, 10).
+inline EventSet FarFieldEvents(const Matrix& layout, int events, double speed,
+                               const EventNoise& noise, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> offset(0.0, 10.0);
+  const int n = layout.rows, d = layout.cols;
+  EventSet set{layout, Matrix(n, events), Matrix(events, d), Matrix()};
+  for (int k = 0; k < events; ++k) {
+    double norm = 0.0;
+    for (int c = 0; c < d; ++c) norm += std::pow(set.directions(k, c) = gauss(rng), 2);
+    for (int c = 0; c < d; ++c) set.directions(k, c) /= std::sqrt(norm);
+    const double o = offset(rng);
+    for (int i = 0; i < n; ++i) {
+      double along = 0.0;
+      for (int c = 0; c < d; ++c) along += layout(i, c) * set.directions(k, c);
+      set.times(i, k) = o + along / speed;
+    }
+  }
+  Spoil(set, noise, rng);
+  return set;
+}
+
+// Touches at uniformly random points of [0, size]^2 (2D layouts), a surface
+// wave of speed `speed` from each: t_ik = o_k + |p_i - s_k| / speed.
+inline EventSet SkinEvents(const Matrix& layout, int events, double size, double speed,
+                           const EventNoise& noise, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> where(0.0, size), offset(0.0, 10.0);
+  const int n = layout.rows;
+  EventSet set{layout, Matrix(n, events), Matrix(), Matrix()};
+  for (int k = 0; k < events; ++k) {
+    const double sx = where(rng), sy = where(rng), o = offset(rng);
+    for (int i = 0; i < n; ++i) {
+      set.times(i, k) = o + std::hypot(layout(i, 0) - sx, layout(i, 1) - sy) / speed;
+    }
+  }
+  Spoil(set, noise, rng);
+  return set;
+}
+
+// Event k's times as AddEvent takes them.
+inline std::vector<double> EventTimes(const EventSet& set, int k) {
+  std::vector<double> times(set.times.rows);
+  for (int i = 0; i < set.times.rows; ++i) times[i] = set.times(i, k);
+  return times;
+}
+
+}  // namespace bodyschema::testing
+
+#endif  // BODYSCHEMA_TESTS_SUPPORT_ARRIVAL_EVENTS_HPP_
