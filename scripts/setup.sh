@@ -11,7 +11,7 @@ packages=(cmake g++ make libeigen3-dev libcli11-dev libgtest-dev libgmock-dev li
 # what only the tests need (scripts/test.sh passes --with-test-tools): pytest, the
 # sanitizers' and fuzzers' clang, the browser check's Chromium
 if [[ ${1:-} == --with-test-tools ]]; then
-  packages+=(python3-pytest clang libclang-rt-14-dev chromium chromium-driver)
+  packages+=(python3-pytest python3-yaml clang libclang-rt-14-dev chromium chromium-driver)
 fi
 missing=()
 for p in "${packages[@]}"; do

@@ -21,12 +21,13 @@ bodyschema_test(core_test
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
   LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
-          io/state_file_test.cpp
+          io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
   LIBS bodyschema_io)
 bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
   LIBS bodyschema_report)
-set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp)
+set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
+    cli/arrivals_cli_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test

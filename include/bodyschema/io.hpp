@@ -105,6 +105,7 @@ class ArrivalReader {
   bool has_event_column() const { return has_event_; }
   int64_t events_read() const { return events_; }
   int64_t line_number() const { return line_number_; }  // of the last row read
+  int64_t header_line() const { return header_line_; }
 
   // The next event's times (num_sensors; NaN for an empty cell) and its label
   // (the `event` cell, else its 1-based row number); false at the end. Throws
@@ -118,7 +119,7 @@ class ArrivalReader {
   std::string name_;
   std::vector<std::string> sensor_names_;
   bool has_event_ = false;
-  int64_t line_number_ = 0, events_ = 0;
+  int64_t line_number_ = 0, header_line_ = 0, events_ = 0;
   std::string line_;
 };
 

@@ -23,7 +23,8 @@ enum class PositionsFormat { kCsv, kJson, kYaml, kUrdf, kOdas };
 bool ParsePositionsFormat(const std::string& name, PositionsFormat* format);
 std::string PositionsFormatName(PositionsFormat format);
 // By extension: .csv, .json, .yaml or .yml, .urdf, .cfg (an ODAS config);
-// nullopt for any other (and for "-", standard output).
+// a name without any extension (/dev/null) is CSV, as before formats
+// existed; nullopt for any other extension and for "-" (standard output).
 std::optional<PositionsFormat> PositionsFormatForPath(const std::string& path);
 // URDF and ODAS positions are metres by definition.
 bool FormatIsMetric(PositionsFormat format);

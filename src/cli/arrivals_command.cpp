@@ -194,7 +194,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   progress.Finish();
   for (int s = 0; s < n; ++s) {
     if (sensor_events[s] == 0) {
-      throw InputError(input, 0, static_cast<int>(s + 1 + reader.has_event_column()),
+      throw InputError(input, reader.header_line(), static_cast<int>(s + 1 + reader.has_event_column()),
                        "sensor '" + names[s] + "' saw no event (its column is empty in every row)");
     }
   }

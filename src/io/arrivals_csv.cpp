@@ -40,6 +40,7 @@ void ArrivalReader::ReadHeader() {
                          " sensor column(s); arrival times need at least two");
   }
   csv::CheckNames(sensor_names_, first_sensor, name_, line_number_);
+  header_line_ = line_number_;
 }
 
 bool ArrivalReader::Next(std::vector<double>* times, std::string* event) {

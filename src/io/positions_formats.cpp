@@ -130,6 +130,9 @@ std::string PositionsFormatName(PositionsFormat format) {
 }
 
 std::optional<PositionsFormat> PositionsFormatForPath(const std::string& path) {
+  const size_t slash = path.rfind('/');
+  const std::string file = slash == std::string::npos ? path : path.substr(slash + 1);
+  if (file.find('.') == std::string::npos && file != "-") return PositionsFormat::kCsv;
   if (EndsWith(path, ".csv")) return PositionsFormat::kCsv;
   if (EndsWith(path, ".json")) return PositionsFormat::kJson;
   if (EndsWith(path, ".yaml") || EndsWith(path, ".yml")) return PositionsFormat::kYaml;

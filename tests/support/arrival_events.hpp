@@ -10,6 +10,10 @@
 #include <random>
 #include <vector>
 
+#include <sstream>
+#include <string>
+
+#include "bodyschema/format.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema::testing {
@@ -99,6 +103,24 @@ inline std::vector<double> EventTimes(const EventSet& set, int k) {
   std::vector<double> times(set.times.rows);
   for (int i = 0; i < set.times.rows; ++i) times[i] = set.times(i, k);
   return times;
+}
+
+// The events as an arrival-time CSV: `event,<names>`, one row per event,
+// 17 significant digits, empty cells where a time is NaN.
+inline std::string ArrivalsCsv(const std::vector<std::string>& names, const EventSet& set) {
+  std::ostringstream out;
+  out << "event";
+  for (const std::string& name : names) out << ',' << name;
+  out << '\n';
+  for (int k = 0; k < set.times.cols; ++k) {
+    out << 'e' << k;
+    for (int i = 0; i < set.times.rows; ++i) {
+      out << ',';
+      if (!std::isnan(set.times(i, k))) out << FormatNumber(set.times(i, k), 17);
+    }
+    out << '\n';
+  }
+  return out.str();
 }
 
 }  // namespace bodyschema::testing
