@@ -121,7 +121,7 @@ class EventHistoryWriter {
 struct ArrivalOutcome {
   Matrix positions;
   std::vector<int> unmeasured;
-  Matrix dissimilarities;  // n x n; zeros for the far-field model
+  Matrix dissimilarities;  // n x n; 0 x 0 for the far-field model
   std::string method;      // the summary's line
 };
 
@@ -231,7 +231,6 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
     outcome.positions = fit.positions;
     outcome.unmeasured = fit.unmeasured_sensors;
-    outcome.dissimilarities = Matrix(n, n);
     const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
     method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
            << "; events used " << used << " of " << m << "; cells rejected as wild "
@@ -277,7 +276,13 @@ int RunEstimateArrivals(const EstimateArgs& args) {
       data.errors = errors;
     }
     data.unmeasured = outcome.unmeasured;
+    data.position_units = plan.units.name;
     data.dissimilarities = outcome.dissimilarities;
+    data.dissimilarity_title = "pairwise |t_j - t_i| statistic, time units";
+    data.dissimilarity_unit = "time units";
+    data.dissimilarity_caption =
+        "The dissimilarities MDS got: each pair's fenced statistic of |t_j - t_i| over the "
+        "events (docs/method.md, \"Arrival-time events\").";
     data.summary = text.str();
     data.command = args.command;
     if (!args.plot.empty()) {

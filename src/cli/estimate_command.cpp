@@ -317,6 +317,7 @@ int RunEstimate(const EstimateArgs& args) {
     data.recording = recording_name;
     data.names = names;
     data.positions = snapshot.positions;
+    data.position_units = units.name;
     if (has_truth) {
       data.truth = truth;
       data.errors = EvaluateSchema(truth, snapshot.positions, snapshot.unmeasured_sensors);

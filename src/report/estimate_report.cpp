@@ -36,7 +36,7 @@ PositionPlot LayoutPlot(const EstimateReportData& data) {
             Fixed(data.errors.relative);
   }
   plot.panels.emplace_back(title, shown);
-  const std::string unit = has_truth ? " (units of the truth)" : " (TDOA samples)";
+  const std::string unit = has_truth ? " (units of the truth)" : " (" + data.position_units + ")";
   plot.axis_labels = {"x" + unit, "y" + unit, "z" + unit};
   return plot;
 }
@@ -116,13 +116,13 @@ void WriteEstimateReport(const std::string& directory_name, const EstimateReport
                  ? "The estimated (x) positions aligned onto the true (o) ones by the best "
                    "similarity transform (Procrustes), in the truth's frame and units; grey lines "
                    "join each sensor's two positions."
-                 : "The estimated positions, in TDOA samples (known up to rotation and mirror "
-                   "image).");
-  MatrixFigure(directory, "tdoa", "averaged |TDOA| (eq. 7), samples", data.names,
-               data.dissimilarities, "samples");
-  doc.Figure("tdoa.png",
-             "The dissimilarities MDS got: each pair's averaged |TDOA|, bias-corrected and "
-             "symmetrised, in samples (docs/method.md).");
+                 : "The estimated positions, in " + data.position_units +
+                       " (known up to rotation and mirror image).");
+  if (data.dissimilarities.rows > 0) {
+    MatrixFigure(directory, "tdoa", data.dissimilarity_title, data.names, data.dissimilarities,
+                 data.dissimilarity_unit);
+    doc.Figure("tdoa.png", data.dissimilarity_caption);
+  }
   if (!data.history.empty()) {
     experiment::Condition condition;
     condition.name = "estimate";

@@ -17,11 +17,17 @@ namespace bodyschema::report {
 struct EstimateReportData {
   std::string recording;           // its name, for the titles
   std::vector<std::string> names;  // the sensors
-  Matrix positions;                // n x dim, TDOA samples
+  Matrix positions;                // n x dim, in position_units
+  std::string position_units = "TDOA samples";
   Matrix truth;                    // n x dim (metres), or 0 x 0 without --truth
   std::vector<int> unmeasured;     // left out of the errors
   SchemaErrors errors;             // valid with a truth
-  Matrix dissimilarities;          // n x n, TDOA samples
+  Matrix dissimilarities;          // n x n, or 0 x 0 for none (no heat map)
+  std::string dissimilarity_title = "averaged |TDOA| (eq. 7), samples";
+  std::string dissimilarity_unit = "samples";
+  std::string dissimilarity_caption =
+      "The dissimilarities MDS got: each pair's averaged |TDOA|, bias-corrected and "
+      "symmetrised, in samples (docs/method.md).";
   std::vector<experiment::ErrorRow> history;  // errors over time (--truth with --history)
   std::string summary;             // what the command printed
   std::string command;             // how it was invoked

@@ -149,6 +149,30 @@ TEST(ArrivalsCli, OutputFormatsByExtensionWithTheirUnits) {
                 "--known-distance A,B,D (D in metres)\n");
 }
 
+bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+TEST(ArrivalsCli, PlotAndReportShowTheLayoutInItsUnits) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  TempDir dir;
+  WriteSkin(dir);
+  CommandResult r = RunCommand(kCli + " estimate " + dir / "touches.csv" + " --format arrivals" +
+                                   " --plot " + dir / "l.svg" + " --report " + dir / "rep",
+                               dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(ReadFile(dir / "l.svg").find("arrival-time units, up to scale"), std::string::npos);
+  const std::string page = ReadFile(dir / "rep/report.html");
+  EXPECT_NE(page.find("fenced statistic of |t_j - t_i| over the events"), std::string::npos);
+  EXPECT_NE(page.find("statistic"), std::string::npos);
+  // the far-field model has no dissimilarities: no heat map, metres in the caption
+  r = RunCommand(kCli + " estimate " + kPyramic + "arrivals.csv --format arrivals --model far-field"
+                     " --speed 345.08736 --dim 3 --report " + dir / "ff",
+                 dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string far = ReadFile(dir / "ff/report.html");
+  EXPECT_EQ(far.find("tdoa.png"), std::string::npos);
+  EXPECT_NE(far.find("The estimated positions, in m "), std::string::npos);
+}
+
 TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
   TempDir dir;
   WriteFile(dir / "ev.csv", "event,a,b,c\ne1,0,1,2\ne2,1,0,\ne3,2,1,0\n");
