@@ -14,6 +14,15 @@ import json
 import sys
 
 
+def write_positions(path, what, names, positions, axes):
+    with open(path, "w") as f:
+        f.write(f"# {what} (m), Pyramic Dataset, Scheibler et al., "
+                "DOI 10.5281/zenodo.1209563, CC-BY 4.0\n")
+        f.write("sensor," + ",".join(axes) + "\n")
+        for name, position in zip(names, positions):
+            f.write(name + "," + ",".join(repr(v) for v in position[: len(axes)]) + "\n")
+
+
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
@@ -39,18 +48,10 @@ def main():
                 row = [0.0 if k == reference else next(others) for k in range(mics)]
                 f.write(f"az{2 * angle:03d}_{speakers[speaker]},"
                         + ",".join(repr(v) for v in row) + "\n")
-    with open(f"{out}/calibrated.csv", "w") as f:
-        f.write("# calibrated microphone positions (m), Pyramic Dataset, Scheibler et al., "
-                "DOI 10.5281/zenodo.1209563, CC-BY 4.0\n")
-        f.write("sensor,x,y,z\n")
-        for name, (x, y, z) in zip(names, calibrated["microphones"]):
-            f.write(f"{name},{x!r},{y!r},{z!r}\n")
-    with open(f"{out}/calibrated_xy.csv", "w") as f:
-        f.write("# the calibrated positions' horizontal projection (m), Pyramic Dataset, "
-                "Scheibler et al., DOI 10.5281/zenodo.1209563, CC-BY 4.0\n")
-        f.write("sensor,x,y\n")
-        for name, (x, y, _) in zip(names, calibrated["microphones"]):
-            f.write(f"{name},{x!r},{y!r}\n")
+    write_positions(f"{out}/calibrated.csv", "calibrated microphone positions", names,
+                    calibrated["microphones"], "xyz")
+    write_positions(f"{out}/calibrated_xy.csv", "the calibrated positions' horizontal projection",
+                    names, calibrated["microphones"], "xy")
     print(f"wrote {out}/arrivals.csv, calibrated.csv and calibrated_xy.csv")
 
 

@@ -93,24 +93,14 @@ class EventHistoryWriter {
   EventHistoryWriter(std::ostream& out, const std::vector<std::string>& names, int dim,
                      const Matrix* truth)
       : out_(out), truth_(truth) {
-    static const char* kAxes[] = {"x", "y", "z"};
-    out_ << "event,statistic";
-    if (truth_) out_ << ",relative_error,procrustes_error";
-    for (const std::string& name : names) {
-      for (int c = 0; c < dim; ++c) out_ << ',' << name << '_' << kAxes[c];
-    }
-    out_ << '\n';
+    WriteHistoryHeader(out_, "event,statistic", truth_ != nullptr, names, dim);
   }
   void Write(const ArrivalSnapshot& s) {
     if (s.status != MappingStatus::kOk) return;  // too early: no row
     out_ << s.events_seen << ',' << ArrivalStatisticName(s.statistic);
-    if (truth_) {
-      const SchemaErrors e = EvaluateSchema(*truth_, s.positions, s.unmeasured_sensors);
-      out_ << ',' << (e.valid ? FormatNumber(e.relative, 6) : "") << ','
-           << (e.valid ? FormatNumber(e.procrustes, 6) : "");
-    }
-    for (double v : s.positions.data) out_ << ',' << FormatNumber(v);
-    out_ << '\n';
+    SchemaErrors errors;
+    if (truth_) errors = EvaluateSchema(*truth_, s.positions, s.unmeasured_sensors);
+    WriteHistoryCells(out_, truth_ ? &errors : nullptr, s.positions);
   }
 
  private:
@@ -285,29 +275,10 @@ int RunEstimateArrivals(const EstimateArgs& args) {
         "events (docs/method.md, \"Arrival-time events\").";
     data.summary = text.str();
     data.command = args.command;
-    if (!args.plot.empty()) {
-      report::WriteLayoutPlot(args.plot, data);
-      summary << "plot written to " << args.plot << "\n";
-    }
-    if (report_folder) {
-      report::WriteEstimateReport(report_folder->staging(), data);
-      report_folder->Commit();
-      summary << "report: " << args.report << "/report.html\n";
-    }
+    WriteEstimatePictures(args, data, report_folder, summary);
   }
-  if (args.output.empty()) {
-    if (history_file) history_file->Commit();
-    summary << "positions:\n";
-    WritePositionsCsv(summary, names, outcome.positions);
-    return 0;
-  }
-  OutputFile out(args.output);
-  WriteEstimatePositions(out.stream(), output_format, args, names, outcome.positions, plan.units);
-  out.Check();
-  if (history_file) history_file->Commit();
-  out.Commit();
-  if (args.output != "-") summary << "positions written to " << args.output << "\n";
-  return 0;
+  return WriteEstimateResult(args, summary, output_format, names, outcome.positions, plan.units,
+                             history_file);
 }
 
 }  // namespace bodyschema::cli

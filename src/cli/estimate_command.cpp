@@ -105,10 +105,6 @@ TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::st
   }
 }
 
-std::string ErrorCell(const SchemaErrors& errors, double value) {
-  return errors.valid ? FormatNumber(value, 6) : "";
-}
-
 void ThrowIfMappingFailed(const Snapshot& snapshot) {
   if (snapshot.status == MappingStatus::kFailed) {
     throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
@@ -121,23 +117,12 @@ class HistoryWriter {
  public:
   HistoryWriter(std::ostream& out, const std::vector<std::string>& names, int dim, bool with_errors)
       : out_(out), with_errors_(with_errors) {
-    static const char* kAxes[] = {"x", "y", "z"};
-    out_ << "step,update";
-    if (with_errors_) out_ << ",relative_error,procrustes_error";
-    for (const std::string& name : names) {
-      for (int c = 0; c < dim; ++c) out_ << ',' << name << '_' << kAxes[c];
-    }
-    out_ << '\n';
+    WriteHistoryHeader(out_, "step,update", with_errors_, names, dim);
   }
   void Write(const Evaluation& e) {
     ThrowIfMappingFailed(e.snapshot);
     out_ << e.snapshot.samples_seen << ',' << e.snapshot.updates;
-    if (with_errors_) {
-      out_ << ',' << ErrorCell(e.errors, e.errors.relative) << ','
-           << ErrorCell(e.errors, e.errors.procrustes);
-    }
-    for (double v : e.snapshot.positions.data) out_ << ',' << FormatNumber(v);
-    out_ << '\n';
+    WriteHistoryCells(out_, with_errors_ ? &e.errors : nullptr, e.snapshot.positions);
   }
 
  private:
@@ -327,34 +312,15 @@ int RunEstimate(const EstimateArgs& args) {
     data.history = error_history;
     data.summary = summary_text.str();
     data.command = args.command;
-    if (!args.plot.empty()) {
-      report::WriteLayoutPlot(args.plot, data);
-      summary << "plot written to " << args.plot << "\n";
-    }
-    if (report_folder) {
-      report::WriteEstimateReport(report_folder->staging(), data);
-      report_folder->Commit();
-      summary << "report: " << args.report << "/report.html\n";
-    }
+    WriteEstimatePictures(args, data, report_folder, summary);
   }
   if (!args.save_state.empty()) save_state();
   if (resumed) {
     summary << "resumed: " << args.resume << " (" << seen_before << " samples seen before)\n";
   }
   if (!args.save_state.empty()) summary << "state saved to " << args.save_state << "\n";
-  if (args.output.empty()) {
-    if (history_file) history_file->Commit();
-    summary << "positions:\n";
-    WritePositionsCsv(summary, names, snapshot.positions);
-    return 0;
-  }
-  OutputFile out(args.output);
-  WriteEstimatePositions(out.stream(), output_format, args, names, snapshot.positions, units);
-  out.Check();
-  if (history_file) history_file->Commit();
-  out.Commit();
-  if (args.output != "-") summary << "positions written to " << args.output << "\n";
-  return 0;
+  return WriteEstimateResult(args, summary, output_format, names, snapshot.positions, units,
+                             history_file);
 }
 
 }  // namespace bodyschema::cli

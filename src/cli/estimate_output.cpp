@@ -5,7 +5,8 @@
 #include <stdexcept>
 
 #include "bodyschema/error.hpp"
-#include "bodyschema/error_measures.hpp"
+#include "bodyschema/format.hpp"
+#include "bodyschema/io.hpp"
 
 namespace bodyschema::cli {
 
@@ -87,15 +88,60 @@ PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUni
   return format;
 }
 
-void WriteEstimatePositions(std::ostream& out, PositionsFormat format, const EstimateArgs& args,
-                            const std::vector<std::string>& names, const Matrix& positions,
-                            const PositionsUnits& units) {
+void WriteHistoryHeader(std::ostream& out, const std::string& first_columns, bool with_errors,
+                        const std::vector<std::string>& names, int dim) {
+  static const char* kAxes[] = {"x", "y", "z"};
+  out << first_columns;
+  if (with_errors) out << ",relative_error,procrustes_error";
+  for (const std::string& name : names) {
+    for (int c = 0; c < dim; ++c) out << ',' << name << '_' << kAxes[c];
+  }
+  out << '\n';
+}
+
+void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matrix& positions) {
+  if (errors) {
+    out << ',' << (errors->valid ? FormatNumber(errors->relative, 6) : "") << ','
+        << (errors->valid ? FormatNumber(errors->procrustes, 6) : "");
+  }
+  for (double v : positions.data) out << ',' << FormatNumber(v);
+  out << '\n';
+}
+
+void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateReportData& data,
+                           std::optional<OutputFolder>& report_folder, std::ostream& summary) {
+  if (!args.plot.empty()) {
+    report::WriteLayoutPlot(args.plot, data);
+    summary << "plot written to " << args.plot << "\n";
+  }
+  if (report_folder) {
+    report::WriteEstimateReport(report_folder->staging(), data);
+    report_folder->Commit();
+    summary << "report: " << args.report << "/report.html\n";
+  }
+}
+
+int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
+                        const std::vector<std::string>& names, const Matrix& positions,
+                        const PositionsUnits& units, std::optional<OutputFile>& history) {
+  if (args.output.empty()) {
+    if (history) history->Commit();
+    summary << "positions:\n";
+    WritePositionsCsv(summary, names, positions);
+    return 0;
+  }
   PositionsDocument document;
   document.names = names;
   document.positions = positions;
   document.units = units;
   document.parent_frame = args.parent_frame;
-  WritePositions(out, format, document);
+  OutputFile out(args.output);
+  WritePositions(out.stream(), format, document);
+  out.Check();
+  if (history) history->Commit();
+  out.Commit();
+  if (args.output != "-") summary << "positions written to " << args.output << "\n";
+  return 0;
 }
 
 }  // namespace bodyschema::cli

@@ -4,12 +4,16 @@
 #define BODYSCHEMA_SRC_CLI_ESTIMATE_OUTPUT_HPP_
 
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "bodyschema/error_measures.hpp"
 #include "bodyschema/matrix.hpp"
+#include "bodyschema/output_file.hpp"
 #include "bodyschema/positions_formats.hpp"
 #include "cli/commands.hpp"
+#include "report/estimate_report.hpp"
 
 namespace bodyschema::cli {
 
@@ -35,10 +39,23 @@ double ApplyKnownDistance(const KnownDistance& known, const std::string& text,
 // units is a UsageError saying how to give a scale. Checked before the work.
 PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUnits& units);
 
-// Writes the positions in `format`.
-void WriteEstimatePositions(std::ostream& out, PositionsFormat format, const EstimateArgs& args,
-                            const std::vector<std::string>& names, const Matrix& positions,
-                            const PositionsUnits& units);
+// A history CSV's header: `first_columns` (e.g. "step,update"), the two
+// error columns when `with_errors`, then <name>_x[,<name>_y[,<name>_z]] per sensor.
+void WriteHistoryHeader(std::ostream& out, const std::string& first_columns, bool with_errors,
+                        const std::vector<std::string>& names, int dim);
+// The rest of a history row after its first columns: the errors (when
+// `errors` is given; empty cells when not defined) and every coordinate.
+void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matrix& positions);
+
+// --plot and --report of `data`, each announced in the summary.
+void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateReportData& data,
+                           std::optional<OutputFolder>& report_folder, std::ostream& summary);
+
+// The end of an estimate: the positions to -o in `format` (or into the
+// summary without -o), the history committed with them. Returns 0.
+int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
+                        const std::vector<std::string>& names, const Matrix& positions,
+                        const PositionsUnits& units, std::optional<OutputFile>& history);
 
 }  // namespace bodyschema::cli
 
