@@ -51,6 +51,7 @@ bodyschema_library(core SOURCES
   src/core/error.cpp
   src/core/format.cpp
   src/core/lag_search.cpp
+  src/core/float32_lag_search.cpp
   src/core/estimator_options.cpp
   src/core/estimator.cpp
   src/core/mapping.cpp

@@ -60,9 +60,17 @@ struct LagSearchResult {
 enum class LagSearchBackend {
   kReference,  // direct from the definition: a Pearson correlation per lag
   kDirect,     // normalised operands + vectorised sliding dot products
+  // the sliding dot products in float32, register-blocked (AVX-512, AVX2 or
+  // portable, chosen at run time; the same bits on each); the peak at the
+  // chosen lag recomputed in float64. It may pick another lag than float64
+  // only at a near-tie: R(its lag) >= R(best lag) - delta(its lag) -
+  // delta(best lag), delta(s) = gamma_{w+2} sqrt(1 + m_s^2 / sd_s^2) with
+  // gamma_k = k u / (1 - k u), u = 2^-24, and m_s, sd_s the mean (about the
+  // buffer's mean) and the standard deviation of the lagged window s.
+  kFloat32,
 };
 
-// Parses "reference" / "direct"; returns false for anything else.
+// Parses "reference", "direct" or "float32"; returns false for anything else.
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
 std::string LagSearchBackendName(LagSearchBackend backend);
 

@@ -43,7 +43,8 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   options.threads = flags.threads ? *flags.threads
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
-    throw UsageError("option --backend " + flags.backend + ": must be direct or reference");
+    throw UsageError("option --backend " + flags.backend +
+                     ": must be direct, float32 or reference");
   }
   if (auto error = options.Validate()) {
     throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());

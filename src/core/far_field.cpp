@@ -2,7 +2,8 @@
 // and wild cells. Steps (docs/method.md, "Far-field events"):
 //  1. a coarse screen: cells far from their event's median are wild;
 //  2. alternating least squares for t_ik = o_k + a_i . b_k over the kept
-//     cells (rank dim plus a per-event offset), from an SVD start;
+//     cells (rank dim plus a per-event offset), started from the top
+//     eigenvectors of the event-centred matrix's Gram matrix;
 //  3. cells whose residual exceeds outlier_sigmas robust sigmas are dropped
 //     and 2 repeats, until none is;
 //  4. the metric upgrade: p_i = L^T a_i, u_k = c L^-1 b_k with L L^T = G^-1,
@@ -66,9 +67,31 @@ bool Active(const Problem& p, int i, int k) {
   return p.keep(i, k) && p.event_used[k] && p.sensor_used[i];
 }
 
-// Least squares of a small system, stable for rank deficiency.
+// The normal equations of a small least-squares problem; each diagonal entry
+// raised by 1e-13 of itself keeps a rank-deficient one (sensors in a line)
+// solvable without biasing a well-posed one beyond rounding.
 Eigen::VectorXd SolveSmall(const Eigen::MatrixXd& normal, const Eigen::VectorXd& rhs) {
-  return normal.completeOrthogonalDecomposition().solve(rhs);
+  Eigen::MatrixXd regularised = normal;
+  regularised.diagonal() = regularised.diagonal() * (1.0 + 1e-13) +
+                           Eigen::VectorXd::Constant(normal.rows(), 1e-300);
+  return regularised.ldlt().solve(rhs);
+}
+
+// Whether the weakest of the r factors stands out of the noise: its squared
+// singular value above twice the largest a rank-one fit of pure noise gets,
+// sigma^2 (sqrt(n) + sqrt(m))^2 (the Marchenko-Pastur edge), and above 1e-10
+// of the strongest (data of lower rank, fitted to rounding: a factor 1e-5 as
+// strong as the first is no dimension of the array).
+bool WeakestFactorIsSupported(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double sigma,
+                              int sensors, int events) {
+  // the squared singular values of a b^T: the eigenvalues of R (b^T b) R^T, a^T a = R^T R
+  const Eigen::LLT<Eigen::MatrixXd> a_factor(a.transpose() * a);
+  if (a_factor.info() != Eigen::Success) return false;
+  const Eigen::MatrixXd r = a_factor.matrixU();
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> energy(r * (b.transpose() * b) * r.transpose());
+  const double weakest = energy.eigenvalues()(0), strongest = energy.eigenvalues().maxCoeff();
+  const double edge = sigma * sigma * std::pow(std::sqrt(sensors) + std::sqrt(events), 2);
+  return weakest > 2.0 * edge && weakest > 1e-10 * strongest;
 }
 
 // Alternating least squares for t = o + A B^T; returns the sum of squared residuals.
@@ -139,8 +162,8 @@ Eigen::MatrixXd FitMetric(const Eigen::MatrixXd& b, const std::vector<uint8_t>& 
       }
       ++row;
     }
-    const Eigen::VectorXd solution =
-        design.colPivHouseholderQr().solve(Eigen::VectorXd::Ones(rows));
+    const Eigen::VectorXd solution = SolveSmall(design.transpose() * design,
+                                                design.transpose() * Eigen::VectorXd::Ones(rows));
     for (size_t e = 0; e < entries.size(); ++e) {
       const auto [x, y] = entries[e];
       g(x, y) = g(y, x) = solution(static_cast<int>(e));
@@ -234,9 +257,13 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
     for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) sum += p.t(i, k), ++count;
     for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) centred(i, k) = p.t(i, k) - sum / count;
   }
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(centred, Eigen::ComputeThinU | Eigen::ComputeThinV);
-  Eigen::MatrixXd a = svd.matrixU().leftCols(p.r) * svd.singularValues().head(p.r).asDiagonal();
-  Eigen::MatrixXd b = svd.matrixV().leftCols(p.r);
+  // the top r eigenpairs of the sensors' Gram matrix: centred ~ a b^T
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(centred * centred.transpose());
+  const Eigen::MatrixXd top = gram.eigenvectors().rightCols(p.r);
+  const Eigen::VectorXd root = gram.eigenvalues().tail(p.r).cwiseMax(0.0).cwiseSqrt();
+  Eigen::MatrixXd a = top * root.asDiagonal();
+  Eigen::MatrixXd b = centred.transpose() * top *
+                      root.cwiseMax(1e-300).cwiseInverse().asDiagonal();
   Eigen::VectorXd o = Eigen::VectorXd::Zero(p.m);
 
   // 2-3. fit, reject, refit
@@ -267,16 +294,41 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
     sse = FitLowRank(p, a, b, o);
   }
 
+  // every factor must be in the data: dim 3 of events in one plane is not
+  const std::string not_spanned = "the events' directions do not span " + std::to_string(p.r) +
+                                  " dimensions (they lie in a plane or along a line); try a "
+                                  "lower --dim";
+  {
+    // a is known up to a shift the offsets absorb: centred, a b^T is the data's
+    Eigen::MatrixXd a_used = a, b_used = b;
+    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(p.r);
+    int sensors = 0;
+    for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) mean += a.row(i), ++sensors;
+    mean /= std::max(sensors, 1);
+    for (int i = 0; i < p.n; ++i) {
+      if (p.sensor_used[i]) {
+        a_used.row(i) -= mean;
+      } else {
+        a_used.row(i).setZero();
+      }
+    }
+    for (int k = 0; k < p.m; ++k) if (!p.event_used[k]) b_used.row(k).setZero();
+    int64_t kept = 0;
+    for (int i = 0; i < p.n; ++i) for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);
+    const double sigma = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
+    if (!WeakestFactorIsSupported(a_used, b_used, sigma, p.n, used_events)) return fail(not_spanned);
+  }
+
   // 4. the metric upgrade
   const Eigen::MatrixXd g = FitMetric(b, p.event_used, options.speed);
-  Eigen::LLT<Eigen::MatrixXd> g_factor(g);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> g_eigen(g);
-  if (g_factor.info() != Eigen::Success || !(g_eigen.eigenvalues().minCoeff() > 0.0) ||
-      !g.allFinite()) {
-    return fail("the events' directions do not span " + std::to_string(p.r) +
-                " dimensions (they lie in a plane or along a line); try a lower --dim");
+  // LLT fails on a G that is not positive definite
+  const Eigen::LLT<Eigen::MatrixXd> g_factor(g);
+  if (!g.allFinite() || g_factor.info() != Eigen::Success ||
+      !(g_factor.matrixLLT().diagonal().minCoeff() > 0.0)) {
+    return fail(not_spanned);
   }
-  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g.inverse()).matrixL();
+  const Eigen::MatrixXd g_inverse = g_factor.solve(Eigen::MatrixXd::Identity(p.r, p.r));
+  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g_inverse).matrixL();
   Eigen::MatrixXd positions = a * l;
   for (int i = 0; i < p.n; ++i) {
     if (!p.sensor_used[i]) {
@@ -289,7 +341,9 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
   for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) centroid += positions.row(i);
   centroid /= used_sensors;
   for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) positions.row(i) -= centroid;
-  const Eigen::MatrixXd directions = options.speed * (l.inverse() * b.transpose()).transpose();
+  // u_k = c L^-1 b_k: a triangular solve
+  const Eigen::MatrixXd directions =
+      options.speed * l.triangularView<Eigen::Lower>().solve(b.transpose()).transpose();
   int64_t kept = 0;
   for (int i = 0; i < p.n; ++i) {
     for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);

@@ -4,9 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <thread>
 
+#include "core/channel_threads.hpp"
 #include "core/flat_variance.hpp"
+#include "core/float32_lag_search.hpp"
 #include "core/window_statistics.hpp"
 
 namespace bodyschema {
@@ -24,6 +25,8 @@ bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
     *backend = LagSearchBackend::kReference;
   } else if (name == "direct") {
     *backend = LagSearchBackend::kDirect;
+  } else if (name == "float32") {
+    *backend = LagSearchBackend::kFloat32;
   } else {
     return false;
   }
@@ -36,6 +39,8 @@ std::string LagSearchBackendName(LagSearchBackend backend) {
       return "reference";
     case LagSearchBackend::kDirect:
       return "direct";
+    case LagSearchBackend::kFloat32:
+      return "float32";
   }
   return "unknown";
 }
@@ -164,24 +169,15 @@ class DirectLagSearch final : public LagSearch {
     // result, so any thread count gives the same bits; small searches stay on
     // one thread (starting threads would cost more than they save)
     const double work = static_cast<double>(n) * n * num_lags * windows.window;
-    const int threads = work < kWorkPerThread ? 1 : std::min(threads_, n);
+    const int threads = internal::ThreadsFor(work, threads_, n);
     scratch_.resize(threads);
     for (auto& correlation : scratch_) correlation.resize(static_cast<size_t>(4) * num_lags);
-    if (threads == 1) {
-      SearchChannels(windows, 0, n, 1, scratch_[0].data(), result);
-      return;
-    }
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) {
-      pool.emplace_back([&, t] { SearchChannels(windows, t, n, threads, scratch_[t].data(), result); });
-    }
-    SearchChannels(windows, 0, n, threads, scratch_[0].data(), result);
-    for (std::thread& thread : pool) thread.join();
+    internal::SplitOverChannels(threads, [&](int t, int first, int step) {
+      SearchChannels(windows, first, n, step, scratch_[t].data(), result);
+    });
   }
 
  private:
-  // multiply-adds below which one thread does the whole search
-  static constexpr double kWorkPerThread = 4e6;
 
   // the lagged channels j = first, first + step, ... against every template
   void SearchChannels(const SensorWindows& windows, int first, int n, int step,
@@ -234,6 +230,8 @@ std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads
       return std::make_unique<ReferenceLagSearch>();
     case LagSearchBackend::kDirect:
       return std::make_unique<DirectLagSearch>(threads);
+    case LagSearchBackend::kFloat32:
+      return internal::CreateFloat32LagSearch(threads, internal::Float32Kernel::kBest);
   }
   throw std::invalid_argument("unknown lag-search backend");
 }

@@ -63,7 +63,7 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   if (rate) options.rate = *rate;
   if (dim) options.dim = *dim;
   if (!ParseLagSearchBackend(backend, &options.backend)) {
-    throw py::value_error("backend " + backend + ": must be direct or reference");
+    throw py::value_error("backend " + backend + ": must be direct, float32 or reference");
   }
   if (auto error = options.Validate()) throw py::value_error(error->what());
   return options;

@@ -131,6 +131,14 @@ TEST(FarField, DirectionsInOnePlaneCannotGiveThreeDimensions) {
   Matrix xy(10, 2);
   for (int i = 0; i < 10; ++i) xy(i, 0) = layout(i, 0), xy(i, 1) = layout(i, 1);
   EXPECT_LT(RigidRmsError(xy, planar.positions), 1e-9);
+  // with timing noise the third factor fits noise only: still refused
+  std::mt19937_64 noise_rng(6);
+  std::normal_distribution<double> noise(0.0, 1e-6);
+  for (double& t : set.times.data) t += noise(noise_rng);
+  options.dim = 3;
+  const FarFieldResult noisy = FitFarField(set.times, options);
+  EXPECT_NE(noisy.status, MappingStatus::kOk);
+  EXPECT_NE(noisy.message.find("do not span 3 dimensions"), std::string::npos) << noisy.message;
 }
 
 TEST(FarField, TooLittleDataIsSaidNotGuessed) {

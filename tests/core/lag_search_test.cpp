@@ -7,6 +7,8 @@
 #include <cmath>
 #include <random>
 
+#include "core/float32_lag_search.hpp"
+
 namespace bodyschema {
 namespace {
 
@@ -44,12 +46,44 @@ SensorWindows DelayedCopies(const std::vector<int>& delays, int w, int T, unsign
   return windows;
 }
 
+// R_ij(dt) from the definition (eqs. 1, 2), two-pass, for the near-tie check.
+double Pearson(const SensorWindows& windows, int i, int j, int dt) {
+  const int w = windows.window, T = windows.max_lag;
+  const double* a = windows.channel(i) + T;
+  const double* b = windows.channel(j) + T - dt;
+  double mean_a = 0.0, mean_b = 0.0;
+  for (int k = 0; k < w; ++k) mean_a += a[k] / w, mean_b += b[k] / w;
+  double cov = 0.0, var_a = 0.0, var_b = 0.0;
+  for (int k = 0; k < w; ++k) {
+    cov += (a[k] - mean_a) * (b[k] - mean_b);
+    var_a += (a[k] - mean_a) * (a[k] - mean_a);
+    var_b += (b[k] - mean_b) * (b[k] - mean_b);
+  }
+  return cov / std::sqrt(var_a * var_b);
+}
+
+// The float32 backend's near-tie bound for sensor j's lagged window at dt
+// (lag_search.hpp): gamma_{w+2} sqrt(1 + m^2 / sd^2), m the window's mean
+// about the whole buffer's mean.
+double Float32Delta(const SensorWindows& windows, int j, int dt) {
+  const int w = windows.window, L = windows.length(), T = windows.max_lag;
+  const double* x = windows.channel(j);
+  double buffer_mean = 0.0, mean = 0.0, var = 0.0;
+  for (int k = 0; k < L; ++k) buffer_mean += x[k] / L;
+  const double* b = x + T - dt;
+  for (int k = 0; k < w; ++k) mean += b[k] / w;
+  for (int k = 0; k < w; ++k) var += (b[k] - mean) * (b[k] - mean) / w;
+  const double u = std::ldexp(1.0, -24), gamma = (w + 2) * u / (1 - (w + 2) * u);
+  return gamma * std::sqrt(1.0 + (mean - buffer_mean) * (mean - buffer_mean) / var);
+}
+
 class LagSearchBackendTest : public ::testing::TestWithParam<LagSearchBackend> {};
 
 TEST_P(LagSearchBackendTest, MatchesReferenceOnRandomInputs) {
+  int near_ties = 0;
   struct Size { int n, w, T; };
   for (const Size size : {Size{3, 2, 0}, Size{4, 5, 3}, Size{5, 16, 6}, Size{8, 60, 90},
-                          Size{6, 80, 200}, Size{9, 33, 17}}) {
+                          Size{6, 80, 200}, Size{9, 33, 17}, Size{19, 41, 37}}) {
     for (unsigned seed = 1; seed <= 4; ++seed) {
       SensorWindows windows = RandomWindows(size.n, size.w, size.T, seed * 7919 + size.n);
       auto reference = CreateLagSearch(LagSearchBackend::kReference);
@@ -60,6 +94,19 @@ TEST_P(LagSearchBackendTest, MatchesReferenceOnRandomInputs) {
       ASSERT_EQ(actual.num_sensors, size.n);
       for (size_t e = 0; e < expected.tdoa.size(); ++e) {
         ASSERT_EQ(actual.valid[e], expected.valid[e]) << "entry " << e;
+        const int i = static_cast<int>(e) / size.n, j = static_cast<int>(e) % size.n;
+        if (GetParam() == LagSearchBackend::kFloat32 && actual.valid[e] &&
+            actual.tdoa[e] != expected.tdoa[e]) {
+          // a near-tie: float32's lag is within its bound of the best, and its
+          // peak is the float64 correlation at that lag
+          const double bound = Float32Delta(windows, j, actual.tdoa[e]) +
+                               Float32Delta(windows, j, expected.tdoa[e]);
+          const double at_its_lag = Pearson(windows, i, j, actual.tdoa[e]);
+          EXPECT_GE(at_its_lag, expected.peak_correlation[e] - bound - 1e-12) << "entry " << e;
+          EXPECT_NEAR(actual.peak_correlation[e], at_its_lag, 1e-9);
+          ++near_ties;
+          continue;
+        }
         EXPECT_NEAR(actual.peak_correlation[e], expected.peak_correlation[e], 1e-9)
             << "n " << size.n << " w " << size.w << " T " << size.T << " entry " << e;
         // lags agree unless two lags tie to rounding
@@ -71,6 +118,7 @@ TEST_P(LagSearchBackendTest, MatchesReferenceOnRandomInputs) {
       }
     }
   }
+  RecordProperty("near_ties", near_ties);
 }
 
 TEST_P(LagSearchBackendTest, DelayedCopyGivesItsDelayWithTheDocumentedSign) {
@@ -155,12 +203,13 @@ TEST_P(LagSearchBackendTest, PeakIsACorrelation) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, LagSearchBackendTest,
                          ::testing::Values(LagSearchBackend::kReference,
-                                           LagSearchBackend::kDirect),
+                                           LagSearchBackend::kDirect, LagSearchBackend::kFloat32),
                          [](const auto& info) { return LagSearchBackendName(info.param); });
 
 TEST(LagSearchBackendNames, RoundTrip) {
   LagSearchBackend backend;
-  for (auto b : {LagSearchBackend::kReference, LagSearchBackend::kDirect}) {
+  for (auto b : {LagSearchBackend::kReference, LagSearchBackend::kDirect,
+                 LagSearchBackend::kFloat32}) {
     ASSERT_TRUE(ParseLagSearchBackend(LagSearchBackendName(b), &backend));
     EXPECT_EQ(backend, b);
   }
@@ -169,20 +218,100 @@ TEST(LagSearchBackendNames, RoundTrip) {
 
 // Threads change the speed, never a bit: a search large enough to be split
 // gives exactly the one-thread result, dead channels included.
-TEST(DirectLagSearch, AnyThreadCountGivesTheSameBits) {
+TEST_P(LagSearchBackendTest, AnyThreadCountGivesTheSameBits) {
   for (unsigned seed : {1u, 2u}) {
     SensorWindows windows = RandomWindows(24, 60, 90, seed);  // 6e6 multiply-adds: split
     for (int k = 0; k < windows.length(); ++k) windows.samples[5 * windows.length() + k] = 2.0;
     LagSearchResult one, many;
-    CreateLagSearch(LagSearchBackend::kDirect, 1)->Search(windows, &one);
+    CreateLagSearch(GetParam(), 1)->Search(windows, &one);
     for (int threads : {2, 3, 7}) {
-      CreateLagSearch(LagSearchBackend::kDirect, threads)->Search(windows, &many);
+      CreateLagSearch(GetParam(), threads)->Search(windows, &many);
       EXPECT_EQ(many.tdoa, one.tdoa) << threads;
       EXPECT_EQ(many.peak_correlation, one.peak_correlation) << threads;
       EXPECT_EQ(many.valid, one.valid) << threads;
     }
     EXPECT_EQ(one.valid[5 * 24 + 3], 0);  // the dead channel
   }
+}
+
+// The float32 kernels this CPU has give the portable kernel's bits: one
+// fused multiply-add per sample, in sample order, in each.
+TEST(Float32LagSearch, EveryKernelGivesTheSameBits) {
+  using internal::Float32Kernel;
+  for (unsigned seed : {3u, 4u}) {
+    SensorWindows windows = RandomWindows(13, 47, 45, seed);  // 13: a partial block of templates
+    for (int k = 0; k < windows.length(); ++k) windows.samples[2 * windows.length() + k] = -1.5;
+    LagSearchResult generic;
+    internal::CreateFloat32LagSearch(1, Float32Kernel::kGeneric)->Search(windows, &generic);
+    for (Float32Kernel kernel : {Float32Kernel::kAvx2, Float32Kernel::kAvx512, Float32Kernel::kBest}) {
+      if (!internal::Float32KernelSupported(kernel)) continue;
+      LagSearchResult fast;
+      internal::CreateFloat32LagSearch(1, kernel)->Search(windows, &fast);
+      EXPECT_EQ(fast.tdoa, generic.tdoa);
+      EXPECT_EQ(fast.peak_correlation, generic.peak_correlation);
+      EXPECT_EQ(fast.valid, generic.valid);
+    }
+  }
+}
+
+// Periodic channels tie exactly in exact arithmetic (R(dt) = R(dt + period)),
+// so float64 and float32 break the ties by rounding and may part: float32's
+// lag must then be within the documented bound of the best, its peak the
+// float64 correlation at its lag.
+TEST(Float32LagSearch, NearTiesStayWithinTheDocumentedBound) {
+  std::mt19937_64 rng(12);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  int ties = 0, parted = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 6, w = 70, T = 60, period = 5 + trial % 7;
+    SensorWindows windows{n, w, T, {}};
+    const int L = windows.length();
+    windows.samples.resize(static_cast<size_t>(n) * L);
+    for (int c = 0; c < n; ++c) {
+      std::vector<double> cycle(period);
+      for (double& v : cycle) v = gauss(rng);
+      const double offset = 10.0 * gauss(rng);
+      for (int k = 0; k < L; ++k) windows.samples[c * L + k] = offset + cycle[(k + c) % period];
+    }
+    LagSearchResult single, reference;
+    CreateLagSearch(LagSearchBackend::kFloat32)->Search(windows, &single);
+    CreateLagSearch(LagSearchBackend::kReference)->Search(windows, &reference);
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const size_t e = static_cast<size_t>(i) * n + j;
+        ASSERT_EQ(single.valid[e], reference.valid[e]);
+        const int mine = single.tdoa[e], best = reference.tdoa[e];
+        // the tie partner of the best lag, one period away, is within the bound
+        const int partner = best - period >= -T ? best - period : best + period;
+        const double gap = reference.peak_correlation[e] - Pearson(windows, i, j, partner);
+        if (gap <= Float32Delta(windows, j, best) + Float32Delta(windows, j, partner)) ++ties;
+        if (mine == best) continue;
+        ++parted;
+        const double at_mine = Pearson(windows, i, j, mine);
+        EXPECT_GE(at_mine, reference.peak_correlation[e] - Float32Delta(windows, j, mine) -
+                               Float32Delta(windows, j, best) - 1e-12);
+        EXPECT_NEAR(single.peak_correlation[e], at_mine, 1e-9);
+      }
+    }
+  }
+  EXPECT_GT(ties, 100);  // the test is where the bound matters
+  RecordProperty("parted", parted);
+}
+
+// Where float32 and float64 pick the same lag, the float32 backend's peak is
+// the direct backend's, bit for bit (it is recomputed in float64 the same way).
+TEST(Float32LagSearch, PeaksAreTheDirectBackendsBits) {
+  const SensorWindows windows = RandomWindows(10, 60, 90, 9);
+  LagSearchResult direct, single;
+  CreateLagSearch(LagSearchBackend::kDirect)->Search(windows, &direct);
+  CreateLagSearch(LagSearchBackend::kFloat32)->Search(windows, &single);
+  int same = 0;
+  for (size_t e = 0; e < direct.tdoa.size(); ++e) {
+    if (direct.tdoa[e] != single.tdoa[e]) continue;
+    EXPECT_EQ(direct.peak_correlation[e], single.peak_correlation[e]) << e;
+    ++same;
+  }
+  EXPECT_GE(same, 95);
 }
 
 }  // namespace

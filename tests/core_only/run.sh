@@ -2,13 +2,15 @@
 # The core builds alone: configures with -DBODYSCHEMA_BUILD_SIM=OFF while
 # find_package(mujoco) and find_package(nlohmann_json) are disabled (so any
 # use of them fails the configure), builds core, io, the estimate command and
-# their tests, runs those tests, and checks that simulate is not offered.
+# their tests (not the Python module: the ordinary build tests it), runs those
+# tests, and checks that simulate is not offered.
 # usage: run.sh SOURCE_DIR SCRATCH_DIR
 set -euo pipefail
 source=$1
 scratch=$2
 rm -rf "$scratch"
 cmake -S "$source" -B "$scratch" -DCMAKE_BUILD_TYPE=Release -DBODYSCHEMA_BUILD_SIM=OFF \
+  -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF \
   -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON >/dev/null
 cmake --build "$scratch" -j "${BODYSCHEMA_JOBS:-2}" >/dev/null

@@ -1,0 +1,35 @@
+// How the fast lag-search backends split one search over threads: by lagged
+// channel j (thread t takes j = t, t + threads, ...), each writing its own
+// entries of the result, so any thread count gives the same bits.
+#ifndef BODYSCHEMA_SRC_CORE_CHANNEL_THREADS_HPP_
+#define BODYSCHEMA_SRC_CORE_CHANNEL_THREADS_HPP_
+
+#include <algorithm>
+#include <thread>
+#include <vector>
+
+namespace bodyschema::internal {
+
+// Multiply-adds below which one thread does the whole search: starting a
+// thread would cost more than it saves.
+inline constexpr double kWorkPerThread = 4e6;
+
+// The threads a search of `work` multiply-adds over `channels` lagged
+// channels uses, at most `requested`.
+inline int ThreadsFor(double work, int requested, int channels) {
+  return work < kWorkPerThread ? 1 : std::max(1, std::min(requested, channels));
+}
+
+// Runs search(thread, first, step) for thread = 0 .. threads - 1, the last
+// ones on new threads and thread 0 on the caller's.
+template <typename Search>
+void SplitOverChannels(int threads, Search search) {
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back([&search, t, threads] { search(t, t, threads); });
+  search(0, 0, threads);
+  for (std::thread& thread : pool) thread.join();
+}
+
+}  // namespace bodyschema::internal
+
+#endif  // BODYSCHEMA_SRC_CORE_CHANNEL_THREADS_HPP_
