@@ -17,11 +17,14 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 # not here: the golden sums (bits of the GCC build), the core-only build and
-# the installed-package consumer (both rebuild without the sanitizers)
+# the installed-package consumer (both rebuild without the sanitizers), and
+# three long end-to-end estimates (a minute each under ASan) whose code the
+# shorter estimate tests run too; the ordinary build runs all of them
+long_runs='EstimateCli\.(SameInputGivesByteIdenticalOutputAndStdinWorks|ExplicitOptionsOverrideThePreset|RecoversTheSweptLayout)'
 (cd build-asan &&
   ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
   ctest --output-on-failure -j "$jobs" --timeout 900 \
-    -E '^(outputs_unchanged|core_only_build|find_package_consumer)$')
+    -E "^(outputs_unchanged|core_only_build|find_package_consumer|$long_runs)\$")
 
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
@@ -31,6 +34,8 @@ cmake --build build-tsan -j "$jobs" --target bodyschema
 TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all --runs 2 \
   --steps 600 --jobs 2 --out build-tsan/experiment >/dev/null
 # and the lag search split over threads (64 sensors: large enough to split)
-TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema bench --sensors 64 \
-  --window 40 --max-lag 40 --threads 2 --seconds 0.2 >/dev/null
+for backend in direct float32; do
+  TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema bench --sensors 64 \
+    --window 40 --max-lag 40 --backend $backend --threads 2 --seconds 0.2 >/dev/null
+done
 echo "sanitizers: ASan+UBSan suite and fuzz runs passed; TSan: parallel experiment and threaded lag search clean"

@@ -126,16 +126,21 @@ TEST(ArrivalsCli, HistoryHasARowEveryKEventsAndAtTheEnd) {
 // Each format from -o's extension; the metric ones need a scale.
 TEST(ArrivalsCli, OutputFormatsByExtensionWithTheirUnits) {
   TempDir dir;
-  const std::string far_field = kCli + " estimate " + kPyramic + "arrivals.csv" +
-                                " --format arrivals --model far-field --dim 3 --speed 345.08736 -o ";
+  // a small 3D array of ten microphones and 120 plane waves
+  std::mt19937_64 rng(4);
+  const auto set = testing::FarFieldEvents(testing::UniformLayout(10, 3, 0.2, rng), 120, 343.0,
+                                           {1e-6, 0.1, 0.0}, 4);
+  WriteFile(dir / "array.csv", testing::ArrivalsCsv(testing::SensorNames(10, "mic", 0), set));
+  const std::string far_field = kCli + " estimate " + dir / "array.csv" +
+                                " --format arrivals --model far-field --dim 3 --speed 343 -o ";
   for (const char* file : {"p.json", "p.yaml", "p.urdf", "odas.cfg", "p.csv"}) {
     const CommandResult r = RunCommand(far_field + dir / file, dir);
     ASSERT_EQ(r.exit_code, 0) << file << ": " << r.err;
   }
   EXPECT_NE(ReadFile(dir / "p.json").find("\"units\": \"m\",\n  \"metres\": true,\n  \"dimensions\": 3"),
             std::string::npos);
-  EXPECT_NE(ReadFile(dir / "p.yaml").find("  - name: \"mic47\"\n    position: ["), std::string::npos);
-  EXPECT_NE(ReadFile(dir / "p.urdf").find("<link name=\"mic47\"/>"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "p.yaml").find("  - name: \"mic9\"\n    position: ["), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "p.urdf").find("<link name=\"mic9\"/>"), std::string::npos);
   EXPECT_NE(ReadFile(dir / "odas.cfg").find("mics = (\n    # mic0\n"), std::string::npos);
   // --output-format overrides the extension; "-" is standard output
   const CommandResult r = RunCommand(far_field + "- --output-format json", dir);

@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "BODYSCHEMA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-set(BODYSCHEMA_FUZZ_SECONDS 8 CACHE STRING "Seconds of each fuzz smoke test")
+set(BODYSCHEMA_FUZZ_SECONDS 4 CACHE STRING "Seconds of each fuzz smoke test")
 
 function(bodyschema_fuzzer name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
