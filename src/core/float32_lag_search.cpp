@@ -1,7 +1,7 @@
 // The float32 lag search: the direct backend's sliding dot products
 // A_i . X_j[s .. s + w) in single precision, eight templates at a time against
-// a run of lags held in registers, the argmax taken as each run finishes (the
-// correlations are never stored). The window statistics, the flat-window
+// a run of lags held in registers, each lane's argmax updated as the run
+// finishes (the correlations are never stored). The window statistics, the flat-window
 // decisions and the peak at the chosen lag are the direct backend's, in
 // float64 (window_statistics.hpp).
 //
@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
@@ -31,15 +32,21 @@ namespace {
 constexpr int kTemplates = 8;   // templates per block
 constexpr int kLagPadding = 64;  // zero floats after each channel: room for a run's loads
 
-// A block's sums: acc[b * lanes_total + v] for template b of the block and lag s0 + v.
-// `templates`: w rows of kTemplates floats (template b's sample k at [k * kTemplates + b]);
-// `x`: the lagged channel from slide s0 on.
-using Kernel = void (*)(const float* templates, const float* x, int w, float* acc);
+// One run of a block: the sums of eight templates against `lanes` lags from
+// slide s0, then each lane's running argmax. `templates`: w rows of
+// kTemplates floats (template b's sample k at [k * kTemplates + b]); `x`: the
+// lagged channel from slide s0 on; `scale`: 1 / (sqrt(w) sd) of those slides,
+// 0 for a flat one (or one past the last lag); best[b * lanes + v] and
+// best_s[...]: the largest R of lane v of template b so far and its slide
+// (strictly larger only, so the first in s order; -1 for none yet).
+using Kernel = void (*)(const float* templates, const float* x, int w, const double* scale, int s0,
+                        double* best, double* best_s);
 
 // Lags per run of each kernel.
 constexpr int kAvx512Lags = 32, kAvx2Lags = 8, kGenericLags = 8;
 
-void GenericKernel(const float* templates, const float* x, int w, float* acc) {
+void GenericKernel(const float* templates, const float* x, int w, const double* scale, int s0,
+                   double* best, double* best_s) {
   float sums[kTemplates][kGenericLags] = {};
   for (int k = 0; k < w; ++k) {
     const float* t = templates + static_cast<size_t>(k) * kTemplates;
@@ -47,12 +54,22 @@ void GenericKernel(const float* templates, const float* x, int w, float* acc) {
       for (int v = 0; v < kGenericLags; ++v) sums[b][v] = std::fma(t[b], x[k + v], sums[b][v]);
     }
   }
-  std::memcpy(acc, sums, sizeof(sums));
+  for (int b = 0; b < kTemplates; ++b) {
+    for (int v = 0; v < kGenericLags; ++v) {
+      const double r = static_cast<double>(sums[b][v]) * scale[v];
+      double& lane = best[b * kGenericLags + v];
+      if (scale[v] != 0.0 && r > lane) {
+        lane = r;
+        best_s[b * kGenericLags + v] = s0 + v;
+      }
+    }
+  }
 }
 
 #if BODYSCHEMA_X86_KERNELS
 __attribute__((target("avx2,fma"))) void Avx2Kernel(const float* templates, const float* x, int w,
-                                                    float* acc) {
+                                                    const double* scale, int s0, double* best,
+                                                    double* best_s) {
   __m256 sums[kTemplates];
   for (__m256& s : sums) s = _mm256_setzero_ps();
   for (int k = 0; k < w; ++k) {
@@ -60,11 +77,32 @@ __attribute__((target("avx2,fma"))) void Avx2Kernel(const float* templates, cons
     const float* t = templates + static_cast<size_t>(k) * kTemplates;
     for (int b = 0; b < kTemplates; ++b) sums[b] = _mm256_fmadd_ps(_mm256_set1_ps(t[b]), xv, sums[b]);
   }
-  for (int b = 0; b < kTemplates; ++b) _mm256_storeu_ps(acc + b * kAvx2Lags, sums[b]);
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d slide = _mm256_add_pd(_mm256_set1_pd(s0), _mm256_set_pd(3, 2, 1, 0));
+  for (int b = 0; b < kTemplates; ++b) {
+    for (int q = 0; q < 2; ++q) {  // two halves of four lanes in double
+      const __m128 half = q ? _mm256_extractf128_ps(sums[b], 1) : _mm256_castps256_ps128(sums[b]);
+      const __m256d sc = _mm256_loadu_pd(scale + 4 * q);
+      const __m256d r = _mm256_mul_pd(_mm256_cvtps_pd(half), sc);
+      double* lane = best + b * kAvx2Lags + 4 * q;
+      double* lane_s = best_s + b * kAvx2Lags + 4 * q;
+      const __m256d old = _mm256_loadu_pd(lane);
+      const __m256d better = _mm256_and_pd(_mm256_cmp_pd(r, old, _CMP_GT_OQ),
+                                           _mm256_cmp_pd(sc, zero, _CMP_NEQ_OQ));
+      _mm256_storeu_pd(lane, _mm256_blendv_pd(old, r, better));
+      const __m256d s = _mm256_add_pd(slide, _mm256_set1_pd(4 * q));
+      _mm256_storeu_pd(lane_s, _mm256_blendv_pd(_mm256_loadu_pd(lane_s), s, better));
+    }
+  }
 }
 
+// GCC 12's avx512fintrin.h trips -Wuninitialized on its own _mm512_undefined
+// inside the conversions below: a false positive of the header.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wuninitialized"
 __attribute__((target("avx512f"))) void Avx512Kernel(const float* templates, const float* x,
-                                                     int w, float* acc) {
+                                                     int w, const double* scale, int s0,
+                                                     double* best, double* best_s) {
   __m512 low[kTemplates], high[kTemplates];
   for (int b = 0; b < kTemplates; ++b) low[b] = high[b] = _mm512_setzero_ps();
   for (int k = 0; k < w; ++k) {
@@ -76,11 +114,26 @@ __attribute__((target("avx512f"))) void Avx512Kernel(const float* templates, con
       high[b] = _mm512_fmadd_ps(tb, x1, high[b]);
     }
   }
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d lanes = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
   for (int b = 0; b < kTemplates; ++b) {
-    _mm512_storeu_ps(acc + b * kAvx512Lags, low[b]);
-    _mm512_storeu_ps(acc + b * kAvx512Lags + 16, high[b]);
+    for (int q = 0; q < 4; ++q) {  // four quarters of eight lanes in double
+      const __m512 sums = q < 2 ? low[b] : high[b];
+      const __m256 part = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(sums), q % 2));
+      const __m512d sc = _mm512_loadu_pd(scale + 8 * q);
+      const __m512d r = _mm512_mul_pd(_mm512_cvtps_pd(part), sc);
+      double* lane = best + b * kAvx512Lags + 8 * q;
+      double* lane_s = best_s + b * kAvx512Lags + 8 * q;
+      const __m512d old = _mm512_loadu_pd(lane);
+      const __mmask8 better = _mm512_cmp_pd_mask(r, old, _CMP_GT_OQ) &
+                              _mm512_cmp_pd_mask(sc, zero, _CMP_NEQ_OQ);
+      _mm512_storeu_pd(lane, _mm512_mask_mov_pd(old, better, r));
+      const __m512d s = _mm512_add_pd(lanes, _mm512_set1_pd(s0 + 8 * q));
+      _mm512_storeu_pd(lane_s, _mm512_mask_mov_pd(_mm512_loadu_pd(lane_s), better, s));
+    }
   }
 }
+#pragma GCC diagnostic pop
 #endif
 
 class Float32LagSearch final : public LagSearch {
@@ -138,41 +191,41 @@ class Float32LagSearch final : public LagSearch {
     if (!stats_.any_lag_unflat(j)) return;
     const int n = windows.num_sensors, w = windows.window, T = windows.max_lag;
     const int num_lags = 2 * T + 1;
-    const double* scale = stats_.lag_scale(j);
+    const int lanes = lags_per_run_;
+    // the slides' scales, 0 past the last lag so those lanes never win
+    std::vector<double> scale(static_cast<size_t>(num_lags) + lanes, 0.0);
+    std::copy(stats_.lag_scale(j), stats_.lag_scale(j) + num_lags, scale.begin());
     const float* x = channels_.data() + static_cast<size_t>(j) * stride_;
-    float acc[kTemplates * kAvx512Lags];
+    double best[kTemplates * kAvx512Lags], best_s[kTemplates * kAvx512Lags];
     for (int i0 = 0; i0 < n; i0 += kTemplates) {
       const float* block = templates_.data() + static_cast<size_t>(i0 / kTemplates) * w * kTemplates;
-      double best[kTemplates];
-      int best_s[kTemplates];
-      std::fill(best_s, best_s + kTemplates, -1);
-      for (int s0 = 0; s0 < num_lags; s0 += lags_per_run_) {
-        kernel_(block, x + s0, w, acc);
-        const int run = std::min(lags_per_run_, num_lags - s0);
-        for (int b = 0; b < kTemplates; ++b) {
-          // eq. (3): the first maximum in s order (s = T - dt), as the direct backend
-          for (int v = 0; v < run; ++v) {
-            const int s = s0 + v;
-            if (scale[s] == 0.0) continue;
-            const double r = static_cast<double>(acc[b * lags_per_run_ + v]) * scale[s];
-            if (best_s[b] < 0 || r > best[b]) {
-              best_s[b] = s;
-              best[b] = r;
-            }
-          }
-        }
+      std::fill(best, best + kTemplates * lanes, -std::numeric_limits<double>::infinity());
+      std::fill(best_s, best_s + kTemplates * lanes, -1.0);
+      for (int s0 = 0; s0 < num_lags; s0 += lanes) {
+        kernel_(block, x + s0, w, scale.data() + s0, s0, best, best_s);
       }
       for (int b = 0; b < kTemplates && i0 + b < n; ++b) {
         const int i = i0 + b;
-        if (!stats_.template_unflat(i) || best_s[b] < 0) continue;
+        if (!stats_.template_unflat(i)) continue;
+        // eq. (3) across the lanes: the largest R, and of equal ones the
+        // smallest slide, which is the first maximum in s order (s = T - dt)
+        int chosen = -1;
+        double peak = 0.0;
+        for (int v = 0; v < lanes; ++v) {
+          const int s = static_cast<int>(best_s[b * lanes + v]);
+          if (s < 0) continue;
+          const double r = best[b * lanes + v];
+          if (chosen < 0 || r > peak || (r == peak && s < chosen)) chosen = s, peak = r;
+        }
+        if (chosen < 0) continue;
         // the peak in float64 at the chosen lag: the direct backend's sum, term for term
         const double* a = stats_.normalised_template(i);
-        const double* xs = stats_.centred(j) + best_s[b];
+        const double* xs = stats_.centred(j) + chosen;
         double dot = 0.0;
         for (int k = 0; k < w; ++k) dot += a[k] * xs[k];
         const size_t ij = static_cast<size_t>(i) * n + j;
-        result->tdoa[ij] = T - best_s[b];
-        result->peak_correlation[ij] = std::clamp(dot * scale[best_s[b]], -1.0, 1.0);
+        result->tdoa[ij] = T - chosen;
+        result->peak_correlation[ij] = std::clamp(dot * scale[chosen], -1.0, 1.0);
         result->valid[ij] = 1;
       }
     }

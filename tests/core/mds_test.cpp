@@ -6,7 +6,11 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
+#include <random>
+
 #include "bodyschema/error_measures.hpp"
+#include "core/top_eigenpairs.hpp"
 #include "support/synthetic.hpp"
 
 namespace bodyschema {
@@ -163,6 +167,83 @@ TEST(ClassicalMds, AnyFiniteScaleReproducesTheConfiguration) {
   Matrix back = ClassicalMds(doubled, 2).positions;
   for (double& v : back.data) v /= 1024.0;
   EXPECT_EQ(back, ordinary);
+}
+
+// The block iteration ClassicalMds uses from kTopEigenpairsFrom sensors on,
+// against the full eigendecomposition, on noisy near-Euclidean and on
+// strongly non-Euclidean dissimilarities: the same positions up to the
+// gauge (compared through their Gram matrices X X^T, which any rotation
+// within a repeated eigenvalue leaves alone).
+TEST(ClassicalMds, ManySensorsGiveTheFullEigensolversPositions) {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int n : {internal::kTopEigenpairsFrom, 200, 333}) {
+    for (int dim : {1, 2, 3}) {
+      for (double noise : {0.0, 0.05, 1.0}) {
+        Matrix d(n, n);
+        Eigen::MatrixXd points(n, 3);
+        for (int i = 0; i < n; ++i) for (int c = 0; c < 3; ++c) points(i, c) = gauss(rng) * (c + 1);
+        for (int i = 0; i < n; ++i) {
+          for (int j = i + 1; j < n; ++j) {
+            d(i, j) = d(j, i) = std::abs((points.row(i) - points.row(j)).norm() + noise * gauss(rng));
+          }
+        }
+        const Matrix fast = ClassicalMds(d, dim).positions;
+        // the reference: B and its full eigendecomposition, here
+        Eigen::MatrixXd d2(n, n);
+        for (int i = 0; i < n; ++i) for (int j = 0; j < n; ++j) d2(i, j) = d(i, j) * d(i, j);
+        const Eigen::MatrixXd centring =
+            Eigen::MatrixXd::Identity(n, n) - Eigen::MatrixXd::Constant(n, n, 1.0 / n);
+        const Eigen::MatrixXd b = -0.5 * centring * d2 * centring;
+        const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> full(b);
+        Eigen::MatrixXd expected_gram = Eigen::MatrixXd::Zero(n, n);
+        for (int c = 0; c < dim; ++c) {
+          const double value = full.eigenvalues()(n - 1 - c);
+          if (value > 0) {
+            const Eigen::VectorXd v = full.eigenvectors().col(n - 1 - c);
+            expected_gram += value * v * v.transpose();
+          }
+        }
+        Eigen::MatrixXd x(n, dim);
+        for (int i = 0; i < n; ++i) for (int c = 0; c < dim; ++c) x(i, c) = fast(i, c);
+        const double error = (x * x.transpose() - expected_gram).norm() / expected_gram.norm();
+        EXPECT_LT(error, 1e-9) << "n " << n << " dim " << dim << " noise " << noise;
+        // near-Euclidean ones take the block iteration, not the fallback
+        Eigen::VectorXd values;
+        Eigen::MatrixXd vectors;
+        if (noise < 0.1) {
+          EXPECT_TRUE(internal::TopEigenpairs(b, dim, &values, &vectors));
+        }
+      }
+    }
+  }
+}
+
+// A block that only holds negative eigenvalues of larger magnitude than the
+// top positive ones cannot vouch for them: TopEigenpairs says so and
+// ClassicalMds takes the full solver.
+TEST(TopEigenpairs, RefusesWhenNegativeEigenvaluesCouldHideThePositiveOnes) {
+  const int n = 150;
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  Eigen::MatrixXd random(n, n);
+  for (int i = 0; i < n; ++i) for (int j = 0; j < n; ++j) random(i, j) = gauss(rng);
+  const Eigen::MatrixXd q = Eigen::HouseholderQR<Eigen::MatrixXd>(random).householderQ();
+  Eigen::VectorXd spectrum = Eigen::VectorXd::Constant(n, 0.01);
+  spectrum(0) = 5.0;
+  spectrum(1) = 4.0;
+  for (int k = 2; k < 2 + 8; ++k) spectrum(k) = -10.0 - k;  // eight strong negative ones
+  const Eigen::MatrixXd b = q * spectrum.asDiagonal() * q.transpose();
+  Eigen::VectorXd values;
+  Eigen::MatrixXd vectors;
+  EXPECT_FALSE(internal::TopEigenpairs(b, 2, &values, &vectors));
+  // with the negative ones weaker than the positive ones it finds them
+  for (int k = 2; k < 2 + 8; ++k) spectrum(k) = -1.0;
+  ASSERT_TRUE(internal::TopEigenpairs(q * spectrum.asDiagonal() * q.transpose(), 2, &values,
+                                      &vectors));
+  EXPECT_NEAR(values(0), 5.0, 1e-10);
+  EXPECT_NEAR(values(1), 4.0, 1e-10);
+  EXPECT_NEAR(std::abs(vectors.col(0).dot(q.col(0))), 1.0, 1e-10);
 }
 
 }  // namespace
