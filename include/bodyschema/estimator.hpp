@@ -33,7 +33,7 @@ struct EstimatorOptions {
   int stride = 10;      // run the SEM every `stride` samples, >= 1
   double rate = 0.001;  // lambda of eq. 7, in (0, 1]
   int dim = 2;          // dimension of the positions, 1..3
-  LagSearchBackend backend = LagSearchBackend::kDirect;
+  LagSearchBackend backend = LagSearchBackend::kAuto;
   MapperKind mapper = MapperKind::kClassicalMds;
   // threads a lag search may use, 1..1024; changes the speed, never a result
   // (and is not kept in a saved state)

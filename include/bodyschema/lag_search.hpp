@@ -68,9 +68,13 @@ enum class LagSearchBackend {
   // gamma_k = k u / (1 - k u), u = 2^-24, and m_s, sd_s the mean (about the
   // buffer's mean) and the standard deviation of the lagged window s.
   kFloat32,
+  // the default: float32 where the CPU runs its vector kernels (AVX-512, or
+  // AVX2 with FMA), else direct; measured fastest at every size from 8 to
+  // 1024 sensors (docs/findings.md). LagSearch::backend() names the choice.
+  kAuto,
 };
 
-// Parses "reference", "direct" or "float32"; returns false for anything else.
+// Parses "auto", "reference", "direct" or "float32"; false for anything else.
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
 std::string LagSearchBackendName(LagSearchBackend backend);
 
@@ -84,9 +88,9 @@ class LagSearch {
   virtual void Search(const SensorWindows& windows, LagSearchResult* result) = 0;
 };
 
-// `threads`: how many threads one Search may use (direct: over the lagged
-// channels, for searches large enough to gain; reference: always one). The
-// result is the same bits for any thread count.
+// `threads`: how many threads one Search may use (direct and float32: over
+// the lagged channels, for searches large enough to gain; reference: always
+// one). The result is the same bits for any thread count.
 std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads = 1);
 
 }  // namespace bodyschema

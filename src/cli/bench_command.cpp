@@ -109,7 +109,9 @@ int RunBench(const BenchArgs& args) {
 
   std::cout << "bench: " << n << " sensors, window " << options.window << ", max-lag "
             << options.max_lag << ", stride " << options.stride << ", backend "
-            << LagSearchBackendName(options.backend) << ", " << options.threads << " threads\n"
+            << LagSearchBackendName(search->backend())
+            << (options.backend == LagSearchBackend::kAuto ? " (auto)" : "") << ", "
+            << options.threads << " threads\n"
             << "stage                       best (s)     median (s)   runs\n";
   auto row = [](const char* stage, const Timing& t) {
     char line[128];
@@ -121,7 +123,7 @@ int RunBench(const BenchArgs& args) {
   row("mapping (classical MDS)", mapping);
   row("update (stride + mapping)", update);
   std::cout << "bench: sensors " << n << " window " << options.window << " max_lag "
-            << options.max_lag << " backend " << LagSearchBackendName(options.backend)
+            << options.max_lag << " backend " << LagSearchBackendName(search->backend())
             << " threads " << options.threads << " lag_search_best " << Seconds(lag.best)
             << " update_best " << Seconds(update.best) << "\n";
   return 0;

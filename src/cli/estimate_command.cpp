@@ -44,7 +44,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend +
-                     ": must be direct, float32 or reference");
+                     ": must be auto, direct, float32 or reference");
   }
   if (auto error = options.Validate()) {
     throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());

@@ -98,8 +98,9 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Threads a lag search may use (default: one per core); never changes a "
                       "result");
   command->add_option("--backend", flags->backend,
-                      "Lag-search backend: direct (fast, default) or reference (slow, "
-                      "from the definition)");
+                      "Lag-search backend: auto (the default: float32 where the CPU has "
+                      "AVX2+FMA or AVX-512, else direct), float32, direct (float64) or "
+                      "reference (slow, from the definition)");
 }
 
 }  // namespace

@@ -27,6 +27,8 @@ bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
     *backend = LagSearchBackend::kDirect;
   } else if (name == "float32") {
     *backend = LagSearchBackend::kFloat32;
+  } else if (name == "auto") {
+    *backend = LagSearchBackend::kAuto;
   } else {
     return false;
   }
@@ -41,6 +43,8 @@ std::string LagSearchBackendName(LagSearchBackend backend) {
       return "direct";
     case LagSearchBackend::kFloat32:
       return "float32";
+    case LagSearchBackend::kAuto:
+      return "auto";
   }
   return "unknown";
 }
@@ -232,6 +236,13 @@ std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads
       return std::make_unique<DirectLagSearch>(threads);
     case LagSearchBackend::kFloat32:
       return internal::CreateFloat32LagSearch(threads, internal::Float32Kernel::kBest);
+    case LagSearchBackend::kAuto: {
+      using internal::Float32Kernel;
+      const bool vectorised = internal::Float32KernelSupported(Float32Kernel::kAvx512) ||
+                              internal::Float32KernelSupported(Float32Kernel::kAvx2);
+      return CreateLagSearch(vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect,
+                             threads);
+    }
   }
   throw std::invalid_argument("unknown lag-search backend");
 }

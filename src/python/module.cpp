@@ -63,7 +63,7 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   if (rate) options.rate = *rate;
   if (dim) options.dim = *dim;
   if (!ParseLagSearchBackend(backend, &options.backend)) {
-    throw py::value_error("backend " + backend + ": must be direct, float32 or reference");
+    throw py::value_error("backend " + backend + ": must be auto, direct, float32 or reference");
   }
   if (auto error = options.Validate()) throw py::value_error(error->what());
   return options;
@@ -181,7 +181,7 @@ PYBIND11_MODULE(_core, m) {
 The streaming estimator (paper eqs. 1-7, then classical MDS).
 
 Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
-          rate=None, dim=None, backend="direct", names=None)
+          rate=None, dim=None, backend="auto", names=None)
 
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
@@ -197,7 +197,7 @@ option, with the command line's message.)doc")
            py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
            py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
            py::arg("stride") = py::none(), py::arg("rate") = py::none(),
-           py::arg("dim") = py::none(), py::arg("backend") = "direct",
+           py::arg("dim") = py::none(), py::arg("backend") = "auto",
            py::arg("names") = py::none())
       .def("add_samples", &PyEstimator::AddSamples, py::arg("samples"),
            "Add one sample (shape (n,)) or a block (shape (rows, n)), float64. Returns the number "

@@ -31,12 +31,18 @@ TEST(BenchCli, PrintsATableAndTheMachineReadableLastLine) {
   std::string line, last;
   while (std::getline(lines, line)) last = line;
   const std::regex format(
-      "bench: sensors 12 window 40 max_lag 30 backend direct threads 2 lag_search_best "
+      "bench: sensors 12 window 40 max_lag 30 backend (direct|float32) threads 2 lag_search_best "
       "([0-9.e+-]+) update_best ([0-9.e+-]+)");
   std::smatch m;
   ASSERT_TRUE(std::regex_match(last, m, format)) << last;
   // a whole update includes a lag search
-  EXPECT_GT(std::stod(m[2]), 0.5 * std::stod(m[1]));
+  EXPECT_GT(std::stod(m[3]), 0.5 * std::stod(m[2]));
+  // auto names what it chose, in the table too; an explicit backend is itself
+  EXPECT_NE(r.out.find("backend " + m[1].str() + " (auto)"), std::string::npos);
+  const CommandResult direct = RunCommand(kCli + " bench --sensors 12 --window 40 --max-lag 30 "
+                                                 "--backend direct --seconds 0.05", dir);
+  ASSERT_EQ(direct.exit_code, 0) << direct.err;
+  EXPECT_NE(direct.out.find("backend direct threads"), std::string::npos) << direct.out;
 }
 
 TEST(BenchCli, BadSizesAreOneLineErrors) {
@@ -47,7 +53,7 @@ TEST(BenchCli, BadSizesAreOneLineErrors) {
         {"--threads 0", "option --threads: threads 0 must be 1..1024"},
         {"--window 1", "option --window: window 1 must be >= 2"},
         {"--seconds 0", "option --seconds 0: must be in (0, 3600]"},
-        {"--backend fft", "option --backend fft: must be direct, float32 or reference"}}) {
+        {"--backend fft", "option --backend fft: must be auto, direct, float32 or reference"}}) {
     const CommandResult r = RunCommand(kCli + " bench " + arguments, dir);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + message + "\n") << arguments;

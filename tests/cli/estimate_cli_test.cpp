@@ -229,7 +229,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"HistoryEvery", "", "estimate $D/rec.csv --history-every 0", 2,
                  "option --history-every 0: must be >= 1"},
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fft", 2,
-                 "option --backend fft: must be direct, float32 or reference"},
+                 "option --backend fft: must be auto, direct, float32 or reference"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
                  "option --window ten: not an integer in -2147483648..2147483647"},
         BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "bodyschema/estimator.hpp"
 #include "core/float32_lag_search.hpp"
 
 namespace bodyschema {
@@ -209,7 +210,7 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, LagSearchBackendTest,
 TEST(LagSearchBackendNames, RoundTrip) {
   LagSearchBackend backend;
   for (auto b : {LagSearchBackend::kReference, LagSearchBackend::kDirect,
-                 LagSearchBackend::kFloat32}) {
+                 LagSearchBackend::kFloat32, LagSearchBackend::kAuto}) {
     ASSERT_TRUE(ParseLagSearchBackend(LagSearchBackendName(b), &backend));
     EXPECT_EQ(backend, b);
   }
@@ -232,6 +233,16 @@ TEST_P(LagSearchBackendTest, AnyThreadCountGivesTheSameBits) {
     }
     EXPECT_EQ(one.valid[5 * 24 + 3], 0);  // the dead channel
   }
+}
+
+// auto is float32 where a vector kernel runs, else direct, and says which.
+TEST(LagSearchBackendNames, AutoChoosesFloat32WhereItsVectorKernelsRun) {
+  using internal::Float32Kernel;
+  const bool vectorised = internal::Float32KernelSupported(Float32Kernel::kAvx512) ||
+                          internal::Float32KernelSupported(Float32Kernel::kAvx2);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto)->backend(),
+            vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect);
+  EXPECT_EQ(EstimatorOptions().backend, LagSearchBackend::kAuto);  // the default
 }
 
 // The float32 kernels this CPU has give the portable kernel's bits: one
