@@ -50,9 +50,10 @@ struct MappingResult {
 
 enum class MapperKind {
   kClassicalMds,  // classical (Torgerson) MDS, unknown pairs filled (mds.hpp)
+  kLandmarkMds,   // landmark MDS for thousands of sensors (mds.hpp, LandmarkMds)
 };
 
-// Parses "classical-mds"; returns false for anything else.
+// Parses "classical-mds" or "landmark-mds"; returns false for anything else.
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);
 

@@ -25,6 +25,19 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim);
 // status kNotEnoughData.
 MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int dim);
 
+// Landmark MDS (de Silva and Tenenbaum 2004): classical MDS of `landmarks`
+// sensors chosen farthest-first (the first: the sensor with the largest sum of
+// dissimilarities; ties to the lower index), then every sensor placed by
+// distance-based triangulation from its squared dissimilarities to them,
+// x = -1/2 L# (d^2 - mean landmark d^2), L# the pseudo-inverse transpose of
+// the landmarks' positions; the result centred on the origin. O(n m + m^3)
+// instead of O(n^3); exact for Euclidean D of rank <= dim. With at most
+// `landmarks` sensors it is ClassicalMds. Same contract as ClassicalMds.
+MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks);
+inline constexpr int kDefaultLandmarks = 64;
+// With the unknown pairs and isolated sensors of ClassicalMdsWithGaps.
+MappingResult LandmarkMdsWithGaps(const Dissimilarities& dissimilarities, int dim, int landmarks);
+
 }  // namespace bodyschema
 
 #endif  // BODYSCHEMA_MDS_HPP_

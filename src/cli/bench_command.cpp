@@ -120,7 +120,9 @@ int RunBench(const BenchArgs& args) {
     std::cout << line;
   };
   row("lag search (SEM)", lag);
-  row("mapping (classical MDS)", mapping);
+  row(options.mapper == MapperKind::kLandmarkMds ? "mapping (landmark MDS)"
+                                                 : "mapping (classical MDS)",
+      mapping);
   row("update (stride + mapping)", update);
   std::cout << "bench: sensors " << n << " window " << options.window << " max_lag "
             << options.max_lag << " backend " << LagSearchBackendName(search->backend())

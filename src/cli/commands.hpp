@@ -24,7 +24,8 @@ struct EstimatorFlags {
   std::optional<int> window, max_lag, stride, dim;
   std::optional<double> rate;
   std::optional<int> threads;  // unset: one per core
-  std::string backend;  // "" = direct
+  std::string backend;  // "" = auto
+  std::string mapper;   // "" = classical-mds
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.

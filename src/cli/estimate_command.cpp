@@ -46,6 +46,9 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
     throw UsageError("option --backend " + flags.backend +
                      ": must be auto, direct, float32 or reference");
   }
+  if (!flags.mapper.empty() && !ParseMapperKind(flags.mapper, &options.mapper)) {
+    throw UsageError("option --mapper " + flags.mapper + ": must be classical-mds or landmark-mds");
+  }
   if (auto error = options.Validate()) {
     throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
   }
@@ -80,6 +83,8 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.dim));
   check(!flags.backend.empty(), "--backend", LagSearchBackendName(given.backend),
         LagSearchBackendName(saved.backend));
+  check(!flags.mapper.empty(), "--mapper", MapperKindName(given.mapper),
+        MapperKindName(saved.mapper));
   EstimatorOptions resumed = saved;
   resumed.threads = given.threads;  // a speed, not part of the state
   return resumed;

@@ -101,6 +101,10 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Lag-search backend: auto (the default: float32 where the CPU has "
                       "AVX2+FMA or AVX-512, else direct), float32, direct (float64) or "
                       "reference (slow, from the definition)");
+  command->add_option("--mapper", flags->mapper,
+                      "Mapping: classical-mds (the paper's, the default) or landmark-mds "
+                      "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
+                      "of sensors)");
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // The paper's mapping: classical MDS of the dissimilarities, unknown pairs
-// filled with the mean of the known ones.
+// filled with the mean of the known ones; and landmark MDS, the same with
+// classical MDS on landmarks only, for thousands of sensors.
 #include "bodyschema/mds.hpp"
 #include "core/mappers.hpp"
 
@@ -14,10 +15,22 @@ class ClassicalMdsMapper final : public Mapper {
   }
 };
 
+class LandmarkMdsMapper final : public Mapper {
+ public:
+  MapperKind kind() const override { return MapperKind::kLandmarkMds; }
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+    return LandmarkMdsWithGaps(dissimilarities, dim, kDefaultLandmarks);
+  }
+};
+
 }  // namespace
 
 std::unique_ptr<Mapper> CreateClassicalMdsMapper() {
   return std::make_unique<ClassicalMdsMapper>();
+}
+
+std::unique_ptr<Mapper> CreateLandmarkMdsMapper() {
+  return std::make_unique<LandmarkMdsMapper>();
 }
 
 }  // namespace bodyschema::internal

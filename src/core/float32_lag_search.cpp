@@ -117,9 +117,15 @@ __attribute__((target("avx512f"))) void Avx512Kernel(const float* templates, con
   const __m512d zero = _mm512_setzero_pd();
   const __m512d lanes = _mm512_set_pd(7, 6, 5, 4, 3, 2, 1, 0);
   for (int b = 0; b < kTemplates; ++b) {
-    for (int q = 0; q < 4; ++q) {  // four quarters of eight lanes in double
-      const __m512 sums = q < 2 ? low[b] : high[b];
-      const __m256 part = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(sums), q % 2));
+    // four quarters of eight lanes, each widened to double (the extract's
+    // index must be a constant)
+    const __m256 quarters[4] = {
+        _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(low[b]), 0)),
+        _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(low[b]), 1)),
+        _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(high[b]), 0)),
+        _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(high[b]), 1))};
+    for (int q = 0; q < 4; ++q) {
+      const __m256 part = quarters[q];
       const __m512d sc = _mm512_loadu_pd(scale + 8 * q);
       const __m512d r = _mm512_mul_pd(_mm512_cvtps_pd(part), sc);
       double* lane = best + b * kAvx512Lags + 8 * q;

@@ -10,6 +10,7 @@
 namespace bodyschema::internal {
 
 std::unique_ptr<Mapper> CreateClassicalMdsMapper();  // classical_mds_mapper.cpp
+std::unique_ptr<Mapper> CreateLandmarkMdsMapper();   // classical_mds_mapper.cpp
 
 }  // namespace bodyschema::internal
 

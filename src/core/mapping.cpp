@@ -12,6 +12,10 @@ bool ParseMapperKind(const std::string& name, MapperKind* kind) {
     *kind = MapperKind::kClassicalMds;
     return true;
   }
+  if (name == "landmark-mds") {
+    *kind = MapperKind::kLandmarkMds;
+    return true;
+  }
   return false;
 }
 
@@ -19,6 +23,8 @@ std::string MapperKindName(MapperKind kind) {
   switch (kind) {
     case MapperKind::kClassicalMds:
       return "classical-mds";
+    case MapperKind::kLandmarkMds:
+      return "landmark-mds";
   }
   return "unknown";
 }
@@ -27,6 +33,8 @@ std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
   switch (kind) {
     case MapperKind::kClassicalMds:
       return internal::CreateClassicalMdsMapper();
+    case MapperKind::kLandmarkMds:
+      return internal::CreateLandmarkMdsMapper();
   }
   throw std::invalid_argument("unknown mapper");
 }

@@ -4,6 +4,8 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -143,7 +145,12 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
   return result;
 }
 
-MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int dim) {
+namespace {
+
+// The known part of `dissimilarities`, unknown pairs filled with the mean of
+// the known ones, mapped by `solve`; isolated sensors at the origin.
+template <typename Solve>
+MappingResult WithGaps(const Dissimilarities& dissimilarities, int dim, Solve solve) {
   const int n = dissimilarities.num_sensors;
   const Matrix& values = dissimilarities.values;
   MappingResult result;
@@ -177,13 +184,96 @@ MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int d
       sub(a, b) = dissimilarities.is_known(i, j) ? values(i, j) : fill;
     }
   }
-  const MappingResult sub_result = ClassicalMds(sub, dim);
+  const MappingResult sub_result = solve(sub);
   result.status = sub_result.status;
   result.message = sub_result.message;
   if (sub_result.status != MappingStatus::kOk) return result;
   for (int a = 0; a < m; ++a) {
     for (int c = 0; c < dim; ++c) result.positions(active[a], c) = sub_result.positions(a, c);
   }
+  return result;
+}
+
+}  // namespace
+
+MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int dim) {
+  return WithGaps(dissimilarities, dim, [dim](const Matrix& d) { return ClassicalMds(d, dim); });
+}
+
+MappingResult LandmarkMdsWithGaps(const Dissimilarities& dissimilarities, int dim, int landmarks) {
+  return WithGaps(dissimilarities, dim,
+                  [dim, landmarks](const Matrix& d) { return LandmarkMds(d, dim, landmarks); });
+}
+
+MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks) {
+  const int n = dissimilarity.rows;
+  if (n < 1 || dissimilarity.cols != n || dim < 1 || landmarks < 1) {
+    throw std::invalid_argument("LandmarkMds: need a square matrix, dim >= 1 and landmarks >= 1");
+  }
+  const int m = std::max(landmarks, dim + 1);
+  if (n <= m) return ClassicalMds(dissimilarity, dim);
+  for (double v : dissimilarity.data) {
+    if (!std::isfinite(v)) return ClassicalMds(dissimilarity, dim);  // its failure message
+  }
+  // farthest-first landmarks, from the sensor farthest from all others
+  std::vector<int> chosen;
+  std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
+  int next = 0;
+  double best_sum = -1.0;
+  for (int i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) sum += dissimilarity(i, j);
+    if (sum > best_sum) best_sum = sum, next = i;
+  }
+  std::vector<uint8_t> is_landmark(n, 0);
+  while (static_cast<int>(chosen.size()) < m) {
+    chosen.push_back(next);
+    is_landmark[next] = 1;
+    int farthest = -1;
+    for (int i = 0; i < n; ++i) {
+      nearest[i] = std::min(nearest[i], dissimilarity(i, next));
+      if (!is_landmark[i] && (farthest < 0 || nearest[i] > nearest[farthest])) farthest = i;
+    }
+    next = farthest;
+  }
+  // in units of a power of two, as ClassicalMds, so that squaring any finite
+  // D stays finite; scaled back at the end
+  double largest = 0.0;
+  for (double v : dissimilarity.data) largest = std::max(largest, std::abs(v));
+  const int shift = internal::NormalisingShift(largest);
+  auto scaled = [&](int i, int j) { return std::ldexp(dissimilarity(i, j), shift); };
+  Matrix landmark_d(m, m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) landmark_d(a, b) = scaled(chosen[a], chosen[b]);
+  }
+  MappingResult result = ClassicalMds(landmark_d, dim);
+  if (result.status != MappingStatus::kOk) return result;
+  const Matrix& l = result.positions;  // m x dim, column c = v_c sqrt(lambda_c)
+  // L#: column c is v_c / sqrt(lambda_c) = L_c / |L_c|^2 (zero beyond the rank)
+  std::vector<double> inverse_norm(dim, 0.0);
+  for (int c = 0; c < dim; ++c) {
+    double squared = 0.0;
+    for (int a = 0; a < m; ++a) squared += l(a, c) * l(a, c);
+    inverse_norm[c] = squared > 0.0 ? 1.0 / squared : 0.0;
+  }
+  std::vector<double> mean_squared(m, 0.0);  // the landmarks' column means of D^2
+  for (int b = 0; b < m; ++b) {
+    for (int a = 0; a < m; ++a) mean_squared[b] += landmark_d(a, b) * landmark_d(a, b) / m;
+  }
+  Matrix positions(n, dim);
+  for (int i = 0; i < n; ++i) {
+    for (int a = 0; a < m; ++a) {
+      const double d = scaled(i, chosen[a]);
+      const double excess = d * d - mean_squared[a];
+      for (int c = 0; c < dim; ++c) positions(i, c) += -0.5 * excess * l(a, c) * inverse_norm[c];
+    }
+  }
+  for (int c = 0; c < dim; ++c) {
+    double mean = 0.0;
+    for (int i = 0; i < n; ++i) mean += positions(i, c) / n;
+    for (int i = 0; i < n; ++i) positions(i, c) = std::ldexp(positions(i, c) - mean, -shift);
+  }
+  result.positions = std::move(positions);
   return result;
 }
 

@@ -11,8 +11,6 @@ namespace bodyschema {
 
 namespace {
 
-constexpr const char* kAxes[] = {"x", "y", "z"};
-
 bool EndsWith(const std::string& text, const std::string& suffix) {
   return text.size() >= suffix.size() &&
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;

@@ -230,6 +230,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --history-every 0: must be >= 1"},
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fft", 2,
                  "option --backend fft: must be auto, direct, float32 or reference"},
+        BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
+                 "option --mapper smacof: must be classical-mds or landmark-mds"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
                  "option --window ten: not an integer in -2147483648..2147483647"},
         BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",

@@ -15,7 +15,7 @@ namespace bodyschema {
 namespace {
 
 TEST(Mapper, NamesRoundTripAndTheFactoryBuildsEachKind) {
-  for (MapperKind kind : {MapperKind::kClassicalMds}) {
+  for (MapperKind kind : {MapperKind::kClassicalMds, MapperKind::kLandmarkMds}) {
     MapperKind parsed{};
     ASSERT_TRUE(ParseMapperKind(MapperKindName(kind), &parsed));
     EXPECT_EQ(parsed, kind);

@@ -246,5 +246,92 @@ TEST(TopEigenpairs, RefusesWhenNegativeEigenvaluesCouldHideThePositiveOnes) {
   EXPECT_NEAR(std::abs(vectors.col(0).dot(q.col(0))), 1.0, 1e-10);
 }
 
+// Landmark MDS: the definition's promises on random layouts.
+Matrix DistancesOf(const Matrix& points, double noise, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const int n = points.rows;
+  Matrix d(n, n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      double squared = 0.0;
+      for (int c = 0; c < points.cols; ++c) squared += std::pow(points(i, c) - points(j, c), 2);
+      d(i, j) = d(j, i) = std::abs(std::sqrt(squared) + noise * gauss(rng));
+    }
+  }
+  return d;
+}
+
+Matrix RandomPoints(int n, int dim, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Matrix p(n, dim);
+  for (double& v : p.data) v = u(rng);
+  return p;
+}
+
+TEST(LandmarkMds, IsExactForEuclideanDistancesAndClassicalMdsForFewSensors) {
+  std::mt19937_64 rng(21);
+  for (int dim : {1, 2, 3}) {
+    const Matrix points = RandomPoints(500, dim, rng);
+    const Matrix d = DistancesOf(points, 0.0, rng);
+    const MappingResult landmark = LandmarkMds(d, dim, 40);
+    ASSERT_EQ(landmark.status, MappingStatus::kOk);
+    EXPECT_LT(ProcrustesError(points, landmark.positions), 1e-9) << dim << "D";
+    // centred on the origin, as classical MDS
+    for (int c = 0; c < dim; ++c) {
+      double mean = 0.0;
+      for (int i = 0; i < 500; ++i) mean += landmark.positions(i, c) / 500;
+      EXPECT_NEAR(mean, 0.0, 1e-12);
+    }
+    // no more sensors than landmarks: classical MDS, bit for bit
+    Matrix few(30, 30);
+    for (int i = 0; i < 30; ++i) for (int j = 0; j < 30; ++j) few(i, j) = d(i, j);
+    EXPECT_EQ(LandmarkMds(few, dim, 40).positions, ClassicalMds(few, dim).positions);
+  }
+  EXPECT_THROW(LandmarkMds(Matrix(3, 3), 2, 0), std::invalid_argument);
+}
+
+// Each sensor is triangulated from m noisy distances where classical MDS uses
+// all n, so its error is about sqrt(n / m) times classical MDS's: measured
+// 2.4-2.5x at n = 400, m = 64 (docs/method.md). More landmarks, less error.
+TEST(LandmarkMds, NoisyDistancesCostAboutTheSquareRootOfSensorsOverLandmarks) {
+  std::mt19937_64 rng(22);
+  for (double noise : {0.01, 0.05}) {
+    const int n = 400;
+    const Matrix points = RandomPoints(n, 2, rng);
+    const Matrix d = DistancesOf(points, noise, rng);
+    const double classical = ProcrustesError(points, ClassicalMds(d, 2).positions);
+    double previous = 1.0;
+    for (int m : {16, 64, 256}) {
+      const double landmark = ProcrustesError(points, LandmarkMds(d, 2, m).positions);
+      EXPECT_LE(landmark, 1.25 * std::sqrt(static_cast<double>(n) / m) * classical)
+          << "noise " << noise << " landmarks " << m;
+      EXPECT_LT(landmark, previous);
+      previous = landmark;
+    }
+  }
+}
+
+TEST(LandmarkMds, AnyFiniteScaleAndGapsWork) {
+  std::mt19937_64 rng(23);
+  const Matrix points = RandomPoints(200, 2, rng);
+  Matrix d = DistancesOf(points, 0.0, rng);
+  for (double& v : d.data) v *= 1e200;  // squares would overflow unscaled
+  const MappingResult huge = LandmarkMds(d, 2, 20);
+  ASSERT_EQ(huge.status, MappingStatus::kOk);
+  EXPECT_LT(ProcrustesError(points, huge.positions), 1e-9);
+  for (double v : huge.positions.data) EXPECT_TRUE(std::isfinite(v));
+  // an isolated sensor sits at the origin and is listed, as with classical MDS
+  Dissimilarities gaps;
+  gaps.num_sensors = 200;
+  gaps.values = DistancesOf(points, 0.0, rng);
+  gaps.weights.assign(200 * 200, 1.0);
+  gaps.known.assign(200 * 200, 1);
+  for (int k = 0; k < 200; ++k) gaps.known[7 * 200 + k] = gaps.known[k * 200 + 7] = 0;
+  const MappingResult mapped = LandmarkMdsWithGaps(gaps, 2, 20);
+  ASSERT_EQ(mapped.status, MappingStatus::kOk);
+  EXPECT_EQ(mapped.isolated_sensors, std::vector<int>{7});
+  EXPECT_EQ(mapped.positions(7, 0), 0.0);
+}
+
 }  // namespace
 }  // namespace bodyschema
