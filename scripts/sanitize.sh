@@ -18,9 +18,10 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-
 cmake --build build-asan -j "$jobs"
 # not here: the golden sums (bits of the GCC build), the core-only build and
 # the installed-package consumer (both rebuild without the sanitizers), and
-# three long end-to-end estimates (a minute each under ASan) whose code the
-# shorter estimate tests run too; the ordinary build runs all of them
-long_runs='EstimateCli\.(SameInputGivesByteIdenticalOutputAndStdinWorks|ExplicitOptionsOverrideThePreset|RecoversTheSweptLayout)'
+# four long end-to-end estimates (20 s to a minute each under ASan) whose code
+# the shorter estimate tests run too (and TSan checks the threads); the
+# ordinary build runs all of them
+long_runs='EstimateCli\.(SameInputGivesByteIdenticalOutputAndStdinWorks|ExplicitOptionsOverrideThePreset|RecoversTheSweptLayout)|EstimateThreads\.AnyThreadCountWritesTheSameBytes'
 (cd build-asan &&
   ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
   ctest --output-on-failure -j "$jobs" --timeout 900 \

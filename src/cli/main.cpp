@@ -120,8 +120,10 @@ int main(int argc, char** argv) {
   CLI::App* estimate_command = app.add_subcommand(
       "estimate",
       "Estimate sensor positions from a recording CSV (header row, optional first column "
-      "t or time in seconds, one column per sensor). Positions are in arbitrary units "
-      "(TDOA samples), up to rotation, translation and mirror image.");
+      "t or time in seconds, one column per sensor), or with --format arrivals from the "
+      "arrival times of events. Positions are in TDOA samples (arrival-time units; metres "
+      "with --known-distance or --model far-field --speed), up to rotation, translation and "
+      "mirror image.");
   estimate_command->add_option("recording", estimate.recording,
                                "Recording CSV, or - for standard input")
       ->required();

@@ -9,8 +9,10 @@ set -euo pipefail
 source=$1
 scratch=$2
 rm -rf "$scratch"
-cmake -S "$source" -B "$scratch" -DCMAKE_BUILD_TYPE=Release -DBODYSCHEMA_BUILD_SIM=OFF \
-  -DBODYSCHEMA_BUILD_PYTHON=OFF \
+# -O1: a quicker build; what is checked here is what builds and links, and
+# that the tests pass, not speed
+cmake -S "$source" -B "$scratch" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+  -DBODYSCHEMA_BUILD_SIM=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF \
   -DCMAKE_DISABLE_FIND_PACKAGE_mujoco=ON -DCMAKE_DISABLE_FIND_PACKAGE_nlohmann_json=ON >/dev/null
 cmake --build "$scratch" -j "${BODYSCHEMA_JOBS:-2}" >/dev/null
