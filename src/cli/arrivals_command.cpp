@@ -119,13 +119,7 @@ struct ArrivalOutcome {
 }  // namespace
 
 int RunEstimateArrivals(const EstimateArgs& args) {
-  if (args.history_every < 1) {
-    throw UsageError("option --history-every " + std::to_string(args.history_every) +
-                     ": must be >= 1");
-  }
-  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
-    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
-  }
+  CheckSharedEstimateFlags(args);
   const ArrivalPlan plan = PlanArrivals(args);
   const PositionsFormat output_format = ResolveOutputFormat(args, plan.units);
   CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
@@ -142,16 +136,8 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   if (!args.known_distance.empty()) {
     known_distance = ParseKnownDistance(args.known_distance, names, "input");
   }
-  Matrix truth;
+  const Matrix truth = ReadTruth(args, names, plan.dim);
   const bool has_truth = !args.truth.empty();
-  if (has_truth) {
-    try {
-      truth = TruthForEstimate(MatchPositions(ReadPositionsCsv(args.truth), names, args.truth),
-                               plan.dim);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args.truth, 0, 0, e.what());
-    }
-  }
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
 
   std::optional<ArrivalEstimator> estimator;
@@ -246,16 +232,9 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   SchemaErrors errors;
   if (has_truth) {
     errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);
-    if (errors.valid) {
-      text << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
-      text << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
-    }
+    PrintErrors(text, errors, n);
   }
-  if (known_distance) {
-    text << "scale: " << FormatNumber(scale, 6) << " per unit (" << names[known_distance->a]
-         << " and " << names[known_distance->b] << " are " << FormatNumber(known_distance->distance)
-         << " apart)\n";
-  }
+  if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
   summary << text.str();
   if (!args.plot.empty() || report_folder) {
     report::EstimateReportData data;

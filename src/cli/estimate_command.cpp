@@ -152,16 +152,7 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   }
   summary << "\n";
   if (!truth) return;
-  const SchemaErrors errors = EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors);
-  if (errors.valid) {
-    summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
-    summary << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
-    if (errors.sensors_used < n) {
-      summary << "(errors over " << errors.sensors_used << " of " << n << " sensors)\n";
-    }
-  } else {
-    summary << "errors: not defined (fewer than two measured sensors)\n";
-  }
+  PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
 }
 
 }  // namespace
@@ -176,18 +167,12 @@ int RunEstimate(const EstimateArgs& args) {
                                     std::pair{args.statistic != "auto", "--statistic"}}) {
     if (given) throw UsageError(std::string("option ") + flag + ": only with --format arrivals");
   }
-  if (args.history_every < 1) {
-    throw UsageError("option --history-every " + std::to_string(args.history_every) +
-                     ": must be >= 1");
-  }
+  CheckSharedEstimateFlags(args);
   if (args.save_every && *args.save_every < 1) {
     throw UsageError("option --save-every " + std::to_string(*args.save_every) + ": must be >= 1");
   }
   if (args.save_every && args.save_state.empty()) {
     throw UsageError("option --save-every needs --save-state FILE");
-  }
-  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
-    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
   }
   EstimatorOptions options = ResolveEstimatorOptions(args.flags);
   const PositionsUnits units{args.known_distance.empty() ? "TDOA samples" : "m",
@@ -232,17 +217,8 @@ int RunEstimate(const EstimateArgs& args) {
   auto save_state = [&] { WriteStateFile(args.save_state, SavedState{estimator->state(), names}); };
 
   // truth, in the recording's sensor order and the estimate's dimension
-  Matrix truth;
+  const Matrix truth = ReadTruth(args, names, options.dim);
   const bool has_truth = !args.truth.empty();
-  if (has_truth) {
-    const SensorPositions table = ReadPositionsCsv(args.truth);
-    try {
-      truth = TruthForEstimate(MatchPositions(table, names, args.truth),
-                               options.dim);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(args.truth, 0, 0, e.what());
-    }
-  }
 
   // summary goes to stderr when the positions take stdout
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
@@ -297,11 +273,7 @@ int RunEstimate(const EstimateArgs& args) {
   }
   std::ostringstream summary_text;
   PrintSummary(summary_text, recording, options, snapshot, has_truth ? &truth : nullptr);
-  if (known_distance) {
-    summary_text << "scale: " << FormatNumber(scale, 6) << " per TDOA sample ("
-                 << names[known_distance->a] << " and " << names[known_distance->b] << " are "
-                 << FormatNumber(known_distance->distance) << " apart)\n";
-  }
+  if (known_distance) PrintScale(summary_text, *known_distance, names, scale, "TDOA sample");
   summary << summary_text.str();
   if (!args.plot.empty() || report_folder) {
     report::EstimateReportData data;

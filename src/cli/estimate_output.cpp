@@ -10,6 +10,44 @@
 
 namespace bodyschema::cli {
 
+void CheckSharedEstimateFlags(const EstimateArgs& args) {
+  if (args.history_every < 1) {
+    throw UsageError("option --history-every " + std::to_string(args.history_every) +
+                     ": must be >= 1");
+  }
+  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
+    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
+  }
+}
+
+Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim) {
+  if (args.truth.empty()) return Matrix();
+  const SensorPositions table = ReadPositionsCsv(args.truth);
+  try {
+    return TruthForEstimate(MatchPositions(table, names, args.truth), dim);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.truth, 0, 0, e.what());
+  }
+}
+
+void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors) {
+  if (errors.valid) {
+    summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
+    summary << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
+    if (errors.sensors_used < sensors) {
+      summary << "(errors over " << errors.sensors_used << " of " << sensors << " sensors)\n";
+    }
+  } else {
+    summary << "errors: not defined (fewer than two measured sensors)\n";
+  }
+}
+
+void PrintScale(std::ostream& summary, const KnownDistance& known,
+                const std::vector<std::string>& names, double scale, const std::string& unit) {
+  summary << "scale: " << FormatNumber(scale, 6) << " per " << unit << " (" << names[known.a]
+          << " and " << names[known.b] << " are " << FormatNumber(known.distance) << " apart)\n";
+}
+
 KnownDistance ParseKnownDistance(const std::string& text, const std::vector<std::string>& names,
                                  const std::string& input) {
   const std::string flag = "option --known-distance " + text + ": ";

@@ -17,6 +17,17 @@
 
 namespace bodyschema::cli {
 
+// The checks of options both paths share (--history-every, --plot's
+// extension), before any work. Throws UsageError.
+void CheckSharedEstimateFlags(const EstimateArgs& args);
+
+// --truth in the input's sensor order and `dim` dimensions; 0 x 0 without
+// --truth. Throws InputError naming the truth file.
+Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim);
+
+// The summary's error lines for an estimate of `sensors` sensors.
+void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors);
+
 // "A,B,D" of --known-distance: two sensors of the input and their distance.
 struct KnownDistance {
   int a = -1, b = -1;
@@ -33,6 +44,9 @@ KnownDistance ParseKnownDistance(const std::string& text, const std::vector<std:
 double ApplyKnownDistance(const KnownDistance& known, const std::string& text,
                           const std::vector<std::string>& names, const std::vector<int>& unmeasured,
                           const std::string& input, Matrix* positions);
+// The summary's line "scale: S per UNIT (A and B are D apart)".
+void PrintScale(std::ostream& summary, const KnownDistance& known,
+                const std::vector<std::string>& names, double scale, const std::string& unit);
 
 // The -o format: --output-format, else -o's extension, else CSV. `units` is
 // what the positions will be in; a metric format (URDF, ODAS) of non-metric

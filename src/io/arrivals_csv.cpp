@@ -1,6 +1,5 @@
 // Arrival-time CSV files (io.hpp, ArrivalReader).
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
 
@@ -15,10 +14,7 @@ ArrivalReader::ArrivalReader(std::istream& in, std::string name)
 }
 
 ArrivalReader::ArrivalReader(const std::string& path)
-    : owned_(path == "-" ? nullptr : std::make_unique<std::ifstream>(path, std::ios::binary)),
-      in_(owned_ ? static_cast<std::istream&>(*owned_) : std::cin),
-      name_(path == "-" ? "<stdin>" : path) {
-  if (owned_ && !*owned_) throw InputError(path, 0, 0, "cannot open file");
+    : owned_(csv::OpenInput(path)), in_(owned_ ? *owned_ : std::cin), name_(csv::InputName(path)) {
   ReadHeader();
 }
 

@@ -1,7 +1,6 @@
 // Recording and positions CSV files.
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <unordered_map>
@@ -18,10 +17,8 @@ using namespace csv;
 
 template <typename Reader>
 auto WithFile(const std::string& path, Reader reader) {
-  if (path == "-") return reader(std::cin, std::string("<stdin>"));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, 0, "cannot open file");
-  return reader(in, path);
+  const std::unique_ptr<std::istream> owned = OpenInput(path);
+  return reader(owned ? *owned : std::cin, InputName(path));
 }
 
 }  // namespace
@@ -32,10 +29,7 @@ RecordingReader::RecordingReader(std::istream& in, std::string name)
 }
 
 RecordingReader::RecordingReader(const std::string& path)
-    : owned_(path == "-" ? nullptr : std::make_unique<std::ifstream>(path, std::ios::binary)),
-      in_(owned_ ? static_cast<std::istream&>(*owned_) : std::cin),
-      name_(path == "-" ? "<stdin>" : path) {
-  if (owned_ && !*owned_) throw InputError(path, 0, 0, "cannot open file");
+    : owned_(OpenInput(path)), in_(owned_ ? *owned_ : std::cin), name_(InputName(path)) {
   ReadHeader();
 }
 

@@ -3,12 +3,22 @@
 
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <unordered_map>
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/io.hpp"
 
 namespace bodyschema::csv {
+
+std::unique_ptr<std::istream> OpenInput(const std::string& path) {
+  if (path == "-") return nullptr;
+  auto in = std::make_unique<std::ifstream>(path, std::ios::binary);
+  if (!*in) throw InputError(path, 0, 0, "cannot open file");
+  return in;
+}
+
+std::string InputName(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 std::string Trim(std::string_view s) {
   size_t begin = 0, end = s.size();

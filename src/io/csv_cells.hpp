@@ -5,11 +5,18 @@
 
 #include <cstdint>
 #include <istream>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace bodyschema::csv {
+
+// The file at `path` opened for reading (binary), or nullptr for "-", which
+// means standard input. InputError "PATH: cannot open file".
+std::unique_ptr<std::istream> OpenInput(const std::string& path);
+// How messages name the input: "<stdin>" for "-", else the path.
+std::string InputName(const std::string& path);
 
 std::string Trim(std::string_view s);
 // Reads the next line that is neither blank nor a comment (a UTF-8
