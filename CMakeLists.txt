@@ -57,6 +57,8 @@ bodyschema_library(core SOURCES
   src/core/mapping.cpp
   src/core/classical_mds_mapper.cpp
   src/core/mds.cpp
+  src/core/smacof.cpp
+  src/core/time_scale.cpp
   src/core/error_measures.cpp
   src/core/evaluation.cpp
   src/core/streaming_quantile.cpp

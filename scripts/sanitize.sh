@@ -33,7 +33,10 @@ cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-tsan -j "$jobs" --target bodyschema
 TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all --runs 2 \
-  --steps 600 --jobs 2 --out build-tsan/experiment >/dev/null
+  --steps 600 --jobs 2 --method paper --out build-tsan/experiment >/dev/null
+# both methods on each run (the robust one needs 720 steps on the Khepera)
+TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment khepera --runs 1 \
+  --steps 800 --jobs 2 --out build-tsan/experiment-both >/dev/null
 # and the lag search split over threads (64 sensors: large enough to split)
 for backend in direct float32; do
   TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema bench --sensors 64 \

@@ -17,6 +17,7 @@ endfunction()
 
 bodyschema_test(core_test
   SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/mds_test.cpp
+          core/robust_method_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
   LIBS bodyschema_core Eigen3::Eigen)

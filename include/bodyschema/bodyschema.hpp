@@ -16,5 +16,6 @@
 #include "bodyschema/matrix.hpp"
 #include "bodyschema/mds.hpp"
 #include "bodyschema/positions_formats.hpp"
+#include "bodyschema/smacof.hpp"
 
 #endif  // BODYSCHEMA_BODYSCHEMA_HPP_

@@ -24,6 +24,21 @@
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
+// How a pair's lags become a dissimilarity (docs/method.md).
+enum class EstimatorMethod {
+  // the paper's: the argmax over [-T, T] every update (eq. 3), its |dT|
+  // averaged by eq. (7), classical MDS
+  kPaper,
+  // ours: w and T from the signals' autocorrelation (w and T of the options
+  // are the starting point), peaks on the edge of [-T, T] or weak ones
+  // counted as missing, a clipped running mean of |dT|, reliability weights,
+  // weighted SMACOF (smacof.hpp)
+  kRobust,
+};
+
+// Parses "paper" or "robust"; false for anything else.
+bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
+std::string EstimatorMethodName(EstimatorMethod method);
 
 // Parameters of Table 1, and the stages' implementations. All lengths are in
 // samples.
@@ -38,13 +53,19 @@ struct EstimatorOptions {
   // threads a lag search may use, 1..1024; changes the speed, never a result
   // (and is not kept in a saved state)
   int threads = 1;
+  EstimatorMethod method = EstimatorMethod::kPaper;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
   static EstimatorOptions Quadruped();
 
-  // Samples needed before the first update: w + 2T.
-  int buffer_length() const { return window + 2 * max_lag; }
+  // The largest lag range searched: T for the paper's method; 3T for the
+  // robust one, whose T follows the motion (up to 3w windows).
+  int searched_lag() const { return method == EstimatorMethod::kRobust ? 3 * max_lag : max_lag; }
+  int largest_window() const { return method == EstimatorMethod::kRobust ? 3 * window : window; }
+  // Samples needed before the first update, and kept: w + 2T for the
+  // paper's method, 3w + 6T (the largest window and range) for the robust one.
+  int buffer_length() const { return largest_window() + 2 * searched_lag(); }
 
   // The first constraint broken by the options alone (field and sentence,
   // e.g. "window 1 must be >= 2"), or nothing.
@@ -75,22 +96,51 @@ struct EstimatorState {
   std::vector<double> tdoa_average;
   std::vector<double> correlation_average;
   std::vector<int64_t> valid_count;  // updates in which the pair was measured
+
+  // The robust method's (empty for the paper's). Per ordered pair: the
+  // clipped running mean of |dT| over the measured updates (samples), the
+  // running mean absolute deviation about it (samples), the running mean of
+  // the peak correlation, and the updates whose peak sat on the range's edge
+  // or was too weak; tdoa_average and correlation_average stay zero. And the
+  // sum of the buffers' mean autocorrelations at lags 0, s, 2s, ... (s =
+  // autocorrelation_step(options)), refreshed every 8 updates, with their
+  // count: they choose the window and the lag range.
+  std::vector<double> lag_location;
+  std::vector<double> lag_spread;
+  std::vector<double> correlation_mean;
+  std::vector<int64_t> edge_count;
+  std::vector<int64_t> weak_count;
+  std::vector<double> autocorrelation;
+  int64_t autocorrelation_count = 0;
 };
+
+// The robust method's autocorrelation: lags 0, step, ... while at least w
+// samples of the buffer overlap (periods up to 2w + 6T), step = max(1, T / 45);
+// the number of lags.
+int AutocorrelationStep(const EstimatorOptions& options);
+int AutocorrelationLags(const EstimatorOptions& options);
 
 // What the estimator knows now.
 struct Snapshot {
   int num_sensors = 0;
   int64_t samples_seen = 0;
   int64_t updates = 0;
-  // F_hat of eq. (7) (EMA of |dT_ij|, zero start), samples, n x n
+  // F_hat of eq. (7) (EMA of |dT_ij|, zero start), samples, n x n; the robust
+  // method: its running location of |dT_ij|
   Matrix tdoa_average;
-  // EMA of R_ij (zero start), n x n
+  // EMA of R_ij (zero start), n x n; the robust method: its running mean
   Matrix correlation_average;
   std::vector<int64_t> valid_count;  // n x n, row-major
   // what the mapping stage got: the symmetrised, bias-corrected averages
   // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2, c = 1 - (1 - lambda)^count
   // (over the ordered pairs that were measured), samples
   Dissimilarities dissimilarities;
+  // the window and lag range the latest update searched (the options' for
+  // the paper's method), and the motion's period the robust method found
+  // (samples; 0 when none)
+  int window_used = 0;
+  int max_lag_used = 0;
+  double period = 0.0;
   // the mapping stage's outcome: positions n x dim, zeros unless status kOk
   MappingStatus status = MappingStatus::kNotEnoughData;
   std::string message;  // why, when status != kOk
@@ -137,10 +187,17 @@ class TdoaEstimator {
   Matrix Positions() const;
 
  private:
+  void CreateStages();
+  void ChooseScale();
   void RunUpdate();
+  void UpdateRobustPairs(int max_lag);
+  Dissimilarities RobustDissimilarities() const;
 
   EstimatorState state_;
   std::unique_ptr<LagSearch> lag_search_;
+  std::vector<double> history_;  // the robust method's unrolled ring, channel-major
+  int window_used_ = 0, max_lag_used_ = 0;
+  double period_ = 0.0;
   std::unique_ptr<Mapper> mapper_;
   SensorWindows windows_;
   LagSearchResult last_;

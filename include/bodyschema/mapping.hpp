@@ -51,9 +51,13 @@ struct MappingResult {
 enum class MapperKind {
   kClassicalMds,  // classical (Torgerson) MDS, unknown pairs filled (mds.hpp)
   kLandmarkMds,   // landmark MDS for thousands of sensors (mds.hpp, LandmarkMds)
+  // weighted SMACOF of the known pairs, unknown ones left out (smacof.hpp):
+  // the robust method's
+  kWeightedSmacof,
 };
 
-// Parses "classical-mds" or "landmark-mds"; returns false for anything else.
+// Parses "classical-mds", "landmark-mds" or "weighted-smacof"; returns false
+// for anything else.
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);
 

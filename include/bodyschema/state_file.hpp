@@ -5,11 +5,16 @@
 // Layout (little-endian): the 8 bytes "BSSTATE\n", a uint32 version
 // (kStateFileVersion), a uint64 payload length, the payload, and the
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
-// max_lag, stride as int32; rate as float64; dim as int32; the backend and
-// mapper names as strings), the sensor names, num_sensors, ring_head,
-// samples_seen, updates, then the ring, the two averages (float64) and the
-// counts (int64). Strings are a uint32 length and bytes. Doubles are stored
-// bit for bit.
+// max_lag, stride as int32; rate as float64; dim as int32; the backend,
+// mapper and method names as strings), num_sensors, the sensor names,
+// ring_head, samples_seen, updates, then the ring, the two averages (float64)
+// and the counts (int64); then the robust method's per-pair statistics
+// (location, spread, mean correlation as float64, edge and weak counts as
+// int64; none for the paper's method), its autocorrelation sums (float64)
+// and their count (int64). Each array is preceded by its uint64 length where
+// the layout does not fix it. Strings are a uint32 length and bytes. Doubles
+// are stored bit for bit. Version 2 added the method and the robust method's
+// statistics; version 1 files are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -21,7 +26,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 1;
+inline constexpr uint32_t kStateFileVersion = 2;
 
 struct SavedState {
   EstimatorState state;

@@ -25,7 +25,8 @@ struct EstimatorFlags {
   std::optional<double> rate;
   std::optional<int> threads;  // unset: one per core
   std::string backend;  // "" = auto
-  std::string mapper;   // "" = classical-mds
+  std::string mapper;   // "" = the method's (classical-mds, or weighted-smacof)
+  std::string method;   // "" = paper
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.
@@ -94,6 +95,7 @@ struct ExperimentArgs {
   std::string out = "report";
   std::optional<int64_t> steps;  // shorter runs (tests); default the paper's
   uint64_t seed = 1;             // first seed
+  std::string method = "both";   // paper, robust or both
   std::string command;           // the command line, quoted in the report
 };
 

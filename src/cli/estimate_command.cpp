@@ -46,8 +46,13 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
     throw UsageError("option --backend " + flags.backend +
                      ": must be auto, direct, float32 or reference");
   }
+  if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
+    throw UsageError("option --method " + flags.method + ": must be paper or robust");
+  }
+  if (options.method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
   if (!flags.mapper.empty() && !ParseMapperKind(flags.mapper, &options.mapper)) {
-    throw UsageError("option --mapper " + flags.mapper + ": must be classical-mds or landmark-mds");
+    throw UsageError("option --mapper " + flags.mapper +
+                     ": must be classical-mds, landmark-mds or weighted-smacof");
   }
   if (auto error = options.Validate()) {
     throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
@@ -83,6 +88,8 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.dim));
   check(!flags.backend.empty(), "--backend", LagSearchBackendName(given.backend),
         LagSearchBackendName(saved.backend));
+  check(!flags.method.empty(), "--method", EstimatorMethodName(given.method),
+        EstimatorMethodName(saved.method));
   check(!flags.mapper.empty(), "--mapper", MapperKindName(given.mapper),
         MapperKindName(saved.mapper));
   EstimatorOptions resumed = saved;
@@ -143,7 +150,20 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
           << recording.samples_read() << " samples)\n";
   summary << "options: window " << options.window << ", max-lag " << options.max_lag
           << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
-          << ", dim " << options.dim << "\n";
+          << ", dim " << options.dim;
+  if (options.method != EstimatorMethod::kPaper) {
+    summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
+            << MapperKindName(options.mapper);
+  }
+  summary << "\n";
+  if (options.method == EstimatorMethod::kRobust && snapshot.updates > 0) {
+    summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
+    if (snapshot.period > 0.0) {
+      summary << " (the motion's period: " << FormatNumber(snapshot.period) << " samples)\n";
+    } else {
+      summary << " (no period found: the options' max-lag)\n";
+    }
+  }
   summary << "updates: " << snapshot.updates << "\n";
   summary << "sensors never measured: ";
   if (snapshot.unmeasured_sensors.empty()) summary << "none";

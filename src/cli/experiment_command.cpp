@@ -28,14 +28,28 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   }
   if (args.jobs < 0) throw UsageError("option --jobs " + std::to_string(args.jobs) + ": must be >= 1");
   experiment::ExperimentOptions options;
+  if (args.method == "paper") {
+    options.methods = {EstimatorMethod::kPaper};
+  } else if (args.method == "robust") {
+    options.methods = {EstimatorMethod::kRobust};
+  } else if (args.method == "both") {
+    options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust};
+  } else {
+    throw UsageError("option --method " + args.method + ": must be paper, robust or both");
+  }
   for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
   }
   if (args.steps) {
-    // every condition needs at least one TDOA update
+    // every condition needs at least one TDOA update, with every method
     int needed = 0;
+    bool robust_needs_more = false;
     for (const experiment::Condition& c : options.conditions) {
-      needed = std::max(needed, c.options.buffer_length());
+      for (EstimatorMethod method : options.methods) {
+        const int length = experiment::OptionsFor(c, method).buffer_length();
+        if (length > needed) robust_needs_more = method == EstimatorMethod::kRobust;
+        needed = std::max(needed, length);
+      }
     }
     if (*args.steps > kMaxScenarioSteps) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
@@ -43,7 +57,9 @@ int RunExperimentCommand(const ExperimentArgs& args) {
     }
     if (*args.steps < needed) {
       throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
-                       std::to_string(needed) + " (window + 2 x max-lag)");
+                       std::to_string(needed) +
+                       (robust_needs_more ? " (the robust method's 3 x window + 6 x max-lag)"
+                                          : " (window + 2 x max-lag)"));
     }
   }
   options.runs = args.runs;
@@ -71,8 +87,9 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "experiment: " << total << " runs (" << options.conditions.size()
-            << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs) in "
-            << FormatNumber(seconds, 3) << " s\n"
+            << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs";
+  if (options.methods.size() > 1) std::cout << "; the paper's method and the robust one on each";
+  std::cout << ") in " << FormatNumber(seconds, 3) << " s\n"
             << "report: " << args.out << "/report.html (also report.md, errors.csv, "
             << "fig5-fig8 .png/.svg)\n";
   return 0;

@@ -101,10 +101,15 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Lag-search backend: auto (the default: float32 where the CPU has "
                       "AVX2+FMA or AVX-512, else direct), float32, direct (float64) or "
                       "reference (slow, from the definition)");
+  command->add_option("--method", flags->method,
+                      "paper (the default: the paper's method exactly) or robust (ours: a lag "
+                      "range 3T wide, per pair the nearest interior peak, edge and weak peaks "
+                      "as missing, a clipped running mean, weighted SMACOF; no tuning of w and "
+                      "T to the robot's motion needed)");
   command->add_option("--mapper", flags->mapper,
-                      "Mapping: classical-mds (the paper's, the default) or landmark-mds "
+                      "Mapping: classical-mds (the paper's, its default), landmark-mds "
                       "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
-                      "of sensors)");
+                      "of sensors) or weighted-smacof (the robust method's default)");
 }
 
 }  // namespace
@@ -229,6 +234,11 @@ int main(int argc, char** argv) {
                                  "runs for a quick look)");
   integer_options.Add(experiment_command, "--seed", &experiment.seed,
                       "First seed; run r uses seed + r - 1");
+  experiment_command
+      ->add_option("--method", experiment.method,
+                   "paper (the paper's method, as the paper ran it), robust (ours, on the same "
+                   "presets) or both, side by side on the same simulated readings")
+      ->capture_default_str();
 
 #endif
 

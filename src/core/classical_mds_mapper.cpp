@@ -1,7 +1,9 @@
 // The paper's mapping: classical MDS of the dissimilarities, unknown pairs
 // filled with the mean of the known ones; and landmark MDS, the same with
-// classical MDS on landmarks only, for thousands of sensors.
+// classical MDS on landmarks only, for thousands of sensors; and weighted
+// SMACOF, the robust method's.
 #include "bodyschema/mds.hpp"
+#include "bodyschema/smacof.hpp"
 #include "core/mappers.hpp"
 
 namespace bodyschema::internal {
@@ -23,7 +25,19 @@ class LandmarkMdsMapper final : public Mapper {
   }
 };
 
+class WeightedSmacofMapper final : public Mapper {
+ public:
+  MapperKind kind() const override { return MapperKind::kWeightedSmacof; }
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+    return WeightedSmacof(dissimilarities, dim);
+  }
+};
+
 }  // namespace
+
+std::unique_ptr<Mapper> CreateWeightedSmacofMapper() {
+  return std::make_unique<WeightedSmacofMapper>();
+}
 
 std::unique_ptr<Mapper> CreateClassicalMdsMapper() {
   return std::make_unique<ClassicalMdsMapper>();

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/scaling.hpp"
+#include "core/time_scale.hpp"
 
 namespace bodyschema {
 namespace {
@@ -38,8 +39,37 @@ void CheckState(const EstimatorState& s) {
   if (!std::all_of(s.ring.begin(), s.ring.end(), [](double v) { return std::isfinite(v); })) {
     Inconsistent("ring holds a value that is not finite");
   }
-  // |dT| <= T and |R| <= 1, so their zero-start averages are too (up to rounding)
-  const double tdoa_limit = s.options.max_lag * (1.0 + 1e-9), correlation_limit = 1.0 + 1e-9;
+  const bool robust = s.options.method == EstimatorMethod::kRobust;
+  const size_t robust_size = robust ? nn : 0;
+  if (s.lag_location.size() != robust_size || s.lag_spread.size() != robust_size ||
+      s.correlation_mean.size() != robust_size || s.edge_count.size() != robust_size ||
+      s.weak_count.size() != robust_size) {
+    Inconsistent(robust ? "the robust method's statistics are not num_sensors x num_sensors"
+                        : "the paper's method carries the robust method's statistics");
+  }
+  const size_t lags = robust ? static_cast<size_t>(AutocorrelationLags(s.options)) : 0;
+  if (s.autocorrelation.size() != lags) Inconsistent("autocorrelation has the wrong size");
+  const int64_t refreshes =
+      (s.updates + internal::kAutocorrelationEvery - 1) / internal::kAutocorrelationEvery;
+  if (s.autocorrelation_count < 0 || s.autocorrelation_count > refreshes ||
+      (!robust && s.autocorrelation_count != 0)) {
+    Inconsistent("autocorrelation_count disagrees with updates");
+  }
+  // each refresh adds a mean of normalised autocorrelations: 1 at lag 0, and
+  // at most L / (L - lag) in size (Cauchy-Schwarz over the L - lag products)
+  const double refreshes_done = static_cast<double>(s.autocorrelation_count);
+  for (size_t k = 0; k < s.autocorrelation.size(); ++k) {
+    const double a = s.autocorrelation[k];
+    const double overlap =
+        static_cast<double>(L) - static_cast<double>(k) * AutocorrelationStep(s.options);
+    const double limit = refreshes_done * (static_cast<double>(L) / overlap) * (1.0 + 1e-9);
+    const bool lag_zero_wrong =
+        k == 0 && !(std::abs(a - refreshes_done) <= 1e-9 * (refreshes_done + 1.0));
+    if (!(std::abs(a) <= limit) || lag_zero_wrong) Inconsistent("autocorrelation out of range");
+  }
+  // |dT| <= the searched lag and |R| <= 1, so their averages are too (up to rounding)
+  const double tdoa_limit = s.options.searched_lag() * (1.0 + 1e-9);
+  const double correlation_limit = 1.0 + 1e-9;
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 0; j < n; ++j) {
       const size_t ij = i * n + j;
@@ -53,6 +83,24 @@ void CheckState(const EstimatorState& s) {
       }
       if (!(std::abs(r) <= correlation_limit) || (i == j && r != 0.0)) {
         Inconsistent("correlation_average out of range");
+      }
+      if (!robust) continue;
+      if (f != 0.0 || r != 0.0) Inconsistent("the robust method keeps no eq. (7) averages");
+      const double location = s.lag_location[ij], spread = s.lag_spread[ij];
+      const double mean_r = s.correlation_mean[ij];
+      if (!(location >= 0.0 && location <= tdoa_limit) || (count == 0 && location != 0.0)) {
+        Inconsistent("lag_location out of range");
+      }
+      if (!(spread >= 0.0 && spread <= tdoa_limit) || (count == 0 && spread != 0.0)) {
+        Inconsistent("lag_spread out of range");
+      }
+      if (!(std::abs(mean_r) <= correlation_limit) || (count == 0 && mean_r != 0.0)) {
+        Inconsistent("correlation_mean out of range");
+      }
+      const int64_t edges = s.edge_count[ij], weak = s.weak_count[ij];
+      if (edges < 0 || weak < 0 || count + edges + weak > s.updates ||
+          (i == j && edges + weak != 0)) {
+        Inconsistent("edge_count or weak_count out of range");
       }
     }
   }
@@ -112,15 +160,44 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   state_.tdoa_average.assign(nn, 0.0);
   state_.correlation_average.assign(nn, 0.0);
   state_.valid_count.assign(nn, 0);
+  if (options.method == EstimatorMethod::kRobust) {
+    state_.lag_location.assign(nn, 0.0);
+    state_.lag_spread.assign(nn, 0.0);
+    state_.correlation_mean.assign(nn, 0.0);
+    state_.edge_count.assign(nn, 0);
+    state_.weak_count.assign(nn, 0);
+    state_.autocorrelation.assign(AutocorrelationLags(options), 0.0);
+  }
+  CreateStages();
+}
+
+void TdoaEstimator::CreateStages() {
+  const EstimatorOptions& options = state_.options;
   lag_search_ = CreateLagSearch(options.backend, options.threads);
   mapper_ = CreateMapper(options.mapper);
+  ChooseScale();
+}
+
+void TdoaEstimator::ChooseScale() {
+  const EstimatorOptions& options = state_.options;
+  window_used_ = options.window;
+  max_lag_used_ = options.max_lag;
+  period_ = 0.0;
+  if (options.method != EstimatorMethod::kRobust || state_.autocorrelation_count == 0) return;
+  std::vector<double> mean = state_.autocorrelation;
+  for (double& a : mean) a /= static_cast<double>(state_.autocorrelation_count);
+  const internal::TimeScale scale =
+      internal::ChooseTimeScale(mean, AutocorrelationStep(options), options.window,
+                                options.max_lag, options.largest_window(), options.searched_lag());
+  window_used_ = scale.window;
+  max_lag_used_ = scale.max_lag;
+  period_ = scale.period;
 }
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
   CheckState(state_);
-  lag_search_ = CreateLagSearch(state_.options.backend, state_.options.threads);
-  mapper_ = CreateMapper(state_.options.mapper);
+  CreateStages();
 }
 
 TdoaEstimator::~TdoaEstimator() = default;
@@ -169,16 +246,41 @@ int64_t TdoaEstimator::AddBlock(std::span<const double> rows) {
 void TdoaEstimator::RunUpdate() {
   const int n = state_.num_sensors;
   const int L = state_.options.buffer_length();
-  // unroll the ring, oldest sample first (the slot about to be overwritten)
-  windows_.num_sensors = n;
-  windows_.window = state_.options.window;
-  windows_.max_lag = state_.options.max_lag;
-  windows_.samples.resize(static_cast<size_t>(n) * L);
-  for (int k = 0; k < L; ++k) {
-    const double* row = state_.ring.data() + static_cast<size_t>((state_.ring_head + k) % L) * n;
-    for (int c = 0; c < n; ++c) windows_.samples[static_cast<size_t>(c) * L + k] = row[c];
+  const bool robust = state_.options.method == EstimatorMethod::kRobust;
+  if (robust && state_.updates % internal::kAutocorrelationEvery == 0) {
+    history_.resize(static_cast<size_t>(n) * L);
+    for (int k = 0; k < L; ++k) {
+      const double* row = state_.ring.data() + static_cast<size_t>((state_.ring_head + k) % L) * n;
+      for (int c = 0; c < n; ++c) history_[static_cast<size_t>(c) * L + k] = row[c];
+    }
+    if (internal::AddAutocorrelation(history_.data(), n, L, AutocorrelationStep(state_.options),
+                                     &state_.autocorrelation)) {
+      ++state_.autocorrelation_count;
+    }
+    ChooseScale();
   }
-  for (int c = 0; c < n; ++c) ConditionChannel(windows_.samples.data() + static_cast<size_t>(c) * L, L);
+  // the newest w + 2T samples of the ring, oldest first (for the paper's
+  // method the whole ring, from the slot about to be overwritten)
+  const int w = window_used_, T = max_lag_used_;
+  const int length = w + 2 * T, skip = L - length;
+  windows_.num_sensors = n;
+  windows_.window = w;
+  windows_.max_lag = T;
+  windows_.samples.resize(static_cast<size_t>(n) * length);
+  for (int k = 0; k < length; ++k) {
+    const double* row =
+        state_.ring.data() + static_cast<size_t>((state_.ring_head + skip + k) % L) * n;
+    for (int c = 0; c < n; ++c) windows_.samples[static_cast<size_t>(c) * length + k] = row[c];
+  }
+  for (int c = 0; c < n; ++c) {
+    ConditionChannel(windows_.samples.data() + static_cast<size_t>(c) * length, length);
+  }
+  if (robust) {
+    lag_search_->Search(windows_, &last_);
+    UpdateRobustPairs(T);
+    ++state_.updates;
+    return;
+  }
   lag_search_->Search(windows_, &last_);
 
   // eq. (7) on |dT| and on R, per ordered pair, where the pair was measured
@@ -197,15 +299,105 @@ void TdoaEstimator::RunUpdate() {
   ++state_.updates;
 }
 
-Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
-  const int n = state_.num_sensors;
-  const double lambda = state_.options.rate;
+namespace {
+
+// The robust method's constants (docs/method.md, "The robust method").
+struct RobustTuning {
+  double min_correlation = 0.0;  // below: weak (anti-correlated at every lag), not measured
+  int warmup = 8;                // measured updates before clipping starts
+  double clip = 6.0;             // a lag moves the location by at most clip x spread
+  double spread_floor = 0.5;     // samples: the spread's floor in the clip (lags are integers)
+  double min_measured = 0.2;     // of the updates: rarer pairs (mostly on the edge) are unknown
+};
+
+// n x n dissimilarities with no pair known yet.
+Dissimilarities NoneKnown(int n) {
   const size_t nn = static_cast<size_t>(n) * n;
   Dissimilarities d;
   d.num_sensors = n;
   d.values = Matrix(n, n);
   d.weights.assign(nn, 0.0);
   d.known.assign(nn, 0);
+  return d;
+}
+
+}  // namespace
+
+void TdoaEstimator::UpdateRobustPairs(int max_lag) {
+  const int n = state_.num_sensors;
+  const RobustTuning tuning;
+  const double lambda = state_.options.rate;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const size_t ij = static_cast<size_t>(i) * n + j;
+      if (i == j || !last_.valid[ij]) continue;
+      // on the edge: the lag is at least T, its size unknown
+      if (max_lag > 0 && std::abs(last_.tdoa[ij]) == max_lag) {
+        ++state_.edge_count[ij];
+        continue;
+      }
+      if (last_.peak_correlation[ij] < tuning.min_correlation) {
+        ++state_.weak_count[ij];
+        continue;
+      }
+      const double x = std::abs(last_.tdoa[ij]);
+      const int64_t count = state_.valid_count[ij];
+      double& location = state_.lag_location[ij];
+      double& spread = state_.lag_spread[ij];
+      // a running mean over the first 1 / lambda updates, eq. (7)'s rate after
+      const double rate = std::max(1.0 / static_cast<double>(count + 1), lambda);
+      double deviation = x - location;
+      if (count >= tuning.warmup) {
+        const double limit = tuning.clip * std::max(spread, tuning.spread_floor);
+        deviation = std::clamp(deviation, -limit, limit);
+      }
+      if (count == 0) {
+        location = x;
+      } else {
+        location += rate * deviation;
+        spread += rate * (std::abs(deviation) - spread);
+      }
+      state_.correlation_mean[ij] +=
+          rate * (last_.peak_correlation[ij] - state_.correlation_mean[ij]);
+      ++state_.valid_count[ij];
+    }
+  }
+}
+
+Dissimilarities TdoaEstimator::RobustDissimilarities() const {
+  const int n = state_.num_sensors;
+  const RobustTuning tuning;
+  Dissimilarities d = NoneKnown(n);
+  const double updates = static_cast<double>(state_.updates);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
+      const double count = static_cast<double>(state_.valid_count[ij] + state_.valid_count[ji]);
+      if (count == 0.0 || count < tuning.min_measured * 2.0 * updates) continue;
+      double value = 0.0, correlation = 0.0;
+      for (size_t e : {ij, ji}) {
+        const double share = static_cast<double>(state_.valid_count[e]) / count;
+        value += share * state_.lag_location[e];
+        correlation += share * state_.correlation_mean[e];
+      }
+      // how often the pair is measured and how well it correlates; and D^2,
+      // as classical MDS weighs pairs (through squared dissimilarities): a
+      // short pair's |dT| is the least sure, folded noise lifting it
+      const double measured = count / (2.0 * updates);
+      const double weight = measured * std::max(correlation, 0.0) * value * value;
+      d.values(i, j) = d.values(j, i) = value;
+      d.weights[ij] = d.weights[ji] = weight;
+      d.known[ij] = d.known[ji] = weight > 0.0;
+    }
+  }
+  return d;
+}
+
+Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
+  if (state_.options.method == EstimatorMethod::kRobust) return RobustDissimilarities();
+  const int n = state_.num_sensors;
+  const double lambda = state_.options.rate;
+  Dissimilarities d = NoneKnown(n);
   // symmetrised, bias-corrected |TDOA|: the two ordered pairs' averages
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
@@ -238,9 +430,13 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.tdoa_average = Matrix(n, n);
   snapshot.correlation_average = Matrix(n, n);
   snapshot.valid_count = state_.valid_count;
-  snapshot.tdoa_average.data = state_.tdoa_average;
-  snapshot.correlation_average.data = state_.correlation_average;
+  const bool robust = state_.options.method == EstimatorMethod::kRobust;
+  snapshot.tdoa_average.data = robust ? state_.lag_location : state_.tdoa_average;
+  snapshot.correlation_average.data = robust ? state_.correlation_mean : state_.correlation_average;
   snapshot.dissimilarities = CurrentDissimilarities();
+  snapshot.window_used = window_used_;
+  snapshot.max_lag_used = max_lag_used_;
+  snapshot.period = period_;
   MappingResult mapping = mapper_->Map(snapshot.dissimilarities, state_.options.dim);
   snapshot.status = mapping.status;
   snapshot.message = std::move(mapping.message);

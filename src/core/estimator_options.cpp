@@ -1,9 +1,25 @@
 // Table 1's presets and the options' constraints.
+#include <algorithm>
 #include <sstream>
 
 #include "bodyschema/estimator.hpp"
 
 namespace bodyschema {
+
+bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method) {
+  if (name == "paper") {
+    *method = EstimatorMethod::kPaper;
+  } else if (name == "robust") {
+    *method = EstimatorMethod::kRobust;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+std::string EstimatorMethodName(EstimatorMethod method) {
+  return method == EstimatorMethod::kRobust ? "robust" : "paper";
+}
 
 EstimatorOptions EstimatorOptions::Khepera() {
   EstimatorOptions options;
@@ -46,9 +62,13 @@ std::optional<OptionError> EstimatorOptions::Validate() const {
   }
   // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
   constexpr int64_t kMaxBuffer = int64_t{1} << 26;
-  if (static_cast<int64_t>(window) + 2 * static_cast<int64_t>(max_lag) > kMaxBuffer) {
-    return fail(window > kMaxBuffer / 2 ? "window" : "max_lag",
-                "window + 2 * max_lag must be at most 67108864 samples");
+  const bool robust = method == EstimatorMethod::kRobust;
+  const int64_t window_factor = robust ? 3 : 1, lag_factor = robust ? 6 : 2;
+  if (window_factor * window + lag_factor * static_cast<int64_t>(max_lag) > kMaxBuffer) {
+    return fail(window > kMaxBuffer / (2 * window_factor) ? "window" : "max_lag",
+                robust ? "3 * window + 6 * max_lag (the robust method's buffer) must be at most "
+                         "67108864 samples"
+                       : "window + 2 * max_lag must be at most 67108864 samples");
   }
   return std::nullopt;
 }
@@ -64,9 +84,20 @@ std::optional<OptionError> EstimatorOptions::ValidateFor(int num_sensors) const 
 
 std::optional<std::string> EstimatorOptions::CheckRecordingLength(int64_t num_samples) const {
   if (num_samples >= buffer_length()) return std::nullopt;
+  if (method == EstimatorMethod::kRobust) {
+    return std::to_string(num_samples) + " samples, but the robust method's 3 x window " +
+           std::to_string(window) + " + 6 x max-lag " + std::to_string(max_lag) +
+           " needs at least " + std::to_string(buffer_length());
+  }
   return std::to_string(num_samples) + " samples, but window " + std::to_string(window) +
          " + 2 x max-lag " + std::to_string(max_lag) + " needs at least " +
          std::to_string(buffer_length());
+}
+
+int AutocorrelationStep(const EstimatorOptions& options) { return std::max(1, options.max_lag / 45); }
+
+int AutocorrelationLags(const EstimatorOptions& options) {
+  return (options.buffer_length() - options.window) / AutocorrelationStep(options) + 1;
 }
 
 }  // namespace bodyschema

@@ -11,6 +11,7 @@ namespace bodyschema::internal {
 
 std::unique_ptr<Mapper> CreateClassicalMdsMapper();  // classical_mds_mapper.cpp
 std::unique_ptr<Mapper> CreateLandmarkMdsMapper();   // classical_mds_mapper.cpp
+std::unique_ptr<Mapper> CreateWeightedSmacofMapper();  // classical_mds_mapper.cpp
 
 }  // namespace bodyschema::internal
 

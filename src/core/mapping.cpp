@@ -16,6 +16,10 @@ bool ParseMapperKind(const std::string& name, MapperKind* kind) {
     *kind = MapperKind::kLandmarkMds;
     return true;
   }
+  if (name == "weighted-smacof") {
+    *kind = MapperKind::kWeightedSmacof;
+    return true;
+  }
   return false;
 }
 
@@ -25,6 +29,8 @@ std::string MapperKindName(MapperKind kind) {
       return "classical-mds";
     case MapperKind::kLandmarkMds:
       return "landmark-mds";
+    case MapperKind::kWeightedSmacof:
+      return "weighted-smacof";
   }
   return "unknown";
 }
@@ -35,6 +41,8 @@ std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
       return internal::CreateClassicalMdsMapper();
     case MapperKind::kLandmarkMds:
       return internal::CreateLandmarkMdsMapper();
+    case MapperKind::kWeightedSmacof:
+      return internal::CreateWeightedSmacofMapper();
   }
   throw std::invalid_argument("unknown mapper");
 }

@@ -32,6 +32,9 @@ struct ExperimentOptions {
   int jobs = 1;                  // runs simulated at once
   std::optional<int64_t> steps;  // override every scenario's length
   int error_every = 100;         // steps between two error rows
+  // the methods each run estimates with, on the same simulated readings
+  // (the paper's first); each condition's options give w, T and the rest
+  std::vector<EstimatorMethod> methods = {EstimatorMethod::kPaper};
   // steps at which the aligned positions are kept, per robot, as fractions
   // of the run length: Fig. 5 at 0, 2,000 and 10,000 of 10,000 steps; Fig. 8
   // at 0, 5,000 and 40,000 of 40,000
@@ -61,6 +64,7 @@ struct RunSetting {
 
 struct RunResult {
   std::string condition;
+  EstimatorMethod method = EstimatorMethod::kPaper;
   int run = 0;  // 1-based
   uint64_t seed = 0;
   int64_t steps = 0;
@@ -79,7 +83,7 @@ struct RunResult {
 // Everything the report needs.
 struct ExperimentResults {
   ExperimentOptions options;
-  std::vector<RunResult> runs;  // condition then run order
+  std::vector<RunResult> runs;  // condition, run, then method order
   double wall_seconds = 0.0;    // of the runs
   std::string command;          // how it was invoked
 };

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -17,24 +18,32 @@
 
 namespace bodyschema::experiment {
 
-RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
-                       std::optional<int64_t> steps, int error_every,
-                       const std::vector<double>& snapshot_fractions) {
+EstimatorOptions OptionsFor(const Condition& condition, EstimatorMethod method) {
+  EstimatorOptions options = condition.options;
+  options.method = method;
+  if (method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
+  return options;
+}
+
+std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_t seed,
+                                    std::optional<int64_t> steps, int error_every,
+                                    const std::vector<double>& snapshot_fractions,
+                                    const std::vector<EstimatorMethod>& methods) {
   Scenario scenario = LoadScenario(condition.scenario);
   scenario.seed = seed;
   if (steps) scenario.steps = *steps;
   Simulation simulation(scenario);
 
-  RunResult result;
-  result.condition = condition.name;
-  result.run = run;
-  result.seed = seed;
-  result.steps = scenario.steps;
-  result.setting = {scenario.step, scenario.noise, scenario.light};
-  result.sensor_names = simulation.sensor_names();
+  RunResult common;
+  common.condition = condition.name;
+  common.run = run;
+  common.seed = seed;
+  common.steps = scenario.steps;
+  common.setting = {scenario.step, scenario.noise, scenario.light};
+  common.sensor_names = simulation.sensor_names();
   // the truth as `estimate --truth` reads it: reduced to the estimate's dimension
-  result.truth = TruthForEstimate(simulation.SensorPositionsInBody(), condition.options.dim);
-  const int n = static_cast<int>(result.sensor_names.size());
+  common.truth = TruthForEstimate(simulation.SensorPositionsInBody(), condition.options.dim);
+  const int n = static_cast<int>(common.sensor_names.size());
 
   EvaluationSchedule schedule;
   schedule.unit = EvaluationSchedule::Unit::kSamples;
@@ -45,39 +54,53 @@ RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
         static_cast<int64_t>(f * static_cast<double>(scenario.steps) + 0.5));
   }
 
-  TdoaEstimator estimator(n, condition.options);
-  // step s of a run: the estimator has seen the readings of steps 0 .. s-1
-  EvaluationLoop loop(&estimator, schedule, &result.truth, [&](const Evaluation& e) {
-    const int64_t step = e.snapshot.samples_seen;
-    if (e.snapshot.status == MappingStatus::kFailed) {
-      throw std::runtime_error(condition.name + " run " + std::to_string(run) + ", step " +
-                               std::to_string(step) + ": " + e.snapshot.message);
-    }
-    if (e.on_schedule) result.error_rows.push_back({step, e.errors});
-    if (e.extra) {
-      result.snapshots.push_back({step, AlignProcrustes(result.truth, e.snapshot.positions).aligned});
-    }
-    if (step == scenario.steps) {
-      result.unmeasured_sensors = e.snapshot.unmeasured_sensors;
-      result.final_dissimilarity = e.snapshot.dissimilarities.values;
-      result.shadowed_fraction = simulation.shadowed_fraction();
-    }
-  });
+  std::vector<RunResult> results(methods.size(), common);
+  std::vector<TdoaEstimator> estimators;
+  std::vector<std::unique_ptr<EvaluationLoop>> loops;
+  estimators.reserve(methods.size());
+  for (size_t m = 0; m < methods.size(); ++m) {
+    RunResult& result = results[m];
+    result.method = methods[m];
+    estimators.emplace_back(n, OptionsFor(condition, methods[m]));
+    // step s of a run: the estimator has seen the readings of steps 0 .. s-1
+    loops.push_back(std::make_unique<EvaluationLoop>(
+        &estimators.back(), schedule, &result.truth, [&, m](const Evaluation& e) {
+          RunResult& r = results[m];
+          const int64_t step = e.snapshot.samples_seen;
+          if (e.snapshot.status == MappingStatus::kFailed) {
+            throw std::runtime_error(condition.name + " run " + std::to_string(run) + ", step " +
+                                     std::to_string(step) + ": " + e.snapshot.message);
+          }
+          if (e.on_schedule) r.error_rows.push_back({step, e.errors});
+          if (e.extra) {
+            r.snapshots.push_back({step, AlignProcrustes(r.truth, e.snapshot.positions).aligned});
+          }
+          if (step == scenario.steps) {
+            r.unmeasured_sensors = e.snapshot.unmeasured_sensors;
+            r.final_dissimilarity = e.snapshot.dissimilarities.values;
+            r.shadowed_fraction = simulation.shadowed_fraction();
+          }
+        }));
+  }
   std::vector<double> row(n);
+  double min_uprightness = 1.0, max_extent = 0.0;
   for (int64_t s = 0; s < scenario.steps; ++s) {
     if (s > 0) simulation.Step();
     const Pose pose = simulation.base_pose();
-    result.min_uprightness = std::min(result.min_uprightness, simulation.base_uprightness());
-    result.max_extent = std::max(
-        {result.max_extent, std::abs(pose.position[0]), std::abs(pose.position[1])});
+    min_uprightness = std::min(min_uprightness, simulation.base_uprightness());
+    max_extent = std::max({max_extent, std::abs(pose.position[0]), std::abs(pose.position[1])});
     // the values a recording file would hold, so that `estimate` on the
     // recording of this run gives the same errors
     const auto readings = simulation.readings();
     for (int i = 0; i < n; ++i) row[i] = RecordingWriter::QuantiseReading(readings[i]);
-    loop.AddSample(row);
+    for (auto& loop : loops) loop->AddSample(row);
   }
-  loop.Finish();
-  return result;
+  for (auto& loop : loops) loop->Finish();
+  for (RunResult& result : results) {
+    result.min_uprightness = min_uprightness;
+    result.max_extent = max_extent;
+  }
+  return results;
 }
 
 std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
@@ -98,7 +121,7 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
            (options.conditions[jobs[b].condition].robot == "quadruped");
   });
 
-  std::vector<RunResult> results(jobs.size());
+  std::vector<std::vector<RunResult>> results(jobs.size());
   std::atomic<size_t> next{0};
   std::mutex mutex;
   std::condition_variable finished;
@@ -118,7 +141,8 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
           const std::vector<double>& fractions = options.snapshot_fractions.at(condition.robot);
           results[order[k]] = RunCondition(condition, job.run,
                                            options.first_seed + static_cast<uint64_t>(job.run - 1),
-                                           options.steps, options.error_every, fractions);
+                                           options.steps, options.error_every, fractions,
+                                           options.methods);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);
           if (!failure) failure = std::current_exception();
@@ -148,7 +172,11 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
   progress(static_cast<int>(jobs.size()), static_cast<int>(jobs.size()));
-  return results;
+  std::vector<RunResult> flat;
+  for (std::vector<RunResult>& job : results) {
+    for (RunResult& r : job) flat.push_back(std::move(r));
+  }
+  return flat;
 }
 
 }  // namespace bodyschema::experiment

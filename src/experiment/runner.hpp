@@ -18,10 +18,17 @@ namespace bodyschema::experiment {
 std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
                                      const std::function<void(int, int)>& progress);
 
-// One run; deterministic in (condition, seed, steps).
-RunResult RunCondition(const Condition& condition, int run, uint64_t seed,
-                       std::optional<int64_t> steps, int error_every,
-                       const std::vector<double>& snapshot_fractions);
+// One run: one simulation, one estimate per method (in `methods` order);
+// deterministic in (condition, seed, steps), and each method's result the
+// same whatever the others are.
+std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_t seed,
+                                    std::optional<int64_t> steps, int error_every,
+                                    const std::vector<double>& snapshot_fractions,
+                                    const std::vector<EstimatorMethod>& methods = {
+                                        EstimatorMethod::kPaper});
+
+// A condition's options for a method: the robust one maps with weighted SMACOF.
+EstimatorOptions OptionsFor(const Condition& condition, EstimatorMethod method);
 
 }  // namespace bodyschema::experiment
 

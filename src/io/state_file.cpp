@@ -110,6 +110,7 @@ std::string SerializeState(const SavedState& saved) {
   payload.I32(s.options.dim);
   payload.String(LagSearchBackendName(s.options.backend));
   payload.String(MapperKindName(s.options.mapper));
+  payload.String(EstimatorMethodName(s.options.method));
   payload.I32(s.num_sensors);
   for (const std::string& name : saved.sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -121,6 +122,16 @@ std::string SerializeState(const SavedState& saved) {
   for (double v : s.tdoa_average) payload.F64(v);
   for (double v : s.correlation_average) payload.F64(v);
   for (int64_t v : s.valid_count) payload.I64(v);
+  // the robust method's statistics (sizes 0 for the paper's)
+  payload.U64(s.lag_location.size());
+  for (double v : s.lag_location) payload.F64(v);
+  for (double v : s.lag_spread) payload.F64(v);
+  for (double v : s.correlation_mean) payload.F64(v);
+  for (int64_t v : s.edge_count) payload.I64(v);
+  for (int64_t v : s.weak_count) payload.I64(v);
+  payload.U64(s.autocorrelation.size());
+  for (double v : s.autocorrelation) payload.F64(v);
+  payload.I64(s.autocorrelation_count);
 
   Writer file;
   file.bytes().append(kMagic, sizeof kMagic);
@@ -163,9 +174,10 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.options.stride = in.I32();
   s.options.rate = in.F64();
   s.options.dim = in.I32();
-  const std::string backend = in.String(), mapper = in.String();
+  const std::string backend = in.String(), mapper = in.String(), method = in.String();
   if (!ParseLagSearchBackend(backend, &s.options.backend)) in.Fail("unknown backend " + backend);
   if (!ParseMapperKind(mapper, &s.options.mapper)) in.Fail("unknown mapper " + mapper);
+  if (!ParseEstimatorMethod(method, &s.options.method)) in.Fail("unknown method " + method);
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
@@ -178,6 +190,14 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.tdoa_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
   s.correlation_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
   s.valid_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
+  const uint64_t robust_pairs = in.U64();
+  s.lag_location = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
+  s.lag_spread = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
+  s.correlation_mean = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
+  s.edge_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
+  s.weak_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
+  s.autocorrelation = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
+  s.autocorrelation_count = in.I64();
   if (!in.done()) in.Fail("bytes after the state");
   return saved;
 }

@@ -48,7 +48,7 @@ Matrix ToMatrix(const Array& a, const std::string& what) {
 EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> window,
                              std::optional<int> max_lag, std::optional<int> stride,
                              std::optional<double> rate, std::optional<int> dim,
-                             const std::string& backend) {
+                             const std::string& backend, const std::string& method) {
   EstimatorOptions options;
   if (preset == "khepera") {
     options = EstimatorOptions::Khepera();
@@ -65,6 +65,10 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   if (!ParseLagSearchBackend(backend, &options.backend)) {
     throw py::value_error("backend " + backend + ": must be auto, direct, float32 or reference");
   }
+  if (!ParseEstimatorMethod(method, &options.method)) {
+    throw py::value_error("method " + method + ": must be paper or robust");
+  }
+  if (options.method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
   if (auto error = options.Validate()) throw py::value_error(error->what());
   return options;
 }
@@ -123,6 +127,9 @@ class PyEstimator {
     d["unmeasured_sensors"] = s.unmeasured_sensors;
     d["samples_seen"] = s.samples_seen;
     d["updates"] = s.updates;
+    d["window_used"] = s.window_used;
+    d["max_lag_used"] = s.max_lag_used;
+    d["period"] = s.period;
     d["status"] = s.status == MappingStatus::kOk            ? "ok"
                   : s.status == MappingStatus::kNotEnoughData ? "not enough data"
                                                               : "failed";
@@ -156,6 +163,8 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["rate"] = o.rate;
   d["dim"] = o.dim;
   d["backend"] = LagSearchBackendName(o.backend);
+  d["method"] = EstimatorMethodName(o.method);
+  d["mapper"] = MapperKindName(o.mapper);
   return d;
 }
 
@@ -178,7 +187,8 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = BODYSCHEMA_VERSION;
 
   py::class_<PyEstimator>(m, "Estimator", R"doc(
-The streaming estimator (paper eqs. 1-7, then classical MDS).
+The streaming estimator (paper eqs. 1-7, then classical MDS), or with method="robust" ours
+(docs/method.md, "The robust method").
 
 Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
           rate=None, dim=None, backend="auto", names=None)
@@ -189,16 +199,18 @@ option, with the command line's message.)doc")
       .def(py::init([](int num_sensors, const std::string& preset, std::optional<int> window,
                        std::optional<int> max_lag, std::optional<int> stride,
                        std::optional<double> rate, std::optional<int> dim,
-                       const std::string& backend, std::optional<std::vector<std::string>> names) {
+                       const std::string& backend, const std::string& method,
+                       std::optional<std::vector<std::string>> names) {
              return PyEstimator(num_sensors,
-                                MakeOptions(preset, window, max_lag, stride, rate, dim, backend),
+                                MakeOptions(preset, window, max_lag, stride, rate, dim, backend,
+                                            method),
                                 names.value_or(std::vector<std::string>{}));
            }),
            py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
            py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
            py::arg("stride") = py::none(), py::arg("rate") = py::none(),
            py::arg("dim") = py::none(), py::arg("backend") = "auto",
-           py::arg("names") = py::none())
+           py::arg("method") = "paper", py::arg("names") = py::none())
       .def("add_samples", &PyEstimator::AddSamples, py::arg("samples"),
            "Add one sample (shape (n,)) or a block (shape (rows, n)), float64. Returns the number "
            "of updates that ran. A NaN or infinite value raises ValueError naming the sensor and "

@@ -134,8 +134,9 @@ void WriteEstimateReport(const std::string& directory_name, const EstimateReport
       curve.procrustes.push_back(row.errors.valid ? MeanSd{row.errors.procrustes, 0.0, 1}
                                                   : MeanSd{});
     }
+    const std::map<std::string, Curve> curves = {{"estimate", curve}};
     ErrorFigure(directory, "errors", "errors against samples seen", "samples", {&condition},
-                {{"estimate", curve}}, 1);
+                {CurveSet{"", &curves}}, 1);
     doc.Figure("errors.png", "Both errors at each history row: e_r (eq. 8) left, Procrustes right.");
   }
   doc.Paragraph("Every figure's data and gnuplot script are in `data/`.");

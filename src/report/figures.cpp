@@ -73,38 +73,44 @@ const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"}
 }  // namespace
 
 // Error curves: e_r on the left, Procrustes on the right; mean line with a
-// band of one s.d. for each condition.
+// band of one s.d. for each condition and curve set.
 void ErrorFigure(const fs::path& directory, const std::string& name, const std::string& title,
                  const std::string& step_unit,
                  const std::vector<const experiment::Condition*>& conditions,
-                 const std::map<std::string, Curve>& curves, int runs) {
+                 const std::vector<CurveSet>& sets, int runs) {
   std::string plots[2];
   for (size_t c = 0; c < conditions.size(); ++c) {
-    const std::string data = "data/" + name + "_" + conditions[c]->name + ".dat";
-    std::ostringstream table;
-    table << "# step e_r_mean e_r_sd procrustes_mean procrustes_sd runs_with_estimate\n";
-    const Curve& curve = curves.at(conditions[c]->name);
-    for (size_t k = 0; k < curve.steps.size(); ++k) {
-      table << curve.steps[k];
-      for (const MeanSd* m : {&curve.relative[k], &curve.procrustes[k]}) {
-        if (m->count == 0) {
-          table << " ? ?";
-        } else {
-          table << ' ' << FormatNumber(m->mean, 6) << ' ' << FormatNumber(m->sd, 6);
+    for (size_t set = 0; set < sets.size(); ++set) {
+      const std::string tag = sets[set].tag;
+      const std::string data = "data/" + name + "_" + conditions[c]->name +
+                               (tag.empty() ? "" : "_" + tag) + ".dat";
+      std::ostringstream table;
+      table << "# step e_r_mean e_r_sd procrustes_mean procrustes_sd runs_with_estimate\n";
+      const Curve& curve = sets[set].curves->at(conditions[c]->name);
+      for (size_t k = 0; k < curve.steps.size(); ++k) {
+        table << curve.steps[k];
+        for (const MeanSd* m : {&curve.relative[k], &curve.procrustes[k]}) {
+          if (m->count == 0) {
+            table << " ? ?";
+          } else {
+            table << ' ' << FormatNumber(m->mean, 6) << ' ' << FormatNumber(m->sd, 6);
+          }
         }
+        table << ' ' << curve.relative[k].count << "\n";
       }
-      table << ' ' << curve.relative[k].count << "\n";
-    }
-    WriteReportFile(directory / data, table.str());
-    const std::string colour = kColours[c % 5];
-    for (int panel = 0; panel < 2; ++panel) {
-      const int mean = panel == 0 ? 2 : 4, sd = mean + 1;
-      plots[panel] += std::string(plots[panel].empty() ? "plot " : ", \\\n     ") + "'" + data +
-                      "' using 1:($" + std::to_string(mean) + "-$" + std::to_string(sd) + "):($" +
-                      std::to_string(mean) + "+$" + std::to_string(sd) +
-                      ") with filledcurves lc rgb '" + colour + "' notitle, '" + data +
-                      "' using 1:" + std::to_string(mean) + " with lines lw 2 lc rgb '" + colour +
-                      "' title '" + conditions[c]->label + "'";
+      WriteReportFile(directory / data, table.str());
+      const std::string colour = kColours[c % 5];
+      const std::string dash = set == 0 ? "" : " dt 2";
+      const std::string key = conditions[c]->label + (tag.empty() ? "" : ", " + tag);
+      for (int panel = 0; panel < 2; ++panel) {
+        const int mean = panel == 0 ? 2 : 4, sd = mean + 1;
+        plots[panel] += std::string(plots[panel].empty() ? "plot " : ", \\\n     ") + "'" +
+                        data + "' using 1:($" + std::to_string(mean) + "-$" + std::to_string(sd) +
+                        "):($" + std::to_string(mean) + "+$" + std::to_string(sd) +
+                        ") with filledcurves lc rgb '" + colour + "' notitle, '" + data +
+                        "' using 1:" + std::to_string(mean) + " with lines lw 2" + dash +
+                        " lc rgb '" + colour + "' title '" + key + "'";
+      }
     }
   }
   std::ostringstream body;

@@ -18,13 +18,21 @@ namespace bodyschema::report {
 // Writes `text` to `path`; std::runtime_error if it cannot.
 void WriteReportFile(const std::filesystem::path& path, const std::string& text);
 
+// One method's curves in an error figure: `tag` names its data files
+// (data/NAME_CONDITION[_TAG].dat) and its key entries ("(a) rotation, TAG");
+// empty for the first. Later sets are drawn dashed, in their condition's colour.
+struct CurveSet {
+  std::string tag;
+  const std::map<std::string, Curve>* curves = nullptr;
+};
+
 // Error curves against steps: e_r (eq. 8) on the left, the Procrustes error
-// on the right; per condition its mean line and a band of one s.d.
+// on the right; per condition and set its mean line and a band of one s.d.
 // Throws std::runtime_error if gnuplot is missing or fails.
 void ErrorFigure(const std::filesystem::path& directory, const std::string& name,
                  const std::string& title, const std::string& step_unit,
                  const std::vector<const experiment::Condition*>& conditions,
-                 const std::map<std::string, Curve>& curves, int runs);
+                 const std::vector<CurveSet>& sets, int runs);
 
 // What a position figure shows: estimated (x) positions, one panel per
 // snapshot, with the true ones (o) and a grey line from each sensor's true

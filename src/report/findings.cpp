@@ -85,7 +85,7 @@ FindingOutcome QuadrupedConverges(const ExperimentSummary& s) {
 // true, and its average |TDOA| to the others against theirs among themselves.
 FindingOutcome ChinTooFar(const ExperimentSummary& s) {
   std::vector<double> ratios, chin_lags, other_lags;
-  for (const experiment::RunResult* r : RunsOf(s.results->runs, "quadruped")) {
+  for (const experiment::RunResult* r : RunsOf(s.results->runs, "quadruped", s.primary)) {
     const auto it = std::find(r->sensor_names.begin(), r->sensor_names.end(), "light7");
     if (it == r->sensor_names.end() || r->snapshots.empty()) continue;
     const int chin = static_cast<int>(it - r->sensor_names.begin());

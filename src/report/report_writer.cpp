@@ -50,6 +50,18 @@ void AddIntroduction(Document& doc, const ExperimentSummary& s) {
                 "every " + std::to_string(o.error_every) +
                 " steps (`errors.csv`). Before the first TDOA update (w + 2T samples) there is "
                 "no estimate, and the error cells are empty.");
+  if (s.methods.size() > 1) {
+    doc.Paragraph("Each run was estimated twice on the same simulated readings: with the paper's "
+                  "method (first in every table and figure), and with our robust method "
+                  "(`--method robust`, docs/method.md: w and T from the signals' autocorrelation, "
+                  "edge peaks as missing, a clipped running mean, weighted SMACOF), from the same "
+                  "presets and nothing else. Its errors are in `errors-robust.csv`; its first "
+                  "update waits for its longer buffer (3w + 6T samples). The statements below "
+                  "and Figs. 5 and 8 are about the paper's method.");
+  } else if (s.primary == EstimatorMethod::kRobust) {
+    doc.Paragraph("The estimates are our robust method's (`--method robust`, docs/method.md), "
+                  "not the paper's.");
+  }
 }
 
 // Table 1, with each robot's world as its runs had it.
@@ -90,16 +102,22 @@ void AddParameters(Document& doc, const ExperimentSummary& s) {
 void AddCheckpointErrors(Document& doc, const ExperimentSummary& s) {
   doc.Heading(2, "Errors at the paper's checkpoints");
   std::vector<std::vector<std::string>> rows;
+  const bool both = s.methods.size() > 1;
   for (const Condition& c : s.results->options.conditions) {
-    const Curve& curve = s.curves.at(c.name);
     const std::vector<int64_t> marks = c.robot == "khepera"
                                            ? std::vector<int64_t>{2000, 5000, 10000}
                                            : std::vector<int64_t>{5000, 10000, 40000};
-    for (int64_t step : marks) {
-      const int k = curve.IndexAt(step);
-      if (k < 0) continue;
-      rows.push_back({c.label, std::to_string(step), MeanSdText(curve.relative[k]),
-                      MeanSdText(curve.procrustes[k]), std::to_string(curve.relative[k].count)});
+    for (EstimatorMethod method : s.methods) {
+      const Curve& curve = s.method_curves.at(method).at(c.name);
+      for (int64_t step : marks) {
+        const int k = curve.IndexAt(step);
+        if (k < 0) continue;
+        std::vector<std::string> row = {c.label, std::to_string(step), MeanSdText(curve.relative[k]),
+                                        MeanSdText(curve.procrustes[k]),
+                                        std::to_string(curve.relative[k].count)};
+        if (both) row.insert(row.begin() + 1, EstimatorMethodName(method));
+        rows.push_back(std::move(row));
+      }
     }
   }
   doc.Paragraph("Mean ± standard deviation over runs. e_r is eq. 8 (mirror-resolved); the "
@@ -109,7 +127,9 @@ void AddCheckpointErrors(Document& doc, const ExperimentSummary& s) {
   if (rows.empty()) {
     doc.Paragraph("(The runs were shorter than the paper's checkpoints.)");
   } else {
-    doc.Table({"condition", "step", "e_r", "Procrustes", "runs"}, rows);
+    std::vector<std::string> header = {"condition", "step", "e_r", "Procrustes", "runs"};
+    if (both) header.insert(header.begin() + 1, "method");
+    doc.Table(header, rows);
   }
 }
 
@@ -117,7 +137,7 @@ void AddSignal(Document& doc, const ExperimentSummary& s) {
   std::vector<std::vector<std::string>> rows;
   for (const Condition& c : s.results->options.conditions) {
     std::vector<double> fractions;
-    for (const RunResult* r : RunsOf(s.results->runs, c.name)) {
+    for (const RunResult* r : RunsOf(s.results->runs, c.name, s.primary)) {
       fractions.push_back(r->shadowed_fraction);
     }
     rows.push_back({c.label, Fixed(100 * Summarise(fractions).mean, 1) + "%"});
@@ -132,7 +152,7 @@ void AddRobotHealth(Document& doc, const ExperimentSummary& s) {
   std::vector<std::vector<std::string>> rows;
   for (const Condition& c : s.results->options.conditions) {
     double upright = 1.0, extent = 0.0;
-    for (const RunResult* r : RunsOf(s.results->runs, c.name)) {
+    for (const RunResult* r : RunsOf(s.results->runs, c.name, s.primary)) {
       upright = std::min(upright, r->min_uprightness);
       extent = std::max(extent, r->max_extent);
     }
@@ -200,17 +220,23 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                    "scale; Procrustes); grey lines join each sensor's two positions. Before the "
                    "first update the estimate is a single point, the centroid.");
   }
+  std::vector<CurveSet> sets;
+  for (EstimatorMethod method : s.methods) {
+    sets.push_back({method == s.primary ? "" : EstimatorMethodName(method), &s.method_curves.at(method)});
+  }
+  const std::string methods_text =
+      s.methods.size() > 1 ? " Solid lines: the paper's method; dashed: the robust one." : "";
   if (!khepera.empty()) {
     ErrorFigure(directory, "fig6", "Fig. 6: Khepera, experiment I-a",
-                StepUnit(RobotRun(s, "khepera")), khepera, s.curves, runs);
+                StepUnit(RobotRun(s, "khepera")), khepera, sets, runs);
     doc.Figure("fig6.png",
                "Fig. 6: Khepera, errors against steps, mean over runs with a band of one standard "
-               "deviation; left e_r (eq. 8), right the Procrustes error.");
+               "deviation; left e_r (eq. 8), right the Procrustes error." + methods_text);
   }
   if (!quadruped.empty()) {
     ErrorFigure(directory, "fig7", "Fig. 7: quadruped, experiment I-b",
-                StepUnit(RobotRun(s, "quadruped")), quadruped, s.curves, runs);
-    doc.Figure("fig7.png", "Fig. 7: quadruped, errors against steps, as Fig. 6.");
+                StepUnit(RobotRun(s, "quadruped")), quadruped, sets, runs);
+    doc.Figure("fig7.png", "Fig. 7: quadruped, errors against steps, as Fig. 6." + methods_text);
   }
   if (const RunResult* walk = s.has("quadruped") ? s.FirstRun("quadruped") : nullptr) {
     PositionFigure(directory, "fig8", "Fig. 8: head sensor positions under (d) walking, run 1",
@@ -223,15 +249,19 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                    "head's frame (mm); aligned as in Fig. 5. light7 is under the chin.");
   }
   doc.Paragraph("Data and gnuplot scripts of every figure are in `data/`; `errors.csv` has one row "
-                "per condition, run and error row.");
+                "per condition, run and error row" +
+                std::string(s.methods.size() > 1 ? " (the robust method's: `errors-robust.csv`)."
+                                                 : "."));
 }
 
 }  // namespace
 
-void WriteErrorsCsv(const std::string& path, const std::vector<RunResult>& runs) {
+void WriteErrorsCsv(const std::string& path, const std::vector<RunResult>& runs,
+                    EstimatorMethod method) {
   std::ostringstream out;
   out << "condition,run,step,e_r,procrustes\n";
   for (const RunResult& r : runs) {
+    if (r.method != method) continue;
     for (const experiment::ErrorRow& row : r.error_rows) {
       out << r.condition << ',' << r.run << ',' << row.step << ',';
       if (row.errors.valid) {
@@ -248,8 +278,12 @@ void WriteErrorsCsv(const std::string& path, const std::vector<RunResult>& runs)
 void WriteReport(const std::string& directory_name, const experiment::ExperimentResults& results) {
   const fs::path directory(directory_name);
   fs::create_directories(directory / "data");
-  WriteErrorsCsv((directory / "errors.csv").string(), results.runs);
   const ExperimentSummary summary = SummariseExperiment(results);
+  WriteErrorsCsv((directory / "errors.csv").string(), results.runs, summary.primary);
+  if (summary.methods.size() > 1) {
+    WriteErrorsCsv((directory / "errors-robust.csv").string(), results.runs,
+                   EstimatorMethod::kRobust);
+  }
   Document doc;
   AddIntroduction(doc, summary);
   AddParameters(doc, summary);

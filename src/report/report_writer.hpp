@@ -11,9 +11,11 @@
 
 namespace bodyschema::report {
 
-// condition,run,step,e_r,procrustes: one row per error row of every run; the
-// error cells are empty before the first update (there is no estimate yet).
-void WriteErrorsCsv(const std::string& path, const std::vector<experiment::RunResult>& runs);
+// condition,run,step,e_r,procrustes: one row per error row of every run of
+// `method`; the error cells are empty before the first update (there is no
+// estimate yet).
+void WriteErrorsCsv(const std::string& path, const std::vector<experiment::RunResult>& runs,
+                    EstimatorMethod method);
 
 // Writes everything into `directory` (created if needed). Throws
 // std::runtime_error if gnuplot is missing or fails, or a file cannot be

@@ -57,26 +57,33 @@ int64_t SettlingStep(const Curve& curve, double absolute_band, double relative_b
 }
 
 std::vector<const experiment::RunResult*> RunsOf(const std::vector<experiment::RunResult>& runs,
-                                                 const std::string& condition) {
+                                                 const std::string& condition,
+                                                 EstimatorMethod method) {
   std::vector<const experiment::RunResult*> out;
   for (const experiment::RunResult& r : runs) {
-    if (r.condition == condition) out.push_back(&r);
+    if (r.condition == condition && r.method == method) out.push_back(&r);
   }
   return out;
 }
 
 const experiment::RunResult* ExperimentSummary::FirstRun(const std::string& condition) const {
-  const auto runs = RunsOf(results->runs, condition);
+  const auto runs = RunsOf(results->runs, condition, primary);
   return runs.empty() ? nullptr : runs.front();
 }
 
 ExperimentSummary SummariseExperiment(const experiment::ExperimentResults& results) {
   ExperimentSummary summary;
   summary.results = &results;
+  summary.methods = results.options.methods;
+  if (summary.methods.empty()) summary.methods = {EstimatorMethod::kPaper};
+  summary.primary = summary.methods.front();
   for (const experiment::Condition& c : results.options.conditions) {
-    summary.curves[c.name] = MakeCurve(RunsOf(results.runs, c.name));
+    for (EstimatorMethod method : summary.methods) {
+      summary.method_curves[method][c.name] = MakeCurve(RunsOf(results.runs, c.name, method));
+    }
     summary.conditions[c.name] = &c;
   }
+  summary.curves = summary.method_curves[summary.primary];
   return summary;
 }
 

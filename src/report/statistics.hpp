@@ -36,17 +36,23 @@ Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs);
 // step when it never settles, 0 for an empty curve.
 int64_t SettlingStep(const Curve& curve, double absolute_band, double relative_band);
 
-// The runs of one condition, in run order.
+// The runs of one condition with one method, in run order.
 std::vector<const experiment::RunResult*> RunsOf(const std::vector<experiment::RunResult>& runs,
-                                                 const std::string& condition);
+                                                 const std::string& condition,
+                                                 EstimatorMethod method = EstimatorMethod::kPaper);
 
-// The results with their curves, by condition name.
+// The results with their curves, by condition name. The primary method is
+// the first that ran (the paper's, unless only the robust one did): the
+// paper's figures and statements are about it.
 struct ExperimentSummary {
   const experiment::ExperimentResults* results = nullptr;
-  std::map<std::string, Curve> curves;
+  std::vector<EstimatorMethod> methods;
+  EstimatorMethod primary = EstimatorMethod::kPaper;
+  std::map<std::string, Curve> curves;  // the primary method's
+  std::map<EstimatorMethod, std::map<std::string, Curve>> method_curves;
   std::map<std::string, const experiment::Condition*> conditions;
   bool has(const std::string& condition) const { return conditions.count(condition) > 0; }
-  // the first run of a condition, or nullptr
+  // the primary method's first run of a condition, or nullptr
   const experiment::RunResult* FirstRun(const std::string& condition) const;
 };
 ExperimentSummary SummariseExperiment(const experiment::ExperimentResults& results);

@@ -112,7 +112,8 @@ def main():
     binary, out = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
     os.makedirs(out, exist_ok=True)
     experiment, estimate = os.path.join(out, "experiment"), os.path.join(out, "estimate")
-    run(binary, "experiment", "all", "--runs", 1, "--steps", 600, "--out", experiment)
+    # both methods (the default): the robust one needs 1,440 steps on the quadruped
+    run(binary, "experiment", "all", "--runs", 1, "--steps", 1500, "--out", experiment)
     run(binary, "simulate", "khepera-rotate", "--steps", 3000, "-o", "rec.csv", "--truth",
         "truth.csv", cwd=out)
     run(binary, "estimate", "rec.csv", "--truth", "truth.csv", "--history", "history.csv",

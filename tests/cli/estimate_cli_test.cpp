@@ -231,7 +231,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fft", 2,
                  "option --backend fft: must be auto, direct, float32 or reference"},
         BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
-                 "option --mapper smacof: must be classical-mds or landmark-mds"},
+                 "option --mapper smacof: must be classical-mds, landmark-mds or weighted-smacof"},
+        BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
+                 "option --method fast: must be paper or robust"},
+        BadInput{"RobustTooFewSamples", ShortRecording(719), "estimate $D/bad.csv --method robust",
+                 1, "$D/bad.csv: 719 samples, but the robust method's 3 x window 60 + 6 x max-lag "
+                 "90 needs at least 720"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
                  "option --window ten: not an integer in -2147483648..2147483647"},
         BadInput{"TruthMissingSensor", "sensor,x,y\ns1,0,0\ns2,1,0\n",

@@ -32,7 +32,8 @@ class ReducedExperiment : public ::testing::Test {
   static void SetUpTestSuite() {
     dir_ = new TempDir;
     result_ = new CommandResult(RunCommand(kCli + " experiment all --runs 2 --steps " +
-                                               std::to_string(kSteps) + " --jobs 2 --out " +
+                                               std::to_string(kSteps) +
+                                               " --method paper --jobs 2 --out " +
                                                *dir_ / "report",
                                            *dir_));
   }
@@ -139,11 +140,44 @@ TEST_F(ReducedExperiment, ErrorsMatchEstimateOnTheSameRecording) {
 TEST_F(ReducedExperiment, SameSeedsGiveTheSameErrorsWhateverTheJobs) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   const CommandResult one = RunCommand(kCli + " experiment all --runs 2 --steps " +
-                                           std::to_string(kSteps) + " --jobs 1 --out " +
+                                           std::to_string(kSteps) + " --method paper --jobs 1 --out " +
                                            *dir_ / "one_job",
                                        *dir_);
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_EQ(ReadFile(*dir_ / "one_job/errors.csv"), File("errors.csv"));
+}
+
+// Both methods on the same runs: the robust one beside the paper's in the
+// tables, the figures and its own errors file, and its numbers those of
+// `estimate --method robust` on the same recording.
+TEST(ExperimentCli, BothMethodsSideBySide) {
+  TempDir dir;
+  const int steps = 2000;  // the first checkpoint (the robust buffer: 3w + 6T = 720 samples)
+  const CommandResult r = RunCommand(kCli + " experiment khepera --runs 1 --steps " +
+                                         std::to_string(steps) + " --out " + dir / "report",
+                                     dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the paper's method and the robust one on each"), std::string::npos);
+  const std::string paper = ReadFile(dir / "report/errors.csv");
+  const std::string robust = ReadFile(dir / "report/errors-robust.csv");
+  EXPECT_EQ(Lines(paper).size(), Lines(robust).size());
+  EXPECT_NE(paper, robust);
+  const std::string md = ReadFile(dir / "report/report.md");
+  EXPECT_NE(md.find("| condition | method | step |"), std::string::npos) << md;
+  EXPECT_LT(md.find("| (a) rotation | paper |"), md.find("| (a) rotation | robust |"));
+  EXPECT_NE(ReadFile(dir / "report/fig6.svg").find("(a) rotation, robust"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report/data/fig6_rotate_robust.dat").find("# step"), std::string::npos);
+
+  const std::string rec = dir / "rotate.csv", truth = dir / "rotate_t.csv";
+  const CommandResult estimate = RunCommand(
+      kCli + " simulate khepera-rotate --seed 1 --steps " + std::to_string(steps) + " -o " + rec +
+          " --truth " + truth + " && " + kCli + " estimate " + rec + " --method robust --truth " +
+          truth,
+      dir);
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.err;
+  const std::string expected = testing::SummaryText(estimate.out, "relative error e_r \\(eq. 8\\)") +
+                               "," + testing::SummaryText(estimate.out, "procrustes error");
+  EXPECT_EQ(ErrorsRow(robust, "rotate,1," + std::to_string(steps) + ","), expected);
 }
 
 TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
@@ -152,8 +186,13 @@ TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
   for (const Case& c : {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped or all"},
                         Case{"experiment --runs 0", "option --runs 0: must be >= 1"},
                         Case{"experiment --jobs -2", "option --jobs -2: must be >= 1"},
-                        Case{"experiment quadruped --steps 100",
-                             "option --steps 100: must be >= 480 (window + 2 x max-lag)"}}) {
+                        Case{"experiment quadruped --steps 100 --method paper",
+                             "option --steps 100: must be >= 480 (window + 2 x max-lag)"},
+                        Case{"experiment khepera --steps 500",
+                             "option --steps 500: must be >= 720 (the robust method's 3 x window "
+                             "+ 6 x max-lag)"},
+                        Case{"experiment --method fast",
+                             "option --method fast: must be paper, robust or both"}}) {
     const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
     EXPECT_EQ(r.exit_code, 2) << c.arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;

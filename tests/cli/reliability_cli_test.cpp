@@ -134,9 +134,9 @@ TEST_F(Reliability, AnOutputThatIsTheInputOrAnotherOutputIsRefused) {
 
 TEST_F(Reliability, ASecondExperimentLeavesOnlyItsOwnFiles) {
   const std::string out = dir_ / "report";
-  ASSERT_EQ(Run("experiment all --runs 1 --steps 500 --out " + out).exit_code, 0);
+  ASSERT_EQ(Run("experiment all --runs 1 --steps 500 --method paper --out " + out).exit_code, 0);
   EXPECT_TRUE(std::filesystem::exists(out + "/fig8.png"));
-  ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --out " + out).exit_code, 0);
+  ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --method paper --out " + out).exit_code, 0);
   EXPECT_FALSE(std::filesystem::exists(out + "/fig8.png"));  // the quadruped's, stale
   EXPECT_FALSE(std::filesystem::exists(out + "/fig7.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/fig6.png"));
@@ -148,7 +148,7 @@ TEST_F(Reliability, ASecondExperimentLeavesOnlyItsOwnFiles) {
 
 TEST_F(Reliability, AKilledExperimentLeavesTheOldReport) {
   const std::string out = dir_ / "report";
-  ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --out " + out).exit_code, 0);
+  ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --method paper --out " + out).exit_code, 0);
   const std::string before = ReadFile(out + "/errors.csv");
   const CommandResult killed = RunCommand(
       "timeout -s KILL 1 " + kCli + " experiment khepera --runs 4 --jobs 1 --out " + out, dir_);
@@ -163,7 +163,7 @@ TEST_F(Reliability, EndlessInputWithoutANewlineIsRefused) {
 }
 
 TEST_F(Reliability, AReportFolderNamedLikeAnOptionWorks) {
-  const CommandResult r = Run("experiment khepera --runs 1 --steps 300 --out=-rep");
+  const CommandResult r = Run("experiment khepera --runs 1 --steps 300 --method paper --out=-rep");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir_ / "-rep/fig6.png"));
 }

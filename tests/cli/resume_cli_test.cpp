@@ -72,6 +72,31 @@ TEST_F(Resume, SaveAtStepKThenResumeIsByteIdenticalToOneRun) {
   }
 }
 
+TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
+  // its buffer is 3w + 6T = 720 samples; its autocorrelation is refreshed every 8 updates
+  ASSERT_EQ(Run("estimate whole.csv --method robust -o whole_pos.csv --history whole_hist.csv "
+                "--history-every 3").exit_code, 0);
+  for (size_t k : {500u, 720u, 1001u, 2345u}) {
+    WriteFile(dir_ / "first.csv", Rows(rows_, 0, k));
+    WriteFile(dir_ / "rest.csv", Rows(rows_, k, 3000));
+    const CommandResult first =
+        Run("estimate first.csv --method robust --save-state s.bin -o /dev/null");
+    ASSERT_EQ(first.exit_code, 0) << first.err;
+    EXPECT_EQ(first.err.find("no update yet") != std::string::npos, k < 720) << first.err;
+    const CommandResult rest = Run("estimate rest.csv --resume s.bin -o rest_pos.csv --history "
+                                   "rest_hist.csv --history-every 3");
+    ASSERT_EQ(rest.exit_code, 0) << rest.err;
+    EXPECT_NE(rest.out.find("method robust"), std::string::npos) << rest.out;
+    EXPECT_EQ(ReadFile(dir_ / "rest_pos.csv"), ReadFile(dir_ / "whole_pos.csv")) << k;
+    EXPECT_EQ(LinesAfterStep(ReadFile(dir_ / "rest_hist.csv"), 0),
+              LinesAfterStep(ReadFile(dir_ / "whole_hist.csv"), static_cast<int64_t>(k))) << k;
+  }
+  const CommandResult contradiction = Run("estimate whole.csv --resume s.bin --method paper");
+  EXPECT_EQ(contradiction.exit_code, 2);
+  EXPECT_EQ(contradiction.err,
+            "bodyschema: error: option --method paper: the state in s.bin has robust\n");
+}
+
 TEST_F(Resume, SaveEveryNWritesTheStateOfTheLastMultiple) {
   ASSERT_EQ(Run("estimate whole.csv --save-state every.bin --save-every 1000 -o /dev/null")
                 .exit_code, 0);
@@ -107,7 +132,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 7; this bodyschema reads version 1", 1},
+                "version.bin: state file version 7; this bodyschema reads version 2", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

@@ -39,11 +39,11 @@ for example in tumbling-cube waving-arm khepera-kiks-rotate; do
     -o "example-$example.csv" --truth "example-$example.truth.csv" 2>/dev/null
 done
 # the experiment
-"$bin" experiment all --runs 2 --jobs 2 --steps 700 --seed 3 --out experiment >/dev/null
+"$bin" experiment all --runs 2 --jobs 2 --steps 700 --seed 3 --method paper --out experiment >/dev/null
 cp experiment/errors.csv experiment.errors.csv
 rm -rf experiment
 # a length that is no multiple of the error rows' spacing (the last row is extra)
-"$bin" experiment khepera --runs 1 --jobs 1 --steps 555 --seed 5 --out experiment >/dev/null
+"$bin" experiment khepera --runs 1 --jobs 1 --steps 555 --seed 5 --method paper --out experiment >/dev/null
 cp experiment/errors.csv experiment-555.errors.csv
 rm -rf experiment
 

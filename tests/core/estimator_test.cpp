@@ -9,6 +9,7 @@
 #include <random>
 
 #include "bodyschema/error_measures.hpp"
+#include "support/refused_states.hpp"
 #include "support/synthetic.hpp"
 
 namespace bodyschema {
@@ -218,11 +219,7 @@ TEST(TdoaEstimator, InconsistentStateIsRefused) {
   first.AddBlock(testing::SweepRecording(layout, 900, 5));
   const EstimatorState saved = first.state();
   EXPECT_NO_THROW(TdoaEstimator{saved});
-  struct Case {
-    const char* what;
-    void (*corrupt)(EstimatorState&);
-  };
-  const Case cases[] = {
+  testing::ExpectEachRefused(saved, {
       {"ring", [](EstimatorState& s) { s.ring.pop_back(); }},
       {"ring", [](EstimatorState& s) { s.ring[7] = std::nan(""); }},
       {"ring_head", [](EstimatorState& s) { s.ring_head = (s.ring_head + 1) % 240; }},
@@ -234,17 +231,8 @@ TEST(TdoaEstimator, InconsistentStateIsRefused) {
       {"tdoa_average", [](EstimatorState& s) { s.tdoa_average[1] = 91.0; }},
       {"tdoa_average", [](EstimatorState& s) { s.tdoa_average[2] = -1.0; }},
       {"correlation_average", [](EstimatorState& s) { s.correlation_average[3] = std::nan(""); }},
-  };
-  for (const Case& c : cases) {
-    EstimatorState broken = saved;
-    c.corrupt(broken);
-    try {
-      TdoaEstimator estimator(broken);
-      ADD_FAILURE() << "accepted a state with bad " << c.what;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(c.what), std::string::npos) << e.what();
-    }
-  }
+      {"robust method's statistics", [](EstimatorState& s) { s.edge_count.assign(25, 0); }},
+  });
   EstimatorState bad_options = saved;
   bad_options.options.window = 1;
   EXPECT_THROW(TdoaEstimator{bad_options}, OptionError);

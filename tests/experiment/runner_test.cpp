@@ -22,7 +22,8 @@ const Condition& ConditionNamed(const std::string& name) {
 }
 
 TEST(RunCondition, ErrorRowsSnapshotsAndFinalStateFollowTheSchedule) {
-  const RunResult r = RunCondition(ConditionNamed("rotate"), 1, 4, 550, 100, {0.0, 0.5, 1.0});
+  const RunResult r =
+      RunCondition(ConditionNamed("rotate"), 1, 4, 550, 100, {0.0, 0.5, 1.0}).front();
   EXPECT_EQ(r.steps, 550);
   std::vector<int64_t> steps;
   for (const ErrorRow& row : r.error_rows) steps.push_back(row.step);
@@ -41,8 +42,8 @@ TEST(RunCondition, ErrorRowsSnapshotsAndFinalStateFollowTheSchedule) {
 
 TEST(RunCondition, SameSeedSameResultAndTheNumbersOfAnEstimateByHand) {
   const Condition& avoid = ConditionNamed("avoid");
-  const RunResult a = RunCondition(avoid, 1, 9, 400, 50, {});
-  const RunResult b = RunCondition(avoid, 1, 9, 400, 50, {});
+  const RunResult a = RunCondition(avoid, 1, 9, 400, 50, {}).front();
+  const RunResult b = RunCondition(avoid, 1, 9, 400, 50, {}).front();
   ASSERT_EQ(a.error_rows.size(), b.error_rows.size());
   for (size_t k = 0; k < a.error_rows.size(); ++k) {
     EXPECT_EQ(a.error_rows[k].errors.procrustes, b.error_rows[k].errors.procrustes);
@@ -65,6 +66,28 @@ TEST(RunCondition, SameSeedSameResultAndTheNumbersOfAnEstimateByHand) {
   EXPECT_EQ(a.error_rows.back().step, 400);
   EXPECT_EQ(a.error_rows.back().errors.procrustes, errors.procrustes);
   EXPECT_EQ(a.error_rows.back().errors.relative, errors.relative);
+}
+
+TEST(RunCondition, BothMethodsOnOneSimulationEachAsIfAlone) {
+  const Condition& rotate = ConditionNamed("rotate");
+  const std::vector<RunResult> both = RunCondition(
+      rotate, 1, 5, 1500, 100, {}, {EstimatorMethod::kPaper, EstimatorMethod::kRobust});
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].method, EstimatorMethod::kPaper);
+  EXPECT_EQ(both[1].method, EstimatorMethod::kRobust);
+  const RunResult paper = RunCondition(rotate, 1, 5, 1500, 100, {}).front();
+  const RunResult robust = RunCondition(rotate, 1, 5, 1500, 100, {}, {EstimatorMethod::kRobust}).front();
+  ASSERT_EQ(both[0].error_rows.size(), paper.error_rows.size());
+  ASSERT_EQ(both[1].error_rows.size(), robust.error_rows.size());
+  for (size_t k = 0; k < paper.error_rows.size(); ++k) {
+    EXPECT_EQ(both[0].error_rows[k].errors.procrustes, paper.error_rows[k].errors.procrustes);
+    EXPECT_EQ(both[1].error_rows[k].errors.procrustes, robust.error_rows[k].errors.procrustes);
+  }
+  // the robust method's first update waits for its buffer, 3w + 6T = 720 samples
+  EXPECT_FALSE(robust.error_rows[7].errors.valid);
+  EXPECT_TRUE(robust.error_rows[8].errors.valid);
+  EXPECT_EQ(OptionsFor(rotate, EstimatorMethod::kRobust).mapper, MapperKind::kWeightedSmacof);
+  EXPECT_EQ(OptionsFor(rotate, EstimatorMethod::kPaper).mapper, MapperKind::kClassicalMds);
 }
 
 TEST(RunExperiment, ResultsComeBackInConditionThenRunOrder) {

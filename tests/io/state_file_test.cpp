@@ -82,8 +82,8 @@ TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
 
 TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
-  bytes[8] = 2;  // the version's low byte
-  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 2; this bodyschema reads version 1");
+  bytes[8] = 1;  // the version's low byte
+  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads version 2");
 }
 
 TEST(StateFile, NamesMustMatchTheSensorCount) {

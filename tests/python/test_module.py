@@ -69,6 +69,25 @@ def test_estimate_gives_the_numbers_of_the_command_line(recording, tmp_path):
     assert positions_csv(names, positions) == out.read_text()
 
 
+def test_the_robust_method_gives_the_numbers_of_the_command_line(recording, tmp_path):
+    path, names, layout = recording
+    out = tmp_path / "robust.csv"
+    result = cli("estimate", path, "--method", "robust", "-o", out)
+    assert result.returncode == 0, result.stderr
+    samples, _ = bodyschema.read_recording(str(path))
+    positions = bodyschema.estimate(samples, names, method="robust")
+    assert positions_csv(names, positions) == out.read_text()
+    estimator = bodyschema.Estimator(6, method="robust")
+    assert estimator.options["method"] == "robust"
+    assert estimator.options["mapper"] == "weighted-smacof"
+    estimator.add_samples(samples)
+    snapshot = estimator.snapshot()
+    assert snapshot["window_used"] >= 60 and snapshot["max_lag_used"] >= 1
+    assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
+    with pytest.raises(ValueError, match=r"^method fast: must be paper or robust$"):
+        bodyschema.Estimator(6, method="fast")
+
+
 def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):
     path, names, layout = recording
     samples, _ = bodyschema.read_recording(str(path))

@@ -23,7 +23,7 @@ def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
     """Positions (n x dim, TDOA samples, centred) from a whole recording.
 
     `samples` is rows x sensors (float64); `options` are Estimator's keywords (window,
-    max_lag, stride, rate, dim, backend). The same numbers as `bodyschema estimate` on the
+    max_lag, stride, rate, dim, backend, method). The same numbers as `bodyschema estimate` on the
     same data. Raises ValueError for a recording shorter than w + 2T, a NaN, or a bad option.
     """
     samples = np.ascontiguousarray(samples, dtype=np.float64)

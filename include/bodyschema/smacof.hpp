@@ -1,0 +1,54 @@
+// Weighted SMACOF (de Leeuw 1977; Borg and Groenen, "Modern Multidimensional
+// Scaling", ch. 8): metric MDS that fits distances to dissimilarities pair by
+// pair, each pair with its own weight, unknown pairs left out. The robust
+// method's mapping (docs/method.md, "The robust method").
+#ifndef BODYSCHEMA_SMACOF_HPP_
+#define BODYSCHEMA_SMACOF_HPP_
+
+#include <vector>
+
+#include "bodyschema/mapping.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// The normalised weighted raw stress of positions X (n x dim) against the
+// known pairs of `dissimilarities`, with w_ij = dissimilarities.weights:
+//   sigma(X) = sum_{i<j known} w_ij (|x_i - x_j| - delta_ij)^2
+//              / sum_{i<j known} w_ij delta_ij^2,
+// 0 for a perfect fit; 0 when no known pair has weight. Dimensionless.
+double WeightedStress(const Dissimilarities& dissimilarities, const Matrix& positions);
+
+struct SmacofOptions {
+  int max_iterations = 1000;
+  // stop once an iteration lowers the weighted stress by less than this
+  // fraction of it (the test is on sigma above, weights included)
+  double relative_tolerance = 1e-9;
+};
+
+struct SmacofReport {
+  int iterations = 0;
+  bool converged = false;      // the tolerance was met before max_iterations
+  std::vector<double> stress;  // sigma of the start, then after each iteration
+};
+
+// Weighted SMACOF of the known pairs (weights > 0), in `dim` dimensions:
+// - the start: classical MDS (mds.hpp) of the dissimilarities with every
+//   unknown pair filled by its shortest path through known pairs (a far pair
+//   is the one most often unknown; the mean would pull it in);
+// - then Guttman transforms X <- V^+ B(X) X, which never increase sigma;
+// - the result centred and turned onto its principal axes (each axis' sign
+//   so that its largest-magnitude coordinate is positive), so equal inputs
+//   give equal outputs.
+// Sensors with no known pair sit at the origin (isolated_sensors). When the
+// known pairs fall apart into groups with no pair between them, the gaps keep
+// a tiny weight (1e-6 of the mean) on their shortest-path fill, which ties the
+// groups together without moving a fit within a group. Fewer than two
+// connected sensors: kNotEnoughData. O(n^3) once, then O(n^2 dim) an
+// iteration. `report` (optional) gets the stress history.
+MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
+                             const SmacofOptions& options = {}, SmacofReport* report = nullptr);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_SMACOF_HPP_

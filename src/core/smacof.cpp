@@ -1,0 +1,221 @@
+// Weighted SMACOF with missing pairs: a shortest-path start, Guttman
+// transforms, a stopping rule on the weighted stress.
+#include "bodyschema/smacof.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bodyschema/mds.hpp"
+
+namespace bodyschema {
+namespace {
+
+// A pair's weight in the fit: known pairs only, non-negative and finite.
+double PairWeight(const Dissimilarities& d, int i, int j) {
+  if (!d.is_known(i, j)) return 0.0;
+  const double w = d.weights[static_cast<size_t>(i) * d.num_sensors + j];
+  return std::isfinite(w) && w > 0.0 ? w : 0.0;
+}
+
+double Distance(const Eigen::MatrixXd& x, int a, int b) { return (x.row(a) - x.row(b)).norm(); }
+
+// sigma over the active sensors, with the fit's own weights
+double Stress(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& delta,
+              const Eigen::MatrixXd& x) {
+  double residual = 0.0, norm = 0.0;
+  for (int a = 0; a < x.rows(); ++a) {
+    for (int b = a + 1; b < x.rows(); ++b) {
+      if (weight(a, b) == 0.0) continue;
+      const double r = Distance(x, a, b) - delta(a, b);
+      residual += weight(a, b) * r * r;
+      norm += weight(a, b) * delta(a, b) * delta(a, b);
+    }
+  }
+  return norm > 0.0 ? residual / norm : 0.0;
+}
+
+}  // namespace
+
+double WeightedStress(const Dissimilarities& dissimilarities, const Matrix& positions) {
+  const int n = dissimilarities.num_sensors;
+  if (positions.rows != n) throw std::invalid_argument("WeightedStress: one row per sensor");
+  double residual = 0.0, norm = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double w = PairWeight(dissimilarities, i, j);
+      if (w == 0.0) continue;
+      double squared = 0.0;
+      for (int c = 0; c < positions.cols; ++c) {
+        const double diff = positions(i, c) - positions(j, c);
+        squared += diff * diff;
+      }
+      const double delta = dissimilarities.values(i, j);
+      residual += w * (std::sqrt(squared) - delta) * (std::sqrt(squared) - delta);
+      norm += w * delta * delta;
+    }
+  }
+  return norm > 0.0 ? residual / norm : 0.0;
+}
+
+MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
+                             const SmacofOptions& options, SmacofReport* report) {
+  const int n = dissimilarities.num_sensors;
+  if (dim < 1 || dissimilarities.values.rows != n || dissimilarities.values.cols != n ||
+      dissimilarities.weights.size() != static_cast<size_t>(n) * n ||
+      dissimilarities.known.size() != static_cast<size_t>(n) * n) {
+    throw std::invalid_argument(
+        "WeightedSmacof: n x n dissimilarities, weights and known; dim >= 1");
+  }
+  if (report) *report = SmacofReport{};
+  MappingResult result;
+  result.positions = Matrix(n, dim);
+  std::vector<int> active;
+  for (int i = 0; i < n; ++i) {
+    bool any = false;
+    for (int j = 0; j < n && !any; ++j) any = i != j && PairWeight(dissimilarities, i, j) > 0.0;
+    (any ? active : result.isolated_sensors).push_back(i);
+  }
+  const int m = static_cast<int>(active.size());
+  if (m < 2) {
+    result.status = MappingStatus::kNotEnoughData;
+    result.message = "fewer than two sensors have a measured pair: no positions yet";
+    return result;
+  }
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      const double v = dissimilarities.values(active[a], active[b]);
+      if (PairWeight(dissimilarities, active[a], active[b]) > 0.0 &&
+          !(std::isfinite(v) && v >= 0.0)) {
+        result.status = MappingStatus::kFailed;
+        result.message = "SMACOF: dissimilarity (" + std::to_string(active[a]) + ", " +
+                         std::to_string(active[b]) + ") is not a finite non-negative number";
+        return result;
+      }
+    }
+  }
+
+  // the fit's weights and targets; gaps filled by shortest paths (Floyd-Warshall)
+  const double infinity = std::numeric_limits<double>::infinity();
+  Eigen::MatrixXd weight = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd delta = Eigen::MatrixXd::Constant(m, m, infinity);
+  double weight_sum = 0.0, known_sum = 0.0;
+  int known_pairs = 0;
+  for (int a = 0; a < m; ++a) {
+    delta(a, a) = 0.0;
+    for (int b = 0; b < m; ++b) {
+      if (a == b) continue;
+      const double w = PairWeight(dissimilarities, active[a], active[b]);
+      if (w == 0.0) continue;
+      weight(a, b) = w;
+      delta(a, b) = dissimilarities.values(active[a], active[b]);
+      if (a < b) weight_sum += w, known_sum += delta(a, b), ++known_pairs;
+    }
+  }
+  Eigen::MatrixXd path = delta;
+  for (int k = 0; k < m; ++k) {
+    for (int a = 0; a < m; ++a) {
+      if (path(a, k) == infinity) continue;
+      for (int b = 0; b < m; ++b) path(a, b) = std::min(path(a, b), path(a, k) + path(k, b));
+    }
+  }
+  const double tiny = 1e-6 * weight_sum / known_pairs, mean_known = known_sum / known_pairs;
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      if (a == b || weight(a, b) > 0.0) continue;
+      if (path(a, b) == infinity) {  // another group: tied loosely at the mean
+        path(a, b) = mean_known;
+        weight(a, b) = tiny;
+        delta(a, b) = mean_known;
+      }
+    }
+  }
+
+  // the start: classical MDS of the filled matrix
+  Matrix filled(m, m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) filled(a, b) = 0.5 * (path(a, b) + path(b, a));
+  }
+  const MappingResult start = ClassicalMds(filled, dim);
+  if (start.status != MappingStatus::kOk) {
+    result.status = start.status;
+    result.message = start.message;
+    return result;
+  }
+  Eigen::MatrixXd x(m, dim);
+  for (int a = 0; a < m; ++a) {
+    for (int c = 0; c < dim; ++c) x(a, c) = start.positions(a, c);
+  }
+  // positions all at one point (a degenerate start): spread them apart
+  if (x.norm() == 0.0) {
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c)
+        x(a, c) = std::cos(0.7548776662 * (a + 1) * (c + 1)) * mean_known;
+    }
+  }
+
+  // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
+  Eigen::MatrixXd v = -weight;
+  for (int a = 0; a < m; ++a) v(a, a) = weight.row(a).sum();
+  v.array() += 1.0 / m;
+  const Eigen::LDLT<Eigen::MatrixXd> solver(v);
+  if (solver.info() != Eigen::Success) {
+    result.status = MappingStatus::kFailed;
+    result.message = "SMACOF: the weight matrix could not be factored";
+    return result;
+  }
+
+  double stress = Stress(weight, delta, x);
+  if (report) report->stress.push_back(stress);
+  Eigen::MatrixXd b(m, m);
+  int iteration = 0;
+  bool converged = stress == 0.0;
+  while (!converged && iteration < options.max_iterations) {
+    for (int a = 0; a < m; ++a) {
+      double diagonal = 0.0;
+      for (int c = 0; c < m; ++c) {
+        if (a == c) continue;
+        const double d = Distance(x, a, c);
+        const double entry = weight(a, c) > 0.0 && d > 0.0 ? -weight(a, c) * delta(a, c) / d : 0.0;
+        b(a, c) = entry;
+        diagonal -= entry;
+      }
+      b(a, a) = diagonal;
+    }
+    const Eigen::MatrixXd next = solver.solve(b * x);
+    if (!next.allFinite()) {
+      result.status = MappingStatus::kFailed;
+      result.message = "SMACOF: an iteration gave a value that is not finite";
+      return result;
+    }
+    const double next_stress = Stress(weight, delta, next);
+    ++iteration;
+    if (report) report->stress.push_back(next_stress);
+    // majorisation never increases sigma; rounding may, by a hair: then stop
+    if (next_stress <= stress) x = next;
+    converged = !(stress - next_stress > options.relative_tolerance * stress);
+    stress = std::min(stress, next_stress);
+  }
+  if (report) {
+    report->iterations = iteration;
+    report->converged = converged;
+  }
+
+  // centred, on principal axes, signs fixed
+  x.rowwise() -= x.colwise().mean();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);
+  Eigen::MatrixXd axes = x * svd.matrixV();
+  for (int c = 0; c < axes.cols(); ++c) {
+    Eigen::Index largest = 0;
+    axes.col(c).cwiseAbs().maxCoeff(&largest);
+    if (axes(largest, c) < 0.0) axes.col(c) *= -1.0;
+  }
+  for (int a = 0; a < m; ++a) {
+    for (int c = 0; c < dim && c < axes.cols(); ++c) result.positions(active[a], c) = axes(a, c);
+  }
+  return result;
+}
+
+}  // namespace bodyschema

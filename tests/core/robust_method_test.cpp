@@ -1,0 +1,295 @@
+// The robust method: its time scale from the autocorrelation, weighted
+// SMACOF, and the estimator end to end on motions the paper's w and T do not
+// fit.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <random>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/estimator.hpp"
+#include "bodyschema/mds.hpp"
+#include "bodyschema/smacof.hpp"
+#include "core/time_scale.hpp"
+#include "support/refused_states.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+// Eight sensors on a ring turning at a steady rate, a light at one side:
+// sensor i reads a bump of the angle it faces, plus white noise.
+struct RotatingRing {
+  Matrix layout;
+  std::vector<double> rows;
+};
+
+RotatingRing Rotating(double period, int num_samples, double noise, unsigned seed) {
+  RotatingRing ring;
+  const double angles[8] = {0.0, 0.7, 1.35, 2.1, 2.9, 3.5, 4.4, 5.3};
+  ring.layout = Matrix(8, 2);
+  for (int i = 0; i < 8; ++i) {
+    ring.layout(i, 0) = std::cos(angles[i]);
+    ring.layout(i, 1) = std::sin(angles[i]);
+  }
+  std::mt19937 random(seed);
+  std::normal_distribution<double> gaussian(0.0, noise);
+  for (int t = 0; t < num_samples; ++t) {
+    const double heading = 2.0 * std::numbers::pi * t / period;
+    for (int i = 0; i < 8; ++i) {
+      const double facing = std::cos(heading + angles[i]);
+      ring.rows.push_back(std::exp(2.0 * (facing - 1.0)) + gaussian(random));
+    }
+  }
+  return ring;
+}
+
+EstimatorOptions Robust() {
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.method = EstimatorMethod::kRobust;
+  options.mapper = MapperKind::kWeightedSmacof;
+  return options;
+}
+
+// The mean autocorrelation straight from its definition, one lag at a time.
+double DirectAutocorrelation(const std::vector<double>& samples, int channels, int length,
+                             int lag) {
+  double sum = 0.0;
+  for (int c = 0; c < channels; ++c) {
+    const double* x = samples.data() + static_cast<size_t>(c) * length;
+    double mean = 0.0;
+    for (int t = 0; t < length; ++t) mean += x[t] / length;
+    double power = 0.0, product = 0.0;
+    for (int t = 0; t < length; ++t) power += (x[t] - mean) * (x[t] - mean) / length;
+    for (int t = 0; t + lag < length; ++t) product += (x[t] - mean) * (x[t + lag] - mean);
+    sum += product / (length - lag) / power;
+  }
+  return sum / channels;
+}
+
+TEST(TimeScale, AutocorrelationMatchesItsDefinition) {
+  std::mt19937 random(3);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const int channels = 3, length = 200;
+  std::vector<double> samples(channels * length);
+  for (double& v : samples) v = uniform(random) + 5.0;
+  std::vector<double> sum(20, 0.0);
+  ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), channels, length, 3, &sum));
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_NEAR(sum[k], DirectAutocorrelation(samples, channels, length, 3 * k), 1e-12) << k;
+  }
+  EXPECT_NEAR(sum[0], 1.0, 1e-12);
+  // flat channels add nothing and do not count
+  std::vector<double> flat(2 * length, 0.25), none(4, 0.0);
+  EXPECT_FALSE(internal::AddAutocorrelation(flat.data(), 2, length, 1, &none));
+  EXPECT_EQ(none, std::vector<double>(4, 0.0));
+}
+
+TEST(TimeScale, APeriodSetsTheLagRangeAndNoiseTheWindow) {
+  for (double period : {60.0, 137.0, 420.0}) {
+    std::vector<double> samples;
+    for (int t = 0; t < 2000; ++t) samples.push_back(std::cos(2.0 * std::numbers::pi * t / period));
+    std::vector<double> sum(900, 0.0);
+    ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), 1, 2000, 1, &sum));
+    const internal::TimeScale scale = internal::ChooseTimeScale(sum, 1, 60, 90, 180, 270);
+    EXPECT_NEAR(scale.period, period, 1.0) << period;
+    EXPECT_EQ(scale.max_lag, std::lround(0.43 * scale.period)) << period;
+    EXPECT_EQ(scale.window, 60) << "no noise";
+  }
+  // no period (a decaying autocorrelation): the options' T stays
+  std::vector<double> decaying(100);
+  for (int k = 0; k < 100; ++k) decaying[k] = std::exp(-k / 10.0) * (k < 50 ? 1.0 : -0.01);
+  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 60, 90, 180, 270).max_lag, 90);
+  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 60, 90, 180, 270).period, 0.0);
+  // white noise four times the signal's variance: a[1] = 0.2, w x 2
+  std::vector<double> noisy(100);
+  for (int k = 0; k < 100; ++k) noisy[k] = k == 0 ? 1.0 : 0.2 * std::cos(k / 10.0);
+  const internal::TimeScale scale = internal::ChooseTimeScale(noisy, 1, 60, 90, 180, 270);
+  EXPECT_EQ(scale.window, 120);
+  // the limits hold: a period of 1000 asks for T 430, the limit is 270
+  std::vector<double> slow;
+  for (int t = 0; t < 3000; ++t) slow.push_back(std::cos(2.0 * std::numbers::pi * t / 1000.0));
+  std::vector<double> slow_sum(1500, 0.0);
+  internal::AddAutocorrelation(slow.data(), 1, 3000, 1, &slow_sum);
+  EXPECT_EQ(internal::ChooseTimeScale(slow_sum, 1, 60, 90, 180, 270).max_lag, 270);
+}
+
+// Dissimilarities of a layout, a share of the pairs unknown, unit weights.
+Dissimilarities FromLayout(const Matrix& layout, double unknown_share, unsigned seed) {
+  const int n = layout.rows;
+  Dissimilarities d;
+  d.num_sensors = n;
+  d.values = Matrix(n, n);
+  d.weights.assign(static_cast<size_t>(n) * n, 0.0);
+  d.known.assign(static_cast<size_t>(n) * n, 0);
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (uniform(random) < unknown_share) continue;
+      double squared = 0.0;
+      for (int c = 0; c < layout.cols; ++c) squared += std::pow(layout(i, c) - layout(j, c), 2);
+      d.values(i, j) = d.values(j, i) = std::sqrt(squared);
+      d.weights[i * n + j] = d.weights[j * n + i] = 0.5 + uniform(random);
+      d.known[i * n + j] = d.known[j * n + i] = 1;
+    }
+  }
+  return d;
+}
+
+TEST(WeightedSmacof, StressIsTheWeightedSumComputedDirectly) {
+  const Matrix layout = testing::RandomLayout(7, 2, 3);
+  const Dissimilarities d = FromLayout(layout, 0.3, 4);
+  const Matrix other = testing::RandomLayout(7, 2, 5);
+  double residual = 0.0, norm = 0.0;
+  for (int i = 0; i < 7; ++i) {
+    for (int j = i + 1; j < 7; ++j) {
+      if (!d.is_known(i, j)) continue;
+      const double w = d.weights[i * 7 + j], delta = d.values(i, j);
+      const double distance = std::hypot(other(i, 0) - other(j, 0), other(i, 1) - other(j, 1));
+      residual += w * (distance - delta) * (distance - delta);
+      norm += w * delta * delta;
+    }
+  }
+  EXPECT_NEAR(WeightedStress(d, other), residual / norm, 1e-14);
+  EXPECT_EQ(WeightedStress(d, layout) < 1e-28, true);
+}
+
+TEST(WeightedSmacof, StressNeverIncreasesAndStopsOnTheWeightedStress) {
+  for (unsigned seed = 1; seed <= 20; ++seed) {
+    const Matrix layout = testing::RandomLayout(12, 2, seed);
+    Dissimilarities d = FromLayout(layout, 0.2, seed);
+    std::mt19937 random(seed);
+    std::uniform_real_distribution<double> noise(0.8, 1.25);
+    for (double& v : d.values.data) v *= noise(random);  // not Euclidean: a real fit
+    for (int i = 0; i < 12; ++i) {
+      for (int j = 0; j < i; ++j) d.values(i, j) = d.values(j, i);
+    }
+    SmacofReport report;
+    const MappingResult result = WeightedSmacof(d, 2, {}, &report);
+    ASSERT_EQ(result.status, MappingStatus::kOk);
+    ASSERT_GE(report.stress.size(), 2u);
+    for (size_t k = 1; k < report.stress.size(); ++k) {
+      EXPECT_LE(report.stress[k], report.stress[k - 1] * (1 + 1e-12)) << seed << " " << k;
+    }
+    EXPECT_TRUE(report.converged);
+    // the result is the last (lowest) stress, measured afresh
+    EXPECT_NEAR(WeightedStress(d, result.positions), report.stress.back(), 1e-9);
+    EXPECT_LE(report.stress.back(), report.stress.front());
+  }
+}
+
+TEST(WeightedSmacof, RecoversAnExactLayoutFromSomeOfItsPairs) {
+  for (int dim : {2, 3}) {
+    const Matrix layout = testing::RandomLayout(15, dim, 7 + dim);
+    const Dissimilarities d = FromLayout(layout, 0.4, 11);  // 40% of the pairs unknown
+    const MappingResult result = WeightedSmacof(d, dim);
+    ASSERT_EQ(result.status, MappingStatus::kOk);
+    EXPECT_LT(ProcrustesError(layout, result.positions), 1e-4) << dim;
+    // classical MDS with the gaps filled by the mean cannot
+    EXPECT_GT(ProcrustesError(layout, ClassicalMdsWithGaps(d, dim).positions), 0.05) << dim;
+  }
+}
+
+TEST(WeightedSmacof, IsolatedSensorsAndSeparateGroupsStayFinite) {
+  const Matrix layout = testing::RandomLayout(8, 2, 2);
+  Dissimilarities d = FromLayout(layout, 0.0, 1);
+  // sensor 7 knows nobody; sensors 0-2 and 3-6 know nothing of each other
+  for (int i = 0; i < 8; ++i) {
+    for (int j = 0; j < 8; ++j) {
+      const bool cut = i == 7 || j == 7 || ((i < 3) != (j < 3));
+      if (cut) d.known[i * 8 + j] = 0, d.weights[i * 8 + j] = 0.0;
+    }
+  }
+  const MappingResult result = WeightedSmacof(d, 2);
+  ASSERT_EQ(result.status, MappingStatus::kOk);
+  EXPECT_EQ(result.isolated_sensors, std::vector<int>{7});
+  for (double v : result.positions.data) EXPECT_TRUE(std::isfinite(v));
+  EXPECT_EQ(result.positions(7, 0), 0.0);
+  // within each group the fit is exact
+  Matrix group(4, 2), fitted(4, 2);
+  for (int a = 0; a < 4; ++a) {
+    for (int c = 0; c < 2; ++c)
+      group(a, c) = layout(3 + a, c), fitted(a, c) = result.positions(3 + a, c);
+  }
+  EXPECT_LT(ProcrustesError(group, fitted), 1e-3);
+
+  Dissimilarities lonely = FromLayout(layout, 1.0, 1);  // nothing known
+  EXPECT_EQ(WeightedSmacof(lonely, 2).status, MappingStatus::kNotEnoughData);
+  Dissimilarities broken = FromLayout(layout, 0.0, 1);
+  broken.values(1, 2) = std::nan("");
+  EXPECT_EQ(WeightedSmacof(broken, 2).status, MappingStatus::kFailed);
+  EXPECT_THROW(WeightedSmacof(d, 0), std::invalid_argument);
+}
+
+TEST(RobustMethod, FollowsRotationsThePapersRangeDoesNotFit) {
+  // the paper's T = 90 fits a turn of about 210 samples; at 100 a lag and its
+  // image a period away are both in range, at 450 the far pairs are beyond it
+  for (double period : {100.0, 450.0}) {
+    const RotatingRing ring = Rotating(period, 10000, 0.1, 3);
+    TdoaEstimator paper(8, EstimatorOptions::Khepera());
+    paper.AddBlock(ring.rows);
+    TdoaEstimator robust(8, Robust());
+    robust.AddBlock(ring.rows);
+    const Snapshot snapshot = robust.TakeSnapshot();
+    const double paper_error = ProcrustesError(ring.layout, paper.Positions());
+    const double robust_error = ProcrustesError(ring.layout, snapshot.positions);
+    std::cout << "rotating ring, period " << period << ": procrustes paper " << paper_error
+              << ", robust " << robust_error << " (period found " << snapshot.period << ", T "
+              << snapshot.max_lag_used << ")\n";
+    EXPECT_NEAR(snapshot.period, period, 0.03 * period);
+    EXPECT_LT(robust_error, 0.06) << period;
+    EXPECT_LT(robust_error, 0.5 * paper_error) << period << ": paper " << paper_error;
+  }
+}
+
+TEST(RobustMethod, RecoversTheSweptLayoutAsThePapersDoes) {
+  const Matrix layout = testing::RandomLayout(10, 2, 4);
+  TdoaEstimator robust(10, Robust());
+  robust.AddBlock(testing::SweepRecording(layout, 20000, 21));
+  const Snapshot snapshot = robust.TakeSnapshot();
+  EXPECT_LT(ProcrustesError(layout, snapshot.positions), 0.05);
+  for (double v : snapshot.dissimilarities.values.data) EXPECT_TRUE(std::isfinite(v));
+}
+
+TEST(RobustMethod, OptionsStateAndResume) {
+  const EstimatorOptions options = Robust();
+  EXPECT_EQ(options.buffer_length(), 3 * 60 + 6 * 90);
+  EXPECT_EQ(
+      *options.CheckRecordingLength(719),
+      "719 samples, but the robust method's 3 x window 60 + 6 x max-lag 90 needs at least 720");
+  const RotatingRing ring = Rotating(150.0, 3000, 0.1, 5);
+  const size_t half = 1333 * 8;
+  TdoaEstimator whole(8, options);
+  whole.AddBlock(ring.rows);
+  TdoaEstimator first(8, options);
+  first.AddBlock(std::span(ring.rows).first(half));
+  TdoaEstimator resumed(first.state());
+  resumed.AddBlock(std::span(ring.rows).subspan(half));
+  EXPECT_EQ(resumed.state().lag_location, whole.state().lag_location);
+  EXPECT_EQ(resumed.state().autocorrelation, whole.state().autocorrelation);
+  EXPECT_EQ(resumed.Positions(), whole.Positions());
+
+  const EstimatorState saved = first.state();
+  testing::ExpectEachRefused(
+      saved,
+      {
+          {"lag_location", [](EstimatorState& s) { s.lag_location[1] = 271.0; }},
+          {"lag_spread", [](EstimatorState& s) { s.lag_spread[1] = -1.0; }},
+          {"correlation_mean", [](EstimatorState& s) { s.correlation_mean[2] = 2.0; }},
+          {"edge_count", [](EstimatorState& s) { s.edge_count[3] = s.updates + 1; }},
+          {"robust method's statistics", [](EstimatorState& s) { s.weak_count.pop_back(); }},
+          {"autocorrelation", [](EstimatorState& s) { s.autocorrelation.pop_back(); }},
+          {"autocorrelation", [](EstimatorState& s) { s.autocorrelation[0] = 0.5; }},
+          {"autocorrelation_count", [](EstimatorState& s) { s.autocorrelation_count = s.updates; }},
+          {"eq. (7)", [](EstimatorState& s) { s.tdoa_average[1] = 1.0; }},
+      });
+  EstimatorState paper_with_robust = saved;
+  paper_with_robust.options.method = EstimatorMethod::kPaper;
+  EXPECT_THROW(TdoaEstimator{paper_with_robust}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace bodyschema
