@@ -54,6 +54,11 @@ struct EstimatorOptions {
   // (and is not kept in a saved state)
   int threads = 1;
   EstimatorMethod method = EstimatorMethod::kPaper;
+  // The robust method with the robot's odometry: every sample comes with the
+  // angle the robot turned since the previous one (AddSampleWithTurn), and a
+  // pair's lag is measured as the angle turned over it, its dissimilarity the
+  // chord 2 sin(angle / 2) of a unit circle (docs/method.md, "Ego-motion").
+  bool ego_turn = false;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -112,6 +117,10 @@ struct EstimatorState {
   std::vector<int64_t> weak_count;
   std::vector<double> autocorrelation;
   int64_t autocorrelation_count = 0;
+  // With options.ego_turn (else empty and 0): the robot's heading (radians,
+  // the sum of the turns given) at each slot of the ring, and now.
+  std::vector<double> heading_ring;
+  double heading = 0.0;
 };
 
 // The robust method's autocorrelation: lags 0, step, ... while at least w
@@ -167,6 +176,10 @@ class TdoaEstimator {
   // was, if the size is wrong or a value is NaN or infinite (the message names
   // the sensor and the sample).
   bool AddSample(std::span<const double> values);
+  // The same with the angle the robot turned since the previous sample
+  // (radians, either sign), for options.ego_turn, which AddSample and
+  // AddBlock refuse (std::invalid_argument); a turn that is not finite too.
+  bool AddSampleWithTurn(std::span<const double> values, double turn);
   // Adds num_rows samples stored row-major; returns the number of updates run.
   int64_t AddBlock(std::span<const double> rows);
 
@@ -190,7 +203,8 @@ class TdoaEstimator {
   void CreateStages();
   void ChooseScale();
   void RunUpdate();
-  void UpdateRobustPairs(int max_lag);
+  bool Add(std::span<const double> values, double turn);
+  void UpdateRobustPairs(int max_lag, int skip);
   Dissimilarities RobustDissimilarities() const;
 
   EstimatorState state_;

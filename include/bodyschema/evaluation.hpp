@@ -68,11 +68,14 @@ class EvaluationLoop {
   // (for Unit::kSamples, step 0 is evaluated before the first sample).
   // Returns whether an update ran.
   bool AddSample(std::span<const double> values);
+  // The same through TdoaEstimator::AddSampleWithTurn (options.ego_turn).
+  bool AddSampleWithTurn(std::span<const double> values, double turn);
   // Evaluates at the end if the schedule asks for it (and step 0, if no
   // sample came at all).
   void Finish();
 
  private:
+  bool Add(std::span<const double> values, const double* turn);
   bool Due(bool updated) const;
   bool IsExtra() const;
   void EvaluateIfAsked(bool updated);

@@ -31,7 +31,8 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {f.rate.has_value(), "--rate"},         {!f.backend.empty(), "--backend"},
       {f.threads.has_value(), "--threads"},   {!f.mapper.empty(), "--mapper"},
       {!args.save_state.empty(), "--save-state"},
-      {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"}};
+      {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"},
+      {!f.method.empty(), "--method"},        {!args.ego_turn_rate.empty(), "--ego-turn-rate"}};
   for (const auto& [given, flag] : series_only) {
     if (given) {
       throw UsageError(std::string("option ") + flag +

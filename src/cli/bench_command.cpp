@@ -81,14 +81,15 @@ int RunBench(const BenchArgs& args) {
   const int n = args.sensors, L = options.buffer_length();
   const std::vector<double> rows = SyntheticRows(n, L + 64 * options.stride);
 
-  // one lag search on a full buffer
+  // one lag search on the options' w and T (the robust method's own may differ)
   SensorWindows windows;
   windows.num_sensors = n;
   windows.window = options.window;
   windows.max_lag = options.max_lag;
-  windows.samples.resize(static_cast<size_t>(n) * L);
-  for (int k = 0; k < L; ++k) {
-    for (int c = 0; c < n; ++c) windows.samples[static_cast<size_t>(c) * L + k] = rows[k * n + c];
+  const int length = windows.length();
+  windows.samples.resize(static_cast<size_t>(n) * length);
+  for (int k = 0; k < length; ++k) {
+    for (int c = 0; c < n; ++c) windows.samples[static_cast<size_t>(c) * length + k] = rows[k * n + c];
   }
   const auto search = CreateLagSearch(options.backend, options.threads);
   LagSearchResult result;
@@ -120,9 +121,8 @@ int RunBench(const BenchArgs& args) {
     std::cout << line;
   };
   row("lag search (SEM)", lag);
-  row(options.mapper == MapperKind::kLandmarkMds ? "mapping (landmark MDS)"
-                                                 : "mapping (classical MDS)",
-      mapping);
+  const std::string mapping_stage = "mapping (" + MapperKindName(options.mapper) + ")";
+  row(mapping_stage.c_str(), mapping);
   row("update (stride + mapping)", update);
   std::cout << "bench: sensors " << n << " window " << options.window << " max_lag "
             << options.max_lag << " backend " << LagSearchBackendName(search->backend())

@@ -44,6 +44,7 @@ struct EstimateArgs {
   std::string save_state;  // optional: write the estimator state here at the end
   std::optional<int64_t> save_every;  // ... and every N samples seen
   std::string resume;      // optional: start from this state file
+  std::string ego_turn_rate;  // optional: the recording column of the robot's turn rate
   std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
   std::string input_format = "series";  // "series" (a recording) or "arrivals"
   std::string model;           // arrivals: "" (pairwise statistics) or "far-field"
@@ -83,6 +84,7 @@ struct SimulateArgs {
   std::string output;      // recording CSV, "-" = standard output
   std::string truth;       // optional positions CSV
   std::string trajectory;  // optional poses CSV
+  bool odometry = false;   // a turn_rate column (rad/s) after the sensors
   bool list = false;
 };
 

@@ -118,6 +118,29 @@ TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::st
   }
 }
 
+// The turn-rate column of --ego-turn-rate: its index among the recording's
+// columns (-1 without the option). Needs a time column to integrate over.
+struct EgoColumn {
+  int index = -1;
+};
+
+EgoColumn FindEgoColumn(const std::string& name, const RecordingReader& recording) {
+  EgoColumn ego;
+  if (name.empty()) return ego;
+  const auto& columns = recording.sensor_names();
+  const auto found = std::find(columns.begin(), columns.end(), name);
+  if (found == columns.end()) {
+    throw UsageError("option --ego-turn-rate " + name + ": " + recording.name() +
+                     " has no column '" + name + "'");
+  }
+  if (!recording.has_time()) {
+    throw UsageError("option --ego-turn-rate " + name + ": " + recording.name() +
+                     " has no time column (t or time) to turn the rate into angles");
+  }
+  ego.index = static_cast<int>(found - columns.begin());
+  return ego;
+}
+
 void ThrowIfMappingFailed(const Snapshot& snapshot) {
   if (snapshot.status == MappingStatus::kFailed) {
     throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
@@ -144,8 +167,9 @@ class HistoryWriter {
 };
 
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
-                  const EstimatorOptions& options, const Snapshot& snapshot, const Matrix* truth) {
-  const int n = recording.num_sensors();
+                  const std::vector<std::string>& names, const EstimatorOptions& options,
+                  const Snapshot& snapshot, const Matrix* truth) {
+  const int n = static_cast<int>(names.size());
   summary << "recording: " << recording.name() << " (" << n << " sensors, "
           << recording.samples_read() << " samples)\n";
   summary << "options: window " << options.window << ", max-lag " << options.max_lag
@@ -155,6 +179,7 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
             << MapperKindName(options.mapper);
   }
+  if (options.ego_turn) summary << ", lags as the robot's turns";
   summary << "\n";
   if (options.method == EstimatorMethod::kRobust && snapshot.updates > 0) {
     summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
@@ -168,7 +193,7 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   summary << "sensors never measured: ";
   if (snapshot.unmeasured_sensors.empty()) summary << "none";
   for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
-    summary << (k ? ", " : "") << recording.sensor_names()[snapshot.unmeasured_sensors[k]];
+    summary << (k ? ", " : "") << names[snapshot.unmeasured_sensors[k]];
   }
   summary << "\n";
   if (!truth) return;
@@ -209,16 +234,32 @@ int RunEstimate(const EstimateArgs& args) {
     resumed = ReadStateFile(args.resume);
     options = CheckResumedOptions(args.flags, resumed->state.options, args.resume);
     resumed->state.options.threads = options.threads;
+    if (options.ego_turn != !args.ego_turn_rate.empty()) {
+      throw UsageError(options.ego_turn
+                           ? "option --ego-turn-rate: the state in " + args.resume +
+                                 " measures lags as turns; name the turn-rate column"
+                           : "option --ego-turn-rate " + args.ego_turn_rate + ": the state in " +
+                                 args.resume + " has no turns");
+    }
+  } else if (!args.ego_turn_rate.empty()) {
+    if (options.method != EstimatorMethod::kRobust) {
+      throw UsageError("option --ego-turn-rate " + args.ego_turn_rate + ": needs --method robust");
+    }
+    options.ego_turn = true;
   }
   // read as a stream: memory stays flat whatever the number of rows
   RecordingReader recording(args.recording);
   const std::string& recording_name = recording.name();
-  const std::vector<std::string>& names = recording.sensor_names();
-  const int n = recording.num_sensors();
+  // the sensors: the recording's columns but the turn rate's
+  const EgoColumn ego = FindEgoColumn(args.ego_turn_rate, recording);
+  std::vector<std::string> names = recording.sensor_names();
+  if (ego.index >= 0) names.erase(names.begin() + ego.index);
+  const int n = static_cast<int>(names.size());
   // the first row before anything else, so that a header-only file or a bad
   // first row is reported as such
-  std::vector<double> sample;
-  recording.Next(&sample);
+  std::vector<double> row_values, sample;
+  double time = 0.0, previous_time = 0.0;
+  recording.Next(&row_values, &time);
   std::optional<TdoaEstimator> estimator;
   if (resumed) {
     estimator.emplace(ResumeEstimator(*resumed, names, args.resume));
@@ -234,7 +275,15 @@ int RunEstimate(const EstimateArgs& args) {
   if (!args.known_distance.empty()) {
     known_distance = ParseKnownDistance(args.known_distance, names, "recording");
   }
-  auto save_state = [&] { WriteStateFile(args.save_state, SavedState{estimator->state(), names}); };
+  auto save_state = [&] {
+    WriteStateFile(args.save_state, SavedState{estimator->state(), names, previous_time});
+  };
+  // a resumed run goes on from the saved run's last time (its first row turns from there)
+  bool have_previous = false;
+  if (resumed) {
+    previous_time = resumed->last_time;
+    have_previous = resumed->state.samples_seen > 0;
+  }
 
   // truth, in the recording's sensor order and the estimate's dimension
   const Matrix truth = ReadTruth(args, names, options.dim);
@@ -261,12 +310,26 @@ int RunEstimate(const EstimateArgs& args) {
   }
 
   Progress progress("estimate: samples", 0);
-  for (int64_t row = 0; row == 0 || recording.Next(&sample); ++row) {
-    if (loop) {
-      loop->AddSample(sample);
+  for (int64_t row = 0; row == 0 || recording.Next(&row_values, &time); ++row) {
+    if (ego.index < 0) {
+      if (loop) {
+        loop->AddSample(row_values);
+      } else {
+        estimator->AddSample(row_values);
+      }
     } else {
-      estimator->AddSample(sample);
+      // the angle turned since the previous row (none before the very first)
+      const double turn = have_previous ? row_values[ego.index] * (time - previous_time) : 0.0;
+      sample.assign(row_values.begin(), row_values.begin() + ego.index);
+      sample.insert(sample.end(), row_values.begin() + ego.index + 1, row_values.end());
+      if (loop) {
+        loop->AddSampleWithTurn(sample, turn);
+      } else {
+        estimator->AddSampleWithTurn(sample, turn);
+      }
     }
+    previous_time = time;
+    have_previous = true;
     if (args.save_every && estimator->samples_seen() % *args.save_every == 0) save_state();
     if (row % 1024 == 0) progress.Update(row);
   }
@@ -292,7 +355,7 @@ int RunEstimate(const EstimateArgs& args) {
                  "centroid and left out of the errors\n";
   }
   std::ostringstream summary_text;
-  PrintSummary(summary_text, recording, options, snapshot, has_truth ? &truth : nullptr);
+  PrintSummary(summary_text, recording, names, options, snapshot, has_truth ? &truth : nullptr);
   if (known_distance) PrintScale(summary_text, *known_distance, names, scale, "TDOA sample");
   summary << summary_text.str();
   if (!args.plot.empty() || report_folder) {

@@ -176,6 +176,11 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--parent-frame", estimate.parent_frame,
                                "URDF output: the link the sensors are fixed to")
       ->capture_default_str();
+  estimate_command->add_option(
+      "--ego-turn-rate", estimate.ego_turn_rate,
+      "With --method robust: the recording column that holds the robot's own turn rate (rad per "
+      "second of the time column, either sign; not a sensor): each lag is measured as the angle "
+      "the robot turned over it, a pair's dissimilarity as its chord on a unit circle");
   estimate_command->add_option("--resume", estimate.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");
@@ -214,6 +219,9 @@ int main(int argc, char** argv) {
                                "sensor,x,y,z");
   simulate_command->add_option("--trajectory", simulate.trajectory,
                                "Write the robot's pose per step: step,t (s),x,y,z (m),qw,qx,qy,qz");
+  simulate_command->add_flag("--odometry", simulate.odometry,
+                             "Add a column turn_rate after the sensors: the base's yaw rate (rad/s, "
+                             "counter-clockwise positive), for estimate --ego-turn-rate turn_rate");
 
   bodyschema::cli::ExperimentArgs experiment;
   CLI::App* experiment_command = app.add_subcommand(

@@ -1,7 +1,9 @@
 // `bodyschema simulate`: a scenario in, a recording (and truth, trajectory) out.
+#include <algorithm>
 #include <cmath>
-#include <optional>
 #include <iostream>
+#include <numbers>
+#include <optional>
 
 #include "bodyschema/io.hpp"
 #include "bodyschema/output_file.hpp"
@@ -11,6 +13,17 @@
 #include "cli/progress.hpp"
 
 namespace bodyschema::cli {
+namespace {
+
+constexpr const char* kTurnRateColumn = "turn_rate";
+
+// The heading about the world's z axis of a pose's quaternion (w, x, y, z), rad.
+double Yaw(const Pose& pose) {
+  const auto& q = pose.quaternion;
+  return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+}  // namespace
 
 int RunSimulate(const SimulateArgs& args) {
   if (args.list) {
@@ -71,13 +84,35 @@ int RunSimulate(const SimulateArgs& args) {
   OutputFile recording_file(args.output);
   if (!args.trajectory.empty()) trajectory_file.emplace(args.trajectory);
   std::ostream* trajectory = trajectory_file ? &trajectory_file->stream() : nullptr;
-  RecordingWriter writer(recording_file.stream(), names);
+  std::vector<std::string> columns = names;
+  if (args.odometry) {
+    if (std::find(names.begin(), names.end(), kTurnRateColumn) != names.end()) {
+      throw UsageError(std::string("option --odometry: a sensor is already named ") +
+                       kTurnRateColumn);
+    }
+    columns.push_back(kTurnRateColumn);
+  }
+  RecordingWriter writer(recording_file.stream(), columns);
+  std::vector<double> row;
+  double previous_yaw = 0.0;
   if (trajectory) *trajectory << "step,t,x,y,z,qw,qx,qy,qz\n";
 
   Progress progress("simulate " + scenario.name, scenario.steps);
   for (int64_t k = 0; k < scenario.steps; ++k) {
     if (k > 0) simulation.Step();
-    writer.WriteRow(simulation.time(), simulation.readings());
+    if (args.odometry) {
+      // the yaw turned since the previous step, over the step (0 at the start)
+      const double yaw = Yaw(simulation.base_pose());
+      const double rate =
+          k == 0 ? 0.0 : std::remainder(yaw - previous_yaw, 2.0 * std::numbers::pi) / scenario.step;
+      previous_yaw = yaw;
+      const auto readings = simulation.readings();
+      row.assign(readings.begin(), readings.end());
+      row.push_back(rate);
+      writer.WriteRow(simulation.time(), row);
+    } else {
+      writer.WriteRow(simulation.time(), simulation.readings());
+    }
     if (trajectory) {
       const Pose pose = simulation.base_pose();
       *trajectory << k << ',' << FormatNumber(simulation.time());

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "core/scaling.hpp"
@@ -67,8 +68,19 @@ void CheckState(const EstimatorState& s) {
         k == 0 && !(std::abs(a - refreshes_done) <= 1e-9 * (refreshes_done + 1.0));
     if (!(std::abs(a) <= limit) || lag_zero_wrong) Inconsistent("autocorrelation out of range");
   }
-  // |dT| <= the searched lag and |R| <= 1, so their averages are too (up to rounding)
-  const double tdoa_limit = s.options.searched_lag() * (1.0 + 1e-9);
+  const size_t headings = s.options.ego_turn ? static_cast<size_t>(L) : 0;
+  if (s.heading_ring.size() != headings || (!s.options.ego_turn && s.heading != 0.0)) {
+    Inconsistent("heading_ring has the wrong size");
+  }
+  if (!std::isfinite(s.heading) ||
+      !std::all_of(s.heading_ring.begin(), s.heading_ring.end(),
+                   [](double v) { return std::isfinite(v); })) {
+    Inconsistent("a heading is not finite");
+  }
+  // |dT| <= the searched lag (an angle: <= pi) and |R| <= 1, so their
+  // averages are too (up to rounding)
+  const double tdoa_limit =
+      (s.options.ego_turn ? std::numbers::pi : s.options.searched_lag()) * (1.0 + 1e-9);
   const double correlation_limit = 1.0 + 1e-9;
   for (size_t i = 0; i < n; ++i) {
     for (size_t j = 0; j < n; ++j) {
@@ -78,7 +90,7 @@ void CheckState(const EstimatorState& s) {
       if (count < 0 || count > s.updates || (i == j && count != 0)) {
         Inconsistent("valid_count out of range");
       }
-      if (!(f >= 0.0 && f <= tdoa_limit) || (i == j && f != 0.0)) {
+      if (!(f >= 0.0 && f <= s.options.max_lag * (1.0 + 1e-9)) || (i == j && f != 0.0)) {
         Inconsistent("tdoa_average out of range");
       }
       if (!(std::abs(r) <= correlation_limit) || (i == j && r != 0.0)) {
@@ -168,6 +180,7 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
     state_.weak_count.assign(nn, 0);
     state_.autocorrelation.assign(AutocorrelationLags(options), 0.0);
   }
+  if (options.ego_turn) state_.heading_ring.assign(options.buffer_length(), 0.0);
   CreateStages();
 }
 
@@ -205,6 +218,25 @@ TdoaEstimator::TdoaEstimator(TdoaEstimator&&) noexcept = default;
 TdoaEstimator& TdoaEstimator::operator=(TdoaEstimator&&) noexcept = default;
 
 bool TdoaEstimator::AddSample(std::span<const double> values) {
+  if (state_.options.ego_turn) {
+    throw std::invalid_argument(
+        "AddSample: this estimator measures lags as turns (ego_turn): use AddSampleWithTurn");
+  }
+  return Add(values, 0.0);
+}
+
+bool TdoaEstimator::AddSampleWithTurn(std::span<const double> values, double turn) {
+  if (!state_.options.ego_turn) {
+    throw std::invalid_argument("AddSampleWithTurn: the options do not ask for ego_turn");
+  }
+  if (!std::isfinite(turn)) {
+    throw std::invalid_argument("AddSampleWithTurn: the turn of sample " +
+                                std::to_string(state_.samples_seen) + " is not finite");
+  }
+  return Add(values, turn);
+}
+
+bool TdoaEstimator::Add(std::span<const double> values, double turn) {
   const int n = state_.num_sensors;
   if (static_cast<int>(values.size()) != n) {
     throw std::invalid_argument("AddSample: expected " + std::to_string(n) + " values, got " +
@@ -222,6 +254,10 @@ bool TdoaEstimator::AddSample(std::span<const double> values) {
   const int L = state_.options.buffer_length();
   std::copy(values.begin(), values.end(),
             state_.ring.begin() + static_cast<ptrdiff_t>(state_.ring_head) * n);
+  if (state_.options.ego_turn) {
+    state_.heading += turn;
+    state_.heading_ring[state_.ring_head] = state_.heading;
+  }
   state_.ring_head = (state_.ring_head + 1) % L;
   ++state_.samples_seen;
   if (state_.samples_seen >= L && (state_.samples_seen - L) % state_.options.stride == 0) {
@@ -235,6 +271,10 @@ int64_t TdoaEstimator::AddBlock(std::span<const double> rows) {
   const size_t n = state_.num_sensors;
   if (rows.size() % n != 0) {
     throw std::invalid_argument("AddBlock: size is not a multiple of the sensor count");
+  }
+  if (state_.options.ego_turn) {
+    throw std::invalid_argument(
+        "AddBlock: this estimator measures lags as turns (ego_turn): use AddSampleWithTurn");
   }
   int64_t updates = 0;
   for (size_t offset = 0; offset < rows.size(); offset += n) {
@@ -277,7 +317,7 @@ void TdoaEstimator::RunUpdate() {
   }
   if (robust) {
     lag_search_->Search(windows_, &last_);
-    UpdateRobustPairs(T);
+    UpdateRobustPairs(T, skip);
     ++state_.updates;
     return;
   }
@@ -323,10 +363,22 @@ Dissimilarities NoneKnown(int n) {
 
 }  // namespace
 
-void TdoaEstimator::UpdateRobustPairs(int max_lag) {
+void TdoaEstimator::UpdateRobustPairs(int max_lag, int skip) {
   const int n = state_.num_sensors;
   const RobustTuning tuning;
   const double lambda = state_.options.rate;
+  // ego-motion: a lag as the angle turned between the two windows' middles
+  // (slot k of the searched samples is ring slot ring_head + skip + k)
+  const bool ego = state_.options.ego_turn;
+  const int L = state_.options.buffer_length(), w = window_used_;
+  auto heading_at = [&](int k) {
+    return state_.heading_ring[static_cast<size_t>((state_.ring_head + skip + k) % L)];
+  };
+  double spread_floor = tuning.spread_floor;
+  if (ego) {  // half a sample's worth of turning
+    const int length = w + 2 * max_lag;
+    spread_floor *= std::abs(heading_at(length - 1) - heading_at(0)) / std::max(1, length - 1);
+  }
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;
@@ -340,7 +392,11 @@ void TdoaEstimator::UpdateRobustPairs(int max_lag) {
         ++state_.weak_count[ij];
         continue;
       }
-      const double x = std::abs(last_.tdoa[ij]);
+      const double x =
+          ego ? std::abs(std::remainder(heading_at(max_lag + w / 2) -
+                                            heading_at(max_lag - last_.tdoa[ij] + w / 2),
+                                        2.0 * std::numbers::pi))
+              : std::abs(last_.tdoa[ij]);
       const int64_t count = state_.valid_count[ij];
       double& location = state_.lag_location[ij];
       double& spread = state_.lag_spread[ij];
@@ -348,7 +404,7 @@ void TdoaEstimator::UpdateRobustPairs(int max_lag) {
       const double rate = std::max(1.0 / static_cast<double>(count + 1), lambda);
       double deviation = x - location;
       if (count >= tuning.warmup) {
-        const double limit = tuning.clip * std::max(spread, tuning.spread_floor);
+        const double limit = tuning.clip * std::max(spread, spread_floor);
         deviation = std::clamp(deviation, -limit, limit);
       }
       if (count == 0) {
@@ -383,6 +439,10 @@ Dissimilarities TdoaEstimator::RobustDissimilarities() const {
       // how often the pair is measured and how well it correlates; and D^2,
       // as classical MDS weighs pairs (through squared dissimilarities): a
       // short pair's |dT| is the least sure, folded noise lifting it
+      // ego-motion: the angle between two facing directions, as the chord of a unit circle
+      if (state_.options.ego_turn) {
+        value = 2.0 * std::sin(0.5 * std::min(value, std::numbers::pi));
+      }
       const double measured = count / (2.0 * updates);
       const double weight = measured * std::max(correlation, 0.0) * value * value;
       d.values(i, j) = d.values(j, i) = value;

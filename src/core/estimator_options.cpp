@@ -57,6 +57,9 @@ std::optional<OptionError> EstimatorOptions::Validate() const {
     return fail("rate", "rate " + value.str() + " must satisfy 0 < rate <= 1");
   }
   if (dim < 1 || dim > 3) return fail("dim", "dim " + std::to_string(dim) + " must be 1, 2 or 3");
+  if (ego_turn && method != EstimatorMethod::kRobust) {
+    return fail("ego_turn", "ego_turn (the robot's turns as angles) needs the robust method");
+  }
   if (threads < 1 || threads > 1024) {
     return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
   }

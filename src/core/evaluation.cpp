@@ -52,12 +52,19 @@ void EvaluationLoop::EvaluateIfAsked(bool updated) {
   if (due || extra) Evaluate(due, extra, false);
 }
 
-bool EvaluationLoop::AddSample(std::span<const double> values) {
+bool EvaluationLoop::AddSample(std::span<const double> values) { return Add(values, nullptr); }
+
+bool EvaluationLoop::AddSampleWithTurn(std::span<const double> values, double turn) {
+  return Add(values, &turn);
+}
+
+bool EvaluationLoop::Add(std::span<const double> values, const double* turn) {
   if (!started_) {
     started_ = true;
     EvaluateIfAsked(false);  // step 0: before the first sample
   }
-  const bool updated = estimator_->AddSample(values);
+  const bool updated =
+      turn ? estimator_->AddSampleWithTurn(values, *turn) : estimator_->AddSample(values);
   EvaluateIfAsked(updated);
   return updated;
 }

@@ -3,6 +3,7 @@
 #include "bodyschema/state_file.hpp"
 
 #include <bit>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -111,6 +112,7 @@ std::string SerializeState(const SavedState& saved) {
   payload.String(LagSearchBackendName(s.options.backend));
   payload.String(MapperKindName(s.options.mapper));
   payload.String(EstimatorMethodName(s.options.method));
+  payload.U32(s.options.ego_turn ? 1 : 0);
   payload.I32(s.num_sensors);
   for (const std::string& name : saved.sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -132,6 +134,10 @@ std::string SerializeState(const SavedState& saved) {
   payload.U64(s.autocorrelation.size());
   for (double v : s.autocorrelation) payload.F64(v);
   payload.I64(s.autocorrelation_count);
+  payload.U64(s.heading_ring.size());
+  for (double v : s.heading_ring) payload.F64(v);
+  payload.F64(s.heading);
+  payload.F64(saved.last_time);
 
   Writer file;
   file.bytes().append(kMagic, sizeof kMagic);
@@ -178,6 +184,9 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   if (!ParseLagSearchBackend(backend, &s.options.backend)) in.Fail("unknown backend " + backend);
   if (!ParseMapperKind(mapper, &s.options.mapper)) in.Fail("unknown mapper " + mapper);
   if (!ParseEstimatorMethod(method, &s.options.method)) in.Fail("unknown method " + method);
+  const uint32_t ego_turn = in.U32();
+  if (ego_turn > 1) in.Fail("bad ego_turn flag");
+  s.options.ego_turn = ego_turn == 1;
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
@@ -198,6 +207,10 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.weak_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
   s.autocorrelation = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
   s.autocorrelation_count = in.I64();
+  s.heading_ring = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
+  s.heading = in.F64();
+  saved.last_time = in.F64();
+  if (!std::isfinite(saved.last_time)) in.Fail("last time is not finite");
   if (!in.done()) in.Fail("bytes after the state");
   return saved;
 }

@@ -196,6 +196,8 @@ TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
       {ev + " --model far-field --history " + dir / "h.csv", "option --history: not with --model far-field (one fit of all events)", 2},
       {ev + " --window 40", "option --window: only for recordings, not with --format arrivals", 2},
       {ev + " --save-state " + dir / "s.state", "option --save-state: only for recordings, not with --format arrivals", 2},
+      {ev + " --method robust", "option --method: only for recordings, not with --format arrivals", 2},
+      {ev + " --ego-turn-rate yaw", "option --ego-turn-rate: only for recordings, not with --format arrivals", 2},
       {ev + " --dim 4", "option --dim 4: must be 1, 2 or 3", 2},
       {ev + " -o " + dir / "p.txt", "option -o " + dir / "p.txt" + ": unknown extension; use .csv, .json, .yaml, .urdf or .cfg (ODAS), or name the format with --output-format", 2},
       {ev + " --output-format xml", "option --output-format xml: must be csv, json, yaml, urdf or odas", 2},

@@ -26,7 +26,7 @@ TEST(BenchCli, PrintsATableAndTheMachineReadableLastLine) {
                                             "--stride 5 --threads 2 --seconds 0.05", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("lag search (SEM)"), std::string::npos);
-  EXPECT_NE(r.out.find("mapping (classical MDS)"), std::string::npos);
+  EXPECT_NE(r.out.find("mapping (classical-mds)"), std::string::npos);
   std::istringstream lines(r.out);
   std::string line, last;
   while (std::getline(lines, line)) last = line;

@@ -234,6 +234,14 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --mapper smacof: must be classical-mds, landmark-mds or weighted-smacof"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
                  "option --method fast: must be paper or robust"},
+        BadInput{"EgoColumnMissing", "", "estimate $D/rec.csv --method robust --ego-turn-rate yaw", 2,
+                 "option --ego-turn-rate yaw: $D/rec.csv has no column 'yaw'"},
+        BadInput{"EgoNeedsRobust", "", "estimate $D/rec.csv --ego-turn-rate s3", 2,
+                 "option --ego-turn-rate s3: needs --method robust"},
+        BadInput{"EgoNeedsTime", "a,b,c\n1,2,3\n", "estimate $D/bad.csv --method robust "
+                 "--ego-turn-rate c", 2,
+                 "option --ego-turn-rate c: $D/bad.csv has no time column (t or time) to turn the "
+                 "rate into angles"},
         BadInput{"RobustTooFewSamples", ShortRecording(719), "estimate $D/bad.csv --method robust",
                  1, "$D/bad.csv: 719 samples, but the robust method's 3 x window 60 + 6 x max-lag "
                  "90 needs at least 720"},

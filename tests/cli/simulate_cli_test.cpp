@@ -71,6 +71,64 @@ TEST(SimulateCli, RotationPipedIntoEstimateRecoversTheKheperaLayout) {
   EXPECT_LT(procrustes, 0.1);
 }
 
+// --odometry adds the base's yaw rate; estimate --ego-turn-rate takes it out
+// of the sensors and turns each lag into the angle turned over it.
+TEST(SimulateCli, OdometryFeedsTheRobustMethodsTurns) {
+  TempDir dir;
+  const CommandResult r = RunCommand(
+      kCli + " simulate khepera-rotate --steps 3000 --odometry -o " + dir / "rec.csv" +
+          " --truth " + dir / "truth.csv" + " && " + kCli + " estimate " + dir / "rec.csv" +
+          " --method robust --ego-turn-rate turn_rate --truth " + dir / "truth.csv" + " -o " +
+          dir / "pos.csv" + " --save-state " + dir / "s.bin" + " --history " + dir / "h.csv",
+      dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string recording = ReadFile(dir / "rec.csv");
+  EXPECT_EQ(recording.rfind("t,light0,light1,light2,light3,light4,light5,light6,light7,turn_rate\n",
+                            0),
+            0u);
+  // the steady turn of the scenario: 2 pi / 13.44 s less the wheels' slip
+  const std::string last = recording.substr(recording.rfind('\n', recording.size() - 2) + 1);
+  const double rate = std::stod(last.substr(last.rfind(',') + 1));
+  EXPECT_GT(rate, 0.4);
+  EXPECT_LT(rate, 0.47);
+  EXPECT_NE(r.out.find("(8 sensors, 3000 samples)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lags as the robot's turns"), std::string::npos) << r.out;
+  EXPECT_EQ(ReadFile(dir / "pos.csv").find("turn_rate"), std::string::npos);
+  const std::string history = ReadFile(dir / "h.csv");
+  EXPECT_EQ(history.find("turn_rate"), std::string::npos);
+  EXPECT_EQ(std::count(history.begin(), history.end(), '\n'), 1 + 2);  // updates 100 and 200 of 229
+  EXPECT_LT(SummaryNumber(r.out, "procrustes error"), 0.1);
+  // stopping at row 1234 and resuming on the rest gives the bytes of one run
+  // (the first resumed row turns from the saved run's last time)
+  std::istringstream lines(recording);
+  std::string line, first, rest;
+  for (int k = 0; std::getline(lines, line); ++k) {
+    if (k == 0) first = rest = line + "\n";
+    else (k <= 1234 ? first : rest) += line + "\n";
+  }
+  testing::WriteFile(dir / "first.csv", first);
+  testing::WriteFile(dir / "rest.csv", rest);
+  const std::string ego = " --method robust --ego-turn-rate turn_rate";
+  ASSERT_EQ(RunCommand(kCli + " estimate " + dir / "first.csv" + ego + " --save-state " +
+                           dir / "half.bin" + " -o /dev/null",
+                       dir)
+                .exit_code,
+            0);
+  const CommandResult resumed = RunCommand(kCli + " estimate " + dir / "rest.csv" +
+                                               " --ego-turn-rate turn_rate --resume " +
+                                               dir / "half.bin" + " -o " + dir / "rest_pos.csv",
+                                           dir);
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(ReadFile(dir / "rest_pos.csv"), ReadFile(dir / "pos.csv"));
+  // a state that measures turns needs them on resuming
+  const CommandResult no_turns =
+      RunCommand(kCli + " estimate " + dir / "rest.csv" + " --resume " + dir / "half.bin", dir);
+  EXPECT_EQ(no_turns.exit_code, 2);
+  EXPECT_EQ(no_turns.err, "bodyschema: error: option --ego-turn-rate: the state in " +
+                              dir / "half.bin" +
+                              " measures lags as turns; name the turn-rate column\n");
+}
+
 // The user's own robot: an MJCF file with light* sites and a scenario next
 // to it, using the built-in arena. This one is the Khepera with the KiKS
 // sensor directions (models/examples). Rotating in place, a reading depends on

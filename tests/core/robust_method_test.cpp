@@ -26,7 +26,11 @@ struct RotatingRing {
   std::vector<double> rows;
 };
 
-RotatingRing Rotating(double period, int num_samples, double noise, unsigned seed) {
+// `scan` > 0: instead of turning steadily, the ring scans back and forth,
+// heading = scan sin(2 pi t / period); `turns` gets the angle turned before
+// each sample.
+RotatingRing Rotating(double period, int num_samples, double noise, unsigned seed,
+                      double scan = 0.0, std::vector<double>* turns = nullptr) {
   RotatingRing ring;
   const double angles[8] = {0.0, 0.7, 1.35, 2.1, 2.9, 3.5, 4.4, 5.3};
   ring.layout = Matrix(8, 2);
@@ -36,8 +40,12 @@ RotatingRing Rotating(double period, int num_samples, double noise, unsigned see
   }
   std::mt19937 random(seed);
   std::normal_distribution<double> gaussian(0.0, noise);
+  double previous = 0.0;
   for (int t = 0; t < num_samples; ++t) {
-    const double heading = 2.0 * std::numbers::pi * t / period;
+    const double phase = 2.0 * std::numbers::pi * t / period;
+    const double heading = scan > 0.0 ? scan * std::sin(phase) : phase;
+    if (turns) turns->push_back(heading - previous);
+    previous = heading;
     for (int i = 0; i < 8; ++i) {
       const double facing = std::cos(heading + angles[i]);
       ring.rows.push_back(std::exp(2.0 * (facing - 1.0)) + gaussian(random));
@@ -243,6 +251,59 @@ TEST(RobustMethod, FollowsRotationsThePapersRangeDoesNotFit) {
     EXPECT_LT(robust_error, 0.06) << period;
     EXPECT_LT(robust_error, 0.5 * paper_error) << period << ": paper " << paper_error;
   }
+}
+
+// The estimate of a ring from its samples and the angles turned between them.
+Matrix WithTurns(const RotatingRing& ring, const std::vector<double>& turns, TdoaEstimator* out) {
+  EstimatorOptions ego = Robust();
+  ego.ego_turn = true;
+  TdoaEstimator estimator(8, ego);
+  for (size_t t = 0; t < turns.size(); ++t) {
+    estimator.AddSampleWithTurn(std::span(ring.rows).subspan(8 * t, 8), turns[t]);
+  }
+  const Matrix positions = estimator.Positions();
+  if (out) *out = std::move(estimator);
+  return positions;
+}
+
+TEST(RobustMethod, TheRobotsTurnsMakeLagsIntoAngles) {
+  // turning steadily: the angles are the facing directions' differences,
+  // their chords the ring's distances
+  std::vector<double> turns;
+  const RotatingRing steady = Rotating(210.0, 10000, 0.1, 4, 0.0, &turns);
+  TdoaEstimator with_turns(8, Robust());
+  const double steady_error = ProcrustesError(steady.layout, WithTurns(steady, turns, &with_turns));
+  // scanning back and forth by +-2.5 rad: a lag in samples means another
+  // angle at every moment of the scan, the angle turned over it does not
+  std::vector<double> scan_turns;
+  const RotatingRing scan = Rotating(400.0, 10000, 0.1, 4, 2.5, &scan_turns);
+  TdoaEstimator without(8, Robust());
+  without.AddBlock(scan.rows);
+  const double ego_error = ProcrustesError(scan.layout, WithTurns(scan, scan_turns, nullptr));
+  const double lag_error = ProcrustesError(scan.layout, without.Positions());
+  std::cout << "ring turning steadily, with the turns: procrustes " << steady_error
+            << "; scanning +-2.5 rad: with the turns " << ego_error << ", without " << lag_error
+            << "\n";
+  EXPECT_LT(steady_error, 0.01);
+  EXPECT_LT(ego_error, 0.7 * lag_error);
+  // a state with turns resumes as one with turns, and the turns are required
+  TdoaEstimator resumed(with_turns.state());
+  EXPECT_EQ(resumed.Positions(), with_turns.Positions());
+  EXPECT_THROW(resumed.AddSample(std::span(steady.rows).first(8)), std::invalid_argument);
+  EXPECT_THROW(resumed.AddBlock(steady.rows), std::invalid_argument);
+  EXPECT_THROW(resumed.AddSampleWithTurn(std::span(steady.rows).first(8), std::nan("")),
+               std::invalid_argument);
+  EXPECT_THROW(without.AddSampleWithTurn(std::span(steady.rows).first(8), 0.1),
+               std::invalid_argument);
+  EstimatorOptions paper_with_turns = EstimatorOptions::Khepera();
+  paper_with_turns.ego_turn = true;
+  ASSERT_TRUE(paper_with_turns.Validate().has_value());
+  EXPECT_EQ(paper_with_turns.Validate()->field(), "ego_turn");
+  testing::ExpectEachRefused(with_turns.state(), {
+      {"heading_ring", [](EstimatorState& s) { s.heading_ring.pop_back(); }},
+      {"heading", [](EstimatorState& s) { s.heading = std::nan(""); }},
+      {"lag_location", [](EstimatorState& s) { s.lag_location[1] = 3.2; }},
+  });
 }
 
 TEST(RobustMethod, RecoversTheSweptLayoutAsThePapersDoes) {
