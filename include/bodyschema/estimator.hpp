@@ -24,6 +24,7 @@
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
+
 // How a pair's lags become a dissimilarity (docs/method.md).
 enum class EstimatorMethod {
   // the paper's: the argmax over [-T, T] every update (eq. 3), its |dT|
@@ -108,7 +109,7 @@ struct EstimatorState {
   // the peak correlation, and the updates whose peak sat on the range's edge
   // or was too weak; tdoa_average and correlation_average stay zero. And the
   // sum of the buffers' mean autocorrelations at lags 0, s, 2s, ... (s =
-  // autocorrelation_step(options)), refreshed every 8 updates, with their
+  // AutocorrelationStep(options)), refreshed every 8 updates, with their
   // count: they choose the window and the lag range.
   std::vector<double> lag_location;
   std::vector<double> lag_spread;
@@ -142,7 +143,9 @@ struct Snapshot {
   std::vector<int64_t> valid_count;  // n x n, row-major
   // what the mapping stage got: the symmetrised, bias-corrected averages
   // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2, c = 1 - (1 - lambda)^count
-  // (over the ordered pairs that were measured), samples
+  // (over the ordered pairs that were measured), samples; the robust method:
+  // its two locations averaged by their counts (with ego_turn, the angle's
+  // chord), its weights and unknown pairs as docs/method.md says
   Dissimilarities dissimilarities;
   // the window and lag range the latest update searched (the options' for
   // the paper's method), and the motion's period the robust method found
