@@ -40,6 +40,9 @@ enum class EstimatorMethod {
 // Parses "paper" or "robust"; false for anything else.
 bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
 std::string EstimatorMethodName(EstimatorMethod method);
+// The method's own mapper, unless one is asked for: classical MDS for the
+// paper's, weighted SMACOF for the robust one.
+MapperKind DefaultMapper(EstimatorMethod method);
 
 // Parameters of Table 1, and the stages' implementations. All lengths are in
 // samples.
@@ -207,6 +210,7 @@ class TdoaEstimator {
   void ChooseScale();
   void RunUpdate();
   bool Add(std::span<const double> values, double turn);
+  void UpdatePaperAverages();
   void UpdateRobustPairs(int max_lag, int skip);
   Dissimilarities RobustDissimilarities() const;
 

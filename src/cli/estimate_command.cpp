@@ -49,7 +49,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
     throw UsageError("option --method " + flags.method + ": must be paper or robust");
   }
-  if (options.method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
+  options.mapper = DefaultMapper(options.method);
   if (!flags.mapper.empty() && !ParseMapperKind(flags.mapper, &options.mapper)) {
     throw UsageError("option --mapper " + flags.mapper +
                      ": must be classical-mds, landmark-mds or weighted-smacof");

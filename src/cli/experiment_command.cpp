@@ -28,12 +28,11 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   }
   if (args.jobs < 0) throw UsageError("option --jobs " + std::to_string(args.jobs) + ": must be >= 1");
   experiment::ExperimentOptions options;
-  if (args.method == "paper") {
-    options.methods = {EstimatorMethod::kPaper};
-  } else if (args.method == "robust") {
-    options.methods = {EstimatorMethod::kRobust};
-  } else if (args.method == "both") {
+  EstimatorMethod method;
+  if (args.method == "both") {
     options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust};
+  } else if (ParseEstimatorMethod(args.method, &method)) {
+    options.methods = {method};
   } else {
     throw UsageError("option --method " + args.method + ": must be paper, robust or both");
   }

@@ -102,10 +102,10 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "AVX2+FMA or AVX-512, else direct), float32, direct (float64) or "
                       "reference (slow, from the definition)");
   command->add_option("--method", flags->method,
-                      "paper (the default: the paper's method exactly) or robust (ours: a lag "
-                      "range 3T wide, per pair the nearest interior peak, edge and weak peaks "
-                      "as missing, a clipped running mean, weighted SMACOF; no tuning of w and "
-                      "T to the robot's motion needed)");
+                      "paper (the default: the paper's method exactly) or robust (ours: w and T "
+                      "from the signals' autocorrelation, edge and weak peaks as missing, a "
+                      "clipped running mean, weighted SMACOF; no tuning of w and T to the "
+                      "robot's motion needed)");
   command->add_option("--mapper", flags->mapper,
                       "Mapping: classical-mds (the paper's, its default), landmark-mds "
                       "(classical MDS of 64 landmarks, the rest triangulated: for thousands "

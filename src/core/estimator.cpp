@@ -315,15 +315,18 @@ void TdoaEstimator::RunUpdate() {
   for (int c = 0; c < n; ++c) {
     ConditionChannel(windows_.samples.data() + static_cast<size_t>(c) * length, length);
   }
-  if (robust) {
-    lag_search_->Search(windows_, &last_);
-    UpdateRobustPairs(T, skip);
-    ++state_.updates;
-    return;
-  }
   lag_search_->Search(windows_, &last_);
+  if (robust) {
+    UpdateRobustPairs(T, skip);
+  } else {
+    UpdatePaperAverages();
+  }
+  ++state_.updates;
+}
 
+void TdoaEstimator::UpdatePaperAverages() {
   // eq. (7) on |dT| and on R, per ordered pair, where the pair was measured
+  const int n = state_.num_sensors;
   const double lambda = state_.options.rate;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
@@ -336,7 +339,6 @@ void TdoaEstimator::RunUpdate() {
       ++state_.valid_count[ij];
     }
   }
-  ++state_.updates;
 }
 
 namespace {
@@ -436,13 +438,13 @@ Dissimilarities TdoaEstimator::RobustDissimilarities() const {
         value += share * state_.lag_location[e];
         correlation += share * state_.correlation_mean[e];
       }
-      // how often the pair is measured and how well it correlates; and D^2,
-      // as classical MDS weighs pairs (through squared dissimilarities): a
-      // short pair's |dT| is the least sure, folded noise lifting it
       // ego-motion: the angle between two facing directions, as the chord of a unit circle
       if (state_.options.ego_turn) {
         value = 2.0 * std::sin(0.5 * std::min(value, std::numbers::pi));
       }
+      // how often the pair is measured and how well it correlates; and D^2,
+      // as classical MDS weighs pairs (through squared dissimilarities): a
+      // short pair's |dT| is the least sure, folded noise lifting it
       const double measured = count / (2.0 * updates);
       const double weight = measured * std::max(correlation, 0.0) * value * value;
       d.values(i, j) = d.values(j, i) = value;

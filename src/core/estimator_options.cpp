@@ -21,6 +21,11 @@ std::string EstimatorMethodName(EstimatorMethod method) {
   return method == EstimatorMethod::kRobust ? "robust" : "paper";
 }
 
+MapperKind DefaultMapper(EstimatorMethod method) {
+  return method == EstimatorMethod::kRobust ? MapperKind::kWeightedSmacof
+                                            : MapperKind::kClassicalMds;
+}
+
 EstimatorOptions EstimatorOptions::Khepera() {
   EstimatorOptions options;
   options.window = 60;

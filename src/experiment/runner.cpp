@@ -21,7 +21,7 @@ namespace bodyschema::experiment {
 EstimatorOptions OptionsFor(const Condition& condition, EstimatorMethod method) {
   EstimatorOptions options = condition.options;
   options.method = method;
-  if (method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
+  options.mapper = DefaultMapper(method);
   return options;
 }
 

@@ -68,7 +68,7 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   if (!ParseEstimatorMethod(method, &options.method)) {
     throw py::value_error("method " + method + ": must be paper or robust");
   }
-  if (options.method == EstimatorMethod::kRobust) options.mapper = MapperKind::kWeightedSmacof;
+  options.mapper = DefaultMapper(options.method);
   if (auto error = options.Validate()) throw py::value_error(error->what());
   return options;
 }

@@ -39,58 +39,61 @@ std::vector<std::string> LinesAfterStep(const std::string& history, int64_t step
 }
 
 class Resume : public ::testing::Test {
+ public:
+  CommandResult Run(const std::string& arguments) {
+    return RunCommand("cd '" + dir_.path().string() + "' && " + kCli + " " + arguments, dir_);
+  }
+  const TempDir& dir() const { return dir_; }
+  const std::vector<double>& rows() const { return rows_; }
+
  protected:
   void SetUp() override {
     rows_ = testing::SweepRecording(testing::RandomLayout(6, 2, 91), 3000, 6);
     WriteFile(dir_ / "whole.csv", Rows(rows_, 0, 3000));
   }
-  CommandResult Run(const std::string& arguments) {
-    return RunCommand("cd '" + dir_.path().string() + "' && " + kCli + " " + arguments, dir_);
-  }
   std::vector<double> rows_;
   TempDir dir_;
 };
 
-TEST_F(Resume, SaveAtStepKThenResumeIsByteIdenticalToOneRun) {
-  ASSERT_EQ(Run("estimate whole.csv --rate 0.01 -o whole_pos.csv --history whole_hist.csv "
-                "--history-every 7").exit_code, 0);
-  for (size_t k : {100u, 240u, 1234u, 2999u}) {
-    WriteFile(dir_ / "first.csv", Rows(rows_, 0, k));
-    WriteFile(dir_ / "rest.csv", Rows(rows_, k, 3000));
-    // k = 100 is before the first update (w + 2T = 240): still a state to resume
-    const CommandResult first = Run("estimate first.csv --rate 0.01 --save-state s.bin -o /dev/null");
-    ASSERT_EQ(first.exit_code, 0) << first.err;
-    EXPECT_EQ(first.err.find("no update yet") != std::string::npos, k < 240) << first.err;
-    const CommandResult rest = Run("estimate rest.csv --resume s.bin -o rest_pos.csv --history "
-                                   "rest_hist.csv --history-every 7");
-    ASSERT_EQ(rest.exit_code, 0) << rest.err;
+// For each k: the first k rows with --save-state, then the rest with --resume,
+// against one run over the whole recording with `options` (the resumed run
+// takes its options from the state); the rest's summary is returned.
+std::string ResumeAtEachK(Resume& t, const std::string& options, std::initializer_list<size_t> ks,
+                          size_t buffer, const std::string& history_every) {
+  EXPECT_EQ(t.Run("estimate whole.csv " + options + " -o whole_pos.csv --history whole_hist.csv "
+                  "--history-every " + history_every).exit_code, 0);
+  std::string summary;
+  for (size_t k : ks) {
+    WriteFile(t.dir() / "first.csv", Rows(t.rows(), 0, k));
+    WriteFile(t.dir() / "rest.csv", Rows(t.rows(), k, 3000));
+    // before the first update (the buffer's length) there is still a state to resume
+    const CommandResult first =
+        t.Run("estimate first.csv " + options + " --save-state s.bin -o /dev/null");
+    EXPECT_EQ(first.exit_code, 0) << first.err;
+    EXPECT_EQ(first.err.find("no update yet") != std::string::npos, k < buffer) << first.err;
+    const CommandResult rest = t.Run("estimate rest.csv --resume s.bin -o rest_pos.csv --history "
+                                     "rest_hist.csv --history-every " + history_every);
+    EXPECT_EQ(rest.exit_code, 0) << rest.err;
     EXPECT_NE(rest.out.find("resumed: s.bin (" + std::to_string(k) + " samples seen before)"),
               std::string::npos) << rest.out;
-    EXPECT_EQ(ReadFile(dir_ / "rest_pos.csv"), ReadFile(dir_ / "whole_pos.csv")) << k;
-    EXPECT_EQ(LinesAfterStep(ReadFile(dir_ / "rest_hist.csv"), 0),
-              LinesAfterStep(ReadFile(dir_ / "whole_hist.csv"), static_cast<int64_t>(k))) << k;
+    EXPECT_EQ(ReadFile(t.dir() / "rest_pos.csv"), ReadFile(t.dir() / "whole_pos.csv")) << k;
+    EXPECT_EQ(LinesAfterStep(ReadFile(t.dir() / "rest_hist.csv"), 0),
+              LinesAfterStep(ReadFile(t.dir() / "whole_hist.csv"), static_cast<int64_t>(k))) << k;
+    summary = rest.out;
   }
+  return summary;
+}
+
+TEST_F(Resume, SaveAtStepKThenResumeIsByteIdenticalToOneRun) {
+  // the buffer: w + 2T = 240 samples
+  ResumeAtEachK(*this, "--rate 0.01", {100u, 240u, 1234u, 2999u}, 240, "7");
 }
 
 TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
   // its buffer is 3w + 6T = 720 samples; its autocorrelation is refreshed every 8 updates
-  ASSERT_EQ(Run("estimate whole.csv --method robust -o whole_pos.csv --history whole_hist.csv "
-                "--history-every 3").exit_code, 0);
-  for (size_t k : {500u, 720u, 1001u, 2345u}) {
-    WriteFile(dir_ / "first.csv", Rows(rows_, 0, k));
-    WriteFile(dir_ / "rest.csv", Rows(rows_, k, 3000));
-    const CommandResult first =
-        Run("estimate first.csv --method robust --save-state s.bin -o /dev/null");
-    ASSERT_EQ(first.exit_code, 0) << first.err;
-    EXPECT_EQ(first.err.find("no update yet") != std::string::npos, k < 720) << first.err;
-    const CommandResult rest = Run("estimate rest.csv --resume s.bin -o rest_pos.csv --history "
-                                   "rest_hist.csv --history-every 3");
-    ASSERT_EQ(rest.exit_code, 0) << rest.err;
-    EXPECT_NE(rest.out.find("method robust"), std::string::npos) << rest.out;
-    EXPECT_EQ(ReadFile(dir_ / "rest_pos.csv"), ReadFile(dir_ / "whole_pos.csv")) << k;
-    EXPECT_EQ(LinesAfterStep(ReadFile(dir_ / "rest_hist.csv"), 0),
-              LinesAfterStep(ReadFile(dir_ / "whole_hist.csv"), static_cast<int64_t>(k))) << k;
-  }
+  const std::string summary =
+      ResumeAtEachK(*this, "--method robust", {500u, 720u, 1001u, 2345u}, 720, "3");
+  EXPECT_NE(summary.find("method robust"), std::string::npos) << summary;
   const CommandResult contradiction = Run("estimate whole.csv --resume s.bin --method paper");
   EXPECT_EQ(contradiction.exit_code, 2);
   EXPECT_EQ(contradiction.err,
