@@ -52,6 +52,7 @@ bodyschema_library(core SOURCES
   src/core/format.cpp
   src/core/lag_search.cpp
   src/core/float32_lag_search.cpp
+  src/core/fft_lag_search.cpp
   src/core/estimator_options.cpp
   src/core/estimator.cpp
   src/core/mapping.cpp
@@ -65,6 +66,9 @@ bodyschema_library(core SOURCES
   src/core/arrivals.cpp
   src/core/far_field.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
+# the FFT kernels' lanes must run the same operations whatever the vector
+# width: no fused multiply-adds (fft_lag_search.cpp)
+set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # --- io: file formats ----------------------------------------------------------
 bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp

@@ -1,11 +1,11 @@
 #!/usr/bin/python3
 """One lag search, bodyschema against numpy, in one run on one machine.
 
-For each size, runs `bodyschema bench` with each backend (1 thread and all
-cores) and times the numpy yardstick's SEM variants (GEMM and FFT, float32
+For each size, runs `bodyschema bench` with each backend and auto (1 thread
+and all cores) and times the numpy yardstick's SEM variants (GEMM and FFT, float32
 and float64) on random data of the same size, then prints a Markdown table of
-times and of the ratio fastest-numpy / bodyschema (above 1: bodyschema is
-faster). docs/findings.md quotes its output.
+times and of the ratio fastest-numpy / bodyschema's auto on all cores (above 1:
+bodyschema is faster). docs/findings.md quotes its output.
 
 Usage: bench/compare_numpy.py BODYSCHEMA REF_PIPELINE.py [--sizes n,w,T ...]
 REF_PIPELINE.py is the numpy reference pipeline (numpy and scipy, from
@@ -55,20 +55,20 @@ def main():
                 ("gemm f64", lambda X, w, t: ref.sem_gemm(X, w, t, dtype=np.float64)),
                 ("fft f32", lambda X, w, t: ref.sem_fft(X, w, t, dtype=np.float32)),
                 ("fft f64", lambda X, w, t: ref.sem_fft(X, w, t, dtype=np.float64))]
-    print(f"| n, w, T | direct 1 thread | direct {cores} | float32 1 thread | float32 {cores} "
-          "| fastest numpy | numpy / float32 (all cores) |")
-    print("|---|---|---|---|---|---|---|")
+    backends = ("direct", "float32", "fft", "auto")
+    header = " | ".join(f"{b} 1 thread | {b} {cores}" for b in backends)
+    print(f"| n, w, T | {header} | fastest numpy | numpy / auto ({cores} threads) |")
+    print("|---" * (2 + 2 * len(backends)) + "|---|")
     for size in args.sizes:
         n, w, t = (int(v) for v in size.split(","))
         ours = {(b, k): bench_line(args.binary, n, w, t, b, k)
-                for b in ("direct", "float32") for k in (1, cores)}
+                for b in backends for k in (1, cores)}
         X = np.random.default_rng(n).standard_normal((n, w + 2 * t))
         numpy_times = {label: best_of(lambda: fn(X, w, t)) for label, fn in variants}
         label, fastest = min(numpy_times.items(), key=lambda item: item[1])
-        print(f"| {n}, {w}, {t} | {ours[('direct', 1)]:.4g} s | {ours[('direct', cores)]:.4g} s "
-              f"| {ours[('float32', 1)]:.4g} s | {ours[('float32', cores)]:.4g} s "
-              f"| {fastest:.4g} s ({label}) | {fastest / ours[('float32', cores)]:.2f} |",
-              flush=True)
+        cells = " | ".join(f"{ours[(b, k)]:.4g} s" for b in backends for k in (1, cores))
+        print(f"| {n}, {w}, {t} | {cells} | {fastest:.4g} s ({label}) "
+              f"| {fastest / ours[('auto', cores)]:.2f} |", flush=True)
 
 
 if __name__ == "__main__":

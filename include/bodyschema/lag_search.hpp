@@ -68,13 +68,28 @@ enum class LagSearchBackend {
   // gamma_k = k u / (1 - k u), u = 2^-24, and m_s, sd_s the mean (about the
   // buffer's mean) and the standard deviation of the lagged window s.
   kFloat32,
-  // the default: float32 where the CPU runs its vector kernels (AVX-512, or
-  // AVX2 with FMA), else direct; measured fastest at every size from 8 to
-  // 1024 sensors (docs/findings.md). LagSearch::backend() names the choice.
+  // each template's correlations with a channel from an inverse FFT of length
+  // N (the smallest power of two >= w + 2T) of the product of their spectra,
+  // in float32, two templates per transform; the peak at the chosen lag
+  // recomputed in float64. ~5 N log2 N flops per two pairs against the
+  // direct form's 4 w (2T + 1): the faster from large windows and lag ranges
+  // on (docs/findings.md). It may pick another lag than float64 only at a
+  // near-tie: R(its lag) >= R(best lag) - delta(its lag) - delta(best lag),
+  // delta(s) = 2 (|x_j| / sd_s) (g + e_N (1 + g)) + gamma_2, with |x_j| the
+  // root of the sum of squares of sensor j's buffer about its mean, sd_s the
+  // standard deviation of the lagged window s, g = sqrt(2) gamma_3 + gamma_2,
+  // e_N = log2(N) eta / (1 - log2(N) eta), eta = mu + gamma_4 (sqrt(2) + mu),
+  // mu = 2u (the float32 twiddles' error), gamma_k = k u / (1 - k u),
+  // u = 2^-24 (the radix-2 FFT's error bound, Higham, Accuracy and Stability
+  // of Numerical Algorithms, 2002, Thm. 24.2, through the spectra's product).
+  kFft,
+  // the default: by the number of sensors (ChooseLagSearchBackend), from a
+  // table measured on every backend (docs/findings.md). LagSearch::backend()
+  // names the choice.
   kAuto,
 };
 
-// Parses "auto", "reference", "direct" or "float32"; false for anything else.
+// Parses "auto", "reference", "direct", "float32" or "fft"; false for anything else.
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
 std::string LagSearchBackendName(LagSearchBackend backend);
 
@@ -88,10 +103,20 @@ class LagSearch {
   virtual void Search(const SensorWindows& windows, LagSearchResult* result) = 0;
 };
 
-// `threads`: how many threads one Search may use (direct and float32: over
-// the lagged channels, for searches large enough to gain; reference: always
-// one). The result is the same bits for any thread count.
-std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads = 1);
+// The backend that `backend` means for `num_sensors` sensors: itself, unless
+// it is kAuto. kAuto is fft from kFftFromSensors sensors on, below that
+// float32 where the CPU runs its vector kernels (AVX-512, or AVX2 with FMA),
+// else direct: the fastest measured at each size, for windows of 20 to 400
+// samples and T of 30 to 1000 (docs/findings.md).
+inline constexpr int kFftFromSensors = 32;
+LagSearchBackend ChooseLagSearchBackend(LagSearchBackend backend, int num_sensors);
+
+// `threads`: how many threads one Search may use (direct, float32 and fft:
+// over the lagged channels, for searches large enough to gain; reference:
+// always one). The result is the same bits for any thread count.
+// `num_sensors`: what kAuto chooses for (ChooseLagSearchBackend).
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads = 1,
+                                           int num_sensors = 0);
 
 }  // namespace bodyschema
 

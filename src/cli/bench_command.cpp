@@ -91,7 +91,7 @@ int RunBench(const BenchArgs& args) {
   for (int k = 0; k < length; ++k) {
     for (int c = 0; c < n; ++c) windows.samples[static_cast<size_t>(c) * length + k] = rows[k * n + c];
   }
-  const auto search = CreateLagSearch(options.backend, options.threads);
+  const auto search = CreateLagSearch(options.backend, options.threads, n);
   LagSearchResult result;
   const Timing lag = Time(args.seconds, [&] { search->Search(windows, &result); });
 

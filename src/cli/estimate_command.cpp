@@ -44,7 +44,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend +
-                     ": must be auto, direct, float32 or reference");
+                     ": must be auto, direct, float32, fft or reference");
   }
   if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
     throw UsageError("option --method " + flags.method + ": must be paper or robust");

@@ -98,9 +98,9 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Threads a lag search may use (default: one per core); never changes a "
                       "result");
   command->add_option("--backend", flags->backend,
-                      "Lag-search backend: auto (the default: float32 where the CPU has "
-                      "AVX2+FMA or AVX-512, else direct), float32, direct (float64) or "
-                      "reference (slow, from the definition)");
+                      "Lag-search backend: auto (the default: fft from 32 sensors on, below "
+                      "that float32 where the CPU has AVX2+FMA or AVX-512, else direct), fft, "
+                      "float32, direct (float64) or reference (slow, from the definition)");
   command->add_option("--method", flags->method,
                       "paper (the default: the paper's method exactly) or robust (ours: w and T "
                       "from the signals' autocorrelation, edge and weak peaks as missing, a "

@@ -186,7 +186,7 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
 
 void TdoaEstimator::CreateStages() {
   const EstimatorOptions& options = state_.options;
-  lag_search_ = CreateLagSearch(options.backend, options.threads);
+  lag_search_ = CreateLagSearch(options.backend, options.threads, state_.num_sensors);
   mapper_ = CreateMapper(options.mapper);
   ChooseScale();
 }

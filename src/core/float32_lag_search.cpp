@@ -225,13 +225,9 @@ class Float32LagSearch final : public LagSearch {
         }
         if (chosen < 0) continue;
         // the peak in float64 at the chosen lag: the direct backend's sum, term for term
-        const double* a = stats_.normalised_template(i);
-        const double* xs = stats_.centred(j) + chosen;
-        double dot = 0.0;
-        for (int k = 0; k < w; ++k) dot += a[k] * xs[k];
         const size_t ij = static_cast<size_t>(i) * n + j;
         result->tdoa[ij] = T - chosen;
-        result->peak_correlation[ij] = std::clamp(dot * scale[chosen], -1.0, 1.0);
+        result->peak_correlation[ij] = stats_.PeakAt(i, j, chosen);
         result->valid[ij] = 1;
       }
     }

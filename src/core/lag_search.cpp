@@ -7,6 +7,7 @@
 
 #include "core/channel_threads.hpp"
 #include "core/flat_variance.hpp"
+#include "core/fft_lag_search.hpp"
 #include "core/float32_lag_search.hpp"
 #include "core/window_statistics.hpp"
 
@@ -27,6 +28,8 @@ bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
     *backend = LagSearchBackend::kDirect;
   } else if (name == "float32") {
     *backend = LagSearchBackend::kFloat32;
+  } else if (name == "fft") {
+    *backend = LagSearchBackend::kFft;
   } else if (name == "auto") {
     *backend = LagSearchBackend::kAuto;
   } else {
@@ -43,6 +46,8 @@ std::string LagSearchBackendName(LagSearchBackend backend) {
       return "direct";
     case LagSearchBackend::kFloat32:
       return "float32";
+    case LagSearchBackend::kFft:
+      return "fft";
     case LagSearchBackend::kAuto:
       return "auto";
   }
@@ -228,21 +233,28 @@ class DirectLagSearch final : public LagSearch {
 
 }  // namespace
 
-std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads) {
-  switch (backend) {
+LagSearchBackend ChooseLagSearchBackend(LagSearchBackend backend, int num_sensors) {
+  if (backend != LagSearchBackend::kAuto) return backend;
+  if (num_sensors >= kFftFromSensors) return LagSearchBackend::kFft;
+  using internal::Float32Kernel;
+  const bool vectorised = internal::Float32KernelSupported(Float32Kernel::kAvx512) ||
+                          internal::Float32KernelSupported(Float32Kernel::kAvx2);
+  return vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect;
+}
+
+std::unique_ptr<LagSearch> CreateLagSearch(LagSearchBackend backend, int threads,
+                                           int num_sensors) {
+  switch (ChooseLagSearchBackend(backend, num_sensors)) {
     case LagSearchBackend::kReference:
       return std::make_unique<ReferenceLagSearch>();
     case LagSearchBackend::kDirect:
       return std::make_unique<DirectLagSearch>(threads);
     case LagSearchBackend::kFloat32:
       return internal::CreateFloat32LagSearch(threads, internal::Float32Kernel::kBest);
-    case LagSearchBackend::kAuto: {
-      using internal::Float32Kernel;
-      const bool vectorised = internal::Float32KernelSupported(Float32Kernel::kAvx512) ||
-                              internal::Float32KernelSupported(Float32Kernel::kAvx2);
-      return CreateLagSearch(vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect,
-                             threads);
-    }
+    case LagSearchBackend::kFft:
+      return internal::CreateFftLagSearch(threads, internal::FftKernel::kBest);
+    case LagSearchBackend::kAuto:
+      break;
   }
   throw std::invalid_argument("unknown lag-search backend");
 }

@@ -8,6 +8,7 @@
 #include <random>
 
 #include "bodyschema/estimator.hpp"
+#include "core/fft_lag_search.hpp"
 #include "core/float32_lag_search.hpp"
 
 namespace bodyschema {
@@ -78,6 +79,32 @@ double Float32Delta(const SensorWindows& windows, int j, int dt) {
   return gamma * std::sqrt(1.0 + (mean - buffer_mean) * (mean - buffer_mean) / var);
 }
 
+// The FFT backend's near-tie bound for sensor j's lagged window at dt
+// (lag_search.hpp): 2 (|x_j| / sd) (g + e_N (1 + g)) + gamma_2.
+double FftDelta(const SensorWindows& windows, int j, int dt) {
+  const int w = windows.window, L = windows.length(), T = windows.max_lag;
+  const double* x = windows.channel(j);
+  double buffer_mean = 0.0, norm2 = 0.0, mean = 0.0, var = 0.0;
+  for (int k = 0; k < L; ++k) buffer_mean += x[k] / L;
+  for (int k = 0; k < L; ++k) norm2 += (x[k] - buffer_mean) * (x[k] - buffer_mean);
+  const double* b = x + T - dt;
+  for (int k = 0; k < w; ++k) mean += b[k] / w;
+  for (int k = 0; k < w; ++k) var += (b[k] - mean) * (b[k] - mean) / w;
+  const double u = std::ldexp(1.0, -24);
+  auto gamma = [u](int k) { return k * u / (1 - k * u); };
+  const double log2n = std::log2(internal::FftLength(w, T)), mu = 2 * u;
+  const double eta = mu + gamma(4) * (std::sqrt(2.0) + mu);
+  const double e = log2n * eta / (1 - log2n * eta), g = std::sqrt(2.0) * gamma(3) + gamma(2);
+  return 2 * std::sqrt(norm2 / var) * (g + e * (1 + g)) + gamma(2);
+}
+
+// The near-tie bound of a backend that computes in float32 (0 for the others).
+double NearTieDelta(LagSearchBackend backend, const SensorWindows& windows, int j, int dt) {
+  if (backend == LagSearchBackend::kFloat32) return Float32Delta(windows, j, dt);
+  if (backend == LagSearchBackend::kFft) return FftDelta(windows, j, dt);
+  return 0.0;
+}
+
 class LagSearchBackendTest : public ::testing::TestWithParam<LagSearchBackend> {};
 
 TEST_P(LagSearchBackendTest, MatchesReferenceOnRandomInputs) {
@@ -96,12 +123,13 @@ TEST_P(LagSearchBackendTest, MatchesReferenceOnRandomInputs) {
       for (size_t e = 0; e < expected.tdoa.size(); ++e) {
         ASSERT_EQ(actual.valid[e], expected.valid[e]) << "entry " << e;
         const int i = static_cast<int>(e) / size.n, j = static_cast<int>(e) % size.n;
-        if (GetParam() == LagSearchBackend::kFloat32 && actual.valid[e] &&
-            actual.tdoa[e] != expected.tdoa[e]) {
+        const bool float32 = GetParam() == LagSearchBackend::kFloat32 ||
+                             GetParam() == LagSearchBackend::kFft;
+        if (float32 && actual.valid[e] && actual.tdoa[e] != expected.tdoa[e]) {
           // a near-tie: float32's lag is within its bound of the best, and its
           // peak is the float64 correlation at that lag
-          const double bound = Float32Delta(windows, j, actual.tdoa[e]) +
-                               Float32Delta(windows, j, expected.tdoa[e]);
+          const double bound = NearTieDelta(GetParam(), windows, j, actual.tdoa[e]) +
+                               NearTieDelta(GetParam(), windows, j, expected.tdoa[e]);
           const double at_its_lag = Pearson(windows, i, j, actual.tdoa[e]);
           EXPECT_GE(at_its_lag, expected.peak_correlation[e] - bound - 1e-12) << "entry " << e;
           EXPECT_NEAR(actual.peak_correlation[e], at_its_lag, 1e-9);
@@ -204,17 +232,18 @@ TEST_P(LagSearchBackendTest, PeakIsACorrelation) {
 
 INSTANTIATE_TEST_SUITE_P(AllBackends, LagSearchBackendTest,
                          ::testing::Values(LagSearchBackend::kReference,
-                                           LagSearchBackend::kDirect, LagSearchBackend::kFloat32),
+                                           LagSearchBackend::kDirect, LagSearchBackend::kFloat32,
+                                           LagSearchBackend::kFft),
                          [](const auto& info) { return LagSearchBackendName(info.param); });
 
 TEST(LagSearchBackendNames, RoundTrip) {
   LagSearchBackend backend;
   for (auto b : {LagSearchBackend::kReference, LagSearchBackend::kDirect,
-                 LagSearchBackend::kFloat32, LagSearchBackend::kAuto}) {
+                 LagSearchBackend::kFloat32, LagSearchBackend::kFft, LagSearchBackend::kAuto}) {
     ASSERT_TRUE(ParseLagSearchBackend(LagSearchBackendName(b), &backend));
     EXPECT_EQ(backend, b);
   }
-  EXPECT_FALSE(ParseLagSearchBackend("fft", &backend));
+  EXPECT_FALSE(ParseLagSearchBackend("fftw", &backend));
 }
 
 // Threads change the speed, never a bit: a search large enough to be split
@@ -235,13 +264,23 @@ TEST_P(LagSearchBackendTest, AnyThreadCountGivesTheSameBits) {
   }
 }
 
-// auto is float32 where a vector kernel runs, else direct, and says which.
-TEST(LagSearchBackendNames, AutoChoosesFloat32WhereItsVectorKernelsRun) {
+// auto is fft from kFftFromSensors sensors on; below, float32 where a vector
+// kernel runs, else direct; and it says which.
+TEST(LagSearchBackendNames, AutoChoosesByTheNumberOfSensors) {
   using internal::Float32Kernel;
   const bool vectorised = internal::Float32KernelSupported(Float32Kernel::kAvx512) ||
                           internal::Float32KernelSupported(Float32Kernel::kAvx2);
-  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto)->backend(),
-            vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect);
+  const LagSearchBackend small = vectorised ? LagSearchBackend::kFloat32 : LagSearchBackend::kDirect;
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto)->backend(), small);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto, 1, 8)->backend(), small);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto, 1, kFftFromSensors - 1)->backend(), small);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto, 1, kFftFromSensors)->backend(),
+            LagSearchBackend::kFft);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kAuto, 2, 1024)->backend(), LagSearchBackend::kFft);
+  // a backend named is the backend used, whatever the size
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kDirect, 1, 1024)->backend(),
+            LagSearchBackend::kDirect);
+  EXPECT_EQ(CreateLagSearch(LagSearchBackend::kFft, 1, 8)->backend(), LagSearchBackend::kFft);
   EXPECT_EQ(EstimatorOptions().backend, LagSearchBackend::kAuto);  // the default
 }
 
@@ -265,11 +304,14 @@ TEST(Float32LagSearch, EveryKernelGivesTheSameBits) {
   }
 }
 
+// The backends that search in float32.
+class Float32BackendTest : public ::testing::TestWithParam<LagSearchBackend> {};
+
 // Periodic channels tie exactly in exact arithmetic (R(dt) = R(dt + period)),
 // so float64 and float32 break the ties by rounding and may part: float32's
 // lag must then be within the documented bound of the best, its peak the
 // float64 correlation at its lag.
-TEST(Float32LagSearch, NearTiesStayWithinTheDocumentedBound) {
+TEST_P(Float32BackendTest, NearTiesStayWithinTheDocumentedBound) {
   std::mt19937_64 rng(12);
   std::normal_distribution<double> gauss(0.0, 1.0);
   int ties = 0, parted = 0;
@@ -285,7 +327,7 @@ TEST(Float32LagSearch, NearTiesStayWithinTheDocumentedBound) {
       for (int k = 0; k < L; ++k) windows.samples[c * L + k] = offset + cycle[(k + c) % period];
     }
     LagSearchResult single, reference;
-    CreateLagSearch(LagSearchBackend::kFloat32)->Search(windows, &single);
+    CreateLagSearch(GetParam())->Search(windows, &single);
     CreateLagSearch(LagSearchBackend::kReference)->Search(windows, &reference);
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
@@ -295,12 +337,15 @@ TEST(Float32LagSearch, NearTiesStayWithinTheDocumentedBound) {
         // the tie partner of the best lag, one period away, is within the bound
         const int partner = best - period >= -T ? best - period : best + period;
         const double gap = reference.peak_correlation[e] - Pearson(windows, i, j, partner);
-        if (gap <= Float32Delta(windows, j, best) + Float32Delta(windows, j, partner)) ++ties;
+        if (gap <= NearTieDelta(GetParam(), windows, j, best) +
+                       NearTieDelta(GetParam(), windows, j, partner)) {
+          ++ties;
+        }
         if (mine == best) continue;
         ++parted;
         const double at_mine = Pearson(windows, i, j, mine);
-        EXPECT_GE(at_mine, reference.peak_correlation[e] - Float32Delta(windows, j, mine) -
-                               Float32Delta(windows, j, best) - 1e-12);
+        EXPECT_GE(at_mine, reference.peak_correlation[e] - NearTieDelta(GetParam(), windows, j, mine) -
+                               NearTieDelta(GetParam(), windows, j, best) - 1e-12);
         EXPECT_NEAR(single.peak_correlation[e], at_mine, 1e-9);
       }
     }
@@ -311,11 +356,11 @@ TEST(Float32LagSearch, NearTiesStayWithinTheDocumentedBound) {
 
 // Where float32 and float64 pick the same lag, the float32 backend's peak is
 // the direct backend's, bit for bit (it is recomputed in float64 the same way).
-TEST(Float32LagSearch, PeaksAreTheDirectBackendsBits) {
+TEST_P(Float32BackendTest, PeaksAreTheDirectBackendsBits) {
   const SensorWindows windows = RandomWindows(10, 60, 90, 9);
   LagSearchResult direct, single;
   CreateLagSearch(LagSearchBackend::kDirect)->Search(windows, &direct);
-  CreateLagSearch(LagSearchBackend::kFloat32)->Search(windows, &single);
+  CreateLagSearch(GetParam())->Search(windows, &single);
   int same = 0;
   for (size_t e = 0; e < direct.tdoa.size(); ++e) {
     if (direct.tdoa[e] != single.tdoa[e]) continue;
@@ -323,6 +368,39 @@ TEST(Float32LagSearch, PeaksAreTheDirectBackendsBits) {
     ++same;
   }
   EXPECT_GE(same, 95);
+}
+
+INSTANTIATE_TEST_SUITE_P(Float32Backends, Float32BackendTest,
+                         ::testing::Values(LagSearchBackend::kFloat32, LagSearchBackend::kFft),
+                         [](const auto& info) { return LagSearchBackendName(info.param); });
+
+// The FFT kernels this CPU has give the portable kernel's bits: the same
+// float32 operations in the same order in each lane, no fused multiply-adds.
+TEST(FftLagSearch, EveryKernelGivesTheSameBits) {
+  using internal::FftKernel;
+  for (unsigned seed : {3u, 4u}) {
+    SensorWindows windows = RandomWindows(37, 47, 45, seed);  // 37: a partial block of templates
+    for (int k = 0; k < windows.length(); ++k) windows.samples[2 * windows.length() + k] = -1.5;
+    LagSearchResult generic;
+    internal::CreateFftLagSearch(1, FftKernel::kGeneric)->Search(windows, &generic);
+    for (FftKernel kernel : {FftKernel::kAvx2, FftKernel::kAvx512, FftKernel::kBest}) {
+      if (!internal::FftKernelSupported(kernel)) continue;
+      LagSearchResult fast;
+      internal::CreateFftLagSearch(1, kernel)->Search(windows, &fast);
+      EXPECT_EQ(fast.tdoa, generic.tdoa);
+      EXPECT_EQ(fast.peak_correlation, generic.peak_correlation);
+      EXPECT_EQ(fast.valid, generic.valid);
+    }
+  }
+}
+
+// The transform is the smallest power of two that holds the buffer.
+TEST(FftLagSearch, TransformLengthHoldsTheBuffer) {
+  EXPECT_EQ(internal::FftLength(60, 90), 256);   // 240
+  EXPECT_EQ(internal::FftLength(80, 200), 512);  // 480
+  EXPECT_EQ(internal::FftLength(64, 32), 128);   // exactly 128
+  EXPECT_EQ(internal::FftLength(2, 0), 2);
+  EXPECT_EQ(internal::FftLength(1, 0), 2);
 }
 
 }  // namespace

@@ -1,0 +1,421 @@
+// The FFT lag search: every template's correlation with every lagged channel
+// as an inverse FFT of the product of their spectra, in float32, with the
+// argmax over slides kept per lane (the correlations are never stored). The
+// window statistics, the flat-window decisions and the peak at the chosen lag
+// are the direct backend's, in float64 (window_statistics.hpp).
+//
+// Work per pair: one inverse complex FFT of length N shared by two templates
+// (template p in the real part, q in the imaginary part: both correlations are
+// real), so ~2.5 N log2 N flops against the direct form's 2 w (2T + 1). Pairs
+// run in lanes of a vector (V couples of templates against one channel), so
+// every butterfly is one vector operation and needs no shuffles.
+//
+// The spectra of the templates and channels come from a float64 FFT, rounded
+// to float32. The file is compiled with -ffp-contract=off, and the kernels use
+// only +, -, * on the compiler's vector types: each lane of each kernel runs
+// the same IEEE operations, so every kernel gives the same bits.
+#include "core/fft_lag_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <new>
+#include <numbers>
+#include <vector>
+
+#include "core/channel_threads.hpp"
+#include "core/window_statistics.hpp"
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+#define BODYSCHEMA_X86_KERNELS 1
+#endif
+
+namespace bodyschema::internal {
+
+namespace {
+
+constexpr int kLanes = 16;  // couples of templates per block: 2 kLanes templates
+typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float)), aligned(64)));
+typedef int LaneMask __attribute__((vector_size(kLanes * sizeof(int))));
+constexpr int kDoubleLanes = 8;  // sequences per float64 forward transform
+typedef double DoubleLanes
+    __attribute__((vector_size(kDoubleLanes * sizeof(double)), aligned(64)));
+
+// Memory on 64-byte boundaries, zeroed, for the vectors below. (A
+// std::vector<Lanes> would not be aligned: GCC drops a type's attributes in a
+// template argument, alignment included.)
+class AlignedBuffer {
+ public:
+  void Assign(size_t bytes) {
+    if (bytes > capacity_) {
+      data_.reset(::operator new(bytes, std::align_val_t(64)));
+      capacity_ = bytes;
+    }
+    std::memset(data_.get(), 0, bytes);
+  }
+  void* data() const { return data_.get(); }
+
+ private:
+  struct Free {
+    void operator()(void* p) const { ::operator delete(p, std::align_val_t(64)); }
+  };
+  std::unique_ptr<void, Free> data_;
+  size_t capacity_ = 0;
+};
+
+int Log2(int n) {
+  int log = 0;
+  while ((1 << log) < n) ++log;
+  return log;
+}
+
+// A radix-2 decimation-in-time FFT of length n on split real and imaginary
+// parts already in bit-reversed order, each element a vector of independent
+// transforms. The stage of half h uses the twiddles at [h - 1, 2h - 1) of the
+// tables (exp(-i pi k / h) forward, exp(+i pi k / h) inverse).
+template <typename Vector, typename Scalar>
+__attribute__((always_inline)) inline void RadixTwoStages(Vector* re, Vector* im, int n,
+                                                          const Scalar* twiddle_re,
+                                                          const Scalar* twiddle_im) {
+  for (int start = 0; start < n; start += 2) {  // the first stage: twiddle 1
+    const Vector ur = re[start], ui = im[start], vr = re[start + 1], vi = im[start + 1];
+    re[start] = ur + vr, im[start] = ui + vi;
+    re[start + 1] = ur - vr, im[start + 1] = ui - vi;
+  }
+  for (int half = 2; half < n; half <<= 1) {
+    const Scalar* wr = twiddle_re + (half - 1);
+    const Scalar* wi = twiddle_im + (half - 1);
+    for (int start = 0; start < n; start += 2 * half) {
+      Vector* r0 = re + start;
+      Vector* i0 = im + start;
+      Vector* r1 = r0 + half;
+      Vector* i1 = i0 + half;
+      for (int k = 0; k < half; ++k) {
+        const Vector vr = r1[k] * wr[k] - i1[k] * wi[k];
+        const Vector vi = r1[k] * wi[k] + i1[k] * wr[k];
+        const Vector ur = r0[k], ui = i0[k];
+        r0[k] = ur + vr, i0[k] = ui + vi;
+        r1[k] = ur - vr, i1[k] = ui - vi;
+      }
+    }
+  }
+}
+
+// The transform's tables, made once per length.
+struct Tables {
+  int n = 0;
+  std::vector<int> bitrev;
+  std::vector<double> forward_re, forward_im;  // exp(-i pi k / h), float64
+  std::vector<float> inverse_re, inverse_im;   // exp(+i pi k / h), rounded to float32
+
+  void Make(int length) {
+    n = length;
+    const int log = Log2(n);
+    bitrev.resize(n);
+    for (int k = 0; k < n; ++k) {
+      int r = 0;
+      for (int b = 0; b < log; ++b) r |= ((k >> b) & 1) << (log - 1 - b);
+      bitrev[k] = r;
+    }
+    forward_re.assign(n, 0.0), forward_im.assign(n, 0.0);
+    inverse_re.assign(n, 0.0f), inverse_im.assign(n, 0.0f);
+    for (int half = 1; half < n; half <<= 1) {
+      for (int k = 0; k < half; ++k) {
+        const double angle = std::numbers::pi * k / half;
+        const double c = std::cos(angle), s = std::sin(angle);
+        forward_re[half - 1 + k] = c, forward_im[half - 1 + k] = -s;
+        // |error| <= u each: the mu of the bound in lag_search.hpp
+        inverse_re[half - 1 + k] = static_cast<float>(c);
+        inverse_im[half - 1 + k] = static_cast<float>(s);
+      }
+    }
+  }
+};
+
+// Eight real sequences' spectra at once, in float64: sequence v of length
+// `length` (zero-padded to N) in lane v; a null sequence is zeros.
+// `re`, `im`: N vectors each of scratch; on return bins 0 .. N/2 hold the spectra.
+__attribute__((always_inline)) inline void ForwardSpectra(const Tables& tables,
+                                                          const double* const* sequences,
+                                                          int length, DoubleLanes* re,
+                                                          DoubleLanes* im) {
+  const int n = tables.n;
+  for (int k = 0; k < n; ++k) re[k] = im[k] = DoubleLanes{};
+  for (int v = 0; v < kDoubleLanes; ++v) {
+    if (!sequences[v]) continue;
+    for (int k = 0; k < length; ++k) re[tables.bitrev[k]][v] = sequences[v][k];
+  }
+  RadixTwoStages(re, im, n, tables.forward_re.data(), tables.forward_im.data());
+}
+
+// What one block (kLanes couples of templates against channel j) reads.
+struct BlockInput {
+  int num_lags = 0;
+  const Tables* tables = nullptr;
+  const Lanes* templates = nullptr;  // (N/2 + 1) x {p re, p im, q re, q im}
+  const float* channel_re = nullptr;  // channel j's spectrum, N/2 + 1 bins
+  const float* channel_im = nullptr;
+  // per slide: rms_j / (N sqrt(w) sd_j(s)), 0 if flat (the channel's
+  // spectrum is divided by rms_j, its buffer's root mean square, so that
+  // float32 holds it whatever the data's scale)
+  const float* scale = nullptr;
+};
+
+// The block's output: each lane's first maximum over the slides (in s order)
+// of template p (the real part) and q (the imaginary part), and its slide.
+struct BlockOutput {
+  Lanes* re = nullptr;  // scratch, N each
+  Lanes* im = nullptr;
+  Lanes best_p, best_q;
+  Lanes slide_p, slide_q;  // -1: no unflat slide
+};
+
+// The kernel: Z = conj(A_p) X + i conj(A_q) X over the whole spectrum (the
+// upper half from the lower by symmetry), written in bit-reversed order;
+// an inverse radix-2 FFT; the argmax of Re and Im times each slide's scale.
+__attribute__((always_inline)) inline void BlockKernel(const BlockInput& in, BlockOutput* out) {
+  const Tables& tables = *in.tables;
+  const int n = tables.n, h = n / 2;
+  const int* bitrev = tables.bitrev.data();
+  Lanes* re = out->re;
+  Lanes* im = out->im;
+  for (int k = 0; k <= h; ++k) {
+    const Lanes* a = in.templates + 4 * static_cast<size_t>(k);
+    const float xr = in.channel_re[k], xi = in.channel_im[k];
+    const Lanes p = a[0] * xr + a[1] * xi;   // Re conj(A_p) X
+    const Lanes q = a[0] * xi - a[1] * xr;   // Im conj(A_p) X
+    const Lanes p2 = a[2] * xr + a[3] * xi;  // Re conj(A_q) X
+    const Lanes q2 = a[2] * xi - a[3] * xr;  // Im conj(A_q) X
+    re[bitrev[k]] = p - q2;
+    im[bitrev[k]] = q + p2;
+    if (k > 0 && k < h) {  // Z[N - k] = A_p conj(X) + i A_q conj(X)
+      re[bitrev[n - k]] = p + q2;
+      im[bitrev[n - k]] = p2 - q;
+    }
+  }
+  RadixTwoStages(re, im, n, tables.inverse_re.data(), tables.inverse_im.data());
+  Lanes best_p, best_q, slide_p, slide_q;
+  for (int v = 0; v < kLanes; ++v) {
+    best_p[v] = best_q[v] = -std::numeric_limits<float>::infinity();
+    slide_p[v] = slide_q[v] = -1.0f;
+  }
+  for (int s = 0; s < in.num_lags; ++s) {
+    const float scale = in.scale[s];
+    if (scale == 0.0f) continue;  // a flat lagged window: no correlation
+    const Lanes rp = re[s] * scale, rq = im[s] * scale;
+    const Lanes slide = Lanes{} + static_cast<float>(s);
+    const LaneMask up = rp > best_p, uq = rq > best_q;
+    best_p = up ? rp : best_p;
+    slide_p = up ? slide : slide_p;
+    best_q = uq ? rq : best_q;
+    slide_q = uq ? slide : slide_q;
+  }
+  out->best_p = best_p, out->best_q = best_q;
+  out->slide_p = slide_p, out->slide_q = slide_q;
+}
+
+// One kernel's two entry points, compiled for one instruction set.
+struct Kernels {
+  void (*spectra)(const Tables&, const double* const*, int, DoubleLanes*, DoubleLanes*);
+  void (*block)(const BlockInput&, BlockOutput*);
+};
+
+void GenericSpectra(const Tables& t, const double* const* x, int length, DoubleLanes* re,
+                    DoubleLanes* im) {
+  ForwardSpectra(t, x, length, re, im);
+}
+void GenericBlock(const BlockInput& in, BlockOutput* out) { BlockKernel(in, out); }
+#if BODYSCHEMA_X86_KERNELS
+__attribute__((target("avx2"))) void Avx2Spectra(const Tables& t, const double* const* x,
+                                                 int length, DoubleLanes* re, DoubleLanes* im) {
+  ForwardSpectra(t, x, length, re, im);
+}
+__attribute__((target("avx2"))) void Avx2Block(const BlockInput& in, BlockOutput* out) {
+  BlockKernel(in, out);
+}
+__attribute__((target("avx512f"))) void Avx512Spectra(const Tables& t, const double* const* x,
+                                                     int length, DoubleLanes* re,
+                                                     DoubleLanes* im) {
+  ForwardSpectra(t, x, length, re, im);
+}
+__attribute__((target("avx512f"))) void Avx512Block(const BlockInput& in, BlockOutput* out) {
+  BlockKernel(in, out);
+}
+#endif
+
+class FftLagSearch final : public LagSearch {
+ public:
+  FftLagSearch(int threads, FftKernel kernel) : threads_(std::max(1, threads)) {
+    if (kernel == FftKernel::kBest) {
+      kernel = FftKernelSupported(FftKernel::kAvx512) ? FftKernel::kAvx512
+               : FftKernelSupported(FftKernel::kAvx2) ? FftKernel::kAvx2
+                                                      : FftKernel::kGeneric;
+    }
+    kernels_ = {&GenericSpectra, &GenericBlock};
+#if BODYSCHEMA_X86_KERNELS
+    if (kernel == FftKernel::kAvx512) kernels_ = {&Avx512Spectra, &Avx512Block};
+    if (kernel == FftKernel::kAvx2) kernels_ = {&Avx2Spectra, &Avx2Block};
+#endif
+  }
+  LagSearchBackend backend() const override { return LagSearchBackend::kFft; }
+
+  void Search(const SensorWindows& windows, LagSearchResult* result) override {
+    const int n = windows.num_sensors, w = windows.window, T = windows.max_lag;
+    const int num_lags = 2 * T + 1;
+    result->Resize(n);
+    stats_.Compute(windows);
+    const int n_fft = FftLength(w, T);
+    if (tables_.n != n_fft) tables_.Make(n_fft);
+    const int h = n_fft / 2;
+    const int blocks = (n + 2 * kLanes - 1) / (2 * kLanes);
+    templates_.Assign(static_cast<size_t>(blocks) * (h + 1) * 4 * sizeof(Lanes));
+    channel_re_.resize(static_cast<size_t>(n) * (h + 1));
+    channel_im_.resize(static_cast<size_t>(n) * (h + 1));
+    channel_rms_.resize(n);
+
+    const double work = static_cast<double>(n) * n * num_lags * w;  // the direct form's
+    const int threads = ThreadsFor(work, threads_, n);
+    spectra_scratch_.resize(threads);
+    block_scratch_.resize(threads);
+    // the spectra first (groups of eight sensors over the threads), then
+    // every channel against every block of templates
+    const int groups = (n + kDoubleLanes - 1) / kDoubleLanes;
+    SplitOverChannels(threads, [&](int t, int first, int step) {
+      spectra_scratch_[t].Assign(2 * static_cast<size_t>(n_fft) * sizeof(DoubleLanes));
+      for (int g = first; g < groups; g += step) Spectra(windows, g, spectra_scratch_[t]);
+    });
+    SplitOverChannels(threads, [&](int t, int first, int step) {
+      block_scratch_[t].Assign(2 * static_cast<size_t>(n_fft) * sizeof(Lanes));
+      std::vector<float> scale(num_lags);
+      for (int j = first; j < n; j += step) {
+        SearchChannel(windows, j, scale, block_scratch_[t], result);
+      }
+    });
+  }
+
+ private:
+  // Sensors 8g .. 8g + 7: their templates' spectra into the blocks (couple v
+  // of block b: templates 2Vb + v and 2Vb + V + v), their channels' spectra
+  // divided by the channels' root mean square.
+  void Spectra(const SensorWindows& windows, int g, const AlignedBuffer& scratch) {
+    const int n = windows.num_sensors, h = tables_.n / 2;
+    DoubleLanes* re = static_cast<DoubleLanes*>(scratch.data());
+    DoubleLanes* im = re + tables_.n;
+    const double* sequences[kDoubleLanes] = {};
+    for (int v = 0; v < kDoubleLanes && g * kDoubleLanes + v < n; ++v) {
+      sequences[v] = stats_.normalised_template(g * kDoubleLanes + v);
+    }
+    kernels_.spectra(tables_, sequences, windows.window, re, im);
+    for (int v = 0; v < kDoubleLanes && g * kDoubleLanes + v < n; ++v) {
+      const int c = g * kDoubleLanes + v;
+      const int block = c / (2 * kLanes), lane = c % kLanes, part = (c % (2 * kLanes)) / kLanes;
+      Lanes* base = static_cast<Lanes*>(templates_.data()) + static_cast<size_t>(block) * (h + 1) * 4;
+      for (int k = 0; k <= h; ++k) {
+        base[4 * k + 2 * part][lane] = static_cast<float>(re[k][v]);
+        base[4 * k + 2 * part + 1][lane] = static_cast<float>(im[k][v]);
+      }
+    }
+    for (int v = 0; v < kDoubleLanes && g * kDoubleLanes + v < n; ++v) {
+      sequences[v] = stats_.centred(g * kDoubleLanes + v);
+    }
+    kernels_.spectra(tables_, sequences, windows.length(), re, im);
+    for (int v = 0; v < kDoubleLanes && g * kDoubleLanes + v < n; ++v) {
+      const int c = g * kDoubleLanes + v, L = windows.length();
+      const double* x = stats_.centred(c);
+      double sum2 = 0.0;
+      for (int k = 0; k < L; ++k) sum2 += x[k] * x[k];
+      const double rms = sum2 > 0.0 ? std::sqrt(sum2 / L) : 1.0;
+      channel_rms_[c] = rms;
+      float* out_re = channel_re_.data() + static_cast<size_t>(c) * (h + 1);
+      float* out_im = channel_im_.data() + static_cast<size_t>(c) * (h + 1);
+      for (int k = 0; k <= h; ++k) {
+        out_re[k] = static_cast<float>(re[k][v] / rms);
+        out_im[k] = static_cast<float>(im[k][v] / rms);
+      }
+    }
+  }
+
+  void SearchChannel(const SensorWindows& windows, int j, std::vector<float>& scale,
+                     const AlignedBuffer& scratch, LagSearchResult* result) const {
+    if (!stats_.any_lag_unflat(j)) return;
+    const int n = windows.num_sensors, T = windows.max_lag, num_lags = 2 * T + 1;
+    const int h = tables_.n / 2, per_block = 2 * kLanes;
+    const double* lag_scale = stats_.lag_scale(j);
+    const double factor = channel_rms_[j] / tables_.n;
+    for (int s = 0; s < num_lags; ++s) scale[s] = static_cast<float>(lag_scale[s] * factor);
+    BlockInput in;
+    in.num_lags = num_lags;
+    in.tables = &tables_;
+    in.channel_re = channel_re_.data() + static_cast<size_t>(j) * (h + 1);
+    in.channel_im = channel_im_.data() + static_cast<size_t>(j) * (h + 1);
+    in.scale = scale.data();
+    BlockOutput out;
+    out.re = static_cast<Lanes*>(scratch.data());
+    out.im = out.re + tables_.n;
+    const Lanes* templates = static_cast<const Lanes*>(templates_.data());
+    for (int i0 = 0, block = 0; i0 < n; i0 += per_block, ++block) {
+      in.templates = templates + static_cast<size_t>(block) * (h + 1) * 4;
+      kernels_.block(in, &out);
+      for (int c = 0; c < per_block && i0 + c < n; ++c) {
+        const int i = i0 + c, lane = c % kLanes;
+        if (!stats_.template_unflat(i)) continue;
+        const float slide = c < kLanes ? out.slide_p[lane] : out.slide_q[lane];
+        if (slide < 0.0f) continue;
+        const int chosen = static_cast<int>(slide);
+        const size_t ij = static_cast<size_t>(i) * n + j;
+        result->tdoa[ij] = T - chosen;
+        result->peak_correlation[ij] = stats_.PeakAt(i, j, chosen);
+        result->valid[ij] = 1;
+      }
+    }
+  }
+
+  int threads_;
+  Kernels kernels_;
+  Tables tables_;
+  WindowStatistics stats_;
+  AlignedBuffer templates_;  // Lanes
+  std::vector<float> channel_re_, channel_im_;
+  std::vector<double> channel_rms_;
+  // one transform buffer per thread
+  std::vector<AlignedBuffer> spectra_scratch_;  // DoubleLanes
+  std::vector<AlignedBuffer> block_scratch_;    // Lanes
+};
+
+}  // namespace
+
+bool FftKernelSupported(FftKernel kernel) {
+  switch (kernel) {
+    case FftKernel::kBest:
+    case FftKernel::kGeneric:
+      return true;
+    case FftKernel::kAvx512:
+#if BODYSCHEMA_X86_KERNELS
+      return __builtin_cpu_supports("avx512f");
+#else
+      return false;
+#endif
+    case FftKernel::kAvx2:
+#if BODYSCHEMA_X86_KERNELS
+      return __builtin_cpu_supports("avx2");
+#else
+      return false;
+#endif
+  }
+  return false;
+}
+
+int FftLength(int window, int max_lag) {
+  int n = 2;
+  while (n < window + 2 * max_lag) n *= 2;
+  return n;
+}
+
+std::unique_ptr<LagSearch> CreateFftLagSearch(int threads, FftKernel kernel) {
+  return std::make_unique<FftLagSearch>(threads, kernel);
+}
+
+}  // namespace bodyschema::internal
