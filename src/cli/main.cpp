@@ -10,6 +10,9 @@
 #include <iostream>
 #include <limits>
 #include <list>
+#if defined(__GLIBC__) || __has_include(<malloc.h>)
+#include <malloc.h>
+#endif
 #include <optional>
 #include <type_traits>
 
@@ -115,6 +118,14 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef M_TRIM_THRESHOLD
+  // Keep freed memory for the next update instead of giving it back to the
+  // system: with thousands of sensors every snapshot's n x n matrices would
+  // otherwise come back as fresh pages, faulted in one by one, which took
+  // three quarters of a snapshot at 1,024 sensors (docs/findings.md).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
   CLI::App app{
       "bodyschema: learn where a robot's sensors are from the time differences of "
       "arrival (TDOA) of the changes they see (Sugiura et al.)."};

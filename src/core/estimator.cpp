@@ -460,6 +460,15 @@ Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
   const int n = state_.num_sensors;
   const double lambda = state_.options.rate;
   Dissimilarities d = NoneKnown(n);
+  // c of the last count seen: most pairs share one count (measured in every
+  // update), and at thousands of sensors the n^2 expm1/log1p calls would cost
+  // more than the mapping
+  int64_t cached_count = -1;
+  double cached_weight = 0.0;
+  auto weight_of = [&](int64_t count) {
+    if (count != cached_count) cached_count = count, cached_weight = AccumulatedWeight(lambda, count);
+    return cached_weight;
+  };
   // symmetrised, bias-corrected |TDOA|: the two ordered pairs' averages
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
@@ -467,7 +476,7 @@ Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
       double sum = 0.0;
       int terms = 0;
       for (size_t e : {ij, ji}) {
-        const double weight = AccumulatedWeight(lambda, state_.valid_count[e]);
+        const double weight = weight_of(state_.valid_count[e]);
         if (weight > 0.0) {
           sum += state_.tdoa_average[e] / weight;
           ++terms;
@@ -489,11 +498,13 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.num_sensors = n;
   snapshot.samples_seen = state_.samples_seen;
   snapshot.updates = state_.updates;
-  snapshot.tdoa_average = Matrix(n, n);
-  snapshot.correlation_average = Matrix(n, n);
   snapshot.valid_count = state_.valid_count;
   const bool robust = state_.options.method == EstimatorMethod::kRobust;
+  // copied once each (not zeroed first): at thousands of sensors these n x n
+  // copies are a good part of a snapshot
+  snapshot.tdoa_average.rows = snapshot.tdoa_average.cols = n;
   snapshot.tdoa_average.data = robust ? state_.lag_location : state_.tdoa_average;
+  snapshot.correlation_average.rows = snapshot.correlation_average.cols = n;
   snapshot.correlation_average.data = robust ? state_.correlation_mean : state_.correlation_average;
   snapshot.dissimilarities = CurrentDissimilarities();
   snapshot.window_used = window_used_;
