@@ -38,7 +38,7 @@ TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment all 
 TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema experiment khepera --runs 1 \
   --steps 800 --jobs 2 --out build-tsan/experiment-both >/dev/null
 # and the lag search split over threads (64 sensors: large enough to split)
-for backend in direct float32; do
+for backend in direct float32 fft; do
   TSAN_OPTIONS="halt_on_error=1:exitcode=66" build-tsan/bodyschema bench --sensors 64 \
     --window 40 --max-lag 40 --backend $backend --threads 2 --seconds 0.2 >/dev/null
 done

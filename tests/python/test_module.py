@@ -107,6 +107,23 @@ def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recordi
     assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
 
 
+def test_every_backend_gives_the_command_lines_numbers(recording, tmp_path):
+    path, names, layout = recording
+    samples, _ = bodyschema.read_recording(str(path))
+    for backend in ("fft", "float32", "direct"):
+        out = tmp_path / (backend + ".csv")
+        assert cli("estimate", path, "--backend", backend, "-o", out).returncode == 0
+        estimator = bodyschema.Estimator(6, backend=backend)
+        assert estimator.options["backend"] == backend
+        estimator.add_samples(samples)
+        positions = estimator.snapshot()["positions"]
+        assert positions_csv(names, positions) == out.read_text(), backend
+        assert bodyschema.procrustes_error(layout, positions) < 0.1
+    with pytest.raises(ValueError, match=r"^backend fftw: must be auto, direct, float32, fft or "
+                                         r"reference$"):
+        bodyschema.Estimator(6, backend="fftw")
+
+
 def test_errors_are_value_errors_with_the_command_lines_messages(recording):
     with pytest.raises(ValueError, match=r"^window 1 must be >= 2$"):
         bodyschema.Estimator(6, window=1)
