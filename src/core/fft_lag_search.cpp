@@ -72,35 +72,70 @@ int Log2(int n) {
   return log;
 }
 
+// One radix-2 butterfly: (u, x) -> (u + w x, u - w x).
+template <typename Vector, typename Scalar>
+__attribute__((always_inline)) inline void Butterfly(Vector& r0, Vector& i0, Vector& r1, Vector& i1,
+                                                     Scalar wr, Scalar wi) {
+  const Vector vr = r1 * wr - i1 * wi;
+  const Vector vi = r1 * wi + i1 * wr;
+  const Vector ur = r0, ui = i0;
+  r0 = ur + vr, i0 = ui + vi;
+  r1 = ur - vr, i1 = ui - vi;
+}
+
 // A radix-2 decimation-in-time FFT of length n on split real and imaginary
 // parts already in bit-reversed order, each element a vector of independent
 // transforms. The stage of half h uses the twiddles at [h - 1, 2h - 1) of the
-// tables (exp(-i pi k / h) forward, exp(+i pi k / h) inverse).
+// tables (exp(-i pi k / h) forward, exp(+i pi k / h) inverse); the first
+// stage's twiddle is 1. Stages h and 2h run in one pass over memory (each
+// element's operations as in two passes, in the same order: the same bits),
+// so the transform passes over its data half as often.
 template <typename Vector, typename Scalar>
 __attribute__((always_inline)) inline void RadixTwoStages(Vector* re, Vector* im, int n,
                                                           const Scalar* twiddle_re,
                                                           const Scalar* twiddle_im) {
-  for (int start = 0; start < n; start += 2) {  // the first stage: twiddle 1
-    const Vector ur = re[start], ui = im[start], vr = re[start + 1], vi = im[start + 1];
-    re[start] = ur + vr, im[start] = ui + vi;
-    re[start + 1] = ur - vr, im[start + 1] = ui - vi;
-  }
-  for (int half = 2; half < n; half <<= 1) {
+  int half = 1;
+  for (; 2 * half < n; half *= 4) {  // stages half and 2 half
     const Scalar* wr = twiddle_re + (half - 1);
     const Scalar* wi = twiddle_im + (half - 1);
-    for (int start = 0; start < n; start += 2 * half) {
-      Vector* r0 = re + start;
-      Vector* i0 = im + start;
-      Vector* r1 = r0 + half;
-      Vector* i1 = i0 + half;
+    const Scalar* wr2 = twiddle_re + (2 * half - 1);
+    const Scalar* wi2 = twiddle_im + (2 * half - 1);
+    for (int start = 0; start < n; start += 4 * half) {
+      Vector* r = re + start;
+      Vector* i = im + start;
       for (int k = 0; k < half; ++k) {
-        const Vector vr = r1[k] * wr[k] - i1[k] * wi[k];
-        const Vector vi = r1[k] * wi[k] + i1[k] * wr[k];
-        const Vector ur = r0[k], ui = i0[k];
-        r0[k] = ur + vr, i0[k] = ui + vi;
-        r1[k] = ur - vr, i1[k] = ui - vi;
+        Vector r0 = r[k], i0 = i[k], r1 = r[k + half], i1 = i[k + half];
+        Vector r2 = r[k + 2 * half], i2 = i[k + 2 * half], r3 = r[k + 3 * half],
+               i3 = i[k + 3 * half];
+        if (half == 1) {  // twiddle 1
+          Vector ur = r0, ui = i0;
+          r0 = ur + r1, i0 = ui + i1, r1 = ur - r1, i1 = ui - i1;
+          ur = r2, ui = i2;
+          r2 = ur + r3, i2 = ui + i3, r3 = ur - r3, i3 = ui - i3;
+        } else {
+          Butterfly(r0, i0, r1, i1, wr[k], wi[k]);
+          Butterfly(r2, i2, r3, i3, wr[k], wi[k]);
+        }
+        Butterfly(r0, i0, r2, i2, wr2[k], wi2[k]);
+        Butterfly(r1, i1, r3, i3, wr2[k + half], wi2[k + half]);
+        r[k] = r0, i[k] = i0, r[k + half] = r1, i[k + half] = i1;
+        r[k + 2 * half] = r2, i[k + 2 * half] = i2;
+        r[k + 3 * half] = r3, i[k + 3 * half] = i3;
       }
     }
+  }
+  if (half < n) {  // an odd number of stages: the last alone
+    if (half == 1) {
+      for (int start = 0; start < n; start += 2) {
+        const Vector ur = re[start], ui = im[start], vr = re[start + 1], vi = im[start + 1];
+        re[start] = ur + vr, im[start] = ui + vi;
+        re[start + 1] = ur - vr, im[start + 1] = ui - vi;
+      }
+      return;
+    }
+    const Scalar* wr = twiddle_re + (half - 1);
+    const Scalar* wi = twiddle_im + (half - 1);
+    for (int k = 0; k < half; ++k) Butterfly(re[k], im[k], re[k + half], im[k + half], wr[k], wi[k]);
   }
 }
 
