@@ -41,6 +41,7 @@ constexpr int kLanes = 16;  // couples of templates per block: 2 kLanes template
 typedef float Lanes __attribute__((vector_size(kLanes * sizeof(float)), aligned(64)));
 typedef int LaneMask __attribute__((vector_size(kLanes * sizeof(int))));
 constexpr int kDoubleLanes = 8;  // sequences per float64 forward transform
+static_assert(kLanes % kDoubleLanes == 0);
 typedef double DoubleLanes
     __attribute__((vector_size(kDoubleLanes * sizeof(double)), aligned(64)));
 
@@ -315,12 +316,19 @@ class FftLagSearch final : public LagSearch {
     const int threads = ThreadsFor(work, threads_, n);
     spectra_scratch_.resize(threads);
     block_scratch_.resize(threads);
-    // the spectra first (groups of eight sensors over the threads), then
-    // every channel against every block of templates
+    // the spectra first, then every channel against every block of
+    // templates. A thread takes the spectra of kLanes sensors at a time (two
+    // groups of eight): the templates that share a vector of the blocks, so
+    // that no two threads write into one vector.
     const int groups = (n + kDoubleLanes - 1) / kDoubleLanes;
+    constexpr int kGroupsPerVector = kLanes / kDoubleLanes;
     SplitOverChannels(threads, [&](int t, int first, int step) {
       spectra_scratch_[t].Assign(2 * static_cast<size_t>(n_fft) * sizeof(DoubleLanes));
-      for (int g = first; g < groups; g += step) Spectra(windows, g, spectra_scratch_[t]);
+      for (int u = first; u * kGroupsPerVector < groups; u += step) {
+        for (int g = u * kGroupsPerVector; g < std::min(groups, (u + 1) * kGroupsPerVector); ++g) {
+          Spectra(windows, g, spectra_scratch_[t]);
+        }
+      }
     });
     SplitOverChannels(threads, [&](int t, int first, int step) {
       block_scratch_[t].Assign(2 * static_cast<size_t>(n_fft) * sizeof(Lanes));
