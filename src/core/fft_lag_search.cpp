@@ -407,11 +407,7 @@ class FftLagSearch final : public LagSearch {
         if (!stats_.template_unflat(i)) continue;
         const float slide = c < kLanes ? out.slide_p[lane] : out.slide_q[lane];
         if (slide < 0.0f) continue;
-        const int chosen = static_cast<int>(slide);
-        const size_t ij = static_cast<size_t>(i) * n + j;
-        result->tdoa[ij] = T - chosen;
-        result->peak_correlation[ij] = stats_.PeakAt(i, j, chosen);
-        result->valid[ij] = 1;
+        stats_.RecordPeak(i, j, static_cast<int>(slide), result);
       }
     }
   }

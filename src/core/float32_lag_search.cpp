@@ -224,11 +224,7 @@ class Float32LagSearch final : public LagSearch {
           if (chosen < 0 || r > peak || (r == peak && s < chosen)) chosen = s, peak = r;
         }
         if (chosen < 0) continue;
-        // the peak in float64 at the chosen lag: the direct backend's sum, term for term
-        const size_t ij = static_cast<size_t>(i) * n + j;
-        result->tdoa[ij] = T - chosen;
-        result->peak_correlation[ij] = stats_.PeakAt(i, j, chosen);
-        result->valid[ij] = 1;
+        stats_.RecordPeak(i, j, chosen, result);  // the peak in float64
       }
     }
   }

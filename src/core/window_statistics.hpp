@@ -97,15 +97,19 @@ class WindowStatistics {
     return scale_.data() + static_cast<size_t>(c) * num_lags_;
   }
   bool template_unflat(int c) const { return template_unflat_[c] != 0; }
-  // R_ij at slide s in float64, clamped to [-1, 1]: the direct backend's
-  // sum, term for term, so a fast backend that picks the direct backend's
-  // lag reports its peak bit for bit.
-  double PeakAt(int i, int j, int s) const {
+  // Records the pair (i, j) as measured at slide s (dt = T - s), its peak
+  // R_ij in float64 clamped to [-1, 1]: the direct backend's sum, term for
+  // term, so a float32 backend that picks the direct backend's lag reports its
+  // peak bit for bit.
+  void RecordPeak(int i, int j, int s, LagSearchResult* result) const {
     const double* a = normalised_template(i);
     const double* xs = centred(j) + s;
     double dot = 0.0;
     for (int k = 0; k < w_; ++k) dot += a[k] * xs[k];
-    return std::clamp(dot * lag_scale(j)[s], -1.0, 1.0);
+    const size_t ij = static_cast<size_t>(i) * n_ + j;
+    result->tdoa[ij] = T_ - s;
+    result->peak_correlation[ij] = std::clamp(dot * lag_scale(j)[s], -1.0, 1.0);
+    result->valid[ij] = 1;
   }
   bool any_lag_unflat(int c) const { return any_lag_unflat_[c] != 0; }
 

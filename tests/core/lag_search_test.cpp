@@ -64,38 +64,44 @@ double Pearson(const SensorWindows& windows, int i, int j, int dt) {
   return cov / std::sqrt(var_a * var_b);
 }
 
+// Sensor j's buffer and its lagged window at dt, from the definitions: the
+// buffer's mean and sum of squares about it, the window's mean and variance.
+struct WindowMoments {
+  double buffer_mean = 0.0, buffer_sum2 = 0.0, mean = 0.0, var = 0.0;
+};
+WindowMoments MomentsOf(const SensorWindows& windows, int j, int dt) {
+  const int w = windows.window, L = windows.length(), T = windows.max_lag;
+  const double* x = windows.channel(j);
+  WindowMoments m;
+  for (int k = 0; k < L; ++k) m.buffer_mean += x[k] / L;
+  for (int k = 0; k < L; ++k) m.buffer_sum2 += (x[k] - m.buffer_mean) * (x[k] - m.buffer_mean);
+  const double* b = x + T - dt;
+  for (int k = 0; k < w; ++k) m.mean += b[k] / w;
+  for (int k = 0; k < w; ++k) m.var += (b[k] - m.mean) * (b[k] - m.mean) / w;
+  return m;
+}
+
 // The float32 backend's near-tie bound for sensor j's lagged window at dt
 // (lag_search.hpp): gamma_{w+2} sqrt(1 + m^2 / sd^2), m the window's mean
 // about the whole buffer's mean.
 double Float32Delta(const SensorWindows& windows, int j, int dt) {
-  const int w = windows.window, L = windows.length(), T = windows.max_lag;
-  const double* x = windows.channel(j);
-  double buffer_mean = 0.0, mean = 0.0, var = 0.0;
-  for (int k = 0; k < L; ++k) buffer_mean += x[k] / L;
-  const double* b = x + T - dt;
-  for (int k = 0; k < w; ++k) mean += b[k] / w;
-  for (int k = 0; k < w; ++k) var += (b[k] - mean) * (b[k] - mean) / w;
+  const WindowMoments m = MomentsOf(windows, j, dt);
+  const int w = windows.window;
   const double u = std::ldexp(1.0, -24), gamma = (w + 2) * u / (1 - (w + 2) * u);
-  return gamma * std::sqrt(1.0 + (mean - buffer_mean) * (mean - buffer_mean) / var);
+  const double offset = m.mean - m.buffer_mean;
+  return gamma * std::sqrt(1.0 + offset * offset / m.var);
 }
 
 // The FFT backend's near-tie bound for sensor j's lagged window at dt
 // (lag_search.hpp): 2 (|x_j| / sd) (g + e_N (1 + g)) + gamma_2.
 double FftDelta(const SensorWindows& windows, int j, int dt) {
-  const int w = windows.window, L = windows.length(), T = windows.max_lag;
-  const double* x = windows.channel(j);
-  double buffer_mean = 0.0, norm2 = 0.0, mean = 0.0, var = 0.0;
-  for (int k = 0; k < L; ++k) buffer_mean += x[k] / L;
-  for (int k = 0; k < L; ++k) norm2 += (x[k] - buffer_mean) * (x[k] - buffer_mean);
-  const double* b = x + T - dt;
-  for (int k = 0; k < w; ++k) mean += b[k] / w;
-  for (int k = 0; k < w; ++k) var += (b[k] - mean) * (b[k] - mean) / w;
+  const WindowMoments m = MomentsOf(windows, j, dt);
   const double u = std::ldexp(1.0, -24);
   auto gamma = [u](int k) { return k * u / (1 - k * u); };
-  const double log2n = std::log2(internal::FftLength(w, T)), mu = 2 * u;
+  const double log2n = std::log2(internal::FftLength(windows.window, windows.max_lag)), mu = 2 * u;
   const double eta = mu + gamma(4) * (std::sqrt(2.0) + mu);
   const double e = log2n * eta / (1 - log2n * eta), g = std::sqrt(2.0) * gamma(3) + gamma(2);
-  return 2 * std::sqrt(norm2 / var) * (g + e * (1 + g)) + gamma(2);
+  return 2 * std::sqrt(m.buffer_sum2 / m.var) * (g + e * (1 + g)) + gamma(2);
 }
 
 // The near-tie bound of a backend that computes in float32 (0 for the others).
@@ -284,24 +290,33 @@ TEST(LagSearchBackendNames, AutoChoosesByTheNumberOfSensors) {
   EXPECT_EQ(EstimatorOptions().backend, LagSearchBackend::kAuto);  // the default
 }
 
-// The float32 kernels this CPU has give the portable kernel's bits: one
-// fused multiply-add per sample, in sample order, in each.
-TEST(Float32LagSearch, EveryKernelGivesTheSameBits) {
-  using internal::Float32Kernel;
+// Every kernel of a backend that this CPU supports gives its portable
+// kernel's bits, on n sensors with a dead channel.
+template <typename Kernel, typename Create, typename Supported>
+void ExpectEveryKernelGivesTheSameBits(int n, Create create, Supported supported) {
   for (unsigned seed : {3u, 4u}) {
-    SensorWindows windows = RandomWindows(13, 47, 45, seed);  // 13: a partial block of templates
+    SensorWindows windows = RandomWindows(n, 47, 45, seed);
     for (int k = 0; k < windows.length(); ++k) windows.samples[2 * windows.length() + k] = -1.5;
     LagSearchResult generic;
-    internal::CreateFloat32LagSearch(1, Float32Kernel::kGeneric)->Search(windows, &generic);
-    for (Float32Kernel kernel : {Float32Kernel::kAvx2, Float32Kernel::kAvx512, Float32Kernel::kBest}) {
-      if (!internal::Float32KernelSupported(kernel)) continue;
+    create(Kernel::kGeneric)->Search(windows, &generic);
+    for (Kernel kernel : {Kernel::kAvx2, Kernel::kAvx512, Kernel::kBest}) {
+      if (!supported(kernel)) continue;
       LagSearchResult fast;
-      internal::CreateFloat32LagSearch(1, kernel)->Search(windows, &fast);
+      create(kernel)->Search(windows, &fast);
       EXPECT_EQ(fast.tdoa, generic.tdoa);
       EXPECT_EQ(fast.peak_correlation, generic.peak_correlation);
       EXPECT_EQ(fast.valid, generic.valid);
     }
   }
+}
+
+// The float32 kernels: one fused multiply-add per sample, in sample order,
+// in each. 13 sensors: a partial block of templates.
+TEST(Float32LagSearch, EveryKernelGivesTheSameBits) {
+  using internal::Float32Kernel;
+  ExpectEveryKernelGivesTheSameBits<Float32Kernel>(
+      13, [](Float32Kernel k) { return internal::CreateFloat32LagSearch(1, k); },
+      internal::Float32KernelSupported);
 }
 
 // The backends that search in float32.
@@ -374,24 +389,13 @@ INSTANTIATE_TEST_SUITE_P(Float32Backends, Float32BackendTest,
                          ::testing::Values(LagSearchBackend::kFloat32, LagSearchBackend::kFft),
                          [](const auto& info) { return LagSearchBackendName(info.param); });
 
-// The FFT kernels this CPU has give the portable kernel's bits: the same
-// float32 operations in the same order in each lane, no fused multiply-adds.
+// The FFT kernels: the same float32 operations in the same order in each
+// lane, no fused multiply-adds. 37 sensors: a partial block of templates.
 TEST(FftLagSearch, EveryKernelGivesTheSameBits) {
   using internal::FftKernel;
-  for (unsigned seed : {3u, 4u}) {
-    SensorWindows windows = RandomWindows(37, 47, 45, seed);  // 37: a partial block of templates
-    for (int k = 0; k < windows.length(); ++k) windows.samples[2 * windows.length() + k] = -1.5;
-    LagSearchResult generic;
-    internal::CreateFftLagSearch(1, FftKernel::kGeneric)->Search(windows, &generic);
-    for (FftKernel kernel : {FftKernel::kAvx2, FftKernel::kAvx512, FftKernel::kBest}) {
-      if (!internal::FftKernelSupported(kernel)) continue;
-      LagSearchResult fast;
-      internal::CreateFftLagSearch(1, kernel)->Search(windows, &fast);
-      EXPECT_EQ(fast.tdoa, generic.tdoa);
-      EXPECT_EQ(fast.peak_correlation, generic.peak_correlation);
-      EXPECT_EQ(fast.valid, generic.valid);
-    }
-  }
+  ExpectEveryKernelGivesTheSameBits<FftKernel>(
+      37, [](FftKernel k) { return internal::CreateFftLagSearch(1, k); },
+      internal::FftKernelSupported);
 }
 
 // The transform is the smallest power of two that holds the buffer.
