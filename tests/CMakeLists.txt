@@ -73,5 +73,7 @@ if(BODYSCHEMA_BUILD_SIM)
   add_test(NAME core_only_build
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/core_only_scratch)
-  set_tests_properties(core_only_build PROPERTIES TIMEOUT 900)
+  # its own build is the suite's longest test: started first (a fresh tree has
+  # no timings for ctest to order by), it runs beside the others, not after them
+  set_tests_properties(core_only_build PROPERTIES TIMEOUT 900 COST 10000)
 endif()
