@@ -91,6 +91,8 @@ enum class LagSearchBackend {
 
 // Parses "auto", "reference", "direct", "float32" or "fft"; false for anything else.
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
+// Those names, as error messages list them.
+inline constexpr const char* kLagSearchBackendChoices = "auto, direct, float32, fft or reference";
 std::string LagSearchBackendName(LagSearchBackend backend);
 
 // One SEM update over a SensorWindows. Implementations may keep scratch memory

@@ -44,7 +44,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
     throw UsageError("option --backend " + flags.backend +
-                     ": must be auto, direct, float32, fft or reference");
+                     ": must be " + kLagSearchBackendChoices);
   }
   if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
     throw UsageError("option --method " + flags.method + ": must be paper or robust");
@@ -120,13 +120,8 @@ TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::st
 
 // The turn-rate column of --ego-turn-rate: its index among the recording's
 // columns (-1 without the option). Needs a time column to integrate over.
-struct EgoColumn {
-  int index = -1;
-};
-
-EgoColumn FindEgoColumn(const std::string& name, const RecordingReader& recording) {
-  EgoColumn ego;
-  if (name.empty()) return ego;
+int FindEgoColumn(const std::string& name, const RecordingReader& recording) {
+  if (name.empty()) return -1;
   const auto& columns = recording.sensor_names();
   const auto found = std::find(columns.begin(), columns.end(), name);
   if (found == columns.end()) {
@@ -137,8 +132,7 @@ EgoColumn FindEgoColumn(const std::string& name, const RecordingReader& recordin
     throw UsageError("option --ego-turn-rate " + name + ": " + recording.name() +
                      " has no time column (t or time) to turn the rate into angles");
   }
-  ego.index = static_cast<int>(found - columns.begin());
-  return ego;
+  return static_cast<int>(found - columns.begin());
 }
 
 void ThrowIfMappingFailed(const Snapshot& snapshot) {
@@ -251,9 +245,9 @@ int RunEstimate(const EstimateArgs& args) {
   RecordingReader recording(args.recording);
   const std::string& recording_name = recording.name();
   // the sensors: the recording's columns but the turn rate's
-  const EgoColumn ego = FindEgoColumn(args.ego_turn_rate, recording);
+  const int ego_column = FindEgoColumn(args.ego_turn_rate, recording);
   std::vector<std::string> names = recording.sensor_names();
-  if (ego.index >= 0) names.erase(names.begin() + ego.index);
+  if (ego_column >= 0) names.erase(names.begin() + ego_column);
   const int n = static_cast<int>(names.size());
   // the first row before anything else, so that a header-only file or a bad
   // first row is reported as such
@@ -311,7 +305,7 @@ int RunEstimate(const EstimateArgs& args) {
 
   Progress progress("estimate: samples", 0);
   for (int64_t row = 0; row == 0 || recording.Next(&row_values, &time); ++row) {
-    if (ego.index < 0) {
+    if (ego_column < 0) {
       if (loop) {
         loop->AddSample(row_values);
       } else {
@@ -319,9 +313,9 @@ int RunEstimate(const EstimateArgs& args) {
       }
     } else {
       // the angle turned since the previous row (none before the very first)
-      const double turn = have_previous ? row_values[ego.index] * (time - previous_time) : 0.0;
-      sample.assign(row_values.begin(), row_values.begin() + ego.index);
-      sample.insert(sample.end(), row_values.begin() + ego.index + 1, row_values.end());
+      const double turn = have_previous ? row_values[ego_column] * (time - previous_time) : 0.0;
+      sample.assign(row_values.begin(), row_values.begin() + ego_column);
+      sample.insert(sample.end(), row_values.begin() + ego_column + 1, row_values.end());
       if (loop) {
         loop->AddSampleWithTurn(sample, turn);
       } else {

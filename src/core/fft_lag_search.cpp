@@ -367,9 +367,7 @@ class FftLagSearch final : public LagSearch {
     kernels_.spectra(tables_, sequences, windows.length(), re, im);
     for (int v = 0; v < kDoubleLanes && g * kDoubleLanes + v < n; ++v) {
       const int c = g * kDoubleLanes + v, L = windows.length();
-      const double* x = stats_.centred(c);
-      double sum2 = 0.0;
-      for (int k = 0; k < L; ++k) sum2 += x[k] * x[k];
+      const double sum2 = stats_.centred_sum_squares(c);
       const double rms = sum2 > 0.0 ? std::sqrt(sum2 / L) : 1.0;
       channel_rms_[c] = rms;
       float* out_re = channel_re_.data() + static_cast<size_t>(c) * (h + 1);

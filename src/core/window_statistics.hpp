@@ -32,6 +32,7 @@ class WindowStatistics {
     centred_.resize(static_cast<size_t>(n_) * L_);
     template_.resize(static_cast<size_t>(n_) * w_);
     scale_.resize(static_cast<size_t>(n_) * num_lags_);
+    centred_sum2_.resize(n_);
     template_unflat_.assign(n_, 0);
     any_lag_unflat_.assign(n_, 0);
     const double sqrt_w = std::sqrt(static_cast<double>(w_));
@@ -48,6 +49,7 @@ class WindowStatistics {
         buffer_var += xc[k] * xc[k];
         mean_square += x[k] * x[k];
       }
+      centred_sum2_[c] = buffer_var;
       const double flat = internal::FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
 
       // lagged windows of this channel, slide s = 0..2T: running sums, and
@@ -90,6 +92,8 @@ class WindowStatistics {
   }
 
   const double* centred(int c) const { return centred_.data() + static_cast<size_t>(c) * L_; }
+  // the sum of squares of channel c's centred buffer
+  double centred_sum_squares(int c) const { return centred_sum2_[c]; }
   const double* normalised_template(int c) const {
     return template_.data() + static_cast<size_t>(c) * w_;
   }
@@ -125,7 +129,7 @@ class WindowStatistics {
   }
 
   int n_ = 0, w_ = 0, T_ = 0, L_ = 0, num_lags_ = 0;
-  std::vector<double> centred_, template_, scale_;
+  std::vector<double> centred_, template_, scale_, centred_sum2_;
   std::vector<unsigned char> template_unflat_, any_lag_unflat_;
 };
 

@@ -63,7 +63,7 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   if (rate) options.rate = *rate;
   if (dim) options.dim = *dim;
   if (!ParseLagSearchBackend(backend, &options.backend)) {
-    throw py::value_error("backend " + backend + ": must be auto, direct, float32, fft or reference");
+    throw py::value_error("backend " + backend + ": must be " + kLagSearchBackendChoices);
   }
   if (!ParseEstimatorMethod(method, &options.method)) {
     throw py::value_error("method " + method + ": must be paper or robust");
