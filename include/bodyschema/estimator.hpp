@@ -63,6 +63,11 @@ struct EstimatorOptions {
   // pair's lag is measured as the angle turned over it, its dissimilarity the
   // chord 2 sin(angle / 2) of a unit circle (docs/method.md, "Ego-motion").
   bool ego_turn = false;
+  // The robust method follows a body that changes: a pair whose recent lags
+  // disagree with its location (an innovation test) starts a fresh running
+  // mean from them (docs/method.md, "Following a changed body"). The paper's
+  // method never adapts, whatever this says.
+  bool follow_changes = true;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -121,6 +126,16 @@ struct EstimatorState {
   std::vector<int64_t> weak_count;
   std::vector<double> autocorrelation;
   int64_t autocorrelation_count = 0;
+  // The robust method's innovation test (empty for the paper's), per ordered
+  // pair: a fast clipped mean of the recent |dT| (samples, or angles), the
+  // measured updates the location has averaged since it last (re)started
+  // (= valid_count unless a change restarted it), the restarts, and the
+  // evidence of a change: +1 on each measured update in which the test found
+  // one, -1 on the others, within 0 .. 32.
+  std::vector<double> recent_lag;
+  std::vector<int64_t> lag_age;
+  std::vector<int64_t> restart_count;
+  std::vector<int64_t> change_evidence;
   // With options.ego_turn (else empty and 0): the robot's heading (radians,
   // the sum of the turns given) at each slot of the ring, and now.
   std::vector<double> heading_ring;
@@ -163,6 +178,9 @@ struct Snapshot {
   // sensors that never got a measurement with any other sensor; they sit at
   // the origin (the centroid of the others) in `positions`
   std::vector<int> unmeasured_sensors;
+  // the robust method with follow_changes: per ordered pair, how often a
+  // change restarted its running mean (n x n, row-major; empty otherwise)
+  std::vector<int64_t> restart_count;
 };
 
 class TdoaEstimator {
@@ -212,6 +230,7 @@ class TdoaEstimator {
   bool Add(std::span<const double> values, double turn);
   void UpdatePaperAverages();
   void UpdateRobustPairs(int max_lag, int skip);
+  void RestartChangedSensors();
   Dissimilarities RobustDissimilarities() const;
 
   EstimatorState state_;

@@ -69,6 +69,17 @@ inline constexpr int kMaxPhysicsSubsteps = 1000;
 inline constexpr int64_t kMaxScenarioSteps = 10'000'000'000;
 inline constexpr double kMaxScenarioNoise = 1000.0;
 
+// A light sensor's site moved during the run (a body that changes): after the
+// first `at_step` steps, the site turns by `angle` about the z axis of the
+// body it sits on (through the body's origin, position and facing direction
+// alike), then shifts by `offset`.
+struct SensorMove {
+  std::string sensor;                 // a light sensor's name; "" = no move
+  int64_t at_step = 0;                // >= 1 and < the scenario's steps
+  double angle = 0.0;                 // degrees, counter-clockwise seen from +z
+  std::array<double, 3> offset{};     // m, in the body's frame
+};
+
 // A scenario file (JSON), resolved. See docs/scenarios.md for the schema.
 struct Scenario {
   std::string name;         // file stem, e.g. "khepera-rotate"
@@ -86,6 +97,7 @@ struct Scenario {
   std::string terrain_hfield;
   double terrain_bump_height = 1.0;  // fraction of the hfield's elevation range
   BehaviourConfig behaviour;
+  SensorMove move_sensor;
 };
 
 // Loads a scenario: a built-in name (see BuiltInScenarios) or a path to a
@@ -123,8 +135,12 @@ class Simulation {
 
   // The light sensors: sites whose name starts with "light", in model order.
   const std::vector<std::string>& sensor_names() const;
-  // Each sensor's position in the frame of the body it sits on (m), n x 3.
+  // Each sensor's position in the frame of the body it sits on (m), n x 3,
+  // now; with a move_sensor, the layout before the move and the one the run
+  // ends with (known from the start).
   Matrix SensorPositionsInBody() const;
+  Matrix SensorPositionsBeforeMove() const;
+  Matrix SensorPositionsAfterMove() const;
   // The body each sensor sits on.
   const std::vector<std::string>& sensor_bodies() const;
 

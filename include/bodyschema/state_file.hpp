@@ -6,18 +6,20 @@
 // (kStateFileVersion), a uint64 payload length, the payload, and the
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
 // max_lag, stride as int32; rate as float64; dim as int32; the backend,
-// mapper and method names as strings; ego_turn as uint32 0 or 1), num_sensors,
-// the sensor names,
+// mapper and method names as strings; ego_turn and follow_changes as uint32 0
+// or 1), num_sensors, the sensor names,
 // ring_head, samples_seen, updates, then the ring, the two averages (float64)
 // and the counts (int64); then the robust method's per-pair statistics
 // (location, spread, mean correlation as float64, edge and weak counts as
-// int64; none for the paper's method), its autocorrelation sums (float64)
+// int64, the recent lag as float64, the age and the restarts as int64; none
+// for the paper's method), its autocorrelation sums (float64)
 // and their count (int64), and with ego_turn the heading of each ring slot
 // and the heading now (float64); last, the recording's last time (float64).
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
-// statistics; version 1 files are refused.
+// statistics, version 3 follow_changes and its innovation test; other
+// versions are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -29,7 +31,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 2;
+inline constexpr uint32_t kStateFileVersion = 3;
 
 struct SavedState {
   EstimatorState state;

@@ -75,6 +75,7 @@ int RunBench(const BenchArgs& args) {
     throw UsageError("option --seconds " + FormatNumber(args.seconds) + ": must be in (0, 3600]");
   }
   const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  CheckFollowChanges(args.flags, options);
   if (auto error = options.ValidateFor(args.sensors)) {
     throw UsageError("option --sensors " + std::to_string(args.sensors) + ": " + error->what());
   }

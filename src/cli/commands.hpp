@@ -27,10 +27,13 @@ struct EstimatorFlags {
   std::string backend;  // "" = auto
   std::string mapper;   // "" = the method's (classical-mds, or weighted-smacof)
   std::string method;   // "" = paper
+  std::string follow_changes;  // "" = on (the robust method's), "on" or "off"
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.
 EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags);
+// --follow-changes given for options whose method does not adapt: UsageError.
+void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options);
 // The flag that sets an EstimatorOptions field ("max_lag" -> "--max-lag").
 std::string FlagForField(const std::string& field);
 
@@ -82,7 +85,8 @@ struct SimulateArgs {
   std::optional<uint64_t> seed;
   std::optional<double> noise;
   std::string output;      // recording CSV, "-" = standard output
-  std::string truth;       // optional positions CSV
+  std::string truth;       // optional positions CSV (the layout the run ends with)
+  std::string truth_before_move;  // optional: with a move_sensor, the layout before it
   std::string trajectory;  // optional poses CSV
   bool odometry = false;   // a turn_rate column (rad/s) after the sensors
   bool list = false;

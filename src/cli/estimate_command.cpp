@@ -49,6 +49,12 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
     throw UsageError("option --method " + flags.method + ": must be paper or robust");
   }
+  if (!flags.follow_changes.empty()) {
+    if (flags.follow_changes != "on" && flags.follow_changes != "off") {
+      throw UsageError("option --follow-changes " + flags.follow_changes + ": must be on or off");
+    }
+    options.follow_changes = flags.follow_changes == "on";
+  }
   options.mapper = DefaultMapper(options.method);
   if (!flags.mapper.empty() && !ParseMapperKind(flags.mapper, &options.mapper)) {
     throw UsageError("option --mapper " + flags.mapper +
@@ -58,6 +64,13 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
     throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
   }
   return options;
+}
+
+void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options) {
+  if (!flags.follow_changes.empty() && options.method != EstimatorMethod::kRobust) {
+    throw UsageError("option --follow-changes " + flags.follow_changes +
+                     ": needs --method robust (the paper's method never adapts)");
+  }
 }
 
 namespace {
@@ -92,6 +105,9 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         EstimatorMethodName(saved.method));
   check(!flags.mapper.empty(), "--mapper", MapperKindName(given.mapper),
         MapperKindName(saved.mapper));
+  CheckFollowChanges(flags, saved);
+  check(!flags.follow_changes.empty(), "--follow-changes", given.follow_changes ? "on" : "off",
+        saved.follow_changes ? "on" : "off");
   EstimatorOptions resumed = saved;
   resumed.threads = given.threads;  // a speed, not part of the state
   return resumed;
@@ -160,6 +176,34 @@ class HistoryWriter {
   bool with_errors_;
 };
 
+// The pairs a change restarted, and the sensor in most of them (the one that
+// moved, when one did).
+void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
+                          const std::vector<int64_t>& restart_count) {
+  const size_t n = names.size();
+  std::vector<int64_t> per_sensor(n, 0);
+  int64_t pairs = 0, restarts = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      const int64_t r = restart_count[i * n + j];
+      if (r == 0) continue;
+      ++pairs;
+      restarts += r;
+      ++per_sensor[i];
+      ++per_sensor[j];
+    }
+  }
+  summary << "changes followed: ";
+  if (restarts == 0) {
+    summary << "none\n";
+    return;
+  }
+  const size_t most = static_cast<size_t>(
+      std::max_element(per_sensor.begin(), per_sensor.end()) - per_sensor.begin());
+  summary << restarts << " restarts of " << pairs << " ordered pairs; the most on " << names[most]
+          << "'s (" << per_sensor[most] << " of its " << 2 * (n - 1) << ")\n";
+}
+
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   const std::vector<std::string>& names, const EstimatorOptions& options,
                   const Snapshot& snapshot, const Matrix* truth) {
@@ -174,6 +218,9 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
             << MapperKindName(options.mapper);
   }
   if (options.ego_turn) summary << ", lags as the robot's turns";
+  if (options.method == EstimatorMethod::kRobust && !options.follow_changes) {
+    summary << ", not following changes";
+  }
   summary << "\n";
   if (options.method == EstimatorMethod::kRobust && snapshot.updates > 0) {
     summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
@@ -190,6 +237,7 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << (k ? ", " : "") << names[snapshot.unmeasured_sensors[k]];
   }
   summary << "\n";
+  if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
   if (!truth) return;
   PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
 }
@@ -235,7 +283,10 @@ int RunEstimate(const EstimateArgs& args) {
                            : "option --ego-turn-rate " + args.ego_turn_rate + ": the state in " +
                                  args.resume + " has no turns");
     }
-  } else if (!args.ego_turn_rate.empty()) {
+  } else {
+    CheckFollowChanges(args.flags, options);
+  }
+  if (args.resume.empty() && !args.ego_turn_rate.empty()) {
     if (options.method != EstimatorMethod::kRobust) {
       throw UsageError("option --ego-turn-rate " + args.ego_turn_rate + ": needs --method robust");
     }

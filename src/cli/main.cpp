@@ -109,6 +109,10 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "from the signals' autocorrelation, edge and weak peaks as missing, a "
                       "clipped running mean, weighted SMACOF; no tuning of w and T to the "
                       "robot's motion needed)");
+  command->add_option("--follow-changes", flags->follow_changes,
+                      "With --method robust: on (the default) or off: a pair whose recent lags "
+                      "disagree with its average starts a fresh average, so the schema follows "
+                      "a body that changes");
   command->add_option("--mapper", flags->mapper,
                       "Mapping: classical-mds (the paper's, its default), landmark-mds "
                       "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
@@ -227,7 +231,9 @@ int main(int argc, char** argv) {
   simulate_command->add_option("-o,--output", simulate.output, "Recording CSV; - = stdout");
   simulate_command->add_option("--truth", simulate.truth,
                                "Write each sensor's position in its body's frame (m): "
-                               "sensor,x,y,z");
+                               "sensor,x,y,z (with a move_sensor: where the run ends)");
+  simulate_command->add_option("--truth-before-move", simulate.truth_before_move,
+                               "With a scenario's move_sensor: write the layout before the move");
   simulate_command->add_option("--trajectory", simulate.trajectory,
                                "Write the robot's pose per step: step,t (s),x,y,z (m),qw,qx,qy,qz");
   simulate_command->add_flag("--odometry", simulate.odometry,

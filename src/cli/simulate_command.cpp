@@ -47,9 +47,16 @@ int RunSimulate(const SimulateArgs& args) {
   }
   if (args.scenario.empty()) throw UsageError("simulate needs a SCENARIO (or --list)");
   if (args.output.empty()) throw UsageError("simulate needs -o RECORDING.csv (- = stdout)");
-  CheckOutputs({{"-o", args.output}, {"--truth", args.truth}, {"--trajectory", args.trajectory}},
+  CheckOutputs({{"-o", args.output},
+                {"--truth", args.truth},
+                {"--truth-before-move", args.truth_before_move},
+                {"--trajectory", args.trajectory}},
                {{"the scenario", args.scenario}});
   Scenario scenario = LoadScenario(args.scenario);
+  if (!args.truth_before_move.empty() && scenario.move_sensor.sensor.empty()) {
+    throw UsageError("option --truth-before-move: " + scenario.file +
+                     " moves no sensor (no move_sensor)");
+  }
   if (args.steps) {
     if (*args.steps < 1) throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= 1");
     if (*args.steps > kMaxScenarioSteps) {
@@ -78,7 +85,12 @@ int RunSimulate(const SimulateArgs& args) {
   std::optional<OutputFile> trajectory_file;
   if (!args.truth.empty()) {
     OutputFile truth_file(args.truth);
-    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsInBody());
+    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsAfterMove());
+    truth_file.Commit();
+  }
+  if (!args.truth_before_move.empty()) {
+    OutputFile truth_file(args.truth_before_move);
+    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsBeforeMove());
     truth_file.Commit();
   }
   OutputFile recording_file(args.output);

@@ -18,6 +18,31 @@ void ThrowIfInvalid(const EstimatorOptions& options, int num_sensors) {
   if (auto error = options.ValidateFor(num_sensors)) throw *error;
 }
 
+// The robust method's constants (docs/method.md, "The robust method").
+struct RobustTuning {
+  double min_correlation = 0.0;  // below: weak (anti-correlated at every lag), not measured
+  int warmup = 8;                // measured updates before clipping starts
+  double clip = 6.0;             // a lag moves the location by at most clip x spread
+  double spread_floor = 0.5;     // samples: the spread's floor in the clip (lags are integers)
+  double min_measured = 0.2;     // of the updates: rarer pairs (mostly on the edge) are unknown
+  // Following a changed body (follow_changes; docs/method.md): a fast mean
+  // of the recent lags, each step clipped to recent_clip x spread (a lag far
+  // off is an outlier, not news); a pair's evidence counts up on each measured
+  // update where that mean is more than change_threshold x spread from the
+  // location (tested from test_from_age updates after a (re)start) and down
+  // on the others, and the pair changed at change_persistence. A sensor whose
+  // pairs changed, half of them or more, while at most 1 in steady_share
+  // of the pairs without it did, restarts all its pairs from their recent
+  // means, as running means of restart_age lags.
+  double recent_rate = 1.0 / 16.0;
+  double recent_clip = 1.0;
+  double change_threshold = 1.0;
+  int change_persistence = 32;
+  int test_from_age = 32;
+  int restart_age = 4;
+  int64_t steady_share = 8;
+};
+
 [[noreturn]] void Inconsistent(const std::string& what) {
   throw std::invalid_argument("estimator state: " + what);
 }
@@ -44,7 +69,9 @@ void CheckState(const EstimatorState& s) {
   const size_t robust_size = robust ? nn : 0;
   if (s.lag_location.size() != robust_size || s.lag_spread.size() != robust_size ||
       s.correlation_mean.size() != robust_size || s.edge_count.size() != robust_size ||
-      s.weak_count.size() != robust_size) {
+      s.weak_count.size() != robust_size || s.recent_lag.size() != robust_size ||
+      s.lag_age.size() != robust_size || s.restart_count.size() != robust_size ||
+      s.change_evidence.size() != robust_size) {
     Inconsistent(robust ? "the robust method's statistics are not num_sensors x num_sensors"
                         : "the paper's method carries the robust method's statistics");
   }
@@ -114,6 +141,18 @@ void CheckState(const EstimatorState& s) {
           (i == j && edges + weak != 0)) {
         Inconsistent("edge_count or weak_count out of range");
       }
+      const double recent = s.recent_lag[ij];
+      if (!(recent >= 0.0 && recent <= tdoa_limit) || (count == 0 && recent != 0.0)) {
+        Inconsistent("recent_lag out of range");
+      }
+      const int64_t age = s.lag_age[ij], restarts = s.restart_count[ij];
+      const int64_t evidence = s.change_evidence[ij];
+      if (age < 0 || age > count || restarts < 0 || restarts > count ||
+          (restarts == 0 && age != count) || evidence < 0 ||
+          evidence > RobustTuning().change_persistence ||
+          evidence > count || (!s.options.follow_changes && (restarts != 0 || evidence != 0))) {
+        Inconsistent("lag_age, restart_count or change_evidence out of range");
+      }
     }
   }
 }
@@ -178,6 +217,10 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
     state_.correlation_mean.assign(nn, 0.0);
     state_.edge_count.assign(nn, 0);
     state_.weak_count.assign(nn, 0);
+    state_.recent_lag.assign(nn, 0.0);
+    state_.lag_age.assign(nn, 0);
+    state_.restart_count.assign(nn, 0);
+    state_.change_evidence.assign(nn, 0);
     state_.autocorrelation.assign(AutocorrelationLags(options), 0.0);
   }
   if (options.ego_turn) state_.heading_ring.assign(options.buffer_length(), 0.0);
@@ -343,14 +386,6 @@ void TdoaEstimator::UpdatePaperAverages() {
 
 namespace {
 
-// The robust method's constants (docs/method.md, "The robust method").
-struct RobustTuning {
-  double min_correlation = 0.0;  // below: weak (anti-correlated at every lag), not measured
-  int warmup = 8;                // measured updates before clipping starts
-  double clip = 6.0;             // a lag moves the location by at most clip x spread
-  double spread_floor = 0.5;     // samples: the spread's floor in the clip (lags are integers)
-  double min_measured = 0.2;     // of the updates: rarer pairs (mostly on the edge) are unknown
-};
 
 // n x n dissimilarities with no pair known yet.
 Dissimilarities NoneKnown(int n) {
@@ -372,6 +407,7 @@ void TdoaEstimator::UpdateRobustPairs(int max_lag, int skip) {
   // ego-motion: a lag as the angle turned between the two windows' middles
   // (slot k of the searched samples is ring slot ring_head + skip + k)
   const bool ego = state_.options.ego_turn;
+  const bool follow_changes = state_.options.follow_changes;
   const int L = state_.options.buffer_length(), w = window_used_;
   auto heading_at = [&](int k) {
     return state_.heading_ring[static_cast<size_t>((state_.ring_head + skip + k) % L)];
@@ -400,24 +436,89 @@ void TdoaEstimator::UpdateRobustPairs(int max_lag, int skip) {
                                         2.0 * std::numbers::pi))
               : std::abs(last_.tdoa[ij]);
       const int64_t count = state_.valid_count[ij];
+      int64_t& age = state_.lag_age[ij];
       double& location = state_.lag_location[ij];
       double& spread = state_.lag_spread[ij];
-      // a running mean over the first 1 / lambda updates, eq. (7)'s rate after
-      const double rate = std::max(1.0 / static_cast<double>(count + 1), lambda);
+      double& recent = state_.recent_lag[ij];
+      // a running mean over the first 1 / lambda updates (since the last
+      // restart), eq. (7)'s rate after
+      const double rate = std::max(1.0 / static_cast<double>(age + 1), lambda);
+      const double limit = tuning.clip * std::max(spread, spread_floor);
       double deviation = x - location;
-      if (count >= tuning.warmup) {
-        const double limit = tuning.clip * std::max(spread, spread_floor);
-        deviation = std::clamp(deviation, -limit, limit);
-      }
+      if (age >= tuning.warmup) deviation = std::clamp(deviation, -limit, limit);
       if (count == 0) {
-        location = x;
+        location = recent = x;
       } else {
         location += rate * deviation;
         spread += rate * (std::abs(deviation) - spread);
+        const double recent_limit = tuning.recent_clip * std::max(spread, spread_floor);
+        recent += tuning.recent_rate * (count >= tuning.warmup
+                                            ? std::clamp(x - recent, -recent_limit, recent_limit)
+                                            : x - recent);
       }
+      // the innovation test: recent lags far from the location are a change
+      // of the body, not noise (noise keeps them within about one spread)
+      ++age;
+      int64_t& evidence = state_.change_evidence[ij];
+      const bool changed =
+          follow_changes && age > tuning.test_from_age &&
+          std::abs(recent - location) > tuning.change_threshold * std::max(spread, spread_floor);
+      evidence = std::clamp<int64_t>(evidence + (changed ? 1 : -1), 0, tuning.change_persistence);
       state_.correlation_mean[ij] +=
-          rate * (last_.peak_correlation[ij] - state_.correlation_mean[ij]);
+          std::max(1.0 / static_cast<double>(count + 1), lambda) *
+          (last_.peak_correlation[ij] - state_.correlation_mean[ij]);
       ++state_.valid_count[ij];
+    }
+  }
+  if (follow_changes) RestartChangedSensors();
+}
+
+void TdoaEstimator::RestartChangedSensors() {
+  // A sensor whose pairs changed, half of them or more, while the pairs
+  // without it held: it moved on the body (or its part did), so all its
+  // pairs start afresh. A change of the motion instead changes most pairs at
+  // once, and their long averages are what the schema wants.
+  const int n = state_.num_sensors;
+  const RobustTuning tuning;
+  auto flagged = [&](size_t e) { return state_.change_evidence[e] >= tuning.change_persistence; };
+  std::vector<int> per_sensor(static_cast<size_t>(n), 0);
+  int64_t total = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j || !flagged(static_cast<size_t>(i) * n + j)) continue;
+      ++per_sensor[static_cast<size_t>(i)];
+      ++per_sensor[static_cast<size_t>(j)];
+      ++total;
+    }
+  }
+  if (total == 0) return;
+  std::vector<char> moved(static_cast<size_t>(n), 0);
+  int num_moved = 0;
+  for (size_t s = 0; s < moved.size(); ++s) {
+    // half or more of its 2 (n - 1) ordered pairs
+    if (per_sensor[s] >= n - 1) moved[s] = 1, ++num_moved;
+  }
+  if (num_moved == 0 || num_moved > std::max(1, n / 4)) return;
+  int64_t others = 0, others_flagged = 0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (i == j || moved[static_cast<size_t>(i)] || moved[static_cast<size_t>(j)]) continue;
+      ++others;
+      others_flagged += flagged(static_cast<size_t>(i) * n + j) ? 1 : 0;
+    }
+  }
+  if (others > 0 && others_flagged * tuning.steady_share > others) return;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const size_t ij = static_cast<size_t>(i) * n + j;
+      if (i == j || !(moved[static_cast<size_t>(i)] || moved[static_cast<size_t>(j)]) ||
+          state_.valid_count[ij] == 0) {
+        continue;
+      }
+      state_.lag_location[ij] = state_.recent_lag[ij];
+      state_.lag_age[ij] = std::min<int64_t>(state_.lag_age[ij], tuning.restart_age);
+      state_.change_evidence[ij] = 0;
+      ++state_.restart_count[ij];
     }
   }
 }
@@ -446,7 +547,10 @@ Dissimilarities TdoaEstimator::RobustDissimilarities() const {
       // as classical MDS weighs pairs (through squared dissimilarities): a
       // short pair's |dT| is the least sure, folded noise lifting it
       const double measured = count / (2.0 * updates);
-      const double weight = measured * std::max(correlation, 0.0) * value * value;
+      double weight = measured * std::max(correlation, 0.0) * value * value;
+      // a pair that restarted after a change has averaged only its lags since
+      const double age = static_cast<double>(state_.lag_age[ij] + state_.lag_age[ji]);
+      if (age < count) weight *= age / count;
       d.values(i, j) = d.values(j, i) = value;
       d.weights[ij] = d.weights[ji] = weight;
       d.known[ij] = d.known[ji] = weight > 0.0;
@@ -515,6 +619,7 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.message = std::move(mapping.message);
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.isolated_sensors);
+  if (robust && state_.options.follow_changes) snapshot.restart_count = state_.restart_count;
   return snapshot;
 }
 

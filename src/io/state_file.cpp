@@ -113,6 +113,7 @@ std::string SerializeState(const SavedState& saved) {
   payload.String(MapperKindName(s.options.mapper));
   payload.String(EstimatorMethodName(s.options.method));
   payload.U32(s.options.ego_turn ? 1 : 0);
+  payload.U32(s.options.follow_changes ? 1 : 0);
   payload.I32(s.num_sensors);
   for (const std::string& name : saved.sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -131,6 +132,10 @@ std::string SerializeState(const SavedState& saved) {
   for (double v : s.correlation_mean) payload.F64(v);
   for (int64_t v : s.edge_count) payload.I64(v);
   for (int64_t v : s.weak_count) payload.I64(v);
+  for (double v : s.recent_lag) payload.F64(v);
+  for (int64_t v : s.lag_age) payload.I64(v);
+  for (int64_t v : s.restart_count) payload.I64(v);
+  for (int64_t v : s.change_evidence) payload.I64(v);
   payload.U64(s.autocorrelation.size());
   for (double v : s.autocorrelation) payload.F64(v);
   payload.I64(s.autocorrelation_count);
@@ -187,6 +192,9 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   const uint32_t ego_turn = in.U32();
   if (ego_turn > 1) in.Fail("bad ego_turn flag");
   s.options.ego_turn = ego_turn == 1;
+  const uint32_t follow_changes = in.U32();
+  if (follow_changes > 1) in.Fail("bad follow_changes flag");
+  s.options.follow_changes = follow_changes == 1;
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
@@ -205,6 +213,10 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.correlation_mean = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
   s.edge_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
   s.weak_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
+  s.recent_lag = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
+  s.lag_age = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
+  s.restart_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
+  s.change_evidence = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
   s.autocorrelation = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
   s.autocorrelation_count = in.I64();
   s.heading_ring = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });

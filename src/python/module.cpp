@@ -48,7 +48,8 @@ Matrix ToMatrix(const Array& a, const std::string& what) {
 EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> window,
                              std::optional<int> max_lag, std::optional<int> stride,
                              std::optional<double> rate, std::optional<int> dim,
-                             const std::string& backend, const std::string& method) {
+                             const std::string& backend, const std::string& method,
+                             std::optional<bool> follow_changes) {
   EstimatorOptions options;
   if (preset == "khepera") {
     options = EstimatorOptions::Khepera();
@@ -67,6 +68,13 @@ EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> windo
   }
   if (!ParseEstimatorMethod(method, &options.method)) {
     throw py::value_error("method " + method + ": must be paper or robust");
+  }
+  if (follow_changes) {
+    if (options.method != EstimatorMethod::kRobust) {
+      throw py::value_error("follow_changes: needs method=\"robust\" (the paper's method never "
+                            "adapts)");
+    }
+    options.follow_changes = *follow_changes;
   }
   options.mapper = DefaultMapper(options.method);
   if (auto error = options.Validate()) throw py::value_error(error->what());
@@ -134,6 +142,11 @@ class PyEstimator {
                   : s.status == MappingStatus::kNotEnoughData ? "not enough data"
                                                               : "failed";
     d["message"] = s.message;
+    if (!s.restart_count.empty()) {
+      py::array_t<int64_t> restarts({n, n});
+      std::copy(s.restart_count.begin(), s.restart_count.end(), restarts.mutable_data());
+      d["restart_count"] = restarts;
+    }
     return d;
   }
 
@@ -165,6 +178,7 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["backend"] = LagSearchBackendName(o.backend);
   d["method"] = EstimatorMethodName(o.method);
   d["mapper"] = MapperKindName(o.mapper);
+  d["follow_changes"] = o.method == EstimatorMethod::kRobust && o.follow_changes;
   return d;
 }
 
@@ -191,7 +205,8 @@ The streaming estimator (paper eqs. 1-7, then classical MDS), or with method="ro
 (docs/method.md, "The robust method").
 
 Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
-          rate=None, dim=None, backend="auto", names=None)
+          rate=None, dim=None, backend="auto", method="paper", follow_changes=None,
+          names=None)
 
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
@@ -200,17 +215,19 @@ option, with the command line's message.)doc")
                        std::optional<int> max_lag, std::optional<int> stride,
                        std::optional<double> rate, std::optional<int> dim,
                        const std::string& backend, const std::string& method,
+                       std::optional<bool> follow_changes,
                        std::optional<std::vector<std::string>> names) {
              return PyEstimator(num_sensors,
                                 MakeOptions(preset, window, max_lag, stride, rate, dim, backend,
-                                            method),
+                                            method, follow_changes),
                                 names.value_or(std::vector<std::string>{}));
            }),
            py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
            py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
            py::arg("stride") = py::none(), py::arg("rate") = py::none(),
            py::arg("dim") = py::none(), py::arg("backend") = "auto",
-           py::arg("method") = "paper", py::arg("names") = py::none())
+           py::arg("method") = "paper", py::arg("follow_changes") = py::none(),
+           py::arg("names") = py::none())
       .def("add_samples", &PyEstimator::AddSamples, py::arg("samples"),
            "Add one sample (shape (n,)) or a block (shape (rows, n)), float64. Returns the number "
            "of updates that ran. A NaN or infinite value raises ValueError naming the sensor and "
@@ -220,7 +237,8 @@ option, with the command line's message.)doc")
            "samples, centred), tdoa_average and correlation_average (eq. 7, n x n), counts "
            "(measured updates per ordered pair), dissimilarities and known (what MDS got), "
            "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
-           "'failed') and message.")
+           "'failed') and message; the robust method following changes adds restart_count "
+           "(n x n: how often a change restarted each ordered pair).")
       .def_property_readonly("num_sensors", [](const PyEstimator& e) { return e.estimator().num_sensors(); })
       .def_property_readonly("samples_seen", [](const PyEstimator& e) { return e.estimator().samples_seen(); })
       .def_property_readonly("updates", [](const PyEstimator& e) { return e.estimator().updates(); })

@@ -2,6 +2,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -195,7 +196,7 @@ BehaviourConfig ParseBehaviour(const json& value) {
 Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
   const Fields fields(root, "");
   fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
-                        "steps", "noise", "seed", "terrain", "behaviour"});
+                        "steps", "noise", "seed", "terrain", "behaviour", "move_sensor"});
   Scenario scenario;
   scenario.description = fields.String("description", "");
   if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
@@ -225,6 +226,20 @@ Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
   }
   if (!fields.Has("behaviour")) fields.Fail("behaviour", "missing");
   scenario.behaviour = ParseBehaviour(fields.Get("behaviour"));
+  if (fields.Has("move_sensor")) {
+    const Fields move(fields.Get("move_sensor"), "move_sensor");
+    move.RejectUnknown({"sensor", "at_step", "angle", "offset"});
+    if (!move.Has("sensor")) move.Fail("sensor", "missing (the light sensor to move)");
+    if (!move.Has("at_step")) move.Fail("at_step", "missing (the step after which it moves)");
+    scenario.move_sensor.sensor = move.String("sensor", "");
+    if (scenario.move_sensor.sensor.empty()) move.Fail("sensor", "must name a light sensor");
+    scenario.move_sensor.at_step = move.Integer("at_step", 0, 1, kMaxScenarioSteps);
+    scenario.move_sensor.angle = move.Number("angle", 0.0);
+    scenario.move_sensor.offset = move.Vector3("offset", {0, 0, 0});
+    for (double v : scenario.move_sensor.offset) {
+      if (!std::isfinite(v)) move.Fail("offset", "must be finite");
+    }
+  }
   return scenario;
 }
 

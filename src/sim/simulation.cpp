@@ -2,7 +2,10 @@
 // light sensor model, and the control loop.
 #include <mujoco/mujoco.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <numbers>
 #include <cstring>
 #include <mutex>
 #include <stdexcept>
@@ -85,6 +88,10 @@ struct Simulation::Impl {
   std::vector<double> readings, clean;
   int64_t steps_done = 0;
   int64_t facing = 0, shadowed = 0;  // readings with n . l > 0, and of those blocked
+  // the moved sensor's index in `sites` (-1: none), its site before and after
+  int moved = -1;
+  std::array<mjtNum, 3> original_position{}, moved_position{};
+  std::array<mjtNum, 4> moved_quaternion{};
 
   ~Impl() {
     if (data) mj_deleteData(data);
@@ -157,6 +164,7 @@ struct Simulation::Impl {
     if (base_body == 0) {
       throw sim::ConfigError("the light sensors sit on the world body, not a robot");
     }
+    PrepareMove();
     noise_random = sim::Random(scenario.seed, kNoise);
     behaviour_random = sim::Random(scenario.seed, kBehaviour);
     behaviour = sim::CreateBehaviour(scenario.behaviour, model, base_body);
@@ -167,6 +175,40 @@ struct Simulation::Impl {
     behaviour->Reset(context);
     mj_forward(model, data);
     ReadSensors();
+  }
+
+  // The site's pose after scenario.move_sensor: turned about its body's z
+  // axis, then shifted.
+  void PrepareMove() {
+    const SensorMove& move = scenario.move_sensor;
+    if (move.sensor.empty()) return;
+    const auto found = std::find(names.begin(), names.end(), move.sensor);
+    if (found == names.end()) {
+      throw sim::ConfigError("'move_sensor.sensor': no light sensor '" + move.sensor +
+                             "' in the model (it has " + names.front() + " .. " + names.back() +
+                             ")");
+    }
+    if (move.at_step >= scenario.steps) {
+      throw sim::ConfigError("'move_sensor.at_step': " + std::to_string(move.at_step) +
+                             " is not before the run's end (" + std::to_string(scenario.steps) +
+                             " steps)");
+    }
+    moved = static_cast<int>(found - names.begin());
+    const int s = sites[static_cast<size_t>(moved)];
+    const double half = 0.5 * move.angle * std::numbers::pi / 180.0;
+    const mjtNum turn[4] = {std::cos(half), 0.0, 0.0, std::sin(half)};
+    std::copy(model->site_pos + 3 * s, model->site_pos + 3 * s + 3, original_position.begin());
+    mjtNum position[3];
+    mju_rotVecQuat(position, original_position.data(), turn);
+    for (int c = 0; c < 3; ++c) moved_position[c] = position[c] + move.offset[c];
+    mju_mulQuat(moved_quaternion.data(), turn, model->site_quat + 4 * s);
+    mju_normalize4(moved_quaternion.data());
+  }
+
+  void ApplyMove() {
+    const int s = sites[static_cast<size_t>(moved)];
+    std::copy(moved_position.begin(), moved_position.end(), model->site_pos + 3 * s);
+    std::copy(moved_quaternion.begin(), moved_quaternion.end(), model->site_quat + 4 * s);
   }
 
   sim::BehaviourContext Context() {
@@ -217,6 +259,8 @@ struct Simulation::Impl {
   }
 
   void Step() {
+    // row k of a recording is read after k steps: rows at_step on see the moved site
+    if (moved >= 0 && steps_done + 1 == scenario.move_sensor.at_step) ApplyMove();
     sim::BehaviourContext context = Context();
     behaviour->Control(context);
     if (behaviour->kinematic()) {
@@ -250,6 +294,22 @@ Matrix Simulation::SensorPositionsInBody() const {
   Matrix out(static_cast<int>(impl_->sites.size()), 3);
   for (size_t k = 0; k < impl_->sites.size(); ++k) {
     for (int c = 0; c < 3; ++c) out(static_cast<int>(k), c) = impl_->model->site_pos[3 * impl_->sites[k] + c];
+  }
+  return out;
+}
+
+Matrix Simulation::SensorPositionsBeforeMove() const {
+  Matrix out = SensorPositionsInBody();
+  if (impl_->moved >= 0) {
+    for (int c = 0; c < 3; ++c) out(impl_->moved, c) = impl_->original_position[c];
+  }
+  return out;
+}
+
+Matrix Simulation::SensorPositionsAfterMove() const {
+  Matrix out = SensorPositionsInBody();
+  if (impl_->moved >= 0) {
+    for (int c = 0; c < 3; ++c) out(impl_->moved, c) = impl_->moved_position[c];
   }
   return out;
 }

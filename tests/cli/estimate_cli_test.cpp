@@ -234,6 +234,11 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --mapper smacof: must be classical-mds, landmark-mds or weighted-smacof"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
                  "option --method fast: must be paper or robust"},
+        BadInput{"FollowChanges", "", "estimate $D/rec.csv --method robust --follow-changes maybe",
+                 2, "option --follow-changes maybe: must be on or off"},
+        BadInput{"FollowChangesNeedsRobust", "", "estimate $D/rec.csv --follow-changes off", 2,
+                 "option --follow-changes off: needs --method robust (the paper's method never "
+                 "adapts)"},
         BadInput{"EgoColumnMissing", "", "estimate $D/rec.csv --method robust --ego-turn-rate yaw", 2,
                  "option --ego-turn-rate yaw: $D/rec.csv has no column 'yaw'"},
         BadInput{"EgoNeedsRobust", "", "estimate $D/rec.csv --ego-turn-rate s3", 2,

@@ -98,6 +98,25 @@ TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
   EXPECT_EQ(contradiction.exit_code, 2);
   EXPECT_EQ(contradiction.err,
             "bodyschema: error: option --method paper: the state in s.bin has robust\n");
+  // following changes is part of the state; agreeing is fine
+  const CommandResult follow = Run("estimate whole.csv --resume s.bin --follow-changes off");
+  EXPECT_EQ(follow.exit_code, 2);
+  EXPECT_EQ(follow.err,
+            "bodyschema: error: option --follow-changes off: the state in s.bin has on\n");
+  EXPECT_EQ(Run("estimate whole.csv --resume s.bin --follow-changes on -o /dev/null").exit_code, 0);
+  ASSERT_EQ(Run("estimate whole.csv --method robust --follow-changes off --save-state off.bin "
+                "-o /dev/null").exit_code, 0);
+  const CommandResult off = Run("estimate whole.csv --resume off.bin -o /dev/null");
+  EXPECT_NE(off.out.find("not following changes"), std::string::npos) << off.out;
+  EXPECT_EQ(off.out.find("changes followed"), std::string::npos) << off.out;
+}
+
+TEST_F(Resume, APaperStateRefusesFollowChanges) {
+  ASSERT_EQ(Run("estimate whole.csv --save-state paper.bin -o /dev/null").exit_code, 0);
+  const CommandResult r = Run("estimate whole.csv --resume paper.bin --follow-changes on");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bodyschema: error: option --follow-changes on: needs --method robust (the "
+                   "paper's method never adapts)\n");
 }
 
 TEST_F(Resume, SaveEveryNWritesTheStateOfTheLastMultiple) {
@@ -135,7 +154,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 7; this bodyschema reads version 2", 1},
+                "version.bin: state file version 7; this bodyschema reads version 3", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

@@ -1,6 +1,7 @@
 // `bodyschema simulate` end to end, alone and piped into estimate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <regex>
 #include <sstream>
@@ -20,6 +21,13 @@ using testing::TempDir;
 using testing::WriteFile;
 
 const std::string kCli = BODYSCHEMA_CLI;
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
 
 Matrix ReadPositions(const std::string& path) {
   std::istringstream in(ReadFile(path));
@@ -136,6 +144,50 @@ TEST(SimulateCli, OdometryFeedsTheRobustMethodsTurns) {
 // (90, 45, 10, -10, -45, -90, 180, 180 degrees), not of the rim positions: the
 // two rear sensors look the same way. MDS of the direction arcs is 0.25 from
 // the rim layout (Procrustes) whatever the estimator does.
+// A sensor moved mid-run: the recording is the unmoved one's until the move,
+// the truths differ in that sensor only, and the robust method finds it.
+TEST(SimulateCli, AMovedSensorChangesTheRecordingFromItsStepAndIsFollowed) {
+  TempDir dir;
+  const std::string example = std::string(BODYSCHEMA_MODELS) + "/examples/khepera-rotate-move.json";
+  std::string unmoved = ReadFile(example);
+  unmoved = unmoved.substr(0, unmoved.find(",\n  \"move_sensor\"")) + "\n}\n";
+  WriteFile(dir / "unmoved.json", unmoved);
+  auto run = [&](const std::string& arguments) {
+    return RunCommand("cd '" + dir.path().string() + "' && " + kCli + " " + arguments, dir);
+  };
+  const std::string steps = " --steps 9000";
+  ASSERT_EQ(run("simulate " + example + steps + " -o moved.csv --truth after.csv "
+                 "--truth-before-move before.csv").exit_code, 0);
+  ASSERT_EQ(run("simulate unmoved.json" + steps + " -o unmoved.csv --truth unmoved_truth.csv")
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadFile(dir / "before.csv"), ReadFile(dir / "unmoved_truth.csv"));
+  const std::vector<std::string> before = Lines(ReadFile(dir / "before.csv")),
+                                 after = Lines(ReadFile(dir / "after.csv"));
+  ASSERT_EQ(before.size(), after.size());
+  for (size_t k = 0; k < before.size(); ++k) {
+    EXPECT_EQ(before[k] != after[k], before[k].rfind("light6,", 0) == 0) << before[k];
+  }
+  // header + 6,000 rows read before the move are the same bytes
+  const std::vector<std::string> moved = Lines(ReadFile(dir / "moved.csv")),
+                                 still = Lines(ReadFile(dir / "unmoved.csv"));
+  ASSERT_EQ(moved.size(), 9001u);
+  ASSERT_EQ(still.size(), 9001u);
+  EXPECT_TRUE(std::equal(moved.begin(), moved.begin() + 6001, still.begin()));
+  EXPECT_NE(std::vector<std::string>(moved.begin() + 6001, moved.end()),
+            std::vector<std::string>(still.begin() + 6001, still.end()));
+  const CommandResult followed =
+      run("estimate moved.csv --method robust --truth after.csv");
+  ASSERT_EQ(followed.exit_code, 0) << followed.err;
+  EXPECT_NE(followed.out.find("changes followed: 14 restarts of 14 ordered pairs; the most on "
+                              "light6's (14 of its 14)"),
+            std::string::npos)
+      << followed.out;
+  const CommandResult steady =
+      run("estimate unmoved.csv --method robust --truth unmoved_truth.csv");
+  EXPECT_NE(steady.out.find("changes followed: none"), std::string::npos) << steady.out;
+}
+
 TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {
   TempDir dir;
   WriteFile(dir / "my_robot.xml", ReadFile(std::string(BODYSCHEMA_MODELS) +
@@ -234,9 +286,15 @@ TEST_P(SimulateCliBadInput, OneLineErrorAndNonZeroExit) {
   WriteFile(dir / "head.json",
             "{\"models\": [\"terrain.xml\", \"quadruped.xml\"], \"behaviour\": {\"type\":"
             " \"quadruped-walk\", \"neck_tilt_min\": 1, \"neck_tilt_max\": 0}}");
+  WriteFile(dir / "move.json",
+            "{\"models\": [\"arena.xml\", \"khepera.xml\"], \"behaviour\": {\"type\":"
+            " \"khepera-rotate\"}, \"move_sensor\": {\"sensor\": \"light12\", \"at_step\": 5}}");
   std::string arguments = GetParam().arguments, message = GetParam().message;
   for (std::string* s : {&arguments, &message}) {
     for (size_t at; (at = s->find("$D")) != std::string::npos;) s->replace(at, 2, dir.path().string());
+    for (size_t at; (at = s->find("$MODELS")) != std::string::npos;) {
+      s->replace(at, 7, BODYSCHEMA_MODELS);
+    }
   }
   const CommandResult r = RunCommand(kCli + " simulate " + arguments, dir);
   EXPECT_EQ(r.exit_code, GetParam().exit_code) << r.err;
@@ -262,6 +320,17 @@ INSTANTIATE_TEST_SUITE_P(
                     "$D/nolight.json: the model has no light sensor", 1},
         BadSimulate{"EmptyHeadRange", "$D/head.json -o $D/r.csv",
                     "$D/head.json: 'behaviour.neck_tilt_max': must be >= neck_tilt_min", 1},
+        BadSimulate{"MoveOfAnUnknownSensor", "$D/move.json -o $D/r.csv",
+                    "$D/move.json: 'move_sensor.sensor': no light sensor 'light12' in the model "
+                    "(it has light0 .. light7)", 1},
+        BadSimulate{"MoveAfterTheEnd",
+                    "$MODELS/examples/khepera-rotate-move.json --steps 6000 -o $D/r.csv",
+                    "$MODELS/examples/khepera-rotate-move.json: 'move_sensor.at_step': 6000 is not "
+                    "before the run's end (6000 steps)", 1},
+        BadSimulate{"TruthBeforeMoveWithoutAMove",
+                    "$MODELS/examples/waving-arm.json -o $D/r.csv --truth-before-move $D/b.csv",
+                    "option --truth-before-move: $MODELS/examples/waving-arm.json moves no sensor "
+                    "(no move_sensor)", 2},
         BadSimulate{"UnwritableOutput", "khepera-rotate --steps 5 -o /nonexistent/dir/r.csv",
                     "/nonexistent/dir/r.csv: cannot write file", 1}),
     [](const auto& info) { return info.param.name; });

@@ -54,6 +54,41 @@ RotatingRing Rotating(double period, int num_samples, double noise, unsigned see
   return ring;
 }
 
+// The ring of Rotating, turning steadily at `period` samples a turn, whose
+// sensor `moved` (-1: none) slides round the ring by `move_angle` (rad) at
+// sample `change_at`, when the period also becomes `period_after`. `layout`
+// is the ring after the change, `layout_before` before it.
+struct ChangingRing {
+  Matrix layout_before, layout;
+  std::vector<double> rows;
+};
+
+ChangingRing Changing(double period, double period_after, int moved, double move_angle,
+                      int change_at, int num_samples, unsigned seed) {
+  double angles[8] = {0.0, 0.7, 1.35, 2.1, 2.9, 3.5, 4.4, 5.3};
+  ChangingRing ring;
+  ring.layout_before = ring.layout = Matrix(8, 2);
+  std::mt19937 random(seed);
+  std::normal_distribution<double> gaussian(0.0, 0.1);
+  double heading = 0.0;
+  for (int t = 0; t < num_samples; ++t) {
+    if (t == change_at && moved >= 0) angles[moved] += move_angle;
+    heading += 2.0 * std::numbers::pi / (t < change_at ? period : period_after);
+    for (int i = 0; i < 8; ++i) {
+      const double facing = std::cos(heading + angles[i]);
+      ring.rows.push_back(std::exp(2.0 * (facing - 1.0)) + gaussian(random));
+    }
+  }
+  for (int i = 0; i < 8; ++i) {
+    ring.layout(i, 0) = std::cos(angles[i]);
+    ring.layout(i, 1) = std::sin(angles[i]);
+    const double before = angles[i] - (i == moved ? move_angle : 0.0);
+    ring.layout_before(i, 0) = std::cos(before);
+    ring.layout_before(i, 1) = std::sin(before);
+  }
+  return ring;
+}
+
 EstimatorOptions Robust() {
   EstimatorOptions options = EstimatorOptions::Khepera();
   options.method = EstimatorMethod::kRobust;
@@ -350,6 +385,95 @@ TEST(RobustMethod, OptionsStateAndResume) {
   EstimatorState paper_with_robust = saved;
   paper_with_robust.options.method = EstimatorMethod::kPaper;
   EXPECT_THROW(TdoaEstimator{paper_with_robust}, std::invalid_argument);
+}
+
+// The sensors a change restarted, as pair counts: sensor i's entry counts
+// the ordered pairs with i that restarted at least once.
+std::vector<int> RestartedPairsPerSensor(const EstimatorState& state) {
+  const int n = state.num_sensors;
+  std::vector<int> per_sensor(static_cast<size_t>(n), 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (state.restart_count[static_cast<size_t>(i) * n + j] == 0) continue;
+      ++per_sensor[static_cast<size_t>(i)];
+      ++per_sensor[static_cast<size_t>(j)];
+    }
+  }
+  return per_sensor;
+}
+
+TEST(RobustMethod, FollowsASensorThatMoved) {
+  // sensor 5 slides 1 rad round the ring after 6,000 samples; 3,000 later
+  const ChangingRing ring = Changing(210.0, 210.0, 5, 1.0, 6000, 9000, 7);
+  EstimatorOptions still = Robust();
+  still.follow_changes = false;
+  TdoaEstimator following(8, Robust()), not_following(8, still);
+  const size_t before = 6000 * 8;
+  following.AddBlock(std::span(ring.rows).first(before));
+  not_following.AddBlock(std::span(ring.rows).first(before));
+  // nothing restarts before the move: the same bits as without the test
+  EXPECT_EQ(following.state().lag_location, not_following.state().lag_location);
+  EXPECT_EQ(following.Positions(), not_following.Positions());
+  const double error_before = ProcrustesError(ring.layout_before, following.Positions());
+  following.AddBlock(std::span(ring.rows).subspan(before));
+  not_following.AddBlock(std::span(ring.rows).subspan(before));
+  const double error = ProcrustesError(ring.layout, following.Positions());
+  const double error_without = ProcrustesError(ring.layout, not_following.Positions());
+  std::cout << "ring with sensor 5 moved by 1 rad: procrustes before the move " << error_before
+            << "; 3,000 samples after it, following " << error << ", not following "
+            << error_without << "\n";
+  // all of sensor 5's 14 ordered pairs restarted, and no other pair
+  EXPECT_EQ(RestartedPairsPerSensor(following.state()),
+            (std::vector<int>{2, 2, 2, 2, 2, 14, 2, 2}));
+  EXPECT_EQ(following.TakeSnapshot().restart_count, following.state().restart_count);
+  EXPECT_TRUE(not_following.TakeSnapshot().restart_count.empty());
+  EXPECT_EQ(RestartedPairsPerSensor(not_following.state()), std::vector<int>(8, 0));
+  EXPECT_LT(error, 0.05);
+  EXPECT_LT(error, 0.3 * error_without);
+}
+
+TEST(RobustMethod, AChangeOfTheMotionRestartsNothing) {
+  // the ring turns faster after 6,000 samples: every pair's lag shrinks at
+  // once, which is the motion changing, not the body
+  const ChangingRing ring = Changing(210.0, 150.0, -1, 0.0, 6000, 12000, 8);
+  EstimatorOptions still = Robust();
+  still.follow_changes = false;
+  TdoaEstimator following(8, Robust()), not_following(8, still);
+  following.AddBlock(ring.rows);
+  not_following.AddBlock(ring.rows);
+  EXPECT_EQ(RestartedPairsPerSensor(following.state()), std::vector<int>(8, 0));
+  EXPECT_EQ(following.Positions(), not_following.Positions());
+  EXPECT_LT(ProcrustesError(ring.layout, following.Positions()), 0.06);
+}
+
+TEST(RobustMethod, ResumingAcrossAChangeGivesTheSameBits) {
+  const ChangingRing ring = Changing(210.0, 210.0, 2, -0.9, 3000, 6000, 9);
+  TdoaEstimator whole(8, Robust());
+  whole.AddBlock(ring.rows);
+  ASSERT_EQ(RestartedPairsPerSensor(whole.state())[2], 14);
+  // before the move, while the evidence grows, just after the restart (at
+  // about 3,950-4,000 samples), later
+  for (size_t k : {2500, 3600, 4100, 5500}) {
+    TdoaEstimator first(8, Robust());
+    first.AddBlock(std::span(ring.rows).first(k * 8));
+    TdoaEstimator resumed(first.state());
+    resumed.AddBlock(std::span(ring.rows).subspan(k * 8));
+    EXPECT_EQ(resumed.state().lag_location, whole.state().lag_location) << k;
+    EXPECT_EQ(resumed.state().recent_lag, whole.state().recent_lag) << k;
+    EXPECT_EQ(resumed.state().lag_age, whole.state().lag_age) << k;
+    EXPECT_EQ(resumed.state().change_evidence, whole.state().change_evidence) << k;
+    EXPECT_EQ(resumed.state().restart_count, whole.state().restart_count) << k;
+    EXPECT_EQ(resumed.Positions(), whole.Positions()) << k;
+  }
+  testing::ExpectEachRefused(
+      whole.state(),
+      {
+          {"recent_lag", [](EstimatorState& s) { s.recent_lag[1] = -1.0; }},
+          {"lag_age", [](EstimatorState& s) { s.lag_age[1] = s.valid_count[1] + 1; }},
+          {"change_evidence", [](EstimatorState& s) { s.change_evidence[3] = 1000; }},
+          {"restart_count", [](EstimatorState& s) { s.options.follow_changes = false; }},
+          {"robust method's statistics", [](EstimatorState& s) { s.change_evidence.pop_back(); }},
+      });
 }
 
 }  // namespace

@@ -88,6 +88,33 @@ def test_the_robust_method_gives_the_numbers_of_the_command_line(recording, tmp_
         bodyschema.Estimator(6, method="fast")
 
 
+def test_following_changes_is_the_command_lines(recording, tmp_path):
+    path, names, _ = recording
+    samples, _ = bodyschema.read_recording(str(path))
+    out = tmp_path / "still.csv"
+    result = cli("estimate", path, "--method", "robust", "--follow-changes", "off", "-o", out)
+    assert result.returncode == 0, result.stderr
+    positions = bodyschema.estimate(samples, names, method="robust", follow_changes=False)
+    assert positions_csv(names, positions) == out.read_text()
+    following = bodyschema.Estimator(6, method="robust")
+    assert following.options["follow_changes"] is True
+    following.add_samples(samples)
+    snapshot = following.snapshot()
+    # a steady sweep: nothing restarted
+    assert snapshot["restart_count"].shape == (6, 6)
+    assert not snapshot["restart_count"].any()
+    resumed = bodyschema.Estimator.from_state(following.state)
+    assert resumed.options["follow_changes"] is True
+    still = bodyschema.Estimator(6, method="robust", follow_changes=False)
+    assert still.options["follow_changes"] is False
+    still.add_samples(samples)
+    assert "restart_count" not in still.snapshot()
+    paper = bodyschema.Estimator(6)
+    assert paper.options["follow_changes"] is False
+    with pytest.raises(ValueError, match=r'^follow_changes: needs method="robust"'):
+        bodyschema.Estimator(6, follow_changes=True)
+
+
 def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):
     path, names, layout = recording
     samples, _ = bodyschema.read_recording(str(path))

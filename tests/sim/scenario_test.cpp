@@ -76,11 +76,48 @@ TEST(LoadScenario, ErrorsNameTheFileAndTheKey) {
       {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\", \"speed\": \"fast\"}}",
        f + ": 'behaviour.speed': expected a number"},
       {"{\"models\": [\"arena.xml\", \"khepera.xml\"]}", f + ": 'behaviour': missing"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, \"move_sensor\": 3}",
+       f + ": 'move_sensor' must be a JSON object"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"at_step\": 5}}",
+       f + ": 'move_sensor.sensor': missing (the light sensor to move)"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"light1\"}}",
+       f + ": 'move_sensor.at_step': missing (the step after which it moves)"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"light1\", \"at_step\": 0}}",
+       f + ": 'move_sensor.at_step': must be >= 1"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"\", \"at_step\": 9}}",
+       f + ": 'move_sensor.sensor': must name a light sensor"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"light1\", \"at_step\": 9, \"angle\": \"x\"}}",
+       f + ": 'move_sensor.angle': expected a number"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"light1\", \"at_step\": 9, \"offset\": [1]}}",
+       f + ": 'move_sensor.offset': expected an array of 3 numbers"},
+      {ok_start + "\"behaviour\": {\"type\": \"khepera-rotate\"}, "
+                  "\"move_sensor\": {\"sensor\": \"light1\", \"at_step\": 9, \"by\": 1}}",
+       f + ": 'move_sensor.by': unknown key"},
   };
   for (const Case& c : cases) {
     const std::string message = ErrorOf(c.json, dir);
     EXPECT_EQ(message.substr(0, c.message.size()), c.message) << c.json;
   }
+}
+
+TEST(LoadScenario, AMoveSensorIsReadWholeAndOffByDefault) {
+  EXPECT_TRUE(LoadScenario("khepera-rotate").move_sensor.sensor.empty());
+  TempDir dir;
+  WriteFile(dir / "s.json",
+            "{\"models\": [\"arena.xml\", \"khepera.xml\"], \"behaviour\": {\"type\": "
+            "\"khepera-rotate\"}, \"move_sensor\": {\"sensor\": \"light3\", \"at_step\": 6000, "
+            "\"angle\": -58.5, \"offset\": [0.001, 0, -0.002]}}");
+  const SensorMove move = LoadScenario(dir / "s.json").move_sensor;
+  EXPECT_EQ(move.sensor, "light3");
+  EXPECT_EQ(move.at_step, 6000);
+  EXPECT_EQ(move.angle, -58.5);
+  EXPECT_EQ(move.offset, (std::array<double, 3>{0.001, 0.0, -0.002}));
 }
 
 TEST(LoadScenario, BehaviourParametersAreCheckedAgainstTheBehaviour) {

@@ -121,6 +121,61 @@ TEST(Simulation, TruthIsInTheSensorsBodyFrame) {
   EXPECT_EQ(sim.sensor_bodies(), std::vector<std::string>{"probe"});
 }
 
+// A sensor facing +x on the sphere's equator, the light far out along +x: it
+// reads about 1; turned 90 degrees about the body's z axis it faces +y and
+// reads about 0 (the light is 3 m away, so the cosine is 0.0101 / 3 off).
+const char* kSensorOnEquator =
+    "<geom type=\"sphere\" size=\"0.01\"/>"
+    "<site name=\"light0\" pos=\"0.0101 0 0\" zaxis=\"1 0 0\"/>"
+    "<site name=\"light1\" pos=\"-0.0101 0 0\" zaxis=\"-1 0 0\"/>";
+
+TEST(Simulation, AMovedSensorReadsFromItsNewSiteFromAtStepOn) {
+  TempDir dir;
+  Scenario scenario = ProbeScenario(dir, kSensorOnEquator, {0, 0, 1}, {0, 0, 0}, {3, 0, 1});
+  scenario.steps = 5;
+  scenario.move_sensor = SensorMove{"light0", 3, 90.0, {0.0, 0.0, 0.002}};
+  Simulation sim(scenario);
+  const Matrix before = sim.SensorPositionsBeforeMove(), after = sim.SensorPositionsAfterMove();
+  EXPECT_EQ(sim.SensorPositionsInBody().data, before.data);  // nothing moved yet
+  EXPECT_NEAR(before(0, 0), 0.0101, 1e-12);
+  EXPECT_NEAR(after(0, 0), 0.0, 1e-12);
+  EXPECT_NEAR(after(0, 1), 0.0101, 1e-12);
+  EXPECT_NEAR(after(0, 2), 0.002, 1e-12);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(after(1, c), before(1, c)) << "light1 stays";
+  // row k of a recording is read after k steps
+  for (int row = 0; row < scenario.steps; ++row) {
+    if (row > 0) sim.Step();
+    if (row < 3) {
+      EXPECT_GT(sim.clean_readings()[0], 0.99) << row;
+    } else {
+      EXPECT_LT(std::abs(sim.clean_readings()[0]), 0.01) << row;  // facing +y, the light at +x
+    }
+    EXPECT_EQ(sim.clean_readings()[1], 0.0) << row;  // faces away throughout
+  }
+  EXPECT_EQ(sim.SensorPositionsInBody().data, after.data);
+  EXPECT_EQ(sim.SensorPositionsBeforeMove().data, before.data);
+}
+
+TEST(Simulation, AMoveOfAnUnknownSensorOrAfterTheEndIsAnInputError) {
+  TempDir dir;
+  Scenario scenario = ProbeScenario(dir, kSensorOnEquator, {0, 0, 1}, {0, 0, 0}, {3, 0, 1});
+  scenario.steps = 5;
+  for (const auto& [move, message] :
+       {std::pair{SensorMove{"light9", 2, 10.0, {}},
+                  "'move_sensor.sensor': no light sensor 'light9' in the model (it has light0 .. "
+                  "light1)"},
+        std::pair{SensorMove{"light1", 5, 10.0, {}},
+                  "'move_sensor.at_step': 5 is not before the run's end (5 steps)"}}) {
+    scenario.move_sensor = move;
+    try {
+      Simulation sim(scenario);
+      FAIL() << message;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), scenario.file + ": " + message);
+    }
+  }
+}
+
 TEST(Simulation, ModelWithoutLightSitesIsAnInputError) {
   TempDir dir;
   Scenario scenario = ProbeScenario(dir, "<geom type=\"sphere\" size=\"0.01\"/>", {0, 0, 1}, {0, 0, 0},

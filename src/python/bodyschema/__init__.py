@@ -23,8 +23,9 @@ def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
     """Positions (n x dim, TDOA samples, centred) from a whole recording.
 
     `samples` is rows x sensors (float64); `options` are Estimator's keywords (window,
-    max_lag, stride, rate, dim, backend, method). The same numbers as `bodyschema estimate` on the
-    same data. Raises ValueError for a recording shorter than w + 2T, a NaN, or a bad option.
+    max_lag, stride, rate, dim, backend, method, follow_changes). The same numbers as
+    `bodyschema estimate` on the same data. Raises ValueError for a recording shorter than
+    w + 2T, a NaN, or a bad option.
     """
     samples = np.ascontiguousarray(samples, dtype=np.float64)
     if samples.ndim != 2:
@@ -48,7 +49,7 @@ def simulate(scenario: str, steps: Optional[int] = None, seed: Optional[int] = N
     `scenario` is a built-in name ("khepera-rotate", ...) or a scenario file; steps, seed
     and noise override the scenario's. readings is steps x sensors, each value as a recording
     written by `bodyschema simulate` holds it (6 significant digits); truth is sensors x 3,
-    each sensor in its body's frame (m). Raises RuntimeError when bodyschema was built without
+    each sensor in its body's frame (m), where the run ends (after a move_sensor). Raises RuntimeError when bodyschema was built without
     the simulator, ValueError for a bad scenario.
     """
     if not HAS_SIM:
