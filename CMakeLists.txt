@@ -64,7 +64,8 @@ bodyschema_library(core SOURCES
   src/core/evaluation.cpp
   src/core/streaming_quantile.cpp
   src/core/arrivals.cpp
-  src/core/far_field.cpp)
+  src/core/far_field.cpp
+  src/core/body_parts.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 # the FFT kernels' lanes must run the same operations whatever the vector
 # width: no fused multiply-adds (fft_lag_search.cpp)

@@ -4,6 +4,7 @@
 #define BODYSCHEMA_BODYSCHEMA_HPP_
 
 #include "bodyschema/arrivals.hpp"
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/error.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"

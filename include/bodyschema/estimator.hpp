@@ -136,6 +136,14 @@ struct EstimatorState {
   std::vector<int64_t> lag_age;
   std::vector<int64_t> restart_count;
   std::vector<int64_t> change_evidence;
+  // Both methods, for body parts (body_parts.hpp), per ordered pair: the
+  // updates in which the pair was measured (any peak, edge or weak ones
+  // too), the running mean of its |dT| over them (the mean of the first
+  // 1 / lambda, then eq. (7)'s rate) and the running mean absolute deviation
+  // about it (samples): pairs on one rigid part keep a steady lag.
+  std::vector<int64_t> part_count;
+  std::vector<double> part_lag_mean;
+  std::vector<double> part_lag_spread;
   // With options.ego_turn (else empty and 0): the robot's heading (radians,
   // the sum of the turns given) at each slot of the ring, and now.
   std::vector<double> heading_ring;
@@ -181,6 +189,10 @@ struct Snapshot {
   // the robust method with follow_changes: per ordered pair, how often a
   // change restarted its running mean (n x n, row-major; empty otherwise)
   std::vector<int64_t> restart_count;
+  // each pair's lag spread (samples, symmetric n x n, zero diagonal): the
+  // mean of the measured ordered pairs' part_lag_spread, the largest of those
+  // for a pair never measured; what body parts cluster
+  Matrix lag_spread;
 };
 
 class TdoaEstimator {
@@ -231,6 +243,7 @@ class TdoaEstimator {
   void UpdatePaperAverages();
   void UpdateRobustPairs(int max_lag, int skip);
   void RestartChangedSensors();
+  void UpdatePartStatistics();
   Dissimilarities RobustDissimilarities() const;
 
   EstimatorState state_;

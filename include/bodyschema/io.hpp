@@ -127,6 +127,11 @@ struct SensorPositions {
   std::vector<std::string> names;
   std::vector<int64_t> lines;  // the file line each sensor was read from
   Matrix positions;        // names.size() x (1, 2 or 3)
+  // an optional last column `body` (simulate --truth of a robot of several
+  // bodies) or `part` (estimate --parts -o): its name and one label per
+  // sensor; "" and empty without one
+  std::string label_column;
+  std::vector<std::string> labels;
 };
 
 // Reads a positions table. Throws InputError.
@@ -144,6 +149,15 @@ Matrix MatchPositions(const SensorPositions& table,
 // digits.
 void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
                        const Matrix& positions);
+// The same with a last column `label_column` ("body" or "part"), one label per
+// sensor.
+void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
+                       const Matrix& positions, const std::string& label_column,
+                       const std::vector<std::string>& labels);
+// The labels of `table` in the order of `sensor_names` (which MatchPositions
+// has checked); empty when the table has none.
+std::vector<std::string> MatchLabels(const SensorPositions& table,
+                                     const std::vector<std::string>& sensor_names);
 
 // Writes a recording: the header `t,<names>`, then one row per sample, the
 // time with up to 9 significant digits and each reading with kReadingDigits

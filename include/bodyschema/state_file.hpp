@@ -9,7 +9,8 @@
 // mapper and method names as strings; ego_turn and follow_changes as uint32 0
 // or 1), num_sensors, the sensor names,
 // ring_head, samples_seen, updates, then the ring, the two averages (float64)
-// and the counts (int64); then the robust method's per-pair statistics
+// and the counts (int64), the part statistics (count as int64, mean and
+// spread as float64); then the robust method's per-pair statistics
 // (location, spread, mean correlation as float64, edge and weak counts as
 // int64, the recent lag as float64, the age and the restarts as int64; none
 // for the paper's method), its autocorrelation sums (float64)
@@ -18,7 +19,8 @@
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
-// statistics, version 3 follow_changes and its innovation test; other
+// statistics, version 3 follow_changes, its innovation test and the part
+// statistics; other
 // versions are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_

@@ -32,7 +32,9 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {f.threads.has_value(), "--threads"},   {!f.mapper.empty(), "--mapper"},
       {!args.save_state.empty(), "--save-state"},
       {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"},
-      {!f.method.empty(), "--method"},        {!args.ego_turn_rate.empty(), "--ego-turn-rate"}};
+      {!f.method.empty(), "--method"},        {!args.ego_turn_rate.empty(), "--ego-turn-rate"},
+      {!args.parts.empty(), "--parts"},       {args.num_parts.has_value(), "--num-parts"},
+      {!f.follow_changes.empty(), "--follow-changes"}};
   for (const auto& [given, flag] : series_only) {
     if (given) {
       throw UsageError(std::string("option ") + flag +

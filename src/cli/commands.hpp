@@ -48,6 +48,8 @@ struct EstimateArgs {
   std::optional<int64_t> save_every;  // ... and every N samples seen
   std::string resume;      // optional: start from this state file
   std::string ego_turn_rate;  // optional: the recording column of the robot's turn rate
+  std::string parts;           // optional: write sensor,part here
+  std::optional<int> num_parts;  // optional: a fixed number of body parts
   std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
   std::string input_format = "series";  // "series" (a recording) or "arrivals"
   std::string model;           // arrivals: "" (pairwise statistics) or "far-field"

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/evaluation.hpp"
@@ -204,6 +205,88 @@ void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>&
           << "'s (" << per_sensor[most] << " of its " << 2 * (n - 1) << ")\n";
 }
 
+// "body parts: 2 (...)" and a line per part; against the truth's bodies, the
+// adjusted Rand index.
+void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
+                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies) {
+  summary << "body parts: " << parts.num_parts;
+  if (fixed) {
+    summary << " (--num-parts)";
+  } else {
+    summary << " (chosen by the mean silhouette of each split of the lag spreads: ";
+    for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
+      const double s = parts.silhouettes[k];
+      summary << (k ? ", " : "") << k + 2 << " parts "
+              << (std::isnan(s) ? std::string("(a part of one sensor)") : FormatNumber(s, 3));
+    }
+    if (parts.silhouettes.empty()) summary << "too few sensors to split";
+    summary << "; a split needs " << FormatNumber(kPartSilhouette) << ")";
+  }
+  summary << "\n";
+  for (int p = 1; p <= parts.num_parts; ++p) {
+    summary << "  part " << p << ":";
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (parts.part[i] == p) summary << ' ' << names[i];
+    }
+    summary << "\n";
+  }
+  if (!truth_bodies.empty()) {
+    std::vector<int> truth_labels;
+    for (const std::string& body : truth_bodies) {
+      truth_labels.push_back(static_cast<int>(
+          std::find(truth_bodies.begin(), truth_bodies.end(), body) - truth_bodies.begin()));
+    }
+    summary << "parts against the truth's bodies: adjusted Rand index "
+            << FormatNumber(AdjustedRandIndex(parts.part, truth_labels), 3) << "\n";
+  }
+}
+
+// With a truth of several bodies: each body's sensors mapped on their own
+// against their true positions (the bodies move relative to each other, so
+// one frame for all is no truth).
+void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
+                        const Matrix& truth, const std::vector<std::string>& bodies,
+                        const Snapshot& snapshot, const EstimatorOptions& options) {
+  std::vector<std::string> distinct;
+  std::vector<int> body_of;
+  for (const std::string& b : bodies) {
+    auto it = std::find(distinct.begin(), distinct.end(), b);
+    if (it == distinct.end()) it = distinct.insert(distinct.end(), b);
+    body_of.push_back(static_cast<int>(it - distinct.begin()) + 1);
+  }
+  if (distinct.size() < 2) return;
+  const MappingResult mapped =
+      MapPartsSeparately(snapshot.dissimilarities, body_of, options.mapper, options.dim);
+  summary << "procrustes error per body (each mapped alone):";
+  for (size_t b = 0; b < distinct.size(); ++b) {
+    std::vector<int> members;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (body_of[i] == static_cast<int>(b) + 1) members.push_back(static_cast<int>(i));
+    }
+    Matrix body_truth(static_cast<int>(members.size()), truth.cols);
+    Matrix body_estimate(static_cast<int>(members.size()), options.dim);
+    std::vector<int> unmeasured;
+    for (size_t m = 0; m < members.size(); ++m) {
+      for (int c = 0; c < truth.cols; ++c) {
+        body_truth(static_cast<int>(m), c) = truth(members[m], c);
+      }
+      for (int c = 0; c < options.dim; ++c) {
+        body_estimate(static_cast<int>(m), c) = mapped.positions(members[m], c);
+      }
+      if (std::count(mapped.isolated_sensors.begin(), mapped.isolated_sensors.end(), members[m])) {
+        unmeasured.push_back(static_cast<int>(m));
+      }
+    }
+    const SchemaErrors e = mapped.status == MappingStatus::kOk
+                               ? EvaluateSchema(body_truth, body_estimate, unmeasured)
+                               : SchemaErrors{};
+    summary << (b ? "," : "") << ' ' << distinct[b] << ' '
+            << (e.valid ? FormatNumber(e.procrustes, 6) : std::string("not defined")) << " ("
+            << members.size() << " sensors)";
+  }
+  summary << "\n";
+}
+
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   const std::vector<std::string>& names, const EstimatorOptions& options,
                   const Snapshot& snapshot, const Matrix* truth) {
@@ -265,8 +348,16 @@ int RunEstimate(const EstimateArgs& args) {
   const PositionsUnits units{args.known_distance.empty() ? "TDOA samples" : "m",
                              !args.known_distance.empty()};
   const PositionsFormat output_format = ResolveOutputFormat(args, units);
+  const bool with_parts = !args.parts.empty() || args.num_parts.has_value();
+  if (args.num_parts && *args.num_parts < 1) {
+    throw UsageError("option --num-parts " + std::to_string(*args.num_parts) + ": must be >= 1");
+  }
+  if (with_parts && !args.output.empty() && output_format != PositionsFormat::kCsv) {
+    throw UsageError("option -o " + args.output + ": with body parts the positions come per part, "
+                     "as CSV (sensor,x,y[,z],part) only");
+  }
   CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state},
-                {"--plot", args.plot}, {"--report", args.report}},
+                {"--plot", args.plot}, {"--report", args.report}, {"--parts", args.parts}},
                {{"the input recording", args.recording}, {"the truth", args.truth}});
   // made first, so that a bad --report fails before the work
   std::optional<OutputFolder> report_folder;
@@ -300,6 +391,11 @@ int RunEstimate(const EstimateArgs& args) {
   std::vector<std::string> names = recording.sensor_names();
   if (ego_column >= 0) names.erase(names.begin() + ego_column);
   const int n = static_cast<int>(names.size());
+  if (args.num_parts && *args.num_parts > n) {
+    throw UsageError("option --num-parts " + std::to_string(*args.num_parts) +
+                     ": must be at most " + std::to_string(n) + " (the sensors of " +
+                     recording_name + ")");
+  }
   // the first row before anything else, so that a header-only file or a bad
   // first row is reported as such
   std::vector<double> row_values, sample;
@@ -401,6 +497,26 @@ int RunEstimate(const EstimateArgs& args) {
   }
   std::ostringstream summary_text;
   PrintSummary(summary_text, recording, names, options, snapshot, has_truth ? &truth : nullptr);
+  const std::vector<std::string> truth_bodies = ReadTruthBodies(args, names);
+  if (has_truth && !truth_bodies.empty()) {
+    PrintErrorsPerBody(summary_text, names, truth, truth_bodies, snapshot, options);
+  }
+  std::vector<std::string> part_labels;
+  Matrix output_positions = snapshot.positions;
+  if (with_parts) {
+    const BodyParts parts = FindBodyParts(snapshot.lag_spread, args.num_parts.value_or(0));
+    PrintParts(summary_text, names, parts, args.num_parts.has_value(), truth_bodies);
+    for (int p : parts.part) part_labels.push_back(std::to_string(p));
+    if (parts.num_parts > 1) {
+      MappingResult mapped =
+          MapPartsSeparately(snapshot.dissimilarities, parts.part, options.mapper, options.dim);
+      if (mapped.status == MappingStatus::kFailed) {
+        throw std::runtime_error("mapping the body parts: " + mapped.message);
+      }
+      for (double& v : mapped.positions.data) v *= scale;
+      output_positions = std::move(mapped.positions);
+    }
+  }
   if (known_distance) PrintScale(summary_text, *known_distance, names, scale, "TDOA sample");
   summary << summary_text.str();
   if (!args.plot.empty() || report_folder) {
@@ -425,8 +541,15 @@ int RunEstimate(const EstimateArgs& args) {
     summary << "resumed: " << args.resume << " (" << seen_before << " samples seen before)\n";
   }
   if (!args.save_state.empty()) summary << "state saved to " << args.save_state << "\n";
-  return WriteEstimateResult(args, summary, output_format, names, snapshot.positions, units,
-                             history_file);
+  if (!args.parts.empty()) {
+    OutputFile parts_file(args.parts);
+    parts_file.stream() << "sensor,part\n";
+    for (int i = 0; i < n; ++i) parts_file.stream() << names[i] << ',' << part_labels[i] << '\n';
+    parts_file.Commit();
+    summary << "parts written to " << args.parts << "\n";
+  }
+  return WriteEstimateResult(args, summary, output_format, names, output_positions, units,
+                             history_file, part_labels);
 }
 
 }  // namespace bodyschema::cli

@@ -30,6 +30,14 @@ Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names
   }
 }
 
+std::vector<std::string> ReadTruthBodies(const EstimateArgs& args,
+                                         const std::vector<std::string>& names) {
+  if (args.truth.empty()) return {};
+  const SensorPositions table = ReadPositionsCsv(args.truth);
+  if (table.label_column != "body") return {};
+  return MatchLabels(table, names);
+}
+
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors) {
   if (errors.valid) {
     summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
@@ -161,11 +169,22 @@ void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateRepor
 
 int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
                         const std::vector<std::string>& names, const Matrix& positions,
-                        const PositionsUnits& units, std::optional<OutputFile>& history) {
+                        const PositionsUnits& units, std::optional<OutputFile>& history,
+                        const std::vector<std::string>& parts) {
+  const std::string part_column = parts.empty() ? "" : "part";
   if (args.output.empty()) {
     if (history) history->Commit();
     summary << "positions:\n";
-    WritePositionsCsv(summary, names, positions);
+    WritePositionsCsv(summary, names, positions, part_column, parts);
+    return 0;
+  }
+  if (!parts.empty()) {  // CSV only (checked before the work)
+    OutputFile out(args.output);
+    WritePositionsCsv(out.stream(), names, positions, part_column, parts);
+    out.Check();
+    if (history) history->Commit();
+    out.Commit();
+    if (args.output != "-") summary << "positions written to " << args.output << "\n";
     return 0;
   }
   PositionsDocument document;

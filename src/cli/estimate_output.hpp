@@ -25,6 +25,11 @@ void CheckSharedEstimateFlags(const EstimateArgs& args);
 // --truth. Throws InputError naming the truth file.
 Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim);
 
+// The truth's `body` column in the input's sensor order; empty without --truth
+// or without the column.
+std::vector<std::string> ReadTruthBodies(const EstimateArgs& args,
+                                         const std::vector<std::string>& names);
+
 // The summary's error lines for an estimate of `sensors` sensors.
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors);
 
@@ -67,9 +72,11 @@ void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateRepor
 
 // The end of an estimate: the positions to -o in `format` (or into the
 // summary without -o), the history committed with them. Returns 0.
+// With `parts` (one label per sensor), CSV gets a last column `part`.
 int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
                         const std::vector<std::string>& names, const Matrix& positions,
-                        const PositionsUnits& units, std::optional<OutputFile>& history);
+                        const PositionsUnits& units, std::optional<OutputFile>& history,
+                        const std::vector<std::string>& parts = {});
 
 }  // namespace bodyschema::cli
 

@@ -39,6 +39,11 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
   }
+  // body parts: the two-part robots, with the paper's method
+  experiment::ExperimentOptions parts_options;
+  for (const experiment::Condition& c : experiment::TwoPartConditions()) {
+    if (args.which == "all" || args.which == c.robot) parts_options.conditions.push_back(c);
+  }
   if (args.steps) {
     // every condition needs at least one TDOA update, with every method
     int needed = 0;
@@ -71,12 +76,21 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   // --out fails before minutes of runs
   OutputFolder folder(args.out);
 
+  parts_options.runs = options.runs;
+  parts_options.first_seed = options.first_seed;
+  parts_options.steps = options.steps;
+  parts_options.jobs = options.jobs;
+
   const auto start = std::chrono::steady_clock::now();
-  const int total = static_cast<int>(options.conditions.size()) * options.runs;
+  const int paper_runs = static_cast<int>(options.conditions.size()) * options.runs;
+  const int total = paper_runs + static_cast<int>(parts_options.conditions.size()) * options.runs;
   Progress progress("experiment: runs", total);
   experiment::ExperimentResults results;
   results.options = options;
   results.runs = experiment::RunExperiment(options, [&](int done, int) { progress.Update(done); });
+  results.parts_conditions = parts_options.conditions;
+  results.parts_runs = experiment::RunExperiment(
+      parts_options, [&](int done, int) { progress.Update(paper_runs + done); });
   progress.Finish();
   results.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -85,12 +99,16 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   folder.Commit();
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << "experiment: " << total << " runs (" << options.conditions.size()
+  std::cout << "experiment: " << paper_runs << " runs (" << options.conditions.size()
             << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs";
   if (options.methods.size() > 1) std::cout << "; the paper's method and the robust one on each";
-  std::cout << ") in " << FormatNumber(seconds, 3) << " s\n"
+  std::cout << ")";
+  if (!parts_options.conditions.empty()) {
+    std::cout << " and " << total - paper_runs << " of the two-part robots for body parts";
+  }
+  std::cout << " in " << FormatNumber(seconds, 3) << " s\n"
             << "report: " << args.out << "/report.html (also report.md, errors.csv, "
-            << "fig5-fig8 .png/.svg)\n";
+            << "fig5-fig9 .png/.svg)\n";
   return 0;
 }
 

@@ -196,6 +196,13 @@ int main(int argc, char** argv) {
       "With --method robust: the recording column that holds the robot's own turn rate (rad per "
       "second of the time column, either sign; not a sensor): each lag is measured as the angle "
       "the robot turned over it, a pair's dissimilarity as its chord on a unit circle");
+  estimate_command->add_option("--parts", estimate.parts,
+                               "Find the body parts (sensors that share a rigid part: their lags "
+                               "hold steady) and write sensor,part here; -o then gives each part's "
+                               "positions in a frame of its own, with a part column");
+  integer_options.Add(estimate_command, "--num-parts", &estimate.num_parts,
+                      "Body parts: this many (>= 1) instead of the number chosen from the data "
+                      "(by the mean silhouette)");
   estimate_command->add_option("--resume", estimate.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");

@@ -83,15 +83,18 @@ int RunSimulate(const SimulateArgs& args) {
   // the truth is known before the run, so it comes first and whole, and
   // `simulate -o - --truth t.csv | estimate - --truth t.csv` finds it
   std::optional<OutputFile> trajectory_file;
-  if (!args.truth.empty()) {
-    OutputFile truth_file(args.truth);
-    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsAfterMove());
+  // a robot of several bodies: each sensor's body in a last column
+  const std::vector<std::string>& bodies = simulation.sensor_bodies();
+  const bool several_bodies = std::any_of(bodies.begin(), bodies.end(),
+                                          [&](const std::string& b) { return b != bodies[0]; });
+  auto write_truth = [&](const std::string& path, const Matrix& positions) {
+    OutputFile truth_file(path);
+    WritePositionsCsv(truth_file.stream(), names, positions, several_bodies ? "body" : "", bodies);
     truth_file.Commit();
-  }
+  };
+  if (!args.truth.empty()) write_truth(args.truth, simulation.SensorPositionsAfterMove());
   if (!args.truth_before_move.empty()) {
-    OutputFile truth_file(args.truth_before_move);
-    WritePositionsCsv(truth_file.stream(), names, simulation.SensorPositionsBeforeMove());
-    truth_file.Commit();
+    write_truth(args.truth_before_move, simulation.SensorPositionsBeforeMove());
   }
   OutputFile recording_file(args.output);
   if (!args.trajectory.empty()) trajectory_file.emplace(args.trajectory);

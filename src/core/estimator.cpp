@@ -57,6 +57,10 @@ void CheckState(const EstimatorState& s) {
       s.valid_count.size() != nn) {
     Inconsistent("averages are not num_sensors x num_sensors");
   }
+  if (s.part_count.size() != nn || s.part_lag_mean.size() != nn ||
+      s.part_lag_spread.size() != nn) {
+    Inconsistent("the part statistics are not num_sensors x num_sensors");
+  }
   if (s.samples_seen < 0) Inconsistent("samples_seen is negative");
   if (s.ring_head != s.samples_seen % L) Inconsistent("ring_head disagrees with samples_seen");
   const int64_t expected_updates =
@@ -116,6 +120,14 @@ void CheckState(const EstimatorState& s) {
       const int64_t count = s.valid_count[ij];
       if (count < 0 || count > s.updates || (i == j && count != 0)) {
         Inconsistent("valid_count out of range");
+      }
+      const int64_t parts = s.part_count[ij];
+      const double part_mean = s.part_lag_mean[ij], part_spread = s.part_lag_spread[ij];
+      if (parts < 0 || parts > s.updates || (i == j && parts != 0) ||
+          !(part_mean >= 0.0 && part_mean <= s.options.searched_lag() * (1.0 + 1e-9)) ||
+          !(part_spread >= 0.0 && part_spread <= s.options.searched_lag() * (1.0 + 1e-9)) ||
+          (parts == 0 && (part_mean != 0.0 || part_spread != 0.0))) {
+        Inconsistent("part statistics out of range");
       }
       if (!(f >= 0.0 && f <= s.options.max_lag * (1.0 + 1e-9)) || (i == j && f != 0.0)) {
         Inconsistent("tdoa_average out of range");
@@ -211,6 +223,9 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   state_.tdoa_average.assign(nn, 0.0);
   state_.correlation_average.assign(nn, 0.0);
   state_.valid_count.assign(nn, 0);
+  state_.part_count.assign(nn, 0);
+  state_.part_lag_mean.assign(nn, 0.0);
+  state_.part_lag_spread.assign(nn, 0.0);
   if (options.method == EstimatorMethod::kRobust) {
     state_.lag_location.assign(nn, 0.0);
     state_.lag_spread.assign(nn, 0.0);
@@ -364,7 +379,30 @@ void TdoaEstimator::RunUpdate() {
   } else {
     UpdatePaperAverages();
   }
+  UpdatePartStatistics();
   ++state_.updates;
+}
+
+void TdoaEstimator::UpdatePartStatistics() {
+  // every measured lag, whatever the method makes of it: the same statistic
+  // for both methods (its running mean as the robust method's, unclipped)
+  const int n = state_.num_sensors;
+  const double lambda = state_.options.rate;
+  for (size_t ij = 0; ij < static_cast<size_t>(n) * n; ++ij) {
+    if (!last_.valid[ij] || ij % (static_cast<size_t>(n) + 1) == 0) continue;
+    const double x = std::abs(static_cast<double>(last_.tdoa[ij]));
+    int64_t& count = state_.part_count[ij];
+    double& mean = state_.part_lag_mean[ij];
+    double& spread = state_.part_lag_spread[ij];
+    if (count == 0) {
+      mean = x;
+    } else {
+      const double rate = std::max(1.0 / static_cast<double>(count + 1), lambda);
+      spread += rate * (std::abs(x - mean) - spread);
+      mean += rate * (x - mean);
+    }
+    ++count;
+  }
 }
 
 void TdoaEstimator::UpdatePaperAverages() {
@@ -620,6 +658,34 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.isolated_sensors);
   if (robust && state_.options.follow_changes) snapshot.restart_count = state_.restart_count;
+  // the measured orders' mean; a pair never measured is no evidence of a
+  // rigid link, so it gets the largest spread measured
+  snapshot.lag_spread = Matrix(n, n);
+  double largest = 0.0;
+  std::vector<char> unmeasured_pair(static_cast<size_t>(n) * n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
+      double sum = 0.0;
+      int orders = 0;
+      for (size_t e : {ij, ji}) {
+        if (state_.part_count[e] > 0) sum += state_.part_lag_spread[e], ++orders;
+      }
+      if (orders == 0) {
+        unmeasured_pair[ij] = 1;
+        continue;
+      }
+      snapshot.lag_spread(i, j) = snapshot.lag_spread(j, i) = sum / orders;
+      largest = std::max(largest, sum / orders);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (unmeasured_pair[static_cast<size_t>(i) * n + j]) {
+        snapshot.lag_spread(i, j) = snapshot.lag_spread(j, i) = largest;
+      }
+    }
+  }
   return snapshot;
 }
 

@@ -14,4 +14,13 @@ std::vector<Condition> PaperConditions() {
   };
 }
 
+std::vector<Condition> TwoPartConditions() {
+  return {
+      {"turret", "Khepera with a turret", "khepera-turret", "khepera",
+       EstimatorOptions::Khepera()},
+      {"two-part", "quadruped, torso and head", "quadruped-two-part", "quadruped",
+       EstimatorOptions::Quadruped()},
+  };
+}
+
 }  // namespace bodyschema::experiment

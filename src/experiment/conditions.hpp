@@ -10,6 +10,10 @@ namespace bodyschema::experiment {
 
 // rotate, random, avoid, follow (khepera preset) and quadruped (quadruped preset).
 std::vector<Condition> PaperConditions();
+// Robots of two parts that move relative to each other, for body parts:
+// turret (khepera-turret, khepera preset) and two-part (quadruped-two-part,
+// quadruped preset).
+std::vector<Condition> TwoPartConditions();
 
 }  // namespace bodyschema::experiment
 

@@ -78,12 +78,23 @@ struct RunResult {
   double shadowed_fraction = 0.0;       // Simulation::shadowed_fraction at the end
   double min_uprightness = 1.0;         // lowest z component of the robot's z axis
   double max_extent = 0.0;              // largest |x| or |y| of the robot (m)
+  // body parts at the end of the run (body_parts.hpp): each sensor's body in
+  // the model and its position in that body's frame (n x 3, metres), its
+  // estimated part (1..K) and the split's mean silhouette
+  std::vector<std::string> bodies;
+  Matrix positions_in_body;
+  std::vector<int> parts;
+  double part_silhouette = 0.0;
 };
 
 // Everything the report needs.
 struct ExperimentResults {
   ExperimentOptions options;
   std::vector<RunResult> runs;  // condition, run, then method order
+  // the two-part robots, for body parts only (the paper's method): not in
+  // errors.csv or Figs. 5-8, whose one frame for all sensors they lack
+  std::vector<Condition> parts_conditions;
+  std::vector<RunResult> parts_runs;
   double wall_seconds = 0.0;    // of the runs
   std::string command;          // how it was invoked
 };

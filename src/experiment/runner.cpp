@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/sim.hpp"
@@ -41,6 +42,8 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
   common.steps = scenario.steps;
   common.setting = {scenario.step, scenario.noise, scenario.light};
   common.sensor_names = simulation.sensor_names();
+  common.bodies = simulation.sensor_bodies();
+  common.positions_in_body = simulation.SensorPositionsInBody();
   // the truth as `estimate --truth` reads it: reduced to the estimate's dimension
   common.truth = TruthForEstimate(simulation.SensorPositionsInBody(), condition.options.dim);
   const int n = static_cast<int>(common.sensor_names.size());
@@ -79,6 +82,9 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
             r.unmeasured_sensors = e.snapshot.unmeasured_sensors;
             r.final_dissimilarity = e.snapshot.dissimilarities.values;
             r.shadowed_fraction = simulation.shadowed_fraction();
+            const BodyParts parts = FindBodyParts(e.snapshot.lag_spread);
+            r.parts = parts.part;
+            r.part_silhouette = parts.silhouette;
           }
         }));
   }

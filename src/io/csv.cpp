@@ -118,13 +118,18 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   const std::vector<std::string> header = Cells(line, name, line_number);
   RejectQuotedHeader(header, name, line_number);
   static const char* kAxes[] = {"x", "y", "z"};
-  bool header_ok = header.size() >= 2 && header.size() <= 4 && header[0] == "sensor";
-  for (size_t c = 1; header_ok && c < header.size(); ++c) header_ok = header[c] == kAxes[c - 1];
-  if (!header_ok) {
-    throw InputError(name, line_number, 0, "expected the header sensor,x,y or sensor,x,y,z");
-  }
-  const int dim = static_cast<int>(header.size()) - 1;
   SensorPositions table;
+  const bool labelled = header.size() >= 3 && (header.back() == "body" || header.back() == "part");
+  if (labelled) table.label_column = header.back();
+  const size_t axes = header.size() - (labelled ? 1 : 0);
+  bool header_ok = axes >= 2 && axes <= 4 && header[0] == "sensor";
+  for (size_t c = 1; header_ok && c < axes; ++c) header_ok = header[c] == kAxes[c - 1];
+  if (!header_ok) {
+    throw InputError(name, line_number, 0,
+                     "expected the header sensor,x,y or sensor,x,y,z (and optionally ,body or "
+                     ",part)");
+  }
+  const int dim = static_cast<int>(axes) - 1;
   std::vector<double> coordinates;
   while (NextDataLine(in, &line, &line_number, name)) {
     const std::vector<std::string> cells = Cells(line, name, line_number);
@@ -134,6 +139,13 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
     for (int c = 0; c < dim; ++c) {
       coordinates.push_back(ParseCell(cells[c + 1], name, line_number, c + 2,
                                       "sensor " + Echo(cells[0]) + " " + header[c + 1]));
+    }
+    if (labelled) {
+      if (cells.back().empty()) {
+        throw InputError(name, line_number, static_cast<int>(cells.size()),
+                         "sensor '" + Echo(cells[0]) + "' has an empty " + table.label_column);
+      }
+      table.labels.push_back(cells.back());
     }
     try {
       CheckNames(table.names, 0, name, line_number);
@@ -177,15 +189,33 @@ Matrix MatchPositions(const SensorPositions& table, const std::vector<std::strin
 
 void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
                        const Matrix& positions) {
+  WritePositionsCsv(out, names, positions, "", {});
+}
+
+void WritePositionsCsv(std::ostream& out, const std::vector<std::string>& names,
+                       const Matrix& positions, const std::string& label_column,
+                       const std::vector<std::string>& labels) {
   static const char* kAxes[] = {"x", "y", "z"};
   out << "sensor";
   for (int c = 0; c < positions.cols; ++c) out << ',' << kAxes[c];
+  if (!label_column.empty()) out << ',' << label_column;
   out << '\n';
   for (int r = 0; r < positions.rows; ++r) {
     out << names[r];
     for (int c = 0; c < positions.cols; ++c) out << ',' << FormatNumber(positions(r, c));
+    if (!label_column.empty()) out << ',' << labels[static_cast<size_t>(r)];
     out << '\n';
   }
+}
+
+std::vector<std::string> MatchLabels(const SensorPositions& table,
+                                     const std::vector<std::string>& sensor_names) {
+  if (table.labels.empty()) return {};
+  std::unordered_map<std::string, size_t> row_of;
+  for (size_t r = 0; r < table.names.size(); ++r) row_of[table.names[r]] = r;
+  std::vector<std::string> out;
+  for (const std::string& name : sensor_names) out.push_back(table.labels[row_of.at(name)]);
+  return out;
 }
 
 }  // namespace bodyschema

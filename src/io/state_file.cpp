@@ -125,6 +125,9 @@ std::string SerializeState(const SavedState& saved) {
   for (double v : s.tdoa_average) payload.F64(v);
   for (double v : s.correlation_average) payload.F64(v);
   for (int64_t v : s.valid_count) payload.I64(v);
+  for (int64_t v : s.part_count) payload.I64(v);
+  for (double v : s.part_lag_mean) payload.F64(v);
+  for (double v : s.part_lag_spread) payload.F64(v);
   // the robust method's statistics (sizes 0 for the paper's)
   payload.U64(s.lag_location.size());
   for (double v : s.lag_location) payload.F64(v);
@@ -207,6 +210,9 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.tdoa_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
   s.correlation_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
   s.valid_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
+  s.part_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
+  s.part_lag_mean = in.Values<double>(pairs, 8, [&] { return in.F64(); });
+  s.part_lag_spread = in.Values<double>(pairs, 8, [&] { return in.F64(); });
   const uint64_t robust_pairs = in.U64();
   s.lag_location = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
   s.lag_spread = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });

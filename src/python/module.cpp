@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/error.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
@@ -138,6 +139,7 @@ class PyEstimator {
     d["window_used"] = s.window_used;
     d["max_lag_used"] = s.max_lag_used;
     d["period"] = s.period;
+    d["lag_spread"] = ToNumpy(s.lag_spread);
     d["status"] = s.status == MappingStatus::kOk            ? "ok"
                   : s.status == MappingStatus::kNotEnoughData ? "not enough data"
                                                               : "failed";
@@ -263,6 +265,23 @@ option, with the command line's message.)doc")
         },
         py::arg("truth"), py::arg("estimate"),
         "e_r of the paper's eq. 8 (mirror-resolved): both n x d, d in 1..3.");
+  m.def("body_parts",
+        [](const Array& lag_spread, int num_parts) {
+          const BodyParts parts = FindBodyParts(ToMatrix(lag_spread, "lag_spread"), num_parts);
+          py::dict d;
+          d["num_parts"] = parts.num_parts;
+          py::array_t<int> labels(static_cast<py::ssize_t>(parts.part.size()));
+          std::copy(parts.part.begin(), parts.part.end(), labels.mutable_data());
+          d["part"] = labels;
+          d["silhouette"] = parts.silhouette;
+          d["silhouettes"] = parts.silhouettes;
+          return d;
+        },
+        py::arg("lag_spread"), py::arg("num_parts") = 0,
+        "Body parts from a snapshot's lag_spread (n x n): a dict of num_parts, part (1..K per "
+        "sensor, numbered in the order of their first sensor), silhouette and silhouettes (of "
+        "each split tried, k = 2.. parts). num_parts 0 chooses by the mean silhouette "
+        "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix or count.");
   m.def("procrustes_error",
         [](const Array& truth, const Array& estimate) {
           return ProcrustesError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));

@@ -194,6 +194,41 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
   RunGnuplot(directory, name + ".gp");
 }
 
+void PartsFigure(const fs::path& directory, const std::string& name, const std::string& title,
+                 const std::vector<PartsPanel>& panels) {
+  std::ostringstream body;
+  body << "set multiplot layout 1," << panels.size() << " title " << Quoted(title)
+       << "\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n"
+       << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset offsets graph 0.1, graph 0.1, graph 0.1, "
+          "graph 0.1\n";
+  for (size_t p = 0; p < panels.size(); ++p) {
+    const PartsPanel& panel = panels[p];
+    const std::string data = "data/" + name + "_" + std::to_string(p) + ".dat";
+    std::ostringstream table;
+    table << "# sensor x y (mm, in its body's frame) estimated_part\n";
+    int parts = 1;
+    for (size_t i = 0; i < panel.names.size(); ++i) {
+      const int row = static_cast<int>(i);
+      table << '"' << panel.names[i] << "\" " << FormatNumber(1000.0 * panel.truth(row, 0), 6)
+            << ' ' << FormatNumber(1000.0 * panel.truth(row, 1), 6) << ' ' << panel.parts[i]
+            << "\n";
+      parts = std::max(parts, panel.parts[i]);
+    }
+    WriteReportFile(directory / data, table.str());
+    body << "set title " << Quoted(panel.title) << "\nplot ";
+    for (int k = 1; k <= parts; ++k) {
+      body << (k > 1 ? ", \\\n     " : "") << "'" << data << "' using ($4 == " << k
+           << " ? $2 : 1/0):3 with points pt 7 ps 1.8 lc rgb '" << kColours[(k - 1) % 5]
+           << "' title 'part " << k << "'";
+    }
+    body << ", \\\n     '' using 2:3:1 with labels offset 1.2,0.8 font ',8' notitle\n";
+  }
+  body << "unset multiplot\n";
+  const int width = static_cast<int>(panels.size()) * 480 + 40;
+  WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, width, 480, body.str()));
+  RunGnuplot(directory, name + ".gp");
+}
+
 void MatrixFigure(const fs::path& directory, const std::string& name, const std::string& title,
                   const std::vector<std::string>& names, const Matrix& values,
                   const std::string& value_label) {

@@ -57,6 +57,18 @@ void PositionFigure(const std::filesystem::path& directory, const std::string& n
                     const std::vector<std::pair<int, int>>& views,
                     const std::vector<std::string>& view_names);
 
+// Sensors coloured by their estimated body part: one panel per entry, each
+// the true positions (x-y, in the frames of their bodies, mm) of one run's
+// sensors, a colour per part, the sensors named.
+struct PartsPanel {
+  std::string title;
+  std::vector<std::string> names;
+  Matrix truth;            // n x d (d >= 2), metres
+  std::vector<int> parts;  // 1..K per sensor
+};
+void PartsFigure(const std::filesystem::path& directory, const std::string& name,
+                 const std::string& title, const std::vector<PartsPanel>& panels);
+
 // An n x n matrix as a heat map with the sensors' names on both axes.
 void MatrixFigure(const std::filesystem::path& directory, const std::string& name,
                   const std::string& title, const std::vector<std::string>& names,

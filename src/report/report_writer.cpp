@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/format.hpp"
 #include "report/document.hpp"
 #include "report/figures.hpp"
@@ -254,6 +257,73 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                                                  : "."));
 }
 
+// Body parts: per condition, the parts found at the end of each run (the
+// paper's method) and, against the model's bodies, the adjusted Rand index;
+// and Fig. 9, the two-part robots' sensors coloured by part.
+void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& directory) {
+  const experiment::ExperimentResults& results = *s.results;
+  doc.Heading(2, "Body parts");
+  doc.Paragraph(
+      "The paper's abstract says sensors on one body part can be told apart. At the end of each "
+      "run the sensors are clustered on the spread of each pair's lag (docs/method.md, \"Body "
+      "parts\"; the paper's method); the number of parts is that of the split with the best mean "
+      "silhouette, if it reaches " + FormatNumber(kPartSilhouette) + ", else one. The "
+      "adjusted Rand index (ARI) compares the parts with the bodies the sensors sit on in the "
+      "model: 1 is the same grouping, about 0 chance. The two-part robots run for this table "
+      "only, with the same seeds.");
+  std::vector<std::vector<std::string>> rows;
+  auto add = [&](const Condition& c, const std::vector<RunResult>& runs) {
+    std::map<int, int> found;
+    std::vector<double> aris;
+    std::set<std::string> bodies;
+    for (const RunResult& r : runs) {
+      if (r.condition != c.name || r.method != EstimatorMethod::kPaper || r.parts.empty()) continue;
+      const int k = *std::max_element(r.parts.begin(), r.parts.end());
+      ++found[k];
+      std::vector<int> truth;
+      for (const std::string& b : r.bodies) {
+        bodies.insert(b);
+        truth.push_back(static_cast<int>(std::find(r.bodies.begin(), r.bodies.end(), b) -
+                                         r.bodies.begin()));
+      }
+      aris.push_back(AdjustedRandIndex(r.parts, truth));
+    }
+    if (aris.empty()) return;
+    std::string counts;
+    for (const auto& [k, runs_with] : found) {
+      counts += (counts.empty() ? "" : ", ") + std::to_string(k) +
+                (k == 1 ? " part: " : " parts: ") + std::to_string(runs_with);
+    }
+    double mean = 0.0;
+    for (double a : aris) mean += a / static_cast<double>(aris.size());
+    rows.push_back({c.label, std::to_string(bodies.size()), std::to_string(aris.size()), counts,
+                    FormatNumber(mean, 3) + " (" +
+                        FormatNumber(*std::min_element(aris.begin(), aris.end()), 3) + " .. " +
+                        FormatNumber(*std::max_element(aris.begin(), aris.end()), 3) + ")"});
+  };
+  for (const Condition& c : results.options.conditions) add(c, results.runs);
+  for (const Condition& c : results.parts_conditions) add(c, results.parts_runs);
+  if (rows.empty()) {
+    doc.Paragraph("(No run was long enough for a lag search.)");
+    return;
+  }
+  doc.Table({"condition", "bodies in the model", "runs", "parts found (runs)", "ARI, mean (range)"},
+            rows);
+  std::vector<PartsPanel> panels;
+  for (const Condition& c : results.parts_conditions) {
+    for (const RunResult& r : results.parts_runs) {
+      if (r.condition != c.name || r.run != 1 || r.parts.empty()) continue;
+      panels.push_back({c.label + ", run 1", r.sensor_names, r.positions_in_body, r.parts});
+    }
+  }
+  if (panels.empty()) return;
+  PartsFigure(directory, "fig9", "Fig. 9: sensors coloured by their estimated body part", panels);
+  doc.Figure("fig9.png",
+             "Fig. 9: the two-part robots' sensors at their true positions, each in the frame of "
+             "the body it sits on (mm; seen from above), coloured by the part estimated at the end "
+             "of run 1.");
+}
+
 }  // namespace
 
 void WriteErrorsCsv(const std::string& path, const std::vector<RunResult>& runs,
@@ -292,6 +362,7 @@ void WriteReport(const std::string& directory_name, const experiment::Experiment
   AddRobotHealth(doc, summary);
   AddFindings(doc, summary);
   AddFigures(doc, summary, directory);
+  AddBodyParts(doc, summary, directory);
   WriteReportFile(directory / "report.md", doc.Markdown());
   WriteReportFile(directory / "report.html",
                   doc.Html(directory.string(), "bodyschema: reproduction of experiment I"));

@@ -85,6 +85,14 @@ class RandomWander {
   double speed_ = 0, turn_rate_ = 0, next_change_ = 0;
 };
 
+// khepera-rotate's, shared by khepera-turret.
+std::vector<BehaviourParameterInfo> RotateParameters(const std::string& turn_period_meaning) {
+  return {{"turn_period", 13.44, turn_period_meaning},
+          {"direction", 1.0, "1 = counter-clockwise, -1 = clockwise"},
+          {"start_radius_min", 0.25, "m, nearest start to the arena's centre"},
+          {"start_radius_max", 0.4, "m, farthest start from the arena's centre"}};
+}
+
 std::vector<BehaviourParameterInfo> WanderParameters() {
   return {{"speed_min", 0.02, "m/s, slowest forward speed drawn"},
           {"speed_max", 0.08, "m/s, fastest forward speed drawn"},
@@ -117,6 +125,30 @@ class KheperaRotate final : public Behaviour {
  private:
   KheperaBody robot_;
   double turn_rate_, radius_min_, radius_max_;
+};
+
+// A two-part body: rotation in place as (a), while the turret turns relative
+// to the chassis at a steady rate and scans back and forth on top of it.
+class KheperaTurret final : public Behaviour {
+ public:
+  KheperaTurret(const BehaviourConfig& config, const Parameters& p, const mjModel* m, int body)
+      : rotate_(config, p, m, body),
+        turret_(FindActuator(m, std::string(mj_id2name(m, mjOBJ_BODY, body)) + "_head_turn",
+                             config.type)),
+        turret_rate_(p["turret_rate"]),
+        scan_(p.NonNegative("turret_scan")),
+        scan_period_(p.Positive("turret_scan_period")) {}
+  void Reset(BehaviourContext& c) override { rotate_.Reset(c); }
+  void Control(BehaviourContext& c) override {
+    rotate_.Control(c);
+    c.data->ctrl[turret_] =
+        turret_rate_ * c.time + scan_ * std::sin(2 * kPi * c.time / scan_period_);
+  }
+
+ private:
+  KheperaRotate rotate_;
+  int turret_;
+  double turret_rate_, scan_, scan_period_;
 };
 
 // (b) random motion.
@@ -289,14 +321,23 @@ std::vector<BehaviourEntry> KheperaBehaviours() {
                  {"follow_gain", 1.5, "1/s, forward speed per metre of distance error"},
                  {"follow_turn_gain", 3.0, "1/s, turn rate per radian of heading error"},
                  {"follow_speed_max", 0.12, "m/s, the follower's top speed"}});
+  std::vector<BehaviourParameterInfo> turret =
+      RotateParameters("s, commanded time of one full turn of the chassis");
+  turret.insert(turret.end(),
+                {{"turret_rate", 0.3, "rad/s, the turret's steady turn relative to the chassis"},
+                 {"turret_scan", 0.0, "rad, amplitude of the turret's scan back and forth"},
+                 {"turret_scan_period", 20.0, "s, period of the scan"}});
   return {
       {{"khepera-rotate",
         "(a) rotation in place at a random spot off the centre. " + wheels,
-        {{"turn_period", 13.44, "s, commanded time of one full turn"},
-         {"direction", 1.0, "1 = counter-clockwise, -1 = clockwise"},
-         {"start_radius_min", 0.25, "m, nearest start to the arena's centre"},
-         {"start_radius_max", 0.4, "m, farthest start from the arena's centre"}}},
+        RotateParameters("s, commanded time of one full turn")},
        MakeBehaviour<KheperaRotate>},
+      {{"khepera-turret",
+        "a two-part body: rotation in place as khepera-rotate, while the turret (a hinge about "
+        "the chassis' z axis with a position servo `<body>_head_turn`, rad) turns relative to "
+        "the chassis at turret_rate and scans by +-turret_scan on top of that. " + wheels,
+        turret},
+       MakeBehaviour<KheperaTurret>},
       {{"khepera-random",
         "(b) random motion: forward speed and turn rate redrawn at random intervals; near a "
         "wall and heading out, it first turns in place towards the centre. " + wheels,

@@ -131,7 +131,7 @@ def main():
             if not any("does not decode" in p for p in found) or \
                     not any("deliberate" in p for p in found):
                 sys.exit(f"the check missed the broken page's problems: {found}")
-            problems = check(driver, os.path.join(experiment, "report.html"), 4,
+            problems = check(driver, os.path.join(experiment, "report.html"), 5,
                              os.path.join(out, "experiment_report.png"))
             problems += check(driver, os.path.join(estimate, "report.html"), 3,
                               os.path.join(out, "estimate_report.png"))

@@ -197,6 +197,8 @@ TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
       {ev + " --window 40", "option --window: only for recordings, not with --format arrivals", 2},
       {ev + " --save-state " + dir / "s.state", "option --save-state: only for recordings, not with --format arrivals", 2},
       {ev + " --method robust", "option --method: only for recordings, not with --format arrivals", 2},
+      {ev + " --parts " + dir / "p.csv", "option --parts: only for recordings, not with --format arrivals", 2},
+      {ev + " --num-parts 2", "option --num-parts: only for recordings, not with --format arrivals", 2},
       {ev + " --ego-turn-rate yaw", "option --ego-turn-rate: only for recordings, not with --format arrivals", 2},
       {ev + " --dim 4", "option --dim 4: must be 1, 2 or 3", 2},
       {ev + " -o " + dir / "p.txt", "option -o " + dir / "p.txt" + ": unknown extension; use .csv, .json, .yaml, .urdf or .cfg (ODAS), or name the format with --output-format", 2},

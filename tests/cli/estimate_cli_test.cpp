@@ -239,6 +239,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"FollowChangesNeedsRobust", "", "estimate $D/rec.csv --follow-changes off", 2,
                  "option --follow-changes off: needs --method robust (the paper's method never "
                  "adapts)"},
+        BadInput{"NumPartsZero", "", "estimate $D/rec.csv --num-parts 0", 2,
+                 "option --num-parts 0: must be >= 1"},
+        BadInput{"NumPartsAboveTheSensors", "", "estimate $D/rec.csv --num-parts 11", 2,
+                 "option --num-parts 11: must be at most 10 (the sensors of $D/rec.csv)"},
+        BadInput{"PartsAsJson", "", "estimate $D/rec.csv --parts $D/p.csv -o $D/pos.json", 2,
+                 "option -o $D/pos.json: with body parts the positions come per part, as CSV "
+                 "(sensor,x,y[,z],part) only"},
         BadInput{"EgoColumnMissing", "", "estimate $D/rec.csv --method robust --ego-turn-rate yaw", 2,
                  "option --ego-turn-rate yaw: $D/rec.csv has no column 'yaw'"},
         BadInput{"EgoNeedsRobust", "", "estimate $D/rec.csv --ego-turn-rate s3", 2,

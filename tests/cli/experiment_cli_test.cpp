@@ -51,7 +51,7 @@ CommandResult* ReducedExperiment::result_ = nullptr;
 TEST_F(ReducedExperiment, WritesEveryFile) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
   EXPECT_NE(result_->out.find("report.html"), std::string::npos);
-  for (const char* figure : {"fig5", "fig6", "fig7", "fig8"}) {
+  for (const char* figure : {"fig5", "fig6", "fig7", "fig8", "fig9"}) {
     const std::string png = File(std::string(figure) + ".png");
     ASSERT_GT(png.size(), 20000u) << figure;  // a drawn figure, not an empty canvas
     EXPECT_EQ(png.substr(1, 3), "PNG") << figure;
@@ -67,6 +67,22 @@ TEST_F(ReducedExperiment, WritesEveryFile) {
   EXPECT_NE(File("fig7.svg").find("(d) quadruped walking"), std::string::npos);
   EXPECT_NE(File("fig8.svg").find("side view"), std::string::npos);
   EXPECT_NE(File("fig5.svg").find("estimated (x)"), std::string::npos);
+  EXPECT_NE(File("fig9.svg").find("part 2"), std::string::npos);  // the turret found
+  EXPECT_NE(File("fig9.svg").find("quadruped, torso and head"), std::string::npos);
+}
+
+TEST_F(ReducedExperiment, TheBodyPartsTableHasEveryConditionAndTheTwoPartRobots) {
+  ASSERT_EQ(result_->exit_code, 0) << result_->err;
+  EXPECT_NE(result_->out.find("and 4 of the two-part robots for body parts"), std::string::npos)
+      << result_->out;
+  const std::string md = File("report.md");
+  for (const char* row : {"| (a) rotation | 1 | 2 | 1 part: 2 | 1 (1 .. 1) |",
+                          "| Khepera with a turret | 2 | 2 | 2 parts: 2 | 1 (1 .. 1) |",
+                          "| quadruped, torso and head | 2 | 2 |"}) {
+    EXPECT_NE(md.find(row), std::string::npos) << row;
+  }
+  // the two-part robots are not among Figs. 5-8's conditions
+  EXPECT_EQ(File("errors.csv").find("turret"), std::string::npos);
 }
 
 TEST_F(ReducedExperiment, ErrorsCsvHasARowPerConditionRunAndErrorStep) {
@@ -104,7 +120,7 @@ TEST_F(ReducedExperiment, ReportHasTheTablesStatementsAndEmbeddedFigures) {
   for (size_t at = 0; (at = html.find("src=\"data:image/png;base64,", at)) != std::string::npos; ++at) {
     ++images;
   }
-  EXPECT_EQ(images, 4u);
+  EXPECT_EQ(images, 5u);
   EXPECT_EQ(html.find("src=\"fig"), std::string::npos);  // nothing outside the page
   EXPECT_NE(html.find("<table>"), std::string::npos);
 }

@@ -39,12 +39,13 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
   const CommandResult r = RunCommand(kCli + " simulate --list", dir);
   ASSERT_EQ(r.exit_code, 0);
   for (const char* name : {"khepera-rotate ", "khepera-random ", "khepera-avoid ",
-                           "khepera-follow ", "quadruped-walk "}) {
+                           "khepera-follow ", "quadruped-walk ", "khepera-turret ",
+                           "quadruped-two-part "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
-  // a heading and five scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
+  // a heading and seven scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
   EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 6);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 8);
 }
 
 TEST(SimulateCli, WritesRecordingTruthAndTrajectory) {
@@ -186,6 +187,55 @@ TEST(SimulateCli, AMovedSensorChangesTheRecordingFromItsStepAndIsFollowed) {
   const CommandResult steady =
       run("estimate unmoved.csv --method robust --truth unmoved_truth.csv");
   EXPECT_NE(steady.out.find("changes followed: none"), std::string::npos) << steady.out;
+}
+
+// The Khepera whose turret turns on it: two parts, found, each mapped in a
+// frame of its own; the truth names the bodies. One part on khepera-rotate.
+TEST(SimulateCli, TheTurretsPartsAreFoundAndMappedEachOnItsOwn) {
+  TempDir dir;
+  auto run = [&](const std::string& arguments) {
+    return RunCommand("cd '" + dir.path().string() + "' && " + kCli + " " + arguments, dir);
+  };
+  ASSERT_EQ(run("simulate khepera-turret --steps 6000 -o t.csv --truth truth.csv").exit_code, 0);
+  const std::vector<std::string> truth = Lines(ReadFile(dir / "truth.csv"));
+  ASSERT_EQ(truth.size(), 11u);
+  EXPECT_EQ(truth[0], "sensor,x,y,z,body");
+  EXPECT_EQ(truth[1].substr(truth[1].rfind(',')), ",khepera");
+  EXPECT_EQ(truth[10].substr(truth[10].rfind(',')), ",khepera_head");
+  const CommandResult parts = run("estimate t.csv --truth truth.csv --parts parts.csv -o pos.csv");
+  ASSERT_EQ(parts.exit_code, 0) << parts.err;
+  EXPECT_NE(parts.out.find("body parts: 2 (chosen by the mean silhouette"), std::string::npos)
+      << parts.out;
+  EXPECT_NE(parts.out.find("  part 2: light6 light7 light8 light9\n"), std::string::npos);
+  EXPECT_NE(parts.out.find("parts against the truth's bodies: adjusted Rand index 1\n"),
+            std::string::npos);
+  EXPECT_NE(parts.out.find("procrustes error per body (each mapped alone): khepera "),
+            std::string::npos);
+  EXPECT_EQ(ReadFile(dir / "parts.csv"),
+            "sensor,part\nlight0,1\nlight1,1\nlight2,1\nlight3,1\nlight4,1\nlight5,1\n"
+            "light6,2\nlight7,2\nlight8,2\nlight9,2\n");
+  // each part centred in its own frame
+  std::istringstream in(ReadFile(dir / "pos.csv"));
+  const SensorPositions positions = ReadPositionsCsv(in, "pos.csv");
+  ASSERT_EQ(positions.label_column, "part");
+  for (const std::string part : {"1", "2"}) {
+    double x = 0.0, y = 0.0;
+    for (size_t i = 0; i < positions.names.size(); ++i) {
+      if (positions.labels[i] != part) continue;
+      x += positions.positions(static_cast<int>(i), 0);
+      y += positions.positions(static_cast<int>(i), 1);
+    }
+    EXPECT_NEAR(x, 0.0, 1e-6) << part;
+    EXPECT_NEAR(y, 0.0, 1e-6) << part;
+  }
+  // a fixed count, and a one-part robot
+  const CommandResult three = run("estimate t.csv --num-parts 3");
+  EXPECT_NE(three.out.find("body parts: 3 (--num-parts)"), std::string::npos) << three.out;
+  ASSERT_EQ(run("simulate khepera-rotate --steps 3000 -o r.csv --truth rt.csv").exit_code, 0);
+  EXPECT_EQ(Lines(ReadFile(dir / "rt.csv"))[0], "sensor,x,y,z");  // one body: no column
+  const CommandResult one = run("estimate r.csv --parts one.csv");
+  EXPECT_NE(one.out.find("body parts: 1 (chosen"), std::string::npos) << one.out;
+  EXPECT_EQ(Lines(ReadFile(dir / "one.csv"))[8], "light7,1");
 }
 
 TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {

@@ -3,7 +3,9 @@
 # recordings, truth and trajectory files, estimate positions, history and
 # summary (both backends, a dead channel, stdout), and the experiment's
 # errors.csv, over several scenarios and seeds. Compares their SHA-256 sums
-# with golden.sha256 (captured from the code before the layout change).
+# with golden.sha256 (captured from the code before the layout change; the
+# waving arm's truth gained its body column, its sensors sitting on two
+# links, when truths named bodies).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

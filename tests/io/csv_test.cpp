@@ -105,7 +105,15 @@ TEST(PositionsCsv, Errors) {
   EXPECT_EQ(error_of("sensor,x,y\na,1,2\nb,0,0\nc,5,5\n", {"a", "b"}),
             "truth.csv:4:1: sensor 'c' is not in the recording");
   EXPECT_EQ(error_of("name,x,y\n", {"a"}),
-            "truth.csv:1: expected the header sensor,x,y or sensor,x,y,z");
+            "truth.csv:1: expected the header sensor,x,y or sensor,x,y,z (and optionally ,body or "
+            ",part)");
+  EXPECT_EQ(error_of("sensor,body\na,head\n", {"a"}),
+            "truth.csv:1: expected the header sensor,x,y or sensor,x,y,z (and optionally ,body or "
+            ",part)");
+  EXPECT_EQ(error_of("sensor,x,y,body\na,1,2,head\nb,3,4,\n", {"a", "b"}),
+            "truth.csv:3:4: sensor 'b' has an empty body");
+  EXPECT_EQ(error_of("sensor,x,y,z,body\na,1,2,3\n", {"a"}),
+            "truth.csv:2: too few cells: 4 where the header has 5");
   EXPECT_EQ(error_of("sensor,x,y\na,1,2\na,3,4\n", {"a"}),
             "truth.csv:3:1: sensor 'a' is listed twice");
   EXPECT_EQ(error_of("sensor,x,y\na,1,q\n", {"a"}),
@@ -124,6 +132,26 @@ TEST(PositionsCsv, WriteThenReadRoundTrips) {
   std::istringstream in(out.str());
   const SensorPositions table = ReadPositionsCsv(in, "p.csv");
   EXPECT_EQ(table.positions.data, (std::vector<double>{0.1, -2.5, 1e-7, 3.0, 0.0, 0.0}));
+  EXPECT_EQ(table.label_column, "");
+  EXPECT_TRUE(table.labels.empty());
+}
+
+// A last column of bodies (a truth) or parts (an estimate): kept as labels,
+// matched to the recording's order like the positions.
+TEST(PositionsCsv, ABodyOrPartColumnIsReadAsLabels) {
+  for (const std::string column : {"body", "part"}) {
+    Matrix p(2, 2);
+    p.data = {1, 2, 3, 4};
+    std::ostringstream out;
+    WritePositionsCsv(out, {"s1", "s2"}, p, column, {"torso", "head"});
+    EXPECT_EQ(out.str(), "sensor,x,y," + column + "\ns1,1,2,torso\ns2,3,4,head\n");
+    std::istringstream in(out.str());
+    const SensorPositions table = ReadPositionsCsv(in, "t.csv");
+    EXPECT_EQ(table.label_column, column);
+    EXPECT_EQ(table.positions.data, p.data);
+    EXPECT_EQ(MatchLabels(table, {"s2", "s1"}), (std::vector<std::string>{"head", "torso"}));
+    EXPECT_EQ(MatchPositions(table, {"s2", "s1"}, "t.csv").data, (std::vector<double>{3, 4, 1, 2}));
+  }
 }
 
 }  // namespace

@@ -115,6 +115,39 @@ def test_following_changes_is_the_command_lines(recording, tmp_path):
         bodyschema.Estimator(6, follow_changes=True)
 
 
+def two_part(rows=8000, seed=3):
+    """Six sensors on a chassis turning every 210 samples, four on a turret every 130."""
+    rng = np.random.default_rng(seed)
+    t = np.arange(rows)[:, None]
+    chassis = 2 * np.pi * t / 210.0 + np.array([0.0, 0.6, 1.2, 2.5, 3.6, 4.9])
+    turret = 2 * np.pi * t / 130.0 + np.array([0.0, 1.57, 3.14, 4.71])
+    angles = np.concatenate([chassis, turret], axis=1)
+    return np.exp(2 * (np.cos(angles) - 1)) + rng.normal(0, 0.1, angles.shape)
+
+
+def test_body_parts_are_the_command_lines(tmp_path):
+    samples = two_part()
+    names = ["s%d" % i for i in range(10)]
+    path = tmp_path / "two.csv"
+    np.savetxt(path, samples, delimiter=",", header=",".join(names), comments="", fmt="%.6g")
+    result = cli("estimate", path, "--parts", tmp_path / "parts.csv")
+    assert result.returncode == 0, result.stderr
+    estimator = bodyschema.Estimator(10)
+    estimator.add_samples(np.loadtxt(path, delimiter=",", skiprows=1))
+    spread = estimator.snapshot()["lag_spread"]
+    assert spread.shape == (10, 10) and np.allclose(spread, spread.T)
+    parts = bodyschema.body_parts(spread)
+    assert parts["num_parts"] == 2
+    assert list(parts["part"]) == [1] * 6 + [2] * 4
+    assert parts["silhouette"] >= 0.35
+    lines = (tmp_path / "parts.csv").read_text().splitlines()
+    assert lines[0] == "sensor,part"
+    assert [int(line.split(",")[1]) for line in lines[1:]] == list(parts["part"])
+    assert bodyschema.body_parts(spread, num_parts=3)["num_parts"] == 3
+    with pytest.raises(ValueError, match=r"^body parts: 11 parts of 10 sensors$"):
+        bodyschema.body_parts(spread, num_parts=11)
+
+
 def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):
     path, names, layout = recording
     samples, _ = bodyschema.read_recording(str(path))

@@ -27,9 +27,9 @@ TEST(BuiltInBehaviours, NamesAndParametersAreUniqueAndDocumented) {
       EXPECT_FALSE(p.meaning.empty()) << b.name << "." << p.name;
     }
   }
-  EXPECT_EQ(names, (std::set<std::string>{"khepera-rotate", "khepera-random", "khepera-avoid",
-                                          "khepera-follow", "quadruped-walk", "free-body-script",
-                                          "sinusoid"}));
+  EXPECT_EQ(names, (std::set<std::string>{"khepera-rotate", "khepera-turret", "khepera-random",
+                                          "khepera-avoid", "khepera-follow", "quadruped-walk",
+                                          "free-body-script", "sinusoid"}));
 }
 
 // docs/scenarios.md has a heading per behaviour and a row per parameter with

@@ -18,7 +18,7 @@ struct WorldLimits {
 
 // The arena's walls are at 0.5 m; the terrain ends at 1 m.
 WorldLimits LimitsFor(const std::string& name) {
-  if (name == "quadruped-walk") return {0.9, 0.5};
+  if (name.rfind("quadruped", 0) == 0) return {0.9, 0.5};
   return {0.48, 0.9};  // walls at 0.5 m, the robot 27.5 mm in radius
 }
 
@@ -60,6 +60,9 @@ TEST_P(BuiltInScenarioTest, StaysInItsWorldUprightAndEverySensorSeesLightAndDark
 }
 
 TEST_P(BuiltInScenarioTest, SameSeedSameBytesOtherSeedOtherBytes) {
+  if (GetParam() == "quadruped-two-part") {
+    GTEST_SKIP() << "its behaviour and its seeds are quadruped-walk's (16 s for no new code)";
+  }
   testing::TempDir dir;
   const std::string cli = BODYSCHEMA_CLI;
   const std::string base = cli + " simulate " + GetParam() + " -o ";
@@ -77,7 +80,8 @@ TEST_P(BuiltInScenarioTest, SameSeedSameBytesOtherSeedOtherBytes) {
 
 INSTANTIATE_TEST_SUITE_P(All, BuiltInScenarioTest,
                          ::testing::Values("khepera-rotate", "khepera-random", "khepera-avoid",
-                                           "khepera-follow", "quadruped-walk"),
+                                           "khepera-follow", "quadruped-walk", "khepera-turret",
+                                           "quadruped-two-part"),
                          [](const auto& info) {
                            std::string name = info.param;
                            for (char& c : name) c = c == '-' ? '_' : c;

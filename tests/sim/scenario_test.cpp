@@ -11,14 +11,29 @@ namespace {
 using testing::TempDir;
 using testing::WriteFile;
 
-TEST(BuiltInScenarios, AreTheFiveOfThePaper) {
+TEST(BuiltInScenarios, AreTheFiveOfThePaperAndTwoOfTwoParts) {
   std::vector<std::string> names;
   for (const BuiltInScenario& s : BuiltInScenarios()) {
     names.push_back(s.name);
     EXPECT_FALSE(s.description.empty()) << s.name;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"khepera-avoid", "khepera-follow", "khepera-random",
-                                             "khepera-rotate", "quadruped-walk"}));
+                                             "khepera-rotate", "khepera-turret",
+                                             "quadruped-two-part", "quadruped-walk"}));
+}
+
+TEST(BuiltInScenarios, TheTwoPartRobotsCarrySensorsOnTwoBodies) {
+  for (const auto& [name, bodies] :
+       {std::pair<std::string, std::vector<std::string>>{
+            "khepera-turret", {"khepera", "khepera", "khepera", "khepera", "khepera", "khepera",
+                               "khepera_head", "khepera_head", "khepera_head", "khepera_head"}},
+        {"quadruped-two-part", {"torso", "torso", "torso", "torso", "head", "head", "head", "head",
+                                "head", "head", "head", "head"}}}) {
+    Scenario scenario = LoadScenario(name);
+    scenario.steps = 2;
+    Simulation sim(scenario);
+    EXPECT_EQ(sim.sensor_bodies(), bodies) << name;
+  }
 }
 
 TEST(LoadScenario, BuiltInsHaveThePapersTiming) {

@@ -10,12 +10,12 @@ from typing import List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ._core import (HAS_SIM, Estimator, __version__, align, plot, procrustes_error,
+from ._core import (HAS_SIM, Estimator, __version__, align, body_parts, plot, procrustes_error,
                     read_positions, read_recording, relative_error, truth_for_estimate)
 
 __all__ = ["Estimator", "estimate", "simulate", "relative_error", "procrustes_error", "align",
-           "truth_for_estimate", "plot", "read_recording", "read_positions", "HAS_SIM",
-           "__version__"]
+           "truth_for_estimate", "body_parts", "plot", "read_recording", "read_positions",
+           "HAS_SIM", "__version__"]
 
 
 def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
