@@ -424,7 +424,6 @@ void TdoaEstimator::UpdatePaperAverages() {
 
 namespace {
 
-
 // n x n dissimilarities with no pair known yet.
 Dissimilarities NoneKnown(int n) {
   const size_t nn = static_cast<size_t>(n) * n;
