@@ -3,17 +3,18 @@
 // Sensors on one rigid part keep a steady lag between them whatever the body
 // does; across two parts that move relative to each other the lag changes
 // with their relative pose. So the running spread of each pair's |TDOA|
-// (Snapshot::lag_spread, samples) is small within a part and large across
+// (TdoaEstimator::LagSpread(), samples) is small within a part and large across
 // parts. FindBodyParts clusters the sensors on it by average linkage and
 // chooses the number of parts by the mean silhouette (docs/method.md,
 // "Body parts").
 //
 // Example:
-//   bodyschema::BodyParts parts = bodyschema::FindBodyParts(snapshot.lag_spread);
+//   bodyschema::BodyParts parts = bodyschema::FindBodyParts(estimator.LagSpread());
 //   for (int i = 0; i < n; ++i) use(parts.part[i]);  // 1..parts.num_parts
 #ifndef BODYSCHEMA_BODY_PARTS_HPP_
 #define BODYSCHEMA_BODY_PARTS_HPP_
 
+#include <string>
 #include <vector>
 
 #include "bodyschema/mapping.hpp"
@@ -66,6 +67,10 @@ std::vector<int> AverageLinkageClusters(const Matrix& dissimilarity, int k);
 // the own cluster's other members, b the least mean to another cluster (0 for
 // a point alone in its cluster; Rousseeuw 1987). Needs two clusters or more.
 double MeanSilhouette(const Matrix& dissimilarity, const std::vector<int>& labels);
+
+// Labels (a truth's bodies, say) as 1..K, numbered in the order of their
+// first appearance: what AdjustedRandIndex and MapPartsSeparately take.
+std::vector<int> NumberedLabels(const std::vector<std::string>& labels);
 
 // The adjusted Rand index of two labellings of the same points (Hubert and
 // Arabie 1985): 1 for the same partition, about 0 for chance; 1 when both

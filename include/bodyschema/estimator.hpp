@@ -189,10 +189,6 @@ struct Snapshot {
   // the robust method with follow_changes: per ordered pair, how often a
   // change restarted its running mean (n x n, row-major; empty otherwise)
   std::vector<int64_t> restart_count;
-  // each pair's lag spread (samples, symmetric n x n, zero diagonal): the
-  // mean of the measured ordered pairs' part_lag_spread, the largest of those
-  // for a pair never measured; what body parts cluster
-  Matrix lag_spread;
 };
 
 class TdoaEstimator {
@@ -234,6 +230,10 @@ class TdoaEstimator {
   Snapshot TakeSnapshot() const;
   // TakeSnapshot().positions.
   Matrix Positions() const;
+  // Each pair's lag spread (samples, symmetric n x n, zero diagonal): the
+  // mean of the measured ordered pairs' part_lag_spread, the largest of
+  // those for a pair never measured; what body parts cluster (body_parts.hpp).
+  Matrix LagSpread() const;
 
  private:
   void CreateStages();

@@ -231,13 +231,9 @@ void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
     summary << "\n";
   }
   if (!truth_bodies.empty()) {
-    std::vector<int> truth_labels;
-    for (const std::string& body : truth_bodies) {
-      truth_labels.push_back(static_cast<int>(
-          std::find(truth_bodies.begin(), truth_bodies.end(), body) - truth_bodies.begin()));
-    }
     summary << "parts against the truth's bodies: adjusted Rand index "
-            << FormatNumber(AdjustedRandIndex(parts.part, truth_labels), 3) << "\n";
+            << FormatNumber(AdjustedRandIndex(parts.part, NumberedLabels(truth_bodies)), 3)
+            << "\n";
   }
 }
 
@@ -247,12 +243,10 @@ void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
 void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
                         const Matrix& truth, const std::vector<std::string>& bodies,
                         const Snapshot& snapshot, const EstimatorOptions& options) {
-  std::vector<std::string> distinct;
-  std::vector<int> body_of;
-  for (const std::string& b : bodies) {
-    auto it = std::find(distinct.begin(), distinct.end(), b);
-    if (it == distinct.end()) it = distinct.insert(distinct.end(), b);
-    body_of.push_back(static_cast<int>(it - distinct.begin()) + 1);
+  const std::vector<int> body_of = NumberedLabels(bodies);
+  std::vector<std::string> distinct;  // body k's name at k - 1
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (body_of[i] > static_cast<int>(distinct.size())) distinct.push_back(bodies[i]);
   }
   if (distinct.size() < 2) return;
   const MappingResult mapped =
@@ -427,7 +421,8 @@ int RunEstimate(const EstimateArgs& args) {
   }
 
   // truth, in the recording's sensor order and the estimate's dimension
-  const Matrix truth = ReadTruth(args, names, options.dim);
+  std::vector<std::string> truth_bodies;
+  const Matrix truth = ReadTruth(args, names, options.dim, &truth_bodies);
   const bool has_truth = !args.truth.empty();
 
   // summary goes to stderr when the positions take stdout
@@ -497,14 +492,13 @@ int RunEstimate(const EstimateArgs& args) {
   }
   std::ostringstream summary_text;
   PrintSummary(summary_text, recording, names, options, snapshot, has_truth ? &truth : nullptr);
-  const std::vector<std::string> truth_bodies = ReadTruthBodies(args, names);
   if (has_truth && !truth_bodies.empty()) {
     PrintErrorsPerBody(summary_text, names, truth, truth_bodies, snapshot, options);
   }
   std::vector<std::string> part_labels;
   Matrix output_positions = snapshot.positions;
   if (with_parts) {
-    const BodyParts parts = FindBodyParts(snapshot.lag_spread, args.num_parts.value_or(0));
+    const BodyParts parts = FindBodyParts(estimator->LagSpread(), args.num_parts.value_or(0));
     PrintParts(summary_text, names, parts, args.num_parts.has_value(), truth_bodies);
     for (int p : parts.part) part_labels.push_back(std::to_string(p));
     if (parts.num_parts > 1) {

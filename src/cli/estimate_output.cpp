@@ -20,22 +20,17 @@ void CheckSharedEstimateFlags(const EstimateArgs& args) {
   }
 }
 
-Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim) {
+Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
+                 std::vector<std::string>* bodies) {
   if (args.truth.empty()) return Matrix();
   const SensorPositions table = ReadPositionsCsv(args.truth);
+  const Matrix matched = MatchPositions(table, names, args.truth);  // checks the names
+  if (bodies && table.label_column == "body") *bodies = MatchLabels(table, names);
   try {
-    return TruthForEstimate(MatchPositions(table, names, args.truth), dim);
+    return TruthForEstimate(matched, dim);
   } catch (const std::invalid_argument& e) {
     throw InputError(args.truth, 0, 0, e.what());
   }
-}
-
-std::vector<std::string> ReadTruthBodies(const EstimateArgs& args,
-                                         const std::vector<std::string>& names) {
-  if (args.truth.empty()) return {};
-  const SensorPositions table = ReadPositionsCsv(args.truth);
-  if (table.label_column != "body") return {};
-  return MatchLabels(table, names);
 }
 
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors) {

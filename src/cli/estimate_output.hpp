@@ -22,13 +22,10 @@ namespace bodyschema::cli {
 void CheckSharedEstimateFlags(const EstimateArgs& args);
 
 // --truth in the input's sensor order and `dim` dimensions; 0 x 0 without
-// --truth. Throws InputError naming the truth file.
-Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim);
-
-// The truth's `body` column in the input's sensor order; empty without --truth
-// or without the column.
-std::vector<std::string> ReadTruthBodies(const EstimateArgs& args,
-                                         const std::vector<std::string>& names);
+// --truth. With `bodies`, its `body` column in the same order (empty without
+// one). Throws InputError naming the truth file.
+Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
+                 std::vector<std::string>* bodies = nullptr);
 
 // The summary's error lines for an estimate of `sensors` sensors.
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors);

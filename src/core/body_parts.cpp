@@ -29,8 +29,9 @@ void CheckDissimilarity(const Matrix& d) {
 }
 
 // Labels renumbered 0.. in the order of their first member.
-std::vector<int> InOrderOfFirst(const std::vector<int>& labels) {
-  std::map<int, int> renamed;
+template <typename Label>
+std::vector<int> InOrderOfFirst(const std::vector<Label>& labels) {
+  std::map<Label, int> renamed;
   std::vector<int> out(labels.size());
   for (size_t i = 0; i < labels.size(); ++i) {
     auto [it, added] = renamed.emplace(labels[i], static_cast<int>(renamed.size()));
@@ -170,6 +171,12 @@ double AdjustedRandIndex(const std::vector<int>& a, const std::vector<int>& b) {
   const double largest = 0.5 * (row_sum + col_sum);
   if (largest == expected) return 1.0;  // both trivial (all together or all apart)
   return (index - expected) / (largest - expected);
+}
+
+std::vector<int> NumberedLabels(const std::vector<std::string>& labels) {
+  std::vector<int> numbered = InOrderOfFirst(labels);
+  for (int& v : numbered) ++v;
+  return numbered;
 }
 
 MappingResult MapPartsSeparately(const Dissimilarities& d, const std::vector<int>& part,

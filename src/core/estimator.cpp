@@ -657,11 +657,17 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.isolated_sensors);
   if (robust && state_.options.follow_changes) snapshot.restart_count = state_.restart_count;
-  // the measured orders' mean; a pair never measured is no evidence of a
-  // rigid link, so it gets the largest spread measured
-  snapshot.lag_spread = Matrix(n, n);
+  return snapshot;
+}
+
+Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
+
+Matrix TdoaEstimator::LagSpread() const {
+  // the measured orders' mean; a pair never measured (NaN until the end) is
+  // no evidence of a rigid link, so it gets the largest spread measured
+  const int n = state_.num_sensors;
+  Matrix spread(n, n);
   double largest = 0.0;
-  std::vector<char> unmeasured_pair(static_cast<size_t>(n) * n, 0);
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
@@ -670,24 +676,15 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
       for (size_t e : {ij, ji}) {
         if (state_.part_count[e] > 0) sum += state_.part_lag_spread[e], ++orders;
       }
-      if (orders == 0) {
-        unmeasured_pair[ij] = 1;
-        continue;
-      }
-      snapshot.lag_spread(i, j) = snapshot.lag_spread(j, i) = sum / orders;
-      largest = std::max(largest, sum / orders);
+      const double value = orders > 0 ? sum / orders : NAN;
+      spread(i, j) = spread(j, i) = value;
+      if (orders > 0) largest = std::max(largest, value);
     }
   }
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (unmeasured_pair[static_cast<size_t>(i) * n + j]) {
-        snapshot.lag_spread(i, j) = snapshot.lag_spread(j, i) = largest;
-      }
-    }
+  for (double& v : spread.data) {
+    if (std::isnan(v)) v = largest;
   }
-  return snapshot;
+  return spread;
 }
-
-Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
 
 }  // namespace bodyschema

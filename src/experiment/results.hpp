@@ -79,12 +79,11 @@ struct RunResult {
   double min_uprightness = 1.0;         // lowest z component of the robot's z axis
   double max_extent = 0.0;              // largest |x| or |y| of the robot (m)
   // body parts at the end of the run (body_parts.hpp): each sensor's body in
-  // the model and its position in that body's frame (n x 3, metres), its
-  // estimated part (1..K) and the split's mean silhouette
+  // the model and its position in that body's frame (n x 3, metres), and its
+  // estimated part (1..K)
   std::vector<std::string> bodies;
   Matrix positions_in_body;
   std::vector<int> parts;
-  double part_silhouette = 0.0;
 };
 
 // Everything the report needs.

@@ -82,9 +82,7 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
             r.unmeasured_sensors = e.snapshot.unmeasured_sensors;
             r.final_dissimilarity = e.snapshot.dissimilarities.values;
             r.shadowed_fraction = simulation.shadowed_fraction();
-            const BodyParts parts = FindBodyParts(e.snapshot.lag_spread);
-            r.parts = parts.part;
-            r.part_silhouette = parts.silhouette;
+            r.parts = FindBodyParts(estimators[m].LagSpread()).part;
           }
         }));
   }

@@ -139,7 +139,7 @@ class PyEstimator {
     d["window_used"] = s.window_used;
     d["max_lag_used"] = s.max_lag_used;
     d["period"] = s.period;
-    d["lag_spread"] = ToNumpy(s.lag_spread);
+    d["lag_spread"] = ToNumpy(estimator_.LagSpread());
     d["status"] = s.status == MappingStatus::kOk            ? "ok"
                   : s.status == MappingStatus::kNotEnoughData ? "not enough data"
                                                               : "failed";

@@ -280,13 +280,8 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
       if (r.condition != c.name || r.method != EstimatorMethod::kPaper || r.parts.empty()) continue;
       const int k = *std::max_element(r.parts.begin(), r.parts.end());
       ++found[k];
-      std::vector<int> truth;
-      for (const std::string& b : r.bodies) {
-        bodies.insert(b);
-        truth.push_back(static_cast<int>(std::find(r.bodies.begin(), r.bodies.end(), b) -
-                                         r.bodies.begin()));
-      }
-      aris.push_back(AdjustedRandIndex(r.parts, truth));
+      bodies.insert(r.bodies.begin(), r.bodies.end());
+      aris.push_back(AdjustedRandIndex(r.parts, NumberedLabels(r.bodies)));
     }
     if (aris.empty()) return;
     std::string counts;

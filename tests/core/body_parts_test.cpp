@@ -160,6 +160,11 @@ TEST(AdjustedRandIndex, IsItsDefinitionAndOneForTheSamePartition) {
   EXPECT_THROW(AdjustedRandIndex({0, 1}, {0}), std::invalid_argument);
 }
 
+TEST(NumberedLabels, NumbersInTheOrderOfFirstAppearance) {
+  EXPECT_EQ(NumberedLabels({"head", "torso", "head", "arm"}), (std::vector<int>{1, 2, 1, 3}));
+  EXPECT_TRUE(NumberedLabels({}).empty());
+}
+
 TEST(FindBodyParts, ChoosesTheGroupsOrOnePartAndRefusesBadInput) {
   // well separated groups: found, with their count
   for (int groups : {2, 3}) {
@@ -226,19 +231,19 @@ TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
   for (unsigned seed : {3u, 5u}) {
     TdoaEstimator estimator(10, EstimatorOptions::Khepera());
     estimator.AddBlock(TwoPartRecording(8000, seed));
-    const Snapshot snapshot = estimator.TakeSnapshot();
-    const BodyParts parts = FindBodyParts(snapshot.lag_spread);
+    const Matrix spread = estimator.LagSpread();
+    const BodyParts parts = FindBodyParts(spread);
     EXPECT_EQ(parts.part, truth) << "silhouette " << parts.silhouette;
     EXPECT_GE(parts.silhouette, kPartSilhouette);
     // within a part the lags hold, across parts they wander
-    EXPECT_LT(snapshot.lag_spread(0, 1), 0.7 * snapshot.lag_spread(0, 6));
+    EXPECT_LT(spread(0, 1), 0.7 * spread(0, 6));
   }
   // a dead channel is never measured: no evidence of a rigid link with anyone
   std::vector<double> dead = TwoPartRecording(3000, 6);
   for (size_t t = 0; t < dead.size() / 10; ++t) dead[10 * t + 3] = 0.5;
   TdoaEstimator with_dead(10, EstimatorOptions::Khepera());
   with_dead.AddBlock(dead);
-  const Matrix spread = with_dead.TakeSnapshot().lag_spread;
+  const Matrix spread = with_dead.LagSpread();
   double largest = 0.0;
   for (int i = 0; i < 10; ++i) {
     for (int j = 0; j < 10; ++j) {
@@ -256,7 +261,7 @@ TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
     first_six.insert(first_six.end(), rows.begin() + 10 * t, rows.begin() + 10 * t + 6);
   }
   chassis.AddBlock(first_six);
-  EXPECT_EQ(FindBodyParts(chassis.TakeSnapshot().lag_spread).num_parts, 1);
+  EXPECT_EQ(FindBodyParts(chassis.LagSpread()).num_parts, 1);
 }
 
 }  // namespace
