@@ -115,10 +115,12 @@ struct EstimatorState {
   // clipped running mean of |dT| over the measured updates (samples), the
   // running mean absolute deviation about it (samples), the running mean of
   // the peak correlation, and the updates whose peak sat on the range's edge
-  // or was too weak; tdoa_average and correlation_average stay zero. And the
-  // sum of the buffers' mean autocorrelations at lags 0, s, 2s, ... (s =
-  // AutocorrelationStep(options)), refreshed every 8 updates, with their
-  // count: they choose the window and the lag range.
+  // or was too weak; tdoa_average and correlation_average stay zero. And,
+  // per sensor, the sum of the buffers' normalised autocorrelations at lags
+  // 0, s, 2s, ... (s = AutocorrelationStep(options); num_sensors x
+  // AutocorrelationLags(options), sensor-major; a buffer a sensor was flat in
+  // adds nothing, so lag 0 counts the others), refreshed every 8 updates,
+  // with the refreshes' count: they choose the window and the lag range.
   std::vector<double> lag_location;
   std::vector<double> lag_spread;
   std::vector<double> correlation_mean;

@@ -13,15 +13,15 @@
 // spread as float64); then the robust method's per-pair statistics
 // (location, spread, mean correlation as float64, edge and weak counts as
 // int64, the recent lag as float64, the age and the restarts as int64; none
-// for the paper's method), its autocorrelation sums (float64)
-// and their count (int64), and with ego_turn the heading of each ring slot
+// for the paper's method), its autocorrelation sums (float64, one row of
+// lags per sensor) and their count (int64), and with ego_turn the heading of each ring slot
 // and the heading now (float64); last, the recording's last time (float64).
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
 // statistics, version 3 follow_changes, its innovation test and the part
-// statistics; other
-// versions are refused.
+// statistics, version 4 an autocorrelation per sensor (it was their mean);
+// other versions are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -33,7 +33,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 3;
+inline constexpr uint32_t kStateFileVersion = 4;
 
 struct SavedState {
   EstimatorState state;

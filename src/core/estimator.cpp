@@ -80,24 +80,32 @@ void CheckState(const EstimatorState& s) {
                         : "the paper's method carries the robust method's statistics");
   }
   const size_t lags = robust ? static_cast<size_t>(AutocorrelationLags(s.options)) : 0;
-  if (s.autocorrelation.size() != lags) Inconsistent("autocorrelation has the wrong size");
+  if (s.autocorrelation.size() != lags * n) {
+    Inconsistent("autocorrelation is not num_sensors x its lags");
+  }
   const int64_t refreshes =
       (s.updates + internal::kAutocorrelationEvery - 1) / internal::kAutocorrelationEvery;
   if (s.autocorrelation_count < 0 || s.autocorrelation_count > refreshes ||
       (!robust && s.autocorrelation_count != 0)) {
     Inconsistent("autocorrelation_count disagrees with updates");
   }
-  // each refresh adds a mean of normalised autocorrelations: 1 at lag 0, and
-  // at most L / (L - lag) in size (Cauchy-Schwarz over the L - lag products)
-  const double refreshes_done = static_cast<double>(s.autocorrelation_count);
-  for (size_t k = 0; k < s.autocorrelation.size(); ++k) {
-    const double a = s.autocorrelation[k];
-    const double overlap =
-        static_cast<double>(L) - static_cast<double>(k) * AutocorrelationStep(s.options);
-    const double limit = refreshes_done * (static_cast<double>(L) / overlap) * (1.0 + 1e-9);
-    const bool lag_zero_wrong =
-        k == 0 && !(std::abs(a - refreshes_done) <= 1e-9 * (refreshes_done + 1.0));
-    if (!(std::abs(a) <= limit) || lag_zero_wrong) Inconsistent("autocorrelation out of range");
+  // each refresh adds to each channel not flat in it a normalised
+  // autocorrelation: 1 at lag 0, and at most L / (L - lag) in size
+  // (Cauchy-Schwarz over the L - lag products)
+  for (size_t c = 0; lags > 0 && c < n; ++c) {
+    const double* a = s.autocorrelation.data() + c * lags;
+    const double counted = a[0];  // the refreshes it was not flat in, to rounding
+    if (!(counted >= -1e-9 &&
+          counted <= static_cast<double>(s.autocorrelation_count) * (1.0 + 1e-9) + 1e-9 &&
+          std::abs(counted - std::round(counted)) <= 1e-9 * (counted + 1.0))) {
+      Inconsistent("autocorrelation out of range");
+    }
+    for (size_t k = 0; k < lags; ++k) {
+      const double overlap =
+          static_cast<double>(L) - static_cast<double>(k) * AutocorrelationStep(s.options);
+      const double limit = counted * (static_cast<double>(L) / overlap) * (1.0 + 1e-9);
+      if (!(std::abs(a[k]) <= limit)) Inconsistent("autocorrelation out of range");
+    }
   }
   const size_t headings = s.options.ego_turn ? static_cast<size_t>(L) : 0;
   if (s.heading_ring.size() != headings || (!s.options.ego_turn && s.heading != 0.0)) {
@@ -236,7 +244,8 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
     state_.lag_age.assign(nn, 0);
     state_.restart_count.assign(nn, 0);
     state_.change_evidence.assign(nn, 0);
-    state_.autocorrelation.assign(AutocorrelationLags(options), 0.0);
+    state_.autocorrelation.assign(
+        static_cast<size_t>(AutocorrelationLags(options)) * state_.num_sensors, 0.0);
   }
   if (options.ego_turn) state_.heading_ring.assign(options.buffer_length(), 0.0);
   CreateStages();
@@ -255,11 +264,9 @@ void TdoaEstimator::ChooseScale() {
   max_lag_used_ = options.max_lag;
   period_ = 0.0;
   if (options.method != EstimatorMethod::kRobust || state_.autocorrelation_count == 0) return;
-  std::vector<double> mean = state_.autocorrelation;
-  for (double& a : mean) a /= static_cast<double>(state_.autocorrelation_count);
-  const internal::TimeScale scale =
-      internal::ChooseTimeScale(mean, AutocorrelationStep(options), options.window,
-                                options.max_lag, options.largest_window(), options.searched_lag());
+  const internal::TimeScale scale = internal::ChooseTimeScale(
+      state_.autocorrelation, state_.num_sensors, AutocorrelationStep(options), options.window,
+      options.max_lag, options.largest_window(), options.searched_lag());
   window_used_ = scale.window;
   max_lag_used_ = scale.max_lag;
   period_ = scale.period;

@@ -3,14 +3,16 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <limits>
 
 namespace bodyschema::internal {
 
 bool AddAutocorrelation(const double* samples, int num_channels, int length, int step,
-                        std::vector<double>* sum) {
-  const int lags = static_cast<int>(sum->size());
-  std::vector<double> mean_over_channels(lags, 0.0), centred(length);
-  int counted = 0;
+                        std::vector<double>* sums) {
+  const int lags = static_cast<int>(sums->size()) / std::max(1, num_channels);
+  std::vector<double> centred(length);
+  bool counted = false;
   for (int c = 0; c < num_channels; ++c) {
     const double* x = samples + static_cast<size_t>(c) * length;
     double mean = 0.0;
@@ -24,28 +26,62 @@ bool AddAutocorrelation(const double* samples, int num_channels, int length, int
     power /= length;
     // flat: no variance beyond rounding of the mean
     if (!(power > 1e-24 * (mean * mean + 1e-300))) continue;
-    ++counted;
+    counted = true;
+    double* sum = sums->data() + static_cast<size_t>(c) * lags;
     for (int k = 0; k < lags; ++k) {
       const int lag = k * step;
       if (lag >= length) break;
       double product = 0.0;
       for (int t = 0; t + lag < length; ++t) product += centred[t] * centred[t + lag];
-      mean_over_channels[k] += product / (length - lag) / power;
+      sum[k] += product / (length - lag) / power;
     }
   }
-  if (counted == 0) return false;
-  for (int k = 0; k < lags; ++k) (*sum)[k] += mean_over_channels[k] / counted;
-  return true;
+  return counted;
 }
 
-TimeScale ChooseTimeScale(const std::vector<double>& a, int step, int window, int max_lag,
-                          int window_limit, int max_lag_limit) {
+double ChannelPeriod(const double* a, int lags, int step) {
+  // white noise at least 9 times the signal's variance: its bumps are
+  // noise, not a period (a[1] can even be below zero, and the bar with it)
+  if (lags < 3 || !(a[0] > 0.0) || !(a[1] > 0.1 * a[0])) return 0.0;
+  int zero = -1;
+  for (int k = 1; k < lags; ++k) {
+    if (a[k] < 0.0) {
+      zero = k;
+      break;
+    }
+  }
+  if (zero < 0) return 0.0;
+  for (int k = zero + 1; k + 1 < lags; ++k) {
+    if (a[k] > a[k - 1] && a[k] >= a[k + 1] && a[k] >= 0.8 * a[1]) {
+      return static_cast<double>(k) * step;
+    }
+  }
+  return 0.0;
+}
+
+TimeScale ChooseTimeScale(const std::vector<double>& sums, int num_channels, int step,
+                          int window, int max_lag, int window_limit, int max_lag_limit) {
   TimeScale scale;
   scale.window = window;
   scale.max_lag = max_lag;
-  const int lags = static_cast<int>(a.size());
-  if (lags < 3 || !(a[0] > 0.0)) return scale;
-  const double signal_share = std::clamp(a[1] / a[0], 0.0, 1.0);
+  if (num_channels < 1) return scale;
+  const int lags = static_cast<int>(sums.size()) / num_channels;
+  if (lags < 3) return scale;
+  std::vector<double> a(static_cast<size_t>(lags));
+  // a channel without a period sorts after every period
+  constexpr double kNone = std::numeric_limits<double>::infinity();
+  std::vector<double> periods;
+  double signal_share = 0.0;
+  for (int c = 0; c < num_channels; ++c) {
+    const double* sum = sums.data() + static_cast<size_t>(c) * lags;
+    if (!(sum[0] > 0.0)) continue;  // flat in every buffer
+    for (int k = 0; k < lags; ++k) a[k] = sum[k] / sum[0];
+    signal_share += a[1];
+    const double period = ChannelPeriod(a.data(), lags, step);
+    periods.push_back(period > 0.0 ? period : kNone);
+  }
+  if (periods.empty()) return scale;
+  signal_share = std::clamp(signal_share / static_cast<double>(periods.size()), 0.0, 1.0);
   if (signal_share > 0.0) {
     const double noise_ratio = (1.0 - signal_share) / signal_share;
     if (noise_ratio > 1.0) {
@@ -54,22 +90,19 @@ TimeScale ChooseTimeScale(const std::vector<double>& a, int step, int window, in
       scale.window = std::max(scale.window, window);
     }
   }
-  int zero = -1;
-  for (int k = 1; k < lags; ++k) {
-    if (a[k] < 0.0) {
-      zero = k;
-      break;
-    }
-  }
-  if (zero < 0) return scale;
-  for (int k = zero + 1; k + 1 < lags; ++k) {
-    if (a[k] > a[k - 1] && a[k] >= a[k + 1] && a[k] >= 0.8 * a[1]) {
-      scale.period = static_cast<double>(k) * step;
-      scale.max_lag =
-          std::clamp(static_cast<int>(std::lround(0.43 * scale.period)), 1, max_lag_limit);
-      break;
-    }
-  }
+  const auto median = periods.begin() + static_cast<std::ptrdiff_t>((periods.size() - 1) / 2);
+  std::nth_element(periods.begin(), median, periods.end());
+  if (*median == kNone) return scale;
+  // a motion's period is shared: half of the channels or more within 10% of
+  // it (a rotation's are within 3%); periods scattered by an irregular
+  // motion, or by a short average early in a run, are no period
+  const double period = *median;
+  const auto agreeing = std::count_if(periods.begin(), periods.end(), [&](double p) {
+    return std::abs(p - period) <= 0.1 * period;
+  });
+  if (2 * static_cast<size_t>(agreeing) < periods.size()) return scale;
+  scale.period = period;
+  scale.max_lag = std::clamp(static_cast<int>(std::lround(0.43 * scale.period)), 1, max_lag_limit);
   return scale;
 }
 

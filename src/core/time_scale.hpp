@@ -11,14 +11,15 @@ namespace bodyschema::internal {
 // The robust method refreshes its autocorrelation every this many updates.
 inline constexpr int kAutocorrelationEvery = 8;
 
-// Adds to sum[k] the mean over channels of each channel's normalised
-// autocorrelation at lag k * step (k = 0 .. sum->size() - 1) over one buffer:
-// a_c(lag) = sum_t x_c(t) x_c(t + lag) / (L - lag) / (sum_t x_c(t)^2 / L), x_c
-// centred on the buffer's mean. Flat channels add nothing (and do not count).
+// Adds to sums[c * lags + k] each channel c's normalised autocorrelation at
+// lag k * step (k = 0 .. lags - 1, lags = sums->size() / num_channels) over
+// one buffer: a_c(lag) = sum_t x_c(t) x_c(t + lag) / (L - lag) /
+// (sum_t x_c(t)^2 / L), x_c centred on the buffer's mean. A flat channel adds
+// nothing, so sums[c * lags] counts the buffers that channel was not flat in.
 // samples: channel-major, samples[c * length + t]. Returns false (and adds
 // nothing) if every channel is flat.
 bool AddAutocorrelation(const double* samples, int num_channels, int length, int step,
-                        std::vector<double>* sum);
+                        std::vector<double>* sums);
 
 struct TimeScale {
   int window = 0;       // w used, samples
@@ -26,19 +27,29 @@ struct TimeScale {
   double period = 0.0;  // the motion's period, samples; 0 when none was found
 };
 
-// From the mean autocorrelation a (a[k] at lag k * step, a[0] = 1) and the
-// options' w and T (the starting point):
-// - a period P: the first local maximum of a after its first zero crossing
-//   that reaches 0.8 a[1] (a[1]: the share of the variance that is not
-//   white noise). Then T = round(0.43 P), at most max_lag_limit: below P / 2,
-//   so a lag and its image one period away are never both in [-T, T], and the
-//   lag of the farthest sensors (P / 2 on a rotating ring) just past the edge.
-//   No period: T stays.
-// - the noise: q = (1 - a[1]) / a[1], the white noise's variance over the
-//   signal's. Above 1, w grows to w sqrt(q) (at most window_limit): the
-//   correlation's noise falls as 1 / sqrt(w).
-TimeScale ChooseTimeScale(const std::vector<double>& mean_autocorrelation, int step, int window,
-                          int max_lag, int window_limit, int max_lag_limit);
+// One channel's period from its mean normalised autocorrelation a (a[k] at
+// lag k * step, a[0] = 1): the first local maximum of a after its first zero
+// crossing that reaches 0.8 a[1] (a[1]: the share of the variance that is not
+// white noise), in samples; 0 when there is none, or when a[1] <= 0.1 (white
+// noise 9 times the signal's variance or more: its bumps are noise).
+double ChannelPeriod(const double* a, int lags, int step);
+
+// From the channels' autocorrelation sums (as AddAutocorrelation adds them,
+// num_channels x lags) and the options' w and T (the starting point):
+// - a period P: the median of the channels' periods (ChannelPeriod; the
+//   lower one of an even count), a channel with none counting as longer than
+//   any: parts that turn at different rates each keep their own period,
+//   where their mean autocorrelation peaks only at the rates' common period;
+//   and only if half of the channels or more are within 10% of it. Then T = round(0.43 P), at most max_lag_limit: below P / 2, so a lag and
+//   its image one period away are never both in [-T, T], and the lag of the
+//   farthest sensors (P / 2 on a rotating ring) just past the edge. No
+//   period: T stays.
+// - the noise: q = (1 - a1) / a1, a1 the channels' mean a[1]: the white
+//   noise's variance over the signal's. Above 1, w grows to w sqrt(q) (at
+//   most window_limit): the correlation's noise falls as 1 / sqrt(w).
+// Channels never measured (flat in every buffer) are left out.
+TimeScale ChooseTimeScale(const std::vector<double>& sums, int num_channels, int step,
+                          int window, int max_lag, int window_limit, int max_lag_limit);
 
 }  // namespace bodyschema::internal
 

@@ -154,7 +154,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 7; this bodyschema reads version 3", 1},
+                "version.bin: state file version 7; this bodyschema reads version 4", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

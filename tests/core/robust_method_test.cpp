@@ -3,6 +3,7 @@
 // fit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -96,47 +97,66 @@ EstimatorOptions Robust() {
   return options;
 }
 
-// The mean autocorrelation straight from its definition, one lag at a time.
-double DirectAutocorrelation(const std::vector<double>& samples, int channels, int length,
+// One channel's normalised autocorrelation straight from its definition, one
+// lag at a time.
+double DirectAutocorrelation(const std::vector<double>& samples, int channel, int length,
                              int lag) {
-  double sum = 0.0;
-  for (int c = 0; c < channels; ++c) {
-    const double* x = samples.data() + static_cast<size_t>(c) * length;
-    double mean = 0.0;
-    for (int t = 0; t < length; ++t) mean += x[t] / length;
-    double power = 0.0, product = 0.0;
-    for (int t = 0; t < length; ++t) power += (x[t] - mean) * (x[t] - mean) / length;
-    for (int t = 0; t + lag < length; ++t) product += (x[t] - mean) * (x[t + lag] - mean);
-    sum += product / (length - lag) / power;
-  }
-  return sum / channels;
+  const double* x = samples.data() + static_cast<size_t>(channel) * length;
+  double mean = 0.0;
+  for (int t = 0; t < length; ++t) mean += x[t] / length;
+  double power = 0.0, product = 0.0;
+  for (int t = 0; t < length; ++t) power += (x[t] - mean) * (x[t] - mean) / length;
+  for (int t = 0; t + lag < length; ++t) product += (x[t] - mean) * (x[t + lag] - mean);
+  return product / (length - lag) / power;
 }
 
 TEST(TimeScale, AutocorrelationMatchesItsDefinition) {
   std::mt19937 random(3);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
-  const int channels = 3, length = 200;
+  const int channels = 3, length = 200, lags = 20;
   std::vector<double> samples(channels * length);
   for (double& v : samples) v = uniform(random) + 5.0;
-  std::vector<double> sum(20, 0.0);
-  ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), channels, length, 3, &sum));
-  for (int k = 0; k < 20; ++k) {
-    EXPECT_NEAR(sum[k], DirectAutocorrelation(samples, channels, length, 3 * k), 1e-12) << k;
+  // channel 1 flat: it adds nothing, so its lag 0 counts no buffer
+  for (int t = 0; t < length; ++t) samples[length + t] = 0.25;
+  std::vector<double> sums(channels * lags, 0.0);
+  ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), channels, length, 3, &sums));
+  ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), channels, length, 3, &sums));
+  for (int c : {0, 2}) {
+    for (int k = 0; k < lags; ++k) {
+      EXPECT_NEAR(sums[c * lags + k], 2.0 * DirectAutocorrelation(samples, c, length, 3 * k),
+                  1e-12)
+          << c << " " << k;
+    }
   }
-  EXPECT_NEAR(sum[0], 1.0, 1e-12);
-  // flat channels add nothing and do not count
-  std::vector<double> flat(2 * length, 0.25), none(4, 0.0);
+  for (int k = 0; k < lags; ++k) EXPECT_EQ(sums[lags + k], 0.0) << k;
+  std::vector<double> flat(2 * length, 0.25), none(8, 0.0);
   EXPECT_FALSE(internal::AddAutocorrelation(flat.data(), 2, length, 1, &none));
-  EXPECT_EQ(none, std::vector<double>(4, 0.0));
+  EXPECT_EQ(none, std::vector<double>(8, 0.0));
+}
+
+// Autocorrelation sums of channels that are cosines of the given periods
+// (0: white noise), `length` samples, lag step 1.
+std::vector<double> SumsOf(const std::vector<double>& periods, int length, int lags,
+                           unsigned seed) {
+  std::mt19937 random(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> samples;
+  for (double period : periods) {
+    for (int t = 0; t < length; ++t) {
+      samples.push_back(period > 0.0 ? std::cos(2.0 * std::numbers::pi * t / period)
+                                     : normal(random));
+    }
+  }
+  std::vector<double> sums(periods.size() * lags, 0.0);
+  internal::AddAutocorrelation(samples.data(), static_cast<int>(periods.size()), length, 1,
+                               &sums);
+  return sums;
 }
 
 TEST(TimeScale, APeriodSetsTheLagRangeAndNoiseTheWindow) {
   for (double period : {60.0, 137.0, 420.0}) {
-    std::vector<double> samples;
-    for (int t = 0; t < 2000; ++t) samples.push_back(std::cos(2.0 * std::numbers::pi * t / period));
-    std::vector<double> sum(900, 0.0);
-    ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), 1, 2000, 1, &sum));
-    const internal::TimeScale scale = internal::ChooseTimeScale(sum, 1, 60, 90, 180, 270);
+    const internal::TimeScale scale =
+        internal::ChooseTimeScale(SumsOf({period}, 2000, 900, 1), 1, 1, 60, 90, 180, 270);
     EXPECT_NEAR(scale.period, period, 1.0) << period;
     EXPECT_EQ(scale.max_lag, std::lround(0.43 * scale.period)) << period;
     EXPECT_EQ(scale.window, 60) << "no noise";
@@ -144,19 +164,58 @@ TEST(TimeScale, APeriodSetsTheLagRangeAndNoiseTheWindow) {
   // no period (a decaying autocorrelation): the options' T stays
   std::vector<double> decaying(100);
   for (int k = 0; k < 100; ++k) decaying[k] = std::exp(-k / 10.0) * (k < 50 ? 1.0 : -0.01);
-  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 60, 90, 180, 270).max_lag, 90);
-  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 60, 90, 180, 270).period, 0.0);
-  // white noise four times the signal's variance: a[1] = 0.2, w x 2
-  std::vector<double> noisy(100);
-  for (int k = 0; k < 100; ++k) noisy[k] = k == 0 ? 1.0 : 0.2 * std::cos(k / 10.0);
-  const internal::TimeScale scale = internal::ChooseTimeScale(noisy, 1, 60, 90, 180, 270);
-  EXPECT_EQ(scale.window, 120);
+  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 1, 60, 90, 180, 270).max_lag, 90);
+  EXPECT_EQ(internal::ChooseTimeScale(decaying, 1, 1, 60, 90, 180, 270).period, 0.0);
+  // white noise four times the signal's variance: a[1] = 0.2, w x 2; sums
+  // of 5 buffers, and a channel never measured, which is left out
+  std::vector<double> noisy(200, 0.0);
+  for (int k = 0; k < 100; ++k) noisy[k] = 5.0 * (k == 0 ? 1.0 : 0.2 * std::cos(k / 10.0));
+  EXPECT_EQ(internal::ChooseTimeScale(noisy, 2, 1, 60, 90, 180, 270).window, 120);
   // the limits hold: a period of 1000 asks for T 430, the limit is 270
-  std::vector<double> slow;
-  for (int t = 0; t < 3000; ++t) slow.push_back(std::cos(2.0 * std::numbers::pi * t / 1000.0));
-  std::vector<double> slow_sum(1500, 0.0);
-  internal::AddAutocorrelation(slow.data(), 1, 3000, 1, &slow_sum);
-  EXPECT_EQ(internal::ChooseTimeScale(slow_sum, 1, 60, 90, 180, 270).max_lag, 270);
+  EXPECT_EQ(
+      internal::ChooseTimeScale(SumsOf({1000.0}, 3000, 1500, 1), 1, 1, 60, 90, 180, 270).max_lag,
+      270);
+}
+
+TEST(TimeScale, ThePeriodIsTheMedianOfTheChannels) {
+  // The median against its definition: the sorted periods' middle (the
+  // lower of two), a channel without a period sorting last; a period only
+  // if half of the channels or more are within 10% of it.
+  const std::vector<std::vector<double>> cases = {
+      {210, 210, 210, 210, 210, 210, 130, 130, 130, 130},  // chassis and turret
+      {210, 210, 210, 210, 130, 130, 130, 130, 130, 130},
+      {210, 130},
+      {300, 0, 150, 0, 200},  // scattered: the median 300, but 1 of 5 agree
+      {300, 0, 310, 0, 200, 290},
+      {300, 0, 150, 0, 0},
+      {0, 0, 0}};
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::vector<double>& periods = cases[i];
+    const int channels = static_cast<int>(periods.size());
+    std::vector<double> sorted;
+    for (double p : periods) sorted.push_back(p > 0.0 ? p : 1e300);
+    std::sort(sorted.begin(), sorted.end());
+    double expected = sorted[(sorted.size() - 1) / 2];
+    if (2 * std::count_if(sorted.begin(), sorted.end(), [&](double p) {
+          return std::abs(p - expected) <= 0.1 * expected;
+        }) < static_cast<std::ptrdiff_t>(sorted.size())) {
+      expected = 1e300;
+    }
+    const internal::TimeScale scale = internal::ChooseTimeScale(
+        SumsOf(periods, 3000, 900, static_cast<unsigned>(i)), channels, 1, 60, 90, 180, 270);
+    if (expected == 1e300) {
+      EXPECT_EQ(scale.period, 0.0) << i;
+      EXPECT_EQ(scale.max_lag, 90) << i;
+    } else {
+      EXPECT_NEAR(scale.period, expected, 1.0) << i;
+    }
+  }
+  // each channel's own period, as ChannelPeriod finds it
+  const std::vector<double> sums = SumsOf({137.0, 0.0}, 3000, 900, 7);
+  std::vector<double> a(sums.begin(), sums.begin() + 900);
+  EXPECT_NEAR(internal::ChannelPeriod(a.data(), 900, 1), 137.0, 1.0);
+  a.assign(sums.begin() + 900, sums.end());
+  EXPECT_EQ(internal::ChannelPeriod(a.data(), 900, 1), 0.0);
 }
 
 // Dissimilarities of a layout, a share of the pairs unknown, unit weights.

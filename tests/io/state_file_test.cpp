@@ -83,7 +83,7 @@ TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
 TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
-  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads version 3");
+  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads version 4");
 }
 
 TEST(StateFile, NamesMustMatchTheSensorCount) {
