@@ -42,19 +42,10 @@ struct BodyParts {
 
 // Parts from a symmetric n x n dissimilarity with a zero diagonal (finite,
 // >= 0): num_parts 0 chooses (the k in 2..min(kMaxChosenParts, n / 2) of the
-// best mean silhouette among splits whose parts all have two sensors or more
-// and are separated (PartsAreSeparated), if it reaches kPartSilhouette, else
-// one part); 1..n fixes it. Throws std::invalid_argument on a bad matrix or
-// count.
+// best mean silhouette among splits whose parts all have two sensors or more,
+// if it reaches kPartSilhouette, else one part); 1..n fixes it. Throws
+// std::invalid_argument on a bad matrix or count.
 BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts = 0);
-
-// Whether every pair across two parts is nearer the pairs across (their
-// lower median) than the pairs within (their mean). A pair across as steady
-// as those within is a rigid link: where only neighbours' lags are in range
-// (the others' spread is noise), one body falls into runs of neighbours that
-// a silhouette alone would take for parts. labels: 0..K-1 per sensor, two
-// parts or more.
-bool PartsAreSeparated(const Matrix& dissimilarity, const std::vector<int>& labels);
 
 // Each part mapped on its own, by a mapper of `kind` on the dissimilarities
 // among its sensors only: positions n x dim, each part centred on the origin

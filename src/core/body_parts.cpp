@@ -4,8 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -232,30 +230,6 @@ MappingResult MapPartsSeparately(const Dissimilarities& d, const std::vector<int
   return result;
 }
 
-bool PartsAreSeparated(const Matrix& dissimilarity, const std::vector<int>& labels) {
-  const int n = dissimilarity.rows;
-  double within = 0.0;
-  int64_t pairs_within = 0;
-  std::vector<double> across;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      const double d = dissimilarity(i, j);
-      if (labels[static_cast<size_t>(i)] == labels[static_cast<size_t>(j)]) {
-        within += d, ++pairs_within;
-      } else {
-        across.push_back(d);
-      }
-    }
-  }
-  if (pairs_within == 0 || across.empty()) return false;
-  within /= static_cast<double>(pairs_within);
-  const double closest = *std::min_element(across.begin(), across.end());
-  // the lower median
-  const auto median = across.begin() + static_cast<std::ptrdiff_t>((across.size() - 1) / 2);
-  std::nth_element(across.begin(), median, across.end());
-  return closest - within > *median - closest;
-}
-
 BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
   CheckDissimilarity(dissimilarity);
   const int n = dissimilarity.rows;
@@ -277,8 +251,7 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
       const bool all_pairs = *std::min_element(members.begin(), members.end()) >= 2;
       const double s = all_pairs ? MeanSilhouette(dissimilarity, split) : NAN;
       parts.silhouettes.push_back(s);
-      if (all_pairs && s >= kPartSilhouette && s > parts.silhouette &&
-          PartsAreSeparated(dissimilarity, split)) {
+      if (all_pairs && s >= kPartSilhouette && s > parts.silhouette) {
         parts.silhouette = s;
         parts.num_parts = k;
         labels = split;

@@ -209,62 +209,6 @@ TEST(FindBodyParts, ChoosesTheGroupsOrOnePartAndRefusesBadInput) {
   EXPECT_THROW(FindBodyParts(with_nan), std::invalid_argument);
 }
 
-// PartsAreSeparated by its definition: the closest pair across parts
-// against the mean of the pairs within and the fully sorted pairs across.
-bool DirectlySeparated(const Matrix& d, const std::vector<int>& labels) {
-  std::vector<double> within, across;
-  for (int i = 0; i < d.rows; ++i) {
-    for (int j = i + 1; j < d.rows; ++j) (labels[i] == labels[j] ? within : across).push_back(d(i, j));
-  }
-  if (within.empty() || across.empty()) return false;
-  const double mean = std::accumulate(within.begin(), within.end(), 0.0) / within.size();
-  std::sort(across.begin(), across.end());
-  const double closest = across.front(), median = across[(across.size() - 1) / 2];
-  return std::abs(closest - mean) > std::abs(closest - median) && closest > mean;
-}
-
-TEST(PartsAreSeparated, IsItsDefinitionOnRandomInputs) {
-  std::mt19937 random(11);
-  int separated = 0, trials = 0;
-  for (int trial = 0; trial < 200; ++trial) {
-    const int n = 4 + trial % 9, k = 2 + trial % 3;
-    const Matrix d = Clustered(n, k, trial % 2 == 0 ? 1.0 : 4.0, static_cast<unsigned>(trial));
-    std::vector<int> labels(static_cast<size_t>(n));
-    for (int i = 0; i < n; ++i) labels[i] = trial % 4 < 2 ? i % k : static_cast<int>(random() % k);
-    ++trials;
-    separated += DirectlySeparated(d, labels) ? 1 : 0;
-    EXPECT_EQ(PartsAreSeparated(d, labels), DirectlySeparated(d, labels)) << trial;
-  }
-  // both answers occur
-  EXPECT_GT(separated, 0);
-  EXPECT_LT(separated, trials);
-}
-
-TEST(FindBodyParts, RunsOfNeighboursOnOneBodyAreNoParts) {
-  // Eight sensors round one rigid body whose lags are in range only between
-  // neighbours (spread 7-15 samples; the others' is noise, about 24), as on
-  // khepera-follow with the robust method's window: pairs of neighbours have
-  // a good silhouette, but the steady pairs between them show one body.
-  std::mt19937 random(5);
-  std::uniform_real_distribution<double> noise(-1.5, 1.5);
-  const double neighbour[8] = {12.0, 12.0, 7.0, 7.0, 7.0, 22.0, 15.0, 23.0};  // i to i + 1
-  Matrix d(8, 8);
-  for (int i = 0; i < 8; ++i) {
-    for (int j = i + 1; j < 8; ++j) d(i, j) = d(j, i) = 24.0 + noise(random);
-    if (i < 7) d(i, i + 1) = d(i + 1, i) = neighbour[i];
-  }
-  d(0, 7) = d(7, 0) = neighbour[7];
-  const std::vector<int> runs = {0, 0, 1, 1, 2, 2, 3, 3};
-  EXPECT_GE(MeanSilhouette(d, runs), kPartSilhouette);
-  EXPECT_FALSE(PartsAreSeparated(d, runs));
-  EXPECT_EQ(FindBodyParts(d).num_parts, 1);
-  // cut the links between the runs (lags across as noisy as the far pairs'):
-  // four parts
-  for (int i : {1, 3, 5}) d(i, i + 1) = d(i + 1, i) = 24.0;
-  EXPECT_TRUE(PartsAreSeparated(d, runs));
-  EXPECT_EQ(FindBodyParts(d).part, (std::vector<int>{1, 1, 2, 2, 3, 3, 4, 4}));
-}
-
 // Six sensors on a chassis turning at one rate, four on a turret turning at
 // another: each reads a bump of the angle it faces.
 std::vector<double> TwoPartRecording(int num_samples, unsigned seed) {
