@@ -20,7 +20,7 @@ bodyschema_test(core_test
           core/robust_method_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
-          core/body_parts_test.cpp
+          core/body_parts_test.cpp core/estimator_options_test.cpp
   LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
@@ -29,7 +29,8 @@ bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
   LIBS bodyschema_report)
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
-    cli/arrivals_cli_test.cpp)
+    cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
+    cli/thread_limits_cli_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test

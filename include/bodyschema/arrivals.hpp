@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/enum_table.hpp"
 #include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
 
@@ -50,6 +51,10 @@ enum class ArrivalStatistic {
 inline constexpr double kArrivalFence = 4.0;
 inline constexpr double kArrivalUpperQuantile = 0.99;
 
+inline constexpr EnumName<ArrivalStatistic> kArrivalStatisticNames[] = {
+    {ArrivalStatistic::kAuto, "auto"},
+    {ArrivalStatistic::kMean, "mean"},
+    {ArrivalStatistic::kUpper, "upper"}};
 // Parses "auto", "mean" or "upper"; false for anything else.
 bool ParseArrivalStatistic(const std::string& name, ArrivalStatistic* statistic);
 std::string ArrivalStatisticName(ArrivalStatistic statistic);

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/enum_table.hpp"
 #include "bodyschema/error.hpp"
 #include "bodyschema/lag_search.hpp"
 #include "bodyschema/mapping.hpp"
@@ -37,6 +38,8 @@ enum class EstimatorMethod {
   kRobust,
 };
 
+inline constexpr EnumName<EstimatorMethod> kEstimatorMethodNames[] = {
+    {EstimatorMethod::kPaper, "paper"}, {EstimatorMethod::kRobust, "robust"}};
 // Parses "paper" or "robust"; false for anything else.
 bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
 std::string EstimatorMethodName(EstimatorMethod method);
@@ -53,7 +56,9 @@ struct EstimatorOptions {
   double rate = 0.001;  // lambda of eq. 7, in (0, 1]
   int dim = 2;          // dimension of the positions, 1..3
   LagSearchBackend backend = LagSearchBackend::kAuto;
-  MapperKind mapper = MapperKind::kClassicalMds;
+  // kMethodDefault: the method's own (DefaultMapper), resolved by the
+  // estimator, whose state() names the mapper it uses
+  MapperKind mapper = MapperKind::kMethodDefault;
   // threads a lag search may use, 1..1024; changes the speed, never a result
   // (and is not kept in a saved state)
   int threads = 1;
@@ -92,6 +97,32 @@ struct EstimatorOptions {
   // nothing.
   std::optional<std::string> CheckRecordingLength(int64_t num_samples) const;
 };
+
+// options.mapper, or the method's own for kMethodDefault.
+MapperKind ResolvedMapper(const EstimatorOptions& options);
+
+// The presets of Table 1 by name.
+enum class EstimatorPreset { kKhepera, kQuadruped };
+inline constexpr EnumName<EstimatorPreset> kEstimatorPresetNames[] = {
+    {EstimatorPreset::kKhepera, "khepera"}, {EstimatorPreset::kQuadruped, "quadruped"}};
+EstimatorOptions PresetOptions(EstimatorPreset preset);
+
+// What a user asks for: a preset, and any option that overrides it. One
+// resolution for the CLI, Python and the experiment.
+struct EstimatorChoices {
+  EstimatorPreset preset = EstimatorPreset::kKhepera;
+  std::optional<int> window, max_lag, stride, dim, threads;
+  std::optional<double> rate;
+  std::optional<LagSearchBackend> backend;
+  std::optional<EstimatorMethod> method;
+  std::optional<MapperKind> mapper;  // unset or kMethodDefault: the method's own
+  std::optional<bool> follow_changes;
+};
+
+// The preset, then the overrides, then the method's defaults (its mapper).
+// Throws OptionError: Validate()'s, or field "follow_changes" when it is
+// given with the paper's method (which never adapts).
+EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices);
 
 // The estimator's whole state, as plain data: copy it, store it, and resume
 // with TdoaEstimator(state). Matrices are n x n row-major.

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/enum_table.hpp"
+
 namespace bodyschema {
 
 // The samples one SEM update looks at: for each of `num_sensors` channels the
@@ -89,10 +91,13 @@ enum class LagSearchBackend {
   kAuto,
 };
 
-// Parses "auto", "reference", "direct", "float32" or "fft"; false for anything else.
+// The backends' names, in the order messages list them (enum_table.hpp).
+inline constexpr EnumName<LagSearchBackend> kLagSearchBackendNames[] = {
+    {LagSearchBackend::kAuto, "auto"},     {LagSearchBackend::kDirect, "direct"},
+    {LagSearchBackend::kFloat32, "float32"}, {LagSearchBackend::kFft, "fft"},
+    {LagSearchBackend::kReference, "reference"}};
+// Parses a name of the table; false for anything else.
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend);
-// Those names, as error messages list them.
-inline constexpr const char* kLagSearchBackendChoices = "auto, direct, float32, fft or reference";
 std::string LagSearchBackendName(LagSearchBackend backend);
 
 // One SEM update over a SensorWindows. Implementations may keep scratch memory

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/enum_table.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
@@ -54,10 +55,18 @@ enum class MapperKind {
   // weighted SMACOF of the known pairs, unknown ones left out (smacof.hpp):
   // the robust method's
   kWeightedSmacof,
+  // the estimator's method's own (DefaultMapper in estimator.hpp): what
+  // EstimatorOptions asks for unless told otherwise; no mapper of its own
+  kMethodDefault,
 };
 
-// Parses "classical-mds", "landmark-mds" or "weighted-smacof"; returns false
-// for anything else.
+// The mappers' names (enum_table.hpp).
+inline constexpr EnumName<MapperKind> kMapperKindNames[] = {
+    {MapperKind::kMethodDefault, "default"},
+    {MapperKind::kClassicalMds, "classical-mds"},
+    {MapperKind::kLandmarkMds, "landmark-mds"},
+    {MapperKind::kWeightedSmacof, "weighted-smacof"}};
+// Parses a name of the table; returns false for anything else.
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);
 
@@ -71,6 +80,7 @@ class Mapper {
   virtual MappingResult Map(const Dissimilarities& dissimilarities, int dim) = 0;
 };
 
+// Throws std::invalid_argument for kMethodDefault, which names no mapper.
 std::unique_ptr<Mapper> CreateMapper(MapperKind kind);
 
 }  // namespace bodyschema

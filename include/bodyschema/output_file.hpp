@@ -8,8 +8,10 @@
 #define BODYSCHEMA_OUTPUT_FILE_HPP_
 
 #include <fstream>
+#include <memory>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace bodyschema {
 
@@ -49,10 +51,18 @@ class OutputFile {
 // temporary folder beside the target, and Commit() swaps it in (the old
 // folder, if any, is renamed aside, then removed), so the target holds one
 // run's files only, and a kill before Commit() leaves the old folder as it was.
+//
+// Only what bodyschema wrote is ever replaced: a committed folder carries a
+// marker file (kOutputFolderMarker) listing every file and folder it holds,
+// and a target is replaced only when it is absent, empty, or holds nothing but
+// what its marker lists. Anything else (a notes.txt the user put there, a
+// folder of another program, the current folder) is refused with
+// InputError(target, "holds 'notes.txt', which bodyschema did not write; ...").
 class OutputFolder {
  public:
-  // Creates the temporary folder (and the target's parents); throws
-  // InputError(target, "cannot create the report folder: ...").
+  // Checks the target (see above), creates the temporary folder (and the
+  // target's parents); throws InputError(target, "cannot create the report
+  // folder: ...") or the refusal above.
   explicit OutputFolder(std::string target);
   // Without Commit(): the temporary folder is removed.
   ~OutputFolder();
@@ -61,11 +71,38 @@ class OutputFolder {
 
   // Where to write now.
   const std::string& staging() const { return staging_; }
+  // The target's check again (a file may have appeared there meanwhile);
+  // throws as the constructor does.
+  void Check() const;
+  // Check(), the marker written, then the swap.
   void Commit();
+  const std::string& target() const { return target_; }
 
  private:
   std::string target_, staging_;
   bool committed_ = false;
+};
+
+// The marker file of a folder bodyschema wrote: one line naming it, then each
+// path inside the folder, relative, one a line ('/' after a folder's name).
+inline constexpr const char* kOutputFolderMarker = ".bodyschema-output";
+
+// The outputs of one command, committed all or none: each is opened when
+// added (so a bad path fails before the work), written, and CommitAll()
+// checks every one (a failed write, a foreign file in a folder) before it
+// replaces any target. Without CommitAll(), every target is left as it was.
+// Standard output and devices are written in place, so they cannot wait.
+class OutputSet {
+ public:
+  OutputFile& AddFile(std::string path);
+  OutputFolder& AddFolder(std::string target);
+  // Throws InputError naming the first output that failed its check, with
+  // nothing replaced.
+  void CommitAll();
+
+ private:
+  std::vector<std::unique_ptr<OutputFile>> files_;
+  std::vector<std::unique_ptr<OutputFolder>> folders_;
 };
 
 // Writes `contents` to `path` through an OutputFile.

@@ -13,12 +13,17 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/enum_table.hpp"
 #include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
 
 enum class PositionsFormat { kCsv, kJson, kYaml, kUrdf, kOdas };
 
+inline constexpr EnumName<PositionsFormat> kPositionsFormatNames[] = {
+    {PositionsFormat::kCsv, "csv"},   {PositionsFormat::kJson, "json"},
+    {PositionsFormat::kYaml, "yaml"}, {PositionsFormat::kUrdf, "urdf"},
+    {PositionsFormat::kOdas, "odas"}};
 // "csv", "json", "yaml", "urdf" or "odas"; false for anything else.
 bool ParsePositionsFormat(const std::string& name, PositionsFormat* format);
 std::string PositionsFormatName(PositionsFormat format);

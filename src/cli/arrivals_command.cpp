@@ -12,6 +12,7 @@
 #include "bodyschema/far_field.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/output_file.hpp"
+#include "cli/choices.hpp"
 #include "cli/commands.hpp"
 #include "cli/estimate_output.hpp"
 #include "cli/outputs.hpp"
@@ -58,9 +59,7 @@ ArrivalPlan PlanArrivals(const EstimateArgs& args) {
     throw UsageError("option --model " + args.model + ": must be far-field");
   }
   plan.far_field = !args.model.empty();
-  if (!ParseArrivalStatistic(args.statistic, &plan.statistic)) {
-    throw UsageError("option --statistic " + args.statistic + ": must be auto, mean or upper");
-  }
+  plan.statistic = RequireChoice(kArrivalStatisticNames, "--statistic", args.statistic);
   if (plan.far_field && args.statistic != "auto") {
     throw UsageError("option --statistic " + args.statistic +
                      ": not with --model far-field (the model uses every event, not a statistic)");
@@ -128,8 +127,8 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
                 {"--report", args.report}},
                {{"the input arrival times", args.recording}, {"the truth", args.truth}});
-  std::optional<OutputFolder> report_folder;
-  if (!args.report.empty()) report_folder.emplace(args.report);
+  // opened first, so that a bad path fails before the work; committed all or none
+  EstimateOutputs outputs = OpenEstimateOutputs(args);
 
   ArrivalReader reader(args.recording);
   const std::string& input = reader.name();
@@ -148,11 +147,9 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   std::vector<double> all_times;  // far-field: event-major, n per event
   std::vector<int64_t> sensor_events(n, 0);
   int64_t events = 0, skipped = 0;
-  std::optional<OutputFile> history_file;
   std::optional<EventHistoryWriter> history;
-  if (!args.history.empty()) {
-    history_file.emplace(args.history);
-    history.emplace(history_file->stream(), names, plan.dim, has_truth ? &truth : nullptr);
+  if (outputs.history) {
+    history.emplace(outputs.history->stream(), names, plan.dim, has_truth ? &truth : nullptr);
   }
   Progress progress("estimate: events", 0);
   std::vector<double> times;
@@ -239,7 +236,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   }
   if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
   summary << text.str();
-  if (!args.plot.empty() || report_folder) {
+  if (outputs.plot || outputs.report) {
     report::EstimateReportData data;
     data.recording = input;
     data.names = names;
@@ -258,10 +255,10 @@ int RunEstimateArrivals(const EstimateArgs& args) {
         "events (docs/method.md, \"Arrival-time events\").";
     data.summary = text.str();
     data.command = args.command;
-    WriteEstimatePictures(args, data, report_folder, summary);
+    WriteEstimatePictures(data, outputs);
   }
-  return WriteEstimateResult(args, summary, output_format, names, outcome.positions, plan.units,
-                             history_file);
+  WriteEstimatePositions(args, output_format, names, outcome.positions, plan.units, outputs);
+  return CommitEstimateOutputs(args, outputs, summary, "", names, outcome.positions);
 }
 
 }  // namespace bodyschema::cli

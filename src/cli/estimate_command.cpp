@@ -13,6 +13,7 @@
 #include "bodyschema/io.hpp"
 #include "bodyschema/output_file.hpp"
 #include "bodyschema/state_file.hpp"
+#include "cli/choices.hpp"
 #include "cli/commands.hpp"
 #include "cli/estimate_output.hpp"
 #include "cli/outputs.hpp"
@@ -22,49 +23,39 @@
 namespace bodyschema::cli {
 
 std::string FlagForField(const std::string& field) {
-  if (field == "max_lag") return "--max-lag";
   if (field == "num_sensors") return "the recording";
-  return "--" + field;
+  std::string flag = "--" + field;
+  std::replace(flag.begin(), flag.end(), '_', '-');
+  return flag;
 }
 
 EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
-  EstimatorOptions options;
-  if (flags.preset.empty() || flags.preset == "khepera") {
-    options = EstimatorOptions::Khepera();
-  } else if (flags.preset == "quadruped") {
-    options = EstimatorOptions::Quadruped();
-  } else {
-    throw UsageError("option --preset " + flags.preset + ": must be khepera or quadruped");
-  }
-  if (flags.window) options.window = *flags.window;
-  if (flags.max_lag) options.max_lag = *flags.max_lag;
-  if (flags.stride) options.stride = *flags.stride;
-  if (flags.rate) options.rate = *flags.rate;
-  if (flags.dim) options.dim = *flags.dim;
-  options.threads = flags.threads ? *flags.threads
+  EstimatorChoices choices;
+  choices.preset = ParseChoice(kEstimatorPresetNames, "--preset", flags.preset)
+                       .value_or(EstimatorPreset::kKhepera);
+  choices.window = flags.window;
+  choices.max_lag = flags.max_lag;
+  choices.stride = flags.stride;
+  choices.rate = flags.rate;
+  choices.dim = flags.dim;
+  choices.threads = flags.threads ? *flags.threads
                                   : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!flags.backend.empty() && !ParseLagSearchBackend(flags.backend, &options.backend)) {
-    throw UsageError("option --backend " + flags.backend +
-                     ": must be " + kLagSearchBackendChoices);
+  choices.backend = ParseChoice(kLagSearchBackendNames, "--backend", flags.backend);
+  choices.method = ParseChoice(kEstimatorMethodNames, "--method", flags.method);
+  if (!flags.follow_changes.empty() && flags.follow_changes != "on" &&
+      flags.follow_changes != "off") {
+    throw UsageError("option --follow-changes " + flags.follow_changes + ": must be on or off");
   }
-  if (!flags.method.empty() && !ParseEstimatorMethod(flags.method, &options.method)) {
-    throw UsageError("option --method " + flags.method + ": must be paper or robust");
+  choices.mapper = ParseChoice(kMapperKindNames, "--mapper", flags.mapper);
+  try {
+    EstimatorOptions options = bodyschema::ResolveEstimatorOptions(choices);
+    // set here, not among the choices: CheckFollowChanges checks it against
+    // the method, which for --resume is the state's
+    if (!flags.follow_changes.empty()) options.follow_changes = flags.follow_changes == "on";
+    return options;
+  } catch (const OptionError& error) {
+    throw UsageError("option " + FlagForField(error.field()) + ": " + error.what());
   }
-  if (!flags.follow_changes.empty()) {
-    if (flags.follow_changes != "on" && flags.follow_changes != "off") {
-      throw UsageError("option --follow-changes " + flags.follow_changes + ": must be on or off");
-    }
-    options.follow_changes = flags.follow_changes == "on";
-  }
-  options.mapper = DefaultMapper(options.method);
-  if (!flags.mapper.empty() && !ParseMapperKind(flags.mapper, &options.mapper)) {
-    throw UsageError("option --mapper " + flags.mapper +
-                     ": must be classical-mds, landmark-mds or weighted-smacof");
-  }
-  if (auto error = options.Validate()) {
-    throw UsageError("option " + FlagForField(error->field()) + ": " + error->what());
-  }
-  return options;
 }
 
 void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options) {
@@ -353,9 +344,12 @@ int RunEstimate(const EstimateArgs& args) {
   CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state},
                 {"--plot", args.plot}, {"--report", args.report}, {"--parts", args.parts}},
                {{"the input recording", args.recording}, {"the truth", args.truth}});
-  // made first, so that a bad --report fails before the work
-  std::optional<OutputFolder> report_folder;
-  if (!args.report.empty()) report_folder.emplace(args.report);
+  // the resumed state may be saved over (that is how a run goes on), nothing else may
+  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
+                {"--report", args.report}, {"--parts", args.parts}},
+               {{"the resumed state (--resume)", args.resume}});
+  // opened first, so that a bad path fails before the work; committed all or none
+  EstimateOutputs outputs = OpenEstimateOutputs(args);
   std::optional<SavedState> resumed;
   if (!args.resume.empty()) {
     resumed = ReadStateFile(args.resume);
@@ -410,7 +404,8 @@ int RunEstimate(const EstimateArgs& args) {
   if (!args.known_distance.empty()) {
     known_distance = ParseKnownDistance(args.known_distance, names, "recording");
   }
-  auto save_state = [&] {
+  // a checkpoint of --save-every, written as the run goes (so a kill keeps it)
+  auto save_checkpoint = [&] {
     WriteStateFile(args.save_state, SavedState{estimator->state(), names, previous_time});
   };
   // a resumed run goes on from the saved run's last time (its first row turns from there)
@@ -428,14 +423,11 @@ int RunEstimate(const EstimateArgs& args) {
   // summary goes to stderr when the positions take stdout
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
 
-  // the history is written to a temporary file and replaces the old one at the end
-  std::optional<OutputFile> history_file;
   std::optional<HistoryWriter> history;
   std::optional<EvaluationLoop> loop;
   std::vector<experiment::ErrorRow> error_history;  // for the report's error curves
-  if (!args.history.empty()) {
-    history_file.emplace(args.history);
-    history.emplace(history_file->stream(), names, options.dim, has_truth);
+  if (outputs.history) {
+    history.emplace(outputs.history->stream(), names, options.dim, has_truth);
     EvaluationSchedule schedule;
     schedule.unit = EvaluationSchedule::Unit::kUpdates;
     schedule.every = args.history_every;
@@ -466,7 +458,7 @@ int RunEstimate(const EstimateArgs& args) {
     }
     previous_time = time;
     have_previous = true;
-    if (args.save_every && estimator->samples_seen() % *args.save_every == 0) save_state();
+    if (args.save_every && estimator->samples_seen() % *args.save_every == 0) save_checkpoint();
     if (row % 1024 == 0) progress.Update(row);
   }
   if (loop) loop->Finish();
@@ -513,7 +505,7 @@ int RunEstimate(const EstimateArgs& args) {
   }
   if (known_distance) PrintScale(summary_text, *known_distance, names, scale, "TDOA sample");
   summary << summary_text.str();
-  if (!args.plot.empty() || report_folder) {
+  if (outputs.plot || outputs.report) {
     report::EstimateReportData data;
     data.recording = recording_name;
     data.names = names;
@@ -528,22 +520,22 @@ int RunEstimate(const EstimateArgs& args) {
     data.history = error_history;
     data.summary = summary_text.str();
     data.command = args.command;
-    WriteEstimatePictures(args, data, report_folder, summary);
+    WriteEstimatePictures(data, outputs);
   }
-  if (!args.save_state.empty()) save_state();
-  if (resumed) {
-    summary << "resumed: " << args.resume << " (" << seen_before << " samples seen before)\n";
+  if (outputs.state) {
+    outputs.state->stream() << SerializeState(SavedState{estimator->state(), names, previous_time});
   }
-  if (!args.save_state.empty()) summary << "state saved to " << args.save_state << "\n";
-  if (!args.parts.empty()) {
-    OutputFile parts_file(args.parts);
-    parts_file.stream() << "sensor,part\n";
-    for (int i = 0; i < n; ++i) parts_file.stream() << names[i] << ',' << part_labels[i] << '\n';
-    parts_file.Commit();
-    summary << "parts written to " << args.parts << "\n";
+  if (outputs.parts) {
+    outputs.parts->stream() << "sensor,part\n";
+    for (int i = 0; i < n; ++i) outputs.parts->stream() << names[i] << ',' << part_labels[i] << '\n';
   }
-  return WriteEstimateResult(args, summary, output_format, names, output_positions, units,
-                             history_file, part_labels);
+  WriteEstimatePositions(args, output_format, names, output_positions, units, outputs, part_labels);
+  const std::string resumed_line =
+      resumed ? "resumed: " + args.resume + " (" + std::to_string(seen_before) +
+                    " samples seen before)\n"
+              : "";
+  return CommitEstimateOutputs(args, outputs, summary, resumed_line, names, output_positions,
+                               part_labels);
 }
 
 }  // namespace bodyschema::cli

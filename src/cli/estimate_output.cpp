@@ -7,6 +7,7 @@
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
+#include "cli/choices.hpp"
 
 namespace bodyschema::cli {
 
@@ -104,10 +105,7 @@ PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUni
   PositionsFormat format = PositionsFormat::kCsv;
   std::string flag;
   if (!args.output_format.empty()) {
-    if (!ParsePositionsFormat(args.output_format, &format)) {
-      throw UsageError("option --output-format " + args.output_format +
-                       ": must be csv, json, yaml, urdf or odas");
-    }
+    format = RequireChoice(kPositionsFormatNames, "--output-format", args.output_format);
     flag = "option --output-format " + args.output_format;
   } else if (!args.output.empty() && args.output != "-") {
     const auto by_extension = PositionsFormatForPath(args.output);
@@ -149,50 +147,59 @@ void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matr
   out << '\n';
 }
 
-void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateReportData& data,
-                           std::optional<OutputFolder>& report_folder, std::ostream& summary) {
-  if (!args.plot.empty()) {
-    report::WriteLayoutPlot(args.plot, data);
-    summary << "plot written to " << args.plot << "\n";
-  }
-  if (report_folder) {
-    report::WriteEstimateReport(report_folder->staging(), data);
-    report_folder->Commit();
-    summary << "report: " << args.report << "/report.html\n";
-  }
+EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args) {
+  EstimateOutputs outputs;
+  auto add = [&](const std::string& path) {
+    return path.empty() ? nullptr : &outputs.set.AddFile(path);
+  };
+  // the folder first: of all outputs the likeliest to be refused
+  if (!args.report.empty()) outputs.report = &outputs.set.AddFolder(args.report);
+  outputs.positions = add(args.output);
+  outputs.history = add(args.history);
+  outputs.state = add(args.save_state);
+  outputs.plot = add(args.plot);
+  outputs.parts = add(args.parts);
+  return outputs;
 }
 
-int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
-                        const std::vector<std::string>& names, const Matrix& positions,
-                        const PositionsUnits& units, std::optional<OutputFile>& history,
-                        const std::vector<std::string>& parts) {
-  const std::string part_column = parts.empty() ? "" : "part";
-  if (args.output.empty()) {
-    if (history) history->Commit();
-    summary << "positions:\n";
-    WritePositionsCsv(summary, names, positions, part_column, parts);
-    return 0;
-  }
+void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutputs& outputs) {
+  if (outputs.plot) outputs.plot->stream() << report::RenderLayoutPlot(outputs.plot->path(), data);
+  if (outputs.report) report::WriteEstimateReport(outputs.report->staging(), data);
+}
+
+void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
+                            const std::vector<std::string>& names, const Matrix& positions,
+                            const PositionsUnits& units, EstimateOutputs& outputs,
+                            const std::vector<std::string>& parts) {
+  if (!outputs.positions) return;
   if (!parts.empty()) {  // CSV only (checked before the work)
-    OutputFile out(args.output);
-    WritePositionsCsv(out.stream(), names, positions, part_column, parts);
-    out.Check();
-    if (history) history->Commit();
-    out.Commit();
-    if (args.output != "-") summary << "positions written to " << args.output << "\n";
-    return 0;
+    WritePositionsCsv(outputs.positions->stream(), names, positions, "part", parts);
+    return;
   }
   PositionsDocument document;
   document.names = names;
   document.positions = positions;
   document.units = units;
   document.parent_frame = args.parent_frame;
-  OutputFile out(args.output);
-  WritePositions(out.stream(), format, document);
-  out.Check();
-  if (history) history->Commit();
-  out.Commit();
-  if (args.output != "-") summary << "positions written to " << args.output << "\n";
+  WritePositions(outputs.positions->stream(), format, document);
+}
+
+int CommitEstimateOutputs(const EstimateArgs& args, EstimateOutputs& outputs,
+                          std::ostream& summary, const std::string& resumed,
+                          const std::vector<std::string>& names, const Matrix& positions,
+                          const std::vector<std::string>& parts) {
+  outputs.set.CommitAll();
+  if (outputs.plot) summary << "plot written to " << args.plot << "\n";
+  if (outputs.report) summary << "report: " << args.report << "/report.html\n";
+  summary << resumed;
+  if (outputs.state) summary << "state saved to " << args.save_state << "\n";
+  if (outputs.parts) summary << "parts written to " << args.parts << "\n";
+  if (!outputs.positions) {
+    summary << "positions:\n";
+    WritePositionsCsv(summary, names, positions, parts.empty() ? "" : "part", parts);
+  } else if (args.output != "-") {
+    summary << "positions written to " << args.output << "\n";
+  }
   return 0;
 }
 

@@ -63,17 +63,39 @@ void WriteHistoryHeader(std::ostream& out, const std::string& first_columns, boo
 // `errors` is given; empty cells when not defined) and every coordinate.
 void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matrix& positions);
 
-// --plot and --report of `data`, each announced in the summary.
-void WriteEstimatePictures(const EstimateArgs& args, const report::EstimateReportData& data,
-                           std::optional<OutputFolder>& report_folder, std::ostream& summary);
+// The outputs of an estimate, opened before the work (so that a bad path fails
+// first) and committed all or none at its end: the positions, the history,
+// the state, the plot, the parts and the report. Null where not asked for.
+struct EstimateOutputs {
+  OutputSet set;
+  OutputFile* positions = nullptr;  // -o ("-": standard output, written in place)
+  OutputFile* history = nullptr;
+  OutputFile* state = nullptr;      // --save-state
+  OutputFile* plot = nullptr;
+  OutputFile* parts = nullptr;
+  OutputFolder* report = nullptr;
+};
+// Throws InputError for a path that cannot be written, or a report folder
+// that holds files bodyschema did not write.
+EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args);
 
-// The end of an estimate: the positions to -o in `format` (or into the
-// summary without -o), the history committed with them. Returns 0.
-// With `parts` (one label per sensor), CSV gets a last column `part`.
-int WriteEstimateResult(const EstimateArgs& args, std::ostream& summary, PositionsFormat format,
-                        const std::vector<std::string>& names, const Matrix& positions,
-                        const PositionsUnits& units, std::optional<OutputFile>& history,
-                        const std::vector<std::string>& parts = {});
+// --plot and --report of `data`, into their staged outputs.
+void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutputs& outputs);
+
+// The positions to -o in `format` (nothing without -o: the summary shows
+// them). With `parts` (one label per sensor), CSV gets a last column `part`.
+void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
+                            const std::vector<std::string>& names, const Matrix& positions,
+                            const PositionsUnits& units, EstimateOutputs& outputs,
+                            const std::vector<std::string>& parts = {});
+
+// Commits every output (all or none), then says in the summary what was
+// written, with `resumed` (a line or "") after the pictures; without -o the
+// positions close the summary. Returns 0.
+int CommitEstimateOutputs(const EstimateArgs& args, EstimateOutputs& outputs,
+                          std::ostream& summary, const std::string& resumed,
+                          const std::vector<std::string>& names, const Matrix& positions,
+                          const std::vector<std::string>& parts = {});
 
 }  // namespace bodyschema::cli
 

@@ -13,6 +13,7 @@
 #if defined(__GLIBC__) || __has_include(<malloc.h>)
 #include <malloc.h>
 #endif
+#include <new>
 #include <optional>
 #include <type_traits>
 
@@ -114,9 +115,10 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "disagree with its average starts a fresh average, so the schema follows "
                       "a body that changes");
   command->add_option("--mapper", flags->mapper,
-                      "Mapping: classical-mds (the paper's, its default), landmark-mds "
+                      "Mapping: default (the method's own: classical-mds for paper, "
+                      "weighted-smacof for robust), classical-mds (the paper's), landmark-mds "
                       "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
-                      "of sensors) or weighted-smacof (the robust method's default)");
+                      "of sensors) or weighted-smacof (the robust method's)");
 }
 
 }  // namespace
@@ -160,7 +162,8 @@ int main(int argc, char** argv) {
                       "Updates between two history rows (>= 1)");
   estimate_command->add_option("--save-state", estimate.save_state,
                                "Write the whole estimator state (options included) to this file "
-                               "at the end (atomically; see --resume)");
+                               "at the end, with the other outputs or not at all (see --resume; it "
+                               "may name the resumed state)");
   integer_options.Add(estimate_command, "--save-every", &estimate.save_every,
                       "With --save-state: also every N samples seen (>= 1)");
   estimate_command->add_option("--known-distance", estimate.known_distance,
@@ -172,7 +175,8 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--report", estimate.report,
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "
-                               "and --history) and the summary");
+                               "and --history) and the summary. A folder that exists is replaced only if "
+                               "bodyschema wrote it (a folder with other files is refused)");
   estimate_command->add_option("--format", estimate.input_format,
                                "Input: series (a recording, the default) or arrivals (one row per "
                                "event, the time each sensor saw it; empty where it did not)");
@@ -260,7 +264,11 @@ int main(int argc, char** argv) {
                       "Seeds per condition (1 to 100000)");
   integer_options.Add(experiment_command, "--jobs", &experiment.jobs,
                                  "Runs simulated at once (default: one per core)");
-  experiment_command->add_option("--out", experiment.out, "Report folder")->capture_default_str();
+  experiment_command
+      ->add_option("--out", experiment.out,
+                   "Report folder; one that exists is replaced only if bodyschema wrote it "
+                   "(a folder with other files is refused)")
+      ->capture_default_str();
   integer_options.Add(experiment_command, "--steps", &experiment.steps,
                                  "Steps per run instead of the paper's 10,000 / 40,000 (shorter "
                                  "runs for a quick look)");
@@ -309,6 +317,10 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const bodyschema::InputError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bodyschema: error: out of memory (under a memory limit such as ulimit -v? "
+                 "fewer --threads, --jobs or sensors need less)\n";
     return 1;
   } catch (const std::exception& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";

@@ -11,25 +11,13 @@
 namespace bodyschema {
 
 bool ParseArrivalStatistic(const std::string& name, ArrivalStatistic* statistic) {
-  if (name == "auto") {
-    *statistic = ArrivalStatistic::kAuto;
-  } else if (name == "mean") {
-    *statistic = ArrivalStatistic::kMean;
-  } else if (name == "upper") {
-    *statistic = ArrivalStatistic::kUpper;
-  } else {
-    return false;
-  }
-  return true;
+  const auto parsed = ParseEnum(kArrivalStatisticNames, name);
+  if (parsed) *statistic = *parsed;
+  return parsed.has_value();
 }
 
 std::string ArrivalStatisticName(ArrivalStatistic statistic) {
-  switch (statistic) {
-    case ArrivalStatistic::kAuto: return "auto";
-    case ArrivalStatistic::kMean: return "mean";
-    case ArrivalStatistic::kUpper: return "upper";
-  }
-  return "?";
+  return EnumNameOf(kArrivalStatisticNames, statistic);
 }
 
 ArrivalEstimator::ArrivalEstimator(int num_sensors, int dim, ArrivalStatistic statistic)

@@ -5,6 +5,7 @@
 #define BODYSCHEMA_SRC_CORE_CHANNEL_THREADS_HPP_
 
 #include <algorithm>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -21,12 +22,22 @@ inline int ThreadsFor(double work, int requested, int channels) {
 }
 
 // Runs search(thread, first, step) for thread = 0 .. threads - 1, the last
-// ones on new threads and thread 0 on the caller's.
+// ones on new threads and thread 0 on the caller's. A thread that cannot
+// start (a memory or process limit) is no error: the caller runs its share
+// and the rest's after its own, which gives the same bits.
 template <typename Search>
 void SplitOverChannels(int threads, Search search) {
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back([&search, t, threads] { search(t, t, threads); });
+  int started = 1;
+  try {
+    for (; started < threads; ++started) {
+      const int t = started;
+      pool.emplace_back([&search, t, threads] { search(t, t, threads); });
+    }
+  } catch (const std::system_error&) {
+  }
   search(0, 0, threads);
+  for (int t = started; t < threads; ++t) search(t, t, threads);
   for (std::thread& thread : pool) thread.join();
 }
 

@@ -225,6 +225,7 @@ double AccumulatedWeight(double lambda, int64_t count) {
 TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   ThrowIfInvalid(options, num_sensors);
   state_.options = options;
+  state_.options.mapper = ResolvedMapper(options);
   state_.num_sensors = num_sensors;
   const size_t nn = static_cast<size_t>(num_sensors) * num_sensors;
   state_.ring.assign(static_cast<size_t>(options.buffer_length()) * num_sensors, 0.0);
@@ -274,6 +275,7 @@ void TdoaEstimator::ChooseScale() {
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
+  state_.options.mapper = ResolvedMapper(state_.options);
   CheckState(state_);
   CreateStages();
 }

@@ -7,23 +7,51 @@
 namespace bodyschema {
 
 bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method) {
-  if (name == "paper") {
-    *method = EstimatorMethod::kPaper;
-  } else if (name == "robust") {
-    *method = EstimatorMethod::kRobust;
-  } else {
-    return false;
-  }
-  return true;
+  const auto parsed = ParseEnum(kEstimatorMethodNames, name);
+  if (parsed) *method = *parsed;
+  return parsed.has_value();
 }
 
 std::string EstimatorMethodName(EstimatorMethod method) {
-  return method == EstimatorMethod::kRobust ? "robust" : "paper";
+  return EnumNameOf(kEstimatorMethodNames, method);
 }
 
 MapperKind DefaultMapper(EstimatorMethod method) {
   return method == EstimatorMethod::kRobust ? MapperKind::kWeightedSmacof
                                             : MapperKind::kClassicalMds;
+}
+
+EstimatorOptions PresetOptions(EstimatorPreset preset) {
+  return preset == EstimatorPreset::kQuadruped ? EstimatorOptions::Quadruped()
+                                               : EstimatorOptions::Khepera();
+}
+
+EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
+  EstimatorOptions options = PresetOptions(choices.preset);
+  options.window = choices.window.value_or(options.window);
+  options.max_lag = choices.max_lag.value_or(options.max_lag);
+  options.stride = choices.stride.value_or(options.stride);
+  options.rate = choices.rate.value_or(options.rate);
+  options.dim = choices.dim.value_or(options.dim);
+  options.threads = choices.threads.value_or(options.threads);
+  options.backend = choices.backend.value_or(options.backend);
+  options.method = choices.method.value_or(options.method);
+  if (choices.follow_changes) {
+    if (options.method != EstimatorMethod::kRobust) {
+      throw OptionError("follow_changes",
+                        "follow_changes needs the robust method (the paper's method never adapts)");
+    }
+    options.follow_changes = *choices.follow_changes;
+  }
+  options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
+  options.mapper = ResolvedMapper(options);
+  if (auto error = options.Validate()) throw *error;
+  return options;
+}
+
+MapperKind ResolvedMapper(const EstimatorOptions& options) {
+  return options.mapper == MapperKind::kMethodDefault ? DefaultMapper(options.method)
+                                                      : options.mapper;
 }
 
 EstimatorOptions EstimatorOptions::Khepera() {

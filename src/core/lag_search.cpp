@@ -22,36 +22,13 @@ void LagSearchResult::Resize(int n) {
 }
 
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
-  if (name == "reference") {
-    *backend = LagSearchBackend::kReference;
-  } else if (name == "direct") {
-    *backend = LagSearchBackend::kDirect;
-  } else if (name == "float32") {
-    *backend = LagSearchBackend::kFloat32;
-  } else if (name == "fft") {
-    *backend = LagSearchBackend::kFft;
-  } else if (name == "auto") {
-    *backend = LagSearchBackend::kAuto;
-  } else {
-    return false;
-  }
-  return true;
+  const auto parsed = ParseEnum(kLagSearchBackendNames, name);
+  if (parsed) *backend = *parsed;
+  return parsed.has_value();
 }
 
 std::string LagSearchBackendName(LagSearchBackend backend) {
-  switch (backend) {
-    case LagSearchBackend::kReference:
-      return "reference";
-    case LagSearchBackend::kDirect:
-      return "direct";
-    case LagSearchBackend::kFloat32:
-      return "float32";
-    case LagSearchBackend::kFft:
-      return "fft";
-    case LagSearchBackend::kAuto:
-      return "auto";
-  }
-  return "unknown";
+  return EnumNameOf(kLagSearchBackendNames, backend);
 }
 
 namespace {

@@ -8,32 +8,12 @@
 namespace bodyschema {
 
 bool ParseMapperKind(const std::string& name, MapperKind* kind) {
-  if (name == "classical-mds") {
-    *kind = MapperKind::kClassicalMds;
-    return true;
-  }
-  if (name == "landmark-mds") {
-    *kind = MapperKind::kLandmarkMds;
-    return true;
-  }
-  if (name == "weighted-smacof") {
-    *kind = MapperKind::kWeightedSmacof;
-    return true;
-  }
-  return false;
+  const auto parsed = ParseEnum(kMapperKindNames, name);
+  if (parsed) *kind = *parsed;
+  return parsed.has_value();
 }
 
-std::string MapperKindName(MapperKind kind) {
-  switch (kind) {
-    case MapperKind::kClassicalMds:
-      return "classical-mds";
-    case MapperKind::kLandmarkMds:
-      return "landmark-mds";
-    case MapperKind::kWeightedSmacof:
-      return "weighted-smacof";
-  }
-  return "unknown";
-}
+std::string MapperKindName(MapperKind kind) { return EnumNameOf(kMapperKindNames, kind); }
 
 std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
   switch (kind) {
@@ -43,6 +23,9 @@ std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
       return internal::CreateLandmarkMdsMapper();
     case MapperKind::kWeightedSmacof:
       return internal::CreateWeightedSmacofMapper();
+    case MapperKind::kMethodDefault:
+      throw std::invalid_argument(
+          "mapper 'default' is the estimator method's own: resolve it first (ResolvedMapper)");
   }
   throw std::invalid_argument("unknown mapper");
 }

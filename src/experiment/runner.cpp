@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include "bodyschema/body_parts.hpp"
@@ -22,7 +23,7 @@ namespace bodyschema::experiment {
 EstimatorOptions OptionsFor(const Condition& condition, EstimatorMethod method) {
   EstimatorOptions options = condition.options;
   options.method = method;
-  options.mapper = DefaultMapper(method);
+  options.mapper = ResolvedMapper(options);  // the method's own
   return options;
 }
 
@@ -159,7 +160,12 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
   };
   const int threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(jobs.size())));
   std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  try {
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // a memory or process limit: fewer runs at once, the same results
+  }
+  if (pool.empty()) worker();  // not one thread: the runs one after another, here
   {
     std::unique_lock<std::mutex> lock(mutex);
     int reported = -1;

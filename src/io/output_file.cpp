@@ -1,13 +1,19 @@
 // Atomic, checked output files.
 #include "bodyschema/output_file.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <set>
+#include <sstream>
 
 #include "bodyschema/error.hpp"
 
@@ -35,6 +41,95 @@ std::string TemporaryBeside(const std::string& path) {
       .string();
 }
 
+// True for a name TemporaryBeside gave for `filename` (".NAME.tmp-PID-N",
+// with ".old" for a folder set aside), with its process id.
+bool IsTemporaryOf(const std::string& name, const std::string& filename, long* pid) {
+  const std::string prefix = "." + filename + ".tmp-";
+  if (name.compare(0, prefix.size(), prefix) != 0) return false;
+  std::string rest = name.substr(prefix.size());
+  if (rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0) rest.resize(rest.size() - 4);
+  const size_t dash = rest.find('-');
+  if (dash == 0 || dash == std::string::npos || dash + 1 == rest.size()) return false;
+  for (size_t k = 0; k < rest.size(); ++k) {
+    if (k != dash && (rest[k] < '0' || rest[k] > '9')) return false;
+  }
+  if (dash > 10 || rest.size() - dash > 11) return false;  // more than a pid_t or a counter
+  *pid = std::stol(rest.substr(0, dash));
+  return true;
+}
+
+// Temporaries of `path` that a killed run left: ours by name, their process
+// gone, and untouched for 10 minutes (a process of another PID namespace
+// writing beside us would still be touching its own).
+void RemoveStaleTemporaries(const std::string& path) {
+  const fs::path target = fs::path(path).lexically_normal();
+  const std::string filename = target.filename().string();
+  if (filename.empty() || filename == "." || filename == "..") return;
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  const auto now = fs::file_time_type::clock::now();
+  for (fs::directory_iterator it(parent, ec), end; !ec && it != end; it.increment(ec)) {
+    long pid = 0;
+    if (!IsTemporaryOf(it->path().filename().string(), filename, &pid)) continue;
+    if (pid == getpid() || kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code time_ec;
+    const auto written = fs::last_write_time(it->path(), time_ec);
+    if (time_ec || now - written < std::chrono::minutes(10)) continue;
+    std::error_code remove_ec;
+    fs::remove_all(it->path(), remove_ec);
+  }
+}
+
+// A folder's target without a trailing '/': "report/" is "report".
+fs::path FolderPath(const std::string& target) {
+  fs::path path = fs::path(target).lexically_normal();
+  if (path.filename().empty() && path.has_parent_path()) path = path.parent_path();
+  return path;
+}
+
+// The paths below `folder`, relative, '/' after a folder's name, sorted.
+std::set<std::string> FolderEntries(const fs::path& folder) {
+  std::set<std::string> entries;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    std::string relative = it->path().lexically_relative(folder).generic_string();
+    if (it->is_directory() && !it->is_symlink()) relative += '/';
+    entries.insert(relative);
+  }
+  return entries;
+}
+
+// Why `target` may not be replaced, or "" when it may: what is in it that no
+// marker of ours lists.
+std::string ForeignContent(const fs::path& target) {
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(target, ec))) return "";
+  if (fs::is_symlink(fs::symlink_status(target, ec))) {
+    return "is a symbolic link; name the folder itself";
+  }
+  if (!fs::is_directory(target, ec)) return "exists and is not a folder";
+  const fs::path here = fs::current_path(ec);
+  const fs::path canonical = fs::weakly_canonical(target, ec);
+  if (!here.empty() && !canonical.empty()) {
+    const auto [end, unused] =
+        std::mismatch(canonical.begin(), canonical.end(), here.begin(), here.end());
+    if (end == canonical.end() || (std::next(end) == canonical.end() && end->empty())) return "is the current folder or holds it; name a new folder";
+  }
+  std::set<std::string> written;
+  std::ifstream marker(target / kOutputFolderMarker);
+  std::string line;
+  if (marker && std::getline(marker, line)) {
+    while (std::getline(marker, line)) written.insert(line);
+  }
+  for (const std::string& entry : FolderEntries(target)) {
+    if (entry == kOutputFolderMarker || written.count(entry)) continue;
+    return "holds '" + entry +
+           "', which bodyschema did not write; name a new or empty folder, or move it away "
+           "(nothing was replaced)";
+  }
+  return "";
+}
+
 }  // namespace
 
 OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
@@ -42,7 +137,10 @@ OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
     stream_ = &std::cout;
     return;
   }
-  if (IsRegularOrAbsent(path_) && !fs::is_directory(path_)) temporary_ = TemporaryBeside(path_);
+  if (IsRegularOrAbsent(path_) && !fs::is_directory(path_)) {
+    RemoveStaleTemporaries(path_);
+    temporary_ = TemporaryBeside(path_);
+  }
   errno = 0;
   file_.open(temporary_.empty() ? path_ : temporary_, std::ios::binary | std::ios::trunc);
   if (!file_) throw InputError(path_, 0, 0, "cannot write file: " + Reason());
@@ -86,13 +184,12 @@ void OutputFile::Commit() {
 
 OutputFolder::OutputFolder(std::string target) : target_(std::move(target)) {
   std::error_code ec;
-  const fs::path path = fs::path(target_).lexically_normal();
+  const fs::path path = FolderPath(target_);
   const fs::path parent = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  Check();
   fs::create_directories(parent, ec);
-  if (!ec && fs::exists(path) && !fs::is_directory(path)) {
-    ec = std::make_error_code(std::errc::not_a_directory);
-  }
   if (!ec) {
+    RemoveStaleTemporaries(path.string());
     staging_ = TemporaryBeside(path.string());
     fs::create_directory(staging_, ec);
   }
@@ -108,9 +205,21 @@ OutputFolder::~OutputFolder() {
   fs::remove_all(staging_, ec);
 }
 
+void OutputFolder::Check() const {
+  const std::string foreign = ForeignContent(FolderPath(target_));
+  if (!foreign.empty()) throw InputError(target_, 0, 0, foreign);
+}
+
 void OutputFolder::Commit() {
+  Check();
+  {
+    std::ostringstream marker;
+    marker << "bodyschema output folder: it may replace what is listed here, nothing else\n";
+    for (const std::string& entry : FolderEntries(staging_)) marker << entry << '\n';
+    WriteFileAtomically((fs::path(staging_) / kOutputFolderMarker).string(), marker.str());
+  }
   std::error_code ec;
-  const fs::path path = fs::path(target_).lexically_normal();
+  const fs::path path = FolderPath(target_);
   std::string aside;
   if (fs::exists(path, ec)) {
     aside = TemporaryBeside(path.string()) + ".old";
@@ -124,6 +233,24 @@ void OutputFolder::Commit() {
   }
   committed_ = true;
   if (!aside.empty()) fs::remove_all(aside, ec);
+}
+
+OutputFile& OutputSet::AddFile(std::string path) {
+  files_.push_back(std::make_unique<OutputFile>(std::move(path)));
+  return *files_.back();
+}
+
+OutputFolder& OutputSet::AddFolder(std::string target) {
+  folders_.push_back(std::make_unique<OutputFolder>(std::move(target)));
+  return *folders_.back();
+}
+
+void OutputSet::CommitAll() {
+  for (auto& file : files_) file->Check();
+  for (auto& folder : folders_) folder->Check();
+  // a folder's swap is the likelier to fail, so it goes first
+  for (auto& folder : folders_) folder->Commit();
+  for (auto& file : files_) file->Commit();
 }
 
 void WriteFileAtomically(const std::string& path, const std::string& contents) {

@@ -106,25 +106,13 @@ void WriteOdas(std::ostream& out, const PositionsDocument& d) {
 }  // namespace
 
 bool ParsePositionsFormat(const std::string& name, PositionsFormat* format) {
-  for (PositionsFormat f : {PositionsFormat::kCsv, PositionsFormat::kJson, PositionsFormat::kYaml,
-                            PositionsFormat::kUrdf, PositionsFormat::kOdas}) {
-    if (name == PositionsFormatName(f)) {
-      *format = f;
-      return true;
-    }
-  }
-  return false;
+  const auto parsed = ParseEnum(kPositionsFormatNames, name);
+  if (parsed) *format = *parsed;
+  return parsed.has_value();
 }
 
 std::string PositionsFormatName(PositionsFormat format) {
-  switch (format) {
-    case PositionsFormat::kCsv: return "csv";
-    case PositionsFormat::kJson: return "json";
-    case PositionsFormat::kYaml: return "yaml";
-    case PositionsFormat::kUrdf: return "urdf";
-    case PositionsFormat::kOdas: return "odas";
-  }
-  return "?";
+  return EnumNameOf(kPositionsFormatNames, format);
 }
 
 std::optional<PositionsFormat> PositionsFormatForPath(const std::string& path) {

@@ -45,41 +45,40 @@ Matrix ToMatrix(const Array& a, const std::string& what) {
   return m;
 }
 
-// Options: a preset, then keyword overrides, validated like the CLI's.
+// `text` as one of an enum's names, or ValueError "method fast: must be paper or robust".
+template <typename Enum, size_t N>
+Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
+                  const std::string& text) {
+  const std::optional<Enum> parsed = ParseEnum(table, text);
+  if (!parsed) throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table));
+  return *parsed;
+}
+
+// Options: a preset, then keyword overrides, resolved as the CLI's are.
 EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> window,
                              std::optional<int> max_lag, std::optional<int> stride,
                              std::optional<double> rate, std::optional<int> dim,
                              const std::string& backend, const std::string& method,
                              std::optional<bool> follow_changes) {
-  EstimatorOptions options;
-  if (preset == "khepera") {
-    options = EstimatorOptions::Khepera();
-  } else if (preset == "quadruped") {
-    options = EstimatorOptions::Quadruped();
-  } else {
-    throw py::value_error("preset " + preset + ": must be khepera or quadruped");
-  }
-  if (window) options.window = *window;
-  if (max_lag) options.max_lag = *max_lag;
-  if (stride) options.stride = *stride;
-  if (rate) options.rate = *rate;
-  if (dim) options.dim = *dim;
-  if (!ParseLagSearchBackend(backend, &options.backend)) {
-    throw py::value_error("backend " + backend + ": must be " + kLagSearchBackendChoices);
-  }
-  if (!ParseEstimatorMethod(method, &options.method)) {
-    throw py::value_error("method " + method + ": must be paper or robust");
-  }
-  if (follow_changes) {
-    if (options.method != EstimatorMethod::kRobust) {
+  EstimatorChoices choices;
+  choices.preset = ParseKeyword(kEstimatorPresetNames, "preset", preset);
+  choices.window = window;
+  choices.max_lag = max_lag;
+  choices.stride = stride;
+  choices.rate = rate;
+  choices.dim = dim;
+  choices.backend = ParseKeyword(kLagSearchBackendNames, "backend", backend);
+  choices.method = ParseKeyword(kEstimatorMethodNames, "method", method);
+  choices.follow_changes = follow_changes;
+  try {
+    return ResolveEstimatorOptions(choices);
+  } catch (const OptionError& error) {
+    if (error.field() == "follow_changes") {
       throw py::value_error("follow_changes: needs method=\"robust\" (the paper's method never "
                             "adapts)");
     }
-    options.follow_changes = *follow_changes;
+    throw py::value_error(error.what());
   }
-  options.mapper = DefaultMapper(options.method);
-  if (auto error = options.Validate()) throw py::value_error(error->what());
-  return options;
 }
 
 std::vector<std::string> DefaultNames(int n) {

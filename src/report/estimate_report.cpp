@@ -83,13 +83,17 @@ bool IsPlotPath(const std::string& path) {
   return extension == ".png" || extension == ".svg";
 }
 
-void WriteLayoutPlot(const std::string& path, const EstimateReportData& data) {
+std::string RenderLayoutPlot(const std::string& path, const EstimateReportData& data) {
   if (!IsPlotPath(path)) throw std::invalid_argument(path + ": a plot is a .png or .svg file");
   ScratchFolder scratch;
   const int dim = data.positions.cols;
   PositionFigure(scratch.path(), "layout", "bodyschema: sensor layout of " + data.recording,
                  LayoutPlot(data), Views(dim), ViewNames(dim));
-  WriteFileAtomically(path, ReadAll(scratch.path() / ("layout" + fs::path(path).extension().string())));
+  return ReadAll(scratch.path() / ("layout" + fs::path(path).extension().string()));
+}
+
+void WriteLayoutPlot(const std::string& path, const EstimateReportData& data) {
+  WriteFileAtomically(path, RenderLayoutPlot(path, data));
 }
 
 void WriteEstimateReport(const std::string& directory_name, const EstimateReportData& data) {

@@ -40,6 +40,9 @@ bool IsPlotPath(const std::string& path);
 // the estimate aligned onto it (Procrustes) with both errors in the title;
 // 3D as three views. Throws std::runtime_error if gnuplot fails.
 void WriteLayoutPlot(const std::string& path, const EstimateReportData& data);
+// The same plot's bytes, in the format of `path`'s extension, for a file the
+// caller commits with its other outputs.
+std::string RenderLayoutPlot(const std::string& path, const EstimateReportData& data);
 
 // report.html (self-contained), report.md, layout.png, tdoa.png,
 // errors.png (with a history of errors) and data/ into `directory`.

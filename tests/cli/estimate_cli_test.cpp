@@ -231,7 +231,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fftw", 2,
                  "option --backend fftw: must be auto, direct, float32, fft or reference"},
         BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
-                 "option --mapper smacof: must be classical-mds, landmark-mds or weighted-smacof"},
+                 "option --mapper smacof: must be default, classical-mds, landmark-mds or weighted-smacof"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
                  "option --method fast: must be paper or robust"},
         BadInput{"FollowChanges", "", "estimate $D/rec.csv --method robust --follow-changes maybe",

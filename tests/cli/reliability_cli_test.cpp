@@ -146,6 +146,17 @@ TEST_F(Reliability, ASecondExperimentLeavesOnlyItsOwnFiles) {
   }
 }
 
+TEST_F(Reliability, AnExperimentNeverReplacesAFolderOfTheUsers) {
+  std::filesystem::create_directories(dir_ / "results");
+  WriteFile(dir_ / "results/notes.txt", "keep me\n");
+  ExpectOneLineError(Run("experiment khepera --runs 1 --steps 300 --method paper --out results"), 1,
+                     "results: holds 'notes.txt', which bodyschema did not write; name a new or "
+                     "empty folder, or move it away (nothing was replaced)");
+  EXPECT_EQ(ReadFile(dir_ / "results/notes.txt"), "keep me\n");
+  ExpectOneLineError(Run("experiment khepera --runs 1 --steps 300 --method paper --out ."), 1,
+                     ".: is the current folder or holds it; name a new folder");
+}
+
 TEST_F(Reliability, AKilledExperimentLeavesTheOldReport) {
   const std::string out = dir_ / "report";
   ASSERT_EQ(Run("experiment khepera --runs 1 --steps 300 --method paper --out " + out).exit_code, 0);
