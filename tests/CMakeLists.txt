@@ -30,7 +30,7 @@ bodyschema_test(report_test
   LIBS bodyschema_report)
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
     cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
-    cli/thread_limits_cli_test.cpp)
+    cli/limits_cli_test.cpp)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test

@@ -81,6 +81,9 @@ class ArrivalEstimator {
  public:
   // num_sensors >= 2, dim in 1..3; std::invalid_argument otherwise.
   ArrivalEstimator(int num_sensors, int dim, ArrivalStatistic statistic);
+  // About the bytes one of `num_sensors` sensors holds, with a snapshot's
+  // n x n matrices: what a caller checks before making one.
+  static double MemoryBytes(int num_sensors);
 
   // One event: a time per sensor (any unit), NaN where the sensor did not see
   // it. Returns false (and counts it as skipped) when fewer than two sensors

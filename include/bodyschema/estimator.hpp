@@ -98,6 +98,12 @@ struct EstimatorOptions {
   std::optional<std::string> CheckRecordingLength(int64_t num_samples) const;
 };
 
+// About the bytes an estimator of `num_sensors` sensors holds with these
+// options: its n x n statistics, its ring, and a snapshot's and a mapping's
+// n x n matrices. What a caller checks before making one of thousands of
+// sensors.
+double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
+
 // options.mapper, or the method's own for kMethodDefault.
 MapperKind ResolvedMapper(const EstimatorOptions& options);
 

@@ -143,7 +143,10 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
 
   std::optional<ArrivalEstimator> estimator;
-  if (!plan.far_field) estimator.emplace(n, plan.dim, plan.statistic);
+  if (!plan.far_field) {
+    CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.max_memory);
+    estimator.emplace(n, plan.dim, plan.statistic);
+  }
   std::vector<double> all_times;  // far-field: event-major, n per event
   std::vector<int64_t> sensor_events(n, 0);
   int64_t events = 0, skipped = 0;

@@ -51,6 +51,7 @@ struct EstimateArgs {
   std::string parts;           // optional: write sensor,part here
   std::optional<int> num_parts;  // optional: a fixed number of body parts
   std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
+  std::optional<double> max_memory;  // GB an estimator may take (default: the machine's)
   std::string input_format = "series";  // "series" (a recording) or "arrivals"
   std::string model;           // arrivals: "" (pairwise statistics) or "far-field"
   std::optional<double> speed;  // far-field: wave speed, distance per time unit

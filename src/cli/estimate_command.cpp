@@ -393,6 +393,7 @@ int RunEstimate(const EstimateArgs& args) {
   if (resumed) {
     estimator.emplace(ResumeEstimator(*resumed, names, args.resume));
   } else {
+    CheckMemoryNeed(EstimatorMemoryBytes(n, options), n, recording_name, args.max_memory);
     try {
       estimator.emplace(n, options);
     } catch (const OptionError& e) {

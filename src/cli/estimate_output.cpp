@@ -1,5 +1,8 @@
 #include "cli/estimate_output.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -32,6 +35,36 @@ Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names
   } catch (const std::invalid_argument& e) {
     throw InputError(args.truth, 0, 0, e.what());
   }
+}
+
+void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
+                     std::optional<double> max_memory) {
+  double limit = 0.0;
+  std::string what;
+  if (max_memory) {
+    if (!(*max_memory > 0.0) || !std::isfinite(*max_memory)) {
+      throw UsageError("option --max-memory " + FormatNumber(*max_memory) +
+                       ": must be a number of GB > 0");
+    }
+    limit = *max_memory * 1e9;
+    what = "--max-memory";
+  } else {
+    limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    what = "this machine's memory";
+    rlimit address_space{};
+    if (getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY &&
+        static_cast<double>(address_space.rlim_cur) < limit) {
+      limit = static_cast<double>(address_space.rlim_cur);
+      what = "the address-space limit (ulimit -v)";
+    }
+    if (!(limit > 0.0)) return;  // not known: nothing to check against
+  }
+  if (bytes <= limit) return;
+  throw InputError(input, 0, 0,
+                   std::to_string(sensors) + " sensors need about " + FormatNumber(bytes / 1e9, 3) +
+                       " GB for their n x n statistics, more than " + what + " (" +
+                       FormatNumber(limit / 1e9, 3) +
+                       " GB); give --max-memory GB to go on anyway");
 }
 
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors) {

@@ -27,6 +27,13 @@ void CheckSharedEstimateFlags(const EstimateArgs& args);
 Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
                  std::vector<std::string>* bodies = nullptr);
 
+// Throws InputError naming `input` when an estimator of `sensors` sensors
+// would need `bytes`, more than --max-memory (GB) or, without it, more than
+// this machine's memory or the address-space limit (ulimit -v); a UsageError
+// for a --max-memory that is not a number > 0.
+void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
+                     std::optional<double> max_memory);
+
 // The summary's error lines for an estimate of `sensors` sensors.
 void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors);
 

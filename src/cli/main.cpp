@@ -169,6 +169,9 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--known-distance", estimate.known_distance,
                                "A,B,D: sensors A and B are D apart (say in metres): the positions "
                                "(-o, the summary, --plot, --report) come out in D's unit");
+  estimate_command->add_option("--max-memory", estimate.max_memory,
+                               "GB the estimator's n x n statistics may take (default: this "
+                               "machine's memory, or ulimit -v's limit); checked before the work");
   estimate_command->add_option("--plot", estimate.plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");

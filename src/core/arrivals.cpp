@@ -28,6 +28,11 @@ ArrivalEstimator::ArrivalEstimator(int num_sensors, int dim, ArrivalStatistic st
   pairs_.resize(static_cast<size_t>(num_sensors) * (num_sensors - 1) / 2);
 }
 
+double ArrivalEstimator::MemoryBytes(int num_sensors) {
+  const double n = num_sensors;
+  return n * (n - 1) / 2 * static_cast<double>(sizeof(PairStatistics)) + 8.0 * 8.0 * n * n;
+}
+
 void ArrivalEstimator::AddPairValue(PairStatistics& pair, double value) {
   const int64_t before = pair.median.count();
   pair.median.Add(value);

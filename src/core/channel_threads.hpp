@@ -5,6 +5,8 @@
 #define BODYSCHEMA_SRC_CORE_CHANNEL_THREADS_HPP_
 
 #include <algorithm>
+#include <exception>
+#include <mutex>
 #include <system_error>
 #include <thread>
 #include <vector>
@@ -24,21 +26,30 @@ inline int ThreadsFor(double work, int requested, int channels) {
 // Runs search(thread, first, step) for thread = 0 .. threads - 1, the last
 // ones on new threads and thread 0 on the caller's. A thread that cannot
 // start (a memory or process limit) is no error: the caller runs its share
-// and the rest's after its own, which gives the same bits.
+// and the rest's after its own, which gives the same bits. An exception of
+// any share (std::bad_alloc) reaches the caller once every thread is joined.
 template <typename Search>
 void SplitOverChannels(int threads, Search search) {
   std::vector<std::thread> pool;
+  std::mutex mutex;
+  std::exception_ptr failure;
+  auto run = [&](int t) {
+    try {
+      search(t, t, threads);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!failure) failure = std::current_exception();
+    }
+  };
   int started = 1;
   try {
-    for (; started < threads; ++started) {
-      const int t = started;
-      pool.emplace_back([&search, t, threads] { search(t, t, threads); });
-    }
+    for (; started < threads; ++started) pool.emplace_back(run, started);
   } catch (const std::system_error&) {
   }
-  search(0, 0, threads);
-  for (int t = started; t < threads; ++t) search(t, t, threads);
+  run(0);
+  for (int t = started; t < threads; ++t) run(t);
   for (std::thread& thread : pool) thread.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 }  // namespace bodyschema::internal

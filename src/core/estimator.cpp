@@ -62,6 +62,8 @@ void CheckState(const EstimatorState& s) {
     Inconsistent("the part statistics are not num_sensors x num_sensors");
   }
   if (s.samples_seen < 0) Inconsistent("samples_seen is negative");
+  // 2^62 samples is 146,000 years at 1 MHz; beyond it the counts could overflow
+  if (s.samples_seen > (int64_t{1} << 62)) Inconsistent("samples_seen is beyond 2^62");
   if (s.ring_head != s.samples_seen % L) Inconsistent("ring_head disagrees with samples_seen");
   const int64_t expected_updates =
       s.samples_seen >= L ? (s.samples_seen - L) / s.options.stride + 1 : 0;

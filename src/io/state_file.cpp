@@ -2,11 +2,11 @@
 // bytes on every machine, and a hash that catches truncation and corruption.
 #include "bodyschema/state_file.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "bodyschema/error.hpp"
@@ -156,7 +156,11 @@ std::string SerializeState(const SavedState& saved) {
   return std::move(file.bytes());
 }
 
-SavedState ParseState(const std::string& bytes, const std::string& name) {
+namespace {
+
+// The payload's length in the header that begins `bytes`; throws InputError
+// for another file, another version, or a header cut short.
+uint64_t PayloadLength(const std::string& bytes, const std::string& name) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     throw InputError(name, 0, 0, "not a bodyschema state file");
   }
@@ -169,7 +173,15 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
                      "version " + std::to_string(kStateFileVersion));
   }
   const uint64_t length = header.U64();
-  if (length > kMaxPayloadBytes || bytes.size() < kHeaderBytes + length + 8) {
+  if (length > kMaxPayloadBytes) throw InputError(name, 0, 0, "truncated state file");
+  return length;
+}
+
+}  // namespace
+
+SavedState ParseState(const std::string& bytes, const std::string& name) {
+  const uint64_t length = PayloadLength(bytes, name);
+  if (bytes.size() < kHeaderBytes + length + 8) {
     throw InputError(name, 0, 0, "truncated state file");
   }
   if (bytes.size() > kHeaderBytes + length + 8) {
@@ -240,10 +252,24 @@ void WriteStateFile(const std::string& path, const SavedState& saved) {
 SavedState ReadStateFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, 0, "cannot open file");
-  std::stringstream bytes;
-  bytes << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, 0, "read error");
-  return ParseState(bytes.str(), path);
+  // the header first, then no more than it announces (and one byte to see
+  // any after the end), in chunks: /dev/zero or a lying header never makes
+  // it read or allocate without bound
+  std::string bytes;
+  auto read_up_to = [&](uint64_t total) {
+    constexpr uint64_t kChunk = uint64_t{1} << 26;
+    while (bytes.size() < total && in) {
+      const size_t before = bytes.size();
+      bytes.resize(before + static_cast<size_t>(std::min(kChunk, total - before)));
+      in.read(bytes.data() + before, static_cast<std::streamsize>(bytes.size() - before));
+      bytes.resize(before + static_cast<size_t>(in.gcount()));
+    }
+    if (in.bad()) throw InputError(path, 0, 0, "read error");
+  };
+  read_up_to(kHeaderBytes);
+  const uint64_t length = PayloadLength(bytes, path);
+  read_up_to(kHeaderBytes + length + 8 + 1);
+  return ParseState(bytes, path);
 }
 
 }  // namespace bodyschema

@@ -225,6 +225,11 @@ TEST(TdoaEstimator, InconsistentStateIsRefused) {
       {"ring_head", [](EstimatorState& s) { s.ring_head = (s.ring_head + 1) % 240; }},
       {"updates", [](EstimatorState& s) { ++s.updates; }},
       {"samples_seen", [](EstimatorState& s) { s.samples_seen = -1; }},
+      {"samples_seen", [](EstimatorState& s) {
+         s.samples_seen = INT64_MAX - 1;  // ring_head and updates made to agree
+         s.ring_head = static_cast<int>(s.samples_seen % 240);
+         s.updates = (s.samples_seen - 240) / 10 + 1;
+       }},
       {"averages", [](EstimatorState& s) { s.correlation_average.pop_back(); }},
       {"valid_count", [](EstimatorState& s) { s.valid_count[1] = s.updates + 1; }},
       {"valid_count", [](EstimatorState& s) { s.valid_count[0] = 1; }},

@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
+
 #include "bodyschema/error.hpp"
 #include "support/synthetic.hpp"
 
@@ -84,6 +87,38 @@ TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
   EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads version 4");
+}
+
+std::string FileErrorOf(const std::string& path) {
+  try {
+    ReadStateFile(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The file reader reads the header, then no more than it announces: an
+// endless device or a header that promises a terabyte ends at once, with
+// the same messages as ParseState's.
+TEST(StateFile, TheReaderNeverReadsPastWhatTheHeaderAnnounces) {
+  EXPECT_EQ(FileErrorOf("/dev/zero"), "/dev/zero: not a bodyschema state file");
+  const std::string bytes = SerializeState(SomeState());
+  const std::string path = ::testing::TempDir() + "state_reader_test.bin";
+  auto write = [&](const std::string& contents) {
+    std::ofstream(path, std::ios::binary) << contents;
+  };
+  write(bytes);
+  EXPECT_EQ(SerializeState(ReadStateFile(path)), bytes);
+  write(bytes + "x");
+  EXPECT_EQ(FileErrorOf(path), path + ": bad state file: bytes after the end");
+  write(bytes.substr(0, bytes.size() - 1));
+  EXPECT_EQ(FileErrorOf(path), path + ": truncated state file");
+  std::string huge = bytes.substr(0, 40);
+  for (int k = 0; k < 8; ++k) huge[12 + k] = k == 5 ? '\x01' : '\0';  // a length of 2^40
+  write(huge);
+  EXPECT_EQ(FileErrorOf(path), path + ": truncated state file");
+  std::remove(path.c_str());
 }
 
 TEST(StateFile, NamesMustMatchTheSensorCount) {
