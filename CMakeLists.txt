@@ -73,7 +73,7 @@ set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIO
 
 # --- io: file formats ----------------------------------------------------------
 bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp
-  src/io/state_file.cpp)
+  src/io/state_file.cpp src/io/sensor_names.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
 
 set(BODYSCHEMA_EXPORTED bodyschema_core bodyschema_io)

@@ -24,6 +24,7 @@ bodyschema_test(core_test
   LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
+          io/sensor_names_test.cpp
   LIBS bodyschema_io)
 bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp

@@ -48,9 +48,17 @@ struct PositionsDocument {
   std::string robot_name = "bodyschema";   // URDF: the robot element's name
 };
 
+// Why these names cannot be written in `format`, or nothing: a sensor name
+// that sensor_names.hpp refuses, or for URDF a parent frame that is empty,
+// refused by the same rules, or a sensor's name too (a link would be its own
+// parent). Checked by WritePositions; callers check it before the work.
+std::optional<std::string> PositionsNamesProblem(PositionsFormat format,
+                                                 const std::vector<std::string>& names,
+                                                 const std::string& parent_frame);
+
 // Writes `document` in `format`, numbers with up to 9 significant digits.
 // std::invalid_argument for a metric format (URDF, ODAS) of non-metric
-// positions.
+// positions, and for PositionsNamesProblem's problems.
 void WritePositions(std::ostream& out, PositionsFormat format, const PositionsDocument& document);
 
 }  // namespace bodyschema

@@ -46,6 +46,9 @@ struct SavedState {
 // The file's bytes. Throws std::invalid_argument if the names do not match
 // the state's sensor count.
 std::string SerializeState(const SavedState& saved);
+// The same without a SavedState (so without a copy of a large state).
+std::string SerializeState(const EstimatorState& state,
+                           const std::vector<std::string>& sensor_names, double last_time);
 // Reads the bytes back. Throws InputError naming `name` for anything that is
 // not a whole, intact state file of this version: another file, a truncated
 // or corrupted one (checksum), another version, or sizes that disagree.

@@ -111,6 +111,49 @@ class EventHistoryWriter {
   const Matrix* truth_;
 };
 
+// The largest difference of arrival times within one event, and the largest
+// time: a table whose differences are all 0, lost below the times' precision,
+// or too large to square has no layout (both models), and says why.
+struct ArrivalSpread {
+  double largest_difference = 0.0, largest_time = 0.0;
+  void Add(const std::vector<double>& times) {
+    double low = std::numeric_limits<double>::infinity(), high = -low;
+    for (double t : times) {
+      if (std::isnan(t)) continue;
+      low = std::min(low, t);
+      high = std::max(high, t);
+    }
+    if (!(low <= high)) return;
+    largest_difference = std::max(largest_difference, high - low);
+    largest_time = std::max({largest_time, std::abs(low), std::abs(high)});
+  }
+  // Throws InputError naming `input`.
+  void Check(const std::string& input) const {
+    // 64 steps of a double's precision (2^-52 of the time) at the largest
+    // time: fewer could not give two digits (Unix times in seconds still
+    // resolve differences of 24 us)
+    constexpr double kPrecision = 64.0 / (1ull << 52);
+    constexpr double kLargest = 1e100;  // squares and their sums stay far from overflow
+    if (largest_difference == 0.0) {
+      throw InputError(input, 0, 0,
+                       "every event reached all its sensors at the same time (every difference "
+                       "of arrival times is 0): there is no layout to find");
+    }
+    if (largest_difference <= kPrecision * largest_time) {
+      throw InputError(input, 0, 0,
+                       "the arrival times differ by at most " + FormatNumber(largest_difference) +
+                           ", below the precision of times as large as " +
+                           FormatNumber(largest_time) +
+                           ": subtract a common offset (the first event's time) from every cell");
+    }
+    if (largest_difference > kLargest) {
+      throw InputError(input, 0, 0,
+                       "the arrival times differ by up to " + FormatNumber(largest_difference) +
+                           ", too large to compute with: give them in a larger unit");
+    }
+  }
+};
+
 struct ArrivalOutcome {
   Matrix positions;
   std::vector<int> unmeasured;
@@ -134,6 +177,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   const std::string& input = reader.name();
   const std::vector<std::string>& names = reader.sensor_names();
   const int n = reader.num_sensors();
+  CheckOutputNames(args, output_format, names, input);
   std::optional<KnownDistance> known_distance;
   if (!args.known_distance.empty()) {
     known_distance = ParseKnownDistance(args.known_distance, names, "input");
@@ -150,6 +194,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   std::vector<double> all_times;  // far-field: event-major, n per event
   std::vector<int64_t> sensor_events(n, 0);
   int64_t events = 0, skipped = 0;
+  ArrivalSpread spread;
   std::optional<EventHistoryWriter> history;
   if (outputs.history) {
     history.emplace(outputs.history->stream(), names, plan.dim, has_truth ? &truth : nullptr);
@@ -163,6 +208,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
       if (!std::isnan(times[s])) ++sensor_events[s], ++seen;
     }
     if (seen < 2) ++skipped;
+    if (seen >= 2) spread.Add(times);
     if (estimator) {
       estimator->AddEvent(times);  // counts a skipped event too
     } else if (seen >= 2) {
@@ -181,6 +227,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   if (events == skipped) {
     throw InputError(input, 0, 0, "no event was seen by two or more sensors");
   }
+  spread.Check(input);
 
   ArrivalOutcome outcome;
   std::ostringstream method;
@@ -204,6 +251,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     for (int k = 0; k < m; ++k) {
       for (int s = 0; s < n; ++s) matrix(s, k) = all_times[static_cast<size_t>(k) * n + s];
     }
+    std::vector<double>().swap(all_times);  // the fit's copies are enough
     FarFieldOptions options;
     options.dim = plan.dim;
     options.speed = plan.speed;

@@ -379,6 +379,7 @@ int RunEstimate(const EstimateArgs& args) {
   std::vector<std::string> names = recording.sensor_names();
   if (ego_column >= 0) names.erase(names.begin() + ego_column);
   const int n = static_cast<int>(names.size());
+  CheckOutputNames(args, output_format, names, recording_name);
   if (args.num_parts && *args.num_parts > n) {
     throw UsageError("option --num-parts " + std::to_string(*args.num_parts) +
                      ": must be at most " + std::to_string(n) + " (the sensors of " +
@@ -407,7 +408,7 @@ int RunEstimate(const EstimateArgs& args) {
   }
   // a checkpoint of --save-every, written as the run goes (so a kill keeps it)
   auto save_checkpoint = [&] {
-    WriteStateFile(args.save_state, SavedState{estimator->state(), names, previous_time});
+    WriteFileAtomically(args.save_state, SerializeState(estimator->state(), names, previous_time));
   };
   // a resumed run goes on from the saved run's last time (its first row turns from there)
   bool have_previous = false;
@@ -524,7 +525,7 @@ int RunEstimate(const EstimateArgs& args) {
     WriteEstimatePictures(data, outputs);
   }
   if (outputs.state) {
-    outputs.state->stream() << SerializeState(SavedState{estimator->state(), names, previous_time});
+    outputs.state->stream() << SerializeState(estimator->state(), names, previous_time);
   }
   if (outputs.parts) {
     outputs.parts->stream() << "sensor,part\n";

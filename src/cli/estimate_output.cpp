@@ -10,6 +10,7 @@
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 #include "cli/choices.hpp"
 
 namespace bodyschema::cli {
@@ -178,6 +179,17 @@ void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matr
   }
   for (double v : positions.data) out << ',' << FormatNumber(v);
   out << '\n';
+}
+
+void CheckOutputNames(const EstimateArgs& args, PositionsFormat format,
+                      const std::vector<std::string>& names, const std::string& input) {
+  if (args.output.empty()) return;
+  if (auto problem = PositionsNamesProblem(format, names, args.parent_frame)) {
+    if (problem->rfind("the parent frame", 0) == 0) {
+      throw UsageError("option --parent-frame " + ShownName(args.parent_frame) + ": " + *problem);
+    }
+    throw InputError(input, 0, 0, *problem);
+  }
 }
 
 EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args) {

@@ -86,6 +86,11 @@ struct EstimateOutputs {
 // that holds files bodyschema did not write.
 EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args);
 
+// The -o format's check of the names (PositionsNamesProblem) before the
+// work; throws UsageError naming --parent-frame or the input.
+void CheckOutputNames(const EstimateArgs& args, PositionsFormat format,
+                      const std::vector<std::string>& names, const std::string& input);
+
 // --plot and --report of `data`, into their staged outputs.
 void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutputs& outputs);
 

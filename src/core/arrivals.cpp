@@ -154,6 +154,40 @@ double Stress(const Dissimilarities& dissimilarities, const Matrix& positions) {
   return total > 0.0 ? std::sqrt(misfit / total) : 0.0;
 }
 
+namespace {
+
+// A table whose differences are all 0 has no layout, and one too large to
+// square gives NaN: each is a status with its reason, never positions at the
+// origin with "stress 0" or a NaN in a result.
+void RefuseDegenerate(const ArrivalSnapshot& snapshot, MappingResult* result) {
+  if (result->status != MappingStatus::kOk) return;
+  double largest = 0.0;
+  bool finite = true;
+  for (double v : snapshot.dissimilarities.values.data) {
+    finite = finite && std::isfinite(v);
+    largest = std::max(largest, v);
+  }
+  for (double v : result->positions.data) finite = finite && std::isfinite(v);
+  const double stress = snapshot.statistic == ArrivalStatistic::kUpper ? snapshot.upper_stress
+                                                                       : snapshot.mean_stress;
+  if (!finite || !std::isfinite(stress)) {
+    result->status = MappingStatus::kFailed;
+    result->message =
+        "a statistic of the arrival times is not finite (differences too large to compute "
+        "with: give the times in a larger unit)";
+  } else if (largest == 0.0) {
+    result->status = MappingStatus::kNotEnoughData;
+    result->message =
+        "every pair's |t_j - t_i| is 0 (each event reached every sensor at once): there is no "
+        "layout to find";
+  } else {
+    return;
+  }
+  result->positions = Matrix(result->positions.rows, result->positions.cols);
+}
+
+}  // namespace
+
 ArrivalSnapshot ArrivalEstimator::TakeSnapshot() const {
   ArrivalSnapshot snapshot;
   snapshot.events_seen = events_seen_;
@@ -182,6 +216,7 @@ ArrivalSnapshot ArrivalEstimator::TakeSnapshot() const {
                                                            : &snapshot.upper_stress;
     result = map(statistic_, stress, &snapshot.dissimilarities);
   }
+  RefuseDegenerate(snapshot, &result);
   snapshot.status = result.status;
   snapshot.message = result.message;
   snapshot.positions = std::move(result.positions);

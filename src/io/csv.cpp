@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 #include "io/csv_cells.hpp"
 
 namespace bodyschema {
@@ -146,6 +147,9 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
                          "sensor '" + Echo(cells[0]) + "' has an empty " + table.label_column);
       }
       table.labels.push_back(cells.back());
+    }
+    if (auto problem = SensorNameProblem(cells[0])) {
+      throw InputError(name, line_number, 1, "sensor name '" + ShownName(cells[0]) + "' " + *problem);
     }
     try {
       CheckNames(table.names, 0, name, line_number);

@@ -8,6 +8,7 @@
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 
 namespace bodyschema::csv {
 
@@ -154,7 +155,15 @@ void CheckNames(const std::vector<std::string>& names, size_t first_column,
   std::unordered_map<std::string, size_t> seen;
   for (size_t k = 0; k < names.size(); ++k) {
     const int column = static_cast<int>(first_column + k + 1);
-    if (names[k].empty()) throw InputError(file, line, column, "empty sensor name in the header");
+    if (names[k].empty()) {
+      throw InputError(file, line, column,
+                       k + 1 == names.size() && k > 0
+                           ? "empty sensor name in the header (a comma at the end of the line?)"
+                           : "empty sensor name in the header");
+    }
+    if (auto problem = SensorNameProblem(names[k])) {
+      throw InputError(file, line, column, "sensor name '" + ShownName(names[k]) + "' " + *problem);
+    }
     const auto [it, inserted] = seen.emplace(names[k], column);
     if (!inserted) {
       throw InputError(file, line, column,

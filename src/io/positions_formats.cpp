@@ -6,6 +6,7 @@
 
 #include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 
 namespace bodyschema {
 
@@ -131,10 +132,29 @@ bool FormatIsMetric(PositionsFormat format) {
   return format == PositionsFormat::kUrdf || format == PositionsFormat::kOdas;
 }
 
+std::optional<std::string> PositionsNamesProblem(PositionsFormat format,
+                                                 const std::vector<std::string>& names,
+                                                 const std::string& parent_frame) {
+  if (auto problem = SensorNamesProblem(names)) return problem;
+  if (format != PositionsFormat::kUrdf) return std::nullopt;
+  const std::string frame = "the parent frame '" + ShownName(parent_frame) + "' ";
+  if (auto problem = SensorNameProblem(parent_frame)) return frame + *problem;
+  for (size_t k = 0; k < names.size(); ++k) {
+    if (names[k] == parent_frame) {
+      return frame + "is also sensor " + std::to_string(k + 1) +
+             "'s name, and a URDF link cannot be its own parent";
+    }
+  }
+  return std::nullopt;
+}
+
 void WritePositions(std::ostream& out, PositionsFormat format, const PositionsDocument& document) {
   if (FormatIsMetric(format) && !document.units.metres) {
     throw std::invalid_argument(PositionsFormatName(format) + " positions are in metres, but these are in " +
                                 document.units.name);
+  }
+  if (auto problem = PositionsNamesProblem(format, document.names, document.parent_frame)) {
+    throw std::invalid_argument(*problem);
   }
   switch (format) {
     case PositionsFormat::kCsv: WritePositionsCsv(out, document.names, document.positions); break;

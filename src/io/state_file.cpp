@@ -11,6 +11,7 @@
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/output_file.hpp"
+#include "bodyschema/sensor_names.hpp"
 
 namespace bodyschema {
 namespace {
@@ -99,11 +100,29 @@ class Reader {
 }  // namespace
 
 std::string SerializeState(const SavedState& saved) {
-  const EstimatorState& s = saved.state;
-  if (static_cast<int>(saved.sensor_names.size()) != s.num_sensors) {
+  return SerializeState(saved.state, saved.sensor_names, saved.last_time);
+}
+
+std::string SerializeState(const EstimatorState& s, const std::vector<std::string>& sensor_names,
+                           double last_time) {
+  if (static_cast<int>(sensor_names.size()) != s.num_sensors) {
     throw std::invalid_argument("SerializeState: one name per sensor is needed");
   }
+  // a state the CLI could not resume is never written
+  if (auto problem = SensorNamesProblem(sensor_names)) {
+    throw std::invalid_argument("SerializeState: " + *problem);
+  }
+  // the header first, its length patched in at the end, in one buffer of the
+  // file's size: no copy of the payload, no doubling past it
+  size_t values = s.ring.size() + s.autocorrelation.size() + s.heading_ring.size() +
+                  6 * s.tdoa_average.size() + 9 * s.lag_location.size();
+  size_t name_bytes = 0;
+  for (const std::string& name : sensor_names) name_bytes += 4 + name.size();
   Writer payload;
+  payload.bytes().reserve(kHeaderBytes + 8 * values + name_bytes + 256 + 8);
+  payload.bytes().append(kMagic, sizeof kMagic);
+  payload.U32(kStateFileVersion);
+  payload.U64(0);  // the payload's length, patched below
   payload.I32(s.options.window);
   payload.I32(s.options.max_lag);
   payload.I32(s.options.stride);
@@ -115,7 +134,7 @@ std::string SerializeState(const SavedState& saved) {
   payload.U32(s.options.ego_turn ? 1 : 0);
   payload.U32(s.options.follow_changes ? 1 : 0);
   payload.I32(s.num_sensors);
-  for (const std::string& name : saved.sensor_names) payload.String(name);
+  for (const std::string& name : sensor_names) payload.String(name);
   payload.I32(s.ring_head);
   payload.I64(s.samples_seen);
   payload.I64(s.updates);
@@ -145,15 +164,15 @@ std::string SerializeState(const SavedState& saved) {
   payload.U64(s.heading_ring.size());
   for (double v : s.heading_ring) payload.F64(v);
   payload.F64(s.heading);
-  payload.F64(saved.last_time);
+  payload.F64(last_time);
 
-  Writer file;
-  file.bytes().append(kMagic, sizeof kMagic);
-  file.U32(kStateFileVersion);
-  file.U64(payload.bytes().size());
-  file.bytes() += payload.bytes();
-  file.U64(Fnv1a64(payload.bytes(), 0, payload.bytes().size()));
-  return std::move(file.bytes());
+  std::string& bytes = payload.bytes();
+  const uint64_t length = bytes.size() - kHeaderBytes;
+  for (int k = 0; k < 8; ++k) {
+    bytes[sizeof kMagic + 4 + k] = static_cast<char>((length >> (8 * k)) & 0xff);
+  }
+  payload.U64(Fnv1a64(bytes, kHeaderBytes, bytes.size()));
+  return std::move(bytes);
 }
 
 namespace {
@@ -214,6 +233,7 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
                                               [&] { return in.String(); });
+  if (auto problem = SensorNamesProblem(saved.sensor_names)) in.Fail(*problem);
   s.ring_head = in.I32();
   s.samples_seen = in.I64();
   s.updates = in.I64();

@@ -5,8 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <mutex>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bodyschema/body_parts.hpp"
@@ -14,6 +16,7 @@
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 #include "bodyschema/state_file.hpp"
 #include "report/estimate_report.hpp"
 #if BODYSCHEMA_WITH_SIM
@@ -52,6 +55,22 @@ Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
   const std::optional<Enum> parsed = ParseEnum(table, text);
   if (!parsed) throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table));
   return *parsed;
+}
+
+// A numeric keyword: None, or a number that is not a bool (True is no rate).
+template <typename T>
+std::optional<T> NumberKeyword(const py::object& value, const std::string& keyword) {
+  if (value.is_none()) return std::nullopt;
+  if (py::isinstance<py::bool_>(value)) {
+    throw py::value_error(keyword + " " + py::str(value).cast<std::string>() +
+                          ": must be a number, not a bool");
+  }
+  try {
+    return value.cast<T>();
+  } catch (const py::cast_error&) {
+    throw py::value_error(keyword + " " + py::repr(value).cast<std::string>() + ": must be " +
+                          (std::is_integral_v<T> ? "an integer" : "a number"));
+  }
 }
 
 // Options: a preset, then keyword overrides, resolved as the CLI's are.
@@ -97,13 +116,24 @@ class PyEstimator {
       throw py::value_error("names: " + std::to_string(names_.size()) + " names for " +
                             std::to_string(num_sensors) + " sensors");
     }
+    // the CLI's rules, so that every state it saves the CLI can resume
+    if (auto problem = SensorNamesProblem(names_)) throw py::value_error("names: " + *problem);
   }
   explicit PyEstimator(SavedState saved)
       : estimator_(saved.state), names_(std::move(saved.sensor_names)) {}
 
+  // One call at a time on one estimator, from any number of Python threads:
+  // every method takes this lock, and waits for it with the GIL released (a
+  // thread that holds the lock may need the GIL, never the other way round).
+  std::unique_lock<std::mutex> Lock() const {
+    py::gil_scoped_release release;
+    return std::unique_lock<std::mutex>(*mutex_);
+  }
+
   // One row (n,) or a block (rows, n), float64, row-major; no copy when the
   // array is already C-contiguous float64. Returns the updates that ran.
   int64_t AddSamples(const Array& samples) {
+    const auto lock = Lock();
     const int n = estimator_.num_sensors();
     if (samples.ndim() == 1 && samples.shape(0) == n) {
       return estimator_.AddSample(std::span<const double>(samples.data(), n)) ? 1 : 0;
@@ -117,7 +147,11 @@ class PyEstimator {
   }
 
   py::dict Snapshot() const {
-    const bodyschema::Snapshot s = estimator_.TakeSnapshot();
+    const auto lock = Lock();
+    const bodyschema::Snapshot s = [&] {
+      py::gil_scoped_release release;
+      return estimator_.TakeSnapshot();
+    }();
     const int n = s.num_sensors;
     py::dict d;
     d["positions"] = ToNumpy(s.positions);
@@ -152,14 +186,20 @@ class PyEstimator {
   }
 
   py::bytes State() const {
-    return py::bytes(SerializeState(SavedState{estimator_.state(), names_}));
+    const auto lock = Lock();
+    return py::bytes(SerializeState(estimator_.state(), names_, 0.0));
   }
   static PyEstimator FromState(const py::bytes& bytes) {
     return PyEstimator(ParseState(std::string(bytes), "<state>"));
   }
 
-  const TdoaEstimator& estimator() const { return estimator_; }
-  const std::vector<std::string>& names() const { return names_; }
+  // a value read under the lock
+  template <typename Reader>
+  auto Read(Reader read) const {
+    const auto lock = Lock();
+    return read(estimator_);
+  }
+  const std::vector<std::string>& names() const { return names_; }  // never changes
 
  private:
   static TdoaEstimator Make(int num_sensors, const EstimatorOptions& options) {
@@ -167,6 +207,7 @@ class PyEstimator {
   }
   TdoaEstimator estimator_;
   std::vector<std::string> names_;
+  std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
 };
 
 py::dict OptionsDict(const EstimatorOptions& o) {
@@ -212,16 +253,20 @@ Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=No
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
 option, with the command line's message.)doc")
-      .def(py::init([](int num_sensors, const std::string& preset, std::optional<int> window,
-                       std::optional<int> max_lag, std::optional<int> stride,
-                       std::optional<double> rate, std::optional<int> dim,
+      .def(py::init([](int num_sensors, const std::string& preset, const py::object& window,
+                       const py::object& max_lag, const py::object& stride,
+                       const py::object& rate, const py::object& dim,
                        const std::string& backend, const std::string& method,
                        std::optional<bool> follow_changes,
                        std::optional<std::vector<std::string>> names) {
-             return PyEstimator(num_sensors,
-                                MakeOptions(preset, window, max_lag, stride, rate, dim, backend,
-                                            method, follow_changes),
-                                names.value_or(std::vector<std::string>{}));
+             return PyEstimator(
+                 num_sensors,
+                 MakeOptions(preset, NumberKeyword<int>(window, "window"),
+                             NumberKeyword<int>(max_lag, "max_lag"),
+                             NumberKeyword<int>(stride, "stride"),
+                             NumberKeyword<double>(rate, "rate"), NumberKeyword<int>(dim, "dim"),
+                             backend, method, follow_changes),
+                 names.value_or(std::vector<std::string>{}));
            }),
            py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
            py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
@@ -240,16 +285,25 @@ option, with the command line's message.)doc")
            "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "
            "(n x n: how often a change restarted each ordered pair).")
-      .def_property_readonly("num_sensors", [](const PyEstimator& e) { return e.estimator().num_sensors(); })
-      .def_property_readonly("samples_seen", [](const PyEstimator& e) { return e.estimator().samples_seen(); })
-      .def_property_readonly("updates", [](const PyEstimator& e) { return e.estimator().updates(); })
+      .def_property_readonly("num_sensors", [](const PyEstimator& e) {
+        return e.Read([](const TdoaEstimator& t) { return t.num_sensors(); });
+      })
+      .def_property_readonly("samples_seen", [](const PyEstimator& e) {
+        return e.Read([](const TdoaEstimator& t) { return t.samples_seen(); });
+      })
+      .def_property_readonly("updates", [](const PyEstimator& e) {
+        return e.Read([](const TdoaEstimator& t) { return t.updates(); });
+      })
       .def_property_readonly("names", &PyEstimator::names)
-      .def_property_readonly("options", [](const PyEstimator& e) { return OptionsDict(e.estimator().options()); })
+      .def_property_readonly("options", [](const PyEstimator& e) {
+        return OptionsDict(e.Read([](const TdoaEstimator& t) { return t.options(); }));
+      })
       .def_property_readonly("state", &PyEstimator::State,
                              "The whole state as bytes (the format of `estimate --save-state`).")
       .def("recording_too_short",
            [](const PyEstimator& e, int64_t num_samples) {
-             return e.estimator().options().CheckRecordingLength(num_samples);
+             return e.Read([](const TdoaEstimator& t) { return t.options(); })
+                 .CheckRecordingLength(num_samples);
            },
            py::arg("num_samples"),
            "Why `num_samples` samples are too few for one update (w + 2T), or None.")

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
 #include "support/arrival_events.hpp"
 #include "support/recording_csv.hpp"
@@ -220,6 +221,47 @@ TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
   // the known distance in metres makes URDF fine
   const CommandResult r = RunCommand(kCli + ev + " --known-distance a,b,0.1 -o " + dir / "ok.urdf", dir);
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// Tables with no layout in them get a reason, with both models, never every
+// sensor at the origin with "stress 0", positions of 3e17 m or a NaN.
+TEST(ArrivalsCli, DegenerateTablesAreRefusedWithTheReason) {
+  TempDir dir;
+  WriteFile(dir / "equal.csv", "a,b,c\n1,1,1\n2,2,2\n3,3,\n");
+  WriteFile(dir / "offset.csv",
+            "a,b,c\n1e15,1000000000000000.125,1e15\n1e15,1e15,1000000000000000.125\n"
+            "1000000000000000.125,1e15,1e15\n");
+  WriteFile(dir / "huge.csv", "a,b,c,d\n0,1,2,1e160\n0,2,1,1e160\n1,0,2,1e160\n2,1,0,1e160\n");
+  const std::string equal = dir / "equal.csv" +
+                            ": every event reached all its sensors at the same time (every "
+                            "difference of arrival times is 0): there is no layout to find";
+  const std::string offset = dir / "offset.csv" +
+                             ": the arrival times differ by at most 0.125, below the precision of "
+                             "times as large as 1e+15: subtract a common offset (the first "
+                             "event's time) from every cell";
+  const std::string huge = dir / "huge.csv" +
+                           ": the arrival times differ by up to 1e+160, too large to compute "
+                           "with: give them in a larger unit";
+  for (const std::string model : {"", " --model far-field --speed 343"}) {
+    for (const auto& [file, message] : {std::pair{dir / "equal.csv", equal},
+                                        std::pair{dir / "offset.csv", offset},
+                                        std::pair{dir / "huge.csv", huge}}) {
+      const CommandResult r =
+          RunCommand(kCli + " estimate " + file + " --format arrivals" + model, dir);
+      EXPECT_EQ(r.exit_code, 1) << file << model;
+      EXPECT_EQ(r.err, "bodyschema: error: " + message + "\n") << model;
+    }
+  }
+  // Unix times in seconds with differences of a fraction of a millisecond still resolve
+  std::string unix_times = "a,b,c,d\n";
+  for (int k = 0; k < 30; ++k) {
+    const double t = 1.7e9 + k;
+    unix_times += FormatNumber(t, 17) + "," + FormatNumber(t + 1e-4 * (k % 3), 17) + "," +
+                  FormatNumber(t + 2e-4 * (k % 2), 17) + "," + FormatNumber(t + 3e-4, 17) + "\n";
+  }
+  WriteFile(dir / "unix.csv", unix_times);
+  const CommandResult fine = RunCommand(kCli + " estimate " + dir / "unix.csv" + " --format arrivals", dir);
+  EXPECT_EQ(fine.exit_code, 0) << fine.err;
 }
 
 }  // namespace

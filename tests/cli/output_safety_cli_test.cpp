@@ -170,5 +170,36 @@ TEST_F(OutputSafety, AKilledRunsTemporariesAreClearedByTheNextOnly) {
   for (const std::string& name : kept) EXPECT_TRUE(fs::exists(dir_ / name)) << name;
 }
 
+TEST_F(OutputSafety, NamesThatWouldBreakAnOutputAreRefused) {
+  const std::vector<double> rows = testing::SweepRecording(testing::RandomLayout(4, 2, 3), 900, 5);
+  WriteFile(dir_ / "base.csv",
+            testing::RecordingCsv({"base_link", "b", "c", "d"}, rows, 1.0, 17));
+  const std::string urdf = "estimate base.csv --known-distance b,c,0.1 -o p.urdf";
+  ExpectOneLineError(Run(urdf), 2,
+                     "option --parent-frame base_link: the parent frame 'base_link' is also "
+                     "sensor 1's name, and a URDF link cannot be its own parent");
+  ExpectOneLineError(Run(urdf + " --parent-frame c"), 2,
+                     "option --parent-frame c: the parent frame 'c' is also sensor 3's name, and "
+                     "a URDF link cannot be its own parent");
+  ExpectOneLineError(Run(urdf + " --parent-frame ''"), 2,
+                     "option --parent-frame : the parent frame '' is empty");
+  EXPECT_FALSE(fs::exists(dir_ / "p.urdf"));
+  ASSERT_EQ(Run(urdf + " --parent-frame torso").exit_code, 0);
+  EXPECT_NE(ReadFile(dir_ / "p.urdf").find("<parent link=\"torso\"/>"), std::string::npos);
+  // names a CSV could not read back, with the hint for the usual cause
+  const std::pair<std::string, std::string> headers[] = {
+      {"t\ta\tb\n0\t1\t2\n",
+       "h.csv:1:1: sensor name 't\\x09a\\x09b' holds a tab (fields are separated by commas only)"},
+      {"t,a,#b\n0,1,2\n", "h.csv:1:3: sensor name '#b' begins with '#' (a comment in CSV)"},
+      {"t,a,b,\n0,1,2,3\n",
+       "h.csv:1:4: empty sensor name in the header (a comma at the end of the line?)"},
+      {"t,a,\xff\n0,1,2\n", "h.csv:1:3: sensor name '\\xff' is not valid UTF-8"},
+  };
+  for (const auto& [text, message] : headers) {
+    WriteFile(dir_ / "h.csv", text);
+    ExpectOneLineError(Run("estimate h.csv"), 1, message);
+  }
+}
+
 }  // namespace
 }  // namespace bodyschema

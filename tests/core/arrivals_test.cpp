@@ -139,6 +139,30 @@ TEST(ArrivalEstimator, EventsSeenByFewerThanTwoSensorsAreSkippedAndCounted) {
   EXPECT_THROW(ArrivalEstimator(1, 2, ArrivalStatistic::kMean), std::invalid_argument);
 }
 
+// Events whose differences are all 0 have no layout, and differences too
+// large to square would give NaN: a status and a reason, positions all zero,
+// never "ok".
+TEST(ArrivalEstimator, DegenerateTablesGetAStatusNotPositions) {
+  for (ArrivalStatistic statistic :
+       {ArrivalStatistic::kAuto, ArrivalStatistic::kMean, ArrivalStatistic::kUpper}) {
+    ArrivalEstimator equal(4, 2, statistic);
+    for (int k = 0; k < 10; ++k) equal.AddEvent(std::vector<double>(4, k * 1.5));
+    const ArrivalSnapshot flat = equal.TakeSnapshot();
+    EXPECT_EQ(flat.status, MappingStatus::kNotEnoughData);
+    EXPECT_NE(flat.message.find("every pair's |t_j - t_i| is 0"), std::string::npos);
+    ArrivalEstimator huge(4, 2, statistic);
+    for (int k = 0; k < 10; ++k) {
+      huge.AddEvent(std::vector<double>{0.0, 1.0 + k % 3, 2.0 - k % 2, 1e160});
+    }
+    const ArrivalSnapshot overflow = huge.TakeSnapshot();
+    EXPECT_EQ(overflow.status, MappingStatus::kFailed);
+    EXPECT_NE(overflow.message.find("not finite"), std::string::npos) << overflow.message;
+    for (const ArrivalSnapshot* s : {&flat, &overflow}) {
+      for (double v : s->positions.data) EXPECT_EQ(v, 0.0);
+    }
+  }
+}
+
 ArrivalSnapshot Estimate(const testing::EventSet& set, int dim, ArrivalStatistic statistic) {
   ArrivalEstimator estimator(set.times.rows, dim, statistic);
   for (int k = 0; k < set.times.cols; ++k) estimator.AddEvent(testing::EventTimes(set, k));

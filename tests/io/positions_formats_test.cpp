@@ -85,6 +85,31 @@ TEST(PositionsFormats, MetricFormatsRefusePositionsWithoutAScale) {
   EXPECT_NO_THROW(Write(PositionsFormat::kYaml, Example(1, false)));
 }
 
+// A URDF whose parent is one of its sensors would make a link its own parent,
+// and names that no output can hold are refused by every writer.
+TEST(PositionsFormats, NamesThatWouldBreakTheOutputAreRefused) {
+  PositionsDocument d = Example(3, true);
+  d.names = {"base_link", "mic1"};
+  EXPECT_EQ(PositionsNamesProblem(PositionsFormat::kUrdf, d.names, "base_link"),
+            "the parent frame 'base_link' is also sensor 1's name, and a URDF link cannot be "
+            "its own parent");
+  EXPECT_THROW(Write(PositionsFormat::kUrdf, d), std::invalid_argument);
+  EXPECT_NO_THROW(Write(PositionsFormat::kJson, d));  // no parent frame there
+  d.parent_frame = "torso";
+  EXPECT_NO_THROW(Write(PositionsFormat::kUrdf, d));
+  EXPECT_EQ(PositionsNamesProblem(PositionsFormat::kUrdf, d.names, ""),
+            "the parent frame '' is empty");
+  EXPECT_EQ(PositionsNamesProblem(PositionsFormat::kUrdf, d.names, "a\nb"),
+            "the parent frame 'a\\x0ab' holds a control character");
+  for (PositionsFormat f : {PositionsFormat::kCsv, PositionsFormat::kJson, PositionsFormat::kYaml,
+                            PositionsFormat::kUrdf, PositionsFormat::kOdas}) {
+    d.names = {"mic0", "bad\nname"};
+    EXPECT_THROW(Write(f, d), std::invalid_argument) << PositionsFormatName(f);
+    d.names = {"mic0", "mic0"};
+    EXPECT_THROW(Write(f, d), std::invalid_argument) << PositionsFormatName(f);
+  }
+}
+
 TEST(PositionsFormats, ChosenByExtensionOrName) {
   EXPECT_EQ(PositionsFormatForPath("out/p.csv"), PositionsFormat::kCsv);
   EXPECT_EQ(PositionsFormatForPath("p.json"), PositionsFormat::kJson);

@@ -281,3 +281,58 @@ def test_examples_notebook_runs(tmp_path):
     assert result.returncode == 0, result.stderr
     assert "Procrustes error" in result.stdout
     assert (tmp_path / "khepera_layout.png").read_bytes()[1:4] == b"PNG"
+
+
+def test_one_estimator_is_safe_under_threads():
+    """Threads that share an estimator lose no sample, and a pickle taken while another
+    thread adds samples loads: every call holds the estimator's own lock."""
+    import threading
+
+    _, samples = sweep()
+    block = np.ascontiguousarray(samples[:1000])
+    for attempt in range(3):  # a stress loop: a race would show in one of them
+        shared = bodyschema.Estimator(6, backend="direct")
+        pickles = []
+
+        def feed():
+            for _ in range(20):
+                shared.add_samples(block)
+                for row in block[:5]:
+                    shared.add_samples(row)
+
+        def save():
+            for _ in range(20):
+                pickles.append(pickle.dumps(shared))
+                shared.snapshot()
+
+        threads = [threading.Thread(target=feed) for _ in range(2)]
+        threads.append(threading.Thread(target=save))
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert shared.samples_seen == 2 * 20 * (len(block) + 5), attempt
+        for p in pickles:
+            seen = pickle.loads(p).samples_seen
+            assert 0 <= seen <= shared.samples_seen
+
+
+def test_names_and_numbers_are_checked_as_the_command_line_checks_them():
+    """Names the command line would refuse (so a state it could not resume) and bools
+    given for numbers are one-line ValueErrors."""
+    for names, reason in [
+        (["a", "a,b", "c"], "sensor 2 ('a,b') holds a comma (the CSV separator)"),
+        (["a", "b", "a"], "sensor 3 ('a') has the name of sensor 1"),
+        (["", "b", "c"], "sensor 1 ('') is empty"),
+        (["a", "b\nc", "d"], "sensor 2 ('b\\x0ac') holds a control character"),
+        (["a", "b", "x\0"], "sensor 3 ('x\\x00') holds a control character"),
+        (["#a", "b", "c"], "sensor 1 ('#a') begins with '#' (a comment in CSV)"),
+    ]:
+        with pytest.raises(ValueError) as error:
+            bodyschema.Estimator(3, names=names)
+        assert str(error.value) == "names: " + reason
+    with pytest.raises(ValueError, match=r"^rate True: must be a number, not a bool$"):
+        bodyschema.Estimator(3, rate=True)
+    with pytest.raises(ValueError, match=r"^window '60': must be an integer$"):
+        bodyschema.Estimator(3, window="60")
+    assert bodyschema.Estimator(3, rate=0.01, window=np.int64(50)).options["window"] == 50
