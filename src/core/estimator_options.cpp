@@ -52,10 +52,11 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
 double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double n = num_sensors, nn = n * n;
   const bool robust = options.method == EstimatorMethod::kRobust;
-  // the state's n x n arrays (6, and 9 more for the robust method), then a
-  // snapshot's and a mapping's (dissimilarities, weights, known, the double
-  // centred matrix and its copies: about 8)
-  const double matrices = (robust ? 15.0 : 6.0) + 8.0;
+  // the state's n x n arrays (6, and 9 more for the robust method), a
+  // snapshot's, the lag search's and a mapping's working copies: 17 and 30 in
+  // all, fitted to the peaks /usr/bin/time measured on 1,024 sensors
+  // (143 MB and 252 MB: docs/cli.md, --max-memory)
+  const double matrices = robust ? 30.0 : 17.0;
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   return 8.0 * (matrices * nn + ring + autocorrelation);
