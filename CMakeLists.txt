@@ -65,7 +65,9 @@ bodyschema_library(core SOURCES
   src/core/streaming_quantile.cpp
   src/core/arrivals.cpp
   src/core/far_field.cpp
-  src/core/body_parts.cpp)
+  src/core/body_parts.cpp
+  src/core/sensor_names.cpp
+  src/core/nearest_name.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 # the FFT kernels' lanes must run the same operations whatever the vector
 # width: no fused multiply-adds (fft_lag_search.cpp)
@@ -73,7 +75,7 @@ set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIO
 
 # --- io: file formats ----------------------------------------------------------
 bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp
-  src/io/state_file.cpp src/io/sensor_names.cpp)
+  src/io/state_file.cpp)
 target_link_libraries(bodyschema_io PUBLIC bodyschema_core)
 
 set(BODYSCHEMA_EXPORTED bodyschema_core bodyschema_io)

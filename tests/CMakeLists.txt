@@ -10,7 +10,8 @@ function(bodyschema_test name)
   target_compile_options(${name} PRIVATE ${BODYSCHEMA_WARNINGS})
   target_compile_definitions(${name} PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
     BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models"
-    BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
   add_dependencies(${name} bodyschema)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
@@ -20,11 +21,11 @@ bodyschema_test(core_test
           core/robust_method_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
-          core/body_parts_test.cpp core/estimator_options_test.cpp
+          core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
+          core/nearest_name_test.cpp
   LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
-          io/sensor_names_test.cpp
   LIBS bodyschema_io)
 bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp

@@ -29,7 +29,7 @@ void RejectSeriesOptions(const EstimateArgs& args) {
   const std::pair<bool, const char*> series_only[] = {
       {!f.preset.empty(), "--preset"},        {f.window.has_value(), "--window"},
       {f.max_lag.has_value(), "--max-lag"},   {f.stride.has_value(), "--stride"},
-      {f.rate.has_value(), "--rate"},         {!f.backend.empty(), "--backend"},
+      {f.rate.has_value(), "--learning-rate"},         {!f.backend.empty(), "--backend"},
       {f.threads.has_value(), "--threads"},   {!f.mapper.empty(), "--mapper"},
       {!args.save_state.empty(), "--save-state"},
       {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"},

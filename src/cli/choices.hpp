@@ -5,20 +5,32 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "bodyschema/enum_table.hpp"
+#include "bodyschema/nearest_name.hpp"
 #include "cli/commands.hpp"
 
 namespace bodyschema::cli {
 
-// nullopt for an empty `text` (the option not given); throws UsageError
-// "option --method fast: must be paper or robust" for a name the table lacks.
+// "option --method robst: must be paper or robust (did you mean 'robust'?)"
+template <typename Enum, size_t N>
+UsageError UnknownChoice(const EnumName<Enum> (&table)[N], const std::string& flag,
+                         const std::string& text) {
+  std::vector<std::string> names;
+  for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
+  return UsageError("option " + flag + " " + text + ": must be " + EnumChoices(table) +
+                    DidYouMean(text, names));
+}
+
+// nullopt for an empty `text` (the option not given); throws UnknownChoice's
+// UsageError for a name the table lacks.
 template <typename Enum, size_t N>
 std::optional<Enum> ParseChoice(const EnumName<Enum> (&table)[N], const std::string& flag,
                                 const std::string& text) {
   if (text.empty()) return std::nullopt;
   const std::optional<Enum> parsed = ParseEnum(table, text);
-  if (!parsed) throw UsageError("option " + flag + " " + text + ": must be " + EnumChoices(table));
+  if (!parsed) throw UnknownChoice(table, flag, text);
   return parsed;
 }
 
@@ -28,7 +40,7 @@ template <typename Enum, size_t N>
 Enum RequireChoice(const EnumName<Enum> (&table)[N], const std::string& flag,
                    const std::string& text) {
   const std::optional<Enum> parsed = ParseEnum(table, text);
-  if (!parsed) throw UsageError("option " + flag + " " + text + ": must be " + EnumChoices(table));
+  if (!parsed) throw UnknownChoice(table, flag, text);
   return *parsed;
 }
 

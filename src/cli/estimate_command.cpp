@@ -24,6 +24,7 @@ namespace bodyschema::cli {
 
 std::string FlagForField(const std::string& field) {
   if (field == "num_sensors") return "the recording";
+  if (field == "rate") return "--learning-rate";
   std::string flag = "--" + field;
   std::replace(flag.begin(), flag.end(), '_', '-');
   return flag;
@@ -87,7 +88,7 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.max_lag));
   check(preset || flags.stride.has_value(), "--stride", std::to_string(given.stride),
         std::to_string(saved.stride));
-  check(preset || flags.rate.has_value(), "--rate", FormatNumber(given.rate, 17),
+  check(preset || flags.rate.has_value(), "--learning-rate", FormatNumber(given.rate, 17),
         FormatNumber(saved.rate, 17));
   check(preset || flags.dim.has_value(), "--dim", std::to_string(given.dim),
         std::to_string(saved.dim));

@@ -3,6 +3,7 @@
 // `simulate` and `experiment` exist when the simulator is built
 // (BODYSCHEMA_WITH_SIM).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include <type_traits>
 
 #include "bodyschema/error.hpp"
+#include "bodyschema/nearest_name.hpp"
 #include "cli/commands.hpp"
 
 namespace {
@@ -95,8 +97,9 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Largest lag searched T, samples (>= 0): lags -T..T");
   integer_options.Add(command, "--stride", &flags->stride,
                       "Samples between two TDOA updates (>= 1)");
-  command->add_option("--rate", flags->rate,
-                      "Learning rate lambda of eq. 7, per update (0 < lambda <= 1)");
+  command->add_option("--learning-rate,--rate", flags->rate,
+                      "Learning rate lambda of eq. 7, per update (0 < lambda <= 1); --rate is "
+                      "its old name (a learning rate, not a sample rate)");
   integer_options.Add(command, "--dim", &flags->dim, "Dimension of the positions: 1, 2 or 3");
   integer_options.Add(command, "--threads", &flags->threads,
                       "Threads a lag search may use (default: one per core); never changes a "
@@ -119,6 +122,53 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "weighted-smacof for robust), classical-mds (the paper's), landmark-mds "
                       "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
                       "of sensors) or weighted-smacof (the robust method's)");
+}
+
+// The commands' names, in the order --help lists them.
+std::vector<std::string> CommandNames(CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::App* command : app.get_subcommands([](CLI::App*) { return true; })) {
+    names.push_back(command->get_name());
+  }
+  return names;
+}
+
+// No command, or one that does not exist, named with the nearest one
+// (CLI11 says "A subcommand is required" for both).
+std::optional<std::string> UnknownCommand(CLI::App& app, int argc, char** argv) {
+  const std::vector<std::string> commands = CommandNames(app);
+  std::string list;
+  for (size_t k = 0; k < commands.size(); ++k) {
+    list += (k == 0 ? "" : k + 1 == commands.size() ? " and " : ", ") + commands[k];
+  }
+  if (argc < 2) return "a command is needed: " + list + " (bodyschema --help says more)";
+  const std::string first = argv[1];
+  if (first.empty() || first[0] == '-') return std::nullopt;  // --help, --version
+  if (std::find(commands.begin(), commands.end(), first) != commands.end()) return std::nullopt;
+  return "unknown command '" + first + "'" + bodyschema::DidYouMean(first, commands) +
+         "; the commands are " + list;
+}
+
+// The first --option the command does not have, with the nearest one it has.
+std::optional<std::string> UnknownOption(CLI::App& app, int argc, char** argv) {
+  if (argc < 2) return std::nullopt;
+  CLI::App* command = app.get_subcommand_ptr(argv[1]).get();
+  if (!command) return std::nullopt;
+  std::vector<std::string> options;
+  for (const CLI::Option* option : command->get_options()) {
+    for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
+  }
+  for (int k = 2; k < argc; ++k) {
+    const std::string argument = argv[k];
+    if (argument == "--") break;
+    if (argument.size() < 3 || argument.compare(0, 2, "--") != 0) continue;
+    const std::string name = argument.substr(0, argument.find('='));
+    if (std::find(options.begin(), options.end(), name) != options.end()) continue;
+    return "option " + name + ": " + command->get_name() + " has no such option" +
+           bodyschema::DidYouMean(name, options) + "; bodyschema " + command->get_name() +
+           " --help lists them";
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -285,8 +335,15 @@ int main(int argc, char** argv) {
 
 #endif
 
+  if (const std::optional<std::string> error = UnknownCommand(app, argc, argv)) {
+    std::cerr << "bodyschema: error: " << *error << "\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {
+    std::cerr << "bodyschema: error: " << UnknownOption(app, argc, argv).value_or(e.what()) << "\n";
+    return 2;
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -131,7 +131,12 @@ double ParseCell(const std::string& cell, const std::string& file, int64_t line,
     throw InputError(file, line, column, "number '" + Echo(cell) + "' is out of range (" + what + ")");
   }
   if (ec != std::errc() || ptr != end) {
-    throw InputError(file, line, column, "'" + Echo(cell) + "' is not a number (" + what + ")");
+    // a file of another separator reads as one cell per line
+    const bool other_separator = cell.find(';') != std::string::npos ||
+                                 cell.find('\t') != std::string::npos;
+    throw InputError(file, line, column,
+                     "'" + Echo(cell) + "' is not a number (" + what + ")" +
+                         (other_separator ? "; fields are separated by commas only" : ""));
   }
   if (!std::isfinite(value)) {
     throw InputError(file, line, column,

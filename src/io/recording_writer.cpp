@@ -4,11 +4,21 @@
 #include <stdexcept>
 
 #include "bodyschema/io.hpp"
+#include "bodyschema/sensor_names.hpp"
 
 namespace bodyschema {
 
 RecordingWriter::RecordingWriter(std::ostream& out, const std::vector<std::string>& sensor_names)
     : out_(out), num_sensors_(sensor_names.size()) {
+  if (auto problem = SensorNamesProblem(sensor_names)) {
+    throw std::invalid_argument("RecordingWriter: " + *problem);
+  }
+  for (const std::string& name : sensor_names) {
+    if (name == "t" || name == "T" || name == "time" || name == "Time") {
+      throw std::invalid_argument("RecordingWriter: a sensor named '" + name +
+                                  "' would read back as the time column");
+    }
+  }
   out_ << "t";
   for (const std::string& name : sensor_names) out_ << ',' << name;
   out_ << '\n';

@@ -16,6 +16,7 @@
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/nearest_name.hpp"
 #include "bodyschema/sensor_names.hpp"
 #include "bodyschema/state_file.hpp"
 #include "report/estimate_report.hpp"
@@ -53,7 +54,12 @@ template <typename Enum, size_t N>
 Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
                   const std::string& text) {
   const std::optional<Enum> parsed = ParseEnum(table, text);
-  if (!parsed) throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table));
+  if (!parsed) {
+    std::vector<std::string> names;
+    for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
+    throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table) +
+                          DidYouMean(text, names));
+  }
   return *parsed;
 }
 

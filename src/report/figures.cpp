@@ -147,8 +147,10 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
   const size_t layout_rows = single ? 1 : plot.panels.size();
   const size_t layout_cols = single ? plot.panels.size() : views.size();
   std::ostringstream body;
+  // names and file names are set literally (noenhanced: front_left has no
+  // subscript); the key sits below the panels, off the data
   body << "set multiplot layout " << layout_rows << "," << layout_cols << " title " << Quoted(title)
-       << "\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n";
+       << " noenhanced\nset size ratio -1\nset grid\nset key below horizontal font ',9'\n";
   for (size_t s = 0; s < plot.panels.size(); ++s) {
     const auto& [panel_title, estimate] = plot.panels[s];
     const int d = estimate.cols;
@@ -170,7 +172,7 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
       const int a = views[v].first + 2, b = views[v].second + 2;
       const int ea = has_truth ? a + d : a, eb = has_truth ? b + d : b;
       body << "set title " << Quoted(panel_title + (view_names.empty() ? "" : ", " + view_names[v]))
-           << "\nset xlabel " << Quoted(plot.axis_labels[views[v].first]) << "\nset ylabel "
+           << " noenhanced\nset xlabel " << Quoted(plot.axis_labels[views[v].first]) << "\nset ylabel "
            << Quoted(plot.axis_labels[views[v].second]) << "\n";
       if (has_truth) {
         body << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a
@@ -183,7 +185,7 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
       body << ea << ":" << eb << " with points pt 2 ps 1.6 lw 2 lc rgb '#d62728' "
            << "title 'estimated (x)', \\\n"
            << "     '' using " << (has_truth ? a : ea) << ":" << (has_truth ? b : eb)
-           << ":1 with labels offset 1.2,0.8 font ',8' notitle\n";
+           << ":1 with labels offset 1.2,0.8 font ',8' noenhanced notitle\n";
       if (s == 0 && v == 0) body << "set key off\n";  // the legend on the first panel only
     }
   }
@@ -198,7 +200,7 @@ void PartsFigure(const fs::path& directory, const std::string& name, const std::
                  const std::vector<PartsPanel>& panels) {
   std::ostringstream body;
   body << "set multiplot layout 1," << panels.size() << " title " << Quoted(title)
-       << "\nset size ratio -1\nset grid\nset key top left opaque box font ',9'\n"
+       << " noenhanced\nset size ratio -1\nset grid\nset key below horizontal font ',9'\n"
        << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset offsets graph 0.1, graph 0.1, graph 0.1, "
           "graph 0.1\n";
   for (size_t p = 0; p < panels.size(); ++p) {
@@ -215,13 +217,13 @@ void PartsFigure(const fs::path& directory, const std::string& name, const std::
       parts = std::max(parts, panel.parts[i]);
     }
     WriteReportFile(directory / data, table.str());
-    body << "set title " << Quoted(panel.title) << "\nplot ";
+    body << "set title " << Quoted(panel.title) << " noenhanced\nplot ";
     for (int k = 1; k <= parts; ++k) {
       body << (k > 1 ? ", \\\n     " : "") << "'" << data << "' using ($4 == " << k
            << " ? $2 : 1/0):3 with points pt 7 ps 1.8 lc rgb '" << kColours[(k - 1) % 5]
            << "' title 'part " << k << "'";
     }
-    body << ", \\\n     '' using 2:3:1 with labels offset 1.2,0.8 font ',8' notitle\n";
+    body << ", \\\n     '' using 2:3:1 with labels offset 1.2,0.8 font ',8' noenhanced notitle\n";
   }
   body << "unset multiplot\n";
   const int width = static_cast<int>(panels.size()) * 480 + 40;
@@ -242,8 +244,9 @@ void MatrixFigure(const fs::path& directory, const std::string& name, const std:
   WriteReportFile(directory / data, table.str());
   const int size = std::min(900, 240 + 40 * values.rows);
   std::ostringstream body;
-  body << "set title " << Quoted(title) << "\nset size ratio -1\nset xtics (" << tics.str()
-       << ") rotate by 45 right font ',9'\nset ytics (" << tics.str() << ") font ',9'\n"
+  body << "set title " << Quoted(title) << " noenhanced\nset size ratio -1\nset xtics ("
+       << tics.str() << ") rotate by 45 right font ',9' noenhanced\nset ytics (" << tics.str()
+       << ") font ',9' noenhanced\n"
        << "set yrange [" << values.rows - 0.5 << ":-0.5]\nset xrange [-0.5:" << values.cols - 0.5
        << "]\nset cblabel " << Quoted(value_label) << "\nset palette rgb 33,13,10\n"
        << "plot '" << data << "' matrix with image notitle\n";

@@ -1,6 +1,7 @@
 // The registry of built-in behaviours, their parameters and the factory.
 #include <algorithm>
 
+#include "bodyschema/nearest_name.hpp"
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
 
@@ -9,8 +10,12 @@ namespace bodyschema::sim {
 Parameters::Parameters(const BehaviourConfig& config,
                        const std::vector<BehaviourParameterInfo>& defaults) {
   for (const BehaviourParameterInfo& p : defaults) values_[p.name] = p.default_value;
+  std::vector<std::string> known;
+  for (const BehaviourParameterInfo& p : defaults) known.push_back(p.name);
   for (const auto& [name, value] : config.parameters) {
-    if (!values_.count(name)) Fail(name, "unknown parameter for " + config.type);
+    if (!values_.count(name)) {
+      Fail(name, "unknown parameter for " + config.type + DidYouMean(name, known));
+    }
     values_[name] = value;
   }
 }

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "bodyschema/error.hpp"
+#include "bodyschema/nearest_name.hpp"
 #include "bodyschema/sim.hpp"
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
@@ -127,7 +128,7 @@ class Fields {
   void RejectUnknown(std::initializer_list<const char*> known) const {
     for (auto it = object_.begin(); it != object_.end(); ++it) {
       if (std::none_of(known.begin(), known.end(), [&](const char* k) { return it.key() == k; })) {
-        Fail(it.key(), "unknown key");
+        Fail(it.key(), "unknown key" + DidYouMean(it.key(), {known.begin(), known.end()}));
       }
     }
   }
@@ -155,8 +156,13 @@ BehaviourConfig ParseBehaviour(const json& value) {
   if (std::none_of(registry.begin(), registry.end(),
                    [&](const sim::BehaviourEntry& b) { return config.type == b.info.name; })) {
     std::string list;
-    for (const auto& b : registry) list += (list.empty() ? "" : ", ") + b.info.name;
-    fields.Fail("type", "'" + config.type + "' is not one of " + list);
+    std::vector<std::string> names;
+    for (const auto& b : registry) {
+      list += (list.empty() ? "" : ", ") + b.info.name;
+      names.push_back(b.info.name);
+    }
+    fields.Fail("type", "'" + config.type + "' is not one of " + list +
+                            DidYouMean(config.type, names));
   }
   for (auto it = value.begin(); it != value.end(); ++it) {
     const std::string& key = it.key();
@@ -253,8 +259,15 @@ Scenario LoadScenario(const std::string& name_or_path) {
     if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(built_in, ec)) {
       path = built_in;
     } else {
+      std::vector<std::string> built_ins;
+      for (fs::directory_iterator it(fs::path(ModelsDirectory()) / "scenarios", ec), end;
+           !ec && it != end; it.increment(ec)) {
+        if (it->path().extension() == ".json") built_ins.push_back(it->path().stem().string());
+      }
+      std::sort(built_ins.begin(), built_ins.end());
       throw InputError(name_or_path, 0, 0,
-                       "no such scenario file or built-in scenario (see simulate --list)");
+                       "no such scenario file or built-in scenario" +
+                           DidYouMean(name_or_path, built_ins) + " (see simulate --list)");
     }
   }
   const std::string file = path.string();

@@ -12,6 +12,7 @@
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
+#include "bodyschema/sensor_names.hpp"
 #include "bodyschema/sim.hpp"
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
@@ -145,6 +146,11 @@ struct Simulation::Impl {
       throw sim::ConfigError("the model has no light sensor (a site named light*)");
     }
     for (size_t k = 0; k < sites.size(); ++k) {
+      // a recording's header must read back: the rules of every input's names
+      if (auto problem = SensorNameProblem(names[k])) {
+        throw sim::ConfigError("site '" + ShownName(names[k]) + "' " + *problem +
+                               ": it cannot name a sensor");
+      }
       const mjtNum* pos = model->site_pos + 3 * sites[k];
       const mjtNum* quat = model->site_quat + 4 * sites[k];
       if (!std::isfinite(pos[0] + pos[1] + pos[2]) ||

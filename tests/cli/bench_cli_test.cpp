@@ -53,7 +53,8 @@ TEST(BenchCli, BadSizesAreOneLineErrors) {
         {"--threads 0", "option --threads: threads 0 must be 1..1024"},
         {"--window 1", "option --window: window 1 must be >= 2"},
         {"--seconds 0", "option --seconds 0: must be in (0, 3600]"},
-        {"--backend fftw", "option --backend fftw: must be auto, direct, float32, fft or reference"}}) {
+        {"--backend fftw", "option --backend fftw: must be auto, direct, float32, fft or reference "
+                           "(did you mean 'fft'?)"}}) {
     const CommandResult r = RunCommand(kCli + " bench " + arguments, dir);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + message + "\n") << arguments;

@@ -108,6 +108,51 @@ TEST_F(EstimateCli, ExplicitOptionsOverrideThePreset) {
       << r.out;
 }
 
+// --learning-rate is lambda's name; --rate, its old one, still means it.
+TEST_F(EstimateCli, LearningRateAndItsOldNameRateAreOneOption) {
+  const CommandResult named = Run("estimate " + dir_ / "rec.csv" + " --learning-rate 0.01");
+  const CommandResult old = Run("estimate " + dir_ / "rec.csv" + " --rate 0.01");
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(named.out, old.out);
+  EXPECT_NE(named.out.find(", rate 0.01,"), std::string::npos) << named.out;
+  const CommandResult both = Run("estimate " + dir_ / "rec.csv" + " --learning-rate 0.01 --rate 0.02");
+  EXPECT_NE(both.exit_code, 0);
+}
+
+// A typo gets the name it meant: a command, an option, a choice.
+TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
+  const std::string rec = dir_ / "rec.csv";
+  const std::pair<std::string, std::string> cases[] = {
+      {"", "a command is needed: estimate, bench, simulate and experiment (bodyschema --help "
+           "says more)"},
+      {"estimat " + rec, "unknown command 'estimat' (did you mean 'estimate'?); the commands are "
+                         "estimate, bench, simulate and experiment"},
+      {"estimate " + rec + " --windw 30", "option --windw: estimate has no such option (did you "
+                                          "mean '--window'?); bodyschema estimate --help lists them"},
+      {"estimate " + rec + " --max_lag=30", "option --max_lag: estimate has no such option (did "
+                                            "you mean '--max-lag'?); bodyschema estimate --help "
+                                            "lists them"},
+      {"estimate " + rec + " --method robst", "option --method robst: must be paper or robust "
+                                              "(did you mean 'robust'?)"},
+      {"estimate " + rec + " --backend fftw", "option --backend fftw: must be auto, direct, "
+                                              "float32, fft or reference (did you mean 'fft'?)"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const CommandResult r = Run(arguments);
+    EXPECT_EQ(r.exit_code, 2) << arguments;
+    std::string expected = message;
+#if !BODYSCHEMA_WITH_SIM
+    // without the simulator there are two commands
+    if (expected.find("estimate, bench, simulate and experiment") != std::string::npos) {
+      expected.replace(expected.find("estimate, bench, simulate and experiment"),
+                       std::string("estimate, bench, simulate and experiment").size(),
+                       "estimate and bench");
+    }
+#endif
+    EXPECT_EQ(r.err, "bodyschema: error: " + expected + "\n") << arguments;
+  }
+}
+
 TEST_F(EstimateCli, ReferenceBackendAgreesWithTheDirectOne) {
   // a shorter recording: the reference backend is ~9x slower
   const Matrix layout = testing::RandomLayout(6, 2, 5);
@@ -148,7 +193,7 @@ TEST_F(EstimateCli, HelpExplainsOptionsWithUnits) {
   const CommandResult r = Run("estimate --help");
   EXPECT_EQ(r.exit_code, 0);
   for (const char* text : {"--preset", "--window", "samples", "--max-lag", "--stride", "--rate",
-                           "--dim", "--truth", "--history", "--history-every", "-o"}) {
+                           "--learning-rate", "--dim", "--truth", "--history", "--history-every", "-o"}) {
     EXPECT_NE(r.out.find(text), std::string::npos) << text;
   }
 }
@@ -219,9 +264,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Stride", "", "estimate $D/rec.csv --stride 0", 2,
                  "option --stride: stride 0 must be >= 1"},
         BadInput{"RateZero", "", "estimate $D/rec.csv --rate 0", 2,
-                 "option --rate: rate 0 must satisfy 0 < rate <= 1"},
+                 "option --learning-rate: rate 0 must satisfy 0 < rate <= 1"},
         BadInput{"RateAboveOne", "", "estimate $D/rec.csv --rate 1.5", 2,
-                 "option --rate: rate 1.5 must satisfy 0 < rate <= 1"},
+                 "option --learning-rate: rate 1.5 must satisfy 0 < rate <= 1"},
         BadInput{"Dim", "", "estimate $D/rec.csv --dim 4", 2,
                  "option --dim: dim 4 must be 1, 2 or 3"},
         BadInput{"Preset", "", "estimate $D/rec.csv --preset aibo", 2,

@@ -194,6 +194,8 @@ TEST_F(OutputSafety, NamesThatWouldBreakAnOutputAreRefused) {
       {"t,a,b,\n0,1,2,3\n",
        "h.csv:1:4: empty sensor name in the header (a comma at the end of the line?)"},
       {"t,a,\xff\n0,1,2\n", "h.csv:1:3: sensor name '\\xff' is not valid UTF-8"},
+      {"t;a;b\n0;1;2\n",
+       "h.csv:2:1: '0;1;2' is not a number (sensor t;a;b); fields are separated by commas only"},
   };
   for (const auto& [text, message] : headers) {
     WriteFile(dir_ / "h.csv", text);

@@ -236,6 +236,22 @@ TEST_F(Reliability, ANonFiniteSiteNeverReachesTheTruthFile) {
   EXPECT_FALSE(std::filesystem::exists(dir_ / "t.csv"));
 }
 
+// A site whose name a recording's header could not hold never becomes a sensor.
+TEST_F(Reliability, ASiteNameNoRecordingCouldHoldIsRefused) {
+  std::string model = ReadFile(kModels + "/khepera.xml");
+  const size_t at = model.find("<site name=\"light0\"");
+  ASSERT_NE(at, std::string::npos);
+  model.replace(at, std::string("<site name=\"light0\"").size(), "<site name=\"light0,x\"");
+  WriteFile(dir_ / "k.xml", model);
+  WriteFile(dir_ / "s.json", "{\"models\": [\"arena.xml\", \"k.xml\"], \"behaviour\": {\"type\": "
+                             "\"khepera-rotate\"}}");
+  ExpectOneLineError(Run("simulate " + dir_ / "s.json" + " --steps 5 -o " + dir_ / "r.csv"), 1,
+                     dir_ / "s.json" +
+                         ": site 'light0,x' holds a comma (the CSV separator): it cannot name a "
+                         "sensor");
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "r.csv"));
+}
+
 TEST_F(Reliability, AScenarioNamedWithAQuoteIsEscapedInTheModel) {
   const std::string file = dir_ / "a\"b&c.json";
   WriteFile(file, "{\"models\": [\"arena.xml\", \"khepera.xml\"], \"behaviour\": {\"type\": "

@@ -385,5 +385,32 @@ INSTANTIATE_TEST_SUITE_P(
                     "/nonexistent/dir/r.csv: cannot write file", 1}),
     [](const auto& info) { return info.param.name; });
 
+// A misspelt scenario, key, behaviour or parameter gets the name it meant.
+TEST(SimulateCli, ATypoInAScenarioIsNamedWithTheNearestValidName) {
+  TempDir dir;
+  const std::string models = "\"models\": [\"arena.xml\", \"khepera.xml\"]";
+  const std::pair<std::string, std::string> cases[] = {
+      {"{" + models + ", \"behavior\": {\"type\": \"khepera-rotate\"}}",
+       "'behavior': unknown key (did you mean 'behaviour'?)"},
+      {"{" + models + ", \"behaviour\": {\"type\": \"khepera-rotat\"}}",
+       "'behaviour.type': 'khepera-rotat' is not one of khepera-rotate, khepera-turret, "
+       "khepera-random, khepera-avoid, khepera-follow, quadruped-walk, free-body-script, "
+       "sinusoid (did you mean 'khepera-rotate'?)"},
+      {"{" + models + ", \"behaviour\": {\"type\": \"khepera-rotate\", \"turn_perid\": 9}}",
+       "'behaviour.turn_perid': unknown parameter for khepera-rotate (did you mean "
+       "'turn_period'?)"},
+  };
+  for (const auto& [text, message] : cases) {
+    WriteFile(dir / "s.json", text);
+    const CommandResult r =
+        RunCommand(kCli + " simulate " + dir / "s.json" + " --steps 5 -o " + dir / "r.csv", dir);
+    EXPECT_EQ(r.exit_code, 1) << text;
+    EXPECT_EQ(r.err, "bodyschema: error: " + dir / "s.json" + ": " + message + "\n");
+  }
+  const CommandResult built_in = RunCommand(kCli + " simulate khepera-rotat -o " + dir / "r.csv", dir);
+  EXPECT_EQ(built_in.err, "bodyschema: error: khepera-rotat: no such scenario file or built-in "
+                          "scenario (did you mean 'khepera-rotate'?) (see simulate --list)\n");
+}
+
 }  // namespace
 }  // namespace bodyschema

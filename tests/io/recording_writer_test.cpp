@@ -42,5 +42,14 @@ TEST(RecordingWriter, RefusesARowOfTheWrongSize) {
   EXPECT_THROW(writer.WriteRow(0.0, row), std::invalid_argument);
 }
 
+// A header that would not read back as the same sensors is refused.
+TEST(RecordingWriter, RefusesNamesTheReaderWouldMisread) {
+  std::ostringstream out;
+  EXPECT_THROW(RecordingWriter(out, {"a", "b,c"}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(out, {"a", "a"}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(out, {"a", "time"}), std::invalid_argument);
+  EXPECT_EQ(out.str(), "");
+}
+
 }  // namespace
 }  // namespace bodyschema

@@ -180,7 +180,7 @@ def test_every_backend_gives_the_command_lines_numbers(recording, tmp_path):
         assert positions_csv(names, positions) == out.read_text(), backend
         assert bodyschema.procrustes_error(layout, positions) < 0.1
     with pytest.raises(ValueError, match=r"^backend fftw: must be auto, direct, float32, fft or "
-                                         r"reference$"):
+                                         r"reference \(did you mean 'fft'\?\)$"):
         bodyschema.Estimator(6, backend="fftw")
 
 
