@@ -49,19 +49,47 @@ struct Recording {
 // Reads a recording row by row, so memory does not grow with its length:
 // the header when constructed, then one sample per Next(). The same format
 // and the same errors as ReadRecordingCsv (which is built on it).
+// Which column of a recording holds the time (any unit; it must increase).
+struct TimeColumnChoice {
+  enum class Mode {
+    kAuto,   // the first column, when it is named t, T, time or Time
+    kNamed,  // the column named `name`, wherever it is
+    kNone,   // none: every column is a sensor
+  };
+  Mode mode = Mode::kAuto;
+  std::string name;
+};
+
+// How regular the time column's steps are: the nominal step is the median
+// of the first 64; a step more than half of it away from it is irregular
+// (rows dropped, or a pause in the logging).
+struct TimeSteps {
+  double nominal = 0.0;            // 0 before two samples
+  int64_t irregular = 0;           // steps far from the nominal one
+  std::vector<int64_t> lines;      // the first 5 of them: the line of the step's later row
+  std::vector<double> steps;       // and their sizes
+};
+
 class RecordingReader {
  public:
-  // `path` "-" reads std::cin. Throws InputError (a missing file, a bad header).
-  explicit RecordingReader(const std::string& path);
-  RecordingReader(std::istream& in, std::string name);
+  // `path` "-" reads std::cin. Throws InputError (a missing file, a bad
+  // header, a --time-column the header lacks).
+  explicit RecordingReader(const std::string& path, const TimeColumnChoice& time = {});
+  RecordingReader(std::istream& in, std::string name, const TimeColumnChoice& time = {});
   ~RecordingReader();
   RecordingReader(const RecordingReader&) = delete;
 
   const std::string& name() const { return name_; }  // "<stdin>" for "-"
   const std::vector<std::string>& sensor_names() const { return sensor_names_; }
   int num_sensors() const { return static_cast<int>(sensor_names_.size()); }
-  bool has_time() const { return has_time_; }
+  bool has_time() const { return time_column_ != kNoColumn; }
+  const std::string& time_name() const { return time_name_; }  // "" without one
   int64_t samples_read() const { return samples_; }
+  // The time column's steps so far (complete once Next() returned false).
+  const TimeSteps& time_steps() const { return time_steps_; }
+  // The sensors whose values rose at every sample (at least 3 samples):
+  // without a time column, likely a time by another name.
+  std::vector<int> IncreasingSensors() const;
 
   // The next sample's values (num_sensors) and time (when has_time); false at
   // the end. Throws InputError for a bad row, or at the end when there was no
@@ -69,16 +97,25 @@ class RecordingReader {
   bool Next(std::vector<double>* values, double* time = nullptr);
 
  private:
-  void ReadHeader();
+  static constexpr size_t kNoColumn = static_cast<size_t>(-1);
+  void ReadHeader(const TimeColumnChoice& time);
+  void AddTimeStep(double step);
+  void CheckTimeStep(double step, int64_t line);
   std::unique_ptr<std::istream> owned_;
   std::istream& in_;
   std::string name_;
   std::vector<std::string> sensor_names_;
-  bool has_time_ = false;
+  std::vector<size_t> sensor_columns_;  // each sensor's column, from 0
+  size_t time_column_ = kNoColumn;
+  std::string time_name_;
   size_t columns_ = 0;
   int64_t line_number_ = 0, samples_ = 0;
   double last_time_ = 0.0;
   std::string line_;
+  TimeSteps time_steps_;
+  std::vector<std::pair<double, int64_t>> early_steps_;  // until the nominal step is known
+  std::vector<double> last_values_;
+  std::vector<uint8_t> increasing_;
 };
 
 // Reads a whole recording. `path` "-" reads `std::cin`. Throws InputError.

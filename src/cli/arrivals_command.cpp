@@ -35,7 +35,8 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"},
       {!f.method.empty(), "--method"},        {!args.ego_turn_rate.empty(), "--ego-turn-rate"},
       {!args.parts.empty(), "--parts"},       {args.num_parts.has_value(), "--num-parts"},
-      {!f.follow_changes.empty(), "--follow-changes"}};
+      {!f.follow_changes.empty(), "--follow-changes"},
+      {!args.time_column.empty(), "--time-column"}, {args.no_time_column, "--no-time-column"}};
   for (const auto& [given, flag] : series_only) {
     if (given) {
       throw UsageError(std::string("option ") + flag +

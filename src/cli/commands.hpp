@@ -39,6 +39,8 @@ std::string FlagForField(const std::string& field);
 
 struct EstimateArgs {
   std::string recording;  // "-" = standard input
+  std::string time_column;      // optional: the recording's time column by name
+  bool no_time_column = false;  // every column is a sensor
   EstimatorFlags flags;
   std::string truth;      // optional
   std::string output;     // optional, "-" = standard output

@@ -1,5 +1,6 @@
 // `bodyschema estimate`: a recording in, sensor positions out.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <sstream>
@@ -144,6 +145,55 @@ int FindEgoColumn(const std::string& name, const RecordingReader& recording) {
   return static_cast<int>(found - columns.begin());
 }
 
+// A column named like a time ("timestamp", "Time (s)", "ts") that is read
+// as a sensor: said before the work, as a truth without it may fail first.
+// Returns whether it warned.
+bool WarnAboutTimeLikeNames(const RecordingReader& recording) {
+  if (recording.has_time()) return false;
+  bool warned = false;
+  for (const std::string& name : recording.sensor_names()) {
+    std::string lower = name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("time") == std::string::npos && lower.find("stamp") == std::string::npos &&
+        lower != "ts") {
+      continue;
+    }
+    std::cerr << "warning: " << recording.name() << ": column '" << name
+              << "' is named like a time but is read as a sensor: if it is the time, give "
+                 "--time-column " << name << "\n";
+    warned = true;
+  }
+  return warned;
+}
+
+// What the time column (or its absence) suggests went wrong: a sensor that
+// only increases is likely a time by another name; steps far from the usual
+// one are likely dropped rows, and the estimator takes rows as equally spaced.
+void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned_by_name) {
+  if (!recording.has_time()) {
+    if (warned_by_name) return;
+    for (int s : recording.IncreasingSensors()) {
+      if (s == ego_column) continue;
+      const std::string& name = recording.sensor_names()[s];
+      std::cerr << "warning: " << recording.name() << ": column '" << name
+                << "' only increases, as a time does; it is read as a sensor: if it is the "
+                   "time, give --time-column " << name << "\n";
+    }
+    return;
+  }
+  const TimeSteps& steps = recording.time_steps();
+  if (steps.irregular == 0) return;
+  std::cerr << "warning: " << recording.name() << ": the time column's step is "
+            << FormatNumber(steps.nominal) << " but is far from it at " << steps.irregular
+            << (steps.irregular == 1 ? " row" : " rows") << " (";
+  for (size_t k = 0; k < steps.lines.size(); ++k) {
+    std::cerr << (k ? ", " : "") << "line " << steps.lines[k] << ": "
+              << FormatNumber(steps.steps[k]);
+  }
+  std::cerr << (steps.irregular > static_cast<int64_t>(steps.lines.size()) ? ", ..." : "")
+            << "): rows may be missing, and the estimator takes the rows as equally spaced\n";
+}
+
 void ThrowIfMappingFailed(const Snapshot& snapshot) {
   if (snapshot.status == MappingStatus::kFailed) {
     throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
@@ -279,6 +329,10 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   const int n = static_cast<int>(names.size());
   summary << "recording: " << recording.name() << " (" << n << " sensors, "
           << recording.samples_read() << " samples)\n";
+  if (recording.time_steps().nominal > 0.0) {
+    summary << "sample period: " << FormatNumber(recording.time_steps().nominal)
+            << " (the median step of the time column '" << recording.time_name() << "')\n";
+  }
   summary << "options: window " << options.window << ", max-lag " << options.max_lag
           << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
           << ", dim " << options.dim;
@@ -372,8 +426,16 @@ int RunEstimate(const EstimateArgs& args) {
     }
     options.ego_turn = true;
   }
+  if (!args.time_column.empty() && args.no_time_column) {
+    throw UsageError("option --no-time-column: not with --time-column " + args.time_column);
+  }
+  TimeColumnChoice time_column;
+  if (!args.time_column.empty()) time_column = {TimeColumnChoice::Mode::kNamed, args.time_column};
+  if (args.no_time_column) time_column.mode = TimeColumnChoice::Mode::kNone;
   // read as a stream: memory stays flat whatever the number of rows
-  RecordingReader recording(args.recording);
+  RecordingReader recording(args.recording, time_column);
+  const bool time_like_names =
+      !args.no_time_column && WarnAboutTimeLikeNames(recording);
   const std::string& recording_name = recording.name();
   // the sensors: the recording's columns but the turn rate's
   const int ego_column = FindEgoColumn(args.ego_turn_rate, recording);
@@ -466,6 +528,7 @@ int RunEstimate(const EstimateArgs& args) {
   }
   if (loop) loop->Finish();
   progress.Finish();
+  WarnAboutTime(recording, ego_column, time_like_names);
   if (auto too_short = options.CheckRecordingLength(estimator->samples_seen())) {
     // saving the state of a start is fine: the rest of the recording comes later
     if (args.save_state.empty()) throw InputError(recording_name, 0, 0, *too_short);

@@ -219,6 +219,12 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--known-distance", estimate.known_distance,
                                "A,B,D: sensors A and B are D apart (say in metres): the positions "
                                "(-o, the summary, --plot, --report) come out in D's unit");
+  estimate_command->add_option("--time-column", estimate.time_column,
+                               "The recording's time column, by name (default: the first column "
+                               "when it is named t, T, time or Time); not a sensor");
+  estimate_command->add_flag("--no-time-column", estimate.no_time_column,
+                             "Every column of the recording is a sensor, a first column named t "
+                             "included");
   estimate_command->add_option("--max-memory", estimate.max_memory,
                                "GB the estimator's n x n statistics may take (default: this "
                                "machine's memory, or ulimit -v's limit); checked before the work");

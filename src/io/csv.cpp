@@ -1,4 +1,5 @@
 // Recording and positions CSV files.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <unordered_set>
 
 #include "bodyschema/io.hpp"
+#include "bodyschema/nearest_name.hpp"
 #include "bodyschema/sensor_names.hpp"
 #include "io/csv_cells.hpp"
 
@@ -24,34 +26,93 @@ auto WithFile(const std::string& path, Reader reader) {
 
 }  // namespace
 
-RecordingReader::RecordingReader(std::istream& in, std::string name)
+RecordingReader::RecordingReader(std::istream& in, std::string name, const TimeColumnChoice& time)
     : in_(in), name_(std::move(name)) {
-  ReadHeader();
+  ReadHeader(time);
 }
 
-RecordingReader::RecordingReader(const std::string& path)
+RecordingReader::RecordingReader(const std::string& path, const TimeColumnChoice& time)
     : owned_(OpenInput(path)), in_(owned_ ? *owned_ : std::cin), name_(InputName(path)) {
-  ReadHeader();
+  ReadHeader(time);
 }
 
-void RecordingReader::ReadHeader() {
+void RecordingReader::ReadHeader(const TimeColumnChoice& time) {
   std::string line;
   if (!NextDataLine(in_, &line, &line_number_, name_)) {
     throw InputError(name_, 0, 0, "empty file: expected a header row of sensor names");
   }
   const std::vector<std::string> header = Cells(line, name_, line_number_);
   RejectQuotedHeader(header, name_, line_number_);
-  has_time_ = header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time";
-  const size_t first_sensor = has_time_ ? 1 : 0;
-  sensor_names_.assign(header.begin() + first_sensor, header.end());
+  switch (time.mode) {
+    case TimeColumnChoice::Mode::kAuto:
+      if (header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time") {
+        time_column_ = 0;
+      }
+      break;
+    case TimeColumnChoice::Mode::kNamed:
+      for (size_t c = 0; c < header.size() && time_column_ == kNoColumn; ++c) {
+        if (header[c] == time.name) time_column_ = c;
+      }
+      if (time_column_ == kNoColumn) {
+        throw InputError(name_, line_number_, 0,
+                         "no column named '" + ShownName(time.name) +
+                             "' for the time (--time-column)" +
+                             DidYouMean(time.name, header));
+      }
+      break;
+    case TimeColumnChoice::Mode::kNone:
+      break;
+  }
+  for (size_t c = 0; c < header.size(); ++c) {
+    if (c == time_column_) continue;
+    sensor_names_.push_back(header[c]);
+    sensor_columns_.push_back(c);
+  }
+  if (time_column_ != kNoColumn) time_name_ = header[time_column_];
   if (sensor_names_.empty()) {
     throw InputError(name_, line_number_, 0, "the header names no sensor column");
   }
-  CheckNames(sensor_names_, first_sensor, name_, line_number_);
+  // the time's name among the sensors' (a column "t" twice is one too many)
+  CheckNames(header, 0, name_, line_number_);
   columns_ = header.size();
+  last_values_.assign(sensor_names_.size(), 0.0);
+  increasing_.assign(sensor_names_.size(), 1);
 }
 
 RecordingReader::~RecordingReader() = default;
+
+void RecordingReader::CheckTimeStep(double step, int64_t line) {
+  if (std::abs(step - time_steps_.nominal) <= 0.5 * time_steps_.nominal) return;
+  ++time_steps_.irregular;
+  if (time_steps_.lines.size() < 5) {
+    time_steps_.lines.push_back(line);
+    time_steps_.steps.push_back(step);
+  }
+}
+
+void RecordingReader::AddTimeStep(double step) {
+  constexpr size_t kNominalFrom = 64;
+  if (time_steps_.nominal > 0.0) return CheckTimeStep(step, line_number_);
+  if (step > 0.0) early_steps_.emplace_back(step, line_number_);
+  if (early_steps_.size() < kNominalFrom && step >= 0.0) return;
+  // the median of the first steps (called with a negative step at the end)
+  if (early_steps_.empty()) return;
+  std::vector<double> sorted;
+  for (const auto& [s, unused] : early_steps_) sorted.push_back(s);
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  time_steps_.nominal = sorted[sorted.size() / 2];
+  for (const auto& [s, at] : early_steps_) CheckTimeStep(s, at);
+  early_steps_.clear();
+}
+
+std::vector<int> RecordingReader::IncreasingSensors() const {
+  std::vector<int> sensors;
+  if (samples_ < 3) return sensors;
+  for (size_t s = 0; s < increasing_.size(); ++s) {
+    if (increasing_[s]) sensors.push_back(static_cast<int>(s));
+  }
+  return sensors;
+}
 
 bool RecordingReader::Next(std::vector<double>* values, double* time) {
   if (!NextDataLine(in_, &line_, &line_number_, name_)) {
@@ -59,24 +120,31 @@ bool RecordingReader::Next(std::vector<double>* values, double* time) {
     if (samples_ == 0) {
       throw InputError(name_, line_number_, 0, "header only: the file has no samples");
     }
+    // settles the nominal step of a recording of fewer than 65 samples
+    if (has_time() && time_steps_.nominal == 0.0) AddTimeStep(-1.0);
     return false;
   }
   const std::vector<std::string> cells = Cells(line_, name_, line_number_);
   CheckCellCount(cells, columns_, name_, line_number_);
-  const size_t first_sensor = has_time_ ? 1 : 0;
-  if (has_time_) {
-    const double t = ParseCell(cells[0], name_, line_number_, 1, "time");
+  if (has_time()) {
+    const double t = ParseCell(cells[time_column_], name_, line_number_,
+                               static_cast<int>(time_column_ + 1), "time");
     if (samples_ > 0 && !(t > last_time_)) {
-      throw InputError(name_, line_number_, 1, "time " + Echo(cells[0]) + " does not increase");
+      throw InputError(name_, line_number_, static_cast<int>(time_column_ + 1),
+                       "time " + Echo(cells[time_column_]) + " does not increase");
     }
+    if (samples_ > 0) AddTimeStep(t - last_time_);
     last_time_ = t;
     if (time) *time = t;
   }
   values->resize(sensor_names_.size());
   for (size_t s = 0; s < sensor_names_.size(); ++s) {
-    const int column = static_cast<int>(first_sensor + s + 1);
-    (*values)[s] = ParseCell(cells[first_sensor + s], name_, line_number_, column,
-                             "sensor " + sensor_names_[s]);
+    const size_t c = sensor_columns_[s];
+    const double v = ParseCell(cells[c], name_, line_number_, static_cast<int>(c + 1),
+                               "sensor " + sensor_names_[s]);
+    if (samples_ > 0 && !(v > last_values_[s])) increasing_[s] = 0;
+    last_values_[s] = v;
+    (*values)[s] = v;
   }
   ++samples_;
   return true;

@@ -153,6 +153,62 @@ TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
   }
 }
 
+// The time column by another name, none at all, and what a wrong guess or
+// dropped rows look like: warnings that say what to do, never silence.
+TEST_F(EstimateCli, TheTimeColumnIsNamedCheckedAndReported) {
+  const std::vector<double> rows = testing::SweepRecording(layout_, 3000, 21);
+  const std::string csv = RecordingCsv(layout_, rows);
+  WriteFile(dir_ / "t.csv", csv);
+  WriteFile(dir_ / "stamp.csv", "timestamp" + csv.substr(1));
+  WriteFile(dir_ / "clock.csv", "clock" + csv.substr(1));
+  std::string dropped;  // the rows of lines 1001 to 1010 gone
+  std::istringstream lines(csv);
+  int number = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (++number < 1001 || number > 1010) dropped += line + "\n";
+  }
+  WriteFile(dir_ / "dropped.csv", dropped);
+
+  const CommandResult plain = Run("estimate " + dir_ / "t.csv" + " -o " + dir_ / "p.csv");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  EXPECT_NE(plain.out.find("sample period: 0.064 (the median step of the time column 't')\n"),
+            std::string::npos) << plain.out;
+  // a time by another name is a sensor unless named, and the user is told
+  const CommandResult stamp = Run("estimate " + dir_ / "stamp.csv");
+  EXPECT_EQ(stamp.err, "warning: " + dir_ / "stamp.csv" +
+                           ": column 'timestamp' is named like a time but is read as a sensor: if "
+                           "it is the time, give --time-column timestamp\n");
+  EXPECT_NE(stamp.out.find("(11 sensors, 3000 samples)"), std::string::npos);
+  const CommandResult named = Run("estimate " + dir_ / "stamp.csv" +
+                                  " --time-column timestamp -o " + dir_ / "named.csv");
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(ReadFile(dir_ / "named.csv"), ReadFile(dir_ / "p.csv"));
+  const CommandResult clock = Run("estimate " + dir_ / "clock.csv");
+  EXPECT_EQ(clock.err, "warning: " + dir_ / "clock.csv" +
+                           ": column 'clock' only increases, as a time does; it is read as a "
+                           "sensor: if it is the time, give --time-column clock\n");
+  // dropped rows: the step changes there
+  const CommandResult gap = Run("estimate " + dir_ / "dropped.csv");
+  EXPECT_EQ(gap.exit_code, 0);
+  EXPECT_EQ(gap.err, "warning: " + dir_ / "dropped.csv" +
+                         ": the time column's step is 0.064 but is far from it at 1 row (line "
+                         "1001: 0.704): rows may be missing, and the estimator takes the rows as "
+                         "equally spaced\n");
+  // no time column at all
+  const CommandResult none = Run("estimate " + dir_ / "t.csv" + " --no-time-column");
+  EXPECT_NE(none.out.find("(11 sensors, 3000 samples)"), std::string::npos);
+  EXPECT_EQ(none.out.find("sample period"), std::string::npos);
+  const CommandResult missing = Run("estimate " + dir_ / "t.csv" + " --time-column T");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err, "bodyschema: error: " + dir_ / "t.csv" +
+                             ":1: no column named 'T' for the time (--time-column) (did you "
+                             "mean 't'?)\n");
+  const CommandResult both = Run("estimate " + dir_ / "t.csv" + " --time-column t --no-time-column");
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_EQ(both.err, "bodyschema: error: option --no-time-column: not with --time-column t\n");
+}
+
 TEST_F(EstimateCli, ReferenceBackendAgreesWithTheDirectOne) {
   // a shorter recording: the reference backend is ~9x slower
   const Matrix layout = testing::RandomLayout(6, 2, 5);

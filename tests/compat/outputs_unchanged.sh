@@ -5,7 +5,8 @@
 # errors.csv, over several scenarios and seeds. Compares their SHA-256 sums
 # with golden.sha256 (captured from the code before the layout change; the
 # waving arm's truth gained its body column, its sensors sitting on two
-# links, when truths named bodies).
+# links, when truths named bodies; the summaries gained their "sample
+# period" line, and nothing else, when the time column's steps were checked).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail
