@@ -29,6 +29,7 @@ bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/
   LIBS bodyschema_io)
 bodyschema_test(report_test
   SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
+          report/figures_test.cpp
   LIBS bodyschema_report)
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
     cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp

@@ -125,6 +125,7 @@ int RunBench(const BenchArgs& args) {
   const std::string mapping_stage = "mapping (" + MapperKindName(options.mapper) + ")";
   row(mapping_stage.c_str(), mapping);
   row("update (stride + mapping)", update);
+  std::cout << "(SEM: the paper's Similarity Extraction Module, eqs. 1-6: the lag search)\n";
   std::cout << "bench: sensors " << n << " window " << options.window << " max_lag "
             << options.max_lag << " backend " << LagSearchBackendName(search->backend())
             << " threads " << options.threads << " lag_search_best " << Seconds(lag.best)

@@ -593,7 +593,9 @@ int RunEstimate(const EstimateArgs& args) {
   }
   if (outputs.parts) {
     outputs.parts->stream() << "sensor,part\n";
-    for (int i = 0; i < n; ++i) outputs.parts->stream() << names[i] << ',' << part_labels[i] << '\n';
+    for (int i = 0; i < n; ++i) {
+      outputs.parts->stream() << names[i] << ',' << part_labels[i] << '\n';
+    }
   }
   WriteEstimatePositions(args, output_format, names, output_positions, units, outputs, part_labels);
   const std::string resumed_line =

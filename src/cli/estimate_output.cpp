@@ -23,6 +23,7 @@ void CheckSharedEstimateFlags(const EstimateArgs& args) {
   if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
     throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
   }
+  if (args.max_memory) CheckMemoryNeed(0.0, 0, "", args.max_memory);  // the value alone
 }
 
 Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
@@ -50,7 +51,8 @@ void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
     limit = *max_memory * 1e9;
     what = "--max-memory";
   } else {
-    limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGESIZE));
+    limit = static_cast<double>(sysconf(_SC_PHYS_PAGES)) *
+            static_cast<double>(sysconf(_SC_PAGESIZE));
     what = "this machine's memory";
     rlimit address_space{};
     if (getrlimit(RLIMIT_AS, &address_space) == 0 && address_space.rlim_cur != RLIM_INFINITY &&

@@ -201,10 +201,12 @@ int main(int argc, char** argv) {
       ->required();
   AddEstimatorFlags(estimate_command, &estimate.flags);
   estimate_command->add_option("--truth", estimate.truth,
-                               "True positions CSV (sensor,x,y[,z]); prints e_r (eq. 8) and "
-                               "the Procrustes error");
+                               "True positions CSV (sensor,x,y[,z]; any unit, metres from "
+                               "simulate --truth); prints e_r (eq. 8) and the Procrustes error, "
+                               "both free of the estimate's scale");
   estimate_command->add_option("-o,--output", estimate.output,
-                               "Write positions CSV (sensor,x,y[,z]) here; - = stdout");
+                               "Write the positions here, in the format of the extension (.csv "
+                               ".json .yaml .urdf .cfg) or of --output-format; - = stdout (CSV)");
   estimate_command->add_option("--history", estimate.history,
                                "Write a CSV row every --history-every updates: step (samples), "
                                "update, the errors with --truth, every sensor's position");
@@ -234,8 +236,9 @@ int main(int argc, char** argv) {
   estimate_command->add_option("--report", estimate.report,
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "
-                               "and --history) and the summary. A folder that exists is replaced only if "
-                               "bodyschema wrote it (a folder with other files is refused)");
+                               "and --history) and the summary. A folder that exists is replaced "
+                               "only if bodyschema wrote it (a folder with other files is "
+                               "refused)");
   estimate_command->add_option("--format", estimate.input_format,
                                "Input: series (a recording, the default) or arrivals (one row per "
                                "event, the time each sensor saw it; empty where it did not)");
@@ -322,7 +325,8 @@ int main(int argc, char** argv) {
   integer_options.Add(experiment_command, "--runs", &experiment.runs,
                       "Seeds per condition (1 to 100000)");
   integer_options.Add(experiment_command, "--jobs", &experiment.jobs,
-                                 "Runs simulated at once (default: one per core)");
+                      "Runs simulated at once (default: one per core)")
+      ->default_str("one per core");
   experiment_command
       ->add_option("--out", experiment.out,
                    "Report folder; one that exists is replaced only if bodyschema wrote it "

@@ -217,7 +217,8 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
       table.labels.push_back(cells.back());
     }
     if (auto problem = SensorNameProblem(cells[0])) {
-      throw InputError(name, line_number, 1, "sensor name '" + ShownName(cells[0]) + "' " + *problem);
+      throw InputError(name, line_number, 1,
+                       "sensor name '" + ShownName(cells[0]) + "' " + *problem);
     }
     try {
       CheckNames(table.names, 0, name, line_number);

@@ -47,7 +47,9 @@ bool IsTemporaryOf(const std::string& name, const std::string& filename, long* p
   const std::string prefix = "." + filename + ".tmp-";
   if (name.compare(0, prefix.size(), prefix) != 0) return false;
   std::string rest = name.substr(prefix.size());
-  if (rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0) rest.resize(rest.size() - 4);
+  if (rest.size() > 4 && rest.compare(rest.size() - 4, 4, ".old") == 0) {
+    rest.resize(rest.size() - 4);
+  }
   const size_t dash = rest.find('-');
   if (dash == 0 || dash == std::string::npos || dash + 1 == rest.size()) return false;
   for (size_t k = 0; k < rest.size(); ++k) {
@@ -113,7 +115,10 @@ std::string ForeignContent(const fs::path& target) {
   if (!here.empty() && !canonical.empty()) {
     const auto [end, unused] =
         std::mismatch(canonical.begin(), canonical.end(), here.begin(), here.end());
-    if (end == canonical.end() || (std::next(end) == canonical.end() && end->empty())) return "is the current folder or holds it; name a new folder";
+    // the target is a prefix of the current folder (a trailing "/" is an empty element)
+    if (end == canonical.end() || (std::next(end) == canonical.end() && end->empty())) {
+      return "is the current folder or holds it; name a new folder";
+    }
   }
   std::set<std::string> written;
   std::ifstream marker(target / kOutputFolderMarker);

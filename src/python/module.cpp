@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -216,6 +217,55 @@ class PyEstimator {
   std::unique_ptr<std::mutex> mutex_ = std::make_unique<std::mutex>();
 };
 
+// Estimator(num_sensors, preset, **keywords): a misspelt keyword is a
+// one-line TypeError naming the nearest one (pybind11's own is many lines).
+PyEstimator MakeEstimator(int num_sensors, const std::string& preset, const py::kwargs& kwargs) {
+  static const std::vector<std::string> kKeywords = {
+      "window", "max_lag", "stride", "rate", "dim", "backend", "method", "follow_changes", "names"};
+  for (const auto& item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (std::find(kKeywords.begin(), kKeywords.end(), key) == kKeywords.end()) {
+      throw py::type_error("Estimator: unknown keyword '" + key + "'" + DidYouMean(key, kKeywords));
+    }
+  }
+  auto get = [&](const char* key) {
+    return kwargs.contains(key) ? py::reinterpret_borrow<py::object>(kwargs[key]) : py::none();
+  };
+  auto text = [&](const char* key, const char* fallback) {
+    const py::object value = get(key);
+    if (value.is_none()) return std::string(fallback);
+    if (!py::isinstance<py::str>(value)) {
+      throw py::value_error(std::string(key) + " " + py::repr(value).cast<std::string>() +
+                            ": must be a string");
+    }
+    return value.cast<std::string>();
+  };
+  std::optional<bool> follow_changes;
+  if (const py::object value = get("follow_changes"); !value.is_none()) {
+    if (!py::isinstance<py::bool_>(value)) {
+      throw py::value_error("follow_changes " + py::repr(value).cast<std::string>() +
+                            ": must be True or False");
+    }
+    follow_changes = value.cast<bool>();
+  }
+  std::vector<std::string> names;
+  if (const py::object value = get("names"); !value.is_none()) {
+    try {
+      names = value.cast<std::vector<std::string>>();
+    } catch (const py::cast_error&) {
+      throw py::value_error("names: must be a list of strings, one per sensor");
+    }
+  }
+  return PyEstimator(
+      num_sensors,
+      MakeOptions(preset, NumberKeyword<int>(get("window"), "window"),
+                  NumberKeyword<int>(get("max_lag"), "max_lag"),
+                  NumberKeyword<int>(get("stride"), "stride"),
+                  NumberKeyword<double>(get("rate"), "rate"), NumberKeyword<int>(get("dim"), "dim"),
+                  text("backend", "auto"), text("method", "paper"), follow_changes),
+      names);
+}
+
 py::dict OptionsDict(const EstimatorOptions& o) {
   py::dict d;
   d["window"] = o.window;
@@ -259,27 +309,18 @@ Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=No
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
 option, with the command line's message.)doc")
-      .def(py::init([](int num_sensors, const std::string& preset, const py::object& window,
-                       const py::object& max_lag, const py::object& stride,
-                       const py::object& rate, const py::object& dim,
-                       const std::string& backend, const std::string& method,
-                       std::optional<bool> follow_changes,
-                       std::optional<std::vector<std::string>> names) {
-             return PyEstimator(
-                 num_sensors,
-                 MakeOptions(preset, NumberKeyword<int>(window, "window"),
-                             NumberKeyword<int>(max_lag, "max_lag"),
-                             NumberKeyword<int>(stride, "stride"),
-                             NumberKeyword<double>(rate, "rate"), NumberKeyword<int>(dim, "dim"),
-                             backend, method, follow_changes),
-                 names.value_or(std::vector<std::string>{}));
-           }),
-           py::arg("num_sensors"), py::arg("preset") = "khepera", py::kw_only(),
-           py::arg("window") = py::none(), py::arg("max_lag") = py::none(),
-           py::arg("stride") = py::none(), py::arg("rate") = py::none(),
-           py::arg("dim") = py::none(), py::arg("backend") = "auto",
-           py::arg("method") = "paper", py::arg("follow_changes") = py::none(),
-           py::arg("names") = py::none())
+      .def(py::init(&MakeEstimator), py::arg("num_sensors"), py::arg("preset") = "khepera")
+      .def("__repr__",
+           [](const PyEstimator& e) {
+             return e.Read([](const TdoaEstimator& t) {
+               return "<bodyschema.Estimator: " + std::to_string(t.num_sensors()) + " sensors, " +
+                      EstimatorMethodName(t.options().method) + " method, w " +
+                      std::to_string(t.options().window) + ", T " +
+                      std::to_string(t.options().max_lag) + ", " +
+                      std::to_string(t.samples_seen()) + " samples seen, " +
+                      std::to_string(t.updates()) + " updates>";
+             });
+           })
       .def("add_samples", &PyEstimator::AddSamples, py::arg("samples"),
            "Add one sample (shape (n,)) or a block (shape (rows, n)), float64. Returns the number "
            "of updates that ran. A NaN or infinite value raises ValueError naming the sensor and "

@@ -70,6 +70,26 @@ std::string Quoted(const std::string& text) {
 
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e"};
 
+// The y range and title of an error panel: from 0 to the data's top, or,
+// when one run's spike would squash every other curve (a top above twice the
+// 95th percentile of the band tops), clipped at 1.5 times that percentile,
+// and the title says so.
+std::string RobustYRange(std::vector<double> tops, const std::string& title) {
+  if (tops.size() >= 20) {
+    std::sort(tops.begin(), tops.end());
+    const double p95 = tops[static_cast<size_t>(0.95 * static_cast<double>(tops.size() - 1))];
+    const double top = tops.back();
+    if (p95 > 0.0 && top > 2.0 * p95) {
+      const double limit = 1.5 * p95;
+      return "set yrange [0:" + FormatNumber(limit, 3) + "]\nset title " +
+             Quoted(title + " (axis clipped at " + FormatNumber(limit, 3) + "; the curves reach " +
+                    FormatNumber(top, 3) + ")") +
+             "\n";
+    }
+  }
+  return "set yrange [0:*]\nset title " + Quoted(title) + "\n";
+}
+
 }  // namespace
 
 // Error curves: e_r on the left, Procrustes on the right; mean line with a
@@ -79,6 +99,7 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
                  const std::vector<const experiment::Condition*>& conditions,
                  const std::vector<CurveSet>& sets, int runs) {
   std::string plots[2];
+  std::vector<double> band_tops[2];  // mean + s.d. of every point, per panel
   for (size_t c = 0; c < conditions.size(); ++c) {
     for (size_t set = 0; set < sets.size(); ++set) {
       const std::string tag = sets[set].tag;
@@ -89,11 +110,13 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
       const Curve& curve = sets[set].curves->at(conditions[c]->name);
       for (size_t k = 0; k < curve.steps.size(); ++k) {
         table << curve.steps[k];
-        for (const MeanSd* m : {&curve.relative[k], &curve.procrustes[k]}) {
+        for (int panel = 0; panel < 2; ++panel) {
+          const MeanSd* m = panel == 0 ? &curve.relative[k] : &curve.procrustes[k];
           if (m->count == 0) {
             table << " ? ?";
           } else {
             table << ' ' << FormatNumber(m->mean, 6) << ' ' << FormatNumber(m->sd, 6);
+            band_tops[panel].push_back(m->mean + m->sd);
           }
         }
         table << ' ' << curve.relative[k].count << "\n";
@@ -117,11 +140,11 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
   body << "set datafile missing '?'\nset multiplot layout 1,2 title '" << title
        << (runs > 1 ? " (mean of " + std::to_string(runs) + " runs; band: ±1 s.d.)" : "") << "'\n"
        << "set grid\nset key top right\nset style fill transparent solid 0.18 noborder\n"
-       << "set xlabel 'steps (" << step_unit << ")'\nset xrange [0:*]\nset yrange [0:*]\n"
-       << "set ylabel 'relative error e_r (eq. 8)'\nset title 'relative error e_r'\n"
-       << plots[0] << "\n"
+       << "set xlabel 'steps (" << step_unit << ")'\nset xrange [0:*]\n"
+       << "set ylabel 'relative error e_r (eq. 8)'\n"
+       << RobustYRange(band_tops[0], "relative error e_r") << plots[0] << "\n"
        << "set ylabel 'Procrustes error (truth at unit RMS radius)'\n"
-       << "set title 'Procrustes error'\n" << plots[1] << "\nunset multiplot\n";
+       << RobustYRange(band_tops[1], "Procrustes error") << plots[1] << "\nunset multiplot\n";
   WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, 1400, 560, body.str()));
   RunGnuplot(directory, name + ".gp");
 }
@@ -172,7 +195,8 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
       const int a = views[v].first + 2, b = views[v].second + 2;
       const int ea = has_truth ? a + d : a, eb = has_truth ? b + d : b;
       body << "set title " << Quoted(panel_title + (view_names.empty() ? "" : ", " + view_names[v]))
-           << " noenhanced\nset xlabel " << Quoted(plot.axis_labels[views[v].first]) << "\nset ylabel "
+           << " noenhanced\nset xlabel " << Quoted(plot.axis_labels[views[v].first])
+           << "\nset ylabel "
            << Quoted(plot.axis_labels[views[v].second]) << "\n";
       if (has_truth) {
         body << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a

@@ -336,3 +336,24 @@ def test_names_and_numbers_are_checked_as_the_command_line_checks_them():
     with pytest.raises(ValueError, match=r"^window '60': must be an integer$"):
         bodyschema.Estimator(3, window="60")
     assert bodyschema.Estimator(3, rate=0.01, window=np.int64(50)).options["window"] == 50
+
+
+def test_a_misspelt_keyword_a_repr_and_a_clean_namespace():
+    """A typo in a keyword is one line naming the keyword it meant; an estimator says what it
+    is; the package exports its own names only."""
+    with pytest.raises(TypeError) as error:
+        bodyschema.Estimator(6, windw=30)
+    assert str(error.value) == "Estimator: unknown keyword 'windw' (did you mean 'window'?)"
+    _, samples = sweep()
+    with pytest.raises(TypeError, match=r"^Estimator: unknown keyword 'methd' \(did you mean "
+                                        r"'method'\?\)$"):
+        bodyschema.estimate(samples, methd="robust")
+    with pytest.raises(ValueError, match=r"^follow_changes 1: must be True or False$"):
+        bodyschema.Estimator(6, method="robust", follow_changes=1)
+    estimator = bodyschema.Estimator(6, method="robust")
+    estimator.add_samples(samples[:500])
+    assert repr(estimator) == ("<bodyschema.Estimator: 6 sensors, robust method, w 60, T 90, "
+                               "500 samples seen, 0 updates>")
+    public = {name for name in dir(bodyschema) if not name.startswith("_")}
+    assert not public & {"np", "List", "Optional", "Sequence", "Tuple"}, public
+    assert set(bodyschema.__all__) <= set(dir(bodyschema))

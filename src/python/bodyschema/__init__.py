@@ -6,9 +6,9 @@ of the changes they see (Sugiura, Matsubara and Katai). See docs/python.md.
     positions = bodyschema.estimate(readings)
     print(bodyschema.procrustes_error(bodyschema.truth_for_estimate(truth, 2), positions))
 """
-from typing import List, Optional, Sequence, Tuple
+from typing import List as _List, Optional as _Optional, Sequence as _Sequence, Tuple as _Tuple
 
-import numpy as np
+import numpy as _np
 
 from ._core import (HAS_SIM, Estimator, __version__, align, body_parts, plot, procrustes_error,
                     read_positions, read_recording, relative_error, truth_for_estimate)
@@ -18,8 +18,8 @@ __all__ = ["Estimator", "estimate", "simulate", "relative_error", "procrustes_er
            "HAS_SIM", "__version__"]
 
 
-def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
-             preset: str = "khepera", **options) -> np.ndarray:
+def estimate(samples: _np.ndarray, names: _Optional[_Sequence[str]] = None,
+             preset: str = "khepera", **options) -> _np.ndarray:
     """Positions (n x dim, TDOA samples, centred) from a whole recording.
 
     `samples` is rows x sensors (float64); `options` are Estimator's keywords (window,
@@ -27,7 +27,7 @@ def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
     `bodyschema estimate` on the same data. Raises ValueError for a recording shorter than
     w + 2T, a NaN, or a bad option.
     """
-    samples = np.ascontiguousarray(samples, dtype=np.float64)
+    samples = _np.ascontiguousarray(samples, dtype=_np.float64)
     if samples.ndim != 2:
         raise ValueError("samples must be a 2-D array (rows x sensors)")
     estimator = Estimator(samples.shape[1], preset,
@@ -42,8 +42,8 @@ def estimate(samples: np.ndarray, names: Optional[Sequence[str]] = None,
     return snapshot["positions"]
 
 
-def simulate(scenario: str, steps: Optional[int] = None, seed: Optional[int] = None,
-             noise: Optional[float] = None) -> Tuple[np.ndarray, List[str], np.ndarray]:
+def simulate(scenario: str, steps: _Optional[int] = None, seed: _Optional[int] = None,
+             noise: _Optional[float] = None) -> _Tuple[_np.ndarray, _List[str], _np.ndarray]:
     """(readings, names, truth) of a scenario run in MuJoCo.
 
     `scenario` is a built-in name ("khepera-rotate", ...) or a scenario file; steps, seed
