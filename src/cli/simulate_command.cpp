@@ -1,6 +1,7 @@
 // `bodyschema simulate`: a scenario in, a recording (and truth, trajectory) out.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iostream>
 #include <numbers>
 #include <optional>
@@ -27,11 +28,27 @@ double Yaw(const Pose& pose) {
 
 int RunSimulate(const SimulateArgs& args) {
   if (args.list) {
-    auto padded = [](const std::string& name) {
-      return name + std::string(name.size() < 18 ? 18 - name.size() : 1, ' ');
+    const std::vector<BuiltInScenario> scenarios = BuiltInScenarios();
+    // the examples beside the models: scenario files to copy and change
+    std::vector<std::pair<std::string, std::string>> examples;
+    std::error_code ec;
+    const std::filesystem::path example_dir = std::filesystem::path(ModelsDirectory()) / "examples";
+    for (std::filesystem::directory_iterator it(example_dir, ec), end; !ec && it != end;
+         it.increment(ec)) {
+      if (it->path().extension() != ".json") continue;
+      examples.emplace_back(it->path().filename().string(),
+                            LoadScenario(it->path().string()).description);
+    }
+    std::sort(examples.begin(), examples.end());
+    size_t width = 0;  // every description starts in one column
+    for (const BuiltInScenario& s : scenarios) width = std::max(width, s.name.size());
+    for (const BehaviourInfo& b : BuiltInBehaviours()) width = std::max(width, b.name.size());
+    for (const auto& [file, unused] : examples) width = std::max(width, file.size());
+    auto padded = [width](const std::string& name) {
+      return name + std::string(width + 2 - name.size(), ' ');
     };
     std::cout << "scenarios:\n";
-    for (const BuiltInScenario& s : BuiltInScenarios()) {
+    for (const BuiltInScenario& s : scenarios) {
       std::cout << "  " << padded(s.name) << s.description << "\n";
     }
     std::cout << "behaviours (parameter=default; docs/scenarios.md has their units):\n";
@@ -42,6 +59,10 @@ int RunSimulate(const SimulateArgs& args) {
                   << FormatNumber(b.parameters[k].default_value);
       }
       std::cout << (b.parameters.empty() ? "(no numeric parameters)" : "") << "\n";
+    }
+    std::cout << "examples (scenario files in " << example_dir.string() << "):\n";
+    for (const auto& [file, description] : examples) {
+      std::cout << "  " << padded(file) << description << "\n";
     }
     return 0;
   }

@@ -46,6 +46,22 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
   // a heading and seven scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
   EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
   EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 8);
+  // then the example scenario files
+  for (const char* file : {"tumbling-cube.json ", "waving-arm.json ", "khepera-kiks-rotate.json ",
+                           "khepera-rotate-move.json "}) {
+    EXPECT_NE(r.out.find("\n  " + std::string(file)), std::string::npos) << file;
+  }
+  // every row's second field starts in one column
+  std::istringstream lines(r.out);
+  size_t column = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("  ", 0) != 0) continue;  // a heading
+    const size_t name_end = line.find(' ', 2);
+    const size_t start = line.find_first_not_of(' ', name_end);
+    if (column == 0) column = start;
+    EXPECT_EQ(start, column) << line;
+  }
+  EXPECT_NE(r.out.find("a commanded turn every 13.44 s"), std::string::npos);
 }
 
 TEST(SimulateCli, WritesRecordingTruthAndTrajectory) {
