@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace bodyschema {
 
@@ -39,6 +40,14 @@ const char* EnumNameOf(const EnumName<Enum> (&table)[N], Enum value) {
     if (entry.value == value) return entry.name;
   }
   return "";
+}
+
+// The names, in the table's order (the choices "did you mean" picks from).
+template <typename Enum, size_t N>
+std::vector<std::string> EnumNames(const EnumName<Enum> (&table)[N]) {
+  std::vector<std::string> names;
+  for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
+  return names;
 }
 
 // "a, b or c", in the table's order.

@@ -49,6 +49,10 @@ struct Recording {
 // Reads a recording row by row, so memory does not grow with its length:
 // the header when constructed, then one sample per Next(). The same format
 // and the same errors as ReadRecordingCsv (which is built on it).
+// True for the names a recording's first column takes as the time without
+// --time-column: t, T, time or Time.
+bool IsTimeColumnName(const std::string& name);
+
 // Which column of a recording holds the time (any unit; it must increase).
 struct TimeColumnChoice {
   enum class Mode {

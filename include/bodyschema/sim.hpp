@@ -112,6 +112,10 @@ struct BuiltInScenario {
   std::string name;
   std::string description;
 };
+// The scenario files (*.json) of `folder`, each named by its file's stem
+// and loaded for its description; sorted by name. BuiltInScenarios() is
+// those of the models folder's scenarios/.
+std::vector<BuiltInScenario> ScenarioFiles(const std::string& folder);
 std::vector<BuiltInScenario> BuiltInScenarios();
 
 // Where built-in models and scenarios are: $BODYSCHEMA_MODELS, else the

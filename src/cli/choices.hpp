@@ -5,7 +5,6 @@
 
 #include <optional>
 #include <string>
-#include <vector>
 
 #include "bodyschema/enum_table.hpp"
 #include "bodyschema/nearest_name.hpp"
@@ -17,10 +16,8 @@ namespace bodyschema::cli {
 template <typename Enum, size_t N>
 UsageError UnknownChoice(const EnumName<Enum> (&table)[N], const std::string& flag,
                          const std::string& text) {
-  std::vector<std::string> names;
-  for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
   return UsageError("option " + flag + " " + text + ": must be " + EnumChoices(table) +
-                    DidYouMean(text, names));
+                    DidYouMean(text, EnumNames(table)));
 }
 
 // nullopt for an empty `text` (the option not given); throws UnknownChoice's

@@ -378,6 +378,9 @@ int RunEstimate(const EstimateArgs& args) {
     if (given) throw UsageError(std::string("option ") + flag + ": only with --format arrivals");
   }
   CheckSharedEstimateFlags(args);
+  if (!args.time_column.empty() && args.no_time_column) {
+    throw UsageError("option --no-time-column: not with --time-column " + args.time_column);
+  }
   if (args.save_every && *args.save_every < 1) {
     throw UsageError("option --save-every " + std::to_string(*args.save_every) + ": must be >= 1");
   }
@@ -425,9 +428,6 @@ int RunEstimate(const EstimateArgs& args) {
       throw UsageError("option --ego-turn-rate " + args.ego_turn_rate + ": needs --method robust");
     }
     options.ego_turn = true;
-  }
-  if (!args.time_column.empty() && args.no_time_column) {
-    throw UsageError("option --no-time-column: not with --time-column " + args.time_column);
   }
   TimeColumnChoice time_column;
   if (!args.time_column.empty()) time_column = {TimeColumnChoice::Mode::kNamed, args.time_column};

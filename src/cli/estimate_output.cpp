@@ -23,7 +23,10 @@ void CheckSharedEstimateFlags(const EstimateArgs& args) {
   if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
     throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
   }
-  if (args.max_memory) CheckMemoryNeed(0.0, 0, "", args.max_memory);  // the value alone
+  if (args.max_memory && (!(*args.max_memory > 0.0) || !std::isfinite(*args.max_memory))) {
+    throw UsageError("option --max-memory " + FormatNumber(*args.max_memory) +
+                     ": must be a number of GB > 0");
+  }
 }
 
 Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
@@ -43,11 +46,7 @@ void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
                      std::optional<double> max_memory) {
   double limit = 0.0;
   std::string what;
-  if (max_memory) {
-    if (!(*max_memory > 0.0) || !std::isfinite(*max_memory)) {
-      throw UsageError("option --max-memory " + FormatNumber(*max_memory) +
-                       ": must be a number of GB > 0");
-    }
+  if (max_memory) {  // checked by CheckSharedEstimateFlags
     limit = *max_memory * 1e9;
     what = "--max-memory";
   } else {

@@ -29,8 +29,8 @@ Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names
 
 // Throws InputError naming `input` when an estimator of `sensors` sensors
 // would need `bytes`, more than --max-memory (GB) or, without it, more than
-// this machine's memory or the address-space limit (ulimit -v); a UsageError
-// for a --max-memory that is not a number > 0.
+// this machine's memory or the address-space limit (ulimit -v).
+// CheckSharedEstimateFlags has checked --max-memory itself.
 void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
                      std::optional<double> max_memory);
 

@@ -30,20 +30,13 @@ int RunSimulate(const SimulateArgs& args) {
   if (args.list) {
     const std::vector<BuiltInScenario> scenarios = BuiltInScenarios();
     // the examples beside the models: scenario files to copy and change
-    std::vector<std::pair<std::string, std::string>> examples;
-    std::error_code ec;
-    const std::filesystem::path example_dir = std::filesystem::path(ModelsDirectory()) / "examples";
-    for (std::filesystem::directory_iterator it(example_dir, ec), end; !ec && it != end;
-         it.increment(ec)) {
-      if (it->path().extension() != ".json") continue;
-      examples.emplace_back(it->path().filename().string(),
-                            LoadScenario(it->path().string()).description);
-    }
-    std::sort(examples.begin(), examples.end());
+    const std::string example_dir = (std::filesystem::path(ModelsDirectory()) / "examples").string();
+    std::vector<BuiltInScenario> examples = ScenarioFiles(example_dir);
+    for (BuiltInScenario& e : examples) e.name += ".json";
     size_t width = 0;  // every description starts in one column
     for (const BuiltInScenario& s : scenarios) width = std::max(width, s.name.size());
     for (const BehaviourInfo& b : BuiltInBehaviours()) width = std::max(width, b.name.size());
-    for (const auto& [file, unused] : examples) width = std::max(width, file.size());
+    for (const BuiltInScenario& e : examples) width = std::max(width, e.name.size());
     auto padded = [width](const std::string& name) {
       return name + std::string(width + 2 - name.size(), ' ');
     };
@@ -60,9 +53,9 @@ int RunSimulate(const SimulateArgs& args) {
       }
       std::cout << (b.parameters.empty() ? "(no numeric parameters)" : "") << "\n";
     }
-    std::cout << "examples (scenario files in " << example_dir.string() << "):\n";
-    for (const auto& [file, description] : examples) {
-      std::cout << "  " << padded(file) << description << "\n";
+    std::cout << "examples (scenario files in " << example_dir << "):\n";
+    for (const BuiltInScenario& e : examples) {
+      std::cout << "  " << padded(e.name) << e.description << "\n";
     }
     return 0;
   }

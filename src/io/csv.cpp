@@ -26,6 +26,10 @@ auto WithFile(const std::string& path, Reader reader) {
 
 }  // namespace
 
+bool IsTimeColumnName(const std::string& name) {
+  return name == "t" || name == "T" || name == "time" || name == "Time";
+}
+
 RecordingReader::RecordingReader(std::istream& in, std::string name, const TimeColumnChoice& time)
     : in_(in), name_(std::move(name)) {
   ReadHeader(time);
@@ -45,9 +49,7 @@ void RecordingReader::ReadHeader(const TimeColumnChoice& time) {
   RejectQuotedHeader(header, name_, line_number_);
   switch (time.mode) {
     case TimeColumnChoice::Mode::kAuto:
-      if (header[0] == "t" || header[0] == "T" || header[0] == "time" || header[0] == "Time") {
-        time_column_ = 0;
-      }
+      if (IsTimeColumnName(header[0])) time_column_ = 0;
       break;
     case TimeColumnChoice::Mode::kNamed:
       for (size_t c = 0; c < header.size() && time_column_ == kNoColumn; ++c) {
@@ -200,6 +202,7 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
   }
   const int dim = static_cast<int>(axes) - 1;
   std::vector<double> coordinates;
+  std::unordered_set<std::string> seen;
   while (NextDataLine(in, &line, &line_number, name)) {
     const std::vector<std::string> cells = Cells(line, name, line_number);
     CheckCellCount(cells, header.size(), name, line_number);
@@ -220,9 +223,7 @@ SensorPositions ReadPositionsCsv(std::istream& in, const std::string& name) {
       throw InputError(name, line_number, 1,
                        "sensor name '" + ShownName(cells[0]) + "' " + *problem);
     }
-    try {
-      CheckNames(table.names, 0, name, line_number);
-    } catch (const InputError&) {
+    if (!seen.insert(cells[0]).second) {
       throw InputError(name, line_number, 1, "sensor '" + Echo(cells[0]) + "' is listed twice");
     }
   }

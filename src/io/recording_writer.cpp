@@ -14,7 +14,7 @@ RecordingWriter::RecordingWriter(std::ostream& out, const std::vector<std::strin
     throw std::invalid_argument("RecordingWriter: " + *problem);
   }
   for (const std::string& name : sensor_names) {
-    if (name == "t" || name == "T" || name == "time" || name == "Time") {
+    if (IsTimeColumnName(name)) {
       throw std::invalid_argument("RecordingWriter: a sensor named '" + name +
                                   "' would read back as the time column");
     }

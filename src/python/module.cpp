@@ -56,10 +56,8 @@ Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
                   const std::string& text) {
   const std::optional<Enum> parsed = ParseEnum(table, text);
   if (!parsed) {
-    std::vector<std::string> names;
-    for (const EnumName<Enum>& entry : table) names.push_back(entry.name);
     throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table) +
-                          DidYouMean(text, names));
+                          DidYouMean(text, EnumNames(table)));
   }
   return *parsed;
 }

@@ -259,6 +259,7 @@ Scenario LoadScenario(const std::string& name_or_path) {
     if (name_or_path.find('/') == std::string::npos && fs::is_regular_file(built_in, ec)) {
       path = built_in;
     } else {
+      // the names alone: loading the built-ins here could fail on one of them instead
       std::vector<std::string> built_ins;
       for (fs::directory_iterator it(fs::path(ModelsDirectory()) / "scenarios", ec), end;
            !ec && it != end; it.increment(ec)) {
@@ -328,10 +329,13 @@ Scenario ParseScenarioText(const std::string& text, const std::string& file) {
 }
 
 std::vector<BuiltInScenario> BuiltInScenarios() {
+  return ScenarioFiles((fs::path(ModelsDirectory()) / "scenarios").string());
+}
+
+std::vector<BuiltInScenario> ScenarioFiles(const std::string& folder) {
   std::vector<BuiltInScenario> list;
   std::error_code ec;
-  const fs::path dir = fs::path(ModelsDirectory()) / "scenarios";
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
     if (entry.path().extension() != ".json") continue;
     const Scenario scenario = LoadScenario(entry.path().string());
     list.push_back({scenario.name, scenario.description});
