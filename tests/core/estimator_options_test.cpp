@@ -111,6 +111,8 @@ TEST(EstimatorOptions, TheMethodsOwnMapperUnlessOneIsAskedFor) {
   EXPECT_EQ(TdoaEstimator(6, options).state().options.mapper, MapperKind::kClassicalMds);
   options.mapper = MapperKind::kLandmarkMds;
   EXPECT_EQ(TdoaEstimator(6, options).state().options.mapper, MapperKind::kLandmarkMds);
+  // "default" names no mapper of its own: resolved first, never created
+  EXPECT_THROW(CreateMapper(MapperKind::kMethodDefault), std::invalid_argument);
   // and a state that says "default" resumes with the method's own too
   EstimatorState state = TdoaEstimator(6, EstimatorOptions::Khepera()).state();
   state.options.mapper = MapperKind::kMethodDefault;
