@@ -55,6 +55,11 @@ bodyschema_library(core SOURCES
   src/core/fft_lag_search.cpp
   src/core/estimator_options.cpp
   src/core/estimator.cpp
+  src/core/estimator_state.cpp
+  src/core/sample_ring.cpp
+  src/core/paper_statistics.cpp
+  src/core/robust_statistics.cpp
+  src/core/part_statistics.cpp
   src/core/mapping.cpp
   src/core/classical_mds_mapper.cpp
   src/core/mds.cpp

@@ -1,10 +1,14 @@
-// The robust method's window and lag range from the autocorrelation.
+// The robust method's window and lag range from the autocorrelation, and
+// the stage that keeps them.
 #include "core/time_scale.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <limits>
+
+#include "core/pair_statistics.hpp"
+#include "core/sample_ring.hpp"
 
 namespace bodyschema::internal {
 
@@ -104,6 +108,62 @@ TimeScale ChooseTimeScale(const std::vector<double>& sums, int num_channels, int
   scale.period = period;
   scale.max_lag = std::clamp(static_cast<int>(std::lround(0.43 * scale.period)), 1, max_lag_limit);
   return scale;
+}
+
+}  // namespace bodyschema::internal
+
+namespace bodyschema::internal {
+
+void TimeScaleTracker::Choose(const EstimatorState& state) {
+  const EstimatorOptions& options = state.options;
+  scale_ = TimeScale{options.window, options.max_lag, 0.0};
+  if (options.method != EstimatorMethod::kRobust || state.autocorrelation_count == 0) return;
+  scale_ = ChooseTimeScale(state.autocorrelation, state.num_sensors, AutocorrelationStep(options),
+                           options.window, options.max_lag, options.largest_window(),
+                           options.searched_lag());
+}
+
+void TimeScaleTracker::BeforeUpdate(EstimatorState* state) {
+  if (state->options.method != EstimatorMethod::kRobust ||
+      state->updates % kAutocorrelationEvery != 0) {
+    return;
+  }
+  UnrollRing(*state, &history_);
+  if (AddAutocorrelation(history_.data(), state->num_sensors, state->options.buffer_length(),
+                         AutocorrelationStep(state->options), &state->autocorrelation)) {
+    ++state->autocorrelation_count;
+  }
+  Choose(*state);
+}
+
+void CheckAutocorrelation(const EstimatorState& s) {
+  const bool robust = s.options.method == EstimatorMethod::kRobust;
+  const int64_t refreshes = (s.updates + kAutocorrelationEvery - 1) / kAutocorrelationEvery;
+  if (s.autocorrelation_count < 0 || s.autocorrelation_count > refreshes ||
+      (!robust && s.autocorrelation_count != 0)) {
+    Inconsistent("autocorrelation_count disagrees with updates");
+  }
+  // each refresh adds to each channel not flat in it a normalised
+  // autocorrelation: 1 at lag 0, and at most L / (L - lag) in size
+  // (Cauchy-Schwarz over the L - lag products)
+  const size_t n = s.num_sensors;
+  const size_t lags = robust ? static_cast<size_t>(AutocorrelationLags(s.options)) : 0;
+  const int L = s.options.buffer_length();
+  for (size_t c = 0; lags > 0 && c < n; ++c) {
+    const double* a = s.autocorrelation.data() + c * lags;
+    const double counted = a[0];  // the refreshes it was not flat in, to rounding
+    if (!(counted >= -1e-9 &&
+          counted <= static_cast<double>(s.autocorrelation_count) * (1.0 + 1e-9) + 1e-9 &&
+          std::abs(counted - std::round(counted)) <= 1e-9 * (counted + 1.0))) {
+      Inconsistent("autocorrelation out of range");
+    }
+    for (size_t k = 0; k < lags; ++k) {
+      const double overlap =
+          static_cast<double>(L) - static_cast<double>(k) * AutocorrelationStep(s.options);
+      const double limit = counted * (static_cast<double>(L) / overlap) * (1.0 + 1e-9);
+      if (!(std::abs(a[k]) <= limit)) Inconsistent("autocorrelation out of range");
+    }
+  }
 }
 
 }  // namespace bodyschema::internal

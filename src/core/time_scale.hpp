@@ -6,6 +6,8 @@
 
 #include <vector>
 
+#include "bodyschema/estimator_state.hpp"
+
 namespace bodyschema::internal {
 
 // The robust method refreshes its autocorrelation every this many updates.
@@ -50,6 +52,27 @@ double ChannelPeriod(const double* a, int lags, int step);
 // Channels never measured (flat in every buffer) are left out.
 TimeScale ChooseTimeScale(const std::vector<double>& sums, int num_channels, int step,
                           int window, int max_lag, int window_limit, int max_lag_limit);
+
+// The estimator's time-scale stage: the w and T each update searches (the
+// options' for the paper's method) and the period found.
+class TimeScaleTracker {
+ public:
+  // Chosen from a state's autocorrelation sums (a resumed state's too).
+  explicit TimeScaleTracker(const EstimatorState& state) { Choose(state); }
+  // Before each update: the robust method adds the ring's autocorrelation
+  // every kAutocorrelationEvery updates, and chooses again.
+  void BeforeUpdate(EstimatorState* state);
+  const TimeScale& scale() const { return scale_; }
+
+ private:
+  void Choose(const EstimatorState& state);
+  TimeScale scale_;
+  std::vector<double> history_;  // the unrolled ring, channel-major
+};
+
+// Throws (Inconsistent) if the autocorrelation sums or their count are out
+// of what AddAutocorrelation can produce.
+void CheckAutocorrelation(const EstimatorState& state);
 
 }  // namespace bodyschema::internal
 

@@ -114,8 +114,8 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   }
   // the header first, its length patched in at the end, in one buffer of the
   // file's size: no copy of the payload, no doubling past it
-  size_t values = s.ring.size() + s.autocorrelation.size() + s.heading_ring.size() +
-                  6 * s.tdoa_average.size() + 9 * s.lag_location.size();
+  size_t values = 0;
+  for (const StateGroup& group : StateGroups()) values += group.arrays.size() * group.length(s);
   size_t name_bytes = 0;
   for (const std::string& name : sensor_names) name_bytes += 4 + name.size();
   Writer payload;
@@ -138,32 +138,25 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   payload.I32(s.ring_head);
   payload.I64(s.samples_seen);
   payload.I64(s.updates);
-  payload.U64(s.ring.size());
-  for (double v : s.ring) payload.F64(v);
-  payload.U64(s.tdoa_average.size());
-  for (double v : s.tdoa_average) payload.F64(v);
-  for (double v : s.correlation_average) payload.F64(v);
-  for (int64_t v : s.valid_count) payload.I64(v);
-  for (int64_t v : s.part_count) payload.I64(v);
-  for (double v : s.part_lag_mean) payload.F64(v);
-  for (double v : s.part_lag_spread) payload.F64(v);
-  // the robust method's statistics (sizes 0 for the paper's)
-  payload.U64(s.lag_location.size());
-  for (double v : s.lag_location) payload.F64(v);
-  for (double v : s.lag_spread) payload.F64(v);
-  for (double v : s.correlation_mean) payload.F64(v);
-  for (int64_t v : s.edge_count) payload.I64(v);
-  for (int64_t v : s.weak_count) payload.I64(v);
-  for (double v : s.recent_lag) payload.F64(v);
-  for (int64_t v : s.lag_age) payload.I64(v);
-  for (int64_t v : s.restart_count) payload.I64(v);
-  for (int64_t v : s.change_evidence) payload.I64(v);
-  payload.U64(s.autocorrelation.size());
-  for (double v : s.autocorrelation) payload.F64(v);
-  payload.I64(s.autocorrelation_count);
-  payload.U64(s.heading_ring.size());
-  for (double v : s.heading_ring) payload.F64(v);
-  payload.F64(s.heading);
+  // each stage's group: its length, its arrays, its scalars
+  for (const StateGroup& group : StateGroups()) {
+    const StateArray& first = group.arrays.front();
+    payload.U64(first.reals ? (s.*first.reals).size() : (s.*first.counts).size());
+    for (const StateArray& array : group.arrays) {
+      if (array.reals) {
+        for (double v : s.*array.reals) payload.F64(v);
+      } else {
+        for (int64_t v : s.*array.counts) payload.I64(v);
+      }
+    }
+    for (const StateScalar& scalar : group.scalars) {
+      if (scalar.real) {
+        payload.F64(s.*scalar.real);
+      } else {
+        payload.I64(s.*scalar.count);
+      }
+    }
+  }
   payload.F64(last_time);
 
   std::string& bytes = payload.bytes();
@@ -237,28 +230,23 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.ring_head = in.I32();
   s.samples_seen = in.I64();
   s.updates = in.I64();
-  s.ring = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
-  const uint64_t pairs = in.U64();
-  s.tdoa_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
-  s.correlation_average = in.Values<double>(pairs, 8, [&] { return in.F64(); });
-  s.valid_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
-  s.part_count = in.Values<int64_t>(pairs, 8, [&] { return in.I64(); });
-  s.part_lag_mean = in.Values<double>(pairs, 8, [&] { return in.F64(); });
-  s.part_lag_spread = in.Values<double>(pairs, 8, [&] { return in.F64(); });
-  const uint64_t robust_pairs = in.U64();
-  s.lag_location = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
-  s.lag_spread = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
-  s.correlation_mean = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
-  s.edge_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
-  s.weak_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
-  s.recent_lag = in.Values<double>(robust_pairs, 8, [&] { return in.F64(); });
-  s.lag_age = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
-  s.restart_count = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
-  s.change_evidence = in.Values<int64_t>(robust_pairs, 8, [&] { return in.I64(); });
-  s.autocorrelation = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
-  s.autocorrelation_count = in.I64();
-  s.heading_ring = in.Values<double>(in.U64(), 8, [&] { return in.F64(); });
-  s.heading = in.F64();
+  for (const StateGroup& group : StateGroups()) {
+    const uint64_t length = in.U64();
+    for (const StateArray& array : group.arrays) {
+      if (array.reals) {
+        s.*array.reals = in.Values<double>(length, 8, [&] { return in.F64(); });
+      } else {
+        s.*array.counts = in.Values<int64_t>(length, 8, [&] { return in.I64(); });
+      }
+    }
+    for (const StateScalar& scalar : group.scalars) {
+      if (scalar.real) {
+        s.*scalar.real = in.F64();
+      } else {
+        s.*scalar.count = in.I64();
+      }
+    }
+  }
   saved.last_time = in.F64();
   if (!std::isfinite(saved.last_time)) in.Fail("last time is not finite");
   if (!in.done()) in.Fail("bytes after the state");

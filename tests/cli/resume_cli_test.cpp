@@ -111,6 +111,27 @@ TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
   EXPECT_EQ(off.out.find("changes followed"), std::string::npos) << off.out;
 }
 
+// States written by the version before the estimator became stages (file
+// version 4, tests/data/states, from the first 1234 rows of this sweep):
+// today's writes the same bytes from the same rows, and resuming them gives
+// one whole run's positions.
+TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
+  const std::string states = std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/";
+  WriteFile(dir() / "first.csv", Rows(rows(), 0, 1234));
+  WriteFile(dir() / "rest.csv", Rows(rows(), 1234, 3000));
+  for (const auto& [name, options] : {std::pair<std::string, std::string>{"paper", "--rate 0.01"},
+                                      {"robust", "--method robust"}}) {
+    const std::string old_state = states + name + "-v4.state";
+    ASSERT_EQ(Run("estimate first.csv " + options + " --save-state now.state -o /dev/null").exit_code,
+              0);
+    EXPECT_EQ(ReadFile(dir() / "now.state"), ReadFile(old_state)) << name;
+    ASSERT_EQ(Run("estimate whole.csv " + options + " -o whole_pos.csv").exit_code, 0);
+    const CommandResult rest = Run("estimate rest.csv --resume '" + old_state + "' -o rest_pos.csv");
+    ASSERT_EQ(rest.exit_code, 0) << rest.err;
+    EXPECT_EQ(ReadFile(dir() / "rest_pos.csv"), ReadFile(dir() / "whole_pos.csv")) << name;
+  }
+}
+
 TEST_F(Resume, APaperStateRefusesFollowChanges) {
   ASSERT_EQ(Run("estimate whole.csv --save-state paper.bin -o /dev/null").exit_code, 0);
   const CommandResult r = Run("estimate whole.csv --resume paper.bin --follow-changes on");

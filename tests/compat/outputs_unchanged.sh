@@ -6,7 +6,9 @@
 # with golden.sha256 (captured from the code before the layout change; the
 # waving arm's truth gained its body column, its sensors sitting on two
 # links, when truths named bodies; the summaries gained their "sample
-# period" line, and nothing else, when the time column's steps were checked).
+# period" line, and nothing else, when the time column's steps were checked;
+# the robust method, the direct backend and the state files were added with
+# sums from the code before the estimator became stages).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail
@@ -36,6 +38,21 @@ done
 awk -F, 'BEGIN { OFS = "," } NR > 1 { $4 = "0.5" } { print }' khepera-avoid-1.rec.csv > dead.rec.csv
 "$bin" estimate dead.rec.csv --truth khepera-avoid-1.truth.csv --dim 2 --window 40 --max-lag 60 \
   --rate 0.01 -o dead.pos.csv > dead.summary.txt 2>dead.warnings.txt
+# the robust method with its state file, both methods on the direct
+# backend, and lags measured as turns
+for tag in khepera-follow-1 quadruped-walk-7; do
+  preset=khepera
+  [[ $tag == quadruped-* ]] && preset=quadruped
+  "$bin" estimate "$tag.rec.csv" --preset "$preset" --method robust --truth "$tag.truth.csv" \
+    -o "$tag.robust.pos.csv" --save-state "$tag.robust.state" > "$tag.robust.summary.txt"
+done
+"$bin" estimate khepera-rotate-7.rec.csv --backend direct --save-state khepera-rotate-7.paper.state \
+  -o khepera-rotate-7.direct.pos.csv > /dev/null
+"$bin" estimate khepera-rotate-7.rec.csv --backend direct --method robust \
+  -o khepera-rotate-7.robust-direct.pos.csv > /dev/null
+"$bin" simulate khepera-rotate --steps 1500 --seed 4 --odometry -o turns.rec.csv 2>/dev/null
+"$bin" estimate turns.rec.csv --method robust --ego-turn-rate turn_rate --save-state turns.state \
+  -o turns.pos.csv > /dev/null
 # the user examples
 for example in tumbling-cube waving-arm khepera-kiks-rotate; do
   "$bin" simulate "$(dirname "$golden")/../../models/examples/$example.json" --steps 600 \
@@ -50,7 +67,7 @@ rm -rf experiment
 cp experiment/errors.csv experiment-555.errors.csv
 rm -rf experiment
 
-sha256sum -- *.csv *.txt | LC_ALL=C sort -k2 > actual.sha256
+sha256sum -- *.csv *.txt *.state | LC_ALL=C sort -k2 > actual.sha256
 if [[ ${3:-} == --write ]]; then
   cp actual.sha256 "$golden"
   echo "wrote $golden"

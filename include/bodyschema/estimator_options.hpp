@@ -1,0 +1,129 @@
+// What the estimator is asked to do: its method, the parameters of Table 1,
+// the presets and their resolution (estimator.hpp runs them).
+#ifndef BODYSCHEMA_ESTIMATOR_OPTIONS_HPP_
+#define BODYSCHEMA_ESTIMATOR_OPTIONS_HPP_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "bodyschema/enum_table.hpp"
+#include "bodyschema/error.hpp"
+#include "bodyschema/lag_search.hpp"
+#include "bodyschema/mapping.hpp"
+
+namespace bodyschema {
+
+// How a pair's lags become a dissimilarity (docs/method.md).
+enum class EstimatorMethod {
+  // the paper's: the argmax over [-T, T] every update (eq. 3), its |dT|
+  // averaged by eq. (7), classical MDS
+  kPaper,
+  // ours: w and T from the signals' autocorrelation (w and T of the options
+  // are the starting point), peaks on the edge of [-T, T] or weak ones
+  // counted as missing, a clipped running mean of |dT|, reliability weights,
+  // weighted SMACOF (smacof.hpp)
+  kRobust,
+};
+
+inline constexpr EnumName<EstimatorMethod> kEstimatorMethodNames[] = {
+    {EstimatorMethod::kPaper, "paper"}, {EstimatorMethod::kRobust, "robust"}};
+// Parses "paper" or "robust"; false for anything else.
+bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
+std::string EstimatorMethodName(EstimatorMethod method);
+// The method's own mapper, unless one is asked for: classical MDS for the
+// paper's, weighted SMACOF for the robust one.
+MapperKind DefaultMapper(EstimatorMethod method);
+
+// Parameters of Table 1, and the stages' implementations. All lengths are in
+// samples.
+struct EstimatorOptions {
+  int window = 60;      // w: correlation window, >= 2
+  int max_lag = 90;     // T: lags searched are [-T, T], >= 0
+  int stride = 10;      // run the SEM every `stride` samples, >= 1
+  double rate = 0.001;  // lambda of eq. 7, in (0, 1]
+  int dim = 2;          // dimension of the positions, 1..3
+  LagSearchBackend backend = LagSearchBackend::kAuto;
+  // kMethodDefault: the method's own (DefaultMapper), resolved by the
+  // estimator, whose state() names the mapper it uses
+  MapperKind mapper = MapperKind::kMethodDefault;
+  // threads a lag search may use, 1..1024; changes the speed, never a result
+  // (and is not kept in a saved state)
+  int threads = 1;
+  EstimatorMethod method = EstimatorMethod::kPaper;
+  // The robust method with the robot's odometry: every sample comes with the
+  // angle the robot turned since the previous one (AddSampleWithTurn), and a
+  // pair's lag is measured as the angle turned over it, its dissimilarity the
+  // chord 2 sin(angle / 2) of a unit circle (docs/method.md, "Ego-motion").
+  bool ego_turn = false;
+  // The robust method follows a body that changes: a pair whose recent lags
+  // disagree with its location (an innovation test) starts a fresh running
+  // mean from them (docs/method.md, "Following a changed body"). The paper's
+  // method never adapts, whatever this says.
+  bool follow_changes = true;
+
+  // Table 1, experiment I-a (Khepera) and I-b (quadruped).
+  static EstimatorOptions Khepera();
+  static EstimatorOptions Quadruped();
+
+  // The largest lag range searched: T for the paper's method; 3T for the
+  // robust one, whose T follows the motion (up to 3w windows).
+  int searched_lag() const { return method == EstimatorMethod::kRobust ? 3 * max_lag : max_lag; }
+  int largest_window() const { return method == EstimatorMethod::kRobust ? 3 * window : window; }
+  // Samples needed before the first update, and kept: w + 2T for the
+  // paper's method, 3w + 6T (the largest window and range) for the robust one.
+  int buffer_length() const { return largest_window() + 2 * searched_lag(); }
+
+  // The first constraint broken by the options alone (field and sentence,
+  // e.g. "window 1 must be >= 2"), or nothing.
+  std::optional<OptionError> Validate() const;
+  // The constraints against the data's sensor count (at least dim + 1
+  // sensors; field "num_sensors"), or nothing. Assumes Validate() passed.
+  std::optional<OptionError> ValidateFor(int num_sensors) const;
+  // Why a recording of `num_samples` samples is too short for one update
+  // ("239 samples, but window 60 + 2 x max-lag 90 needs at least 240"), or
+  // nothing.
+  std::optional<std::string> CheckRecordingLength(int64_t num_samples) const;
+};
+
+// About the bytes an estimator of `num_sensors` sensors holds with these
+// options: its n x n statistics, its ring, and a snapshot's and a mapping's
+// n x n matrices. What a caller checks before making one of thousands of
+// sensors.
+double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
+
+// options.mapper, or the method's own for kMethodDefault.
+MapperKind ResolvedMapper(const EstimatorOptions& options);
+
+// The presets of Table 1 by name.
+enum class EstimatorPreset { kKhepera, kQuadruped };
+inline constexpr EnumName<EstimatorPreset> kEstimatorPresetNames[] = {
+    {EstimatorPreset::kKhepera, "khepera"}, {EstimatorPreset::kQuadruped, "quadruped"}};
+EstimatorOptions PresetOptions(EstimatorPreset preset);
+
+// What a user asks for: a preset, and any option that overrides it. One
+// resolution for the CLI, Python and the experiment.
+struct EstimatorChoices {
+  EstimatorPreset preset = EstimatorPreset::kKhepera;
+  std::optional<int> window, max_lag, stride, dim, threads;
+  std::optional<double> rate;
+  std::optional<LagSearchBackend> backend;
+  std::optional<EstimatorMethod> method;
+  std::optional<MapperKind> mapper;  // unset or kMethodDefault: the method's own
+  std::optional<bool> follow_changes;
+};
+
+// The preset, then the overrides, then the method's defaults (its mapper).
+// Throws OptionError: Validate()'s, or field "follow_changes" when it is
+// given with the paper's method (which never adapts).
+EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices);
+
+// The robust method's autocorrelation: lags 0, step, ... while at least w
+// samples of the buffer overlap (periods up to 2w + 6T), step = max(1, T / 45);
+// the number of lags.
+int AutocorrelationStep(const EstimatorOptions& options);
+int AutocorrelationLags(const EstimatorOptions& options);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_ESTIMATOR_OPTIONS_HPP_

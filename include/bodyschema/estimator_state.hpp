@@ -1,0 +1,111 @@
+// The estimator's whole state as plain data, and its layout: the groups of
+// arrays each stage keeps, described once and walked by the estimator (to
+// size and check a state) and by the state file (to save and load one).
+#ifndef BODYSCHEMA_ESTIMATOR_STATE_HPP_
+#define BODYSCHEMA_ESTIMATOR_STATE_HPP_
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "bodyschema/estimator_options.hpp"
+
+namespace bodyschema {
+
+// The estimator's whole state, as plain data: copy it, store it, and resume
+// with TdoaEstimator(state). Matrices are n x n row-major.
+struct EstimatorState {
+  EstimatorOptions options;
+  int num_sensors = 0;
+  // ring buffer of the newest buffer_length() samples, sample-major:
+  // ring[slot * num_sensors + sensor]; `ring_head` is the slot written next
+  // (= samples_seen mod buffer_length()).
+  std::vector<double> ring;
+  int ring_head = 0;
+  int64_t samples_seen = 0;
+  int64_t updates = 0;
+  // eq. (7) with F_hat(0) = 0, applied to |dT_ij| and to R_ij, per ordered
+  // pair, and only on updates where the pair had a measurement.
+  std::vector<double> tdoa_average;
+  std::vector<double> correlation_average;
+  std::vector<int64_t> valid_count;  // updates in which the pair was measured
+
+  // The robust method's (empty for the paper's). Per ordered pair: the
+  // clipped running mean of |dT| over the measured updates (samples), the
+  // running mean absolute deviation about it (samples), the running mean of
+  // the peak correlation, and the updates whose peak sat on the range's edge
+  // or was too weak; tdoa_average and correlation_average stay zero. And,
+  // per sensor, the sum of the buffers' normalised autocorrelations at lags
+  // 0, s, 2s, ... (s = AutocorrelationStep(options); num_sensors x
+  // AutocorrelationLags(options), sensor-major; a buffer a sensor was flat in
+  // adds nothing, so lag 0 counts the others), refreshed every 8 updates,
+  // with the refreshes' count: they choose the window and the lag range.
+  std::vector<double> lag_location;
+  std::vector<double> lag_spread;
+  std::vector<double> correlation_mean;
+  std::vector<int64_t> edge_count;
+  std::vector<int64_t> weak_count;
+  std::vector<double> autocorrelation;
+  int64_t autocorrelation_count = 0;
+  // The robust method's innovation test (empty for the paper's), per ordered
+  // pair: a fast clipped mean of the recent |dT| (samples, or angles), the
+  // measured updates the location has averaged since it last (re)started
+  // (= valid_count unless a change restarted it), the restarts, and the
+  // evidence of a change: +1 on each measured update in which the test found
+  // one, -1 on the others, within 0 .. 32.
+  std::vector<double> recent_lag;
+  std::vector<int64_t> lag_age;
+  std::vector<int64_t> restart_count;
+  std::vector<int64_t> change_evidence;
+  // Both methods, for body parts (body_parts.hpp), per ordered pair: the
+  // updates in which the pair was measured (any peak, edge or weak ones
+  // too), the running mean of its |dT| over them (the mean of the first
+  // 1 / lambda, then eq. (7)'s rate) and the running mean absolute deviation
+  // about it (samples): pairs on one rigid part keep a steady lag.
+  std::vector<int64_t> part_count;
+  std::vector<double> part_lag_mean;
+  std::vector<double> part_lag_spread;
+  // With options.ego_turn (else empty and 0): the robot's heading (radians,
+  // the sum of the turns given) at each slot of the ring, and now.
+  std::vector<double> heading_ring;
+  double heading = 0.0;
+};
+
+// One array of a state: a name for messages, and the member that holds it
+// (exactly one of `reals` and `counts` is set).
+struct StateArray {
+  const char* name;
+  std::vector<double> EstimatorState::*reals = nullptr;
+  std::vector<int64_t> EstimatorState::*counts = nullptr;
+};
+
+// A number saved after a group's arrays.
+struct StateScalar {
+  const char* name;
+  double EstimatorState::*real = nullptr;
+  int64_t EstimatorState::*count = nullptr;
+};
+
+// Arrays of one length, a stage's state (saved as the length, then each
+// array in turn, then the scalars). `length` is what a state of these
+// options and sensors holds (0 where the stage does not run); `version` the
+// state-file version that added the group.
+struct StateGroup {
+  const char* name;  // "the robust method's statistics"
+  std::span<const StateArray> arrays;
+  std::span<const StateScalar> scalars;
+  size_t (*length)(const EstimatorState& state);
+  uint32_t version;
+};
+
+// The groups, in the order a state file holds them.
+std::span<const StateGroup> StateGroups();
+
+// Sizes every group's arrays for the state's options and sensors, zeroed,
+// and zeroes the scalars.
+void AllocateState(EstimatorState* state);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_ESTIMATOR_STATE_HPP_

@@ -1,0 +1,96 @@
+// The state's layout: each stage's group of arrays, named once.
+#include "bodyschema/estimator_state.hpp"
+
+#include <algorithm>
+
+#include "core/pair_statistics.hpp"
+
+namespace bodyschema {
+namespace {
+
+using S = EstimatorState;
+
+size_t Pairs(const S& s) { return static_cast<size_t>(s.num_sensors) * s.num_sensors; }
+bool Robust(const S& s) { return s.options.method == EstimatorMethod::kRobust; }
+
+constexpr StateArray kRing[] = {{"ring", &S::ring}};
+// eq. (7)'s averages and the part statistics: both methods
+constexpr StateArray kPairs[] = {
+    {"tdoa_average", &S::tdoa_average},   {"correlation_average", &S::correlation_average},
+    {"valid_count", nullptr, &S::valid_count}, {"part_count", nullptr, &S::part_count},
+    {"part_lag_mean", &S::part_lag_mean}, {"part_lag_spread", &S::part_lag_spread}};
+constexpr StateArray kRobustPairs[] = {
+    {"lag_location", &S::lag_location},     {"lag_spread", &S::lag_spread},
+    {"correlation_mean", &S::correlation_mean}, {"edge_count", nullptr, &S::edge_count},
+    {"weak_count", nullptr, &S::weak_count}, {"recent_lag", &S::recent_lag},
+    {"lag_age", nullptr, &S::lag_age},       {"restart_count", nullptr, &S::restart_count},
+    {"change_evidence", nullptr, &S::change_evidence}};
+constexpr StateArray kAutocorrelation[] = {{"autocorrelation", &S::autocorrelation}};
+constexpr StateScalar kAutocorrelationCount[] = {
+    {"autocorrelation_count", nullptr, &S::autocorrelation_count}};
+constexpr StateArray kHeadings[] = {{"heading_ring", &S::heading_ring}};
+constexpr StateScalar kHeading[] = {{"heading", &S::heading}};
+
+const StateGroup kGroups[] = {
+    {"the ring", kRing, {},
+     [](const S& s) { return static_cast<size_t>(s.options.buffer_length()) * s.num_sensors; }, 1},
+    {"the averages", kPairs, {}, Pairs, 1},
+    {"the robust method's statistics", kRobustPairs, {},
+     [](const S& s) { return Robust(s) ? Pairs(s) : 0; }, 2},
+    {"the autocorrelation", kAutocorrelation, kAutocorrelationCount,
+     [](const S& s) {
+       return Robust(s) ? static_cast<size_t>(AutocorrelationLags(s.options)) * s.num_sensors : 0;
+     },
+     2},
+    {"the headings", kHeadings, kHeading,
+     [](const S& s) { return s.options.ego_turn ? static_cast<size_t>(s.options.buffer_length()) : 0; },
+     1},
+};
+
+}  // namespace
+
+std::span<const StateGroup> StateGroups() { return kGroups; }
+
+void AllocateState(EstimatorState* state) {
+  for (const StateGroup& group : kGroups) {
+    const size_t length = group.length(*state);
+    for (const StateArray& array : group.arrays) {
+      if (array.reals) (state->*array.reals).assign(length, 0.0);
+      if (array.counts) (state->*array.counts).assign(length, 0);
+    }
+    for (const StateScalar& scalar : group.scalars) {
+      if (scalar.real) state->*scalar.real = 0.0;
+      if (scalar.count) state->*scalar.count = 0;
+    }
+  }
+}
+
+namespace internal {
+
+void CheckStateLayout(const EstimatorState& state) {
+  for (const StateGroup& group : kGroups) {
+    const size_t length = group.length(state);
+    for (const StateArray& array : group.arrays) {
+      const size_t size =
+          array.reals ? (state.*array.reals).size() : (state.*array.counts).size();
+      if (size != length) {
+        Inconsistent(std::string(array.name) + " holds " + std::to_string(size) +
+                     " values where " + group.name + " of this state hold " +
+                     std::to_string(length));
+      }
+    }
+  }
+}
+
+Dissimilarities NoneKnown(int n) {
+  const size_t nn = static_cast<size_t>(n) * n;
+  Dissimilarities d;
+  d.num_sensors = n;
+  d.values = Matrix(n, n);
+  d.weights.assign(nn, 0.0);
+  d.known.assign(nn, 0);
+  return d;
+}
+
+}  // namespace internal
+}  // namespace bodyschema

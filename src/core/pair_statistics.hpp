@@ -1,0 +1,64 @@
+// The estimator's stages that turn each update's lags into per-pair
+// statistics, and those into the mapping stage's dissimilarities: one
+// implementation per method (docs/method.md). Internal: the estimator
+// creates them from EstimatorOptions::method. A stage keeps its numbers in
+// its group of the EstimatorState (estimator_state.hpp), so a state stays
+// plain data that copies, saves and resumes.
+#ifndef BODYSCHEMA_SRC_CORE_PAIR_STATISTICS_HPP_
+#define BODYSCHEMA_SRC_CORE_PAIR_STATISTICS_HPP_
+
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+#include "bodyschema/estimator_state.hpp"
+#include "bodyschema/lag_search.hpp"
+#include "bodyschema/mapping.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema::internal {
+
+// What one update measured.
+struct MeasuredUpdate {
+  const LagSearchResult& lags;
+  int window = 0;   // w searched, samples
+  int max_lag = 0;  // T searched, samples
+  // with ego_turn, the heading (radians) at each of the w + 2T searched
+  // samples, oldest first; else empty
+  std::span<const double> headings;
+};
+
+class PairStatistics {
+ public:
+  virtual ~PairStatistics() = default;
+  // Adds one update's measurements to the method's statistics in `state`.
+  virtual void Update(const MeasuredUpdate& update, EstimatorState* state) const = 0;
+  // What the mapping stage gets now.
+  virtual Dissimilarities CurrentDissimilarities(const EstimatorState& state) const = 0;
+  // The n x n average |dT| (samples, or angles) and peak correlation a
+  // snapshot shows.
+  virtual void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const = 0;
+  // Throws std::invalid_argument (through Inconsistent) if the method's
+  // statistics in a resumed state are out of the range it can produce; the
+  // arrays' sizes are checked before (CheckStateLayout).
+  virtual void Check(const EstimatorState& state) const = 0;
+};
+
+std::unique_ptr<PairStatistics> CreatePaperStatistics();   // paper_statistics.cpp
+std::unique_ptr<PairStatistics> CreateRobustStatistics();  // robust_statistics.cpp
+
+// Why a resumed state is refused.
+[[noreturn]] inline void Inconsistent(const std::string& what) {
+  throw std::invalid_argument("estimator state: " + what);
+}
+
+// n x n dissimilarities with no pair known yet.
+Dissimilarities NoneKnown(int num_sensors);
+
+// Every group's arrays of the sizes its `length` gives (estimator_state.cpp).
+void CheckStateLayout(const EstimatorState& state);
+
+}  // namespace bodyschema::internal
+
+#endif  // BODYSCHEMA_SRC_CORE_PAIR_STATISTICS_HPP_

@@ -1,0 +1,27 @@
+// The statistics body parts cluster (body_parts.hpp), for both methods: per
+// ordered pair, the running mean of every measured |dT| (edge and weak peaks
+// too) and its mean absolute deviation. Internal.
+#ifndef BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
+#define BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
+
+#include "bodyschema/estimator_state.hpp"
+#include "bodyschema/lag_search.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema::internal {
+
+// Adds one update's lags: the mean of the first 1 / lambda, then eq. (7)'s rate.
+void UpdatePartStatistics(const LagSearchResult& lags, EstimatorState* state);
+
+// Each pair's lag spread (samples, symmetric n x n, zero diagonal): the mean
+// of the measured ordered pairs' part_lag_spread, the largest of those for a
+// pair never measured.
+Matrix PartLagSpread(const EstimatorState& state);
+
+// Throws (Inconsistent) if a count or an average is out of range; checks
+// valid_count too, which every method keeps.
+void CheckPairCounts(const EstimatorState& state);
+
+}  // namespace bodyschema::internal
+
+#endif  // BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
