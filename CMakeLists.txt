@@ -59,9 +59,11 @@ bodyschema_library(core SOURCES
   src/core/sample_ring.cpp
   src/core/paper_statistics.cpp
   src/core/robust_statistics.cpp
+  src/core/similarity_statistics.cpp
   src/core/part_statistics.cpp
   src/core/mapping.cpp
-  src/core/classical_mds_mapper.cpp
+  src/core/mappers.cpp
+  src/core/isomap.cpp
   src/core/mds.cpp
   src/core/smacof.cpp
   src/core/time_scale.cpp

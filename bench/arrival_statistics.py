@@ -8,7 +8,7 @@ on the Pyramic data set (far field, wild values left in, 2D against the
 horizontal projection) and on synthetic skins (near field: touches on a
 patch). Also Kruskal's stress-1 of the mean's and the 0.99 quantile's
 embeddings, the criterion `--statistic auto` uses. docs/method.md and
-docs/findings.md quote its output.
+docs/results.md quote its output.
 
 Usage: bench/arrival_statistics.py [PYRAMIC_FOLDER] (default examples/pyramic)
 """

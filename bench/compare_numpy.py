@@ -5,7 +5,7 @@ For each size, runs `bodyschema bench` with each backend and auto (1 thread
 and all cores) and times the numpy yardstick's SEM variants (GEMM and FFT, float32
 and float64) on random data of the same size, then prints a Markdown table of
 times and of the ratio fastest-numpy / bodyschema's auto on all cores (above 1:
-bodyschema is faster). docs/findings.md quotes its output.
+bodyschema is faster). docs/results.md quotes its output.
 
 Usage: bench/compare_numpy.py BODYSCHEMA REF_PIPELINE.py [--sizes n,w,T ...]
 REF_PIPELINE.py is the numpy reference pipeline (numpy and scipy, from

@@ -1,12 +1,12 @@
 #!/usr/bin/python3
 """The robust method beside the paper's, on the simulator's scenarios.
 
-Simulates every case of issue 10's table (khepera-rotate at 0.5, 0.75, 1, 1.5
+Simulates the rotation, motion and quadruped cases (khepera-rotate at 0.5, 0.75, 1, 1.5
 and 2 times its turn period and with noise sigma 0.4; khepera-random, -avoid,
 -follow; quadruped-walk at 10,000 and 40,000 steps) for seeds 1..N, runs
 `bodyschema estimate --truth` with `--method paper` and `--method robust` (the
 preset only, nothing else), and prints the mean Procrustes error and e_r over
-the seeds of each, with their ratio. docs/findings.md and docs/method.md quote
+the seeds of each, with their ratio. docs/results.md and docs/method.md quote
 its output.
 
 With --sweeps PYTHON_DIR (build/python: the module), it instead estimates

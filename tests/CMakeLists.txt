@@ -22,7 +22,8 @@ bodyschema_test(core_test
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
-          core/nearest_name_test.cpp
+          core/nearest_name_test.cpp core/isomap_test.cpp core/published_cases_test.cpp
+          core/similarity_method_test.cpp
   LIBS bodyschema_core Eigen3::Eigen)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp

@@ -1,4 +1,4 @@
-// Arrival-time events (issue 12): each event is the time at which each sensor
+// Arrival-time events: each event is the time at which each sensor
 // saw one change (a touch, a sound, a shadow edge), not a sampled series. The
 // per-event |t_j - t_i| of each pair take the place of the time-series
 // path's TDOAs: a per-pair statistic turns them into a dissimilarity, and

@@ -24,7 +24,7 @@ namespace bodyschema {
 
 // Splits whose mean silhouette is below this are no parts (one part): with
 // the paper's method the built-in one-part scenarios give at most 0.17, a
-// Khepera with a turning turret 0.50-0.58 (docs/findings.md).
+// Khepera with a turning turret 0.50-0.58 (docs/results.md).
 inline constexpr double kPartSilhouette = 0.35;
 // The most parts tried when choosing (and at most half the sensors: a part
 // is found only with two sensors or more).

@@ -24,15 +24,23 @@ enum class EstimatorMethod {
   // counted as missing, a clipped running mean of |dT|, reliability weights,
   // weighted SMACOF (smacof.hpp)
   kRobust,
+  // the signal-similarity sensor map (Pierce and Kuipers 1997; Olsson,
+  // Nehaniv and Polani 2006): no lags at all; sensors whose signals are
+  // alike sit close. The Pearson correlation r of each pair's signals, each
+  // smoothed over `smoothing` samples, from running sums over every sample
+  // seen; dissimilarity sqrt(1 - r); mapped by Isomap (isomap.hpp)
+  kSimilarity,
 };
 
 inline constexpr EnumName<EstimatorMethod> kEstimatorMethodNames[] = {
-    {EstimatorMethod::kPaper, "paper"}, {EstimatorMethod::kRobust, "robust"}};
-// Parses "paper" or "robust"; false for anything else.
+    {EstimatorMethod::kPaper, "paper"},
+    {EstimatorMethod::kRobust, "robust"},
+    {EstimatorMethod::kSimilarity, "similarity"}};
+// Parses a name of the table; false for anything else.
 bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
 std::string EstimatorMethodName(EstimatorMethod method);
 // The method's own mapper, unless one is asked for: classical MDS for the
-// paper's, weighted SMACOF for the robust one.
+// paper's, weighted SMACOF for the robust one, Isomap for the similarity map.
 MapperKind DefaultMapper(EstimatorMethod method);
 
 // Parameters of Table 1, and the stages' implementations. All lengths are in
@@ -61,6 +69,12 @@ struct EstimatorOptions {
   // mean from them (docs/method.md, "Following a changed body"). The paper's
   // method never adapts, whatever this says.
   bool follow_changes = true;
+  // The similarity method: each signal is averaged over this many samples
+  // (1 = none) before it is correlated, 1..buffer_length().
+  int smoothing = 5;
+  // Isomap (MapperKind::kIsomap): the nearest neighbours each sensor links
+  // to, 1..num_sensors - 1; 0 = min(8, the sensors measured - 1).
+  int neighbours = 0;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -78,7 +92,8 @@ struct EstimatorOptions {
   // e.g. "window 1 must be >= 2"), or nothing.
   std::optional<OptionError> Validate() const;
   // The constraints against the data's sensor count (at least dim + 1
-  // sensors; field "num_sensors"), or nothing. Assumes Validate() passed.
+  // sensors, field "num_sensors"; fewer neighbours than sensors, field
+  // "neighbours"), or nothing. Assumes Validate() passed.
   std::optional<OptionError> ValidateFor(int num_sensors) const;
   // Why a recording of `num_samples` samples is too short for one update
   // ("239 samples, but window 60 + 2 x max-lag 90 needs at least 240"), or
@@ -111,6 +126,7 @@ struct EstimatorChoices {
   std::optional<EstimatorMethod> method;
   std::optional<MapperKind> mapper;  // unset or kMethodDefault: the method's own
   std::optional<bool> follow_changes;
+  std::optional<int> smoothing, neighbours;
 };
 
 // The preset, then the overrides, then the method's defaults (its mapper).

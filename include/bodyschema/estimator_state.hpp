@@ -70,6 +70,17 @@ struct EstimatorState {
   // the sum of the turns given) at each slot of the ring, and now.
   std::vector<double> heading_ring;
   double heading = 0.0;
+  // The similarity method's running sums (empty and 0 for the others), over
+  // every sample from the smoothing-th on, of y = each signal averaged over
+  // its newest `smoothing` samples, less a shift (its first y) that keeps
+  // the sums free of cancellation: per sensor the shift and the sum of
+  // y - shift; per pair (i <= j, n x n row-major, 0 below the diagonal) the
+  // sum of (y_i - shift_i)(y_j - shift_j); and how many samples they hold
+  // (= max(0, samples_seen - smoothing + 1)).
+  std::vector<double> similarity_shift;
+  std::vector<double> similarity_sum;
+  std::vector<double> similarity_products;
+  int64_t similarity_count = 0;
 };
 
 // One array of a state: a name for messages, and the member that holds it
@@ -90,7 +101,8 @@ struct StateScalar {
 // Arrays of one length, a stage's state (saved as the length, then each
 // array in turn, then the scalars). `length` is what a state of these
 // options and sensors holds (0 where the stage does not run); `version` the
-// state-file version that added the group.
+// state-file version that added the group (a file of an older version
+// holds none of it: its arrays stay empty).
 struct StateGroup {
   const char* name;  // "the robust method's statistics"
   std::span<const StateArray> arrays;

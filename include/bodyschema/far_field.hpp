@@ -1,4 +1,4 @@
-// Metric geometry from plane-wave events (issue 12, `--model far-field`).
+// Metric geometry from plane-wave events (`--model far-field`).
 //
 // Model: sensor i at p_i hears event k, a plane wave travelling along the
 // unit vector u_k at speed c, at t_ik = o_k + p_i . u_k / c (o_k the event's

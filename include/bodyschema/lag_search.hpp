@@ -75,7 +75,7 @@ enum class LagSearchBackend {
   // in float32, two templates per transform; the peak at the chosen lag
   // recomputed in float64. ~5 N log2 N flops per two pairs against the
   // direct form's 4 w (2T + 1): the faster from large windows and lag ranges
-  // on (docs/findings.md). It may pick another lag than float64 only at a
+  // on (docs/results.md). It may pick another lag than float64 only at a
   // near-tie: R(its lag) >= R(best lag) - delta(its lag) - delta(best lag),
   // delta(s) = 2 (|x_j| / sd_s) (g + e_N (1 + g)) + gamma_2, with |x_j| the
   // root of the sum of squares of sensor j's buffer about its mean, sd_s the
@@ -86,7 +86,7 @@ enum class LagSearchBackend {
   // of Numerical Algorithms, 2002, Thm. 24.2, through the spectra's product).
   kFft,
   // the default: by the number of sensors (ChooseLagSearchBackend), from a
-  // table measured on every backend (docs/findings.md). LagSearch::backend()
+  // table measured on every backend (docs/results.md). LagSearch::backend()
   // names the choice.
   kAuto,
 };
@@ -114,7 +114,7 @@ class LagSearch {
 // it is kAuto. kAuto is fft from kFftFromSensors sensors on, below that
 // float32 where the CPU runs its vector kernels (AVX-512, or AVX2 with FMA),
 // else direct: the fastest measured at each size, for windows of 20 to 400
-// samples and T of 30 to 1000 (docs/findings.md).
+// samples and T of 30 to 1000 (docs/results.md).
 inline constexpr int kFftFromSensors = 32;
 LagSearchBackend ChooseLagSearchBackend(LagSearchBackend backend, int num_sensors);
 

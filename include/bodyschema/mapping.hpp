@@ -55,6 +55,9 @@ enum class MapperKind {
   // weighted SMACOF of the known pairs, unknown ones left out (smacof.hpp):
   // the robust method's
   kWeightedSmacof,
+  // Isomap: classical MDS of shortest paths through each sensor's nearest
+  // known pairs (isomap.hpp): for cues that are only sure of near pairs
+  kIsomap,
   // the estimator's method's own (DefaultMapper in estimator.hpp): what
   // EstimatorOptions asks for unless told otherwise; no mapper of its own
   kMethodDefault,
@@ -65,7 +68,8 @@ inline constexpr EnumName<MapperKind> kMapperKindNames[] = {
     {MapperKind::kMethodDefault, "default"},
     {MapperKind::kClassicalMds, "classical-mds"},
     {MapperKind::kLandmarkMds, "landmark-mds"},
-    {MapperKind::kWeightedSmacof, "weighted-smacof"}};
+    {MapperKind::kWeightedSmacof, "weighted-smacof"},
+    {MapperKind::kIsomap, "isomap"}};
 // Parses a name of the table; returns false for anything else.
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);
@@ -80,8 +84,15 @@ class Mapper {
   virtual MappingResult Map(const Dissimilarities& dissimilarities, int dim) = 0;
 };
 
+// What some mappers take besides the dissimilarities.
+struct MapperOptions {
+  // Isomap's nearest neighbours per sensor; 0 = min(8, the sensors with a
+  // known pair - 1)
+  int neighbours = 0;
+};
+
 // Throws std::invalid_argument for kMethodDefault, which names no mapper.
-std::unique_ptr<Mapper> CreateMapper(MapperKind kind);
+std::unique_ptr<Mapper> CreateMapper(MapperKind kind, const MapperOptions& options = {});
 
 }  // namespace bodyschema
 

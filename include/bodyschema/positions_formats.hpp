@@ -1,4 +1,4 @@
-// Sensor positions in the formats other tools read (issue 12): CSV (the
+// Sensor positions in the formats other tools read: CSV (the
 // default), JSON, YAML, URDF and an ODAS `mics` block. docs/cli.md shows each.
 //
 // Frame: the schema's own, the one the estimate came out in: origin at the

@@ -24,6 +24,12 @@ struct SmacofOptions {
   // stop once an iteration lowers the weighted stress by less than this
   // fraction of it (the test is on sigma above, weights included)
   double relative_tolerance = 1e-9;
+  // where the iterations start (n x dim; rows of sensors with no known pair
+  // ignored) instead of the classical MDS start; null: that start
+  const Matrix* start = nullptr;
+  // centre the result and turn it onto its principal axes (below); false
+  // gives the last Guttman transform's positions as they are
+  bool principal_axes = true;
 };
 
 struct SmacofReport {

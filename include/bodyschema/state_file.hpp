@@ -7,21 +7,25 @@
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
 // max_lag, stride as int32; rate as float64; dim as int32; the backend,
 // mapper and method names as strings; ego_turn and follow_changes as uint32 0
-// or 1), num_sensors, the sensor names,
-// ring_head, samples_seen, updates, then the ring, the two averages (float64)
+// or 1; smoothing and neighbours as int32), num_sensors, the sensor names,
+// ring_head, samples_seen, updates, then each group of StateGroups()
+// (estimator_state.hpp) in turn: the ring, the two averages (float64)
 // and the counts (int64), the part statistics (count as int64, mean and
 // spread as float64); then the robust method's per-pair statistics
 // (location, spread, mean correlation as float64, edge and weak counts as
 // int64, the recent lag as float64, the age and the restarts as int64; none
 // for the paper's method), its autocorrelation sums (float64, one row of
 // lags per sensor) and their count (int64), and with ego_turn the heading of each ring slot
-// and the heading now (float64); last, the recording's last time (float64).
+// and the heading now (float64); the similarity method's sums (float64) and
+// its count (int64); last, the recording's last time (float64).
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
 // statistics, version 3 follow_changes, its innovation test and the part
-// statistics, version 4 an autocorrelation per sensor (it was their mean);
-// other versions are refused.
+// statistics, version 4 an autocorrelation per sensor (it was their mean),
+// version 5 smoothing, neighbours and the similarity method's sums. Versions
+// 4 and 5 are read (a version 4 file has the defaults of what it lacks);
+// others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -33,7 +37,8 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 4;
+inline constexpr uint32_t kStateFileVersion = 5;
+inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {
   EstimatorState state;

@@ -1,5 +1,5 @@
 // `bodyschema estimate FILE --format arrivals`: arrival times of events in,
-// sensor positions out (issue 12).
+// sensor positions out.
 #include <algorithm>
 #include <cmath>
 #include <iostream>

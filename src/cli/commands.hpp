@@ -28,6 +28,7 @@ struct EstimatorFlags {
   std::string mapper;   // "" = the method's (classical-mds, or weighted-smacof)
   std::string method;   // "" = paper
   std::string follow_changes;  // "" = on (the robust method's), "on" or "off"
+  std::optional<int> smoothing, neighbours;  // the similarity method's, isomap's
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.

@@ -12,6 +12,7 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/isomap.hpp"
 #include "bodyschema/output_file.hpp"
 #include "bodyschema/state_file.hpp"
 #include "cli/choices.hpp"
@@ -49,6 +50,8 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
     throw UsageError("option --follow-changes " + flags.follow_changes + ": must be on or off");
   }
   choices.mapper = ParseChoice(kMapperKindNames, "--mapper", flags.mapper);
+  choices.smoothing = flags.smoothing;
+  choices.neighbours = flags.neighbours;
   try {
     EstimatorOptions options = bodyschema::ResolveEstimatorOptions(choices);
     // set here, not among the choices: CheckFollowChanges checks it against
@@ -102,6 +105,10 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
   CheckFollowChanges(flags, saved);
   check(!flags.follow_changes.empty(), "--follow-changes", given.follow_changes ? "on" : "off",
         saved.follow_changes ? "on" : "off");
+  check(flags.smoothing.has_value(), "--smoothing", std::to_string(given.smoothing),
+        std::to_string(saved.smoothing));
+  check(flags.neighbours.has_value(), "--neighbours", std::to_string(given.neighbours),
+        std::to_string(saved.neighbours));
   EstimatorOptions resumed = saved;
   resumed.threads = given.threads;  // a speed, not part of the state
   return resumed;
@@ -340,6 +347,11 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
             << MapperKindName(options.mapper);
   }
+  if (options.method == EstimatorMethod::kSimilarity) summary << ", smoothing " << options.smoothing;
+  if (options.mapper == MapperKind::kIsomap) {
+    summary << ", neighbours " << IsomapNeighbours(options.neighbours, n - static_cast<int>(
+                                                       snapshot.unmeasured_sensors.size()));
+  }
   if (options.ego_turn) summary << ", lags as the robot's turns";
   if (options.method == EstimatorMethod::kRobust && !options.follow_changes) {
     summary << ", not following changes";
@@ -461,7 +473,11 @@ int RunEstimate(const EstimateArgs& args) {
     try {
       estimator.emplace(n, options);
     } catch (const OptionError& e) {
-      throw InputError(recording_name, 0, 0, e.what());  // the options alone passed
+      // the options alone passed: the recording's sensor count broke one
+      if (e.field() != "num_sensors") {
+        throw UsageError("option " + FlagForField(e.field()) + ": " + e.what());
+      }
+      throw InputError(recording_name, 0, 0, e.what());
     }
   }
   const int64_t seen_before = estimator->samples_seen();
@@ -538,6 +554,11 @@ int RunEstimate(const EstimateArgs& args) {
 
   Snapshot snapshot = estimator->TakeSnapshot();
   ThrowIfMappingFailed(snapshot);
+  if (snapshot.status == MappingStatus::kNotEnoughData && snapshot.updates > 0) {
+    throw InputError(recording_name, 0, 0,
+                     "no pair of sensors was ever measured (every signal is flat, or all but "
+                     "one): no positions");
+  }
   double scale = 1.0;  // TDOA samples to the known distance's unit
   if (known_distance) {
     scale = ApplyKnownDistance(*known_distance, args.known_distance, names,

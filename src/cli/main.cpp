@@ -109,19 +109,30 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "that float32 where the CPU has AVX2+FMA or AVX-512, else direct), fft, "
                       "float32, direct (float64) or reference (slow, from the definition)");
   command->add_option("--method", flags->method,
-                      "paper (the default: the paper's method exactly) or robust (ours: w and T "
+                      "paper (the default: the paper's method exactly), robust (ours: w and T "
                       "from the signals' autocorrelation, edge and weak peaks as missing, a "
                       "clipped running mean, weighted SMACOF; no tuning of w and T to the "
-                      "robot's motion needed)");
+                      "robot's motion needed) or similarity (no lags: sensors whose smoothed "
+                      "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
+                      "sensor map)");
+  integer_options.Add(command, "--smoothing", &flags->smoothing,
+                      "With --method similarity: samples each signal is averaged over before it "
+                      "is correlated (default 5; 1 = none)");
+  integer_options.Add(command, "--neighbours", &flags->neighbours,
+                      "With --mapper isomap (the similarity method's): nearest neighbours each "
+                      "sensor links to, below the sensor count (default: 8, or one fewer than "
+                      "the sensors measured)");
   command->add_option("--follow-changes", flags->follow_changes,
                       "With --method robust: on (the default) or off: a pair whose recent lags "
                       "disagree with its average starts a fresh average, so the schema follows "
                       "a body that changes");
   command->add_option("--mapper", flags->mapper,
                       "Mapping: default (the method's own: classical-mds for paper, "
-                      "weighted-smacof for robust), classical-mds (the paper's), landmark-mds "
-                      "(classical MDS of 64 landmarks, the rest triangulated: for thousands "
-                      "of sensors) or weighted-smacof (the robust method's)");
+                      "weighted-smacof for robust, isomap for similarity), classical-mds (the "
+                      "paper's), landmark-mds (classical MDS of 64 landmarks, the rest "
+                      "triangulated: for thousands of sensors), weighted-smacof (the robust "
+                      "method's) or isomap (classical MDS of shortest paths through each "
+                      "sensor's nearest pairs: for cues sure of near pairs only)");
 }
 
 // The commands' names, in the order --help lists them.
@@ -178,7 +189,7 @@ int main(int argc, char** argv) {
   // Keep freed memory for the next update instead of giving it back to the
   // system: with thousands of sensors every snapshot's n x n matrices would
   // otherwise come back as fresh pages, faulted in one by one, which took
-  // three quarters of a snapshot at 1,024 sensors (docs/findings.md).
+  // three quarters of a snapshot at 1,024 sensors (docs/results.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif

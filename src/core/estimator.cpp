@@ -25,6 +25,7 @@ std::unique_ptr<internal::PairStatistics> CreatePairStatistics(EstimatorMethod m
   switch (method) {
     case EstimatorMethod::kPaper: return internal::CreatePaperStatistics();
     case EstimatorMethod::kRobust: return internal::CreateRobustStatistics();
+    case EstimatorMethod::kSimilarity: return internal::CreateSimilarityStatistics();
   }
   throw std::invalid_argument("unknown estimator method");
 }
@@ -57,7 +58,7 @@ void TdoaEstimator::CreateStages() {
   time_scale_ = std::make_unique<internal::TimeScaleTracker>(state_);
   lag_search_ = CreateLagSearch(options.backend, options.threads, state_.num_sensors);
   pair_statistics_ = CreatePairStatistics(options.method);
-  mapper_ = CreateMapper(options.mapper);
+  mapper_ = CreateMapper(options.mapper, MapperOptions{options.neighbours});
 }
 
 TdoaEstimator::~TdoaEstimator() = default;
@@ -100,6 +101,7 @@ bool TdoaEstimator::Add(std::span<const double> values, double turn) {
     }
   }
   internal::PushSample(values, turn, &state_);
+  pair_statistics_->AddSample(&state_);
   if (!internal::UpdateDue(state_)) return false;
   RunUpdate();
   return true;

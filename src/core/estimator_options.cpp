@@ -17,8 +17,12 @@ std::string EstimatorMethodName(EstimatorMethod method) {
 }
 
 MapperKind DefaultMapper(EstimatorMethod method) {
-  return method == EstimatorMethod::kRobust ? MapperKind::kWeightedSmacof
-                                            : MapperKind::kClassicalMds;
+  switch (method) {
+    case EstimatorMethod::kRobust: return MapperKind::kWeightedSmacof;
+    case EstimatorMethod::kSimilarity: return MapperKind::kIsomap;
+    case EstimatorMethod::kPaper: break;
+  }
+  return MapperKind::kClassicalMds;
 }
 
 EstimatorOptions PresetOptions(EstimatorPreset preset) {
@@ -43,8 +47,20 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     }
     options.follow_changes = *choices.follow_changes;
   }
+  if (choices.smoothing) {
+    if (options.method != EstimatorMethod::kSimilarity) {
+      throw OptionError("smoothing", "smoothing needs the similarity method (the others "
+                                     "correlate windows of the raw signals)");
+    }
+    options.smoothing = *choices.smoothing;
+  }
+  options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
   options.mapper = ResolvedMapper(options);
+  if (choices.neighbours && options.mapper != MapperKind::kIsomap) {
+    throw OptionError("neighbours", "neighbours needs the isomap mapper (mapper " +
+                                        MapperKindName(options.mapper) + " links every pair)");
+  }
   if (auto error = options.Validate()) throw *error;
   return options;
 }
@@ -59,7 +75,9 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double matrices = robust ? 30.0 : 17.0;
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
-  return 8.0 * (matrices * nn + ring + autocorrelation);
+  // the similarity method: its products, and Isomap's graph and geodesics
+  const double similarity = options.method == EstimatorMethod::kSimilarity ? 4.0 : 0.0;
+  return 8.0 * ((matrices + similarity) * nn + ring + autocorrelation);
 }
 
 MapperKind ResolvedMapper(const EstimatorOptions& options) {
@@ -109,6 +127,15 @@ std::optional<OptionError> EstimatorOptions::Validate() const {
   if (threads < 1 || threads > 1024) {
     return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
   }
+  // the ring holds the samples a smoothed value averages (unused by the others)
+  if (smoothing < 1 || (method == EstimatorMethod::kSimilarity && smoothing > buffer_length())) {
+    return fail("smoothing", "smoothing " + std::to_string(smoothing) + " must be 1.." +
+                                 std::to_string(buffer_length()) + " (the buffer's length)");
+  }
+  if (neighbours < 0 || neighbours > 1 << 20) {
+    return fail("neighbours", "neighbours " + std::to_string(neighbours) +
+                                  " must be >= 1 (0: the default)");
+  }
   // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
   constexpr int64_t kMaxBuffer = int64_t{1} << 26;
   const bool robust = method == EstimatorMethod::kRobust;
@@ -127,6 +154,10 @@ std::optional<OptionError> EstimatorOptions::ValidateFor(int num_sensors) const 
     return OptionError("num_sensors", std::to_string(num_sensors) +
                                           " sensors are too few for dim " + std::to_string(dim) +
                                           " (need at least " + std::to_string(dim + 1) + ")");
+  }
+  if (neighbours >= num_sensors) {
+    return OptionError("neighbours", "neighbours " + std::to_string(neighbours) + " must be below " +
+                                         "the " + std::to_string(num_sensors) + " sensors");
   }
   return std::nullopt;
 }

@@ -12,6 +12,7 @@ using S = EstimatorState;
 
 size_t Pairs(const S& s) { return static_cast<size_t>(s.num_sensors) * s.num_sensors; }
 bool Robust(const S& s) { return s.options.method == EstimatorMethod::kRobust; }
+bool Similarity(const S& s) { return s.options.method == EstimatorMethod::kSimilarity; }
 
 constexpr StateArray kRing[] = {{"ring", &S::ring}};
 // eq. (7)'s averages and the part statistics: both methods
@@ -30,6 +31,10 @@ constexpr StateScalar kAutocorrelationCount[] = {
     {"autocorrelation_count", nullptr, &S::autocorrelation_count}};
 constexpr StateArray kHeadings[] = {{"heading_ring", &S::heading_ring}};
 constexpr StateScalar kHeading[] = {{"heading", &S::heading}};
+constexpr StateArray kSimilaritySums[] = {{"similarity_shift", &S::similarity_shift},
+                                          {"similarity_sum", &S::similarity_sum}};
+constexpr StateArray kSimilarityProducts[] = {{"similarity_products", &S::similarity_products}};
+constexpr StateScalar kSimilarityCount[] = {{"similarity_count", nullptr, &S::similarity_count}};
 
 const StateGroup kGroups[] = {
     {"the ring", kRing, {},
@@ -45,6 +50,10 @@ const StateGroup kGroups[] = {
     {"the headings", kHeadings, kHeading,
      [](const S& s) { return s.options.ego_turn ? static_cast<size_t>(s.options.buffer_length()) : 0; },
      1},
+    {"the similarity sums", kSimilaritySums, {},
+     [](const S& s) { return Similarity(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 5},
+    {"the similarity products", kSimilarityProducts, kSimilarityCount,
+     [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 5},
 };
 
 }  // namespace

@@ -1,4 +1,4 @@
-// The mapper implementations, one file each. Internal: users go through
+// The mapper implementations (mappers.cpp), each a call to its algorithm. Internal: users go through
 // CreateMapper (mapping.hpp).
 #ifndef BODYSCHEMA_SRC_CORE_MAPPERS_HPP_
 #define BODYSCHEMA_SRC_CORE_MAPPERS_HPP_
@@ -9,9 +9,11 @@
 
 namespace bodyschema::internal {
 
-std::unique_ptr<Mapper> CreateClassicalMdsMapper();  // classical_mds_mapper.cpp
-std::unique_ptr<Mapper> CreateLandmarkMdsMapper();   // classical_mds_mapper.cpp
-std::unique_ptr<Mapper> CreateWeightedSmacofMapper();  // classical_mds_mapper.cpp
+// mappers.cpp
+std::unique_ptr<Mapper> CreateClassicalMdsMapper();
+std::unique_ptr<Mapper> CreateLandmarkMdsMapper();
+std::unique_ptr<Mapper> CreateWeightedSmacofMapper();
+std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours);
 
 }  // namespace bodyschema::internal
 

@@ -15,7 +15,7 @@ bool ParseMapperKind(const std::string& name, MapperKind* kind) {
 
 std::string MapperKindName(MapperKind kind) { return EnumNameOf(kMapperKindNames, kind); }
 
-std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
+std::unique_ptr<Mapper> CreateMapper(MapperKind kind, const MapperOptions& options) {
   switch (kind) {
     case MapperKind::kClassicalMds:
       return internal::CreateClassicalMdsMapper();
@@ -23,6 +23,8 @@ std::unique_ptr<Mapper> CreateMapper(MapperKind kind) {
       return internal::CreateLandmarkMdsMapper();
     case MapperKind::kWeightedSmacof:
       return internal::CreateWeightedSmacofMapper();
+    case MapperKind::kIsomap:
+      return internal::CreateIsomapMapper(options.neighbours);
     case MapperKind::kMethodDefault:
       throw std::invalid_argument(
           "mapper 'default' is the estimator method's own: resolve it first (ResolvedMapper)");

@@ -32,6 +32,8 @@ struct MeasuredUpdate {
 class PairStatistics {
  public:
   virtual ~PairStatistics() = default;
+  // After each sample is stored in the ring (most methods use updates only).
+  virtual void AddSample(EstimatorState* /*state*/) const {}
   // Adds one update's measurements to the method's statistics in `state`.
   virtual void Update(const MeasuredUpdate& update, EstimatorState* state) const = 0;
   // What the mapping stage gets now.
@@ -47,6 +49,7 @@ class PairStatistics {
 
 std::unique_ptr<PairStatistics> CreatePaperStatistics();   // paper_statistics.cpp
 std::unique_ptr<PairStatistics> CreateRobustStatistics();  // robust_statistics.cpp
+std::unique_ptr<PairStatistics> CreateSimilarityStatistics();  // similarity_statistics.cpp
 
 // Why a resumed state is refused.
 [[noreturn]] inline void Inconsistent(const std::string& what) {

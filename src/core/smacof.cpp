@@ -133,20 +133,29 @@ MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
     }
   }
 
-  // the start: classical MDS of the filled matrix
-  Matrix filled(m, m);
-  for (int a = 0; a < m; ++a) {
-    for (int b = 0; b < m; ++b) filled(a, b) = 0.5 * (path(a, b) + path(b, a));
-  }
-  const MappingResult start = ClassicalMds(filled, dim);
-  if (start.status != MappingStatus::kOk) {
-    result.status = start.status;
-    result.message = start.message;
-    return result;
-  }
+  // the start: classical MDS of the filled matrix, or the caller's
   Eigen::MatrixXd x(m, dim);
-  for (int a = 0; a < m; ++a) {
-    for (int c = 0; c < dim; ++c) x(a, c) = start.positions(a, c);
+  if (options.start) {
+    if (options.start->rows != n || options.start->cols != dim) {
+      throw std::invalid_argument("WeightedSmacof: the start must be n x dim");
+    }
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) x(a, c) = (*options.start)(active[a], c);
+    }
+  } else {
+    Matrix filled(m, m);
+    for (int a = 0; a < m; ++a) {
+      for (int b = 0; b < m; ++b) filled(a, b) = 0.5 * (path(a, b) + path(b, a));
+    }
+    const MappingResult start = ClassicalMds(filled, dim);
+    if (start.status != MappingStatus::kOk) {
+      result.status = start.status;
+      result.message = start.message;
+      return result;
+    }
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) x(a, c) = start.positions(a, c);
+    }
   }
   // positions all at one point (a degenerate start): spread them apart
   if (x.norm() == 0.0) {
@@ -203,6 +212,12 @@ MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
     report->converged = converged;
   }
 
+  if (!options.principal_axes) {
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) result.positions(active[a], c) = x(a, c);
+    }
+    return result;
+  }
   // centred, on principal axes, signs fixed
   x.rowwise() -= x.colwise().mean();
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);

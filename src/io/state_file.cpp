@@ -133,6 +133,8 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   payload.String(EstimatorMethodName(s.options.method));
   payload.U32(s.options.ego_turn ? 1 : 0);
   payload.U32(s.options.follow_changes ? 1 : 0);
+  payload.I32(s.options.smoothing);
+  payload.I32(s.options.neighbours);
   payload.I32(s.num_sensors);
   for (const std::string& name : sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -172,27 +174,31 @@ namespace {
 
 // The payload's length in the header that begins `bytes`; throws InputError
 // for another file, another version, or a header cut short.
-uint64_t PayloadLength(const std::string& bytes, const std::string& name) {
+uint64_t PayloadLength(const std::string& bytes, const std::string& name,
+                       uint32_t* file_version = nullptr) {
   if (bytes.size() < sizeof kMagic || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0) {
     throw InputError(name, 0, 0, "not a bodyschema state file");
   }
   if (bytes.size() < kHeaderBytes) throw InputError(name, 0, 0, "truncated state file");
   Reader header(bytes, sizeof kMagic, kHeaderBytes, name);
   const uint32_t version = header.U32();
-  if (version != kStateFileVersion) {
+  if (version < kOldestStateFileVersion || version > kStateFileVersion) {
     throw InputError(name, 0, 0,
                      "state file version " + std::to_string(version) + "; this bodyschema reads "
-                     "version " + std::to_string(kStateFileVersion));
+                     "versions " + std::to_string(kOldestStateFileVersion) + " to " +
+                     std::to_string(kStateFileVersion));
   }
   const uint64_t length = header.U64();
   if (length > kMaxPayloadBytes) throw InputError(name, 0, 0, "truncated state file");
+  if (file_version) *file_version = version;
   return length;
 }
 
 }  // namespace
 
 SavedState ParseState(const std::string& bytes, const std::string& name) {
-  const uint64_t length = PayloadLength(bytes, name);
+  uint32_t version = 0;
+  const uint64_t length = PayloadLength(bytes, name, &version);
   if (bytes.size() < kHeaderBytes + length + 8) {
     throw InputError(name, 0, 0, "truncated state file");
   }
@@ -222,6 +228,10 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   const uint32_t follow_changes = in.U32();
   if (follow_changes > 1) in.Fail("bad follow_changes flag");
   s.options.follow_changes = follow_changes == 1;
+  if (version >= 5) {
+    s.options.smoothing = in.I32();
+    s.options.neighbours = in.I32();
+  }
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,
@@ -231,6 +241,7 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.samples_seen = in.I64();
   s.updates = in.I64();
   for (const StateGroup& group : StateGroups()) {
+    if (group.version > version) continue;
     const uint64_t length = in.U64();
     for (const StateArray& array : group.arrays) {
       if (array.reals) {

@@ -50,7 +50,8 @@ Matrix ToMatrix(const Array& a, const std::string& what) {
   return m;
 }
 
-// `text` as one of an enum's names, or ValueError "method fast: must be paper or robust".
+// `text` as one of an enum's names, or ValueError "method fast: must be paper, robust or
+// similarity".
 template <typename Enum, size_t N>
 Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
                   const std::string& text) {
@@ -79,21 +80,8 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
 }
 
 // Options: a preset, then keyword overrides, resolved as the CLI's are.
-EstimatorOptions MakeOptions(const std::string& preset, std::optional<int> window,
-                             std::optional<int> max_lag, std::optional<int> stride,
-                             std::optional<double> rate, std::optional<int> dim,
-                             const std::string& backend, const std::string& method,
-                             std::optional<bool> follow_changes) {
-  EstimatorChoices choices;
-  choices.preset = ParseKeyword(kEstimatorPresetNames, "preset", preset);
-  choices.window = window;
-  choices.max_lag = max_lag;
-  choices.stride = stride;
-  choices.rate = rate;
-  choices.dim = dim;
-  choices.backend = ParseKeyword(kLagSearchBackendNames, "backend", backend);
-  choices.method = ParseKeyword(kEstimatorMethodNames, "method", method);
-  choices.follow_changes = follow_changes;
+// The preset and the keywords given, resolved as the CLI resolves its flags.
+EstimatorOptions ResolveKeywords(const EstimatorChoices& choices) {
   try {
     return ResolveEstimatorOptions(choices);
   } catch (const OptionError& error) {
@@ -171,6 +159,10 @@ class PyEstimator {
       known.mutable_data()[k] = s.dissimilarities.known[k] != 0;
     }
     d["known"] = known;
+    py::array_t<double> weights({n, n});
+    std::copy(s.dissimilarities.weights.begin(), s.dissimilarities.weights.end(),
+              weights.mutable_data());
+    d["weights"] = weights;
     d["unmeasured_sensors"] = s.unmeasured_sensors;
     d["samples_seen"] = s.samples_seen;
     d["updates"] = s.updates;
@@ -219,7 +211,8 @@ class PyEstimator {
 // one-line TypeError naming the nearest one (pybind11's own is many lines).
 PyEstimator MakeEstimator(int num_sensors, const std::string& preset, const py::kwargs& kwargs) {
   static const std::vector<std::string> kKeywords = {
-      "window", "max_lag", "stride", "rate", "dim", "backend", "method", "follow_changes", "names"};
+      "window", "max_lag", "stride", "rate", "dim", "backend", "method",
+      "mapper", "follow_changes", "smoothing", "neighbours", "names"};
   for (const auto& item : kwargs) {
     const std::string key = py::str(item.first);
     if (std::find(kKeywords.begin(), kKeywords.end(), key) == kKeywords.end()) {
@@ -254,14 +247,20 @@ PyEstimator MakeEstimator(int num_sensors, const std::string& preset, const py::
       throw py::value_error("names: must be a list of strings, one per sensor");
     }
   }
-  return PyEstimator(
-      num_sensors,
-      MakeOptions(preset, NumberKeyword<int>(get("window"), "window"),
-                  NumberKeyword<int>(get("max_lag"), "max_lag"),
-                  NumberKeyword<int>(get("stride"), "stride"),
-                  NumberKeyword<double>(get("rate"), "rate"), NumberKeyword<int>(get("dim"), "dim"),
-                  text("backend", "auto"), text("method", "paper"), follow_changes),
-      names);
+  EstimatorChoices choices;
+  choices.preset = ParseKeyword(kEstimatorPresetNames, "preset", preset);
+  choices.window = NumberKeyword<int>(get("window"), "window");
+  choices.max_lag = NumberKeyword<int>(get("max_lag"), "max_lag");
+  choices.stride = NumberKeyword<int>(get("stride"), "stride");
+  choices.rate = NumberKeyword<double>(get("rate"), "rate");
+  choices.dim = NumberKeyword<int>(get("dim"), "dim");
+  choices.smoothing = NumberKeyword<int>(get("smoothing"), "smoothing");
+  choices.neighbours = NumberKeyword<int>(get("neighbours"), "neighbours");
+  choices.backend = ParseKeyword(kLagSearchBackendNames, "backend", text("backend", "auto"));
+  choices.method = ParseKeyword(kEstimatorMethodNames, "method", text("method", "paper"));
+  choices.mapper = ParseKeyword(kMapperKindNames, "mapper", text("mapper", "default"));
+  choices.follow_changes = follow_changes;
+  return PyEstimator(num_sensors, ResolveKeywords(choices), names);
 }
 
 py::dict OptionsDict(const EstimatorOptions& o) {
@@ -275,6 +274,8 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["method"] = EstimatorMethodName(o.method);
   d["mapper"] = MapperKindName(o.mapper);
   d["follow_changes"] = o.method == EstimatorMethod::kRobust && o.follow_changes;
+  d["smoothing"] = o.smoothing;
+  d["neighbours"] = o.neighbours;
   return d;
 }
 
@@ -297,12 +298,13 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = BODYSCHEMA_VERSION;
 
   py::class_<PyEstimator>(m, "Estimator", R"doc(
-The streaming estimator (paper eqs. 1-7, then classical MDS), or with method="robust" ours
-(docs/method.md, "The robust method").
+The streaming estimator (paper eqs. 1-7, then classical MDS), with method="robust" ours
+(docs/method.md, "The robust method"), or with method="similarity" the signal-similarity
+sensor map (no lags; "The similarity map").
 
 Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
-          rate=None, dim=None, backend="auto", method="paper", follow_changes=None,
-          names=None)
+          rate=None, dim=None, backend="auto", method="paper", mapper="default",
+          follow_changes=None, smoothing=None, neighbours=None, names=None)
 
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad
@@ -326,7 +328,7 @@ option, with the command line's message.)doc")
       .def("snapshot", &PyEstimator::Snapshot,
            "What the estimator knows now, as a dict of numpy arrays: positions (n x dim, TDOA "
            "samples, centred), tdoa_average and correlation_average (eq. 7, n x n), counts "
-           "(measured updates per ordered pair), dissimilarities and known (what MDS got), "
+           "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
            "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "
            "(n x n: how often a change restarted each ordered pair).")

@@ -132,7 +132,7 @@ TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
       {"estimate " + rec + " --max_lag=30", "option --max_lag: estimate has no such option (did "
                                             "you mean '--max-lag'?); bodyschema estimate --help "
                                             "lists them"},
-      {"estimate " + rec + " --method robst", "option --method robst: must be paper or robust "
+      {"estimate " + rec + " --method robst", "option --method robst: must be paper, robust or similarity "
                                               "(did you mean 'robust'?)"},
       {"estimate " + rec + " --backend fftw", "option --backend fftw: must be auto, direct, "
                                               "float32, fft or reference (did you mean 'fft'?)"},
@@ -283,6 +283,14 @@ TEST_P(EstimateCliBadInput, OneLineErrorAndNonZeroExit) {
   EXPECT_EQ(r.out, "");
 }
 
+// every signal flat but one: no pair is ever measured
+std::string FlatRecording(int samples) {
+  std::ostringstream out;
+  out << "t,a,b,c\n";
+  for (int t = 0; t < samples; ++t) out << t << ",0.5," << t % 5 << ",0.5\n";
+  return out.str();
+}
+
 std::string ShortRecording(int samples) {
   std::ostringstream out;
   out << "t,a,b,c\n";
@@ -332,9 +340,25 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fftw", 2,
                  "option --backend fftw: must be auto, direct, float32, fft or reference"},
         BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
-                 "option --mapper smacof: must be default, classical-mds, landmark-mds or weighted-smacof"},
+                 "option --mapper smacof: must be default, classical-mds, landmark-mds, weighted-smacof or isomap"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
-                 "option --method fast: must be paper or robust"},
+                 "option --method fast: must be paper, robust or similarity"},
+        BadInput{"NeighboursAsManyAsTheSensors", "",
+                 "estimate $D/rec.csv --method similarity --neighbours 10", 2,
+                 "option --neighbours: neighbours 10 must be below the 10 sensors"},
+        BadInput{"NeighboursWithoutIsomap", "", "estimate $D/rec.csv --neighbours 3", 2,
+                 "option --neighbours: neighbours needs the isomap mapper (mapper classical-mds "
+                 "links every pair)"},
+        BadInput{"SmoothingWithoutTheSimilarityMethod", "", "estimate $D/rec.csv --smoothing 3", 2,
+                 "option --smoothing: smoothing needs the similarity method"},
+        BadInput{"SmoothingLongerThanTheBuffer", "",
+                 "estimate $D/rec.csv --method similarity --smoothing 241", 2,
+                 "option --smoothing: smoothing 241 must be 1..240 (the buffer's length)"},
+        BadInput{"NoPairEverMeasured", FlatRecording(600), "estimate $D/bad.csv --dim 1", 1,
+                 "$D/bad.csv: no pair of sensors was ever measured"},
+        BadInput{"NoPairEverMeasuredBySimilarity", FlatRecording(600),
+                 "estimate $D/bad.csv --dim 1 --method similarity", 1,
+                 "$D/bad.csv: no pair of sensors was ever measured"},
         BadInput{"FollowChanges", "", "estimate $D/rec.csv --method robust --follow-changes maybe",
                  2, "option --follow-changes maybe: must be on or off"},
         BadInput{"FollowChangesNeedsRobust", "", "estimate $D/rec.csv --follow-changes off", 2,

@@ -1,4 +1,4 @@
-// The reproductions of "nothing lost, nothing silent" (issue 14), each run
+// The reproductions of "nothing lost, nothing silent", each run
 // through the real binary: a write that fails is an error, an output appears
 // whole or not at all, hostile input gets a one-line error or a correct
 // answer, never a NaN. Each test is named after what it protects.

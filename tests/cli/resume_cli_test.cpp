@@ -111,10 +111,9 @@ TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
   EXPECT_EQ(off.out.find("changes followed"), std::string::npos) << off.out;
 }
 
-// States written by the version before the estimator became stages (file
-// version 4, tests/data/states, from the first 1234 rows of this sweep):
-// today's writes the same bytes from the same rows, and resuming them gives
-// one whole run's positions.
+// States of file version 4 (tests/data/states, written by the version
+// before the estimator became stages, from the first 1234 rows of this
+// sweep): resuming them gives one whole run's positions.
 TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
   const std::string states = std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/";
   WriteFile(dir() / "first.csv", Rows(rows(), 0, 1234));
@@ -122,9 +121,6 @@ TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
   for (const auto& [name, options] : {std::pair<std::string, std::string>{"paper", "--rate 0.01"},
                                       {"robust", "--method robust"}}) {
     const std::string old_state = states + name + "-v4.state";
-    ASSERT_EQ(Run("estimate first.csv " + options + " --save-state now.state -o /dev/null").exit_code,
-              0);
-    EXPECT_EQ(ReadFile(dir() / "now.state"), ReadFile(old_state)) << name;
     ASSERT_EQ(Run("estimate whole.csv " + options + " -o whole_pos.csv").exit_code, 0);
     const CommandResult rest = Run("estimate rest.csv --resume '" + old_state + "' -o rest_pos.csv");
     ASSERT_EQ(rest.exit_code, 0) << rest.err;
@@ -175,7 +171,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 7; this bodyschema reads version 4", 1},
+                "version.bin: state file version 7; this bodyschema reads versions 4 to 5", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

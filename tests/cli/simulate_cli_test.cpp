@@ -284,7 +284,7 @@ TEST(SimulateCli, UserSuppliedModelRunsEndToEnd) {
 
 // Done-when of the simulator: estimate on each built-in scenario's recording
 // (default length, seed 1) gives a sensible layout. The bounds sit above
-// what seeds 1-8 give (docs/findings.md), below what a scrambled layout gets (about 1).
+// what seeds 1-8 give (docs/results.md), below what a scrambled layout gets (about 1).
 struct SensibleLayout {
   std::string scenario, preset;
   double max_procrustes;

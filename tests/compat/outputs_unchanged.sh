@@ -8,7 +8,8 @@
 # links, when truths named bodies; the summaries gained their "sample
 # period" line, and nothing else, when the time column's steps were checked;
 # the robust method, the direct backend and the state files were added with
-# sums from the code before the estimator became stages).
+# sums from the code before the estimator became stages; the state files
+# changed once more, and only they, when version 5 added two options).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

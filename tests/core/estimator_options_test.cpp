@@ -32,8 +32,8 @@ void ExpectATable(const EnumName<Enum> (&table)[N], const std::string& choices) 
 
 TEST(EnumTable, EveryEnumsNamesParseBackAndListAsChoices) {
   ExpectATable(kLagSearchBackendNames, "auto, direct, float32, fft or reference");
-  ExpectATable(kMapperKindNames, "default, classical-mds, landmark-mds or weighted-smacof");
-  ExpectATable(kEstimatorMethodNames, "paper or robust");
+  ExpectATable(kMapperKindNames, "default, classical-mds, landmark-mds, weighted-smacof or isomap");
+  ExpectATable(kEstimatorMethodNames, "paper, robust or similarity");
   ExpectATable(kEstimatorPresetNames, "khepera or quadruped");
   ExpectATable(kArrivalStatisticNames, "auto, mean or upper");
   ExpectATable(kPositionsFormatNames, "csv, json, yaml, urdf or odas");

@@ -15,7 +15,8 @@ namespace bodyschema {
 namespace {
 
 TEST(Mapper, NamesRoundTripAndTheFactoryBuildsEachKind) {
-  for (MapperKind kind : {MapperKind::kClassicalMds, MapperKind::kLandmarkMds}) {
+  for (MapperKind kind : {MapperKind::kClassicalMds, MapperKind::kLandmarkMds,
+                          MapperKind::kWeightedSmacof, MapperKind::kIsomap}) {
     MapperKind parsed{};
     ASSERT_TRUE(ParseMapperKind(MapperKindName(kind), &parsed));
     EXPECT_EQ(parsed, kind);

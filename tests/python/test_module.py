@@ -84,8 +84,28 @@ def test_the_robust_method_gives_the_numbers_of_the_command_line(recording, tmp_
     snapshot = estimator.snapshot()
     assert snapshot["window_used"] >= 60 and snapshot["max_lag_used"] >= 1
     assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
-    with pytest.raises(ValueError, match=r"^method fast: must be paper or robust$"):
+    with pytest.raises(ValueError, match=r"^method fast: must be paper, robust or similarity$"):
         bodyschema.Estimator(6, method="fast")
+
+
+def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recording, tmp_path):
+    path, names, _ = recording
+    out = tmp_path / "similarity.csv"
+    result = cli("estimate", path, "--method", "similarity", "--neighbours", "3", "-o", out)
+    assert result.returncode == 0, result.stderr
+    samples, _ = bodyschema.read_recording(str(path))
+    positions = bodyschema.estimate(samples, names, method="similarity", neighbours=3)
+    assert positions_csv(names, positions) == out.read_text()
+    estimator = bodyschema.Estimator(6, method="similarity", smoothing=4)
+    assert estimator.options["mapper"] == "isomap"
+    estimator.add_samples(samples)
+    # numpy: each signal averaged over its newest 4 samples, then Pearson
+    kernel = np.ones(4) / 4
+    smoothed = np.stack([np.convolve(c, kernel, "valid") for c in samples.T], axis=1)
+    expected = np.corrcoef(smoothed.T)
+    assert np.allclose(estimator.snapshot()["correlation_average"], expected, atol=1e-9)
+    with pytest.raises(ValueError, match=r"^neighbours 6 must be below the 6 sensors$"):
+        bodyschema.Estimator(6, method="similarity", neighbours=6)
 
 
 def test_following_changes_is_the_command_lines(recording, tmp_path):

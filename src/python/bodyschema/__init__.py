@@ -23,7 +23,8 @@ def estimate(samples: _np.ndarray, names: _Optional[_Sequence[str]] = None,
     """Positions (n x dim, TDOA samples, centred) from a whole recording.
 
     `samples` is rows x sensors (float64); `options` are Estimator's keywords (window,
-    max_lag, stride, rate, dim, backend, method, follow_changes). The same numbers as
+    max_lag, stride, rate, dim, backend, method, mapper, follow_changes, smoothing,
+    neighbours). The same numbers as
     `bodyschema estimate` on the same data. Raises ValueError for a recording shorter than
     w + 2T, a NaN, or a bad option.
     """

@@ -1,7 +1,8 @@
-// The paper's mapping: classical MDS of the dissimilarities, unknown pairs
-// filled with the mean of the known ones; and landmark MDS, the same with
-// classical MDS on landmarks only, for thousands of sensors; and weighted
-// SMACOF, the robust method's.
+// The mappers: the paper's classical MDS of the dissimilarities, unknown
+// pairs filled with the mean of the known ones; landmark MDS, the same with
+// classical MDS on landmarks only, for thousands of sensors; weighted
+// SMACOF, the robust method's; Isomap, the similarity map's.
+#include "bodyschema/isomap.hpp"
 #include "bodyschema/mds.hpp"
 #include "bodyschema/smacof.hpp"
 #include "core/mappers.hpp"
@@ -33,7 +34,23 @@ class WeightedSmacofMapper final : public Mapper {
   }
 };
 
+class IsomapMapper final : public Mapper {
+ public:
+  explicit IsomapMapper(int neighbours) : neighbours_(neighbours) {}
+  MapperKind kind() const override { return MapperKind::kIsomap; }
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+    return Isomap(dissimilarities, dim, neighbours_);
+  }
+
+ private:
+  int neighbours_;
+};
+
 }  // namespace
+
+std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours) {
+  return std::make_unique<IsomapMapper>(neighbours);
+}
 
 std::unique_ptr<Mapper> CreateWeightedSmacofMapper() {
   return std::make_unique<WeightedSmacofMapper>();

@@ -1,0 +1,117 @@
+#!/usr/bin/python3
+"""Every method beside the signal-similarity peer, on the simulator's scenarios.
+
+For each case and seed: simulates the recording (10,000 steps), runs
+`bodyschema estimate --truth` with the preset only and --method paper, robust
+and similarity, and, with --peer, the peer script (a signal-similarity map:
+sqrt(1 - r) of 5-sample smoothed signals, then classical MDS or Isomap) on the
+same recording, scored with the module's Procrustes error (truth projected to
+the estimate's dimension). Prints the mean Procrustes error over the seeds per
+case and method, one table; docs/results.md quotes it.
+
+Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
+                     [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
+"""
+import argparse
+import json
+import os
+import re
+import statistics
+import subprocess
+import sys
+from concurrent.futures import ThreadPoolExecutor
+
+MODELS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "models")
+
+# name, scenario, turn-period factor, preset
+CASES = [
+    ("khepera-rotate", "khepera-rotate", 1.0, "khepera"),
+    ("rotate x0.5", "khepera-rotate", 0.5, "khepera"),
+    ("rotate x2", "khepera-rotate", 2.0, "khepera"),
+    ("khepera-random", "khepera-random", None, "khepera"),
+    ("khepera-avoid", "khepera-avoid", None, "khepera"),
+    ("khepera-follow", "khepera-follow", None, "khepera"),
+    ("quadruped-walk", "quadruped-walk", None, "quadruped"),
+]
+METHODS = ("paper", "robust", "similarity")
+
+
+def scenario_file(work, scenario, factor):
+    """The built-in scenario with its turn period scaled (models by absolute path)."""
+    with open(os.path.join(MODELS, "scenarios", scenario + ".json")) as f:
+        spec = json.load(f)
+    spec["models"] = [os.path.abspath(os.path.join(MODELS, m)) for m in spec["models"]]
+    spec["behaviour"]["turn_period"] *= factor
+    path = os.path.join(work, "%s-x%g.json" % (scenario, factor))
+    with open(path, "w") as f:
+        json.dump(spec, f)
+    return path
+
+
+def peer_error(args, rec, truth, how, dim):
+    import numpy as np
+    import bodyschema
+    out = rec + ".peer-%s.csv" % how
+    subprocess.run(["/usr/bin/python3", args.peer, rec, out, how, "5", "8", str(dim)],
+                   check=True, capture_output=True)
+    estimate = np.loadtxt(out, delimiter=",", skiprows=1, usecols=range(1, dim + 1), ndmin=2)
+    true = np.loadtxt(truth, delimiter=",", skiprows=1, usecols=(1, 2, 3))
+    return bodyschema.procrustes_error(bodyschema.truth_for_estimate(true, dim), estimate)
+
+
+def run_case(args, case, seed):
+    name, scenario, factor, preset = case
+    tag = re.sub(r"[^a-z0-9.]+", "_", name) + "-%d" % seed
+    rec, truth = os.path.join(args.work, tag + ".csv"), os.path.join(args.work, tag + ".truth.csv")
+    if not os.path.exists(rec):
+        source = scenario if factor in (None, 1.0) else scenario_file(args.work, scenario, factor)
+        subprocess.run([args.binary, "simulate", source, "--steps", "10000", "--seed", str(seed),
+                        "-o", rec, "--truth", truth], check=True, capture_output=True)
+    errors = {}
+    for method in METHODS:
+        out = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth", truth,
+                              "--method", method, "-o", "/dev/null"], check=True,
+                             capture_output=True, text=True).stdout
+        errors[method] = float(re.search(r"procrustes error: (\S+)", out).group(1))
+    if args.peer:
+        dim = 3 if preset == "quadruped" else 2
+        for how in ("mds", "isomap"):
+            errors["peer " + how] = peer_error(args, rec, truth, how, dim)
+    return name, errors
+
+
+def seeds(text):
+    first, _, last = text.partition("-")
+    return range(int(first), int(last or first) + 1)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("binary")
+    parser.add_argument("--python", required=True, help="the module's folder (build/python)")
+    parser.add_argument("--peer", help="the signal-similarity peer script, run beside")
+    parser.add_argument("--seeds", default="11-15")
+    parser.add_argument("--work", default="/tmp/bodyschema-cues")
+    parser.add_argument("--jobs", type=int, default=2)
+    parser.add_argument("--cases", help="comma-separated case names (default: all)")
+    args = parser.parse_args()
+    sys.path.insert(0, args.python)
+    os.makedirs(args.work, exist_ok=True)
+    cases = [c for c in CASES if not args.cases or c[0] in args.cases.split(",")]
+    jobs = [(case, seed) for case in cases for seed in seeds(args.seeds)]
+    with ThreadPoolExecutor(args.jobs) as pool:
+        results = list(pool.map(lambda job: run_case(args, *job), jobs))
+    columns = list(METHODS) + (["peer mds", "peer isomap"] if args.peer else [])
+    print("| case | " + " | ".join(columns) + " |")
+    print("|---" * (len(columns) + 1) + "|")
+    for case in cases:
+        rows = [errors for name, errors in results if name == case[0]]
+        means = [statistics.mean(r[c] for r in rows) for c in columns]
+        best = min(means)
+        cells = [("**%.3f**" if m == best else "%.3f") % m for m in means]
+        print("| %s | %s |" % (case[0], " | ".join(cells)))
+    print("\nProcrustes error at 10,000 steps, mean of seeds %s, presets only." % args.seeds)
+
+
+if __name__ == "__main__":
+    main()

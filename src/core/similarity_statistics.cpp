@@ -1,0 +1,149 @@
+// The signal-similarity sensor map's statistics (docs/method.md, "The
+// similarity map"): running sums of the smoothed signals and their
+// products, so memory stays flat however long the recording; a pair's
+// dissimilarity sqrt(1 - r), r their Pearson correlation.
+#include <algorithm>
+#include <cmath>
+
+#include "core/pair_statistics.hpp"
+
+namespace bodyschema::internal {
+namespace {
+
+// a signal whose variance is below this share of its mean square (about the
+// shift) is flat: rounding, not a signal
+constexpr double kFlatShare = 1e-12;
+
+class SimilarityStatistics final : public PairStatistics {
+ public:
+  void AddSample(EstimatorState* state) const override;
+  // the lags go to the part statistics only
+  void Update(const MeasuredUpdate& /*update*/, EstimatorState* /*state*/) const override {}
+  Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
+  void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const override;
+  void Check(const EstimatorState& state) const override;
+
+ private:
+  // Pearson's r of every pair (n x n, 1 on the diagonal), and which sensors
+  // are flat (0 for a pair with one).
+  Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
+};
+
+void SimilarityStatistics::AddSample(EstimatorState* state) const {
+  const int n = state->num_sensors, smoothing = state->options.smoothing;
+  if (state->samples_seen < smoothing) return;
+  const int L = state->options.buffer_length();
+  // the newest `smoothing` samples end at the slot before ring_head
+  std::vector<double> y(static_cast<size_t>(n), 0.0);
+  for (int k = 1; k <= smoothing; ++k) {
+    const double* row =
+        state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
+    for (int c = 0; c < n; ++c) y[c] += row[c];
+  }
+  const bool first = state->similarity_count == 0;
+  for (int c = 0; c < n; ++c) {
+    y[c] /= smoothing;
+    if (first) state->similarity_shift[c] = y[c];
+    y[c] -= state->similarity_shift[c];
+    state->similarity_sum[c] += y[c];
+  }
+  for (int i = 0; i < n; ++i) {
+    double* row = state->similarity_products.data() + static_cast<size_t>(i) * n;
+    for (int j = i; j < n; ++j) row[j] += y[i] * y[j];
+  }
+  ++state->similarity_count;
+}
+
+Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
+                                          std::vector<char>* flat) const {
+  const int n = state.num_sensors;
+  const double count = static_cast<double>(state.similarity_count);
+  Matrix r(n, n);
+  flat->assign(static_cast<size_t>(n), 1);
+  if (count == 0.0) return r;
+  std::vector<double> mean(n), deviation(n);
+  for (int i = 0; i < n; ++i) {
+    mean[i] = state.similarity_sum[i] / count;
+    const double square = state.similarity_products[static_cast<size_t>(i) * n + i] / count;
+    const double variance = square - mean[i] * mean[i];
+    (*flat)[i] = !(variance > kFlatShare * square);
+    deviation[i] = (*flat)[i] ? 0.0 : std::sqrt(variance);
+  }
+  for (int i = 0; i < n; ++i) {
+    r(i, i) = (*flat)[i] ? 0.0 : 1.0;
+    for (int j = i + 1; j < n; ++j) {
+      if ((*flat)[i] || (*flat)[j]) continue;
+      const double covariance =
+          state.similarity_products[static_cast<size_t>(i) * n + j] / count - mean[i] * mean[j];
+      r(i, j) = r(j, i) = std::clamp(covariance / (deviation[i] * deviation[j]), -1.0, 1.0);
+    }
+  }
+  return r;
+}
+
+Dissimilarities SimilarityStatistics::CurrentDissimilarities(const EstimatorState& state) const {
+  const int n = state.num_sensors;
+  Dissimilarities d = NoneKnown(n);
+  std::vector<char> flat;
+  const Matrix r = Correlations(state, &flat);
+  const double count = static_cast<double>(state.similarity_count);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (flat[i] || flat[j]) continue;
+      const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
+      d.values(i, j) = d.values(j, i) = std::sqrt(1.0 - r(i, j));
+      d.weights[ij] = d.weights[ji] = count;
+      d.known[ij] = d.known[ji] = 1;
+    }
+  }
+  return d;
+}
+
+void SimilarityStatistics::Averages(const EstimatorState& state, Matrix* lag,
+                                    Matrix* correlation) const {
+  // the lags measured (for body parts), and the signals' correlations
+  lag->rows = lag->cols = state.num_sensors;
+  lag->data = state.part_lag_mean;
+  std::vector<char> flat;
+  *correlation = Correlations(state, &flat);
+}
+
+void SimilarityStatistics::Check(const EstimatorState& s) const {
+  const size_t n = s.num_sensors;
+  const int64_t expected = std::max<int64_t>(0, s.samples_seen - s.options.smoothing + 1);
+  if (s.similarity_count != expected) Inconsistent("similarity_count disagrees with samples_seen");
+  auto finite = [](double v) { return std::isfinite(v); };
+  if (!std::all_of(s.similarity_shift.begin(), s.similarity_shift.end(), finite) ||
+      !std::all_of(s.similarity_sum.begin(), s.similarity_sum.end(), finite) ||
+      !std::all_of(s.similarity_products.begin(), s.similarity_products.end(), finite)) {
+    Inconsistent("a similarity sum is not finite");
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const double square_i = s.similarity_products[i * n + i];
+    if (!(square_i >= 0.0) || (expected == 0 && (square_i != 0.0 || s.similarity_shift[i] != 0.0 ||
+                                                 s.similarity_sum[i] != 0.0))) {
+      Inconsistent("similarity sums out of range");
+    }
+    for (size_t j = 0; j < n; ++j) {
+      const double p = s.similarity_products[i * n + j];
+      // below the diagonal nothing; above it Cauchy-Schwarz
+      const double bound = std::sqrt(square_i * s.similarity_products[j * n + j]) * (1.0 + 1e-9);
+      if ((j < i && p != 0.0) || (j > i && !(std::abs(p) <= bound + 1e-300))) {
+        Inconsistent("similarity_products out of range");
+      }
+    }
+  }
+  for (size_t ij = 0; ij < n * n; ++ij) {
+    if (s.tdoa_average[ij] != 0.0 || s.correlation_average[ij] != 0.0 || s.valid_count[ij] != 0) {
+      Inconsistent("the similarity method keeps no eq. (7) averages");
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<PairStatistics> CreateSimilarityStatistics() {
+  return std::make_unique<SimilarityStatistics>();
+}
+
+}  // namespace bodyschema::internal
