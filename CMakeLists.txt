@@ -127,8 +127,9 @@ target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschem
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
-set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
-  src/cli/progress.cpp src/cli/arrivals_command.cpp src/cli/estimate_output.cpp)
+set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
+  src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
+  src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/estimate_output.cpp)
 if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
 endif()

@@ -83,3 +83,7 @@ if(BODYSCHEMA_BUILD_SIM)
   # no timings for ctest to order by), it runs beside the others, not after them
   set_tests_properties(core_only_build PROPERTIES TIMEOUT 900 COST 10000)
 endif()
+
+# the house's sizes: functions of at most 80 lines, files of at most 450
+add_test(NAME source_sizes
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/sizes.py ${PROJECT_SOURCE_DIR})

@@ -68,7 +68,7 @@ struct EstimateArgs {
 
 // Returns the process exit code; throws InputError / UsageError on bad input.
 int RunEstimate(const EstimateArgs& args);
-// The --format arrivals path of RunEstimate (arrivals_command.cpp).
+// The --format arrivals path of RunEstimate (estimate_arrivals.cpp).
 int RunEstimateArrivals(const EstimateArgs& args);
 
 // The most seeds an experiment may run per condition (the most steps and noise
@@ -107,7 +107,7 @@ struct ExperimentArgs {
   std::string out = "report";
   std::optional<int64_t> steps;  // shorter runs (tests); default the paper's
   uint64_t seed = 1;             // first seed
-  std::string method = "both";   // paper, robust or both
+  std::string method = "both";   // paper, robust, similarity or both
   std::string command;           // the command line, quoted in the report
 };
 

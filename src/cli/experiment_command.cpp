@@ -17,7 +17,37 @@
 
 namespace bodyschema::cli {
 
-int RunExperimentCommand(const ExperimentArgs& args) {
+namespace {
+
+// --steps: at most the scenarios' limit, and at least every condition's
+// buffer with every method (one TDOA update each).
+void CheckSteps(const ExperimentArgs& args, const experiment::ExperimentOptions& options) {
+  if (!args.steps) return;
+  int needed = 0;
+  bool robust_needs_more = false;
+  for (const experiment::Condition& c : options.conditions) {
+    for (EstimatorMethod method : options.methods) {
+      const int length = experiment::OptionsFor(c, method).buffer_length();
+      if (length > needed) robust_needs_more = method == EstimatorMethod::kRobust;
+      needed = std::max(needed, length);
+    }
+  }
+  if (*args.steps > kMaxScenarioSteps) {
+    throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
+                     std::to_string(kMaxScenarioSteps));
+  }
+  if (*args.steps < needed) {
+    throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
+                     std::to_string(needed) +
+                     (robust_needs_more ? " (the robust method's 3 x window + 6 x max-lag)"
+                                        : " (window + 2 x max-lag)"));
+  }
+}
+
+// The paper's conditions and, for body parts, the two-part robots (with the
+// paper's method), as the arguments choose them.
+std::pair<experiment::ExperimentOptions, experiment::ExperimentOptions> PlanExperiment(
+    const ExperimentArgs& args) {
   if (args.which != "khepera" && args.which != "quadruped" && args.which != "all") {
     throw UsageError("argument " + args.which + ": must be khepera, quadruped or all");
   }
@@ -34,7 +64,10 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   } else if (ParseEstimatorMethod(args.method, &method)) {
     options.methods = {method};
   } else {
-    throw UsageError("option --method " + args.method + ": must be paper, robust or both");
+    std::string names;
+    for (const std::string& name : EnumNames(kEstimatorMethodNames)) names += name + ", ";
+    throw UsageError("option --method " + args.method + ": must be " +
+                     names.substr(0, names.size() - 2) + " or both");
   }
   for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
@@ -44,42 +77,26 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   for (const experiment::Condition& c : experiment::TwoPartConditions()) {
     if (args.which == "all" || args.which == c.robot) parts_options.conditions.push_back(c);
   }
-  if (args.steps) {
-    // every condition needs at least one TDOA update, with every method
-    int needed = 0;
-    bool robust_needs_more = false;
-    for (const experiment::Condition& c : options.conditions) {
-      for (EstimatorMethod method : options.methods) {
-        const int length = experiment::OptionsFor(c, method).buffer_length();
-        if (length > needed) robust_needs_more = method == EstimatorMethod::kRobust;
-        needed = std::max(needed, length);
-      }
-    }
-    if (*args.steps > kMaxScenarioSteps) {
-      throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be at most " +
-                       std::to_string(kMaxScenarioSteps));
-    }
-    if (*args.steps < needed) {
-      throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
-                       std::to_string(needed) +
-                       (robust_needs_more ? " (the robust method's 3 x window + 6 x max-lag)"
-                                          : " (window + 2 x max-lag)"));
-    }
-  }
+  CheckSteps(args, options);
   options.runs = args.runs;
   options.first_seed = args.seed;
   options.steps = args.steps;
   options.jobs = args.jobs > 0 ? args.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-
-  // the report is written into a fresh folder beside --out and swapped in at
-  // the end, so --out holds one run's files only; made first, so that a bad
-  // --out fails before minutes of runs
-  OutputFolder folder(args.out);
-
   parts_options.runs = options.runs;
   parts_options.first_seed = options.first_seed;
   parts_options.steps = options.steps;
   parts_options.jobs = options.jobs;
+  return {options, parts_options};
+}
+
+}  // namespace
+
+int RunExperimentCommand(const ExperimentArgs& args) {
+  auto [options, parts_options] = PlanExperiment(args);
+  // the report is written into a fresh folder beside --out and swapped in at
+  // the end, so --out holds one run's files only; made first, so that a bad
+  // --out fails before minutes of runs
+  OutputFolder folder(args.out);
 
   const auto start = std::chrono::steady_clock::now();
   const int paper_runs = static_cast<int>(options.conditions.size()) * options.runs;

@@ -21,68 +21,14 @@
 #include "bodyschema/error.hpp"
 #include "bodyschema/nearest_name.hpp"
 #include "cli/commands.hpp"
+#include "cli/integer_options.hpp"
 
 namespace {
 
 using bodyschema::cli::EstimatorFlags;
+using bodyschema::cli::IntegerOptions;
 using bodyschema::cli::UsageError;
 
-// `text` as a T, or UsageError naming the option: the whole text must be an
-// integer within T's range (out-of-range values are refused, never clamped).
-template <typename T>
-T ParseInteger(const std::string& flag, const std::string& text) {
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  T value{};
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (begin == end || ec != std::errc() || ptr != end) {
-    const std::string shown = text.size() <= 40 ? text : text.substr(0, 40) + "...";
-    throw UsageError("option " + flag + " " + shown + ": not an integer in " +
-                     std::to_string(std::numeric_limits<T>::min()) + ".." +
-                     std::to_string(std::numeric_limits<T>::max()));
-  }
-  return value;
-}
-
-// Integer options are taken as text and parsed by ParseInteger after CLI11 is
-// done: CLI11 2.1 clamps out-of-range integers (99999999999999999999 becomes
-// INT64_MAX) and wraps negative ones into unsigned (-1 becomes 2^64 - 1).
-class IntegerOptions {
-  template <typename T>
-  struct ValueOf {
-    using type = T;
-  };
-  template <typename T>
-  struct ValueOf<std::optional<T>> {
-    using type = T;
-  };
-  template <typename T>
-  using Value = typename ValueOf<T>::type;
-
- public:
-  // `target` is an integer (its value shown as the default) or an optional one.
-  template <typename Target>
-  CLI::Option* Add(CLI::App* command, const std::string& names, Target* target,
-                   const std::string& help) {
-    std::string& text = texts_.emplace_back();
-    const std::string flag = names.substr(0, names.find(','));
-    parsers_.push_back([&text, flag, target] {
-      if (!text.empty()) *target = ParseInteger<Value<Target>>(flag, text);
-    });
-    CLI::Option* option = command->add_option(names, text, help)->type_name("INT");
-    if constexpr (std::is_integral_v<Target>) option->default_str(std::to_string(*target));
-    return option;
-  }
-  // Throws UsageError on the first bad value.
-  void ParseAll() const {
-    for (const auto& parse : parsers_) parse();
-  }
-
- private:
-  std::list<std::string> texts_;  // stable addresses for CLI11
-  std::vector<std::function<void()>> parsers_;
-};
 
 IntegerOptions integer_options;
 
@@ -182,180 +128,186 @@ std::optional<std::string> UnknownOption(CLI::App& app, int argc, char** argv) {
   return std::nullopt;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-#ifdef M_TRIM_THRESHOLD
-  // Keep freed memory for the next update instead of giving it back to the
-  // system: with thousands of sensors every snapshot's n x n matrices would
-  // otherwise come back as fresh pages, faulted in one by one, which took
-  // three quarters of a snapshot at 1,024 sensors (docs/results.md).
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-#endif
-  CLI::App app{
-      "bodyschema: learn where a robot's sensors are from the time differences of "
-      "arrival (TDOA) of the changes they see (Sugiura et al.)."};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("bodyschema ") + BODYSCHEMA_VERSION);
-
-  bodyschema::cli::EstimateArgs estimate;
-  CLI::App* estimate_command = app.add_subcommand(
+// The commands' options, one builder each; the Args they fill outlive the
+// parse.
+CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estimate) {
+  CLI::App* estimate_command = app->add_subcommand(
       "estimate",
       "Estimate sensor positions from a recording CSV (header row, optional first column "
       "t or time in seconds, one column per sensor), or with --format arrivals from the "
       "arrival times of events. Positions are in TDOA samples (arrival-time units; metres "
       "with --known-distance or --model far-field --speed), up to rotation, translation and "
       "mirror image.");
-  estimate_command->add_option("recording", estimate.recording,
+  estimate_command->add_option("recording", estimate->recording,
                                "Recording CSV, or - for standard input")
       ->required();
-  AddEstimatorFlags(estimate_command, &estimate.flags);
-  estimate_command->add_option("--truth", estimate.truth,
+  AddEstimatorFlags(estimate_command, &estimate->flags);
+  estimate_command->add_option("--truth", estimate->truth,
                                "True positions CSV (sensor,x,y[,z]; any unit, metres from "
                                "simulate --truth); prints e_r (eq. 8) and the Procrustes error, "
                                "both free of the estimate's scale");
-  estimate_command->add_option("-o,--output", estimate.output,
+  estimate_command->add_option("-o,--output", estimate->output,
                                "Write the positions here, in the format of the extension (.csv "
                                ".json .yaml .urdf .cfg) or of --output-format; - = stdout (CSV)");
-  estimate_command->add_option("--history", estimate.history,
+  estimate_command->add_option("--history", estimate->history,
                                "Write a CSV row every --history-every updates: step (samples), "
                                "update, the errors with --truth, every sensor's position");
-  integer_options.Add(estimate_command, "--history-every", &estimate.history_every,
+  integer_options.Add(estimate_command, "--history-every", &estimate->history_every,
                       "Updates between two history rows (>= 1)");
-  estimate_command->add_option("--save-state", estimate.save_state,
+  estimate_command->add_option("--save-state", estimate->save_state,
                                "Write the whole estimator state (options included) to this file "
                                "at the end, with the other outputs or not at all (see --resume; it "
                                "may name the resumed state)");
-  integer_options.Add(estimate_command, "--save-every", &estimate.save_every,
+  integer_options.Add(estimate_command, "--save-every", &estimate->save_every,
                       "With --save-state: also every N samples seen (>= 1)");
-  estimate_command->add_option("--known-distance", estimate.known_distance,
+  estimate_command->add_option("--known-distance", estimate->known_distance,
                                "A,B,D: sensors A and B are D apart (say in metres): the positions "
                                "(-o, the summary, --plot, --report) come out in D's unit");
-  estimate_command->add_option("--time-column", estimate.time_column,
+  estimate_command->add_option("--time-column", estimate->time_column,
                                "The recording's time column, by name (default: the first column "
                                "when it is named t, T, time or Time); not a sensor");
-  estimate_command->add_flag("--no-time-column", estimate.no_time_column,
+  estimate_command->add_flag("--no-time-column", estimate->no_time_column,
                              "Every column of the recording is a sensor, a first column named t "
                              "included");
-  estimate_command->add_option("--max-memory", estimate.max_memory,
+  estimate_command->add_option("--max-memory", estimate->max_memory,
                                "GB the estimator's n x n statistics may take (default: this "
                                "machine's memory, or ulimit -v's limit); checked before the work");
-  estimate_command->add_option("--plot", estimate.plot,
+  estimate_command->add_option("--plot", estimate->plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");
-  estimate_command->add_option("--report", estimate.report,
+  estimate_command->add_option("--report", estimate->report,
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "
                                "and --history) and the summary. A folder that exists is replaced "
                                "only if bodyschema wrote it (a folder with other files is "
                                "refused)");
-  estimate_command->add_option("--format", estimate.input_format,
+  return estimate_command;
+}
+
+// estimate's input formats, output formats, ego-motion, parts and resuming.
+void AddEstimateInputOptions(CLI::App* estimate_command, bodyschema::cli::EstimateArgs* estimate) {
+  estimate_command->add_option("--format", estimate->input_format,
                                "Input: series (a recording, the default) or arrivals (one row per "
                                "event, the time each sensor saw it; empty where it did not)");
-  estimate_command->add_option("--model", estimate.model,
+  estimate_command->add_option("--model", estimate->model,
                                "Arrivals: far-field (plane waves from unknown directions: metric "
                                "positions, 3D with --dim 3)");
-  estimate_command->add_option("--speed", estimate.speed,
+  estimate_command->add_option("--speed", estimate->speed,
                                "With --model far-field: the wave speed, distance per time unit "
                                "(343 for sound in m/s): positions in metres");
-  estimate_command->add_option("--statistic", estimate.statistic,
+  estimate_command->add_option("--statistic", estimate->statistic,
                                "Arrivals without a model: auto (default), mean or upper: how a "
                                "pair's |t_j - t_i| become its dissimilarity");
-  estimate_command->add_option("--output-format", estimate.output_format,
+  estimate_command->add_option("--output-format", estimate->output_format,
                                "csv, json, yaml, urdf or odas (default: by -o's extension: .csv "
                                ".json .yaml .urdf .cfg)");
-  estimate_command->add_option("--parent-frame", estimate.parent_frame,
+  estimate_command->add_option("--parent-frame", estimate->parent_frame,
                                "URDF output: the link the sensors are fixed to")
       ->capture_default_str();
   estimate_command->add_option(
-      "--ego-turn-rate", estimate.ego_turn_rate,
+      "--ego-turn-rate", estimate->ego_turn_rate,
       "With --method robust: the recording column that holds the robot's own turn rate (rad per "
       "second of the time column, either sign; not a sensor): each lag is measured as the angle "
       "the robot turned over it, a pair's dissimilarity as its chord on a unit circle");
-  estimate_command->add_option("--parts", estimate.parts,
+  estimate_command->add_option("--parts", estimate->parts,
                                "Find the body parts (sensors that share a rigid part: their lags "
                                "hold steady) and write sensor,part here; -o then gives each part's "
                                "positions in a frame of its own, with a part column");
-  integer_options.Add(estimate_command, "--num-parts", &estimate.num_parts,
+  integer_options.Add(estimate_command, "--num-parts", &estimate->num_parts,
                       "Body parts: this many (>= 1) instead of the number chosen from the data "
                       "(by the mean silhouette)");
-  estimate_command->add_option("--resume", estimate.resume,
+  estimate_command->add_option("--resume", estimate->resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");
+}
 
-  bodyschema::cli::BenchArgs bench;
-  CLI::App* bench_command = app.add_subcommand(
+CLI::App* AddBenchCommand(CLI::App* app, bodyschema::cli::BenchArgs* bench) {
+  CLI::App* bench_command = app->add_subcommand(
       "bench",
       "Time one lag search and one whole update on synthetic data (fixed seed) at a given size, "
       "to choose a backend and a thread count. The last line is machine-readable.");
-  integer_options.Add(bench_command, "--sensors", &bench.sensors, "Sensors");
-  AddEstimatorFlags(bench_command, &bench.flags);
-  bench_command->add_option("--seconds", bench.seconds, "Seconds spent timing each stage")
+  integer_options.Add(bench_command, "--sensors", &bench->sensors, "Sensors");
+  AddEstimatorFlags(bench_command, &bench->flags);
+  bench_command->add_option("--seconds", bench->seconds, "Seconds spent timing each stage")
       ->capture_default_str();
+  return bench_command;
+}
 
 #if BODYSCHEMA_WITH_SIM
-  bodyschema::cli::SimulateArgs simulate;
-  CLI::App* simulate_command = app.add_subcommand(
+CLI::App* AddSimulateCommand(CLI::App* app, bodyschema::cli::SimulateArgs* simulate) {
+  CLI::App* simulate_command = app->add_subcommand(
       "simulate",
       "Simulate a scenario in MuJoCo and write a recording CSV (time column in seconds, one "
       "column per light sensor, readings in [0, 1] plus noise).");
-  simulate_command->add_option("scenario", simulate.scenario,
+  simulate_command->add_option("scenario", simulate->scenario,
                                "A built-in scenario name (see --list) or a scenario JSON file");
-  simulate_command->add_flag("--list", simulate.list,
+  simulate_command->add_flag("--list", simulate->list,
                             "List the built-in scenarios and behaviours (with their parameters' "
                             "defaults) and exit");
-  integer_options.Add(simulate_command, "--steps", &simulate.steps,
+  integer_options.Add(simulate_command, "--steps", &simulate->steps,
                                "Control steps to record (default: the scenario's)");
-  integer_options.Add(simulate_command, "--seed", &simulate.seed,
+  integer_options.Add(simulate_command, "--seed", &simulate->seed,
                                "Random seed: start pose, behaviour, terrain, noise (default: the "
                                "scenario's)");
-  simulate_command->add_option("--noise", simulate.noise,
+  simulate_command->add_option("--noise", simulate->noise,
                                "Gaussian noise sigma, fraction of full scale (0.1 = 10%; 0 = none)");
-  simulate_command->add_option("-o,--output", simulate.output, "Recording CSV; - = stdout");
-  simulate_command->add_option("--truth", simulate.truth,
+  simulate_command->add_option("-o,--output", simulate->output, "Recording CSV; - = stdout");
+  simulate_command->add_option("--truth", simulate->truth,
                                "Write each sensor's position in its body's frame (m): "
                                "sensor,x,y,z (with a move_sensor: where the run ends)");
-  simulate_command->add_option("--truth-before-move", simulate.truth_before_move,
+  simulate_command->add_option("--truth-before-move", simulate->truth_before_move,
                                "With a scenario's move_sensor: write the layout before the move");
-  simulate_command->add_option("--trajectory", simulate.trajectory,
+  simulate_command->add_option("--trajectory", simulate->trajectory,
                                "Write the robot's pose per step: step,t (s),x,y,z (m),qw,qx,qy,qz");
-  simulate_command->add_flag("--odometry", simulate.odometry,
+  simulate_command->add_flag("--odometry", simulate->odometry,
                              "Add a column turn_rate after the sensors: the base's yaw rate (rad/s, "
                              "counter-clockwise positive), for estimate --ego-turn-rate turn_rate");
+  return simulate_command;
+}
 
-  bodyschema::cli::ExperimentArgs experiment;
-  CLI::App* experiment_command = app.add_subcommand(
+CLI::App* AddExperimentCommand(CLI::App* app, bodyschema::cli::ExperimentArgs* experiment) {
+  CLI::App* experiment_command = app->add_subcommand(
       "experiment",
       "Reproduce the paper's experiment I (Figures 5-8): simulate every condition for several "
       "seeds, estimate the body schema as the robot moves, write a report.");
-  experiment_command->add_option("robots", experiment.which,
+  experiment_command->add_option("robots", experiment->which,
                                  "khepera (conditions a, b, c and following), quadruped (d) or "
                                  "all")
       ->capture_default_str();
-  integer_options.Add(experiment_command, "--runs", &experiment.runs,
+  integer_options.Add(experiment_command, "--runs", &experiment->runs,
                       "Seeds per condition (1 to 100000)");
-  integer_options.Add(experiment_command, "--jobs", &experiment.jobs,
+  integer_options.Add(experiment_command, "--jobs", &experiment->jobs,
                       "Runs simulated at once (default: one per core)")
       ->default_str("one per core");
   experiment_command
-      ->add_option("--out", experiment.out,
+      ->add_option("--out", experiment->out,
                    "Report folder; one that exists is replaced only if bodyschema wrote it "
                    "(a folder with other files is refused)")
       ->capture_default_str();
-  integer_options.Add(experiment_command, "--steps", &experiment.steps,
+  integer_options.Add(experiment_command, "--steps", &experiment->steps,
                                  "Steps per run instead of the paper's 10,000 / 40,000 (shorter "
                                  "runs for a quick look)");
-  integer_options.Add(experiment_command, "--seed", &experiment.seed,
+  integer_options.Add(experiment_command, "--seed", &experiment->seed,
                       "First seed; run r uses seed + r - 1");
   experiment_command
-      ->add_option("--method", experiment.method,
+      ->add_option("--method", experiment->method,
                    "paper (the paper's method, as the paper ran it), robust (ours, on the same "
                    "presets) or both, side by side on the same simulated readings")
       ->capture_default_str();
-
+  return experiment_command;
+}
 #endif
 
+// The command line as typed, for the reports: "bodyschema estimate rec.csv ...".
+std::string QuotedCommandLine(int argc, char** argv) {
+  std::string line = "bodyschema";
+  for (int k = 1; k < argc; ++k) line += std::string(" ") + argv[k];
+  return line;
+}
+
+// CLI11's parse, its errors as one line each; an exit code when the parse
+// ends the run (an error, --help, --version), else nothing.
+std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
   if (const std::optional<std::string> error = UnknownCommand(app, argc, argv)) {
     std::cerr << "bodyschema: error: " << *error << "\n";
     return 2;
@@ -375,24 +327,17 @@ int main(int argc, char** argv) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 2;
   }
+  return std::nullopt;
+}
 
+// Runs `command`, its errors as one line: 2 for a bad option, 1 for bad
+// input or a failure; then the summary and any output on standard output: a
+// full or closed stdout is an error.
+int RunReportingErrors(const std::function<int()>& command) {
   int code = 0;
   try {
     integer_options.ParseAll();
-    if (estimate_command->parsed()) {
-      estimate.command = "bodyschema";
-      for (int k = 1; k < argc; ++k) estimate.command += std::string(" ") + argv[k];
-      code = bodyschema::cli::RunEstimate(estimate);
-    }
-    if (bench_command->parsed()) code = bodyschema::cli::RunBench(bench);
-#if BODYSCHEMA_WITH_SIM
-    if (simulate_command->parsed()) code = bodyschema::cli::RunSimulate(simulate);
-    if (experiment_command->parsed()) {
-      experiment.command = "bodyschema";
-      for (int k = 1; k < argc; ++k) experiment.command += std::string(" ") + argv[k];
-      code = bodyschema::cli::RunExperimentCommand(experiment);
-    }
-#endif
+    code = command();
   } catch (const bodyschema::cli::UsageError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 2;
@@ -407,7 +352,6 @@ int main(int argc, char** argv) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";
     return 1;
   }
-  // the summary and any output on standard output: a full or closed stdout is an error
   errno = 0;
   std::cout.flush();
   if (!std::cout) {
@@ -416,4 +360,49 @@ int main(int argc, char** argv) {
     return 1;
   }
   return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+#ifdef M_TRIM_THRESHOLD
+  // Keep freed memory for the next update instead of giving it back to the
+  // system: with thousands of sensors every snapshot's n x n matrices would
+  // otherwise come back as fresh pages, faulted in one by one, which took
+  // three quarters of a snapshot at 1,024 sensors (docs/results.md).
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+  CLI::App app{
+      "bodyschema: learn where a robot's sensors are from the time differences of "
+      "arrival (TDOA) of the changes they see (Sugiura et al.)."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("bodyschema ") + BODYSCHEMA_VERSION);
+  bodyschema::cli::EstimateArgs estimate;
+  CLI::App* estimate_command = AddEstimateCommand(&app, &estimate);
+  AddEstimateInputOptions(estimate_command, &estimate);
+  bodyschema::cli::BenchArgs bench;
+  CLI::App* bench_command = AddBenchCommand(&app, &bench);
+#if BODYSCHEMA_WITH_SIM
+  bodyschema::cli::SimulateArgs simulate;
+  CLI::App* simulate_command = AddSimulateCommand(&app, &simulate);
+  bodyschema::cli::ExperimentArgs experiment;
+  CLI::App* experiment_command = AddExperimentCommand(&app, &experiment);
+#endif
+  if (const std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
+  return RunReportingErrors([&] {
+    if (estimate_command->parsed()) {
+      estimate.command = QuotedCommandLine(argc, argv);
+      return bodyschema::cli::RunEstimate(estimate);
+    }
+    if (bench_command->parsed()) return bodyschema::cli::RunBench(bench);
+#if BODYSCHEMA_WITH_SIM
+    if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
+    if (experiment_command->parsed()) {
+      experiment.command = QuotedCommandLine(argc, argv);
+      return bodyschema::cli::RunExperimentCommand(experiment);
+    }
+#endif
+    return 0;
+  });
 }

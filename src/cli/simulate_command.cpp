@@ -24,10 +24,10 @@ double Yaw(const Pose& pose) {
   return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
 }
 
-}  // namespace
-
-int RunSimulate(const SimulateArgs& args) {
-  if (args.list) {
+// simulate --list: the scenarios, the behaviours with their parameters'
+// defaults, and the example scenario files, each description in one column.
+void PrintScenarioList() {
+  {
     const std::vector<BuiltInScenario> scenarios = BuiltInScenarios();
     // the examples beside the models: scenario files to copy and change
     const std::string example_dir = (std::filesystem::path(ModelsDirectory()) / "examples").string();
@@ -57,8 +57,11 @@ int RunSimulate(const SimulateArgs& args) {
     for (const BuiltInScenario& e : examples) {
       std::cout << "  " << padded(e.name) << e.description << "\n";
     }
-    return 0;
   }
+}
+
+// The scenario named, with --steps, --seed and --noise applied and checked.
+Scenario ScenarioOfArgs(const SimulateArgs& args) {
   if (args.scenario.empty()) throw UsageError("simulate needs a SCENARIO (or --list)");
   if (args.output.empty()) throw UsageError("simulate needs -o RECORDING.csv (- = stdout)");
   CheckOutputs({{"-o", args.output},
@@ -90,14 +93,14 @@ int RunSimulate(const SimulateArgs& args) {
     }
     scenario.noise = *args.noise;
   }
-  Simulation simulation(scenario);
-  const auto& names = simulation.sensor_names();
+  return scenario;
+}
 
-  // every file is written aside and replaces its target only once complete;
-  // the truth is known before the run, so it comes first and whole, and
-  // `simulate -o - --truth t.csv | estimate - --truth t.csv` finds it
-  std::optional<OutputFile> trajectory_file;
-  // a robot of several bodies: each sensor's body in a last column
+// The truth is known before the run, so it comes first and whole, and
+// `simulate -o - --truth t.csv | estimate - --truth t.csv` finds it; a robot
+// of several bodies gets each sensor's body in a last column.
+void WriteTruths(const SimulateArgs& args, const Simulation& simulation) {
+  const auto& names = simulation.sensor_names();
   const std::vector<std::string>& bodies = simulation.sensor_bodies();
   const bool several_bodies = std::any_of(bodies.begin(), bodies.end(),
                                           [&](const std::string& b) { return b != bodies[0]; });
@@ -110,6 +113,29 @@ int RunSimulate(const SimulateArgs& args) {
   if (!args.truth_before_move.empty()) {
     write_truth(args.truth_before_move, simulation.SensorPositionsBeforeMove());
   }
+}
+
+void WriteTrajectoryRow(std::ostream& trajectory, int64_t step, const Simulation& simulation) {
+  const Pose pose = simulation.base_pose();
+  trajectory << step << ',' << FormatNumber(simulation.time());
+  for (double v : pose.position) trajectory << ',' << FormatNumber(v, 7);
+  for (double v : pose.quaternion) trajectory << ',' << FormatNumber(v, 7);
+  trajectory << '\n';
+}
+
+}  // namespace
+
+int RunSimulate(const SimulateArgs& args) {
+  if (args.list) {
+    PrintScenarioList();
+    return 0;
+  }
+  Scenario scenario = ScenarioOfArgs(args);
+  Simulation simulation(scenario);
+  const auto& names = simulation.sensor_names();
+  // every file is written aside and replaces its target only once complete
+  WriteTruths(args, simulation);
+  std::optional<OutputFile> trajectory_file;
   OutputFile recording_file(args.output);
   if (!args.trajectory.empty()) trajectory_file.emplace(args.trajectory);
   std::ostream* trajectory = trajectory_file ? &trajectory_file->stream() : nullptr;
@@ -142,13 +168,7 @@ int RunSimulate(const SimulateArgs& args) {
     } else {
       writer.WriteRow(simulation.time(), simulation.readings());
     }
-    if (trajectory) {
-      const Pose pose = simulation.base_pose();
-      *trajectory << k << ',' << FormatNumber(simulation.time());
-      for (double v : pose.position) *trajectory << ',' << FormatNumber(v, 7);
-      for (double v : pose.quaternion) *trajectory << ',' << FormatNumber(v, 7);
-      *trajectory << '\n';
-    }
+    if (trajectory) WriteTrajectoryRow(*trajectory, k, simulation);
     if (k % 256 == 0) progress.Update(k);
   }
   progress.Finish();

@@ -188,6 +188,154 @@ Eigen::MatrixXd FitMetric(const Eigen::MatrixXd& b, const std::vector<uint8_t>& 
   return g;
 }
 
+// 1. The coarse screen: a cell farther from its event's median than kScreen
+// typical deviations is wild. Returns the typical deviation.
+double ScreenWildCells(Problem& p, FarFieldResult* result) {
+  std::vector<double> event_median(p.m, 0.0), deviations;
+  for (int k = 0; k < p.m; ++k) {
+    std::vector<double> column;
+    for (int i = 0; i < p.n; ++i) if (p.keep(i, k)) column.push_back(p.t(i, k));
+    event_median[k] = Median(column);
+    for (double v : column) deviations.push_back(std::abs(v - event_median[k]));
+  }
+  const double typical = Median(deviations);
+  for (int i = 0; i < p.n; ++i) {
+    for (int k = 0; k < p.m; ++k) {
+      if (p.keep(i, k) && std::abs(p.t(i, k) - event_median[k]) > kScreen * typical) {
+        p.keep(i, k) = false;
+        ++result->cells_rejected;
+      }
+    }
+  }
+  return typical;
+}
+
+// 2. The start: an SVD of the event-centred matrix, gaps as zeros; the top
+// r eigenpairs of the sensors' Gram matrix give centred ~ a b^T.
+void StartFactors(const Problem& p, Eigen::MatrixXd* a, Eigen::MatrixXd* b, Eigen::VectorXd* o) {
+  Eigen::MatrixXd centred = Eigen::MatrixXd::Zero(p.n, p.m);
+  for (int k = 0; k < p.m; ++k) {
+    if (!p.event_used[k]) continue;
+    double sum = 0.0;
+    int count = 0;
+    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) sum += p.t(i, k), ++count;
+    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) centred(i, k) = p.t(i, k) - sum / count;
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(centred * centred.transpose());
+  const Eigen::MatrixXd top = gram.eigenvectors().rightCols(p.r);
+  const Eigen::VectorXd root = gram.eigenvalues().tail(p.r).cwiseMax(0.0).cwiseSqrt();
+  *a = top * root.asDiagonal();
+  *b = centred.transpose() * top * root.cwiseMax(1e-300).cwiseInverse().asDiagonal();
+  *o = Eigen::VectorXd::Zero(p.m);
+}
+
+// 2-3. Fit, reject the cells beyond outlier_sigmas robust sigmas, refit,
+// until none is rejected. Returns the fit's sum of squared residuals.
+double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::MatrixXd& a,
+                    Eigen::MatrixXd& b, Eigen::VectorXd& o, FarFieldResult* result) {
+  double sse = FitLowRank(p, a, b, o);
+  auto residual = [&](int i, int k) { return std::abs(p.t(i, k) - o(k) - a.row(i).dot(b.row(k))); };
+  for (int round = 0; round < kMaxRejectionRounds; ++round) {
+    std::vector<double> residuals;
+    for (int i = 0; i < p.n; ++i) {
+      for (int k = 0; k < p.m; ++k) {
+        if (Active(p, i, k)) residuals.push_back(residual(i, k));
+      }
+    }
+    // never below rounding: an exact fit rejects nothing
+    const double sigma = std::max(1.4826 * Median(residuals), 1e-9 * typical);
+    if (!(sigma > 0.0)) break;
+    int rejected = 0;
+    for (int i = 0; i < p.n; ++i) {
+      for (int k = 0; k < p.m; ++k) {
+        if (Active(p, i, k) && residual(i, k) > outlier_sigmas * sigma) {
+          p.keep(i, k) = false;
+          ++rejected;
+        }
+      }
+    }
+    if (rejected == 0) break;
+    result->cells_rejected += rejected;
+    MarkUsable(p);
+    sse = FitLowRank(p, a, b, o);
+  }
+  return sse;
+}
+
+int64_t KeptCells(const Problem& p) {
+  int64_t kept = 0;
+  for (int i = 0; i < p.n; ++i) for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);
+  return kept;
+}
+
+// Every factor must be in the data (dim 3 of events in one plane is not):
+// a is known up to a shift the offsets absorb, so centred, a b^T is the data's.
+bool FactorsSpanned(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                    double sse, int used_events) {
+  Eigen::MatrixXd a_used = a, b_used = b;
+  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(p.r);
+  int sensors = 0;
+  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) mean += a.row(i), ++sensors;
+  mean /= std::max(sensors, 1);
+  for (int i = 0; i < p.n; ++i) {
+    if (p.sensor_used[i]) {
+      a_used.row(i) -= mean;
+    } else {
+      a_used.row(i).setZero();
+    }
+  }
+  for (int k = 0; k < p.m; ++k) if (!p.event_used[k]) b_used.row(k).setZero();
+  const int64_t kept = KeptCells(p);
+  const double sigma = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
+  return WeakestFactorIsSupported(a_used, b_used, sigma, p.n, used_events);
+}
+
+// 4. The metric upgrade: G from the events' unit directions, then positions
+// a L (centred on the used sensors) and directions c L^-1 b_k. False if G is
+// not positive definite (the factors do not span r dimensions).
+bool UpgradeToMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                     double speed, FarFieldResult* result) {
+  const Eigen::MatrixXd g = FitMetric(b, p.event_used, speed);
+  // LLT fails on a G that is not positive definite
+  const Eigen::LLT<Eigen::MatrixXd> g_factor(g);
+  if (!g.allFinite() || g_factor.info() != Eigen::Success ||
+      !(g_factor.matrixLLT().diagonal().minCoeff() > 0.0)) {
+    return false;
+  }
+  const Eigen::MatrixXd g_inverse = g_factor.solve(Eigen::MatrixXd::Identity(p.r, p.r));
+  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g_inverse).matrixL();
+  Eigen::MatrixXd positions = a * l;
+  for (int i = 0; i < p.n; ++i) {
+    if (!p.sensor_used[i]) {
+      positions.row(i).setZero();
+      result->unmeasured_sensors.push_back(i);
+    }
+  }
+  Eigen::RowVectorXd centroid = Eigen::RowVectorXd::Zero(p.r);
+  const int used_sensors = p.n - static_cast<int>(result->unmeasured_sensors.size());
+  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) centroid += positions.row(i);
+  centroid /= used_sensors;
+  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) positions.row(i) -= centroid;
+  // u_k = c L^-1 b_k: a triangular solve
+  const Eigen::MatrixXd directions =
+      speed * l.triangularView<Eigen::Lower>().solve(b.transpose()).transpose();
+  for (int i = 0; i < p.n; ++i) {
+    for (int c = 0; c < p.r; ++c) result->positions(i, c) = positions(i, c);
+  }
+  result->event_used = p.event_used;
+  for (int k = 0; k < p.m; ++k) {
+    if (!p.event_used[k]) continue;
+    const double norm = directions.row(k).norm();
+    for (int c = 0; c < p.r; ++c) result->directions(k, c) = directions(k, c) / norm;
+  }
+  if (!positions.allFinite()) {
+    result->status = MappingStatus::kFailed;
+    result->message = "the far-field fit did not converge";
+    result->positions = Matrix(p.n, p.r);
+  }
+  return true;
+}
+
 }  // namespace
 
 FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& options) {
@@ -221,24 +369,7 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
       result.cells_observed += p.keep(i, k);
     }
   }
-
-  // 1. the coarse screen
-  std::vector<double> event_median(p.m, 0.0), deviations;
-  for (int k = 0; k < p.m; ++k) {
-    std::vector<double> column;
-    for (int i = 0; i < p.n; ++i) if (p.keep(i, k)) column.push_back(p.t(i, k));
-    event_median[k] = Median(column);
-    for (double v : column) deviations.push_back(std::abs(v - event_median[k]));
-  }
-  const double typical = Median(deviations);
-  for (int i = 0; i < p.n; ++i) {
-    for (int k = 0; k < p.m; ++k) {
-      if (p.keep(i, k) && std::abs(p.t(i, k) - event_median[k]) > kScreen * typical) {
-        p.keep(i, k) = false;
-        ++result.cells_rejected;
-      }
-    }
-  }
+  const double typical = ScreenWildCells(p, &result);
   MarkUsable(p);
   const int used_events = static_cast<int>(std::count(p.event_used.begin(), p.event_used.end(), 1));
   const int constraints = p.r * (p.r + 1) / 2;
@@ -247,120 +378,17 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
                 std::to_string(constraints + 1) + " events seen by " + std::to_string(p.r + 1) +
                 " or more sensors; there are " + std::to_string(used_events));
   }
-
-  // 2. the start: an SVD of the event-centred matrix, gaps as zeros
-  Eigen::MatrixXd centred = Eigen::MatrixXd::Zero(p.n, p.m);
-  for (int k = 0; k < p.m; ++k) {
-    if (!p.event_used[k]) continue;
-    double sum = 0.0;
-    int count = 0;
-    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) sum += p.t(i, k), ++count;
-    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) centred(i, k) = p.t(i, k) - sum / count;
-  }
-  // the top r eigenpairs of the sensors' Gram matrix: centred ~ a b^T
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(centred * centred.transpose());
-  const Eigen::MatrixXd top = gram.eigenvectors().rightCols(p.r);
-  const Eigen::VectorXd root = gram.eigenvalues().tail(p.r).cwiseMax(0.0).cwiseSqrt();
-  Eigen::MatrixXd a = top * root.asDiagonal();
-  Eigen::MatrixXd b = centred.transpose() * top *
-                      root.cwiseMax(1e-300).cwiseInverse().asDiagonal();
-  Eigen::VectorXd o = Eigen::VectorXd::Zero(p.m);
-
-  // 2-3. fit, reject, refit
-  double sse = FitLowRank(p, a, b, o);
-  for (int round = 0; round < kMaxRejectionRounds; ++round) {
-    std::vector<double> residuals;
-    for (int i = 0; i < p.n; ++i) {
-      for (int k = 0; k < p.m; ++k) {
-        if (Active(p, i, k)) residuals.push_back(std::abs(p.t(i, k) - o(k) - a.row(i).dot(b.row(k))));
-      }
-    }
-    // never below rounding: an exact fit rejects nothing
-    const double sigma = std::max(1.4826 * Median(residuals), 1e-9 * typical);
-    if (!(sigma > 0.0)) break;
-    int rejected = 0;
-    for (int i = 0; i < p.n; ++i) {
-      for (int k = 0; k < p.m; ++k) {
-        if (Active(p, i, k) &&
-            std::abs(p.t(i, k) - o(k) - a.row(i).dot(b.row(k))) > options.outlier_sigmas * sigma) {
-          p.keep(i, k) = false;
-          ++rejected;
-        }
-      }
-    }
-    if (rejected == 0) break;
-    result.cells_rejected += rejected;
-    MarkUsable(p);
-    sse = FitLowRank(p, a, b, o);
-  }
-
-  // every factor must be in the data: dim 3 of events in one plane is not
+  Eigen::MatrixXd a, b;
+  Eigen::VectorXd o;
+  StartFactors(p, &a, &b, &o);
+  const double sse = FitAndReject(p, typical, options.outlier_sigmas, a, b, o, &result);
   const std::string not_spanned = "the events' directions do not span " + std::to_string(p.r) +
                                   " dimensions (they lie in a plane or along a line); try a "
                                   "lower --dim";
-  {
-    // a is known up to a shift the offsets absorb: centred, a b^T is the data's
-    Eigen::MatrixXd a_used = a, b_used = b;
-    Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(p.r);
-    int sensors = 0;
-    for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) mean += a.row(i), ++sensors;
-    mean /= std::max(sensors, 1);
-    for (int i = 0; i < p.n; ++i) {
-      if (p.sensor_used[i]) {
-        a_used.row(i) -= mean;
-      } else {
-        a_used.row(i).setZero();
-      }
-    }
-    for (int k = 0; k < p.m; ++k) if (!p.event_used[k]) b_used.row(k).setZero();
-    int64_t kept = 0;
-    for (int i = 0; i < p.n; ++i) for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);
-    const double sigma = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
-    if (!WeakestFactorIsSupported(a_used, b_used, sigma, p.n, used_events)) return fail(not_spanned);
-  }
-
-  // 4. the metric upgrade
-  const Eigen::MatrixXd g = FitMetric(b, p.event_used, options.speed);
-  // LLT fails on a G that is not positive definite
-  const Eigen::LLT<Eigen::MatrixXd> g_factor(g);
-  if (!g.allFinite() || g_factor.info() != Eigen::Success ||
-      !(g_factor.matrixLLT().diagonal().minCoeff() > 0.0)) {
-    return fail(not_spanned);
-  }
-  const Eigen::MatrixXd g_inverse = g_factor.solve(Eigen::MatrixXd::Identity(p.r, p.r));
-  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g_inverse).matrixL();
-  Eigen::MatrixXd positions = a * l;
-  for (int i = 0; i < p.n; ++i) {
-    if (!p.sensor_used[i]) {
-      positions.row(i).setZero();
-      result.unmeasured_sensors.push_back(i);
-    }
-  }
-  Eigen::RowVectorXd centroid = Eigen::RowVectorXd::Zero(p.r);
-  const int used_sensors = p.n - static_cast<int>(result.unmeasured_sensors.size());
-  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) centroid += positions.row(i);
-  centroid /= used_sensors;
-  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) positions.row(i) -= centroid;
-  // u_k = c L^-1 b_k: a triangular solve
-  const Eigen::MatrixXd directions =
-      options.speed * l.triangularView<Eigen::Lower>().solve(b.transpose()).transpose();
-  int64_t kept = 0;
-  for (int i = 0; i < p.n; ++i) {
-    for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);
-    for (int c = 0; c < p.r; ++c) result.positions(i, c) = positions(i, c);
-  }
-  result.event_used = p.event_used;
-  for (int k = 0; k < p.m; ++k) {
-    if (!p.event_used[k]) continue;
-    const double norm = directions.row(k).norm();
-    for (int c = 0; c < p.r; ++c) result.directions(k, c) = directions(k, c) / norm;
-  }
+  if (!FactorsSpanned(p, a, b, sse, used_events)) return fail(not_spanned);
+  if (!UpgradeToMetric(p, a, b, options.speed, &result)) return fail(not_spanned);
+  const int64_t kept = KeptCells(p);
   result.residual_rms = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
-  if (!positions.allFinite()) {
-    result.status = MappingStatus::kFailed;
-    result.message = "the far-field fit did not converge";
-    result.positions = Matrix(p.n, p.r);
-  }
   return result;
 }
 

@@ -26,6 +26,7 @@
 #include <numbers>
 #include <vector>
 
+#include "core/aligned_buffer.hpp"
 #include "core/channel_threads.hpp"
 #include "core/window_statistics.hpp"
 
@@ -44,28 +45,6 @@ constexpr int kDoubleLanes = 8;  // sequences per float64 forward transform
 static_assert(kLanes % kDoubleLanes == 0);
 typedef double DoubleLanes
     __attribute__((vector_size(kDoubleLanes * sizeof(double)), aligned(64)));
-
-// Memory on 64-byte boundaries, zeroed, for the vectors below. (A
-// std::vector<Lanes> would not be aligned: GCC drops a type's attributes in a
-// template argument, alignment included.)
-class AlignedBuffer {
- public:
-  void Assign(size_t bytes) {
-    if (bytes > capacity_) {
-      data_.reset(::operator new(bytes, std::align_val_t(64)));
-      capacity_ = bytes;
-    }
-    std::memset(data_.get(), 0, bytes);
-  }
-  void* data() const { return data_.get(); }
-
- private:
-  struct Free {
-    void operator()(void* p) const { ::operator delete(p, std::align_val_t(64)); }
-  };
-  std::unique_ptr<void, Free> data_;
-  size_t capacity_ = 0;
-};
 
 int Log2(int n) {
   int log = 0;

@@ -60,6 +60,165 @@ double WeightedStress(const Dissimilarities& dissimilarities, const Matrix& posi
   return norm > 0.0 ? residual / norm : 0.0;
 }
 
+namespace {
+
+// The fit over the active sensors: weights, targets, and the shortest-path
+// fill of the unknown pairs (Floyd-Warshall) that the start maps.
+struct SmacofFit {
+  Eigen::MatrixXd weight, delta, path;
+  double mean_known = 0.0;
+};
+
+SmacofFit PrepareFit(const Dissimilarities& d, const std::vector<int>& active) {
+  const int m = static_cast<int>(active.size());
+  const double infinity = std::numeric_limits<double>::infinity();
+  SmacofFit fit;
+  fit.weight = Eigen::MatrixXd::Zero(m, m);
+  fit.delta = Eigen::MatrixXd::Constant(m, m, infinity);
+  double weight_sum = 0.0, known_sum = 0.0;
+  int known_pairs = 0;
+  for (int a = 0; a < m; ++a) {
+    fit.delta(a, a) = 0.0;
+    for (int b = 0; b < m; ++b) {
+      if (a == b) continue;
+      const double w = PairWeight(d, active[a], active[b]);
+      if (w == 0.0) continue;
+      fit.weight(a, b) = w;
+      fit.delta(a, b) = d.values(active[a], active[b]);
+      if (a < b) weight_sum += w, known_sum += fit.delta(a, b), ++known_pairs;
+    }
+  }
+  fit.path = fit.delta;
+  for (int k = 0; k < m; ++k) {
+    for (int a = 0; a < m; ++a) {
+      if (fit.path(a, k) == infinity) continue;
+      for (int b = 0; b < m; ++b) {
+        fit.path(a, b) = std::min(fit.path(a, b), fit.path(a, k) + fit.path(k, b));
+      }
+    }
+  }
+  // another group: tied loosely at the mean
+  const double tiny = 1e-6 * weight_sum / known_pairs;
+  fit.mean_known = known_sum / known_pairs;
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      if (a == b || fit.weight(a, b) > 0.0 || fit.path(a, b) != infinity) continue;
+      fit.path(a, b) = fit.delta(a, b) = fit.mean_known;
+      fit.weight(a, b) = tiny;
+    }
+  }
+  return fit;
+}
+
+// The start: the caller's, or classical MDS of the filled matrix; a start
+// of all one point spread apart. False (and `result` says why) on failure.
+bool StartPositions(const SmacofFit& fit, const std::vector<int>& active, int dim,
+                    const SmacofOptions& options, Eigen::MatrixXd* x, MappingResult* result) {
+  const int m = static_cast<int>(active.size());
+  x->resize(m, dim);
+  if (options.start) {
+    if (options.start->rows != result->positions.rows || options.start->cols != dim) {
+      throw std::invalid_argument("WeightedSmacof: the start must be n x dim");
+    }
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) (*x)(a, c) = (*options.start)(active[a], c);
+    }
+  } else {
+    Matrix filled(m, m);
+    for (int a = 0; a < m; ++a) {
+      for (int b = 0; b < m; ++b) filled(a, b) = 0.5 * (fit.path(a, b) + fit.path(b, a));
+    }
+    const MappingResult start = ClassicalMds(filled, dim);
+    if (start.status != MappingStatus::kOk) {
+      result->status = start.status;
+      result->message = start.message;
+      return false;
+    }
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) (*x)(a, c) = start.positions(a, c);
+    }
+  }
+  if (x->norm() == 0.0) {
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c)
+        (*x)(a, c) = std::cos(0.7548776662 * (a + 1) * (c + 1)) * fit.mean_known;
+    }
+  }
+  return true;
+}
+
+// Guttman transforms X <- V^+ B(X) X until the stress stops falling. False
+// (and `result` says why) on failure.
+bool Iterate(const SmacofFit& fit, const SmacofOptions& options, Eigen::MatrixXd* x,
+             SmacofReport* report, MappingResult* result) {
+  const int m = static_cast<int>(x->rows());
+  // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
+  Eigen::MatrixXd v = -fit.weight;
+  for (int a = 0; a < m; ++a) v(a, a) = fit.weight.row(a).sum();
+  v.array() += 1.0 / m;
+  const Eigen::LDLT<Eigen::MatrixXd> solver(v);
+  if (solver.info() != Eigen::Success) {
+    result->status = MappingStatus::kFailed;
+    result->message = "SMACOF: the weight matrix could not be factored";
+    return false;
+  }
+  double stress = Stress(fit.weight, fit.delta, *x);
+  if (report) report->stress.push_back(stress);
+  Eigen::MatrixXd b(m, m);
+  int iteration = 0;
+  bool converged = stress == 0.0;
+  while (!converged && iteration < options.max_iterations) {
+    for (int a = 0; a < m; ++a) {
+      double diagonal = 0.0;
+      for (int c = 0; c < m; ++c) {
+        if (a == c) continue;
+        const double d = Distance(*x, a, c);
+        const double entry =
+            fit.weight(a, c) > 0.0 && d > 0.0 ? -fit.weight(a, c) * fit.delta(a, c) / d : 0.0;
+        b(a, c) = entry;
+        diagonal -= entry;
+      }
+      b(a, a) = diagonal;
+    }
+    const Eigen::MatrixXd next = solver.solve(b * *x);
+    if (!next.allFinite()) {
+      result->status = MappingStatus::kFailed;
+      result->message = "SMACOF: an iteration gave a value that is not finite";
+      return false;
+    }
+    const double next_stress = Stress(fit.weight, fit.delta, next);
+    ++iteration;
+    if (report) report->stress.push_back(next_stress);
+    // majorisation never increases sigma; rounding may, by a hair: then stop
+    if (next_stress <= stress) *x = next;
+    converged = !(stress - next_stress > options.relative_tolerance * stress);
+    stress = std::min(stress, next_stress);
+  }
+  if (report) {
+    report->iterations = iteration;
+    report->converged = converged;
+  }
+  return true;
+}
+
+// Centred, on principal axes, signs fixed, into the active sensors' rows.
+void PlaceOnPrincipalAxes(Eigen::MatrixXd x, const std::vector<int>& active, int dim,
+                          Matrix* positions) {
+  x.rowwise() -= x.colwise().mean();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);
+  Eigen::MatrixXd axes = x * svd.matrixV();
+  for (int c = 0; c < axes.cols(); ++c) {
+    Eigen::Index largest = 0;
+    axes.col(c).cwiseAbs().maxCoeff(&largest);
+    if (axes(largest, c) < 0.0) axes.col(c) *= -1.0;
+  }
+  for (size_t a = 0; a < active.size(); ++a) {
+    for (int c = 0; c < dim && c < axes.cols(); ++c) (*positions)(active[a], c) = axes(a, c);
+  }
+}
+
+}  // namespace
+
 MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
                              const SmacofOptions& options, SmacofReport* report) {
   const int n = dissimilarities.num_sensors;
@@ -78,158 +237,33 @@ MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
     for (int j = 0; j < n && !any; ++j) any = i != j && PairWeight(dissimilarities, i, j) > 0.0;
     (any ? active : result.isolated_sensors).push_back(i);
   }
-  const int m = static_cast<int>(active.size());
-  if (m < 2) {
+  if (active.size() < 2) {
     result.status = MappingStatus::kNotEnoughData;
     result.message = "fewer than two sensors have a measured pair: no positions yet";
     return result;
   }
-  for (int a = 0; a < m; ++a) {
-    for (int b = 0; b < m; ++b) {
-      const double v = dissimilarities.values(active[a], active[b]);
-      if (PairWeight(dissimilarities, active[a], active[b]) > 0.0 &&
-          !(std::isfinite(v) && v >= 0.0)) {
+  for (int a : active) {
+    for (int b : active) {
+      const double v = dissimilarities.values(a, b);
+      if (PairWeight(dissimilarities, a, b) > 0.0 && !(std::isfinite(v) && v >= 0.0)) {
         result.status = MappingStatus::kFailed;
-        result.message = "SMACOF: dissimilarity (" + std::to_string(active[a]) + ", " +
-                         std::to_string(active[b]) + ") is not a finite non-negative number";
+        result.message = "SMACOF: dissimilarity (" + std::to_string(a) + ", " +
+                         std::to_string(b) + ") is not a finite non-negative number";
         return result;
       }
     }
   }
-
-  // the fit's weights and targets; gaps filled by shortest paths (Floyd-Warshall)
-  const double infinity = std::numeric_limits<double>::infinity();
-  Eigen::MatrixXd weight = Eigen::MatrixXd::Zero(m, m);
-  Eigen::MatrixXd delta = Eigen::MatrixXd::Constant(m, m, infinity);
-  double weight_sum = 0.0, known_sum = 0.0;
-  int known_pairs = 0;
-  for (int a = 0; a < m; ++a) {
-    delta(a, a) = 0.0;
-    for (int b = 0; b < m; ++b) {
-      if (a == b) continue;
-      const double w = PairWeight(dissimilarities, active[a], active[b]);
-      if (w == 0.0) continue;
-      weight(a, b) = w;
-      delta(a, b) = dissimilarities.values(active[a], active[b]);
-      if (a < b) weight_sum += w, known_sum += delta(a, b), ++known_pairs;
-    }
-  }
-  Eigen::MatrixXd path = delta;
-  for (int k = 0; k < m; ++k) {
-    for (int a = 0; a < m; ++a) {
-      if (path(a, k) == infinity) continue;
-      for (int b = 0; b < m; ++b) path(a, b) = std::min(path(a, b), path(a, k) + path(k, b));
-    }
-  }
-  const double tiny = 1e-6 * weight_sum / known_pairs, mean_known = known_sum / known_pairs;
-  for (int a = 0; a < m; ++a) {
-    for (int b = 0; b < m; ++b) {
-      if (a == b || weight(a, b) > 0.0) continue;
-      if (path(a, b) == infinity) {  // another group: tied loosely at the mean
-        path(a, b) = mean_known;
-        weight(a, b) = tiny;
-        delta(a, b) = mean_known;
-      }
-    }
-  }
-
-  // the start: classical MDS of the filled matrix, or the caller's
-  Eigen::MatrixXd x(m, dim);
-  if (options.start) {
-    if (options.start->rows != n || options.start->cols != dim) {
-      throw std::invalid_argument("WeightedSmacof: the start must be n x dim");
-    }
-    for (int a = 0; a < m; ++a) {
-      for (int c = 0; c < dim; ++c) x(a, c) = (*options.start)(active[a], c);
-    }
-  } else {
-    Matrix filled(m, m);
-    for (int a = 0; a < m; ++a) {
-      for (int b = 0; b < m; ++b) filled(a, b) = 0.5 * (path(a, b) + path(b, a));
-    }
-    const MappingResult start = ClassicalMds(filled, dim);
-    if (start.status != MappingStatus::kOk) {
-      result.status = start.status;
-      result.message = start.message;
-      return result;
-    }
-    for (int a = 0; a < m; ++a) {
-      for (int c = 0; c < dim; ++c) x(a, c) = start.positions(a, c);
-    }
-  }
-  // positions all at one point (a degenerate start): spread them apart
-  if (x.norm() == 0.0) {
-    for (int a = 0; a < m; ++a) {
-      for (int c = 0; c < dim; ++c)
-        x(a, c) = std::cos(0.7548776662 * (a + 1) * (c + 1)) * mean_known;
-    }
-  }
-
-  // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
-  Eigen::MatrixXd v = -weight;
-  for (int a = 0; a < m; ++a) v(a, a) = weight.row(a).sum();
-  v.array() += 1.0 / m;
-  const Eigen::LDLT<Eigen::MatrixXd> solver(v);
-  if (solver.info() != Eigen::Success) {
-    result.status = MappingStatus::kFailed;
-    result.message = "SMACOF: the weight matrix could not be factored";
-    return result;
-  }
-
-  double stress = Stress(weight, delta, x);
-  if (report) report->stress.push_back(stress);
-  Eigen::MatrixXd b(m, m);
-  int iteration = 0;
-  bool converged = stress == 0.0;
-  while (!converged && iteration < options.max_iterations) {
-    for (int a = 0; a < m; ++a) {
-      double diagonal = 0.0;
-      for (int c = 0; c < m; ++c) {
-        if (a == c) continue;
-        const double d = Distance(x, a, c);
-        const double entry = weight(a, c) > 0.0 && d > 0.0 ? -weight(a, c) * delta(a, c) / d : 0.0;
-        b(a, c) = entry;
-        diagonal -= entry;
-      }
-      b(a, a) = diagonal;
-    }
-    const Eigen::MatrixXd next = solver.solve(b * x);
-    if (!next.allFinite()) {
-      result.status = MappingStatus::kFailed;
-      result.message = "SMACOF: an iteration gave a value that is not finite";
-      return result;
-    }
-    const double next_stress = Stress(weight, delta, next);
-    ++iteration;
-    if (report) report->stress.push_back(next_stress);
-    // majorisation never increases sigma; rounding may, by a hair: then stop
-    if (next_stress <= stress) x = next;
-    converged = !(stress - next_stress > options.relative_tolerance * stress);
-    stress = std::min(stress, next_stress);
-  }
-  if (report) {
-    report->iterations = iteration;
-    report->converged = converged;
-  }
-
+  const SmacofFit fit = PrepareFit(dissimilarities, active);
+  Eigen::MatrixXd x;
+  if (!StartPositions(fit, active, dim, options, &x, &result)) return result;
+  if (!Iterate(fit, options, &x, report, &result)) return result;
   if (!options.principal_axes) {
-    for (int a = 0; a < m; ++a) {
+    for (size_t a = 0; a < active.size(); ++a) {
       for (int c = 0; c < dim; ++c) result.positions(active[a], c) = x(a, c);
     }
     return result;
   }
-  // centred, on principal axes, signs fixed
-  x.rowwise() -= x.colwise().mean();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);
-  Eigen::MatrixXd axes = x * svd.matrixV();
-  for (int c = 0; c < axes.cols(); ++c) {
-    Eigen::Index largest = 0;
-    axes.col(c).cwiseAbs().maxCoeff(&largest);
-    if (axes(largest, c) < 0.0) axes.col(c) *= -1.0;
-  }
-  for (int a = 0; a < m; ++a) {
-    for (int c = 0; c < dim && c < axes.cols(); ++c) result.positions(active[a], c) = axes(a, c);
-  }
+  PlaceOnPrincipalAxes(std::move(x), active, dim, &result.positions);
   return result;
 }
 

@@ -20,6 +20,7 @@
 #include "bodyschema/nearest_name.hpp"
 #include "bodyschema/sensor_names.hpp"
 #include "bodyschema/state_file.hpp"
+#include "python/conversions.hpp"
 #include "report/estimate_report.hpp"
 #if BODYSCHEMA_WITH_SIM
 #include "bodyschema/sim.hpp"
@@ -27,59 +28,14 @@
 
 namespace py = pybind11;
 using namespace bodyschema;
+using bodyschema::python::Array;
+using bodyschema::python::NumberKeyword;
+using bodyschema::python::ParseKeyword;
+using bodyschema::python::ToMatrix;
+using bodyschema::python::ToNumpy;
 
 namespace {
 
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-// A Matrix as a new numpy array (rows x cols).
-py::array_t<double> ToNumpy(const Matrix& m) {
-  py::array_t<double> out({m.rows, m.cols});
-  std::copy(m.data.begin(), m.data.end(), out.mutable_data());
-  return out;
-}
-
-// A 2-D float64 array (rows x cols) as a Matrix; ValueError naming `what`.
-Matrix ToMatrix(const Array& a, const std::string& what) {
-  if (a.ndim() != 2) throw py::value_error(what + " must be a 2-D array (sensors x coordinates)");
-  Matrix m(static_cast<int>(a.shape(0)), static_cast<int>(a.shape(1)));
-  std::copy(a.data(), a.data() + a.size(), m.data.begin());
-  for (double v : m.data) {
-    if (!std::isfinite(v)) throw py::value_error(what + " holds a NaN or infinite value");
-  }
-  return m;
-}
-
-// `text` as one of an enum's names, or ValueError "method fast: must be paper, robust or
-// similarity".
-template <typename Enum, size_t N>
-Enum ParseKeyword(const EnumName<Enum> (&table)[N], const std::string& keyword,
-                  const std::string& text) {
-  const std::optional<Enum> parsed = ParseEnum(table, text);
-  if (!parsed) {
-    throw py::value_error(keyword + " " + text + ": must be " + EnumChoices(table) +
-                          DidYouMean(text, EnumNames(table)));
-  }
-  return *parsed;
-}
-
-// A numeric keyword: None, or a number that is not a bool (True is no rate).
-template <typename T>
-std::optional<T> NumberKeyword(const py::object& value, const std::string& keyword) {
-  if (value.is_none()) return std::nullopt;
-  if (py::isinstance<py::bool_>(value)) {
-    throw py::value_error(keyword + " " + py::str(value).cast<std::string>() +
-                          ": must be a number, not a bool");
-  }
-  try {
-    return value.cast<T>();
-  } catch (const py::cast_error&) {
-    throw py::value_error(keyword + " " + py::repr(value).cast<std::string>() + ": must be " +
-                          (std::is_integral_v<T> ? "an integer" : "a number"));
-  }
-}
-
-// Options: a preset, then keyword overrides, resolved as the CLI's are.
 // The preset and the keywords given, resolved as the CLI resolves its flags.
 EstimatorOptions ResolveKeywords(const EstimatorChoices& choices) {
   try {

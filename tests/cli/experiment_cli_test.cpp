@@ -208,7 +208,7 @@ TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
                              "option --steps 500: must be >= 720 (the robust method's 3 x window "
                              "+ 6 x max-lag)"},
                         Case{"experiment --method fast",
-                             "option --method fast: must be paper, robust or both"}}) {
+                             "option --method fast: must be paper, robust, similarity or both"}}) {
     const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
     EXPECT_EQ(r.exit_code, 2) << c.arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;

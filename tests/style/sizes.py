@@ -11,24 +11,33 @@ MAX_FILE, MAX_FUNCTION = 450, 80
 # path or path:function -> why it may be longer
 EXCEPTIONS = {
     "src/python/module.cpp:PYBIND11_MODULE":
-        "the module's bindings: one def per call, split by class would only scatter them",
+        "the module's bindings: one def per call with its docstring; split up they would "
+        "only scatter the module's table of contents",
 }
 
 def functions(lines):
-    """(name, first line, length) of each top-level definition."""
-    start = None
-    for k, line in enumerate(lines):
-        if start is None:
-            if re.match(r"[A-Za-z_].*\)\s*(const\s*)?(noexcept\s*)?(override\s*)?\{\s*$", line) \
-                    or re.match(r"[A-Za-z_].*\{\s*$", line) and "(" in line \
-                    and not line.startswith(("namespace", "struct", "class", "enum", "union", "extern")):
-                if line.rstrip().endswith("{") and not line.startswith(("namespace", "struct", "class", "enum")):
-                    start = k
-                    name = re.sub(r"\(.*", "", line).split()[-1] if "(" in line else line
-            continue
-        if line.startswith("}"):
-            yield name, start + 1, k - start + 1
-            start = None
+    """(name, first line, length) of each definition that opens at column 0."""
+    k = 0
+    while k < len(lines):
+        line = lines[k]
+        if re.match(r"[A-Za-z_~]", line) and "(" in line and not line.startswith(
+                ("namespace", "struct", "class", "enum", "union", "extern", "typedef", "using",
+                 "template", "static_assert", "#")):
+            # the signature may run over indented lines; the body opens with "{"
+            end = k
+            while end < len(lines) and not lines[end].rstrip().endswith(("{", ";")) and \
+                    (end == k or lines[end].startswith(" ")):
+                end += 1
+            if end < len(lines) and lines[end].rstrip().endswith("{") and \
+                    (end == k or lines[end].startswith(" ")):
+                name = re.sub(r"\(.*", "", line).split()[-1]
+                close = end + 1
+                while close < len(lines) and not lines[close].startswith("}"):
+                    close += 1
+                yield name, k + 1, close - k + 1
+                k = close
+        k += 1
+
 
 def main():
     root = sys.argv[1]

@@ -162,6 +162,131 @@ struct ArrivalOutcome {
   std::string method;      // the summary's line
 };
 
+// What the events' pass counted and kept.
+struct ArrivalTally {
+  std::vector<double> all_times;  // far-field: event-major, n per event
+  std::vector<int64_t> sensor_events;
+  int64_t events = 0, skipped = 0;
+  ArrivalSpread spread;
+};
+
+// Every event into the pairwise estimator (or kept for the far-field fit),
+// then the checks of what they held.
+ArrivalTally ReadEvents(ArrivalReader& reader, ArrivalEstimator* estimator,
+                        EventHistoryWriter* history, int history_every) {
+  const int n = reader.num_sensors();
+  const std::vector<std::string>& names = reader.sensor_names();
+  ArrivalTally tally;
+  tally.sensor_events.assign(n, 0);
+  Progress progress("estimate: events", 0);
+  std::vector<double> times;
+  while (reader.Next(&times)) {
+    ++tally.events;
+    int seen = 0;
+    for (int s = 0; s < n; ++s) {
+      if (!std::isnan(times[s])) ++tally.sensor_events[s], ++seen;
+    }
+    if (seen < 2) ++tally.skipped;
+    if (seen >= 2) tally.spread.Add(times);
+    if (estimator) {
+      estimator->AddEvent(times);  // counts a skipped event too
+    } else if (seen >= 2) {
+      tally.all_times.insert(tally.all_times.end(), times.begin(), times.end());
+    }
+    if (history && tally.events % history_every == 0) history->Write(estimator->TakeSnapshot());
+    if (tally.events % 1024 == 0) progress.Update(tally.events);
+  }
+  progress.Finish();
+  const std::string& input = reader.name();
+  for (int s = 0; s < n; ++s) {
+    if (tally.sensor_events[s] == 0) {
+      throw InputError(input, reader.header_line(),
+                       static_cast<int>(s + 1 + reader.has_event_column()),
+                       "sensor '" + names[s] + "' saw no event (its column is empty in every row)");
+    }
+  }
+  if (tally.events == tally.skipped) {
+    throw InputError(input, 0, 0, "no event was seen by two or more sensors");
+  }
+  tally.spread.Check(input);
+  return tally;
+}
+
+ArrivalOutcome PairwiseOutcome(const ArrivalEstimator& estimator, const ArrivalPlan& plan,
+                               EventHistoryWriter* history, int64_t events, int history_every,
+                               const std::string& input) {
+  const ArrivalSnapshot snapshot = estimator.TakeSnapshot();
+  if (history && events % history_every != 0) history->Write(snapshot);
+  if (snapshot.status != MappingStatus::kOk) {
+    throw InputError(input, 0, 0, "after " + std::to_string(events) + " events: " + snapshot.message);
+  }
+  ArrivalOutcome outcome;
+  outcome.positions = snapshot.positions;
+  outcome.unmeasured = snapshot.unmeasured_sensors;
+  outcome.dissimilarities = snapshot.dissimilarities.values;
+  std::ostringstream method;
+  method << "statistic: " << ArrivalStatisticName(snapshot.statistic);
+  if (plan.statistic == ArrivalStatistic::kAuto) {
+    method << " (auto: stress " << FormatNumber(snapshot.mean_stress, 3) << " for mean, "
+           << FormatNumber(snapshot.upper_stress, 3) << " for upper; the lower wins)";
+  }
+  outcome.method = method.str();
+  return outcome;
+}
+
+ArrivalOutcome FarFieldOutcome(std::vector<double>* all_times, int n, const ArrivalPlan& plan,
+                               const std::string& input) {
+  const int m = static_cast<int>(all_times->size() / n);
+  Matrix matrix(n, m);
+  for (int k = 0; k < m; ++k) {
+    for (int s = 0; s < n; ++s) matrix(s, k) = (*all_times)[static_cast<size_t>(k) * n + s];
+  }
+  std::vector<double>().swap(*all_times);  // the fit's copies are enough
+  FarFieldOptions options;
+  options.dim = plan.dim;
+  options.speed = plan.speed;
+  const FarFieldResult fit = FitFarField(matrix, options);
+  if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+  ArrivalOutcome outcome;
+  outcome.positions = fit.positions;
+  outcome.unmeasured = fit.unmeasured_sensors;
+  const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
+  std::ostringstream method;
+  method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
+         << "; events used " << used << " of " << m << "; cells rejected as wild "
+         << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
+         << FormatNumber(fit.residual_rms, 3) << " (time units)";
+  outcome.method = method.str();
+  return outcome;
+}
+
+void WriteArrivalPictures(const EstimateArgs& args, const std::vector<std::string>& names,
+                          const ArrivalOutcome& outcome, const ArrivalPlan& plan,
+                          const Matrix* truth, const SchemaErrors& errors,
+                          const std::string& input, const std::string& summary,
+                          EstimateOutputs& outputs) {
+  if (!outputs.plot && !outputs.report) return;
+  report::EstimateReportData data;
+  data.recording = input;
+  data.names = names;
+  data.positions = outcome.positions;
+  if (truth) {
+    data.truth = *truth;
+    data.errors = errors;
+  }
+  data.unmeasured = outcome.unmeasured;
+  data.position_units = plan.units.name;
+  data.dissimilarities = outcome.dissimilarities;
+  data.dissimilarity_title = "pairwise |t_j - t_i| statistic, time units";
+  data.dissimilarity_unit = "time units";
+  data.dissimilarity_caption =
+      "The dissimilarities MDS got: each pair's fenced statistic of |t_j - t_i| over the "
+      "events (docs/method.md, \"Arrival-time events\").";
+  data.summary = summary;
+  data.command = args.command;
+  WriteEstimatePictures(data, outputs);
+}
+
 }  // namespace
 
 int RunEstimateArrivals(const EstimateArgs& args) {
@@ -173,7 +298,6 @@ int RunEstimateArrivals(const EstimateArgs& args) {
                {{"the input arrival times", args.recording}, {"the truth", args.truth}});
   // opened first, so that a bad path fails before the work; committed all or none
   EstimateOutputs outputs = OpenEstimateOutputs(args);
-
   ArrivalReader reader(args.recording);
   const std::string& input = reader.name();
   const std::vector<std::string>& names = reader.sensor_names();
@@ -185,87 +309,22 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   }
   const Matrix truth = ReadTruth(args, names, plan.dim);
   const bool has_truth = !args.truth.empty();
-  std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
-
   std::optional<ArrivalEstimator> estimator;
   if (!plan.far_field) {
     CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.max_memory);
     estimator.emplace(n, plan.dim, plan.statistic);
   }
-  std::vector<double> all_times;  // far-field: event-major, n per event
-  std::vector<int64_t> sensor_events(n, 0);
-  int64_t events = 0, skipped = 0;
-  ArrivalSpread spread;
   std::optional<EventHistoryWriter> history;
   if (outputs.history) {
     history.emplace(outputs.history->stream(), names, plan.dim, has_truth ? &truth : nullptr);
   }
-  Progress progress("estimate: events", 0);
-  std::vector<double> times;
-  while (reader.Next(&times)) {
-    ++events;
-    int seen = 0;
-    for (int s = 0; s < n; ++s) {
-      if (!std::isnan(times[s])) ++sensor_events[s], ++seen;
-    }
-    if (seen < 2) ++skipped;
-    if (seen >= 2) spread.Add(times);
-    if (estimator) {
-      estimator->AddEvent(times);  // counts a skipped event too
-    } else if (seen >= 2) {
-      all_times.insert(all_times.end(), times.begin(), times.end());
-    }
-    if (history && events % args.history_every == 0) history->Write(estimator->TakeSnapshot());
-    if (events % 1024 == 0) progress.Update(events);
-  }
-  progress.Finish();
-  for (int s = 0; s < n; ++s) {
-    if (sensor_events[s] == 0) {
-      throw InputError(input, reader.header_line(), static_cast<int>(s + 1 + reader.has_event_column()),
-                       "sensor '" + names[s] + "' saw no event (its column is empty in every row)");
-    }
-  }
-  if (events == skipped) {
-    throw InputError(input, 0, 0, "no event was seen by two or more sensors");
-  }
-  spread.Check(input);
-
-  ArrivalOutcome outcome;
-  std::ostringstream method;
-  if (estimator) {
-    const ArrivalSnapshot snapshot = estimator->TakeSnapshot();
-    if (history && events % args.history_every != 0) history->Write(snapshot);
-    if (snapshot.status != MappingStatus::kOk) {
-      throw InputError(input, 0, 0, "after " + std::to_string(events) + " events: " + snapshot.message);
-    }
-    outcome.positions = snapshot.positions;
-    outcome.unmeasured = snapshot.unmeasured_sensors;
-    outcome.dissimilarities = snapshot.dissimilarities.values;
-    method << "statistic: " << ArrivalStatisticName(snapshot.statistic);
-    if (plan.statistic == ArrivalStatistic::kAuto) {
-      method << " (auto: stress " << FormatNumber(snapshot.mean_stress, 3) << " for mean, "
-             << FormatNumber(snapshot.upper_stress, 3) << " for upper; the lower wins)";
-    }
-  } else {
-    const int m = static_cast<int>(all_times.size() / n);
-    Matrix matrix(n, m);
-    for (int k = 0; k < m; ++k) {
-      for (int s = 0; s < n; ++s) matrix(s, k) = all_times[static_cast<size_t>(k) * n + s];
-    }
-    std::vector<double>().swap(all_times);  // the fit's copies are enough
-    FarFieldOptions options;
-    options.dim = plan.dim;
-    options.speed = plan.speed;
-    const FarFieldResult fit = FitFarField(matrix, options);
-    if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
-    outcome.positions = fit.positions;
-    outcome.unmeasured = fit.unmeasured_sensors;
-    const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
-    method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
-           << "; events used " << used << " of " << m << "; cells rejected as wild "
-           << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
-           << FormatNumber(fit.residual_rms, 3) << " (time units)";
-  }
+  EventHistoryWriter* history_writer = history ? &*history : nullptr;
+  ArrivalTally tally =
+      ReadEvents(reader, estimator ? &*estimator : nullptr, history_writer, args.history_every);
+  ArrivalOutcome outcome =
+      estimator ? PairwiseOutcome(*estimator, plan, history_writer, tally.events,
+                                  args.history_every, input)
+                : FarFieldOutcome(&tally.all_times, n, plan, input);
   double scale = 1.0;
   if (known_distance) {
     scale = ApplyKnownDistance(*known_distance, args.known_distance, names, outcome.unmeasured,
@@ -276,39 +335,20 @@ int RunEstimateArrivals(const EstimateArgs& args) {
               << "' shares too few events with the others; it is placed at the centroid and left "
                  "out of the errors\n";
   }
-
   std::ostringstream text;
-  text << "arrivals: " << input << " (" << n << " sensors, " << events << " events";
-  if (skipped) text << ", " << skipped << " skipped: seen by fewer than two sensors";
-  text << ")\n" << method.str() << "\nunits: " << plan.units.name << "\n";
+  text << "arrivals: " << input << " (" << n << " sensors, " << tally.events << " events";
+  if (tally.skipped) text << ", " << tally.skipped << " skipped: seen by fewer than two sensors";
+  text << ")\n" << outcome.method << "\nunits: " << plan.units.name << "\n";
   SchemaErrors errors;
   if (has_truth) {
     errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);
     PrintErrors(text, errors, n);
   }
   if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
+  std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
   summary << text.str();
-  if (outputs.plot || outputs.report) {
-    report::EstimateReportData data;
-    data.recording = input;
-    data.names = names;
-    data.positions = outcome.positions;
-    if (has_truth) {
-      data.truth = truth;
-      data.errors = errors;
-    }
-    data.unmeasured = outcome.unmeasured;
-    data.position_units = plan.units.name;
-    data.dissimilarities = outcome.dissimilarities;
-    data.dissimilarity_title = "pairwise |t_j - t_i| statistic, time units";
-    data.dissimilarity_unit = "time units";
-    data.dissimilarity_caption =
-        "The dissimilarities MDS got: each pair's fenced statistic of |t_j - t_i| over the "
-        "events (docs/method.md, \"Arrival-time events\").";
-    data.summary = text.str();
-    data.command = args.command;
-    WriteEstimatePictures(data, outputs);
-  }
+  WriteArrivalPictures(args, names, outcome, plan, has_truth ? &truth : nullptr, errors, input,
+                       text.str(), outputs);
   WriteEstimatePositions(args, output_format, names, outcome.positions, plan.units, outputs);
   return CommitEstimateOutputs(args, outputs, summary, "", names, outcome.positions);
 }

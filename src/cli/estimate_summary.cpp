@@ -1,0 +1,169 @@
+// The estimate's summary: what was read, the options, what the estimator
+// found, the body parts, and the errors against a truth.
+#include "cli/estimate_summary.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <ostream>
+
+#include "bodyschema/body_parts.hpp"
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/isomap.hpp"
+#include "bodyschema/format.hpp"
+#include "cli/estimate_output.hpp"
+
+namespace bodyschema::cli {
+namespace {
+// The pairs a change restarted, and the sensor in most of them (the one that
+// moved, when one did).
+void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
+                          const std::vector<int64_t>& restart_count) {
+  const size_t n = names.size();
+  std::vector<int64_t> per_sensor(n, 0);
+  int64_t pairs = 0, restarts = 0;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = 0; j < n; ++j) {
+      const int64_t r = restart_count[i * n + j];
+      if (r == 0) continue;
+      ++pairs;
+      restarts += r;
+      ++per_sensor[i];
+      ++per_sensor[j];
+    }
+  }
+  summary << "changes followed: ";
+  if (restarts == 0) {
+    summary << "none\n";
+    return;
+  }
+  const size_t most = static_cast<size_t>(
+      std::max_element(per_sensor.begin(), per_sensor.end()) - per_sensor.begin());
+  summary << restarts << " restarts of " << pairs << " ordered pairs; the most on " << names[most]
+          << "'s (" << per_sensor[most] << " of its " << 2 * (n - 1) << ")\n";
+}
+}  // namespace
+
+// "body parts: 2 (...)" and a line per part; against the truth's bodies, the
+// adjusted Rand index.
+void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
+                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies) {
+  summary << "body parts: " << parts.num_parts;
+  if (fixed) {
+    summary << " (--num-parts)";
+  } else {
+    summary << " (chosen by the mean silhouette of each split of the lag spreads: ";
+    for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
+      const double s = parts.silhouettes[k];
+      summary << (k ? ", " : "") << k + 2 << " parts "
+              << (std::isnan(s) ? std::string("(a part of one sensor)") : FormatNumber(s, 3));
+    }
+    if (parts.silhouettes.empty()) summary << "too few sensors to split";
+    summary << "; a split needs " << FormatNumber(kPartSilhouette) << ")";
+  }
+  summary << "\n";
+  for (int p = 1; p <= parts.num_parts; ++p) {
+    summary << "  part " << p << ":";
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (parts.part[i] == p) summary << ' ' << names[i];
+    }
+    summary << "\n";
+  }
+  if (!truth_bodies.empty()) {
+    summary << "parts against the truth's bodies: adjusted Rand index "
+            << FormatNumber(AdjustedRandIndex(parts.part, NumberedLabels(truth_bodies)), 3)
+            << "\n";
+  }
+}
+
+// With a truth of several bodies: each body's sensors mapped on their own
+// against their true positions (the bodies move relative to each other, so
+// one frame for all is no truth).
+void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
+                        const Matrix& truth, const std::vector<std::string>& bodies,
+                        const Snapshot& snapshot, const EstimatorOptions& options) {
+  const std::vector<int> body_of = NumberedLabels(bodies);
+  std::vector<std::string> distinct;  // body k's name at k - 1
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (body_of[i] > static_cast<int>(distinct.size())) distinct.push_back(bodies[i]);
+  }
+  if (distinct.size() < 2) return;
+  const MappingResult mapped =
+      MapPartsSeparately(snapshot.dissimilarities, body_of, options.mapper, options.dim);
+  summary << "procrustes error per body (each mapped alone):";
+  for (size_t b = 0; b < distinct.size(); ++b) {
+    std::vector<int> members;
+    for (size_t i = 0; i < names.size(); ++i) {
+      if (body_of[i] == static_cast<int>(b) + 1) members.push_back(static_cast<int>(i));
+    }
+    Matrix body_truth(static_cast<int>(members.size()), truth.cols);
+    Matrix body_estimate(static_cast<int>(members.size()), options.dim);
+    std::vector<int> unmeasured;
+    for (size_t m = 0; m < members.size(); ++m) {
+      for (int c = 0; c < truth.cols; ++c) {
+        body_truth(static_cast<int>(m), c) = truth(members[m], c);
+      }
+      for (int c = 0; c < options.dim; ++c) {
+        body_estimate(static_cast<int>(m), c) = mapped.positions(members[m], c);
+      }
+      if (std::count(mapped.isolated_sensors.begin(), mapped.isolated_sensors.end(), members[m])) {
+        unmeasured.push_back(static_cast<int>(m));
+      }
+    }
+    const SchemaErrors e = mapped.status == MappingStatus::kOk
+                               ? EvaluateSchema(body_truth, body_estimate, unmeasured)
+                               : SchemaErrors{};
+    summary << (b ? "," : "") << ' ' << distinct[b] << ' '
+            << (e.valid ? FormatNumber(e.procrustes, 6) : std::string("not defined")) << " ("
+            << members.size() << " sensors)";
+  }
+  summary << "\n";
+}
+
+void PrintSummary(std::ostream& summary, const RecordingReader& recording,
+                  const std::vector<std::string>& names, const EstimatorOptions& options,
+                  const Snapshot& snapshot, const Matrix* truth) {
+  const int n = static_cast<int>(names.size());
+  summary << "recording: " << recording.name() << " (" << n << " sensors, "
+          << recording.samples_read() << " samples)\n";
+  if (recording.time_steps().nominal > 0.0) {
+    summary << "sample period: " << FormatNumber(recording.time_steps().nominal)
+            << " (the median step of the time column '" << recording.time_name() << "')\n";
+  }
+  summary << "options: window " << options.window << ", max-lag " << options.max_lag
+          << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
+          << ", dim " << options.dim;
+  if (options.method != EstimatorMethod::kPaper) {
+    summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
+            << MapperKindName(options.mapper);
+  }
+  if (options.method == EstimatorMethod::kSimilarity) summary << ", smoothing " << options.smoothing;
+  if (options.mapper == MapperKind::kIsomap) {
+    summary << ", neighbours " << IsomapNeighbours(options.neighbours, n - static_cast<int>(
+                                                       snapshot.unmeasured_sensors.size()));
+  }
+  if (options.ego_turn) summary << ", lags as the robot's turns";
+  if (options.method == EstimatorMethod::kRobust && !options.follow_changes) {
+    summary << ", not following changes";
+  }
+  summary << "\n";
+  if (options.method == EstimatorMethod::kRobust && snapshot.updates > 0) {
+    summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
+    if (snapshot.period > 0.0) {
+      summary << " (the motion's period: " << FormatNumber(snapshot.period) << " samples)\n";
+    } else {
+      summary << " (no period found: the options' max-lag)\n";
+    }
+  }
+  summary << "updates: " << snapshot.updates << "\n";
+  summary << "sensors never measured: ";
+  if (snapshot.unmeasured_sensors.empty()) summary << "none";
+  for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
+    summary << (k ? ", " : "") << names[snapshot.unmeasured_sensors[k]];
+  }
+  summary << "\n";
+  if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
+  if (!truth) return;
+  PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
+}
+
+}  // namespace bodyschema::cli

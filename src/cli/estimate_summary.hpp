@@ -1,0 +1,32 @@
+// The estimate's summary lines (estimate_summary.cpp).
+#ifndef BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
+#define BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "bodyschema/body_parts.hpp"
+#include "bodyschema/estimator.hpp"
+#include "bodyschema/io.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema::cli {
+
+// "body parts: 2 (...)" and a line per part; against the truth's bodies, the
+// adjusted Rand index.
+void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
+                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies);
+// With a truth of several bodies: each body mapped alone, and its errors.
+void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
+                        const Matrix& truth, const std::vector<std::string>& bodies,
+                        const Snapshot& snapshot, const EstimatorOptions& options);
+// The recording, the options, the updates, the time scale, the sensors
+// never measured, the changes followed, and with a truth both errors.
+void PrintSummary(std::ostream& summary, const RecordingReader& recording,
+                  const std::vector<std::string>& names, const EstimatorOptions& options,
+                  const Snapshot& snapshot, const Matrix* truth);
+
+}  // namespace bodyschema::cli
+
+#endif  // BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
