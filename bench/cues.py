@@ -13,7 +13,6 @@ Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
                      [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
 """
 import argparse
-import json
 import os
 import re
 import statistics
@@ -21,7 +20,8 @@ import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
-MODELS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "models")
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from robust_method import scenario_file  # noqa: E402  the scaled-turn scenario files
 
 # name, scenario, turn-period factor, preset
 CASES = [
@@ -34,18 +34,6 @@ CASES = [
     ("quadruped-walk", "quadruped-walk", None, "quadruped"),
 ]
 METHODS = ("paper", "robust", "similarity")
-
-
-def scenario_file(work, scenario, factor):
-    """The built-in scenario with its turn period scaled (models by absolute path)."""
-    with open(os.path.join(MODELS, "scenarios", scenario + ".json")) as f:
-        spec = json.load(f)
-    spec["models"] = [os.path.abspath(os.path.join(MODELS, m)) for m in spec["models"]]
-    spec["behaviour"]["turn_period"] *= factor
-    path = os.path.join(work, "%s-x%g.json" % (scenario, factor))
-    with open(path, "w") as f:
-        json.dump(spec, f)
-    return path
 
 
 def peer_error(args, rec, truth, how, dim):

@@ -52,7 +52,7 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts = 0);
 // in a frame of its own (parts that move relative to each other have no
 // common one). `part` holds 1..K per sensor. A part whose mapping has not
 // enough data (one sensor, or no known pair) sits at the origin, its sensors
-// listed in isolated_sensors; kFailed if any part's mapping failed.
+// listed in unmeasured_sensors; kFailed if any part's mapping failed.
 MappingResult MapPartsSeparately(const Dissimilarities& dissimilarities,
                                  const std::vector<int>& part, MapperKind kind, int dim);
 

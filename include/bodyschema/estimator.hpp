@@ -99,8 +99,9 @@ class TdoaEstimator {
 
   // The dissimilarities the mapping stage would get now.
   Dissimilarities CurrentDissimilarities() const;
-  // The averages, the dissimilarities and the mapping stage's positions. Not
-  // to be called from two threads at once (the mapper may keep a warm start).
+  // The averages, the dissimilarities and the mapping stage's positions. It
+  // changes nothing (the mappers keep no state), so readers may call it from
+  // several threads at once while nobody adds samples.
   Snapshot TakeSnapshot() const;
   // TakeSnapshot().positions.
   Matrix Positions() const;
@@ -120,7 +121,7 @@ class TdoaEstimator {
   std::unique_ptr<internal::TimeScaleTracker> time_scale_;
   std::unique_ptr<LagSearch> lag_search_;
   std::unique_ptr<internal::PairStatistics> pair_statistics_;
-  std::unique_ptr<Mapper> mapper_;
+  std::unique_ptr<const Mapper> mapper_;
   SensorWindows windows_;
   std::vector<double> headings_;
   LagSearchResult last_;

@@ -32,7 +32,7 @@ Matrix GeodesicDistances(const Dissimilarities& dissimilarities, int neighbours)
 // with a known pair; sensors that no known pair joins to the largest group
 // are placed as if 1.5 times the largest geodesic away (their own layout
 // kept, their place against the rest unknown). Sensors with no known pair sit
-// at the origin (isolated_sensors); fewer than two others: kNotEnoughData.
+// at the origin (unmeasured_sensors); fewer than two others: kNotEnoughData.
 MappingResult Isomap(const Dissimilarities& dissimilarities, int dim, int neighbours);
 
 }  // namespace bodyschema

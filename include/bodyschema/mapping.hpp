@@ -39,6 +39,15 @@ enum class MappingStatus {
   kFailed,           // numerical failure (e.g. the eigen-solver did not converge)
 };
 
+// The statuses' names, as Python's snapshots and messages give them.
+inline constexpr EnumName<MappingStatus> kMappingStatusNames[] = {
+    {MappingStatus::kOk, "ok"},
+    {MappingStatus::kNotEnoughData, "not enough data"},
+    {MappingStatus::kFailed, "failed"}};
+inline std::string MappingStatusName(MappingStatus status) {
+  return EnumNameOf(kMappingStatusNames, status);
+}
+
 // Positions and how they came about. Never silently zero: a failure says so.
 struct MappingResult {
   MappingStatus status = MappingStatus::kOk;
@@ -46,7 +55,7 @@ struct MappingResult {
   Matrix positions;     // n x dim, centred on the origin; zeros unless kOk
   // sensors with no known pair at all: at the origin (the centroid of the
   // others) in `positions`
-  std::vector<int> isolated_sensors;
+  std::vector<int> unmeasured_sensors;
 };
 
 enum class MapperKind {
@@ -74,14 +83,14 @@ inline constexpr EnumName<MapperKind> kMapperKindNames[] = {
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);
 
-// One mapping algorithm. Implementations may keep state between calls (a warm
-// start), so one object must not be used from two threads at once.
+// One mapping algorithm: a function of the dissimilarities alone (no state
+// between calls), so one object may map from several threads at once.
 class Mapper {
  public:
   virtual ~Mapper() = default;
   virtual MapperKind kind() const = 0;
   // Positions in `dim` (1..3) dimensions for `dissimilarities`.
-  virtual MappingResult Map(const Dissimilarities& dissimilarities, int dim) = 0;
+  virtual MappingResult Map(const Dissimilarities& dissimilarities, int dim) const = 0;
 };
 
 // What some mappers take besides the dissimilarities.

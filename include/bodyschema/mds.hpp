@@ -19,7 +19,7 @@ namespace bodyschema {
 MappingResult ClassicalMds(const Matrix& dissimilarity, int dim);
 
 // Classical MDS when some pairs are unknown. Sensors with no known pair at
-// all are placed at the origin and listed in `isolated_sensors`; the other
+// all are placed at the origin and listed in `unmeasured_sensors`; the other
 // unknown entries are filled with the mean of all known off-diagonal entries
 // before MDS runs on the remaining sensors. Fewer than two such sensors give
 // status kNotEnoughData.
@@ -35,7 +35,7 @@ MappingResult ClassicalMdsWithGaps(const Dissimilarities& dissimilarities, int d
 // `landmarks` sensors it is ClassicalMds. Same contract as ClassicalMds.
 MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks);
 inline constexpr int kDefaultLandmarks = 64;
-// With the unknown pairs and isolated sensors of ClassicalMdsWithGaps.
+// With the unknown pairs and unmeasured sensors of ClassicalMdsWithGaps.
 MappingResult LandmarkMdsWithGaps(const Dissimilarities& dissimilarities, int dim, int landmarks);
 
 }  // namespace bodyschema

@@ -46,7 +46,7 @@ struct SmacofReport {
 // - the result centred and turned onto its principal axes (each axis' sign
 //   so that its largest-magnitude coordinate is positive), so equal inputs
 //   give equal outputs.
-// Sensors with no known pair sit at the origin (isolated_sensors). When the
+// Sensors with no known pair sit at the origin (unmeasured_sensors). When the
 // known pairs fall apart into groups with no pair between them, the gaps keep
 // a tiny weight (1e-6 of the mean) on their shortest-path fill, which ties the
 // groups together without moving a fit within a group. Fewer than two

@@ -105,7 +105,7 @@ void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& n
       for (int c = 0; c < options.dim; ++c) {
         body_estimate(static_cast<int>(m), c) = mapped.positions(members[m], c);
       }
-      if (std::count(mapped.isolated_sensors.begin(), mapped.isolated_sensors.end(), members[m])) {
+      if (std::count(mapped.unmeasured_sensors.begin(), mapped.unmeasured_sensors.end(), members[m])) {
         unmeasured.push_back(static_cast<int>(m));
       }
     }

@@ -220,7 +220,7 @@ ArrivalSnapshot ArrivalEstimator::TakeSnapshot() const {
   snapshot.status = result.status;
   snapshot.message = result.message;
   snapshot.positions = std::move(result.positions);
-  snapshot.unmeasured_sensors = std::move(result.isolated_sensors);
+  snapshot.unmeasured_sensors = std::move(result.unmeasured_sensors);
   return snapshot;
 }
 

@@ -218,15 +218,15 @@ MappingResult MapPartsSeparately(const Dissimilarities& d, const std::vector<int
       return result;
     }
     if (mapped.status == MappingStatus::kNotEnoughData) {
-      result.isolated_sensors.insert(result.isolated_sensors.end(), members.begin(), members.end());
+      result.unmeasured_sensors.insert(result.unmeasured_sensors.end(), members.begin(), members.end());
       continue;
     }
     for (int a = 0; a < m; ++a) {
       for (int c = 0; c < dim; ++c) result.positions(members[a], c) = mapped.positions(a, c);
     }
-    for (int a : mapped.isolated_sensors) result.isolated_sensors.push_back(members[a]);
+    for (int a : mapped.unmeasured_sensors) result.unmeasured_sensors.push_back(members[a]);
   }
-  std::sort(result.isolated_sensors.begin(), result.isolated_sensors.end());
+  std::sort(result.unmeasured_sensors.begin(), result.unmeasured_sensors.end());
   return result;
 }
 

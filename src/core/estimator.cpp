@@ -153,7 +153,7 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.status = mapping.status;
   snapshot.message = std::move(mapping.message);
   snapshot.positions = std::move(mapping.positions);
-  snapshot.unmeasured_sensors = std::move(mapping.isolated_sensors);
+  snapshot.unmeasured_sensors = std::move(mapping.unmeasured_sensors);
   if (state_.options.method == EstimatorMethod::kRobust && state_.options.follow_changes) {
     snapshot.restart_count = state_.restart_count;
   }

@@ -141,7 +141,7 @@ MappingResult Isomap(const Dissimilarities& d, int dim, int neighbours) {
   for (int i = 0; i < n; ++i) {
     bool any = false;
     for (int j = 0; j < n && !any; ++j) any = Known(d, i, j);
-    (any ? active : result.isolated_sensors).push_back(i);
+    (any ? active : result.unmeasured_sensors).push_back(i);
   }
   const int m = static_cast<int>(active.size());
   if (m < 2) {

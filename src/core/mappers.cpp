@@ -13,7 +13,7 @@ namespace {
 class ClassicalMdsMapper final : public Mapper {
  public:
   MapperKind kind() const override { return MapperKind::kClassicalMds; }
-  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
     return ClassicalMdsWithGaps(dissimilarities, dim);
   }
 };
@@ -21,7 +21,7 @@ class ClassicalMdsMapper final : public Mapper {
 class LandmarkMdsMapper final : public Mapper {
  public:
   MapperKind kind() const override { return MapperKind::kLandmarkMds; }
-  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
     return LandmarkMdsWithGaps(dissimilarities, dim, kDefaultLandmarks);
   }
 };
@@ -29,7 +29,7 @@ class LandmarkMdsMapper final : public Mapper {
 class WeightedSmacofMapper final : public Mapper {
  public:
   MapperKind kind() const override { return MapperKind::kWeightedSmacof; }
-  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
     return WeightedSmacof(dissimilarities, dim);
   }
 };
@@ -38,7 +38,7 @@ class IsomapMapper final : public Mapper {
  public:
   explicit IsomapMapper(int neighbours) : neighbours_(neighbours) {}
   MapperKind kind() const override { return MapperKind::kIsomap; }
-  MappingResult Map(const Dissimilarities& dissimilarities, int dim) override {
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
     return Isomap(dissimilarities, dim, neighbours_);
   }
 

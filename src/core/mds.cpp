@@ -148,7 +148,7 @@ MappingResult ClassicalMds(const Matrix& dissimilarity, int dim) {
 namespace {
 
 // The known part of `dissimilarities`, unknown pairs filled with the mean of
-// the known ones, mapped by `solve`; isolated sensors at the origin.
+// the known ones, mapped by `solve`; unmeasured sensors at the origin.
 template <typename Solve>
 MappingResult WithGaps(const Dissimilarities& dissimilarities, int dim, Solve solve) {
   const int n = dissimilarities.num_sensors;
@@ -166,7 +166,7 @@ MappingResult WithGaps(const Dissimilarities& dissimilarities, int dim, Solve so
         ++known_count;
       }
     }
-    (any ? active : result.isolated_sensors).push_back(i);
+    (any ? active : result.unmeasured_sensors).push_back(i);
   }
   result.positions = Matrix(n, dim);
   if (active.size() < 2) {

@@ -235,7 +235,7 @@ MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
   for (int i = 0; i < n; ++i) {
     bool any = false;
     for (int j = 0; j < n && !any; ++j) any = i != j && PairWeight(dissimilarities, i, j) > 0.0;
-    (any ? active : result.isolated_sensors).push_back(i);
+    (any ? active : result.unmeasured_sensors).push_back(i);
   }
   if (active.size() < 2) {
     result.status = MappingStatus::kNotEnoughData;

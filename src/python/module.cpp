@@ -126,9 +126,7 @@ class PyEstimator {
     d["max_lag_used"] = s.max_lag_used;
     d["period"] = s.period;
     d["lag_spread"] = ToNumpy(estimator_.LagSpread());
-    d["status"] = s.status == MappingStatus::kOk            ? "ok"
-                  : s.status == MappingStatus::kNotEnoughData ? "not enough data"
-                                                              : "failed";
+    d["status"] = MappingStatusName(s.status);
     d["message"] = s.message;
     if (!s.restart_count.empty()) {
       py::array_t<int64_t> restarts({n, n});

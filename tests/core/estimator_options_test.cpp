@@ -34,6 +34,7 @@ TEST(EnumTable, EveryEnumsNamesParseBackAndListAsChoices) {
   ExpectATable(kLagSearchBackendNames, "auto, direct, float32, fft or reference");
   ExpectATable(kMapperKindNames, "default, classical-mds, landmark-mds, weighted-smacof or isomap");
   ExpectATable(kEstimatorMethodNames, "paper, robust or similarity");
+  ExpectATable(kMappingStatusNames, "ok, not enough data or failed");
   ExpectATable(kEstimatorPresetNames, "khepera or quadruped");
   ExpectATable(kArrivalStatisticNames, "auto, mean or upper");
   ExpectATable(kPositionsFormatNames, "csv, json, yaml, urdf or odas");

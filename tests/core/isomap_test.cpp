@@ -151,7 +151,7 @@ TEST(Isomap, UnrollsAnArcThatClassicalMdsFolds) {
   EXPECT_GT(ProcrustesError(line, mds.positions), 0.2);
 }
 
-TEST(Isomap, GroupsNoPairJoinsAreStillPlacedAndIsolatedSensorsSitAtTheOrigin) {
+TEST(Isomap, GroupsNoPairJoinsAreStillPlacedAndUnmeasuredSensorsSitAtTheOrigin) {
   // sensors 0-2 and 3-5 known among themselves only, sensor 6 never
   const int n = 7;
   Matrix values(n, n);
@@ -168,7 +168,7 @@ TEST(Isomap, GroupsNoPairJoinsAreStillPlacedAndIsolatedSensorsSitAtTheOrigin) {
   EXPECT_TRUE(std::isinf(GeodesicDistances(d, 2)(0, 4)));
   const MappingResult apart = Isomap(d, 2, 2);
   ASSERT_EQ(apart.status, MappingStatus::kOk);
-  EXPECT_EQ(apart.isolated_sensors, std::vector<int>{6});
+  EXPECT_EQ(apart.unmeasured_sensors, std::vector<int>{6});
   EXPECT_EQ(apart.positions(6, 0), 0.0);
   EXPECT_EQ(apart.positions(6, 1), 0.0);
   for (double v : apart.positions.data) EXPECT_TRUE(std::isfinite(v));

@@ -73,7 +73,7 @@ TEST(TdoaEstimator, SnapshotIsTheMapperOnTheDissimilarities) {
   const MappingResult direct =
       CreateMapper(MapperKind::kClassicalMds)->Map(estimator.CurrentDissimilarities(), 2);
   EXPECT_EQ(snapshot.positions, direct.positions);
-  EXPECT_EQ(snapshot.unmeasured_sensors, direct.isolated_sensors);
+  EXPECT_EQ(snapshot.unmeasured_sensors, direct.unmeasured_sensors);
   EXPECT_EQ(snapshot.dissimilarities.values, estimator.CurrentDissimilarities().values);
 }
 

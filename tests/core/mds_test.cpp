@@ -84,7 +84,7 @@ TEST(ClassicalMdsWithGaps, IsolatedSensorsSitAtTheOrigin) {
   for (int j = 0; j < 5; ++j) dissimilarities.known[3 * 5 + j] = dissimilarities.known[j * 5 + 3] = 0;
   const MappingResult result = ClassicalMdsWithGaps(dissimilarities, 2);
   EXPECT_EQ(result.status, MappingStatus::kOk);
-  EXPECT_EQ(result.isolated_sensors, std::vector<int>{3});
+  EXPECT_EQ(result.unmeasured_sensors, std::vector<int>{3});
   const Matrix& estimate = result.positions;
   EXPECT_EQ(estimate(3, 0), 0.0);
   EXPECT_EQ(estimate(3, 1), 0.0);
@@ -108,7 +108,7 @@ TEST(ClassicalMdsWithGaps, NothingKnownSaysSoAndGivesZeros) {
   const MappingResult result = ClassicalMdsWithGaps(nothing, 2);
   EXPECT_EQ(result.status, MappingStatus::kNotEnoughData);
   EXPECT_FALSE(result.message.empty());
-  EXPECT_EQ(result.isolated_sensors.size(), 4u);
+  EXPECT_EQ(result.unmeasured_sensors.size(), 4u);
   for (double v : result.positions.data) EXPECT_EQ(v, 0.0);
 }
 
@@ -329,7 +329,7 @@ TEST(LandmarkMds, AnyFiniteScaleAndGapsWork) {
   for (int k = 0; k < 200; ++k) gaps.known[7 * 200 + k] = gaps.known[k * 200 + 7] = 0;
   const MappingResult mapped = LandmarkMdsWithGaps(gaps, 2, 20);
   ASSERT_EQ(mapped.status, MappingStatus::kOk);
-  EXPECT_EQ(mapped.isolated_sensors, std::vector<int>{7});
+  EXPECT_EQ(mapped.unmeasured_sensors, std::vector<int>{7});
   EXPECT_EQ(mapped.positions(7, 0), 0.0);
 }
 

@@ -307,7 +307,7 @@ TEST(WeightedSmacof, IsolatedSensorsAndSeparateGroupsStayFinite) {
   }
   const MappingResult result = WeightedSmacof(d, 2);
   ASSERT_EQ(result.status, MappingStatus::kOk);
-  EXPECT_EQ(result.isolated_sensors, std::vector<int>{7});
+  EXPECT_EQ(result.unmeasured_sensors, std::vector<int>{7});
   for (double v : result.positions.data) EXPECT_TRUE(std::isfinite(v));
   EXPECT_EQ(result.positions(7, 0), 0.0);
   // within each group the fit is exact
