@@ -114,16 +114,24 @@ if(BODYSCHEMA_BUILD_SIM)
 
 endif()
 
-# --- report: statistics, document, figures, findings (results, io, core) ------
-# gnuplot is needed only at run time, so the core-only build has it too
+# --- report: the document, figures, error curves and an estimate's report ----
+# (io, core); gnuplot is needed only at run time, so the core-only build has
+# it too. The experiment's report (its statistics, the paper's findings) is
+# a target of its own that the core-only build never sees.
 bodyschema_library(report SOURCES
-  src/report/statistics.cpp
   src/report/document.cpp
   src/report/figures.cpp
-  src/report/findings.cpp
-  src/report/report_writer.cpp
+  src/report/error_curves.cpp
   src/report/estimate_report.cpp)
 target_link_libraries(bodyschema_report PUBLIC bodyschema_core PRIVATE bodyschema_io)
+if(BODYSCHEMA_BUILD_SIM)
+  bodyschema_library(experiment_report SOURCES
+    src/report/statistics.cpp
+    src/report/findings.cpp
+    src/report/report_writer.cpp)
+  target_link_libraries(bodyschema_experiment_report PUBLIC bodyschema_report
+    bodyschema_experiment bodyschema_core PRIVATE bodyschema_io)
+endif()
 
 # --- cli -----------------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
@@ -137,7 +145,8 @@ bodyschema_library(cli SOURCES ${BODYSCHEMA_CLI_SOURCES})
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)
-  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment)
+  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment
+    bodyschema_experiment_report)
 endif()
 
 add_executable(bodyschema src/cli/main.cpp)

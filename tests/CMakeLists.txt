@@ -28,10 +28,13 @@ bodyschema_test(core_test
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
   LIBS bodyschema_io)
-bodyschema_test(report_test
-  SOURCES report/statistics_test.cpp report/document_test.cpp report/findings_test.cpp
-          report/figures_test.cpp
-  LIBS bodyschema_report)
+set(BODYSCHEMA_REPORT_TESTS report/document_test.cpp report/figures_test.cpp)
+set(BODYSCHEMA_REPORT_LIBS bodyschema_report)
+if(BODYSCHEMA_BUILD_SIM)  # the experiment's report
+  list(APPEND BODYSCHEMA_REPORT_TESTS report/statistics_test.cpp report/findings_test.cpp)
+  list(APPEND BODYSCHEMA_REPORT_LIBS bodyschema_experiment_report)
+endif()
+bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA_REPORT_LIBS})
 set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
     cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
     cli/limits_cli_test.cpp)

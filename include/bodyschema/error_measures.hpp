@@ -3,6 +3,7 @@
 #ifndef BODYSCHEMA_ERROR_MEASURES_HPP_
 #define BODYSCHEMA_ERROR_MEASURES_HPP_
 
+#include <cstdint>
 #include <vector>
 
 #include "bodyschema/matrix.hpp"
@@ -71,6 +72,13 @@ struct SchemaErrors {
 };
 SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
                             const std::vector<int>& excluded);
+
+// Both errors at one step of a run (samples seen, or control steps): a
+// point of an error curve. `errors` is not valid before the first update.
+struct ErrorAtStep {
+  int64_t step = 0;
+  SchemaErrors errors;
+};
 
 }  // namespace bodyschema
 

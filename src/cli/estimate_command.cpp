@@ -189,7 +189,7 @@ class SeriesEstimate {
   Matrix truth_;
   std::optional<HistoryWriter> history_;
   std::optional<EvaluationLoop> loop_;
-  std::vector<experiment::ErrorRow> error_history_;  // the report's error curves
+  std::vector<ErrorAtStep> error_history_;  // the report's error curves
 };
 
 void SeriesEstimate::Plan() {

@@ -43,10 +43,7 @@ struct ExperimentOptions {
 };
 
 // Both errors at one step of a run (a row of errors.csv).
-struct ErrorRow {
-  int64_t step = 0;
-  SchemaErrors errors;  // not valid before the first update
-};
+using ErrorRow = ErrorAtStep;  // not valid before the first update
 
 // The estimate at one step, aligned onto the truth (Procrustes: translation,
 // rotation, reflection and scale), in the truth's frame and metres.

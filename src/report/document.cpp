@@ -1,5 +1,6 @@
 #include "report/document.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -172,6 +173,14 @@ std::string Base64(const std::string& bytes) {
     out += {kTable[v >> 18], kTable[(v >> 12) & 63], kTable[(v >> 6) & 63], '='};
   }
   return out;
+}
+
+std::string Fixed(double value, int decimals) {
+  std::ostringstream out;
+  out.setf(std::ios::fixed);
+  out.precision(decimals);
+  out << (std::abs(value) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : value);
+  return out.str();
 }
 
 }  // namespace bodyschema::report

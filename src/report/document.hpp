@@ -42,6 +42,9 @@ std::string InlineHtml(const std::string& text);        // escaped, `code` and *
 std::string EscapeTablePipes(const std::string& cell);  // | -> \| in a Markdown cell
 std::string Base64(const std::string& bytes);           // RFC 4648, with padding
 
+// "0.123": the report's fixed-point numbers (three decimals unless told).
+std::string Fixed(double value, int decimals = 3);
+
 }  // namespace bodyschema::report
 
 #endif  // BODYSCHEMA_SRC_REPORT_DOCUMENT_HPP_

@@ -12,7 +12,6 @@
 #include "bodyschema/output_file.hpp"
 #include "report/document.hpp"
 #include "report/figures.hpp"
-#include "report/findings.hpp"
 
 namespace bodyschema::report {
 namespace fs = std::filesystem;
@@ -128,19 +127,9 @@ void WriteEstimateReport(const std::string& directory_name, const EstimateReport
     doc.Figure("tdoa.png", data.dissimilarity_caption);
   }
   if (!data.history.empty()) {
-    experiment::Condition condition;
-    condition.name = "estimate";
-    condition.label = "this estimate";
-    Curve curve;
-    for (const experiment::ErrorRow& row : data.history) {
-      curve.steps.push_back(row.step);
-      curve.relative.push_back(row.errors.valid ? MeanSd{row.errors.relative, 0.0, 1} : MeanSd{});
-      curve.procrustes.push_back(row.errors.valid ? MeanSd{row.errors.procrustes, 0.0, 1}
-                                                  : MeanSd{});
-    }
-    const std::map<std::string, Curve> curves = {{"estimate", curve}};
-    ErrorFigure(directory, "errors", "errors against samples seen", "samples", {&condition},
-                {CurveSet{"", &curves}}, 1);
+    const std::map<std::string, Curve> curves = {{"estimate", CurveOfRun(data.history)}};
+    ErrorFigure(directory, "errors", "errors against samples seen", "samples",
+                {CurveLabel{"estimate", "this estimate"}}, {CurveSet{"", &curves}}, 1);
     doc.Figure("errors.png", "Both errors at each history row: e_r (eq. 8) left, Procrustes right.");
   }
   doc.Paragraph("Every figure's data and gnuplot script are in `data/`.");

@@ -10,7 +10,6 @@
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/matrix.hpp"
-#include "experiment/results.hpp"
 
 namespace bodyschema::report {
 
@@ -28,7 +27,7 @@ struct EstimateReportData {
   std::string dissimilarity_caption =
       "The dissimilarities MDS got: each pair's averaged |TDOA|, bias-corrected and "
       "symmetrised, in samples (docs/method.md).";
-  std::vector<experiment::ErrorRow> history;  // errors over time (--truth with --history)
+  std::vector<ErrorAtStep> history;  // errors over time (--truth with --history)
   std::string summary;             // what the command printed
   std::string command;             // how it was invoked
 };

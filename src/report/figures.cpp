@@ -96,18 +96,18 @@ std::string RobustYRange(std::vector<double> tops, const std::string& title) {
 // band of one s.d. for each condition and curve set.
 void ErrorFigure(const fs::path& directory, const std::string& name, const std::string& title,
                  const std::string& step_unit,
-                 const std::vector<const experiment::Condition*>& conditions,
-                 const std::vector<CurveSet>& sets, int runs) {
+                 const std::vector<CurveLabel>& conditions, const std::vector<CurveSet>& sets,
+                 int runs) {
   std::string plots[2];
   std::vector<double> band_tops[2];  // mean + s.d. of every point, per panel
   for (size_t c = 0; c < conditions.size(); ++c) {
     for (size_t set = 0; set < sets.size(); ++set) {
       const std::string tag = sets[set].tag;
-      const std::string data = "data/" + name + "_" + conditions[c]->name +
+      const std::string data = "data/" + name + "_" + conditions[c].name +
                                (tag.empty() ? "" : "_" + tag) + ".dat";
       std::ostringstream table;
       table << "# step e_r_mean e_r_sd procrustes_mean procrustes_sd runs_with_estimate\n";
-      const Curve& curve = sets[set].curves->at(conditions[c]->name);
+      const Curve& curve = sets[set].curves->at(conditions[c].name);
       for (size_t k = 0; k < curve.steps.size(); ++k) {
         table << curve.steps[k];
         for (int panel = 0; panel < 2; ++panel) {
@@ -124,7 +124,7 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
       WriteReportFile(directory / data, table.str());
       const std::string colour = kColours[c % 5];
       const std::string dash = set == 0 ? "" : " dt 2";
-      const std::string key = conditions[c]->label + (tag.empty() ? "" : ", " + tag);
+      const std::string key = conditions[c].label + (tag.empty() ? "" : ", " + tag);
       for (int panel = 0; panel < 2; ++panel) {
         const int mean = panel == 0 ? 2 : 4, sd = mean + 1;
         plots[panel] += std::string(plots[panel].empty() ? "plot " : ", \\\n     ") + "'" +
@@ -147,18 +147,6 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
        << RobustYRange(band_tops[1], "Procrustes error") << plots[1] << "\nunset multiplot\n";
   WriteReportFile(directory / "data" / (name + ".gp"), BothTerminals(name, 1400, 560, body.str()));
   RunGnuplot(directory, name + ".gp");
-}
-
-PositionPlot RunPositions(const experiment::RunResult& run) {
-  PositionPlot plot;
-  plot.names = run.sensor_names;
-  plot.truth = run.truth;
-  for (const experiment::PositionSnapshot& snapshot : run.snapshots) {
-    plot.panels.emplace_back("step " + std::to_string(snapshot.step), snapshot.aligned);
-  }
-  plot.scale = 1000.0;
-  plot.axis_labels = {"x (mm, forward)", "y (mm, left)", "z (mm, up)"};
-  return plot;
 }
 
 void PositionFigure(const fs::path& directory, const std::string& name, const std::string& title,

@@ -10,15 +10,15 @@
 #include <utility>
 #include <vector>
 
-#include "experiment/results.hpp"
-#include "report/statistics.hpp"
+#include "bodyschema/matrix.hpp"
+#include "report/error_curves.hpp"
 
 namespace bodyschema::report {
 
 // Writes `text` to `path`; std::runtime_error if it cannot.
 void WriteReportFile(const std::filesystem::path& path, const std::string& text);
 
-// One method's curves in an error figure: `tag` names its data files
+// One method's curves in an error figure, by CurveLabel::name: `tag` names its data files
 // (data/NAME_CONDITION[_TAG].dat) and its key entries ("(a) rotation, TAG");
 // empty for the first. Later sets are drawn dashed, in their condition's colour.
 struct CurveSet {
@@ -31,8 +31,8 @@ struct CurveSet {
 // Throws std::runtime_error if gnuplot is missing or fails.
 void ErrorFigure(const std::filesystem::path& directory, const std::string& name,
                  const std::string& title, const std::string& step_unit,
-                 const std::vector<const experiment::Condition*>& conditions,
-                 const std::vector<CurveSet>& sets, int runs);
+                 const std::vector<CurveLabel>& curves, const std::vector<CurveSet>& sets,
+                 int runs);
 
 // What a position figure shows: estimated (x) positions, one panel per
 // snapshot, with the true ones (o) and a grey line from each sensor's true
@@ -45,9 +45,6 @@ struct PositionPlot {
   double scale = 1.0;                    // every coordinate is multiplied by it (1000: m to mm)
   std::vector<std::string> axis_labels;  // one per coordinate, units included
 };
-
-// The run's snapshots as a PositionPlot: in millimetres, "step N" panels.
-PositionPlot RunPositions(const experiment::RunResult& run);
 
 // One panel per (snapshot, view). `views` are pairs of coordinate indices
 // (0 x, 1 y, 2 z) with a name each (or no names for a single view): a single

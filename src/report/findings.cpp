@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "report/document.hpp"
+
 namespace bodyschema::report {
 namespace {
 
@@ -179,14 +181,6 @@ std::string VerdictCell(const FindingOutcome& outcome) {
   if (outcome.verdict == Verdict::kNotMeasured) return "-";
   const std::string name = "**" + VerdictName(outcome.verdict) + "**";
   return outcome.reason.empty() ? name + "." : name + ": " + outcome.reason;
-}
-
-std::string Fixed(double value, int decimals) {
-  std::ostringstream out;
-  out.setf(std::ios::fixed);
-  out.precision(decimals);
-  out << (std::abs(value) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : value);
-  return out.str();
 }
 
 }  // namespace bodyschema::report

@@ -49,9 +49,6 @@ std::string VerdictName(Verdict verdict);
 // The verdict cell: "**Agrees**: reason" (or the name alone without a reason).
 std::string VerdictCell(const FindingOutcome& outcome);
 
-// "0.123": the report's fixed-point numbers (three decimals unless told).
-std::string Fixed(double value, int decimals = 3);
-
 }  // namespace bodyschema::report
 
 #endif  // BODYSCHEMA_SRC_REPORT_FINDINGS_HPP_

@@ -36,6 +36,26 @@ std::vector<const Condition*> ConditionsOf(const ExperimentSummary& s, const std
   return out;
 }
 
+// A robot's conditions as an error figure's curves.
+std::vector<CurveLabel> CurveLabels(const std::vector<const Condition*>& conditions) {
+  std::vector<CurveLabel> labels;
+  for (const Condition* c : conditions) labels.push_back({c->name, c->label});
+  return labels;
+}
+
+// The run's snapshots as a PositionPlot: in millimetres, "step N" panels.
+PositionPlot RunPositions(const RunResult& run) {
+  PositionPlot plot;
+  plot.names = run.sensor_names;
+  plot.truth = run.truth;
+  for (const experiment::PositionSnapshot& snapshot : run.snapshots) {
+    plot.panels.emplace_back("step " + std::to_string(snapshot.step), snapshot.aligned);
+  }
+  plot.scale = 1000.0;
+  plot.axis_labels = {"x (mm, forward)", "y (mm, left)", "z (mm, up)"};
+  return plot;
+}
+
 // The first run of the first condition of a robot, or nullptr.
 const RunResult* RobotRun(const ExperimentSummary& s, const std::string& robot) {
   const auto conditions = ConditionsOf(s, robot);
@@ -231,14 +251,14 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
       s.methods.size() > 1 ? " Solid lines: the paper's method; dashed: the robust one." : "";
   if (!khepera.empty()) {
     ErrorFigure(directory, "fig6", "Fig. 6: Khepera, experiment I-a",
-                StepUnit(RobotRun(s, "khepera")), khepera, sets, runs);
+                StepUnit(RobotRun(s, "khepera")), CurveLabels(khepera), sets, runs);
     doc.Figure("fig6.png",
                "Fig. 6: Khepera, errors against steps, mean over runs with a band of one standard "
                "deviation; left e_r (eq. 8), right the Procrustes error." + methods_text);
   }
   if (!quadruped.empty()) {
     ErrorFigure(directory, "fig7", "Fig. 7: quadruped, experiment I-b",
-                StepUnit(RobotRun(s, "quadruped")), quadruped, sets, runs);
+                StepUnit(RobotRun(s, "quadruped")), CurveLabels(quadruped), sets, runs);
     doc.Figure("fig7.png", "Fig. 7: quadruped, errors against steps, as Fig. 6." + methods_text);
   }
   if (const RunResult* walk = s.has("quadruped") ? s.FirstRun("quadruped") : nullptr) {

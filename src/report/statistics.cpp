@@ -4,26 +4,6 @@
 
 namespace bodyschema::report {
 
-MeanSd Summarise(const std::vector<double>& values) {
-  MeanSd m;
-  m.count = static_cast<int>(values.size());
-  if (values.empty()) return m;
-  for (double v : values) m.mean += v / m.count;
-  if (m.count > 1) {
-    double sum = 0.0;
-    for (double v : values) sum += (v - m.mean) * (v - m.mean);
-    m.sd = std::sqrt(sum / (m.count - 1));
-  }
-  return m;
-}
-
-int Curve::IndexAt(int64_t step) const {
-  for (size_t k = 0; k < steps.size(); ++k) {
-    if (steps[k] == step) return static_cast<int>(k);
-  }
-  return -1;
-}
-
 Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs) {
   Curve curve;
   if (runs.empty()) return curve;

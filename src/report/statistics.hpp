@@ -9,26 +9,10 @@
 #include <vector>
 
 #include "experiment/results.hpp"
+#include "report/error_curves.hpp"
 
 namespace bodyschema::report {
 
-// Mean and sample standard deviation (n - 1) of `count` values; sd 0 for
-// fewer than two, mean 0 for none.
-struct MeanSd {
-  double mean = 0.0, sd = 0.0;
-  int count = 0;
-};
-MeanSd Summarise(const std::vector<double>& values);
-
-// Mean and s.d. over the runs of one condition at each error row's step;
-// runs without an estimate at a step (before the first update) are left out
-// of that step's statistics.
-struct Curve {
-  std::vector<int64_t> steps;
-  std::vector<MeanSd> relative, procrustes;
-  // the index of the step equal to `step`, or -1
-  int IndexAt(int64_t step) const;
-};
 Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs);
 
 // The first step from which the mean e_r stays within

@@ -28,12 +28,10 @@ std::map<std::string, Curve> Curves(double spike) {
 
 std::string Script(double spike) {
   TempDir dir;
-  experiment::Condition condition;
-  condition.name = "rotate";
-  condition.label = "(a) rotation";
   const std::map<std::string, Curve> curves = Curves(spike);
   std::filesystem::create_directories(dir.path() / "data");  // as the report writer makes it
-  ErrorFigure(dir.path(), "fig6", "errors", "samples", {&condition}, {{"", &curves}}, 3);
+  ErrorFigure(dir.path(), "fig6", "errors", "samples", {{"rotate", "(a) rotation"}},
+              {{"", &curves}}, 3);
   return ReadFile(dir.path() / "data" / "fig6.gp");
 }
 
@@ -48,6 +46,22 @@ TEST(ErrorFigure, OneRunsSpikeIsClippedAndTheTitleSaysSo) {
   const std::string plain = Script(0.0);
   EXPECT_EQ(plain.find("clipped"), std::string::npos);
   EXPECT_NE(plain.find("set yrange [0:*]\nset title 'relative error e_r'"), std::string::npos);
+}
+
+TEST(ErrorCurves, OneRunsCurveHasItsValuesAndLeavesOutStepsBeforeAnEstimate) {
+  SchemaErrors valid;
+  valid.valid = true;
+  valid.relative = 0.25;
+  valid.procrustes = 0.125;
+  const Curve curve = CurveOfRun({{100, SchemaErrors{}}, {200, valid}});
+  ASSERT_EQ(curve.steps, (std::vector<int64_t>{100, 200}));
+  EXPECT_EQ(curve.relative[0].count, 0);
+  EXPECT_EQ(curve.relative[1].count, 1);
+  EXPECT_EQ(curve.relative[1].mean, 0.25);
+  EXPECT_EQ(curve.procrustes[1].mean, 0.125);
+  EXPECT_EQ(curve.procrustes[1].sd, 0.0);
+  EXPECT_EQ(curve.IndexAt(200), 1);
+  EXPECT_EQ(curve.IndexAt(300), -1);
 }
 
 }  // namespace

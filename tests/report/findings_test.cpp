@@ -1,4 +1,5 @@
 // The findings' verdicts follow from the numbers and the named thresholds.
+#include "report/document.hpp"
 #include "report/findings.hpp"
 
 #include <gtest/gtest.h>
