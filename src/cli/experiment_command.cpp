@@ -61,13 +61,16 @@ std::pair<experiment::ExperimentOptions, experiment::ExperimentOptions> PlanExpe
   EstimatorMethod method;
   if (args.method == "both") {
     options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust};
+  } else if (args.method == "all") {
+    options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust,
+                       EstimatorMethod::kSimilarity};
   } else if (ParseEstimatorMethod(args.method, &method)) {
     options.methods = {method};
   } else {
     std::string names;
     for (const std::string& name : EnumNames(kEstimatorMethodNames)) names += name + ", ";
     throw UsageError("option --method " + args.method + ": must be " +
-                     names.substr(0, names.size() - 2) + " or both");
+                     names.substr(0, names.size() - 2) + ", both or all");
   }
   for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
@@ -118,7 +121,8 @@ int RunExperimentCommand(const ExperimentArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "experiment: " << paper_runs << " runs (" << options.conditions.size()
             << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs";
-  if (options.methods.size() > 1) std::cout << "; the paper's method and the robust one on each";
+  if (options.methods.size() == 2) std::cout << "; the paper's method and the robust one on each";
+  if (options.methods.size() > 2) std::cout << "; the paper's, the robust and the similarity method on each";
   std::cout << ")";
   if (!parts_options.conditions.empty()) {
     std::cout << " and " << total - paper_runs << " of the two-part robots for body parts";

@@ -292,7 +292,8 @@ CLI::App* AddExperimentCommand(CLI::App* app, bodyschema::cli::ExperimentArgs* e
   experiment_command
       ->add_option("--method", experiment->method,
                    "paper (the paper's method, as the paper ran it), robust (ours, on the same "
-                   "presets) or both, side by side on the same simulated readings")
+                   "presets), similarity (the signal-similarity sensor map), both (paper and "
+                   "robust) or all three, side by side on the same simulated readings")
       ->capture_default_str();
   return experiment_command;
 }

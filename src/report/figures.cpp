@@ -123,7 +123,7 @@ void ErrorFigure(const fs::path& directory, const std::string& name, const std::
       }
       WriteReportFile(directory / data, table.str());
       const std::string colour = kColours[c % 5];
-      const std::string dash = set == 0 ? "" : " dt 2";
+      const std::string dash = set == 0 ? "" : " dt " + std::to_string(set + 1);
       const std::string key = conditions[c].label + (tag.empty() ? "" : ", " + tag);
       for (int panel = 0; panel < 2; ++panel) {
         const int mean = panel == 0 ? 2 : 4, sd = mean + 1;

@@ -36,6 +36,21 @@ std::vector<const Condition*> ConditionsOf(const ExperimentSummary& s, const std
   return out;
 }
 
+// A method other than the paper's, for the report's prose.
+std::string MethodDescription(EstimatorMethod method) {
+  switch (method) {
+    case EstimatorMethod::kRobust:
+      return "our robust method (`--method robust`, docs/method.md: w and T from the signals' "
+             "autocorrelation, edge peaks as missing, a clipped running mean, weighted SMACOF; "
+             "its first update waits for its longer buffer, 3w + 6T samples)";
+    case EstimatorMethod::kSimilarity:
+      return "the signal-similarity sensor map (`--method similarity`, docs/method.md: no lags; "
+             "sqrt(1 - r) of the smoothed signals, Isomap)";
+    case EstimatorMethod::kPaper: break;
+  }
+  return "the paper's method";
+}
+
 // A robot's conditions as an error figure's curves.
 std::vector<CurveLabel> CurveLabels(const std::vector<const Condition*>& conditions) {
   std::vector<CurveLabel> labels;
@@ -74,16 +89,19 @@ void AddIntroduction(Document& doc, const ExperimentSummary& s) {
                 " steps (`errors.csv`). Before the first TDOA update (w + 2T samples) there is "
                 "no estimate, and the error cells are empty.");
   if (s.methods.size() > 1) {
-    doc.Paragraph("Each run was estimated twice on the same simulated readings: with the paper's "
-                  "method (first in every table and figure), and with our robust method "
-                  "(`--method robust`, docs/method.md: w and T from the signals' autocorrelation, "
-                  "edge peaks as missing, a clipped running mean, weighted SMACOF), from the same "
-                  "presets and nothing else. Its errors are in `errors-robust.csv`; its first "
-                  "update waits for its longer buffer (3w + 6T samples). The statements below "
-                  "and Figs. 5 and 8 are about the paper's method.");
-  } else if (s.primary == EstimatorMethod::kRobust) {
-    doc.Paragraph("The estimates are our robust method's (`--method robust`, docs/method.md), "
-                  "not the paper's.");
+    std::string others;
+    for (size_t k = 1; k < s.methods.size(); ++k) {
+      const std::string name = EstimatorMethodName(s.methods[k]);
+      others += (k > 1 ? "; " : "") + MethodDescription(s.methods[k]) + ", its errors in `errors-" +
+                name + ".csv`";
+    }
+    doc.Paragraph("Each run was estimated " + std::to_string(s.methods.size()) +
+                  " times on the same simulated readings, from the same presets and nothing "
+                  "else: with the paper's method (first in every table and figure), and with " +
+                  others + ". The statements below and Figs. 5 and 8 are about the paper's "
+                  "method.");
+  } else if (s.primary != EstimatorMethod::kPaper) {
+    doc.Paragraph("The estimates are " + MethodDescription(s.primary) + ", not the paper's.");
   }
 }
 
@@ -247,8 +265,12 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
   for (EstimatorMethod method : s.methods) {
     sets.push_back({method == s.primary ? "" : EstimatorMethodName(method), &s.method_curves.at(method)});
   }
-  const std::string methods_text =
-      s.methods.size() > 1 ? " Solid lines: the paper's method; dashed: the robust one." : "";
+  std::string methods_text;
+  for (size_t k = 1; k < s.methods.size(); ++k) {
+    methods_text += std::string(k == 1 ? " Solid lines: the paper's method; dashed: " : ", ") +
+                    "the " + EstimatorMethodName(s.methods[k]) + " method's";
+  }
+  if (!methods_text.empty()) methods_text += " (named in the key).";
   if (!khepera.empty()) {
     ErrorFigure(directory, "fig6", "Fig. 6: Khepera, experiment I-a",
                 StepUnit(RobotRun(s, "khepera")), CurveLabels(khepera), sets, runs);
@@ -273,7 +295,7 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
   }
   doc.Paragraph("Data and gnuplot scripts of every figure are in `data/`; `errors.csv` has one row "
                 "per condition, run and error row" +
-                std::string(s.methods.size() > 1 ? " (the robust method's: `errors-robust.csv`)."
+                std::string(s.methods.size() > 1 ? " (the other methods': `errors-METHOD.csv`)."
                                                  : "."));
 }
 
@@ -365,9 +387,9 @@ void WriteReport(const std::string& directory_name, const experiment::Experiment
   fs::create_directories(directory / "data");
   const ExperimentSummary summary = SummariseExperiment(results);
   WriteErrorsCsv((directory / "errors.csv").string(), results.runs, summary.primary);
-  if (summary.methods.size() > 1) {
-    WriteErrorsCsv((directory / "errors-robust.csv").string(), results.runs,
-                   EstimatorMethod::kRobust);
+  for (size_t k = 1; k < summary.methods.size(); ++k) {
+    WriteErrorsCsv((directory / ("errors-" + EstimatorMethodName(summary.methods[k]) + ".csv")).string(),
+                   results.runs, summary.methods[k]);
   }
   Document doc;
   AddIntroduction(doc, summary);

@@ -3,6 +3,7 @@
 // of --jobs.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <regex>
 #include <sstream>
 
@@ -170,10 +171,12 @@ TEST(ExperimentCli, BothMethodsSideBySide) {
   TempDir dir;
   const int steps = 2000;  // the first checkpoint (the robust buffer: 3w + 6T = 720 samples)
   const CommandResult r = RunCommand(kCli + " experiment khepera --runs 1 --steps " +
-                                         std::to_string(steps) + " --out " + dir / "report",
+                                         std::to_string(steps) + " --method both --out " +
+                                         dir / "report",
                                      dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("the paper's method and the robust one on each"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "report/errors-similarity.csv"));
   const std::string paper = ReadFile(dir / "report/errors.csv");
   const std::string robust = ReadFile(dir / "report/errors-robust.csv");
   EXPECT_EQ(Lines(paper).size(), Lines(robust).size());
@@ -196,6 +199,38 @@ TEST(ExperimentCli, BothMethodsSideBySide) {
   EXPECT_EQ(ErrorsRow(robust, "rotate,1," + std::to_string(steps) + ","), expected);
 }
 
+// All three methods on the same runs: the similarity map beside the paper's
+// method and ours, each with its errors file, its rows and its curves, and
+// its numbers those of `estimate --method similarity` on the same recording.
+TEST(ExperimentCli, AllThreeMethodsSideBySide) {
+  TempDir dir;
+  const int steps = 2000;  // the first checkpoint
+  // all three is the default
+  const CommandResult r = RunCommand(kCli + " experiment khepera --runs 1 --steps " +
+                                         std::to_string(steps) + " --out " + dir / "report",
+                                     dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("the paper's, the robust and the similarity method on each"),
+            std::string::npos) << r.out;
+  const std::string similarity = ReadFile(dir / "report/errors-similarity.csv");
+  EXPECT_EQ(Lines(similarity).size(), Lines(ReadFile(dir / "report/errors-robust.csv")).size());
+  const std::string md = ReadFile(dir / "report/report.md");
+  EXPECT_LT(md.find("| (a) rotation | robust |"), md.find("| (a) rotation | similarity |")) << md;
+  EXPECT_NE(md.find("the signal-similarity sensor map"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report/fig6.svg").find("(a) rotation, similarity"), std::string::npos);
+
+  const std::string rec = dir / "rotate.csv", truth = dir / "rotate_t.csv";
+  const CommandResult estimate = RunCommand(
+      kCli + " simulate khepera-rotate --seed 1 --steps " + std::to_string(steps) + " -o " + rec +
+          " --truth " + truth + " && " + kCli + " estimate " + rec +
+          " --method similarity --truth " + truth,
+      dir);
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.err;
+  const std::string expected = testing::SummaryText(estimate.out, "relative error e_r \\(eq. 8\\)") +
+                               "," + testing::SummaryText(estimate.out, "procrustes error");
+  EXPECT_EQ(ErrorsRow(similarity, "rotate,1," + std::to_string(steps) + ","), expected);
+}
+
 TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
   TempDir dir;
   struct Case { std::string arguments, message; };
@@ -208,7 +243,7 @@ TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
                              "option --steps 500: must be >= 720 (the robust method's 3 x window "
                              "+ 6 x max-lag)"},
                         Case{"experiment --method fast",
-                             "option --method fast: must be paper, robust, similarity or both"}}) {
+                             "option --method fast: must be paper, robust, similarity, both or all"}}) {
     const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
     EXPECT_EQ(r.exit_code, 2) << c.arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;
