@@ -388,6 +388,7 @@ int SeriesEstimate::Finish() {
     scale = ApplyKnownDistance(*known_distance_, args_.known_distance, names_,
                                snapshot.unmeasured_sensors, name, &snapshot.positions);
   }
+  WarnAboutSparseMeasurements(snapshot, options_, name);
   for (int s : snapshot.unmeasured_sensors) {
     std::cerr << "warning: sensor '" << names_[s]
               << "' never got a measurement (its signal is flat); it is placed at the "

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <ostream>
 
 #include "bodyschema/body_parts.hpp"
@@ -14,6 +15,11 @@
 
 namespace bodyschema::cli {
 namespace {
+
+// Below this mean share of the updates in which a pair was measured, most
+// windows are flat: touch-like signals (measured: 0.96-1 on every built-in
+// motion with either method, 0.09-0.11 on a sliding finger's taxels).
+constexpr double kSparseMeasuredShare = 0.5;
 // The pairs a change restarted, and the sensor in most of them (the one that
 // moved, when one did).
 void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
@@ -164,6 +170,27 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
   if (!truth) return;
   PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
+}
+
+// The lag methods measure a pair only in updates where neither window is
+// flat; signals that are flat most of the time want the similarity map.
+void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOptions& options,
+                                 const std::string& name) {
+  if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return;
+  const size_t n = snapshot.num_sensors;
+  double share = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      share += static_cast<double>(snapshot.valid_count[i * n + j] + snapshot.valid_count[j * n + i]) /
+               (2.0 * static_cast<double>(snapshot.updates));
+    }
+  }
+  share /= static_cast<double>(n * (n - 1) / 2);
+  if (share >= kSparseMeasuredShare) return;
+  std::cerr << "warning: " << name << ": a pair was measured in " << FormatNumber(100.0 * share, 2)
+            << "% of the updates on average (in the others one of its windows was flat, as a "
+               "tactile skin's taxels are between touches); --method similarity suits signals "
+               "that are flat most of the time\n";
 }
 
 }  // namespace bodyschema::cli

@@ -27,6 +27,12 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   const std::vector<std::string>& names, const EstimatorOptions& options,
                   const Snapshot& snapshot, const Matrix* truth);
 
+// A warning on stderr when the lag methods measured the pairs in under half
+// of the updates (their windows flat most of the time: touch-like signals),
+// naming the recording and the method that suits them.
+void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOptions& options,
+                                 const std::string& name);
+
 }  // namespace bodyschema::cli
 
 #endif  // BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_

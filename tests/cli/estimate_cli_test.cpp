@@ -86,6 +86,41 @@ TEST_F(EstimateCli, RecoversTheSweptLayout) {
   EXPECT_EQ(history.find("nan"), std::string::npos);
 }
 
+// Taxel-like signals: twelve sensors on a line that a "finger" strokes
+// along once every 600 samples, flat (zero) otherwise. The lag methods warn
+// that they measured little and name the method that suits such signals,
+// which then finds the line (a strip of sensors is one-dimensional: each
+// has two neighbours); the swept recording gets no such warning.
+TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod) {
+  const int n = 12, samples = 12000;
+  std::vector<double> rows(static_cast<size_t>(samples) * n, 0.0);
+  for (int t = 0; t < samples; ++t) {
+    const int phase = t % 600;
+    if (phase >= 120) continue;  // the finger is lifted
+    const double finger = (t / 600 % 2 == 0 ? phase : 120 - phase) * (n - 1) / 120.0;
+    for (int i = 0; i < n; ++i) {
+      rows[static_cast<size_t>(t) * n + i] = std::max(0.0, 1.0 - std::abs(i - finger) / 1.5);
+    }
+  }
+  Matrix line(n, 2);
+  for (int i = 0; i < n; ++i) line(i, 0) = i;
+  WriteFile(dir_ / "touch.csv", RecordingCsv(line, rows));
+  WriteFile(dir_ / "touch_truth.csv", TruthCsv(line));
+  const CommandResult paper = Run("estimate " + dir_ / "touch.csv" + " -o " + dir_ / "p.csv");
+  ASSERT_EQ(paper.exit_code, 0) << paper.err;
+  EXPECT_NE(paper.err.find(": a pair was measured in "), std::string::npos) << paper.err;
+  EXPECT_NE(paper.err.find("--method similarity suits signals that are flat most of the time"),
+            std::string::npos) << paper.err;
+  const CommandResult similarity = Run("estimate " + dir_ / "touch.csv" + " --truth " +
+                                       dir_ / "touch_truth.csv" +
+                                       " --method similarity --neighbours 2");
+  ASSERT_EQ(similarity.exit_code, 0) << similarity.err;
+  EXPECT_EQ(similarity.err, "");
+  EXPECT_LT(SummaryNumber(similarity.out, "procrustes error"), 0.1) << similarity.out;
+  const CommandResult swept = Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "s.csv");
+  EXPECT_EQ(swept.err.find("a pair was measured in"), std::string::npos) << swept.err;
+}
+
 TEST_F(EstimateCli, SameInputGivesByteIdenticalOutputAndStdinWorks) {
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "a.csv").exit_code, 0);
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "b.csv").exit_code, 0);
