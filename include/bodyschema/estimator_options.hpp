@@ -130,8 +130,9 @@ struct EstimatorChoices {
 };
 
 // The preset, then the overrides, then the method's defaults (its mapper).
-// Throws OptionError: Validate()'s, or field "follow_changes" when it is
-// given with the paper's method (which never adapts).
+// Throws OptionError: Validate()'s; field "follow_changes" when it is given
+// without the robust method (the others never adapt), "smoothing" without
+// the similarity method, "neighbours" with a mapper other than Isomap.
 EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices);
 
 // The robust method's autocorrelation: lags 0, step, ... while at least w
