@@ -49,8 +49,8 @@ TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   internal::CheckRing(state_);
   internal::CheckPairCounts(state_);
   internal::CheckAutocorrelation(state_);
-  CreatePairStatistics(state_.options.method)->Check(state_);
   CreateStages();
+  pair_statistics_->Check(state_);
 }
 
 void TdoaEstimator::CreateStages() {

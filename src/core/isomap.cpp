@@ -79,6 +79,17 @@ std::vector<std::vector<Link>> NeighbourGraph(const Dissimilarities& d, int k) {
   return graph;
 }
 
+// The sensors with a known pair, in order.
+std::vector<int> MeasuredSensors(const Dissimilarities& d) {
+  std::vector<int> measured;
+  for (int i = 0; i < d.num_sensors; ++i) {
+    bool any = false;
+    for (int j = 0; j < d.num_sensors && !any; ++j) any = Known(d, i, j);
+    if (any) measured.push_back(i);
+  }
+  return measured;
+}
+
 void CheckSizes(const Dissimilarities& d, int neighbours) {
   const size_t nn = static_cast<size_t>(d.num_sensors) * d.num_sensors;
   if (neighbours < 0 || d.num_sensors < 0 || d.values.rows != d.num_sensors ||
@@ -97,12 +108,7 @@ int IsomapNeighbours(int neighbours, int measured) {
 Matrix GeodesicDistances(const Dissimilarities& d, int neighbours) {
   CheckSizes(d, neighbours);
   const int n = d.num_sensors;
-  int measured = 0;
-  for (int i = 0; i < n; ++i) {
-    bool any = false;
-    for (int j = 0; j < n && !any; ++j) any = Known(d, i, j);
-    measured += any ? 1 : 0;
-  }
+  const int measured = static_cast<int>(MeasuredSensors(d).size());
   const auto graph = NeighbourGraph(d, IsomapNeighbours(neighbours, measured));
   Matrix geodesic(n, n);
   std::fill(geodesic.data.begin(), geodesic.data.end(), kInfinity);
@@ -137,11 +143,13 @@ MappingResult Isomap(const Dissimilarities& d, int dim, int neighbours) {
   const int n = d.num_sensors;
   MappingResult result;
   result.positions = Matrix(n, dim);
-  std::vector<int> active;
-  for (int i = 0; i < n; ++i) {
-    bool any = false;
-    for (int j = 0; j < n && !any; ++j) any = Known(d, i, j);
-    (any ? active : result.unmeasured_sensors).push_back(i);
+  const std::vector<int> active = MeasuredSensors(d);
+  for (int i = 0, a = 0; i < n; ++i) {
+    if (a < static_cast<int>(active.size()) && active[a] == i) {
+      ++a;
+    } else {
+      result.unmeasured_sensors.push_back(i);
+    }
   }
   const int m = static_cast<int>(active.size());
   if (m < 2) {

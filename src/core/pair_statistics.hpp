@@ -32,8 +32,9 @@ struct MeasuredUpdate {
 class PairStatistics {
  public:
   virtual ~PairStatistics() = default;
-  // After each sample is stored in the ring (most methods use updates only).
-  virtual void AddSample(EstimatorState* /*state*/) const {}
+  // After each sample is stored in the ring (most methods use updates only;
+  // not const: a stage may keep scratch space for it).
+  virtual void AddSample(EstimatorState* /*state*/) {}
   // Adds one update's measurements to the method's statistics in `state`.
   virtual void Update(const MeasuredUpdate& update, EstimatorState* state) const = 0;
   // What the mapping stage gets now.

@@ -8,6 +8,45 @@
 #include "core/scaling.hpp"
 
 namespace bodyschema::internal {
+namespace {
+
+// Brings one channel's buffer to a size where its statistics can neither
+// overflow nor underflow, without changing any correlation.
+// Pearson's correlation is invariant to an offset and a positive scale, so:
+// - a channel whose spread is tiny against its magnitude (a signal riding on
+//   a large offset) has its first value subtracted, exactly (Sterbenz: the
+//   values are within a factor 2 of it), or rounding would call it flat;
+// - then it is scaled by the power of two that brings its largest |value|
+//   into [0.5, 1), which is exact and commutes with rounding, so buffers of
+//   ordinary size give the same bits as unscaled ones.
+void ConditionChannel(double* x, int count) {
+  double lo = x[0], hi = x[0], largest = 0.0;
+  for (int k = 0; k < count; ++k) {
+    lo = std::min(lo, x[k]);
+    hi = std::max(hi, x[k]);
+    largest = std::max(largest, std::abs(x[k]));
+  }
+  if (!(largest > 0.0)) return;
+  if (hi - lo <= std::ldexp(largest, -20)) {
+    const double offset = x[0];
+    largest = 0.0;
+    for (int k = 0; k < count; ++k) {
+      x[k] -= offset;
+      largest = std::max(largest, std::abs(x[k]));
+    }
+    if (!(largest > 0.0)) return;
+  }
+  const int shift = NormalisingShift(largest);
+  if (shift == 0) return;
+  if (std::abs(shift) < 1000) {
+    const double scale = std::ldexp(1.0, shift);
+    for (int k = 0; k < count; ++k) x[k] *= scale;
+  } else {  // 2^shift itself is not representable
+    for (int k = 0; k < count; ++k) x[k] = std::ldexp(x[k], shift);
+  }
+}
+
+}  // namespace
 
 void PushSample(std::span<const double> values, double turn, EstimatorState* state) {
   const int n = state->num_sensors;
@@ -82,38 +121,5 @@ void CheckRing(const EstimatorState& s) {
   }
 }
 
-// Pearson's correlation is invariant to an offset and a positive scale, so:
-// - a channel whose spread is tiny against its magnitude (a signal riding on
-//   a large offset) has its first value subtracted, exactly (Sterbenz: the
-//   values are within a factor 2 of it), or rounding would call it flat;
-// - then it is scaled by the power of two that brings its largest |value|
-//   into [0.5, 1), which is exact and commutes with rounding, so buffers of
-//   ordinary size give the same bits as unscaled ones.
-void ConditionChannel(double* x, int count) {
-  double lo = x[0], hi = x[0], largest = 0.0;
-  for (int k = 0; k < count; ++k) {
-    lo = std::min(lo, x[k]);
-    hi = std::max(hi, x[k]);
-    largest = std::max(largest, std::abs(x[k]));
-  }
-  if (!(largest > 0.0)) return;
-  if (hi - lo <= std::ldexp(largest, -20)) {
-    const double offset = x[0];
-    largest = 0.0;
-    for (int k = 0; k < count; ++k) {
-      x[k] -= offset;
-      largest = std::max(largest, std::abs(x[k]));
-    }
-    if (!(largest > 0.0)) return;
-  }
-  const int shift = NormalisingShift(largest);
-  if (shift == 0) return;
-  if (std::abs(shift) < 1000) {
-    const double scale = std::ldexp(1.0, shift);
-    for (int k = 0; k < count; ++k) x[k] *= scale;
-  } else {  // 2^shift itself is not representable
-    for (int k = 0; k < count; ++k) x[k] = std::ldexp(x[k], shift);
-  }
-}
 
 }  // namespace bodyschema::internal

@@ -21,7 +21,8 @@ void PushSample(std::span<const double> values, double turn, EstimatorState* sta
 bool UpdateDue(const EstimatorState& state);
 
 // The newest w + 2T samples of the ring, oldest first and channel-major,
-// each channel conditioned (ConditionChannel); with ego_turn, the headings of
+// each channel conditioned (offset and power-of-two scale: the correlations
+// stay, nothing overflows); with ego_turn, the headings of
 // the same samples (else `headings` is emptied).
 void SearchedWindows(const EstimatorState& state, int window, int max_lag,
                      SensorWindows* windows, std::vector<double>* headings);
@@ -32,10 +33,6 @@ void UnrollRing(const EstimatorState& state, std::vector<double>* history);
 // Throws (Inconsistent) if the ring's counters disagree, or a value or
 // heading is not finite.
 void CheckRing(const EstimatorState& state);
-
-// Brings one channel's buffer to a size where its statistics can neither
-// overflow nor underflow, without changing any correlation.
-void ConditionChannel(double* x, int count);
 
 }  // namespace bodyschema::internal
 

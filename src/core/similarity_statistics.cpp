@@ -16,7 +16,7 @@ constexpr double kFlatShare = 1e-12;
 
 class SimilarityStatistics final : public PairStatistics {
  public:
-  void AddSample(EstimatorState* state) const override;
+  void AddSample(EstimatorState* state) override;
   // the lags go to the part statistics only
   void Update(const MeasuredUpdate& /*update*/, EstimatorState* /*state*/) const override {}
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
@@ -27,14 +27,17 @@ class SimilarityStatistics final : public PairStatistics {
   // Pearson's r of every pair (n x n, 1 on the diagonal), and which sensors
   // are flat (0 for a pair with one).
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
+
+  std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
 };
 
-void SimilarityStatistics::AddSample(EstimatorState* state) const {
+void SimilarityStatistics::AddSample(EstimatorState* state) {
   const int n = state->num_sensors, smoothing = state->options.smoothing;
   if (state->samples_seen < smoothing) return;
   const int L = state->options.buffer_length();
   // the newest `smoothing` samples end at the slot before ring_head
-  std::vector<double> y(static_cast<size_t>(n), 0.0);
+  std::vector<double>& y = smoothed_;
+  y.assign(static_cast<size_t>(n), 0.0);
   for (int k = 1; k <= smoothing; ++k) {
     const double* row =
         state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
