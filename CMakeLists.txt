@@ -19,6 +19,15 @@ option(BODYSCHEMA_BUILD_SIM
   "Build the MuJoCo simulator, the experiment and its report (needs MuJoCo, nlohmann-json, gnuplot at run time)"
   ON)
 
+# Unity builds (a few sources per translation unit) build in about half the
+# time: Eigen's and gtest's templates are instantiated once per batch. So a
+# helper in an anonymous namespace needs a name no other file of its target
+# uses. -DCMAKE_UNITY_BUILD=OFF builds file by file (the same bits: the golden
+# sums are checked both ways).
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
@@ -79,6 +88,10 @@ target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 # the FFT kernels' lanes must run the same operations whatever the vector
 # width: no fused multiply-adds (fft_lag_search.cpp)
 set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# the lag search kernels (target_clones: one clone per instruction set) each
+# alone, so that no code of another file is inlined into a clone
+set_source_files_properties(src/core/lag_search.cpp src/core/float32_lag_search.cpp
+  src/core/fft_lag_search.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # --- io: file formats ----------------------------------------------------------
 bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp
@@ -134,28 +147,45 @@ if(BODYSCHEMA_BUILD_SIM)
 endif()
 
 # --- cli -----------------------------------------------------------------------
+# bodyschema_cli: the commands every build has; bodyschema_cli_sim: simulate
+# and experiment. main.cpp offers the second only with BODYSCHEMA_WITH_SIM.
 find_package(CLI11 CONFIG REQUIRED)
-set(BODYSCHEMA_CLI_SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
+bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
   src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
   src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/estimate_output.cpp)
-if(BODYSCHEMA_BUILD_SIM)
-  list(APPEND BODYSCHEMA_CLI_SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
-endif()
-bodyschema_library(cli SOURCES ${BODYSCHEMA_CLI_SOURCES})
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)
-  target_link_libraries(bodyschema_cli PUBLIC bodyschema_sim bodyschema_experiment
-    bodyschema_experiment_report)
+  bodyschema_library(cli_sim SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
+  set_target_properties(bodyschema_cli_sim PROPERTIES POSITION_INDEPENDENT_CODE OFF)
+  target_link_libraries(bodyschema_cli_sim PUBLIC bodyschema_cli bodyschema_sim
+    bodyschema_experiment bodyschema_experiment_report)
 endif()
 
-add_executable(bodyschema src/cli/main.cpp)
-target_include_directories(bodyschema PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(bodyschema PRIVATE bodyschema_cli CLI11::CLI11)
-target_compile_options(bodyschema PRIVATE ${BODYSCHEMA_WARNINGS})
+# The executable, with or without the simulator (BODYSCHEMA_WITH_SIM).
+function(bodyschema_executable target with_sim)
+  add_executable(${target} src/cli/main.cpp)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${target} PRIVATE CLI11::CLI11)
+  if(with_sim)
+    target_link_libraries(${target} PRIVATE bodyschema_cli_sim)
+  else()
+    target_link_libraries(${target} PRIVATE bodyschema_cli)
+  endif()
+  target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
+  target_compile_definitions(${target} PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}"
+    BODYSCHEMA_WITH_SIM=$<BOOL:${with_sim}>)
+endfunction()
+bodyschema_executable(bodyschema ${BODYSCHEMA_BUILD_SIM})
 set_target_properties(bodyschema PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-target_compile_definitions(bodyschema PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}"
-  BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
+if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_BUILD_TESTS)
+  # the build without the simulator where that option changes anything, for
+  # the tests (tests/CMakeLists.txt): core_only/bodyschema
+  bodyschema_executable(bodyschema_core_only OFF)
+  set(BODYSCHEMA_CORE_ONLY_CLI ${PROJECT_BINARY_DIR}/core_only/bodyschema)
+  set_target_properties(bodyschema_core_only PROPERTIES OUTPUT_NAME bodyschema
+    RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/core_only)
+endif()
 
 # --- python: the module bodyschema (pybind11), into build/python/bodyschema -------
 option(BODYSCHEMA_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)

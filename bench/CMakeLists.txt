@@ -12,8 +12,10 @@ if(BODYSCHEMA_BUILD_TESTS)
   # keep the benchmarks running, not just building: one short pass each
   add_test(NAME benchmarks_smoke_lag_search
     COMMAND lag_search_benchmark --benchmark_filter=/8/60/90 --benchmark_min_time=0.01)
+  set_tests_properties(benchmarks_smoke_lag_search PROPERTIES LABELS bench)
   if(BODYSCHEMA_BUILD_SIM)
     add_test(NAME benchmarks_smoke_sim
       COMMAND sim_benchmark --benchmark_filter=khepera_rotate --benchmark_min_time=0.01)
+    set_tests_properties(benchmarks_smoke_sim PROPERTIES LABELS bench)
   endif()
 endif()

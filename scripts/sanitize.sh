@@ -16,16 +16,14 @@ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-
   -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-# not here: the golden sums (bits of the GCC build), the core-only build and
-# the installed-package consumer (both rebuild without the sanitizers), and
-# four long end-to-end estimates (20 s to a minute each under ASan) whose code
-# the shorter estimate tests run too (and TSan checks the threads); the
-# ordinary build runs all of them
-long_runs='EstimateCli\.(SameInputGivesByteIdenticalOutputAndStdinWorks|ExplicitOptionsOverrideThePreset|RecoversTheSweptLayout)|EstimateThreads\.AnyThreadCountWritesTheSameBytes'
+# by ctest label: not the golden sums (bits of the GCC build), the
+# installed-package consumer (it builds again without the sanitizers), and
+# the four whole 20,000-step estimates (20 s to a minute each under ASan),
+# whose code the shorter estimate tests run too (and TSan checks the
+# threads); the ordinary build runs all of them
 (cd build-asan &&
   ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
-  ctest --output-on-failure -j "$jobs" --timeout 900 \
-    -E "^(outputs_unchanged|core_only_build|find_package_consumer|$long_runs)\$")
+  ctest --output-on-failure -j "$jobs" --timeout 900 -LE '^(golden|package|long)$')
 
 cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \

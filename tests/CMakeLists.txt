@@ -1,19 +1,37 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# one executable per component, mirroring src/
+# ctest labels, one per test (docs/architecture.md, "Tests"):
+#   fast       the loop for a change: the libraries' tests and the house style (under a minute)
+#   cli        runs the bodyschema executable; sim: the simulator and the experiment
+#   core_only  the build without the simulator; long: whole 20,000-step estimates
+#   golden     byte-identical outputs (the GCC build's bits); package: install + find_package
+#   python, browser, fuzz (the libFuzzer smoke runs), bench (the benchmarks, one short pass)
+
+set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
+  BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models"
+  BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
+
+function(bodyschema_test_sources target)
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+  target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
+  target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
+endfunction()
+
+# One executable per component, mirroring src/. RUNS_CLI: its tests run the
+# executable, so it is built after it (the others need not wait); its tests
+# found at test time (ctest runs --gtest_list_tests), not after each link.
 function(bodyschema_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_CLI" "" "SOURCES;OBJECTS;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
-  target_compile_options(${name} PRIVATE ${BODYSCHEMA_WARNINGS})
-  target_compile_definitions(${name} PRIVATE BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
-    BODYSCHEMA_MODELS="${PROJECT_SOURCE_DIR}/models"
-    BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
-  add_dependencies(${name} bodyschema)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  bodyschema_test_sources(${name})
+  target_link_libraries(${name} PRIVATE ${ARG_OBJECTS} ${ARG_LIBS} GTest::gtest_main)
+  if(ARG_RUNS_CLI)
+    add_dependencies(${name} bodyschema)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}")
 endfunction()
 
 bodyschema_test(core_test
@@ -24,28 +42,37 @@ bodyschema_test(core_test
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
           core/nearest_name_test.cpp core/isomap_test.cpp core/published_cases_test.cpp
           core/similarity_method_test.cpp
-  LIBS bodyschema_core Eigen3::Eigen)
+  LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
-  LIBS bodyschema_io)
+  LIBS bodyschema_io LABELS fast)
 set(BODYSCHEMA_REPORT_TESTS report/document_test.cpp report/figures_test.cpp)
 set(BODYSCHEMA_REPORT_LIBS bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)  # the experiment's report
   list(APPEND BODYSCHEMA_REPORT_TESTS report/statistics_test.cpp report/findings_test.cpp)
   list(APPEND BODYSCHEMA_REPORT_LIBS bodyschema_experiment_report)
 endif()
-bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA_REPORT_LIBS})
-set(BODYSCHEMA_CLI_TESTS cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp cli/bench_cli_test.cpp
-    cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
-    cli/limits_cli_test.cpp)
+bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA_REPORT_LIBS}
+  LABELS fast)
+
+# The command-line tests that need no simulator, compiled once: linked into
+# cli_test, and (with the simulator) into cli_core_only_test, which runs them
+# against the executable built without it.
+add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
+  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
+  cli/limits_cli_test.cpp)
+bodyschema_test_sources(cli_common_tests)
+target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
+set(BODYSCHEMA_CLI_TESTS)
+set(BODYSCHEMA_LONG_TESTS "*Long.*")  # suites named ...Long: whole 20,000-step estimates
 
 if(BODYSCHEMA_BUILD_SIM)
-  bodyschema_test(sim_test
+  bodyschema_test(sim_test RUNS_CLI
     SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
             sim/behaviour_registry_test.cpp
-    LIBS bodyschema_sim bodyschema_io)
+    LIBS bodyschema_sim bodyschema_io LABELS sim)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
-    LIBS bodyschema_experiment bodyschema_sim bodyschema_io)
+    LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
        cli/reliability_cli_test.cpp cli/resume_cli_test.cpp)
 
@@ -53,20 +80,28 @@ if(BODYSCHEMA_BUILD_SIM)
   add_test(NAME browser_reports
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_reports.py
             $<TARGET_FILE:bodyschema> ${CMAKE_CURRENT_BINARY_DIR}/browser_reports)
-  set_tests_properties(browser_reports PROPERTIES TIMEOUT 300)
+  set_tests_properties(browser_reports PROPERTIES TIMEOUT 300 LABELS browser)
 
   # simulate, estimate and experiment outputs byte-identical to the golden sums
   add_test(NAME outputs_unchanged
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compat/outputs_unchanged.sh $<TARGET_FILE:bodyschema>
             ${CMAKE_CURRENT_BINARY_DIR}/outputs_unchanged_scratch)
+  set_tests_properties(outputs_unchanged PROPERTIES LABELS golden)
 endif()
-bodyschema_test(cli_test SOURCES ${BODYSCHEMA_CLI_TESTS} LIBS bodyschema_io)
+add_executable(cli_test ${BODYSCHEMA_CLI_TESTS} $<TARGET_OBJECTS:cli_common_tests>)
+bodyschema_test_sources(cli_test)
+target_link_libraries(cli_test PRIVATE bodyschema_io GTest::gtest_main)
+add_dependencies(cli_test bodyschema)
+gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  TEST_FILTER "-${BODYSCHEMA_LONG_TESTS}" PROPERTIES LABELS cli)
+gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+  TEST_FILTER "${BODYSCHEMA_LONG_TESTS}" PROPERTIES LABELS long)
 
 # the Python module, with Debian's pytest, against the binary
 if(BODYSCHEMA_BUILD_PYTHON)
   add_test(NAME python_module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+  set_tests_properties(python_module PROPERTIES LABELS python ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BODYSCHEMA_CLI=$<TARGET_FILE:bodyschema>;BODYSCHEMA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
@@ -74,19 +109,28 @@ endif()
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch)
+set_tests_properties(find_package_consumer PROPERTIES LABELS package)
 
-# the core alone: configure, build and test with BODYSCHEMA_BUILD_SIM=OFF, with
-# MuJoCo and nlohmann-json made unfindable (only from the full build, so that
-# the core-only build does not recurse)
+# The build without the simulator, checked where the option changes anything:
+# its executable (main.cpp without simulate and experiment, linked without
+# the simulator's libraries) runs the command-line tests that need no
+# simulator; a configure with MuJoCo and nlohmann-json made unfindable shows
+# that nothing else needs them. (Only from the full build, so that the
+# core-only build does not recurse.)
 if(BODYSCHEMA_BUILD_SIM)
+  add_executable(cli_core_only_test $<TARGET_OBJECTS:cli_common_tests>)
+  target_link_libraries(cli_core_only_test PRIVATE bodyschema_io GTest::gtest_main)
+  add_dependencies(cli_core_only_test bodyschema_core_only)
+  gtest_discover_tests(cli_core_only_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_PREFIX "core_only:" TEST_FILTER "-${BODYSCHEMA_LONG_TESTS}"
+    PROPERTIES LABELS core_only ENVIRONMENT "BODYSCHEMA_CORE_ONLY_CLI=${BODYSCHEMA_CORE_ONLY_CLI}")
   add_test(NAME core_only_build
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh ${PROJECT_SOURCE_DIR}
-            ${CMAKE_CURRENT_BINARY_DIR}/core_only_scratch)
-  # its own build is the suite's longest test: started first (a fresh tree has
-  # no timings for ctest to order by), it runs beside the others, not after them
-  set_tests_properties(core_only_build PROPERTIES TIMEOUT 900 COST 10000)
+            ${CMAKE_CURRENT_BINARY_DIR}/core_only_scratch ${BODYSCHEMA_CORE_ONLY_CLI})
+  set_tests_properties(core_only_build PROPERTIES LABELS core_only)
 endif()
 
 # the house's sizes: functions of at most 80 lines, files of at most 450
 add_test(NAME source_sizes
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/sizes.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(source_sizes PROPERTIES LABELS fast)

@@ -21,7 +21,7 @@ using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 const std::string kPyramic = std::string(BODYSCHEMA_SOURCE_DIR) + "/examples/pyramic/";
 
 double RmsRadius(const Matrix& p) {
@@ -155,7 +155,7 @@ TEST(ArrivalsCli, OutputFormatsByExtensionWithTheirUnits) {
                 "--known-distance A,B,D (D in metres)\n");
 }
 
-bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+using testing::HaveGnuplot;
 
 TEST(ArrivalsCli, PlotAndReportShowTheLayoutInItsUnits) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";

@@ -18,7 +18,7 @@ using testing::ReadFile;
 using testing::RunCommand;
 using testing::TempDir;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 TEST(BenchCli, PrintsATableAndTheMachineReadableLastLine) {
   TempDir dir;
@@ -61,7 +61,8 @@ TEST(BenchCli, BadSizesAreOneLineErrors) {
   }
 }
 
-TEST(EstimateThreads, AnyThreadCountWritesTheSameBytes) {
+// label "long", as EstimateCliLong
+TEST(EstimateThreadsLong, AnyThreadCountWritesTheSameBytes) {
   TempDir dir;
   const Matrix layout = testing::RandomLayout(24, 2, 3);  // large enough to split the search
   const std::vector<double> rows = testing::SweepRecording(layout, 1200, 2);

@@ -20,7 +20,7 @@ using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 std::string RecordingCsv(const Matrix& layout, const std::vector<double>& rows,
                          bool with_time = true) {
@@ -44,8 +44,11 @@ class EstimateCli : public ::testing::Test {
   Matrix layout_;
   TempDir dir_;
 };
+// Whole 20,000-step estimates: ctest's label "long" (the sanitizers' suite
+// leaves them out; the shorter estimates run the same code).
+class EstimateCliLong : public EstimateCli {};
 
-TEST_F(EstimateCli, RecoversTheSweptLayout) {
+TEST_F(EstimateCliLong, RecoversTheSweptLayout) {
   const CommandResult r = Run("estimate " + dir_ / "rec.csv" + " --truth " + dir_ / "truth.csv" +
                               " -o " + dir_ / "out.csv" + " --history " + dir_ / "hist.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -121,7 +124,7 @@ TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod
   EXPECT_EQ(swept.err.find("a pair was measured in"), std::string::npos) << swept.err;
 }
 
-TEST_F(EstimateCli, SameInputGivesByteIdenticalOutputAndStdinWorks) {
+TEST_F(EstimateCliLong, SameInputGivesByteIdenticalOutputAndStdinWorks) {
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "a.csv").exit_code, 0);
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "b.csv").exit_code, 0);
   const CommandResult piped =
@@ -134,7 +137,7 @@ TEST_F(EstimateCli, SameInputGivesByteIdenticalOutputAndStdinWorks) {
   EXPECT_NE(piped.err.find("recording: <stdin>"), std::string::npos);
 }
 
-TEST_F(EstimateCli, ExplicitOptionsOverrideThePreset) {
+TEST_F(EstimateCliLong, ExplicitOptionsOverrideThePreset) {
   const CommandResult r = Run("estimate " + dir_ / "rec.csv" + " --preset quadruped --dim 2 "
                               "--window 50");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -176,14 +179,13 @@ TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
     const CommandResult r = Run(arguments);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     std::string expected = message;
-#if !BODYSCHEMA_WITH_SIM
     // without the simulator there are two commands
-    if (expected.find("estimate, bench, simulate and experiment") != std::string::npos) {
+    if (!testing::CliHasSimulator() &&
+        expected.find("estimate, bench, simulate and experiment") != std::string::npos) {
       expected.replace(expected.find("estimate, bench, simulate and experiment"),
                        std::string("estimate, bench, simulate and experiment").size(),
                        "estimate and bench");
     }
-#endif
     EXPECT_EQ(r.err, "bodyschema: error: " + expected + "\n") << arguments;
   }
 }

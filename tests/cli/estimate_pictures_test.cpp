@@ -21,7 +21,7 @@ using testing::RunCommand;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 // A sweep across `layout` as a recording, and the layout as its truth
 // (sensors s0, s1, ...).
@@ -34,7 +34,7 @@ void WriteSweep(const TempDir& dir, const Matrix& layout, int rows) {
 
 // Pictures are drawn by gnuplot, a run-time need only: a core-only build may
 // lack it, and then says so (tested below) instead of drawing.
-bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+using testing::HaveGnuplot;
 #define SKIP_WITHOUT_GNUPLOT() \
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed"
 

@@ -17,15 +17,10 @@ using testing::ReadFile;
 using testing::RunCommand;
 using testing::TempDir;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 constexpr int kSteps = 600;  // the quadruped needs w + 2T = 480 before its first update
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using testing::Lines;
 
 // One shared reduced experiment (2 runs of every condition) for the tests.
 class ReducedExperiment : public ::testing::Test {

@@ -18,7 +18,7 @@ using testing::RunCommand;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
 constexpr bool kSanitized = true;

@@ -23,7 +23,7 @@ using testing::RunCommand;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 class OutputSafety : public ::testing::Test {
  protected:

@@ -22,7 +22,7 @@ using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 const std::string kModels = BODYSCHEMA_MODELS;
 
 const std::vector<std::string> kNames = {"a", "b", "c", "d", "e", "f"};

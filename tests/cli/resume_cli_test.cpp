@@ -19,7 +19,7 @@ using testing::RunCommand;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
 // rows [begin, end) of a 6-sensor sweep as a recording
 std::string Rows(const std::vector<double>& rows, size_t begin, size_t end) {

@@ -20,14 +20,9 @@ using testing::SummaryNumber;
 using testing::TempDir;
 using testing::WriteFile;
 
-const std::string kCli = BODYSCHEMA_CLI;
+using testing::kCli;
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using testing::Lines;
 
 Matrix ReadPositions(const std::string& path) {
   std::istringstream in(ReadFile(path));

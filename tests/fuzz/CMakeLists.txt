@@ -16,6 +16,7 @@ function(bodyschema_fuzzer name)
     add_test(NAME fuzz_smoke_${name}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${name}_fuzz> ${BODYSCHEMA_FUZZ_SECONDS}
               ${CMAKE_CURRENT_BINARY_DIR}/${name}_scratch ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+    set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz)
   endif()
 endfunction()
 

@@ -15,7 +15,7 @@ struct Parsed {
   bool has_event = false;
 };
 
-Parsed Parse(const std::string& text) {
+Parsed ParseArrivals(const std::string& text) {
   std::istringstream in(text);
   ArrivalReader reader(in, "ev.csv");
   Parsed parsed{reader.sensor_names(), {}, {}, reader.has_event_column()};
@@ -28,9 +28,9 @@ Parsed Parse(const std::string& text) {
   return parsed;
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string ArrivalsErrorOf(const std::string& text) {
   try {
-    Parse(text);
+    ParseArrivals(text);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -38,7 +38,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(ArrivalCsv, ReadsEventsWithGapsAndAnEventColumn) {
-  const Parsed p = Parse(
+  const Parsed p = ParseArrivals(
       "# touches\n"
       "event,a,b,c\n"
       "tap 1, 0.5,,1e-3\r\n"
@@ -56,7 +56,7 @@ TEST(ArrivalCsv, ReadsEventsWithGapsAndAnEventColumn) {
 }
 
 TEST(ArrivalCsv, WithoutAnEventColumnEveryColumnIsASensorAndRowsAreNumbered) {
-  const Parsed p = Parse("left,right\n1,2\n3,\n");
+  const Parsed p = ParseArrivals("left,right\n1,2\n3,\n");
   EXPECT_FALSE(p.has_event);
   EXPECT_EQ(p.names, (std::vector<std::string>{"left", "right"}));
   EXPECT_EQ(p.events, (std::vector<std::string>{"1", "2"}));
@@ -76,7 +76,7 @@ TEST(ArrivalCsv, ErrorsNameFileLineAndColumn) {
       {"a,a\n1,2\n", "ev.csv:1:2: duplicate sensor name 'a' (also column 1)"},
       {"\"a\",b\n1,2\n", "ev.csv:1:1: quoted header cell \"a\": quoting is not supported"},
   };
-  for (const auto& [text, message] : cases) EXPECT_EQ(ErrorOf(text), message) << text;
+  for (const auto& [text, message] : cases) EXPECT_EQ(ArrivalsErrorOf(text), message) << text;
 }
 
 TEST(ArrivalCsv, MissingFileIsAnInputError) {

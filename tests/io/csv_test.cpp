@@ -8,15 +8,15 @@
 namespace bodyschema {
 namespace {
 
-Recording Parse(const std::string& text) {
+Recording ParseRecording(const std::string& text) {
   std::istringstream in(text);
   return ReadRecordingCsv(in, "rec.csv");
 }
 
 // The one-line message for bad `text`, or "" if it parsed.
-std::string ErrorOf(const std::string& text) {
+std::string RecordingErrorOf(const std::string& text) {
   try {
-    Parse(text);
+    ParseRecording(text);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -24,7 +24,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(RecordingCsv, ReadsTimeColumnCommentsAndBlankLines) {
-  const Recording r = Parse(
+  const Recording r = ParseRecording(
       "# a comment\n"
       "time,left,right\r\n"
       "0.0, 1.5 ,2\n"
@@ -39,10 +39,10 @@ TEST(RecordingCsv, ReadsTimeColumnCommentsAndBlankLines) {
 }
 
 TEST(RecordingCsv, WithoutTimeEveryColumnIsASensor) {
-  const Recording r = Parse("a,b,c\n1,2,3\n");
+  const Recording r = ParseRecording("a,b,c\n1,2,3\n");
   EXPECT_FALSE(r.has_time);
   EXPECT_EQ(r.num_sensors(), 3);
-  EXPECT_EQ(Parse("t,a\n0,1\n").num_sensors(), 1);
+  EXPECT_EQ(ParseRecording("t,a\n0,1\n").num_sensors(), 1);
 }
 
 TEST(RecordingCsv, ErrorsNameFileLineAndColumn) {
@@ -68,7 +68,7 @@ TEST(RecordingCsv, ErrorsNameFileLineAndColumn) {
       {"t,a\nzero,1\n", "rec.csv:2:1: 'zero' is not a number (time)"},
   };
   for (const Case& c : cases) {
-    const std::string message = ErrorOf(c.text);
+    const std::string message = RecordingErrorOf(c.text);
     EXPECT_EQ(message.rfind(c.message, 0), 0u) << "input:\n" << c.text << "got: " << message;
   }
 }

@@ -9,7 +9,7 @@
 namespace bodyschema {
 namespace {
 
-std::string ErrorOf(const std::string& text) {
+std::string HostileErrorOf(const std::string& text) {
   try {
     std::istringstream in(text);
     ReadRecordingCsv(in, "rec.csv");
@@ -45,12 +45,12 @@ TEST(HostileInput, EndlessLineIsRefusedWithoutEatingTheMemory) {
 
 TEST(HostileInput, HugeCellIsRefusedAndEchoedShort) {
   const std::string huge(1000000, '7');
-  const std::string message = ErrorOf("a,b\n1," + huge + "x\n");
+  const std::string message = HostileErrorOf("a,b\n1," + huge + "x\n");
   EXPECT_EQ(message.rfind("rec.csv:2:2: cell longer than 4096 bytes ('7777", 0), 0u) << message;
   EXPECT_LT(message.size(), 120u);
   // a long non-number below the cell limit is echoed short too
   const std::string long_word(3000, 'q');
-  const std::string message2 = ErrorOf("a,b\n1," + long_word + "\n");
+  const std::string message2 = HostileErrorOf("a,b\n1," + long_word + "\n");
   EXPECT_EQ(message2, "rec.csv:2:2: '" + std::string(40, 'q') + "...' is not a number (sensor b)");
 }
 
@@ -71,9 +71,9 @@ TEST(HostileInput, TimeColumnNamesAreTtimeAndTheirCapitals) {
 }
 
 TEST(HostileInput, QuotedHeaderSaysQuotingIsNotSupported) {
-  EXPECT_EQ(ErrorOf("\"t\",\"a\",\"b\"\n0,1,2\n"),
+  EXPECT_EQ(HostileErrorOf("\"t\",\"a\",\"b\"\n0,1,2\n"),
             "rec.csv:1:1: quoted header cell \"t\": quoting is not supported");
-  EXPECT_EQ(ErrorOf("t,a,'b'\n0,1,2\n"),
+  EXPECT_EQ(HostileErrorOf("t,a,'b'\n0,1,2\n"),
             "rec.csv:1:3: quoted header cell 'b': quoting is not supported");
   std::istringstream positions("\"sensor\",x,y\na,1,2\n");
   EXPECT_THROW(ReadPositionsCsv(positions, "p.csv"), InputError);

@@ -54,7 +54,7 @@ TEST(StateFile, RoundTripGivesTheSameStateAndTheSameBytes) {
   EXPECT_EQ(resumed.Positions(), TdoaEstimator(saved.state).Positions());
 }
 
-std::string ErrorOf(const std::string& bytes) {
+std::string StateErrorOf(const std::string& bytes) {
   try {
     ParseState(bytes, "s.bin");
   } catch (const InputError& e) {
@@ -66,27 +66,27 @@ std::string ErrorOf(const std::string& bytes) {
 TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
   const std::string bytes = SerializeState(SomeState());
   for (size_t length = 0; length < bytes.size(); length += 1 + length / 50) {
-    const std::string message = ErrorOf(bytes.substr(0, length));
+    const std::string message = StateErrorOf(bytes.substr(0, length));
     EXPECT_FALSE(message.empty()) << length;
     EXPECT_EQ(message.rfind("s.bin: ", 0), 0u) << message;
   }
   for (size_t at = 0; at < bytes.size(); at += 1 + at / 40) {
     std::string corrupted = bytes;
     corrupted[at] = static_cast<char>(corrupted[at] ^ 0x10);
-    EXPECT_FALSE(ErrorOf(corrupted).empty()) << at;
+    EXPECT_FALSE(StateErrorOf(corrupted).empty()) << at;
   }
   std::string flipped = bytes;
   flipped[bytes.size() / 2] ^= 1;
-  EXPECT_EQ(ErrorOf(flipped), "s.bin: corrupted state file (checksum mismatch)");
-  EXPECT_EQ(ErrorOf(bytes.substr(0, 30)), "s.bin: truncated state file");
-  EXPECT_EQ(ErrorOf(bytes + "x"), "s.bin: bad state file: bytes after the end");
-  EXPECT_EQ(ErrorOf("sensor,x,y\n"), "s.bin: not a bodyschema state file");
+  EXPECT_EQ(StateErrorOf(flipped), "s.bin: corrupted state file (checksum mismatch)");
+  EXPECT_EQ(StateErrorOf(bytes.substr(0, 30)), "s.bin: truncated state file");
+  EXPECT_EQ(StateErrorOf(bytes + "x"), "s.bin: bad state file: bytes after the end");
+  EXPECT_EQ(StateErrorOf("sensor,x,y\n"), "s.bin: not a bodyschema state file");
 }
 
 TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
-  EXPECT_EQ(ErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads versions 4 to 5");
+  EXPECT_EQ(StateErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads versions 4 to 5");
 }
 
 std::string FileErrorOf(const std::string& path) {

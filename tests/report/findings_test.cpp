@@ -22,7 +22,7 @@ std::vector<Condition> Conditions() {
 }
 
 // One run of `condition` whose e_r takes `relative` at steps 0, 1000, 2000, ...
-RunResult MakeRun(const std::string& condition, const std::vector<double>& relative) {
+RunResult RunOfRelativeErrors(const std::string& condition, const std::vector<double>& relative) {
   RunResult r;
   r.condition = condition;
   r.run = 1;
@@ -43,7 +43,7 @@ ExperimentResults Khepera(std::vector<double> rotate, std::vector<double> random
   for (const auto& c : Conditions()) {
     if (c.robot == "khepera") results.options.conditions.push_back(c);
   }
-  results.runs = {MakeRun("rotate", rotate), MakeRun("random", random), MakeRun("avoid", avoid)};
+  results.runs = {RunOfRelativeErrors("rotate", rotate), RunOfRelativeErrors("random", random), RunOfRelativeErrors("avoid", avoid)};
   return results;
 }
 
@@ -82,17 +82,17 @@ TEST(PaperFindings, ShortQuadrupedRunsAreNotMeasured) {
   for (const auto& c : Conditions()) {
     if (c.name == "quadruped") results.options.conditions.push_back(c);
   }
-  results.runs = {MakeRun("quadruped", {0.9, 0.8, 0.7})};  // to step 2000 only
+  results.runs = {RunOfRelativeErrors("quadruped", {0.9, 0.8, 0.7})};  // to step 2000 only
   const FindingOutcome outcome = Evaluate(results, 2);
   EXPECT_EQ(outcome.verdict, Verdict::kNotMeasured);
   EXPECT_EQ(VerdictCell(outcome), "-");
   // long enough: 0.6 at 5,000 and 0.25 at 10,000 agrees (within 0.1 of 0.2)
   std::vector<double> curve(11, 0.6);
   for (size_t k = 6; k < curve.size(); ++k) curve[k] = 0.25;
-  results.runs = {MakeRun("quadruped", curve)};
+  results.runs = {RunOfRelativeErrors("quadruped", curve)};
   EXPECT_EQ(Evaluate(results, 2).verdict, Verdict::kAgrees);
   curve[10] = 0.45;  // still high first, but far from 0.2
-  results.runs = {MakeRun("quadruped", curve)};
+  results.runs = {RunOfRelativeErrors("quadruped", curve)};
   EXPECT_EQ(Evaluate(results, 2).verdict, Verdict::kPartlyAgrees);
 }
 

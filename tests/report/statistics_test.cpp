@@ -17,7 +17,7 @@ TEST(Summarise, MeanAndSampleStandardDeviation) {
   EXPECT_EQ(Summarise({}).count, 0);
 }
 
-experiment::RunResult MakeRun(const std::string& condition, std::vector<double> relative) {
+experiment::RunResult RunEvery100Steps(const std::string& condition, std::vector<double> relative) {
   experiment::RunResult r;
   r.condition = condition;
   for (size_t k = 0; k < relative.size(); ++k) {
@@ -32,8 +32,8 @@ experiment::RunResult MakeRun(const std::string& condition, std::vector<double> 
 }
 
 TEST(MakeCurve, AveragesOverRunsSkippingStepsWithoutAnEstimate) {
-  const std::vector<experiment::RunResult> runs = {MakeRun("a", {-1, 0.4, 0.2}), MakeRun("b", {9, 9, 9}),
-                                                   MakeRun("a", {-1, -1, 0.4})};
+  const std::vector<experiment::RunResult> runs = {RunEvery100Steps("a", {-1, 0.4, 0.2}), RunEvery100Steps("b", {9, 9, 9}),
+                                                   RunEvery100Steps("a", {-1, -1, 0.4})};
   const Curve curve = MakeCurve(RunsOf(runs, "a"));
   EXPECT_EQ(curve.steps, (std::vector<int64_t>{0, 100, 200}));
   EXPECT_EQ(curve.relative[0].count, 0);
@@ -47,12 +47,12 @@ TEST(MakeCurve, AveragesOverRunsSkippingStepsWithoutAnEstimate) {
 
 TEST(SettlingStep, FirstStepFromWhichTheCurveStaysInItsBand) {
   // final 0.1, band 0.05 + 10% of 0.1 = 0.06: 0.2 is out, 0.15 and below in
-  const std::vector<experiment::RunResult> runs = {MakeRun("a", {0.9, 0.2, 0.15, 0.3, 0.12, 0.1})};
+  const std::vector<experiment::RunResult> runs = {RunEvery100Steps("a", {0.9, 0.2, 0.15, 0.3, 0.12, 0.1})};
   EXPECT_EQ(SettlingStep(MakeCurve(RunsOf(runs, "a")), 0.05, 0.1), 400);
-  const std::vector<experiment::RunResult> flat = {MakeRun("a", {0.1, 0.1, 0.1})};
+  const std::vector<experiment::RunResult> flat = {RunEvery100Steps("a", {0.1, 0.1, 0.1})};
   EXPECT_EQ(SettlingStep(MakeCurve(RunsOf(flat, "a")), 0.05, 0.1), 0);
   // a step without an estimate breaks the settled stretch
-  const std::vector<experiment::RunResult> gap = {MakeRun("a", {-1, 0.1, 0.1})};
+  const std::vector<experiment::RunResult> gap = {RunEvery100Steps("a", {-1, 0.1, 0.1})};
   EXPECT_EQ(SettlingStep(MakeCurve(RunsOf(gap, "a")), 0.05, 0.1), 100);
   EXPECT_EQ(SettlingStep(Curve{}, 0.05, 0.1), 0);
 }

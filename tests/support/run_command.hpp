@@ -13,8 +13,26 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace bodyschema::testing {
+
+// The executable under test: $BODYSCHEMA_CORE_ONLY_CLI when set (ctest sets
+// it to run the command-line tests against the executable built without the
+// simulator), else this build's bodyschema.
+inline std::string CliUnderTest() {
+  const char* core_only = std::getenv("BODYSCHEMA_CORE_ONLY_CLI");
+  return core_only != nullptr && *core_only != '\0' ? core_only : BODYSCHEMA_CLI;
+}
+inline const std::string kCli = CliUnderTest();
+
+// Whether the executable under test has the simulator.
+inline bool CliHasSimulator() {
+  const char* core_only = std::getenv("BODYSCHEMA_CORE_ONLY_CLI");
+  return (core_only == nullptr || *core_only == '\0') && BODYSCHEMA_WITH_SIM != 0;
+}
+
+inline bool HaveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
 struct CommandResult {
   int exit_code = -1;
@@ -32,6 +50,13 @@ inline std::string ReadFile(const std::filesystem::path& path) {
 inline void WriteFile(const std::filesystem::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
+}
+
+inline std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 // A fresh directory under the system temp dir, removed on destruction.
