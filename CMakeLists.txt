@@ -33,6 +33,9 @@ find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 option(BODYSCHEMA_FUZZ "Build the libFuzzer targets (clang; see scripts/sanitize.sh)" OFF)
+option(BODYSCHEMA_CORE_ONLY_CHECK
+  "With the tests and the simulator: also build core_only/bodyschema, without the simulator, and test it"
+  ON)
 
 set(BODYSCHEMA_WARNINGS -Wall -Wextra -Wpedantic)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -178,7 +181,7 @@ function(bodyschema_executable target with_sim)
 endfunction()
 bodyschema_executable(bodyschema ${BODYSCHEMA_BUILD_SIM})
 set_target_properties(bodyschema PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
-if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_BUILD_TESTS)
+if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_BUILD_TESTS AND BODYSCHEMA_CORE_ONLY_CHECK)
   # the build without the simulator where that option changes anything, for
   # the tests (tests/CMakeLists.txt): core_only/bodyschema
   bodyschema_executable(bodyschema_core_only OFF)

@@ -8,24 +8,27 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs=${BODYSCHEMA_JOBS:-$(nproc)}
+bodyschema_generator() { [[ -f $1/CMakeCache.txt ]] || echo "-GNinja"; }
 
 asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
 # -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work anyway
-cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+cmake -S . -B build-asan $(bodyschema_generator build-asan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
-  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
-# by ctest label: not the golden sums (bits of the GCC build), the
-# installed-package consumer (it builds again without the sanitizers), and
-# the four whole 20,000-step estimates (20 s to a minute each under ASan),
-# whose code the shorter estimate tests run too (and TSan checks the
-# threads); the ordinary build runs all of them
+# by ctest label, not: golden (the GCC build's bits), package (it builds
+# again without the sanitizers), long (whole-length simulations and
+# estimates, 10 s to a minute each under ASan: shorter runs execute the same
+# code, and TSan checks the threads) and browser (Chromium's part is the
+# same; the reports are written under ASan by the experiment's and the
+# pictures' tests). The core-only executable is not built: the option
+# changes which code is linked, not the code. The ordinary build runs all.
 (cd build-asan &&
   ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
-  ctest --output-on-failure -j "$jobs" --timeout 900 -LE '^(golden|package|long)$')
+  ctest --output-on-failure -j "$jobs" --timeout 900 -LE '^(golden|package|long|browser)$')
 
-cmake -S . -B build-tsan -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+cmake -S . -B build-tsan $(bodyschema_generator build-tsan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-packages=(cmake g++ make libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+packages=(cmake g++ make ninja-build libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           nlohmann-json3-dev libmujoco-dev libqhull-dev libgl-dev libopengl-dev gnuplot-nox
           pybind11-dev python3-dev python3-numpy)
 # what only the tests need (scripts/test.sh passes --with-test-tools): pytest, the
@@ -30,5 +30,9 @@ if ((${#missing[@]})); then
 fi
 
 jobs=${BODYSCHEMA_JOBS:-$(nproc)}
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+# Ninja: it compiles a target's sources while the libraries it links are
+# still building (make waits). A build folder made with another generator
+# keeps it.
+bodyschema_generator() { [[ -f $1/CMakeCache.txt ]] || echo "-GNinja"; }
+cmake -S . -B build $(bodyschema_generator build) -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j "$jobs"

@@ -4,7 +4,8 @@ include(GoogleTest)
 # ctest labels, one per test (docs/architecture.md, "Tests"):
 #   fast       the loop for a change: the libraries' tests and the house style (under a minute)
 #   cli        runs the bodyschema executable; sim: the simulator and the experiment
-#   core_only  the build without the simulator; long: whole 20,000-step estimates
+#   core_only  the build without the simulator
+#   long       whole-length runs: each built-in scenario, 20,000-step estimates (suites ...Long)
 #   golden     byte-identical outputs (the GCC build's bits); package: install + find_package
 #   python, browser, fuzz (the libFuzzer smoke runs), bench (the benchmarks, one short pass)
 
@@ -19,19 +20,37 @@ function(bodyschema_test_sources target)
   target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
 endfunction()
 
+# Its tests found at test time (ctest runs --gtest_list_tests), not after
+# each link; suites named ...Long (whole-length runs) get the label "long",
+# the others LABELS. PROPERTIES: more test properties, each with one value.
+set(BODYSCHEMA_LONG_TESTS "*Long.*")
+function(bodyschema_discover_tests target)
+  cmake_parse_arguments(ARG "" "PREFIX" "LABELS;PROPERTIES" ${ARGN})
+  foreach(kind IN ITEMS other long)
+    if(kind STREQUAL "long")
+      set(filter "${BODYSCHEMA_LONG_TESTS}")
+      set(labels long)
+    else()
+      set(filter "-${BODYSCHEMA_LONG_TESTS}")
+      set(labels ${ARG_LABELS})
+    endif()
+    gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+      TEST_PREFIX "${ARG_PREFIX}" TEST_FILTER "${filter}"
+      PROPERTIES LABELS ${labels} ${ARG_PROPERTIES})
+  endforeach()
+endfunction()
+
 # One executable per component, mirroring src/. RUNS_CLI: its tests run the
-# executable, so it is built after it (the others need not wait); its tests
-# found at test time (ctest runs --gtest_list_tests), not after each link.
+# executable, so it is built after it (the others need not wait).
 function(bodyschema_test name)
-  cmake_parse_arguments(ARG "RUNS_CLI" "" "SOURCES;OBJECTS;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "RUNS_CLI" "" "SOURCES;LIBS;LABELS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   bodyschema_test_sources(${name})
-  target_link_libraries(${name} PRIVATE ${ARG_OBJECTS} ${ARG_LIBS} GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   if(ARG_RUNS_CLI)
     add_dependencies(${name} bodyschema)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    PROPERTIES LABELS "${ARG_LABELS}")
+  bodyschema_discover_tests(${name} LABELS ${ARG_LABELS} PROPERTIES ${ARG_PROPERTIES})
 endfunction()
 
 bodyschema_test(core_test
@@ -64,13 +83,22 @@ add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictu
 bodyschema_test_sources(cli_common_tests)
 target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
 set(BODYSCHEMA_CLI_TESTS)
-set(BODYSCHEMA_LONG_TESTS "*Long.*")  # suites named ...Long: whole 20,000-step estimates
 
 if(BODYSCHEMA_BUILD_SIM)
+  # each built-in scenario simulated once per run, for the tests that read it
+  # (testing::BuiltInRecording); the test executables that do get this
+  set(BODYSCHEMA_RECORDINGS_DIR ${CMAKE_CURRENT_BINARY_DIR}/builtin_recordings)
+  add_test(NAME builtin_recordings
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/builtin_recordings.sh $<TARGET_FILE:bodyschema>
+            ${BODYSCHEMA_RECORDINGS_DIR})
+  set_tests_properties(builtin_recordings PROPERTIES LABELS sim FIXTURES_SETUP builtin_recordings
+    COST 1000)
+  set(BODYSCHEMA_USES_RECORDINGS FIXTURES_REQUIRED builtin_recordings
+    ENVIRONMENT BODYSCHEMA_TEST_RECORDINGS=${BODYSCHEMA_RECORDINGS_DIR})
   bodyschema_test(sim_test RUNS_CLI
     SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
             sim/behaviour_registry_test.cpp
-    LIBS bodyschema_sim bodyschema_io LABELS sim)
+    LIBS bodyschema_sim bodyschema_io LABELS sim PROPERTIES ${BODYSCHEMA_USES_RECORDINGS})
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
@@ -92,10 +120,7 @@ add_executable(cli_test ${BODYSCHEMA_CLI_TESTS} $<TARGET_OBJECTS:cli_common_test
 bodyschema_test_sources(cli_test)
 target_link_libraries(cli_test PRIVATE bodyschema_io GTest::gtest_main)
 add_dependencies(cli_test bodyschema)
-gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-  TEST_FILTER "-${BODYSCHEMA_LONG_TESTS}" PROPERTIES LABELS cli)
-gtest_discover_tests(cli_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-  TEST_FILTER "${BODYSCHEMA_LONG_TESTS}" PROPERTIES LABELS long)
+bodyschema_discover_tests(cli_test LABELS cli PROPERTIES ${BODYSCHEMA_USES_RECORDINGS})
 
 # the Python module, with Debian's pytest, against the binary
 if(BODYSCHEMA_BUILD_PYTHON)
@@ -117,13 +142,13 @@ set_tests_properties(find_package_consumer PROPERTIES LABELS package)
 # simulator; a configure with MuJoCo and nlohmann-json made unfindable shows
 # that nothing else needs them. (Only from the full build, so that the
 # core-only build does not recurse.)
-if(BODYSCHEMA_BUILD_SIM)
+if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_CORE_ONLY_CHECK)
   add_executable(cli_core_only_test $<TARGET_OBJECTS:cli_common_tests>)
   target_link_libraries(cli_core_only_test PRIVATE bodyschema_io GTest::gtest_main)
   add_dependencies(cli_core_only_test bodyschema_core_only)
   gtest_discover_tests(cli_core_only_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     TEST_PREFIX "core_only:" TEST_FILTER "-${BODYSCHEMA_LONG_TESTS}"
-    PROPERTIES LABELS core_only ENVIRONMENT "BODYSCHEMA_CORE_ONLY_CLI=${BODYSCHEMA_CORE_ONLY_CLI}")
+    PROPERTIES LABELS core_only ENVIRONMENT BODYSCHEMA_CORE_ONLY_CLI=${BODYSCHEMA_CORE_ONLY_CLI})
   add_test(NAME core_only_build
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh ${PROJECT_SOURCE_DIR}
             ${CMAKE_CURRENT_BINARY_DIR}/core_only_scratch ${BODYSCHEMA_CORE_ONLY_CLI})

@@ -14,6 +14,7 @@
 #ifndef BODYSCHEMA_BODY_PARTS_HPP_
 #define BODYSCHEMA_BODY_PARTS_HPP_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -35,9 +36,10 @@ struct BodyParts {
   // per sensor, 1..num_parts, parts numbered in the order of their first sensor
   std::vector<int> part;
   // the chosen split's mean silhouette (0 for one part), and each split
-  // tried: silhouettes[k - 2] for k parts (empty with a fixed count)
+  // tried: silhouettes[k - 2] for k parts, none where a part of that split
+  // has a single sensor (empty with a fixed count)
   double silhouette = 0.0;
-  std::vector<double> silhouettes;
+  std::vector<std::optional<double>> silhouettes;
 };
 
 // Parts from a symmetric n x n dissimilarity with a zero diagonal (finite,

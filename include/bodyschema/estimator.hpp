@@ -35,11 +35,15 @@ struct Snapshot {
   int num_sensors = 0;
   int64_t samples_seen = 0;
   int64_t updates = 0;
-  // F_hat of eq. (7) (EMA of |dT_ij|, zero start), samples, n x n; the robust
-  // method: its running location of |dT_ij|
-  Matrix tdoa_average;
-  // EMA of R_ij (zero start), n x n; the robust method: its running mean
-  Matrix correlation_average;
+  // Each ordered pair's statistic of its lags |dT_ij| (samples, or radians
+  // with ego turns), n x n: the paper's method F_hat of eq. (7) (an EMA, zero
+  // start); the robust method its running location; the similarity method
+  // the mean lag measured (for body parts)
+  Matrix lag_statistic;
+  // ... and of the signals' likeness, n x n: the paper's method the EMA of
+  // the peak correlation R_ij (zero start); the robust method its running
+  // mean; the similarity method Pearson's r of the smoothed signals
+  Matrix correlation_statistic;
   std::vector<int64_t> valid_count;  // n x n, row-major
   // what the mapping stage got: the symmetrised, bias-corrected averages
   // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2, c = 1 - (1 - lambda)^count

@@ -90,15 +90,15 @@ struct EstimatorOptions {
 
   // The first constraint broken by the options alone (field and sentence,
   // e.g. "window 1 must be >= 2"), or nothing.
-  std::optional<OptionError> Validate() const;
+  std::optional<OptionError> Problem() const;
   // The constraints against the data's sensor count (at least dim + 1
   // sensors, field "num_sensors"; fewer neighbours than sensors, field
-  // "neighbours"), or nothing. Assumes Validate() passed.
-  std::optional<OptionError> ValidateFor(int num_sensors) const;
+  // "neighbours"), or nothing. Assumes Problem() found nothing.
+  std::optional<OptionError> ProblemFor(int num_sensors) const;
   // Why a recording of `num_samples` samples is too short for one update
   // ("239 samples, but window 60 + 2 x max-lag 90 needs at least 240"), or
   // nothing.
-  std::optional<std::string> CheckRecordingLength(int64_t num_samples) const;
+  std::optional<std::string> RecordingLengthProblem(int64_t num_samples) const;
 };
 
 // About the bytes an estimator of `num_sensors` sensors holds with these
@@ -130,7 +130,7 @@ struct EstimatorChoices {
 };
 
 // The preset, then the overrides, then the method's defaults (its mapper).
-// Throws OptionError: Validate()'s; field "follow_changes" when it is given
+// Throws OptionError: Problem()'s; field "follow_changes" when it is given
 // without the robust method (the others never adapt), "smoothing" without
 // the similarity method, "neighbours" with a mapper other than Isomap.
 EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices);

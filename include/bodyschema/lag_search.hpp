@@ -65,25 +65,14 @@ enum class LagSearchBackend {
   // the sliding dot products in float32, register-blocked (AVX-512, AVX2 or
   // portable, chosen at run time; the same bits on each); the peak at the
   // chosen lag recomputed in float64. It may pick another lag than float64
-  // only at a near-tie: R(its lag) >= R(best lag) - delta(its lag) -
-  // delta(best lag), delta(s) = gamma_{w+2} sqrt(1 + m_s^2 / sd_s^2) with
-  // gamma_k = k u / (1 - k u), u = 2^-24, and m_s, sd_s the mean (about the
-  // buffer's mean) and the standard deviation of the lagged window s.
+  // only at a near-tie, within a bound docs/method.md ("float32") derives.
   kFloat32,
   // each template's correlations with a channel from an inverse FFT of length
   // N (the smallest power of two >= w + 2T) of the product of their spectra,
   // in float32, two templates per transform; the peak at the chosen lag
-  // recomputed in float64. ~5 N log2 N flops per two pairs against the
-  // direct form's 4 w (2T + 1): the faster from large windows and lag ranges
-  // on (docs/results.md). It may pick another lag than float64 only at a
-  // near-tie: R(its lag) >= R(best lag) - delta(its lag) - delta(best lag),
-  // delta(s) = 2 (|x_j| / sd_s) (g + e_N (1 + g)) + gamma_2, with |x_j| the
-  // root of the sum of squares of sensor j's buffer about its mean, sd_s the
-  // standard deviation of the lagged window s, g = sqrt(2) gamma_3 + gamma_2,
-  // e_N = log2(N) eta / (1 - log2(N) eta), eta = mu + gamma_4 (sqrt(2) + mu),
-  // mu = 2u (the float32 twiddles' error), gamma_k = k u / (1 - k u),
-  // u = 2^-24 (the radix-2 FFT's error bound, Higham, Accuracy and Stability
-  // of Numerical Algorithms, 2002, Thm. 24.2, through the spectra's product).
+  // recomputed in float64. Faster from large windows and lag ranges on
+  // (docs/results.md). It may pick another lag than float64 only at a
+  // near-tie, within a bound docs/method.md ("fft") derives.
   kFft,
   // the default: by the number of sensors (ChooseLagSearchBackend), from a
   // table measured on every backend (docs/results.md). LagSearch::backend()

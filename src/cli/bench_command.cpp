@@ -76,7 +76,7 @@ int RunBench(const BenchArgs& args) {
   }
   const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
   CheckFollowChanges(args.flags, options);
-  if (auto error = options.ValidateFor(args.sensors)) {
+  if (auto error = options.ProblemFor(args.sensors)) {
     throw UsageError("option --sensors " + std::to_string(args.sensors) + ": " + error->what());
   }
   const int n = args.sensors, L = options.buffer_length();

@@ -38,32 +38,49 @@ void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& opt
 // The flag that sets an EstimatorOptions field ("max_lag" -> "--max-lag").
 std::string FlagForField(const std::string& field);
 
-struct EstimateArgs {
-  std::string recording;  // "-" = standard input
-  std::string time_column;      // optional: the recording's time column by name
-  bool no_time_column = false;  // every column is a sensor
+// `estimate`'s flags in three groups, each read by the steps that need it.
+// What is read: the input, how, and the truth to compare with.
+struct EstimateInputArgs {
+  std::string path;               // a recording or arrival times; "-" = standard input
+  std::string format = "series";  // "series" (a recording) or "arrivals"
+  std::string time_column;        // optional: the recording's time column by name
+  bool no_time_column = false;    // every column is a sensor
+  std::string ego_turn_rate;      // optional: the recording column of the robot's turn rate
+  std::string truth;              // optional: true positions, CSV
+};
+
+// How the positions are found: the estimator, the state it goes on from,
+// body parts, the scale, and the arrival times' model.
+struct EstimateMethodArgs {
   EstimatorFlags flags;
-  std::string truth;      // optional
-  std::string output;     // optional, "-" = standard output
-  std::string history;    // optional
-  int history_every = 100;
-  std::string save_state;  // optional: write the estimator state here at the end
-  std::optional<int64_t> save_every;  // ... and every N samples seen
-  std::string resume;      // optional: start from this state file
-  std::string ego_turn_rate;  // optional: the recording column of the robot's turn rate
-  std::string parts;           // optional: write sensor,part here
-  std::optional<int> num_parts;  // optional: a fixed number of body parts
-  std::string known_distance;  // optional "A,B,D": scale the positions so A and B are D apart
+  std::string resume;                // optional: start from this state file
+  std::optional<int> num_parts;      // optional: a fixed number of body parts
+  std::string known_distance;        // optional "A,B,D": scale the positions so A and B are D apart
   std::optional<double> max_memory;  // GB an estimator may take (default: the machine's)
-  std::string input_format = "series";  // "series" (a recording) or "arrivals"
-  std::string model;           // arrivals: "" (pairwise statistics) or "far-field"
-  std::optional<double> speed;  // far-field: wave speed, distance per time unit
+  std::string model;                 // arrivals: "" (pairwise statistics) or "far-field"
+  std::optional<double> speed;       // far-field: wave speed, distance per time unit
   std::string statistic = "auto";  // arrivals without a model: auto, mean or upper
-  std::string output_format;   // "" = by -o's extension (csv for stdout)
+};
+
+// What is written: every path is optional.
+struct EstimateOutputArgs {
+  std::string positions;                   // -o; "-" = standard output
+  std::string format;                      // "" = by -o's extension (csv for stdout)
   std::string parent_frame = "base_link";  // URDF output: the sensors' parent link
-  std::string plot;        // optional: the layout as FILE.png or FILE.svg
-  std::string report;      // optional: a report folder for this estimate
-  std::string command;     // the command line, quoted in the report
+  std::string history;
+  int history_every = 100;
+  std::string save_state;             // the estimator state at the end
+  std::optional<int64_t> save_every;  // ... and every N samples seen
+  std::string parts;                  // sensor,part
+  std::string plot;                   // the layout as FILE.png or FILE.svg
+  std::string report;                 // a report folder for this estimate
+  std::string command;                // the command line, quoted in the report
+};
+
+struct EstimateArgs {
+  EstimateInputArgs input;
+  EstimateMethodArgs method;
+  EstimateOutputArgs outputs;
 };
 
 // Returns the process exit code; throws InputError / UsageError on bad input.

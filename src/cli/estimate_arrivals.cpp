@@ -25,18 +25,26 @@ namespace {
 
 // The options of the recording path that mean nothing for events.
 void RejectSeriesOptions(const EstimateArgs& args) {
-  const EstimatorFlags& f = args.flags;
+  const EstimatorFlags& f = args.method.flags;
   const std::pair<bool, const char*> series_only[] = {
-      {!f.preset.empty(), "--preset"},        {f.window.has_value(), "--window"},
-      {f.max_lag.has_value(), "--max-lag"},   {f.stride.has_value(), "--stride"},
-      {f.rate.has_value(), "--learning-rate"},         {!f.backend.empty(), "--backend"},
-      {f.threads.has_value(), "--threads"},   {!f.mapper.empty(), "--mapper"},
-      {!args.save_state.empty(), "--save-state"},
-      {args.save_every.has_value(), "--save-every"}, {!args.resume.empty(), "--resume"},
-      {!f.method.empty(), "--method"},        {!args.ego_turn_rate.empty(), "--ego-turn-rate"},
-      {!args.parts.empty(), "--parts"},       {args.num_parts.has_value(), "--num-parts"},
+      {!f.preset.empty(), "--preset"},
+      {f.window.has_value(), "--window"},
+      {f.max_lag.has_value(), "--max-lag"},
+      {f.stride.has_value(), "--stride"},
+      {f.rate.has_value(), "--learning-rate"},
+      {!f.backend.empty(), "--backend"},
+      {f.threads.has_value(), "--threads"},
+      {!f.mapper.empty(), "--mapper"},
+      {!args.outputs.save_state.empty(), "--save-state"},
+      {args.outputs.save_every.has_value(), "--save-every"},
+      {!args.method.resume.empty(), "--resume"},
+      {!f.method.empty(), "--method"},
+      {!args.input.ego_turn_rate.empty(), "--ego-turn-rate"},
+      {!args.outputs.parts.empty(), "--parts"},
+      {args.method.num_parts.has_value(), "--num-parts"},
       {!f.follow_changes.empty(), "--follow-changes"},
-      {!args.time_column.empty(), "--time-column"}, {args.no_time_column, "--no-time-column"}};
+      {!args.input.time_column.empty(), "--time-column"},
+      {args.input.no_time_column, "--no-time-column"}};
   for (const auto& [given, flag] : series_only) {
     if (given) {
       throw UsageError(std::string("option ") + flag +
@@ -56,36 +64,37 @@ struct ArrivalPlan {
 ArrivalPlan PlanArrivals(const EstimateArgs& args) {
   RejectSeriesOptions(args);
   ArrivalPlan plan;
-  if (!args.model.empty() && args.model != "far-field") {
-    throw UsageError("option --model " + args.model + ": must be far-field");
+  if (!args.method.model.empty() && args.method.model != "far-field") {
+    throw UsageError("option --model " + args.method.model + ": must be far-field");
   }
-  plan.far_field = !args.model.empty();
-  plan.statistic = RequireChoice(kArrivalStatisticNames, "--statistic", args.statistic);
-  if (plan.far_field && args.statistic != "auto") {
-    throw UsageError("option --statistic " + args.statistic +
+  plan.far_field = !args.method.model.empty();
+  plan.statistic = RequireChoice(kArrivalStatisticNames, "--statistic", args.method.statistic);
+  if (plan.far_field && args.method.statistic != "auto") {
+    throw UsageError("option --statistic " + args.method.statistic +
                      ": not with --model far-field (the model uses every event, not a statistic)");
   }
-  if (args.speed) {
-    const std::string flag = "option --speed " + FormatNumber(*args.speed) + ": ";
+  if (args.method.speed) {
+    const std::string flag = "option --speed " + FormatNumber(*args.method.speed) + ": ";
     if (!plan.far_field) {
       throw UsageError(flag + "needs --model far-field (a pairwise statistic has no metric "
                               "scale; give --known-distance A,B,D instead)");
     }
-    if (!(*args.speed > 0.0) || !std::isfinite(*args.speed)) {
+    if (!(*args.method.speed > 0.0) || !std::isfinite(*args.method.speed)) {
       throw UsageError(flag + "must be a number > 0 (343 for sound in air, in m/s)");
     }
-    plan.speed = *args.speed;
+    plan.speed = *args.method.speed;
   }
-  if (args.flags.dim) {
-    if (*args.flags.dim < 1 || *args.flags.dim > 3) {
-      throw UsageError("option --dim " + std::to_string(*args.flags.dim) + ": must be 1, 2 or 3");
+  if (args.method.flags.dim) {
+    if (*args.method.flags.dim < 1 || *args.method.flags.dim > 3) {
+      throw UsageError("option --dim " + std::to_string(*args.method.flags.dim) +
+                       ": must be 1, 2 or 3");
     }
-    plan.dim = *args.flags.dim;
+    plan.dim = *args.method.flags.dim;
   }
-  if (plan.far_field && !args.history.empty()) {
+  if (plan.far_field && !args.outputs.history.empty()) {
     throw UsageError("option --history: not with --model far-field (one fit of all events)");
   }
-  const bool metric = !args.known_distance.empty() || args.speed.has_value();
+  const bool metric = !args.method.known_distance.empty() || args.method.speed.has_value();
   plan.units = {metric ? "m" : plan.far_field ? "arrival-time units" : "arrival-time units, up to scale",
                 metric};
   return plan;
@@ -260,11 +269,10 @@ ArrivalOutcome FarFieldOutcome(std::vector<double>* all_times, int n, const Arri
   return outcome;
 }
 
-void WriteArrivalPictures(const EstimateArgs& args, const std::vector<std::string>& names,
+void WriteArrivalPictures(const std::string& command, const std::vector<std::string>& names,
                           const ArrivalOutcome& outcome, const ArrivalPlan& plan,
-                          const Matrix* truth, const SchemaErrors& errors,
-                          const std::string& input, const std::string& summary,
-                          EstimateOutputs& outputs) {
+                          const Matrix* truth, const SchemaErrors& errors, const std::string& input,
+                          const std::string& summary, EstimateOutputs& outputs) {
   if (!outputs.plot && !outputs.report) return;
   report::EstimateReportData data;
   data.recording = input;
@@ -283,35 +291,37 @@ void WriteArrivalPictures(const EstimateArgs& args, const std::vector<std::strin
       "The dissimilarities MDS got: each pair's fenced statistic of |t_j - t_i| over the "
       "events (docs/method.md, \"Arrival-time events\").";
   data.summary = summary;
-  data.command = args.command;
+  data.command = command;
   WriteEstimatePictures(data, outputs);
 }
 
 }  // namespace
 
 int RunEstimateArrivals(const EstimateArgs& args) {
-  CheckSharedEstimateFlags(args);
+  CheckSharedEstimateFlags(args.outputs, args.method.max_memory);
   const ArrivalPlan plan = PlanArrivals(args);
-  const PositionsFormat output_format = ResolveOutputFormat(args, plan.units);
-  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
-                {"--report", args.report}},
-               {{"the input arrival times", args.recording}, {"the truth", args.truth}});
+  const PositionsFormat output_format = ResolveOutputFormat(args.outputs, plan.units, true);
+  CheckOutputs({{"-o", args.outputs.positions},
+                {"--history", args.outputs.history},
+                {"--plot", args.outputs.plot},
+                {"--report", args.outputs.report}},
+               {{"the input arrival times", args.input.path}, {"the truth", args.input.truth}});
   // opened first, so that a bad path fails before the work; committed all or none
-  EstimateOutputs outputs = OpenEstimateOutputs(args);
-  ArrivalReader reader(args.recording);
+  EstimateOutputs outputs = OpenEstimateOutputs(args.outputs);
+  ArrivalReader reader(args.input.path);
   const std::string& input = reader.name();
   const std::vector<std::string>& names = reader.sensor_names();
   const int n = reader.num_sensors();
-  CheckOutputNames(args, output_format, names, input);
+  CheckOutputNames(args.outputs, output_format, names, input);
   std::optional<KnownDistance> known_distance;
-  if (!args.known_distance.empty()) {
-    known_distance = ParseKnownDistance(args.known_distance, names, "input");
+  if (!args.method.known_distance.empty()) {
+    known_distance = ParseKnownDistance(args.method.known_distance, names, "input");
   }
-  const Matrix truth = ReadTruth(args, names, plan.dim);
-  const bool has_truth = !args.truth.empty();
+  const Matrix truth = ReadTruth(args.input.truth, names, plan.dim);
+  const bool has_truth = !args.input.truth.empty();
   std::optional<ArrivalEstimator> estimator;
   if (!plan.far_field) {
-    CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.max_memory);
+    CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.method.max_memory);
     estimator.emplace(n, plan.dim, plan.statistic);
   }
   std::optional<EventHistoryWriter> history;
@@ -319,16 +329,16 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     history.emplace(outputs.history->stream(), names, plan.dim, has_truth ? &truth : nullptr);
   }
   EventHistoryWriter* history_writer = history ? &*history : nullptr;
-  ArrivalTally tally =
-      ReadEvents(reader, estimator ? &*estimator : nullptr, history_writer, args.history_every);
-  ArrivalOutcome outcome =
-      estimator ? PairwiseOutcome(*estimator, plan, history_writer, tally.events,
-                                  args.history_every, input)
-                : FarFieldOutcome(&tally.all_times, n, plan, input);
+  ArrivalTally tally = ReadEvents(reader, estimator ? &*estimator : nullptr, history_writer,
+                                  args.outputs.history_every);
+  ArrivalOutcome outcome = estimator
+                               ? PairwiseOutcome(*estimator, plan, history_writer, tally.events,
+                                                 args.outputs.history_every, input)
+                               : FarFieldOutcome(&tally.all_times, n, plan, input);
   double scale = 1.0;
   if (known_distance) {
-    scale = ApplyKnownDistance(*known_distance, args.known_distance, names, outcome.unmeasured,
-                               input, &outcome.positions);
+    scale = ApplyKnownDistance(*known_distance, args.method.known_distance, names,
+                               outcome.unmeasured, input, &outcome.positions);
   }
   for (int s : outcome.unmeasured) {
     std::cerr << "warning: sensor '" << names[s]
@@ -345,12 +355,13 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     PrintErrors(text, errors, n);
   }
   if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
-  std::ostream& summary = args.output == "-" ? std::cerr : std::cout;
+  std::ostream& summary = args.outputs.positions == "-" ? std::cerr : std::cout;
   summary << text.str();
-  WriteArrivalPictures(args, names, outcome, plan, has_truth ? &truth : nullptr, errors, input,
-                       text.str(), outputs);
-  WriteEstimatePositions(args, output_format, names, outcome.positions, plan.units, outputs);
-  return CommitEstimateOutputs(args, outputs, summary, "", names, outcome.positions);
+  WriteArrivalPictures(args.outputs.command, names, outcome, plan, has_truth ? &truth : nullptr,
+                       errors, input, text.str(), outputs);
+  WriteEstimatePositions(args.outputs.parent_frame, output_format, names, outcome.positions,
+                         plan.units, outputs);
+  return CommitEstimateOutputs(args.outputs, outputs, summary, "", names, outcome.positions);
 }
 
 }  // namespace bodyschema::cli

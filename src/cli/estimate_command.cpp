@@ -45,55 +45,6 @@ int FindEgoColumn(const std::string& name, const RecordingReader& recording) {
   return static_cast<int>(found - columns.begin());
 }
 
-// A column named like a time ("timestamp", "Time (s)", "ts") that is read
-// as a sensor: said before the work, as a truth without it may fail first.
-// Returns whether it warned.
-bool WarnAboutTimeLikeNames(const RecordingReader& recording) {
-  if (recording.has_time()) return false;
-  bool warned = false;
-  for (const std::string& name : recording.sensor_names()) {
-    std::string lower = name;
-    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower.find("time") == std::string::npos && lower.find("stamp") == std::string::npos &&
-        lower != "ts") {
-      continue;
-    }
-    std::cerr << "warning: " << recording.name() << ": column '" << name
-              << "' is named like a time but is read as a sensor: if it is the time, give "
-                 "--time-column " << name << "\n";
-    warned = true;
-  }
-  return warned;
-}
-
-// What the time column (or its absence) suggests went wrong: a sensor that
-// only increases is likely a time by another name; steps far from the usual
-// one are likely dropped rows, and the estimator takes rows as equally spaced.
-void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned_by_name) {
-  if (!recording.has_time()) {
-    if (warned_by_name) return;
-    for (int s : recording.IncreasingSensors()) {
-      if (s == ego_column) continue;
-      const std::string& name = recording.sensor_names()[s];
-      std::cerr << "warning: " << recording.name() << ": column '" << name
-                << "' only increases, as a time does; it is read as a sensor: if it is the "
-                   "time, give --time-column " << name << "\n";
-    }
-    return;
-  }
-  const TimeSteps& steps = recording.time_steps();
-  if (steps.irregular == 0) return;
-  std::cerr << "warning: " << recording.name() << ": the time column's step is "
-            << FormatNumber(steps.nominal) << " but is far from it at " << steps.irregular
-            << (steps.irregular == 1 ? " row" : " rows") << " (";
-  for (size_t k = 0; k < steps.lines.size(); ++k) {
-    std::cerr << (k ? ", " : "") << "line " << steps.lines[k] << ": "
-              << FormatNumber(steps.steps[k]);
-  }
-  std::cerr << (steps.irregular > static_cast<int64_t>(steps.lines.size()) ? ", ..." : "")
-            << "): rows may be missing, and the estimator takes the rows as equally spaced\n";
-}
-
 void ThrowIfMappingFailed(const Snapshot& snapshot) {
   if (snapshot.status == MappingStatus::kFailed) {
     throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
@@ -121,32 +72,40 @@ class HistoryWriter {
 
 // The flags a series estimate refuses before it reads anything.
 void CheckSeriesFlags(const EstimateArgs& args) {
-  for (const auto& [given, flag] : {std::pair{!args.model.empty(), "--model"},
-                                    std::pair{args.speed.has_value(), "--speed"},
-                                    std::pair{args.statistic != "auto", "--statistic"}}) {
+  for (const auto& [given, flag] : {std::pair{!args.method.model.empty(), "--model"},
+                                    std::pair{args.method.speed.has_value(), "--speed"},
+                                    std::pair{args.method.statistic != "auto", "--statistic"}}) {
     if (given) throw UsageError(std::string("option ") + flag + ": only with --format arrivals");
   }
-  CheckSharedEstimateFlags(args);
-  if (!args.time_column.empty() && args.no_time_column) {
-    throw UsageError("option --no-time-column: not with --time-column " + args.time_column);
+  CheckSharedEstimateFlags(args.outputs, args.method.max_memory);
+  if (!args.input.time_column.empty() && args.input.no_time_column) {
+    throw UsageError("option --no-time-column: not with --time-column " + args.input.time_column);
   }
-  if (args.save_every && *args.save_every < 1) {
-    throw UsageError("option --save-every " + std::to_string(*args.save_every) + ": must be >= 1");
+  if (args.outputs.save_every && *args.outputs.save_every < 1) {
+    throw UsageError("option --save-every " + std::to_string(*args.outputs.save_every) +
+                     ": must be >= 1");
   }
-  if (args.save_every && args.save_state.empty()) {
+  if (args.outputs.save_every && args.outputs.save_state.empty()) {
     throw UsageError("option --save-every needs --save-state FILE");
   }
 }
 
 // No output may be an input, and none but --save-state the resumed state.
 void CheckOutputPaths(const EstimateArgs& args) {
-  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--save-state", args.save_state},
-                {"--plot", args.plot}, {"--report", args.report}, {"--parts", args.parts}},
-               {{"the input recording", args.recording}, {"the truth", args.truth}});
+  CheckOutputs({{"-o", args.outputs.positions},
+                {"--history", args.outputs.history},
+                {"--save-state", args.outputs.save_state},
+                {"--plot", args.outputs.plot},
+                {"--report", args.outputs.report},
+                {"--parts", args.outputs.parts}},
+               {{"the input recording", args.input.path}, {"the truth", args.input.truth}});
   // the resumed state may be saved over (that is how a run goes on), nothing else may
-  CheckOutputs({{"-o", args.output}, {"--history", args.history}, {"--plot", args.plot},
-                {"--report", args.report}, {"--parts", args.parts}},
-               {{"the resumed state (--resume)", args.resume}});
+  CheckOutputs({{"-o", args.outputs.positions},
+                {"--history", args.outputs.history},
+                {"--plot", args.outputs.plot},
+                {"--report", args.outputs.report},
+                {"--parts", args.outputs.parts}},
+               {{"the resumed state (--resume)", args.method.resume}});
 }
 
 // One estimate of a recording, in three steps that each use what the one
@@ -194,36 +153,40 @@ class SeriesEstimate {
 
 void SeriesEstimate::Plan() {
   CheckSeriesFlags(args_);
-  options_ = ResolveEstimatorOptions(args_.flags);
-  units_ = {args_.known_distance.empty() ? "TDOA samples" : "m", !args_.known_distance.empty()};
-  format_ = ResolveOutputFormat(args_, units_);
-  with_parts_ = !args_.parts.empty() || args_.num_parts.has_value();
-  if (args_.num_parts && *args_.num_parts < 1) {
-    throw UsageError("option --num-parts " + std::to_string(*args_.num_parts) + ": must be >= 1");
+  options_ = ResolveEstimatorOptions(args_.method.flags);
+  units_ = {args_.method.known_distance.empty() ? "TDOA samples" : "m",
+            !args_.method.known_distance.empty()};
+  format_ = ResolveOutputFormat(args_.outputs, units_, false);
+  with_parts_ = !args_.outputs.parts.empty() || args_.method.num_parts.has_value();
+  if (args_.method.num_parts && *args_.method.num_parts < 1) {
+    throw UsageError("option --num-parts " + std::to_string(*args_.method.num_parts) +
+                     ": must be >= 1");
   }
-  if (with_parts_ && !args_.output.empty() && format_ != PositionsFormat::kCsv) {
-    throw UsageError("option -o " + args_.output + ": with body parts the positions come per "
-                     "part, as CSV (sensor,x,y[,z],part) only");
+  if (with_parts_ && !args_.outputs.positions.empty() && format_ != PositionsFormat::kCsv) {
+    throw UsageError("option -o " + args_.outputs.positions +
+                     ": with body parts the positions come per part, as CSV "
+                     "(sensor,x,y[,z],part) only");
   }
   CheckOutputPaths(args_);
   // opened first, so that a bad path fails before the work; committed all or none
-  outputs_.emplace(OpenEstimateOutputs(args_));
-  if (!args_.resume.empty()) {
-    resumed_ = ReadStateFile(args_.resume);
-    options_ = CheckResumedOptions(args_.flags, resumed_->state.options, args_.resume);
+  outputs_.emplace(OpenEstimateOutputs(args_.outputs));
+  if (!args_.method.resume.empty()) {
+    resumed_ = ReadStateFile(args_.method.resume);
+    options_ =
+        CheckResumedOptions(args_.method.flags, resumed_->state.options, args_.method.resume);
     resumed_->state.options.threads = options_.threads;
-    if (options_.ego_turn != !args_.ego_turn_rate.empty()) {
+    if (options_.ego_turn != !args_.input.ego_turn_rate.empty()) {
       throw UsageError(options_.ego_turn
-                           ? "option --ego-turn-rate: the state in " + args_.resume +
+                           ? "option --ego-turn-rate: the state in " + args_.method.resume +
                                  " measures lags as turns; name the turn-rate column"
-                           : "option --ego-turn-rate " + args_.ego_turn_rate + ": the state in " +
-                                 args_.resume + " has no turns");
+                           : "option --ego-turn-rate " + args_.input.ego_turn_rate +
+                                 ": the state in " + args_.method.resume + " has no turns");
     }
   } else {
-    CheckFollowChanges(args_.flags, options_);
-    if (!args_.ego_turn_rate.empty()) {
+    CheckFollowChanges(args_.method.flags, options_);
+    if (!args_.input.ego_turn_rate.empty()) {
       if (options_.method != EstimatorMethod::kRobust) {
-        throw UsageError("option --ego-turn-rate " + args_.ego_turn_rate +
+        throw UsageError("option --ego-turn-rate " + args_.input.ego_turn_rate +
                          ": needs --method robust");
       }
       options_.ego_turn = true;
@@ -236,19 +199,21 @@ void SeriesEstimate::Plan() {
 
 void SeriesEstimate::OpenRecording() {
   TimeColumnChoice time_column;
-  if (!args_.time_column.empty()) time_column = {TimeColumnChoice::Mode::kNamed, args_.time_column};
-  if (args_.no_time_column) time_column.mode = TimeColumnChoice::Mode::kNone;
+  if (!args_.input.time_column.empty()) {
+    time_column = {TimeColumnChoice::Mode::kNamed, args_.input.time_column};
+  }
+  if (args_.input.no_time_column) time_column.mode = TimeColumnChoice::Mode::kNone;
   // read as a stream: memory stays flat whatever the number of rows
-  recording_.emplace(args_.recording, time_column);
-  time_like_names_ = !args_.no_time_column && WarnAboutTimeLikeNames(*recording_);
+  recording_.emplace(args_.input.path, time_column);
+  time_like_names_ = !args_.input.no_time_column && WarnAboutTimeLikeNames(*recording_);
   // the sensors: the recording's columns but the turn rate's
-  ego_column_ = FindEgoColumn(args_.ego_turn_rate, *recording_);
+  ego_column_ = FindEgoColumn(args_.input.ego_turn_rate, *recording_);
   names_ = recording_->sensor_names();
   if (ego_column_ >= 0) names_.erase(names_.begin() + ego_column_);
   const int n = static_cast<int>(names_.size());
-  CheckOutputNames(args_, format_, names_, recording_->name());
-  if (args_.num_parts && *args_.num_parts > n) {
-    throw UsageError("option --num-parts " + std::to_string(*args_.num_parts) +
+  CheckOutputNames(args_.outputs, format_, names_, recording_->name());
+  if (args_.method.num_parts && *args_.method.num_parts > n) {
+    throw UsageError("option --num-parts " + std::to_string(*args_.method.num_parts) +
                      ": must be at most " + std::to_string(n) + " (the sensors of " +
                      recording_->name() + ")");
   }
@@ -260,12 +225,13 @@ void SeriesEstimate::OpenRecording() {
 void SeriesEstimate::CreateEstimator() {
   const int n = static_cast<int>(names_.size());
   if (resumed_) {
-    estimator_.emplace(ResumeEstimator(*resumed_, names_, args_.resume));
+    estimator_.emplace(ResumeEstimator(*resumed_, names_, args_.method.resume));
     // a resumed run goes on from the saved run's last time (its first row turns from there)
     previous_time_ = resumed_->last_time;
     have_previous_ = resumed_->state.samples_seen > 0;
   } else {
-    CheckMemoryNeed(EstimatorMemoryBytes(n, options_), n, recording_->name(), args_.max_memory);
+    CheckMemoryNeed(EstimatorMemoryBytes(n, options_), n, recording_->name(),
+                    args_.method.max_memory);
     try {
       estimator_.emplace(n, options_);
     } catch (const OptionError& e) {
@@ -277,23 +243,23 @@ void SeriesEstimate::CreateEstimator() {
     }
   }
   seen_before_ = estimator_->samples_seen();
-  if (!args_.known_distance.empty()) {
-    known_distance_ = ParseKnownDistance(args_.known_distance, names_, "recording");
+  if (!args_.method.known_distance.empty()) {
+    known_distance_ = ParseKnownDistance(args_.method.known_distance, names_, "recording");
   }
   // truth, in the recording's sensor order and the estimate's dimension
-  truth_ = ReadTruth(args_, names_, options_.dim, &truth_bodies_);
+  truth_ = ReadTruth(args_.input.truth, names_, options_.dim, &truth_bodies_);
 }
 
 void SeriesEstimate::StartHistory() {
   if (!outputs_->history) return;
-  const bool has_truth = !args_.truth.empty();
+  const bool has_truth = !args_.input.truth.empty();
   history_.emplace(outputs_->history->stream(), names_, options_.dim, has_truth);
   EvaluationSchedule schedule;
   schedule.unit = EvaluationSchedule::Unit::kUpdates;
-  schedule.every = args_.history_every;
+  schedule.every = args_.outputs.history_every;
   loop_.emplace(&*estimator_, schedule, has_truth ? &truth_ : nullptr, [this](const Evaluation& e) {
     history_->Write(e);
-    if (!args_.truth.empty()) error_history_.push_back({e.snapshot.samples_seen, e.errors});
+    if (!args_.input.truth.empty()) error_history_.push_back({e.snapshot.samples_seen, e.errors});
   });
 }
 
@@ -322,8 +288,8 @@ void SeriesEstimate::Feed() {
     previous_time_ = time_;
     have_previous_ = true;
     // a checkpoint of --save-every, written as the run goes (so a kill keeps it)
-    if (args_.save_every && estimator_->samples_seen() % *args_.save_every == 0) {
-      WriteFileAtomically(args_.save_state,
+    if (args_.outputs.save_every && estimator_->samples_seen() % *args_.outputs.save_every == 0) {
+      WriteFileAtomically(args_.outputs.save_state,
                           SerializeState(estimator_->state(), names_, previous_time_));
     }
     if (row % 1024 == 0) progress.Update(row);
@@ -336,8 +302,9 @@ void SeriesEstimate::Feed() {
 Matrix SeriesEstimate::PartPositions(const Snapshot& snapshot, double scale,
                                      std::ostream& summary, std::vector<std::string>* part_labels) {
   if (!with_parts_) return snapshot.positions;
-  const BodyParts parts = FindBodyParts(estimator_->LagSpread(), args_.num_parts.value_or(0));
-  PrintParts(summary, names_, parts, args_.num_parts.has_value(), truth_bodies_);
+  const BodyParts parts =
+      FindBodyParts(estimator_->LagSpread(), args_.method.num_parts.value_or(0));
+  PrintParts(summary, names_, parts, args_.method.num_parts.has_value(), truth_bodies_);
   for (int p : parts.part) part_labels->push_back(std::to_string(p));
   if (parts.num_parts == 1) return snapshot.positions;
   MappingResult mapped =
@@ -356,7 +323,7 @@ void SeriesEstimate::WritePictures(const Snapshot& snapshot, const std::string& 
   data.names = names_;
   data.positions = snapshot.positions;
   data.position_units = units_.name;
-  if (!args_.truth.empty()) {
+  if (!args_.input.truth.empty()) {
     data.truth = truth_;
     data.errors = EvaluateSchema(truth_, snapshot.positions, snapshot.unmeasured_sensors);
   }
@@ -364,15 +331,15 @@ void SeriesEstimate::WritePictures(const Snapshot& snapshot, const std::string& 
   data.dissimilarities = snapshot.dissimilarities.values;
   data.history = error_history_;
   data.summary = summary;
-  data.command = args_.command;
+  data.command = args_.outputs.command;
   WriteEstimatePictures(data, *outputs_);
 }
 
 int SeriesEstimate::Finish() {
   const std::string& name = recording_->name();
-  if (auto too_short = options_.CheckRecordingLength(estimator_->samples_seen())) {
+  if (auto too_short = options_.RecordingLengthProblem(estimator_->samples_seen())) {
     // saving the state of a start is fine: the rest of the recording comes later
-    if (args_.save_state.empty()) throw InputError(name, 0, 0, *too_short);
+    if (args_.outputs.save_state.empty()) throw InputError(name, 0, 0, *too_short);
     std::cerr << "warning: " << name << ": " << *too_short
               << "; no update yet, the state is saved for --resume\n";
   }
@@ -385,7 +352,7 @@ int SeriesEstimate::Finish() {
   }
   double scale = 1.0;  // TDOA samples to the known distance's unit
   if (known_distance_) {
-    scale = ApplyKnownDistance(*known_distance_, args_.known_distance, names_,
+    scale = ApplyKnownDistance(*known_distance_, args_.method.known_distance, names_,
                                snapshot.unmeasured_sensors, name, &snapshot.positions);
   }
   WarnAboutSparseMeasurements(snapshot, options_, name);
@@ -394,7 +361,7 @@ int SeriesEstimate::Finish() {
               << "' never got a measurement (its signal is flat); it is placed at the "
                  "centroid and left out of the errors\n";
   }
-  const bool has_truth = !args_.truth.empty();
+  const bool has_truth = !args_.input.truth.empty();
   std::ostringstream summary;
   PrintSummary(summary, *recording_, names_, options_, snapshot, has_truth ? &truth_ : nullptr);
   if (has_truth && !truth_bodies_.empty()) {
@@ -404,7 +371,7 @@ int SeriesEstimate::Finish() {
   const Matrix positions = PartPositions(snapshot, scale, summary, &part_labels);
   if (known_distance_) PrintScale(summary, *known_distance_, names_, scale, "TDOA sample");
   // the summary goes to stderr when the positions take stdout
-  std::ostream& out = args_.output == "-" ? std::cerr : std::cout;
+  std::ostream& out = args_.outputs.positions == "-" ? std::cerr : std::cout;
   out << summary.str();
   WritePictures(snapshot, summary.str());
   if (outputs_->state) {
@@ -416,21 +383,22 @@ int SeriesEstimate::Finish() {
       outputs_->parts->stream() << names_[i] << ',' << part_labels[i] << '\n';
     }
   }
-  WriteEstimatePositions(args_, format_, names_, positions, units_, *outputs_, part_labels);
-  const std::string resumed_line = resumed_ ? "resumed: " + args_.resume + " (" +
+  WriteEstimatePositions(args_.outputs.parent_frame, format_, names_, positions, units_, *outputs_,
+                         part_labels);
+  const std::string resumed_line = resumed_ ? "resumed: " + args_.method.resume + " (" +
                                                   std::to_string(seen_before_) +
                                                   " samples seen before)\n"
                                             : "";
-  return CommitEstimateOutputs(args_, *outputs_, out, resumed_line, names_, positions,
+  return CommitEstimateOutputs(args_.outputs, *outputs_, out, resumed_line, names_, positions,
                                part_labels);
 }
 
 }  // namespace
 
 int RunEstimate(const EstimateArgs& args) {
-  if (args.input_format == "arrivals") return RunEstimateArrivals(args);
-  if (args.input_format != "series") {
-    throw UsageError("option --format " + args.input_format + ": must be series or arrivals");
+  if (args.input.format == "arrivals") return RunEstimateArrivals(args);
+  if (args.input.format != "series") {
+    throw UsageError("option --format " + args.input.format + ": must be series or arrivals");
   }
   SeriesEstimate estimate(args);
   estimate.Plan();

@@ -15,30 +15,30 @@
 
 namespace bodyschema::cli {
 
-void CheckSharedEstimateFlags(const EstimateArgs& args) {
-  if (args.history_every < 1) {
-    throw UsageError("option --history-every " + std::to_string(args.history_every) +
+void CheckSharedEstimateFlags(const EstimateOutputArgs& outputs, std::optional<double> max_memory) {
+  if (outputs.history_every < 1) {
+    throw UsageError("option --history-every " + std::to_string(outputs.history_every) +
                      ": must be >= 1");
   }
-  if (!args.plot.empty() && !report::IsPlotPath(args.plot)) {
-    throw UsageError("option --plot " + args.plot + ": must end in .png or .svg");
+  if (!outputs.plot.empty() && !report::IsPlotPath(outputs.plot)) {
+    throw UsageError("option --plot " + outputs.plot + ": must end in .png or .svg");
   }
-  if (args.max_memory && (!(*args.max_memory > 0.0) || !std::isfinite(*args.max_memory))) {
-    throw UsageError("option --max-memory " + FormatNumber(*args.max_memory) +
+  if (max_memory && (!(*max_memory > 0.0) || !std::isfinite(*max_memory))) {
+    throw UsageError("option --max-memory " + FormatNumber(*max_memory) +
                      ": must be a number of GB > 0");
   }
 }
 
-Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
+Matrix ReadTruth(const std::string& truth, const std::vector<std::string>& names, int dim,
                  std::vector<std::string>* bodies) {
-  if (args.truth.empty()) return Matrix();
-  const SensorPositions table = ReadPositionsCsv(args.truth);
-  const Matrix matched = MatchPositions(table, names, args.truth);  // checks the names
+  if (truth.empty()) return Matrix();
+  const SensorPositions table = ReadPositionsCsv(truth);
+  const Matrix matched = MatchPositions(table, names, truth);  // checks the names
   if (bodies && table.label_column == "body") *bodies = MatchLabels(table, names);
   try {
     return TruthForEstimate(matched, dim);
   } catch (const std::invalid_argument& e) {
-    throw InputError(args.truth, 0, 0, e.what());
+    throw InputError(truth, 0, 0, e.what());
   }
 }
 
@@ -136,24 +136,24 @@ double ApplyKnownDistance(const KnownDistance& known, const std::string& text,
   return scale;
 }
 
-PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUnits& units) {
+PositionsFormat ResolveOutputFormat(const EstimateOutputArgs& outputs, const PositionsUnits& units,
+                                    bool arrivals) {
   PositionsFormat format = PositionsFormat::kCsv;
   std::string flag;
-  if (!args.output_format.empty()) {
-    format = RequireChoice(kPositionsFormatNames, "--output-format", args.output_format);
-    flag = "option --output-format " + args.output_format;
-  } else if (!args.output.empty() && args.output != "-") {
-    const auto by_extension = PositionsFormatForPath(args.output);
+  if (!outputs.format.empty()) {
+    format = RequireChoice(kPositionsFormatNames, "--output-format", outputs.format);
+    flag = "option --output-format " + outputs.format;
+  } else if (!outputs.positions.empty() && outputs.positions != "-") {
+    const auto by_extension = PositionsFormatForPath(outputs.positions);
     if (!by_extension) {
-      throw UsageError("option -o " + args.output +
+      throw UsageError("option -o " + outputs.positions +
                        ": unknown extension; use .csv, .json, .yaml, .urdf or .cfg (ODAS), or "
                        "name the format with --output-format");
     }
     format = *by_extension;
-    flag = "option -o " + args.output;
+    flag = "option -o " + outputs.positions;
   }
   if (FormatIsMetric(format) && !units.metres) {
-    const bool arrivals = args.input_format == "arrivals";
     throw UsageError(flag + ": " + PositionsFormatName(format) +
                      " positions are in metres, but these would be in " + units.name +
                      ": give --known-distance A,B,D (D in metres)" +
@@ -182,29 +182,29 @@ void WriteHistoryCells(std::ostream& out, const SchemaErrors* errors, const Matr
   out << '\n';
 }
 
-void CheckOutputNames(const EstimateArgs& args, PositionsFormat format,
+void CheckOutputNames(const EstimateOutputArgs& paths, PositionsFormat format,
                       const std::vector<std::string>& names, const std::string& input) {
-  if (args.output.empty()) return;
-  if (auto problem = PositionsNamesProblem(format, names, args.parent_frame)) {
+  if (paths.positions.empty()) return;
+  if (auto problem = PositionsNamesProblem(format, names, paths.parent_frame)) {
     if (problem->rfind("the parent frame", 0) == 0) {
-      throw UsageError("option --parent-frame " + ShownName(args.parent_frame) + ": " + *problem);
+      throw UsageError("option --parent-frame " + ShownName(paths.parent_frame) + ": " + *problem);
     }
     throw InputError(input, 0, 0, *problem);
   }
 }
 
-EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args) {
+EstimateOutputs OpenEstimateOutputs(const EstimateOutputArgs& paths) {
   EstimateOutputs outputs;
   auto add = [&](const std::string& path) {
     return path.empty() ? nullptr : &outputs.set.AddFile(path);
   };
   // the folder first: of all outputs the likeliest to be refused
-  if (!args.report.empty()) outputs.report = &outputs.set.AddFolder(args.report);
-  outputs.positions = add(args.output);
-  outputs.history = add(args.history);
-  outputs.state = add(args.save_state);
-  outputs.plot = add(args.plot);
-  outputs.parts = add(args.parts);
+  if (!paths.report.empty()) outputs.report = &outputs.set.AddFolder(paths.report);
+  outputs.positions = add(paths.positions);
+  outputs.history = add(paths.history);
+  outputs.state = add(paths.save_state);
+  outputs.plot = add(paths.plot);
+  outputs.parts = add(paths.parts);
   return outputs;
 }
 
@@ -213,7 +213,7 @@ void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutpu
   if (outputs.report) report::WriteEstimateReport(outputs.report->staging(), data);
 }
 
-void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
+void WriteEstimatePositions(const std::string& parent_frame, PositionsFormat format,
                             const std::vector<std::string>& names, const Matrix& positions,
                             const PositionsUnits& units, EstimateOutputs& outputs,
                             const std::vector<std::string>& parts) {
@@ -226,25 +226,25 @@ void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
   document.names = names;
   document.positions = positions;
   document.units = units;
-  document.parent_frame = args.parent_frame;
+  document.parent_frame = parent_frame;
   WritePositions(outputs.positions->stream(), format, document);
 }
 
-int CommitEstimateOutputs(const EstimateArgs& args, EstimateOutputs& outputs,
+int CommitEstimateOutputs(const EstimateOutputArgs& paths, EstimateOutputs& outputs,
                           std::ostream& summary, const std::string& resumed,
                           const std::vector<std::string>& names, const Matrix& positions,
                           const std::vector<std::string>& parts) {
   outputs.set.CommitAll();
-  if (outputs.plot) summary << "plot written to " << args.plot << "\n";
-  if (outputs.report) summary << "report: " << args.report << "/report.html\n";
+  if (outputs.plot) summary << "plot written to " << paths.plot << "\n";
+  if (outputs.report) summary << "report: " << paths.report << "/report.html\n";
   summary << resumed;
-  if (outputs.state) summary << "state saved to " << args.save_state << "\n";
-  if (outputs.parts) summary << "parts written to " << args.parts << "\n";
+  if (outputs.state) summary << "state saved to " << paths.save_state << "\n";
+  if (outputs.parts) summary << "parts written to " << paths.parts << "\n";
   if (!outputs.positions) {
     summary << "positions:\n";
     WritePositionsCsv(summary, names, positions, parts.empty() ? "" : "part", parts);
-  } else if (args.output != "-") {
-    summary << "positions written to " << args.output << "\n";
+  } else if (paths.positions != "-") {
+    summary << "positions written to " << paths.positions << "\n";
   }
   return 0;
 }

@@ -18,13 +18,13 @@
 namespace bodyschema::cli {
 
 // The checks of options both paths share (--history-every, --plot's
-// extension), before any work. Throws UsageError.
-void CheckSharedEstimateFlags(const EstimateArgs& args);
+// extension, --max-memory), before any work. Throws UsageError.
+void CheckSharedEstimateFlags(const EstimateOutputArgs& outputs, std::optional<double> max_memory);
 
 // --truth in the input's sensor order and `dim` dimensions; 0 x 0 without
 // --truth. With `bodies`, its `body` column in the same order (empty without
 // one). Throws InputError naming the truth file.
-Matrix ReadTruth(const EstimateArgs& args, const std::vector<std::string>& names, int dim,
+Matrix ReadTruth(const std::string& truth, const std::vector<std::string>& names, int dim,
                  std::vector<std::string>* bodies = nullptr);
 
 // Throws InputError naming `input` when an estimator of `sensors` sensors
@@ -59,8 +59,10 @@ void PrintScale(std::ostream& summary, const KnownDistance& known,
 
 // The -o format: --output-format, else -o's extension, else CSV. `units` is
 // what the positions will be in; a metric format (URDF, ODAS) of non-metric
-// units is a UsageError saying how to give a scale. Checked before the work.
-PositionsFormat ResolveOutputFormat(const EstimateArgs& args, const PositionsUnits& units);
+// units is a UsageError saying how to give a scale (for `arrivals`, the
+// far-field model too). Checked before the work.
+PositionsFormat ResolveOutputFormat(const EstimateOutputArgs& outputs, const PositionsUnits& units,
+                                    bool arrivals);
 
 // A history CSV's header: `first_columns` (e.g. "step,update"), the two
 // error columns when `with_errors`, then <name>_x[,<name>_y[,<name>_z]] per sensor.
@@ -84,11 +86,11 @@ struct EstimateOutputs {
 };
 // Throws InputError for a path that cannot be written, or a report folder
 // that holds files bodyschema did not write.
-EstimateOutputs OpenEstimateOutputs(const EstimateArgs& args);
+EstimateOutputs OpenEstimateOutputs(const EstimateOutputArgs& paths);
 
 // The -o format's check of the names (PositionsNamesProblem) before the
 // work; throws UsageError naming --parent-frame or the input.
-void CheckOutputNames(const EstimateArgs& args, PositionsFormat format,
+void CheckOutputNames(const EstimateOutputArgs& paths, PositionsFormat format,
                       const std::vector<std::string>& names, const std::string& input);
 
 // --plot and --report of `data`, into their staged outputs.
@@ -96,7 +98,7 @@ void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutpu
 
 // The positions to -o in `format` (nothing without -o: the summary shows
 // them). With `parts` (one label per sensor), CSV gets a last column `part`.
-void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
+void WriteEstimatePositions(const std::string& parent_frame, PositionsFormat format,
                             const std::vector<std::string>& names, const Matrix& positions,
                             const PositionsUnits& units, EstimateOutputs& outputs,
                             const std::vector<std::string>& parts = {});
@@ -104,7 +106,7 @@ void WriteEstimatePositions(const EstimateArgs& args, PositionsFormat format,
 // Commits every output (all or none), then says in the summary what was
 // written, with `resumed` (a line or "") after the pictures; without -o the
 // positions close the summary. Returns 0.
-int CommitEstimateOutputs(const EstimateArgs& args, EstimateOutputs& outputs,
+int CommitEstimateOutputs(const EstimateOutputArgs& paths, EstimateOutputs& outputs,
                           std::ostream& summary, const std::string& resumed,
                           const std::vector<std::string>& names, const Matrix& positions,
                           const std::vector<std::string>& parts = {});

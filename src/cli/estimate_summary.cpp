@@ -3,6 +3,7 @@
 #include "cli/estimate_summary.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <iostream>
 #include <ostream>
@@ -59,9 +60,9 @@ void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
   } else {
     summary << " (chosen by the mean silhouette of each split of the lag spreads: ";
     for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
-      const double s = parts.silhouettes[k];
+      const std::optional<double>& s = parts.silhouettes[k];
       summary << (k ? ", " : "") << k + 2 << " parts "
-              << (std::isnan(s) ? std::string("(a part of one sensor)") : FormatNumber(s, 3));
+              << (s ? FormatNumber(*s, 3) : std::string("(a part of one sensor)"));
     }
     if (parts.silhouettes.empty()) summary << "too few sensors to split";
     summary << "; a split needs " << FormatNumber(kPartSilhouette) << ")";
@@ -191,6 +192,49 @@ void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOption
             << "% of the updates on average (in the others one of its windows was flat, as a "
                "tactile skin's taxels are between touches); --method similarity suits signals "
                "that are flat most of the time\n";
+}
+
+bool WarnAboutTimeLikeNames(const RecordingReader& recording) {
+  if (recording.has_time()) return false;
+  bool warned = false;
+  for (const std::string& name : recording.sensor_names()) {
+    std::string lower = name;
+    for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower.find("time") == std::string::npos && lower.find("stamp") == std::string::npos &&
+        lower != "ts") {
+      continue;
+    }
+    std::cerr << "warning: " << recording.name() << ": column '" << name
+              << "' is named like a time but is read as a sensor: if it is the time, give "
+                 "--time-column " << name << "\n";
+    warned = true;
+  }
+  return warned;
+}
+
+void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned_by_name) {
+  if (!recording.has_time()) {
+    if (warned_by_name) return;
+    for (int s : recording.IncreasingSensors()) {
+      if (s == ego_column) continue;
+      const std::string& name = recording.sensor_names()[s];
+      std::cerr << "warning: " << recording.name() << ": column '" << name
+                << "' only increases, as a time does; it is read as a sensor: if it is the "
+                   "time, give --time-column " << name << "\n";
+    }
+    return;
+  }
+  const TimeSteps& steps = recording.time_steps();
+  if (steps.irregular == 0) return;
+  std::cerr << "warning: " << recording.name() << ": the time column's step is "
+            << FormatNumber(steps.nominal) << " but is far from it at " << steps.irregular
+            << (steps.irregular == 1 ? " row" : " rows") << " (";
+  for (size_t k = 0; k < steps.lines.size(); ++k) {
+    std::cerr << (k ? ", " : "") << "line " << steps.lines[k] << ": "
+              << FormatNumber(steps.steps[k]);
+  }
+  std::cerr << (steps.irregular > static_cast<int64_t>(steps.lines.size()) ? ", ..." : "")
+            << "): rows may be missing, and the estimator takes the rows as equally spaced\n";
 }
 
 }  // namespace bodyschema::cli

@@ -1,4 +1,4 @@
-// The estimate's summary lines (estimate_summary.cpp).
+// The estimate's summary lines and its warnings about the recording (estimate_summary.cpp).
 #ifndef BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
 #define BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
 
@@ -27,6 +27,15 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   const std::vector<std::string>& names, const EstimatorOptions& options,
                   const Snapshot& snapshot, const Matrix* truth);
 
+// A warning on stderr for each column named like a time ("timestamp",
+// "Time (s)", "ts") that is read as a sensor: said before the work, as a
+// truth without it may fail first. Returns whether it warned.
+bool WarnAboutTimeLikeNames(const RecordingReader& recording);
+// After the work, what the time column (or its absence) suggests went wrong:
+// a sensor that only increases (a time by another name; none when
+// `warned_by_name`, nor the turn rate's `ego_column`), or steps far from the
+// usual one (dropped rows: the estimator takes rows as equally spaced).
+void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned_by_name);
 // A warning on stderr when the lag methods measured the pairs in under half
 // of the updates (their windows flat most of the time: touch-like signals),
 // naming the recording and the method that suits them.

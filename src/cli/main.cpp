@@ -138,44 +138,44 @@ CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estim
       "arrival times of events. Positions are in TDOA samples (arrival-time units; metres "
       "with --known-distance or --model far-field --speed), up to rotation, translation and "
       "mirror image.");
-  estimate_command->add_option("recording", estimate->recording,
-                               "Recording CSV, or - for standard input")
+  estimate_command
+      ->add_option("recording", estimate->input.path, "Recording CSV, or - for standard input")
       ->required();
-  AddEstimatorFlags(estimate_command, &estimate->flags);
-  estimate_command->add_option("--truth", estimate->truth,
+  AddEstimatorFlags(estimate_command, &estimate->method.flags);
+  estimate_command->add_option("--truth", estimate->input.truth,
                                "True positions CSV (sensor,x,y[,z]; any unit, metres from "
                                "simulate --truth); prints e_r (eq. 8) and the Procrustes error, "
                                "both free of the estimate's scale");
-  estimate_command->add_option("-o,--output", estimate->output,
+  estimate_command->add_option("-o,--output", estimate->outputs.positions,
                                "Write the positions here, in the format of the extension (.csv "
                                ".json .yaml .urdf .cfg) or of --output-format; - = stdout (CSV)");
-  estimate_command->add_option("--history", estimate->history,
+  estimate_command->add_option("--history", estimate->outputs.history,
                                "Write a CSV row every --history-every updates: step (samples), "
                                "update, the errors with --truth, every sensor's position");
-  integer_options.Add(estimate_command, "--history-every", &estimate->history_every,
+  integer_options.Add(estimate_command, "--history-every", &estimate->outputs.history_every,
                       "Updates between two history rows (>= 1)");
-  estimate_command->add_option("--save-state", estimate->save_state,
+  estimate_command->add_option("--save-state", estimate->outputs.save_state,
                                "Write the whole estimator state (options included) to this file "
                                "at the end, with the other outputs or not at all (see --resume; it "
                                "may name the resumed state)");
-  integer_options.Add(estimate_command, "--save-every", &estimate->save_every,
+  integer_options.Add(estimate_command, "--save-every", &estimate->outputs.save_every,
                       "With --save-state: also every N samples seen (>= 1)");
-  estimate_command->add_option("--known-distance", estimate->known_distance,
+  estimate_command->add_option("--known-distance", estimate->method.known_distance,
                                "A,B,D: sensors A and B are D apart (say in metres): the positions "
                                "(-o, the summary, --plot, --report) come out in D's unit");
-  estimate_command->add_option("--time-column", estimate->time_column,
+  estimate_command->add_option("--time-column", estimate->input.time_column,
                                "The recording's time column, by name (default: the first column "
                                "when it is named t, T, time or Time); not a sensor");
-  estimate_command->add_flag("--no-time-column", estimate->no_time_column,
+  estimate_command->add_flag("--no-time-column", estimate->input.no_time_column,
                              "Every column of the recording is a sensor, a first column named t "
                              "included");
-  estimate_command->add_option("--max-memory", estimate->max_memory,
+  estimate_command->add_option("--max-memory", estimate->method.max_memory,
                                "GB the estimator's n x n statistics may take (default: this "
                                "machine's memory, or ulimit -v's limit); checked before the work");
-  estimate_command->add_option("--plot", estimate->plot,
+  estimate_command->add_option("--plot", estimate->outputs.plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");
-  estimate_command->add_option("--report", estimate->report,
+  estimate_command->add_option("--report", estimate->outputs.report,
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "
                                "and --history) and the summary. A folder that exists is replaced "
@@ -186,37 +186,38 @@ CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estim
 
 // estimate's input formats, output formats, ego-motion, parts and resuming.
 void AddEstimateInputOptions(CLI::App* estimate_command, bodyschema::cli::EstimateArgs* estimate) {
-  estimate_command->add_option("--format", estimate->input_format,
+  estimate_command->add_option("--format", estimate->input.format,
                                "Input: series (a recording, the default) or arrivals (one row per "
                                "event, the time each sensor saw it; empty where it did not)");
-  estimate_command->add_option("--model", estimate->model,
+  estimate_command->add_option("--model", estimate->method.model,
                                "Arrivals: far-field (plane waves from unknown directions: metric "
                                "positions, 3D with --dim 3)");
-  estimate_command->add_option("--speed", estimate->speed,
+  estimate_command->add_option("--speed", estimate->method.speed,
                                "With --model far-field: the wave speed, distance per time unit "
                                "(343 for sound in m/s): positions in metres");
-  estimate_command->add_option("--statistic", estimate->statistic,
+  estimate_command->add_option("--statistic", estimate->method.statistic,
                                "Arrivals without a model: auto (default), mean or upper: how a "
                                "pair's |t_j - t_i| become its dissimilarity");
-  estimate_command->add_option("--output-format", estimate->output_format,
+  estimate_command->add_option("--output-format", estimate->outputs.format,
                                "csv, json, yaml, urdf or odas (default: by -o's extension: .csv "
                                ".json .yaml .urdf .cfg)");
-  estimate_command->add_option("--parent-frame", estimate->parent_frame,
-                               "URDF output: the link the sensors are fixed to")
+  estimate_command
+      ->add_option("--parent-frame", estimate->outputs.parent_frame,
+                   "URDF output: the link the sensors are fixed to")
       ->capture_default_str();
   estimate_command->add_option(
-      "--ego-turn-rate", estimate->ego_turn_rate,
+      "--ego-turn-rate", estimate->input.ego_turn_rate,
       "With --method robust: the recording column that holds the robot's own turn rate (rad per "
       "second of the time column, either sign; not a sensor): each lag is measured as the angle "
       "the robot turned over it, a pair's dissimilarity as its chord on a unit circle");
-  estimate_command->add_option("--parts", estimate->parts,
+  estimate_command->add_option("--parts", estimate->outputs.parts,
                                "Find the body parts (sensors that share a rigid part: their lags "
                                "hold steady) and write sensor,part here; -o then gives each part's "
                                "positions in a frame of its own, with a part column");
-  integer_options.Add(estimate_command, "--num-parts", &estimate->num_parts,
+  integer_options.Add(estimate_command, "--num-parts", &estimate->method.num_parts,
                       "Body parts: this many (>= 1) instead of the number chosen from the data "
                       "(by the mean silhouette)");
-  estimate_command->add_option("--resume", estimate->resume,
+  estimate_command->add_option("--resume", estimate->method.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");
 }
@@ -393,7 +394,7 @@ int main(int argc, char** argv) {
   if (const std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
   return RunReportingErrors([&] {
     if (estimate_command->parsed()) {
-      estimate.command = QuotedCommandLine(argc, argv);
+      estimate.outputs.command = QuotedCommandLine(argc, argv);
       return bodyschema::cli::RunEstimate(estimate);
     }
     if (bench_command->parsed()) return bodyschema::cli::RunBench(bench);

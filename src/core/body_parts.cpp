@@ -249,9 +249,13 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
       std::vector<int> members(static_cast<size_t>(k), 0);
       for (int v : split) ++members[static_cast<size_t>(v)];
       const bool all_pairs = *std::min_element(members.begin(), members.end()) >= 2;
-      const double s = all_pairs ? MeanSilhouette(dissimilarity, split) : NAN;
+      if (!all_pairs) {
+        parts.silhouettes.push_back(std::nullopt);
+        continue;
+      }
+      const double s = MeanSilhouette(dissimilarity, split);
       parts.silhouettes.push_back(s);
-      if (all_pairs && s >= kPartSilhouette && s > parts.silhouette) {
+      if (s >= kPartSilhouette && s > parts.silhouette) {
         parts.silhouette = s;
         parts.num_parts = k;
         labels = split;

@@ -17,8 +17,8 @@ namespace bodyschema {
 namespace {
 
 void ThrowIfInvalid(const EstimatorOptions& options, int num_sensors) {
-  if (auto error = options.Validate()) throw *error;
-  if (auto error = options.ValidateFor(num_sensors)) throw *error;
+  if (auto error = options.Problem()) throw *error;
+  if (auto error = options.ProblemFor(num_sensors)) throw *error;
 }
 
 std::unique_ptr<internal::PairStatistics> CreatePairStatistics(EstimatorMethod method) {
@@ -143,7 +143,8 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.samples_seen = state_.samples_seen;
   snapshot.updates = state_.updates;
   snapshot.valid_count = state_.valid_count;
-  pair_statistics_->Averages(state_, &snapshot.tdoa_average, &snapshot.correlation_average);
+  pair_statistics_->SnapshotStatistics(state_, &snapshot.lag_statistic,
+                                       &snapshot.correlation_statistic);
   snapshot.dissimilarities = CurrentDissimilarities();
   const internal::TimeScale& scale = time_scale_->scale();
   snapshot.window_used = scale.window;

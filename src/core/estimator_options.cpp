@@ -61,7 +61,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     throw OptionError("neighbours", "neighbours needs the isomap mapper (mapper " +
                                         MapperKindName(options.mapper) + " links every pair)");
   }
-  if (auto error = options.Validate()) throw *error;
+  if (auto error = options.Problem()) throw *error;
   return options;
 }
 
@@ -106,7 +106,7 @@ EstimatorOptions EstimatorOptions::Quadruped() {
   return options;
 }
 
-std::optional<OptionError> EstimatorOptions::Validate() const {
+std::optional<OptionError> EstimatorOptions::Problem() const {
   auto fail = [](const char* field, const std::string& message) {
     return std::optional<OptionError>(OptionError(field, message));
   };
@@ -150,7 +150,7 @@ std::optional<OptionError> EstimatorOptions::Validate() const {
   return std::nullopt;
 }
 
-std::optional<OptionError> EstimatorOptions::ValidateFor(int num_sensors) const {
+std::optional<OptionError> EstimatorOptions::ProblemFor(int num_sensors) const {
   if (num_sensors < dim + 1) {
     return OptionError("num_sensors", std::to_string(num_sensors) +
                                           " sensors are too few for dim " + std::to_string(dim) +
@@ -163,7 +163,7 @@ std::optional<OptionError> EstimatorOptions::ValidateFor(int num_sensors) const 
   return std::nullopt;
 }
 
-std::optional<std::string> EstimatorOptions::CheckRecordingLength(int64_t num_samples) const {
+std::optional<std::string> EstimatorOptions::RecordingLengthProblem(int64_t num_samples) const {
   if (num_samples >= buffer_length()) return std::nullopt;
   if (method == EstimatorMethod::kRobust) {
     return std::to_string(num_samples) + " samples, but the robust method's 3 x window " +

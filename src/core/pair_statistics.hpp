@@ -39,9 +39,9 @@ class PairStatistics {
   virtual void Update(const MeasuredUpdate& update, EstimatorState* state) const = 0;
   // What the mapping stage gets now.
   virtual Dissimilarities CurrentDissimilarities(const EstimatorState& state) const = 0;
-  // The n x n average |dT| (samples, or angles) and peak correlation a
-  // snapshot shows.
-  virtual void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const = 0;
+  // Snapshot::lag_statistic and correlation_statistic (n x n).
+  virtual void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                                  Matrix* correlation) const = 0;
   // Throws std::invalid_argument (through Inconsistent) if the method's
   // statistics in a resumed state are out of the range it can produce; the
   // arrays' sizes are checked before (CheckStateLayout).

@@ -73,7 +73,8 @@ class PaperStatistics final : public PairStatistics {
     return d;
   }
 
-  void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const override {
+  void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                          Matrix* correlation) const override {
     lag->rows = lag->cols = correlation->rows = correlation->cols = state.num_sensors;
     lag->data = state.tdoa_average;
     correlation->data = state.correlation_average;

@@ -39,7 +39,8 @@ class RobustStatistics final : public PairStatistics {
  public:
   void Update(const MeasuredUpdate& update, EstimatorState* state) const override;
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
-  void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const override {
+  void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                          Matrix* correlation) const override {
     lag->rows = lag->cols = correlation->rows = correlation->cols = state.num_sensors;
     lag->data = state.lag_location;
     correlation->data = state.correlation_mean;

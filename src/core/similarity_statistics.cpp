@@ -20,7 +20,8 @@ class SimilarityStatistics final : public PairStatistics {
   // the lags go to the part statistics only
   void Update(const MeasuredUpdate& /*update*/, EstimatorState* /*state*/) const override {}
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
-  void Averages(const EstimatorState& state, Matrix* lag, Matrix* correlation) const override;
+  void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                          Matrix* correlation) const override;
   void Check(const EstimatorState& state) const override;
 
  private:
@@ -102,8 +103,8 @@ Dissimilarities SimilarityStatistics::CurrentDissimilarities(const EstimatorStat
   return d;
 }
 
-void SimilarityStatistics::Averages(const EstimatorState& state, Matrix* lag,
-                                    Matrix* correlation) const {
+void SimilarityStatistics::SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                                              Matrix* correlation) const {
   // the lags measured (for body parts), and the signals' correlations
   lag->rows = lag->cols = state.num_sensors;
   lag->data = state.part_lag_mean;

@@ -39,16 +39,12 @@ double ChannelPeriod(const double* a, int lags, int step);
 // From the channels' autocorrelation sums (as AddAutocorrelation adds them,
 // num_channels x lags) and the options' w and T (the starting point):
 // - a period P: the median of the channels' periods (ChannelPeriod; the
-//   lower one of an even count), a channel with none counting as longer than
-//   any: parts that turn at different rates each keep their own period,
-//   where their mean autocorrelation peaks only at the rates' common period;
-//   and only if half of the channels or more are within 10% of it. Then T = round(0.43 P), at most max_lag_limit: below P / 2, so a lag and
-//   its image one period away are never both in [-T, T], and the lag of the
-//   farthest sensors (P / 2 on a rotating ring) just past the edge. No
-//   period: T stays.
-// - the noise: q = (1 - a1) / a1, a1 the channels' mean a[1]: the white
-//   noise's variance over the signal's. Above 1, w grows to w sqrt(q) (at
-//   most window_limit): the correlation's noise falls as 1 / sqrt(w).
+//   lower one of an even count; a channel with none counts as longer than
+//   any), kept only if half of the channels or more are within 10% of it.
+//   Then T = round(0.43 P), at most max_lag_limit. No period: T stays.
+// - the noise: q = (1 - a1) / a1, a1 the channels' mean a[1]. Above 1, w
+//   grows to w sqrt(q) (at most window_limit).
+// Why the median, 0.43 and sqrt(q): docs/method.md, "The robust method", 1.
 // Channels never measured (flat in every buffer) are left out.
 TimeScale ChooseTimeScale(const std::vector<double>& sums, int num_channels, int step,
                           int window, int max_lag, int window_limit, int max_lag_limit);

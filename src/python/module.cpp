@@ -104,8 +104,11 @@ class PyEstimator {
     const int n = s.num_sensors;
     py::dict d;
     d["positions"] = ToNumpy(s.positions);
-    d["tdoa_average"] = ToNumpy(s.tdoa_average);
-    d["correlation_average"] = ToNumpy(s.correlation_average);
+    d["lag_statistic"] = ToNumpy(s.lag_statistic);
+    d["correlation_statistic"] = ToNumpy(s.correlation_statistic);
+    // their earlier names, kept for the scripts that use them
+    d["tdoa_average"] = d["lag_statistic"];
+    d["correlation_average"] = d["correlation_statistic"];
     py::array_t<int64_t> counts({n, n});
     std::copy(s.valid_count.begin(), s.valid_count.end(), counts.mutable_data());
     d["counts"] = counts;
@@ -281,7 +284,9 @@ option, with the command line's message.)doc")
            "the sample, and nothing of that sample is kept.")
       .def("snapshot", &PyEstimator::Snapshot,
            "What the estimator knows now, as a dict of numpy arrays: positions (n x dim, TDOA "
-           "samples, centred), tdoa_average and correlation_average (eq. 7, n x n), counts "
+           "samples, centred), lag_statistic and correlation_statistic (n x n: eq. 7's "
+           "averages for the paper's method; tdoa_average and correlation_average are their "
+           "old names), counts "
            "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
            "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "
@@ -304,7 +309,7 @@ option, with the command line's message.)doc")
       .def("recording_too_short",
            [](const PyEstimator& e, int64_t num_samples) {
              return e.Read([](const TdoaEstimator& t) { return t.options(); })
-                 .CheckRecordingLength(num_samples);
+                 .RecordingLengthProblem(num_samples);
            },
            py::arg("num_samples"),
            "Why `num_samples` samples are too few for one update (w + 2T), or None.")
@@ -334,7 +339,8 @@ option, with the command line's message.)doc")
         py::arg("lag_spread"), py::arg("num_parts") = 0,
         "Body parts from a snapshot's lag_spread (n x n): a dict of num_parts, part (1..K per "
         "sensor, numbered in the order of their first sensor), silhouette and silhouettes (of "
-        "each split tried, k = 2.. parts). num_parts 0 chooses by the mean silhouette "
+        "each split tried, k = 2.. parts; None where a part would be one sensor). num_parts 0 "
+        "chooses by the mean silhouette "
         "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix or count.");
   m.def("procrustes_error",
         [](const Array& truth, const Array& estimate) {

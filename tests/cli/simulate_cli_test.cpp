@@ -286,16 +286,17 @@ struct SensibleLayout {
 };
 void PrintTo(const SensibleLayout& c, std::ostream* os) { *os << c.scenario; }
 
-class SimulateEstimateLayout : public ::testing::TestWithParam<SensibleLayout> {};
+// label "long", as BuiltInScenarioLong
+class SimulateEstimateLayoutLong : public ::testing::TestWithParam<SensibleLayout> {};
 
-TEST_P(SimulateEstimateLayout, EstimateOnTheRecordingGivesASensibleLayout) {
+TEST_P(SimulateEstimateLayoutLong, EstimateOnTheRecordingGivesASensibleLayout) {
   TempDir dir;
   const SensibleLayout& c = GetParam();
-  const CommandResult r = RunCommand(
-      kCli + " simulate " + c.scenario + " -o " + dir / "r.csv" + " --truth " + dir / "t.csv" +
-          " && " + kCli + " estimate " + dir / "r.csv" + " --preset " + c.preset + " --truth " +
-          dir / "t.csv",
-      dir);
+  const std::string recording = testing::BuiltInRecording(c.scenario, dir);
+  ASSERT_FALSE(recording.empty());
+  const CommandResult r = RunCommand(kCli + " estimate " + recording + ".csv --preset " +
+                                         c.preset + " --truth " + recording + ".truth.csv",
+                                     dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const double procrustes = SummaryNumber(r.out, "procrustes error");
   const double relative = SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)");
@@ -305,7 +306,7 @@ TEST_P(SimulateEstimateLayout, EstimateOnTheRecordingGivesASensibleLayout) {
 }
 
 INSTANTIATE_TEST_SUITE_P(
-    BuiltIn, SimulateEstimateLayout,
+    BuiltIn, SimulateEstimateLayoutLong,
     ::testing::Values(SensibleLayout{"khepera-random", "khepera", 0.2},
                       SensibleLayout{"khepera-avoid", "khepera", 0.2},
                       SensibleLayout{"khepera-follow", "khepera", 0.3},

@@ -192,11 +192,19 @@ TEST(FindBodyParts, ChoosesTheGroupsOrOnePartAndRefusesBadInput) {
   EXPECT_EQ(one.part, std::vector<int>(12, 1));
   EXPECT_EQ(one.silhouette, 0.0);
   EXPECT_EQ(one.silhouettes.size(), 5u);  // k = 2..6
-  for (double s : one.silhouettes) {
-    if (!std::isnan(s)) {
-      EXPECT_LT(s, kPartSilhouette);
+  for (const std::optional<double>& s : one.silhouettes) {
+    if (s) {
+      EXPECT_LT(*s, kPartSilhouette);
     }
   }
+  // a split that leaves one sensor alone has no silhouette
+  Matrix lone(5, 5);
+  for (int i = 0; i < 5; ++i) {
+    for (int j = 0; j < 5; ++j) lone(i, j) = i == j ? 0.0 : (i == 4 || j == 4) ? 10.0 : 1.0;
+  }
+  const BodyParts with_lone = FindBodyParts(lone);
+  EXPECT_EQ(with_lone.num_parts, 1);
+  EXPECT_EQ(with_lone.silhouettes, std::vector<std::optional<double>>{std::nullopt});
   // a fixed count is obeyed
   EXPECT_EQ(FindBodyParts(steady, 3).num_parts, 3);
   EXPECT_THROW(FindBodyParts(Clustered(4, 1, 1.0, 6), 5), std::invalid_argument);

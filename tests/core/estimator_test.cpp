@@ -56,13 +56,13 @@ TEST(EstimatorOptions, EachConstraintIsNamed) {
     EstimatorOptions options;
     c.mutate(options);
     // the options alone, then against the sensor count: one of them fails
-    std::optional<OptionError> error = options.Validate();
-    if (!error) error = options.ValidateFor(c.sensors);
+    std::optional<OptionError> error = options.Problem();
+    if (!error) error = options.ProblemFor(c.sensors);
     ASSERT_TRUE(error.has_value()) << c.text;
     EXPECT_EQ(error->field(), c.field);
     EXPECT_NE(std::string(error->what()).find(c.text), std::string::npos) << error->what();
-    // the sensor count is no concern of Validate()
-    EXPECT_EQ(options.Validate().has_value(), std::string(c.field) != "num_sensors") << c.text;
+    // the sensor count is no concern of Problem()
+    EXPECT_EQ(options.Problem().has_value(), std::string(c.field) != "num_sensors") << c.text;
     try {
       TdoaEstimator estimator(c.sensors, options);
       ADD_FAILURE() << "no error for " << c.text;
@@ -70,15 +70,15 @@ TEST(EstimatorOptions, EachConstraintIsNamed) {
       EXPECT_EQ(e.field(), c.field);
     }
   }
-  EXPECT_FALSE(EstimatorOptions{}.Validate().has_value());
-  EXPECT_FALSE(EstimatorOptions{}.ValidateFor(3).has_value());
+  EXPECT_FALSE(EstimatorOptions{}.Problem().has_value());
+  EXPECT_FALSE(EstimatorOptions{}.ProblemFor(3).has_value());
   EstimatorOptions edge;
   edge.window = 2;
   edge.max_lag = 0;
   edge.rate = 1.0;
   edge.dim = 1;
-  EXPECT_FALSE(edge.Validate().has_value());
-  EXPECT_FALSE(edge.ValidateFor(2).has_value());
+  EXPECT_FALSE(edge.Problem().has_value());
+  EXPECT_FALSE(edge.ProblemFor(2).has_value());
 }
 
 TEST(TdoaEstimator, UpdatesWhenBufferFullThenEveryStride) {
@@ -134,10 +134,10 @@ TEST(TdoaEstimator, AverageOfAConstantIsThatConstant) {
       const double dt = std::abs(delays[i] - delays[j]);
       EXPECT_EQ(snapshot.valid_count[i * 4 + j], k);
       // eq. (7) from zero: the constant times the accumulated weight
-      EXPECT_NEAR(snapshot.tdoa_average(i, j), dt * weight, 1e-9);
+      EXPECT_NEAR(snapshot.lag_statistic(i, j), dt * weight, 1e-9);
       // bias-corrected and symmetrised: exactly the constant
       EXPECT_NEAR(snapshot.dissimilarities.values(i, j), dt, 1e-9);
-      EXPECT_NEAR(snapshot.correlation_average(i, j), weight, 1e-9);
+      EXPECT_NEAR(snapshot.correlation_statistic(i, j), weight, 1e-9);
     }
   }
   EXPECT_EQ(estimator.last_lag_search().tdoa[0 * 4 + 1], -3);
@@ -284,8 +284,8 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, NonFiniteSampleTest,
 
 TEST(EstimatorOptions, RecordingLengthCheckNamesWhatItNeeds) {
   const EstimatorOptions k = EstimatorOptions::Khepera();
-  EXPECT_FALSE(k.CheckRecordingLength(240).has_value());
-  EXPECT_EQ(k.CheckRecordingLength(239).value(),
+  EXPECT_FALSE(k.RecordingLengthProblem(240).has_value());
+  EXPECT_EQ(k.RecordingLengthProblem(239).value(),
             "239 samples, but window 60 + 2 x max-lag 90 needs at least 240");
 }
 

@@ -391,8 +391,8 @@ TEST(RobustMethod, TheRobotsTurnsMakeLagsIntoAngles) {
                std::invalid_argument);
   EstimatorOptions paper_with_turns = EstimatorOptions::Khepera();
   paper_with_turns.ego_turn = true;
-  ASSERT_TRUE(paper_with_turns.Validate().has_value());
-  EXPECT_EQ(paper_with_turns.Validate()->field(), "ego_turn");
+  ASSERT_TRUE(paper_with_turns.Problem().has_value());
+  EXPECT_EQ(paper_with_turns.Problem()->field(), "ego_turn");
   testing::ExpectEachRefused(with_turns.state(), {
       {"heading_ring", [](EstimatorState& s) { s.heading_ring.pop_back(); }},
       {"heading", [](EstimatorState& s) { s.heading = std::nan(""); }},
@@ -413,7 +413,7 @@ TEST(RobustMethod, OptionsStateAndResume) {
   const EstimatorOptions options = Robust();
   EXPECT_EQ(options.buffer_length(), 3 * 60 + 6 * 90);
   EXPECT_EQ(
-      *options.CheckRecordingLength(719),
+      *options.RecordingLengthProblem(719),
       "719 samples, but the robust method's 3 x window 60 + 6 x max-lag 90 needs at least 720");
   const RotatingRing ring = Rotating(150.0, 3000, 0.1, 5);
   const size_t half = 1333 * 8;

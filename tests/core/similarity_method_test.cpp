@@ -75,7 +75,7 @@ TEST(SimilarityMethod, StreamingCorrelationsMatchTheTwoPassDefinition) {
     const Matrix expected = ReferenceCorrelations(rows, n, smoothing);
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        EXPECT_NEAR(snapshot.correlation_average(i, j), expected(i, j), 1e-8) << trial;
+        EXPECT_NEAR(snapshot.correlation_statistic(i, j), expected(i, j), 1e-8) << trial;
         if (i == j) continue;
         EXPECT_NEAR(snapshot.dissimilarities.values(i, j), std::sqrt(1.0 - expected(i, j)), 1e-7);
         EXPECT_TRUE(snapshot.dissimilarities.is_known(i, j));
@@ -144,14 +144,14 @@ TEST(SimilarityMethod, FindsASweptLayout) {
 
 TEST(SimilarityMethod, OptionsOutOfRangeAreNamed) {
   EstimatorOptions options = SimilarityOptions(21);  // the buffer holds 20
-  ASSERT_TRUE(options.Validate().has_value());
-  EXPECT_EQ(options.Validate()->field(), "smoothing");
+  ASSERT_TRUE(options.Problem().has_value());
+  EXPECT_EQ(options.Problem()->field(), "smoothing");
   options.smoothing = 5;
   options.mapper = MapperKind::kIsomap;
   options.neighbours = 6;
-  ASSERT_TRUE(options.ValidateFor(6).has_value());
-  EXPECT_EQ(options.ValidateFor(6)->field(), "neighbours");
-  EXPECT_FALSE(options.ValidateFor(7).has_value());
+  ASSERT_TRUE(options.ProblemFor(6).has_value());
+  EXPECT_EQ(options.ProblemFor(6)->field(), "neighbours");
+  EXPECT_FALSE(options.ProblemFor(7).has_value());
   EXPECT_THROW(TdoaEstimator(6, options), OptionError);
 }
 

@@ -103,7 +103,7 @@ def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recor
     kernel = np.ones(4) / 4
     smoothed = np.stack([np.convolve(c, kernel, "valid") for c in samples.T], axis=1)
     expected = np.corrcoef(smoothed.T)
-    assert np.allclose(estimator.snapshot()["correlation_average"], expected, atol=1e-9)
+    assert np.allclose(estimator.snapshot()["correlation_statistic"], expected, atol=1e-9)
     with pytest.raises(ValueError, match=r"^neighbours 6 must be below the 6 sensors$"):
         bodyschema.Estimator(6, method="similarity", neighbours=6)
 
@@ -177,10 +177,13 @@ def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recordi
     snapshot = estimator.snapshot()
     assert updates == snapshot["updates"] - (1 if (3001 - 240) % 10 == 0 else 0)
     assert snapshot["status"] == "ok" and snapshot["message"] == ""
-    for key, shape in [("positions", (6, 2)), ("tdoa_average", (6, 6)),
-                       ("correlation_average", (6, 6)), ("counts", (6, 6)),
+    for key, shape in [("positions", (6, 2)), ("lag_statistic", (6, 6)),
+                       ("correlation_statistic", (6, 6)), ("counts", (6, 6)),
                        ("dissimilarities", (6, 6)), ("known", (6, 6))]:
         assert snapshot[key].shape == shape, key
+    # the earlier names: the same arrays
+    assert snapshot["tdoa_average"] is snapshot["lag_statistic"]
+    assert snapshot["correlation_average"] is snapshot["correlation_statistic"]
     assert snapshot["samples_seen"] == 3001
     assert snapshot["unmeasured_sensors"] == []
     # a sensible layout (a scrambled one scores about 1)

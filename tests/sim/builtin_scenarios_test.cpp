@@ -2,6 +2,7 @@
 // and upright, its sensors see light and dark, and seeds behave.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -22,9 +23,11 @@ WorldLimits LimitsFor(const std::string& name) {
   return {0.48, 0.9};  // walls at 0.5 m, the robot 27.5 mm in radius
 }
 
-class BuiltInScenarioTest : public ::testing::TestWithParam<std::string> {};
+// Each scenario over its full length: ctest's label "long" (the sanitizers' suite
+// leaves them out; shorter runs in the other tests execute the same code).
+class BuiltInScenarioLong : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(BuiltInScenarioTest, StaysInItsWorldUprightAndEverySensorSeesLightAndDark) {
+TEST_P(BuiltInScenarioLong, StaysInItsWorldUprightAndEverySensorSeesLightAndDark) {
   const Scenario scenario = LoadScenario(GetParam());
   Simulation sim(scenario);
   const WorldLimits limits = LimitsFor(scenario.name);
@@ -59,26 +62,33 @@ TEST_P(BuiltInScenarioTest, StaysInItsWorldUprightAndEverySensorSeesLightAndDark
             << " m, uprightness >= " << worst_up << "\n";
 }
 
-TEST_P(BuiltInScenarioTest, SameSeedSameBytesOtherSeedOtherBytes) {
+TEST_P(BuiltInScenarioLong, SameSeedSameBytesOtherSeedOtherBytes) {
   if (GetParam() == "quadruped-two-part") {
     GTEST_SKIP() << "its behaviour and its seeds are quadruped-walk's (16 s for no new code)";
   }
   testing::TempDir dir;
-  const std::string cli = BODYSCHEMA_CLI;
-  const std::string base = cli + " simulate " + GetParam() + " -o ";
-  ASSERT_EQ(testing::RunCommand(base + dir / "a.csv" + " --trajectory " + dir / "a.traj", dir)
+  // the run's shared recording (made by another process) against a new one
+  const std::string shared = testing::BuiltInRecording(GetParam(), dir);
+  ASSERT_FALSE(shared.empty());
+  const std::string base = std::string(BODYSCHEMA_CLI) + " simulate " + GetParam();
+  ASSERT_EQ(testing::RunCommand(base + " -o " + dir / "b.csv" + " --trajectory " + dir / "b.traj",
+                                dir)
                 .exit_code, 0);
-  ASSERT_EQ(testing::RunCommand(base + dir / "b.csv" + " --trajectory " + dir / "b.traj", dir)
-                .exit_code, 0);
-  ASSERT_EQ(testing::RunCommand(base + dir / "c.csv" + " --seed 7", dir).exit_code, 0);
-  const std::string a = testing::ReadFile(dir / "a.csv");
+  const std::string a = testing::ReadFile(shared + ".csv");
   EXPECT_GT(a.size(), 100000u);
   EXPECT_EQ(a, testing::ReadFile(dir / "b.csv"));
-  EXPECT_EQ(testing::ReadFile(dir / "a.traj"), testing::ReadFile(dir / "b.traj"));
-  EXPECT_NE(a, testing::ReadFile(dir / "c.csv"));
+  EXPECT_EQ(testing::ReadFile(shared + ".traj"), testing::ReadFile(dir / "b.traj"));
+  // a shorter run is the start of the whole one, and another seed's is not
+  ASSERT_EQ(testing::RunCommand(base + " --steps 1000 -o " + dir / "c.csv", dir).exit_code, 0);
+  ASSERT_EQ(testing::RunCommand(base + " --steps 1000 --seed 7 -o " + dir / "d.csv", dir)
+                .exit_code, 0);
+  const std::string c = testing::ReadFile(dir / "c.csv"), d = testing::ReadFile(dir / "d.csv");
+  EXPECT_EQ(c, a.substr(0, c.size()));
+  EXPECT_EQ(std::count(c.begin(), c.end(), '\n'), std::count(d.begin(), d.end(), '\n'));
+  EXPECT_NE(c, d);
 }
 
-INSTANTIATE_TEST_SUITE_P(All, BuiltInScenarioTest,
+INSTANTIATE_TEST_SUITE_P(All, BuiltInScenarioLong,
                          ::testing::Values("khepera-rotate", "khepera-random", "khepera-avoid",
                                            "khepera-follow", "quadruped-walk", "khepera-turret",
                                            "quadruped-two-part"),

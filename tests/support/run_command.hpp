@@ -103,6 +103,28 @@ inline double SummaryNumber(const std::string& text, const std::string& label) {
   return value.empty() ? -1.0 : std::stod(value);
 }
 
+// A built-in scenario's recording with its defaults, its truth and its
+// trajectory: NAME.csv, NAME.truth.csv and NAME.traj in the folder the
+// ctest fixture `builtin_recordings` filled once for the run
+// ($BODYSCHEMA_TEST_RECORDINGS, tests/support/builtin_recordings.sh), else
+// simulated into `dir`. Returns the path without the extension.
+inline std::string BuiltInRecording(const std::string& scenario, const TempDir& dir) {
+  const char* shared = std::getenv("BODYSCHEMA_TEST_RECORDINGS");
+  if (shared != nullptr && *shared != '\0') {
+    const std::string base = std::string(shared) + "/" + scenario;
+    if (std::filesystem::exists(base + ".csv") && std::filesystem::exists(base + ".traj")) {
+      return base;
+    }
+  }
+  const std::string base = dir / scenario;
+  const CommandResult r = RunCommand(kCli + " simulate " + scenario + " -o " + base + ".csv" +
+                                         " --truth " + base + ".truth.csv --trajectory " + base +
+                                         ".traj",
+                                     dir);
+  if (r.exit_code != 0) return "";
+  return base;
+}
+
 }  // namespace bodyschema::testing
 
 #endif  // BODYSCHEMA_TESTS_SUPPORT_RUN_COMMAND_HPP_
