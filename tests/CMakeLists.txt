@@ -14,29 +14,52 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
   BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
 
+# scripts/sanitize.sh builds the tests' own code at -O0 (half the compile
+# time; their work is in the libraries and the executable, which keep -O1),
+# but for core_test: its references run Eigen's solvers (10x slower at -O0)
+set(BODYSCHEMA_TEST_COMPILE_OPTIONS "" CACHE STRING
+  "Compile options added to the test sources but core_test's")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
+  if(NOT target STREQUAL "core_test")
+    target_compile_options(${target} PRIVATE ${BODYSCHEMA_TEST_COMPILE_OPTIONS})
+  endif()
   target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
 endfunction()
 
+# Each built-in scenario simulated once per run (a ctest fixture), for the
+# whole-length tests that read it (testing::BuiltInRecording).
+set(BODYSCHEMA_USES_RECORDINGS)
+if(BODYSCHEMA_BUILD_SIM)
+  set(BODYSCHEMA_RECORDINGS_DIR ${CMAKE_CURRENT_BINARY_DIR}/builtin_recordings)
+  add_test(NAME builtin_recordings
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/builtin_recordings.sh $<TARGET_FILE:bodyschema>
+            ${BODYSCHEMA_RECORDINGS_DIR})
+  set_tests_properties(builtin_recordings PROPERTIES LABELS long FIXTURES_SETUP builtin_recordings
+    COST 1000)
+  set(BODYSCHEMA_USES_RECORDINGS FIXTURES_REQUIRED builtin_recordings
+    ENVIRONMENT BODYSCHEMA_TEST_RECORDINGS=${BODYSCHEMA_RECORDINGS_DIR})
+endif()
+
 # Its tests found at test time (ctest runs --gtest_list_tests), not after
-# each link; suites named ...Long (whole-length runs) get the label "long",
-# the others LABELS. PROPERTIES: more test properties, each with one value.
+# each link; suites named ...Long (whole-length runs) get the label "long"
+# and the shared recordings, the others LABELS. PROPERTIES: more test
+# properties, each with one value.
 set(BODYSCHEMA_LONG_TESTS "*Long.*")
 function(bodyschema_discover_tests target)
   cmake_parse_arguments(ARG "" "PREFIX" "LABELS;PROPERTIES" ${ARGN})
   foreach(kind IN ITEMS other long)
     if(kind STREQUAL "long")
       set(filter "${BODYSCHEMA_LONG_TESTS}")
-      set(labels long)
+      set(properties LABELS long ${BODYSCHEMA_USES_RECORDINGS})
     else()
       set(filter "-${BODYSCHEMA_LONG_TESTS}")
-      set(labels ${ARG_LABELS})
+      set(properties LABELS ${ARG_LABELS})
     endif()
     gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
       TEST_PREFIX "${ARG_PREFIX}" TEST_FILTER "${filter}"
-      PROPERTIES LABELS ${labels} ${ARG_PROPERTIES})
+      PROPERTIES ${properties} ${ARG_PROPERTIES})
   endforeach()
 endfunction()
 
@@ -85,20 +108,10 @@ target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
 set(BODYSCHEMA_CLI_TESTS)
 
 if(BODYSCHEMA_BUILD_SIM)
-  # each built-in scenario simulated once per run, for the tests that read it
-  # (testing::BuiltInRecording); the test executables that do get this
-  set(BODYSCHEMA_RECORDINGS_DIR ${CMAKE_CURRENT_BINARY_DIR}/builtin_recordings)
-  add_test(NAME builtin_recordings
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/builtin_recordings.sh $<TARGET_FILE:bodyschema>
-            ${BODYSCHEMA_RECORDINGS_DIR})
-  set_tests_properties(builtin_recordings PROPERTIES LABELS sim FIXTURES_SETUP builtin_recordings
-    COST 1000)
-  set(BODYSCHEMA_USES_RECORDINGS FIXTURES_REQUIRED builtin_recordings
-    ENVIRONMENT BODYSCHEMA_TEST_RECORDINGS=${BODYSCHEMA_RECORDINGS_DIR})
   bodyschema_test(sim_test RUNS_CLI
     SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
             sim/behaviour_registry_test.cpp
-    LIBS bodyschema_sim bodyschema_io LABELS sim PROPERTIES ${BODYSCHEMA_USES_RECORDINGS})
+    LIBS bodyschema_sim bodyschema_io LABELS sim)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
@@ -120,7 +133,7 @@ add_executable(cli_test ${BODYSCHEMA_CLI_TESTS} $<TARGET_OBJECTS:cli_common_test
 bodyschema_test_sources(cli_test)
 target_link_libraries(cli_test PRIVATE bodyschema_io GTest::gtest_main)
 add_dependencies(cli_test bodyschema)
-bodyschema_discover_tests(cli_test LABELS cli PROPERTIES ${BODYSCHEMA_USES_RECORDINGS})
+bodyschema_discover_tests(cli_test LABELS cli)
 
 # the Python module, with Debian's pytest, against the binary
 if(BODYSCHEMA_BUILD_PYTHON)
