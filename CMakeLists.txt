@@ -73,6 +73,7 @@ bodyschema_library(core SOURCES
   src/core/robust_statistics.cpp
   src/core/similarity_statistics.cpp
   src/core/part_statistics.cpp
+  src/core/lag_diagnostics.cpp
   src/core/mapping.cpp
   src/core/mappers.cpp
   src/core/isomap.cpp

@@ -119,10 +119,6 @@ class ArrivalEstimator {
   std::vector<PairStatistics> pairs_;  // i < j, row by row
 };
 
-// Kruskal's stress-1 of `positions` for the known pairs:
-// sqrt(sum (|x_i - x_j| - D_ij)^2 / sum D_ij^2); 0 when no pair is known.
-double Stress(const Dissimilarities& dissimilarities, const Matrix& positions);
-
 }  // namespace bodyschema
 
 #endif  // BODYSCHEMA_ARRIVALS_HPP_

@@ -30,6 +30,27 @@ class PairStatistics;
 class TimeScaleTracker;
 }  // namespace internal
 
+// How the lag searches went, over the updates an estimator ran since it was
+// made or resumed (not saved with the state): counts of ordered pairs i != j
+// summed over those updates. What tells a user that the options do not fit
+// the motion (most lags on the edge of [-T, T]) or the signals (most windows
+// flat).
+struct LagDiagnostics {
+  int64_t updates = 0;
+  int64_t pair_updates = 0;  // n (n - 1) per update
+  int64_t measured = 0;      // neither window flat
+  int64_t on_edge = 0;       // of the measured: |dT_ij| = T, the lag range's edge
+  int64_t weak = 0;          // of the measured, not on the edge: peak R_ij < 0
+  double measured_share() const { return Share(measured, pair_updates); }
+  double on_edge_share() const { return Share(on_edge, measured); }  // of the measured
+  double weak_share() const { return Share(weak, measured); }        // of the measured
+
+ private:
+  static double Share(int64_t part, int64_t whole) {
+    return whole > 0 ? static_cast<double>(part) / static_cast<double>(whole) : 0.0;
+  }
+};
+
 // What the estimator knows now.
 struct Snapshot {
   int num_sensors = 0;
@@ -67,6 +88,7 @@ struct Snapshot {
   // the robust method with follow_changes: per ordered pair, how often a
   // change restarted its running mean (n x n, row-major; empty otherwise)
   std::vector<int64_t> restart_count;
+  LagDiagnostics lag_diagnostics;
 };
 
 class TdoaEstimator {
@@ -129,6 +151,7 @@ class TdoaEstimator {
   SensorWindows windows_;
   std::vector<double> headings_;
   LagSearchResult last_;
+  LagDiagnostics lag_diagnostics_;
 };
 
 }  // namespace bodyschema

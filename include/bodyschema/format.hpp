@@ -17,6 +17,10 @@ double RoundToDigits(double value, int digits);
 // entities.
 std::string EscapeXml(const std::string& text);
 
+// `text` as a JSON (and YAML double-quoted) string literal, quotes included:
+// " and \ escaped, control characters as \u00XX.
+std::string JsonString(const std::string& text);
+
 // Significant digits of the sensor readings in the recordings bodyschema
 // writes (see RecordingWriter in io.hpp).
 inline constexpr int kReadingDigits = 6;

@@ -48,6 +48,12 @@ inline std::string MappingStatusName(MappingStatus status) {
   return EnumNameOf(kMappingStatusNames, status);
 }
 
+// Kruskal's stress-1 of a map against its dissimilarities, over the known
+// pairs: sqrt(sum (|x_i - x_j| - D_ij)^2 / sum D_ij^2), 0 for a perfect fit
+// (positions n x dim in D's units, as the mappers give them). 0 when no
+// known pair has D_ij > 0. std::invalid_argument for mismatched sizes.
+double MapStress(const Dissimilarities& dissimilarities, const Matrix& positions);
+
 // Positions and how they came about. Never silently zero: a failure says so.
 struct MappingResult {
   MappingStatus status = MappingStatus::kOk;

@@ -74,6 +74,7 @@ struct EstimateOutputArgs {
   std::string parts;                  // sensor,part
   std::string plot;                   // the layout as FILE.png or FILE.svg
   std::string report;                 // a report folder for this estimate
+  std::string diagnostics;            // what the estimator did, JSON (recordings only)
   std::string command;                // the command line, quoted in the report
 };
 

@@ -41,6 +41,7 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {!f.method.empty(), "--method"},
       {!args.input.ego_turn_rate.empty(), "--ego-turn-rate"},
       {!args.outputs.parts.empty(), "--parts"},
+      {!args.outputs.diagnostics.empty(), "--diagnostics"},
       {args.method.num_parts.has_value(), "--num-parts"},
       {!f.follow_changes.empty(), "--follow-changes"},
       {!args.input.time_column.empty(), "--time-column"},

@@ -97,14 +97,16 @@ void CheckOutputPaths(const EstimateArgs& args) {
                 {"--save-state", args.outputs.save_state},
                 {"--plot", args.outputs.plot},
                 {"--report", args.outputs.report},
-                {"--parts", args.outputs.parts}},
+                {"--parts", args.outputs.parts},
+                {"--diagnostics", args.outputs.diagnostics}},
                {{"the input recording", args.input.path}, {"the truth", args.input.truth}});
   // the resumed state may be saved over (that is how a run goes on), nothing else may
   CheckOutputs({{"-o", args.outputs.positions},
                 {"--history", args.outputs.history},
                 {"--plot", args.outputs.plot},
                 {"--report", args.outputs.report},
-                {"--parts", args.outputs.parts}},
+                {"--parts", args.outputs.parts},
+                {"--diagnostics", args.outputs.diagnostics}},
                {{"the resumed state (--resume)", args.method.resume}});
 }
 
@@ -355,7 +357,10 @@ int SeriesEstimate::Finish() {
     scale = ApplyKnownDistance(*known_distance_, args_.method.known_distance, names_,
                                snapshot.unmeasured_sensors, name, &snapshot.positions);
   }
-  WarnAboutSparseMeasurements(snapshot, options_, name);
+  const std::vector<std::string> trust_warnings = TrustWarnings(snapshot, options_);
+  for (const std::string& warning : trust_warnings) {
+    std::cerr << "warning: " << name << ": " << warning << "\n";
+  }
   for (int s : snapshot.unmeasured_sensors) {
     std::cerr << "warning: sensor '" << names_[s]
               << "' never got a measurement (its signal is flat); it is placed at the "
@@ -376,6 +381,10 @@ int SeriesEstimate::Finish() {
   WritePictures(snapshot, summary.str());
   if (outputs_->state) {
     outputs_->state->stream() << SerializeState(estimator_->state(), names_, previous_time_);
+  }
+  if (outputs_->diagnostics) {
+    WriteDiagnostics(outputs_->diagnostics->stream(), name, names_, options_, snapshot,
+                     trust_warnings);
   }
   if (outputs_->parts) {
     outputs_->parts->stream() << "sensor,part\n";

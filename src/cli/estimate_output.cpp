@@ -205,6 +205,7 @@ EstimateOutputs OpenEstimateOutputs(const EstimateOutputArgs& paths) {
   outputs.state = add(paths.save_state);
   outputs.plot = add(paths.plot);
   outputs.parts = add(paths.parts);
+  outputs.diagnostics = add(paths.diagnostics);
   return outputs;
 }
 
@@ -240,6 +241,7 @@ int CommitEstimateOutputs(const EstimateOutputArgs& paths, EstimateOutputs& outp
   summary << resumed;
   if (outputs.state) summary << "state saved to " << paths.save_state << "\n";
   if (outputs.parts) summary << "parts written to " << paths.parts << "\n";
+  if (outputs.diagnostics) summary << "diagnostics written to " << paths.diagnostics << "\n";
   if (!outputs.positions) {
     summary << "positions:\n";
     WritePositionsCsv(summary, names, positions, parts.empty() ? "" : "part", parts);

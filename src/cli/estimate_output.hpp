@@ -82,6 +82,7 @@ struct EstimateOutputs {
   OutputFile* state = nullptr;      // --save-state
   OutputFile* plot = nullptr;
   OutputFile* parts = nullptr;
+  OutputFile* diagnostics = nullptr;
   OutputFolder* report = nullptr;
 };
 // Throws InputError for a path that cannot be written, or a report folder

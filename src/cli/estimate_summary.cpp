@@ -21,6 +21,11 @@ namespace {
 // windows are flat: touch-like signals (measured: 0.96-1 on every built-in
 // motion with either method, 0.09-0.11 on a sliding finger's taxels).
 constexpr double kSparseMeasuredShare = 0.5;
+// Above this share of the measured lags on the edge of [-T, T], the lag
+// range is too short for the motion: the built-in motions at their presets
+// give at most 0.081, khepera-rotate with a third of its T 0.15
+// (docs/results.md, "Diagnostics").
+constexpr double kEdgeShareWarning = 0.12;
 // The pairs a change restarted, and the sensor in most of them (the one that
 // moved, when one did).
 void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
@@ -162,6 +167,15 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     }
   }
   summary << "updates: " << snapshot.updates << "\n";
+  const LagDiagnostics& lags = snapshot.lag_diagnostics;
+  if (options.method != EstimatorMethod::kSimilarity && lags.updates > 0) {
+    summary << "lags: measured in " << FormatNumber(100.0 * lags.measured_share(), 3)
+            << "% of the pair updates; of those " << FormatNumber(100.0 * lags.on_edge_share(), 3)
+            << "% on the edge of the lag range, " << FormatNumber(100.0 * lags.weak_share(), 3)
+            << "% weak";
+    if (lags.updates != snapshot.updates) summary << " (the " << lags.updates << " updates of this run)";
+    summary << "\n";
+  }
   summary << "sensors never measured: ";
   if (snapshot.unmeasured_sensors.empty()) summary << "none";
   for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
@@ -173,11 +187,11 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
 }
 
-// The lag methods measure a pair only in updates where neither window is
-// flat; signals that are flat most of the time want the similarity map.
-void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOptions& options,
-                                 const std::string& name) {
-  if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return;
+std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options) {
+  std::vector<std::string> warnings;
+  if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return warnings;
+  // the lag methods measure a pair only in updates where neither window is
+  // flat; signals that are flat most of the time want the similarity map
   const size_t n = snapshot.num_sensors;
   double share = 0.0;
   for (size_t i = 0; i < n; ++i) {
@@ -187,11 +201,72 @@ void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOption
     }
   }
   share /= static_cast<double>(n * (n - 1) / 2);
-  if (share >= kSparseMeasuredShare) return;
-  std::cerr << "warning: " << name << ": a pair was measured in " << FormatNumber(100.0 * share, 2)
-            << "% of the updates on average (in the others one of its windows was flat, as a "
-               "tactile skin's taxels are between touches); --method similarity suits signals "
-               "that are flat most of the time\n";
+  if (share < kSparseMeasuredShare) {
+    warnings.push_back("a pair was measured in " + FormatNumber(100.0 * share, 2) +
+                       "% of the updates on average (in the others one of its windows was flat, "
+                       "as a tactile skin's taxels are between touches); --method similarity "
+                       "suits signals that are flat most of the time");
+  }
+  // a lag on the edge of [-T, T] is at least T: its size is unknown
+  const LagDiagnostics& lags = snapshot.lag_diagnostics;
+  if (lags.measured > 0 && lags.on_edge_share() > kEdgeShareWarning) {
+    std::string remedy =
+        options.method == EstimatorMethod::kPaper
+            ? "give a larger --max-lag (and --window), or --method robust, which finds the "
+              "motion's time scale itself"
+            : "give a larger --max-lag";
+    warnings.push_back(FormatNumber(100.0 * lags.on_edge_share(), 2) +
+                       "% of the measured lags sat on the edge of the lag range (max-lag " +
+                       std::to_string(snapshot.max_lag_used) +
+                       "): the lag range is short for this motion, so many pairs' lags are longer "
+                       "than it and the map cannot be trusted; " +
+                       remedy);
+  }
+  return warnings;
+}
+
+void WriteDiagnostics(std::ostream& out, const std::string& recording,
+                      const std::vector<std::string>& names, const EstimatorOptions& options,
+                      const Snapshot& snapshot, const std::vector<std::string>& warnings) {
+  const LagDiagnostics& lags = snapshot.lag_diagnostics;
+  auto names_of = [&](const std::vector<int>& sensors) {
+    std::string list;
+    for (size_t k = 0; k < sensors.size(); ++k) list += (k ? ", " : "") + JsonString(names[sensors[k]]);
+    return "[" + list + "]";
+  };
+  out << "{\n  \"recording\": " << JsonString(recording) << ",\n  \"sensors\": " << names.size()
+      << ",\n  \"samples_seen\": " << snapshot.samples_seen << ",\n  \"updates\": "
+      << snapshot.updates << ",\n  \"method\": " << JsonString(EstimatorMethodName(options.method))
+      << ",\n  \"mapper\": " << JsonString(MapperKindName(options.mapper))
+      << ",\n  \"time_scale\": {\"window\": " << snapshot.window_used
+      << ", \"max_lag\": " << snapshot.max_lag_used << ", \"period\": "
+      << FormatNumber(snapshot.period) << "},\n  \"lags\": {\"updates\": " << lags.updates
+      << ", \"pair_updates\": " << lags.pair_updates << ", \"measured\": " << lags.measured
+      << ", \"on_edge\": " << lags.on_edge << ", \"weak\": " << lags.weak
+      << ", \"measured_share\": " << FormatNumber(lags.measured_share())
+      << ", \"on_edge_share\": " << FormatNumber(lags.on_edge_share())
+      << ", \"weak_share\": " << FormatNumber(lags.weak_share()) << "},\n  \"map_stress\": "
+      << FormatNumber(snapshot.status == MappingStatus::kOk
+                          ? MapStress(snapshot.dissimilarities, snapshot.positions)
+                          : 0.0)
+      << ",\n  \"status\": "
+      << JsonString(MappingStatusName(snapshot.status)) << ",\n  \"message\": "
+      << JsonString(snapshot.message) << ",\n  \"unmeasured_sensors\": "
+      << names_of(snapshot.unmeasured_sensors) << ",\n  \"unknown_pairs\": [";
+  const Dissimilarities& d = snapshot.dissimilarities;
+  bool first = true;
+  for (int i = 0; i < d.num_sensors; ++i) {
+    for (int j = i + 1; j < d.num_sensors; ++j) {
+      if (d.is_known(i, j)) continue;
+      out << (first ? "" : ", ") << names_of({i, j});
+      first = false;
+    }
+  }
+  out << "],\n  \"warnings\": [";
+  for (size_t k = 0; k < warnings.size(); ++k) {
+    out << (k ? ",\n    " : "\n    ") << JsonString(warnings[k]);
+  }
+  out << (warnings.empty() ? "]\n}\n" : "\n  ]\n}\n");
 }
 
 bool WarnAboutTimeLikeNames(const RecordingReader& recording) {

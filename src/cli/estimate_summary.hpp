@@ -36,11 +36,18 @@ bool WarnAboutTimeLikeNames(const RecordingReader& recording);
 // `warned_by_name`, nor the turn rate's `ego_column`), or steps far from the
 // usual one (dropped rows: the estimator takes rows as equally spaced).
 void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned_by_name);
-// A warning on stderr when the lag methods measured the pairs in under half
-// of the updates (their windows flat most of the time: touch-like signals),
-// naming the recording and the method that suits them.
-void WarnAboutSparseMeasurements(const Snapshot& snapshot, const EstimatorOptions& options,
-                                 const std::string& name);
+// Why the estimate may not be trusted, each a sentence with its remedy
+// (none for the similarity method): the lag methods' pairs measured in under
+// half of the updates (windows flat most of the time: touch-like signals,
+// for the similarity method), or most measured lags on the edge of the lag
+// range (a motion slower than the options expect).
+std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options);
+// --diagnostics: what the estimator did, as JSON for tools (docs/cli.md,
+// "Diagnostics"): the time scale, the lag diagnostics, the mapping's status,
+// the sensors never measured, the unknown pairs and `warnings`.
+void WriteDiagnostics(std::ostream& out, const std::string& recording,
+                      const std::vector<std::string>& names, const EstimatorOptions& options,
+                      const Snapshot& snapshot, const std::vector<std::string>& warnings);
 
 }  // namespace bodyschema::cli
 

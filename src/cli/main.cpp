@@ -175,6 +175,10 @@ CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estim
   estimate_command->add_option("--plot", estimate->outputs.plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");
+  estimate_command->add_option("--diagnostics", estimate->outputs.diagnostics,
+                               "Write what the estimator did as JSON (recordings): the time scale, "
+                               "the shares of the lags measured, on the edge and weak, the unknown "
+                               "pairs, the warnings (docs/cli.md, \"Diagnostics\")");
   estimate_command->add_option("--report", estimate->outputs.report,
                                "Write a report folder: report.html (self-contained) with the "
                                "layout, the averaged TDOA matrix, the error curves (with --truth "

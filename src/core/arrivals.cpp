@@ -135,25 +135,6 @@ Dissimilarities ArrivalEstimator::CurrentDissimilarities(ArrivalStatistic statis
   return d;
 }
 
-double Stress(const Dissimilarities& dissimilarities, const Matrix& positions) {
-  const int n = dissimilarities.num_sensors;
-  double misfit = 0.0, total = 0.0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (!dissimilarities.is_known(i, j)) continue;
-      double squared = 0.0;
-      for (int c = 0; c < positions.cols; ++c) {
-        const double diff = positions(i, c) - positions(j, c);
-        squared += diff * diff;
-      }
-      const double target = dissimilarities.values(i, j);
-      misfit += (std::sqrt(squared) - target) * (std::sqrt(squared) - target);
-      total += target * target;
-    }
-  }
-  return total > 0.0 ? std::sqrt(misfit / total) : 0.0;
-}
-
 namespace {
 
 // A table whose differences are all 0 has no layout, and one too large to
@@ -195,7 +176,7 @@ ArrivalSnapshot ArrivalEstimator::TakeSnapshot() const {
   auto map = [this](ArrivalStatistic statistic, double* stress, Dissimilarities* d) {
     *d = CurrentDissimilarities(statistic);
     MappingResult result = ClassicalMdsWithGaps(*d, dim_);
-    *stress = result.status == MappingStatus::kOk ? Stress(*d, result.positions) : -1.0;
+    *stress = result.status == MappingStatus::kOk ? MapStress(*d, result.positions) : -1.0;
     return result;
   };
   MappingResult result;

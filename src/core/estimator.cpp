@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/lag_diagnostics.hpp"
 #include "core/pair_statistics.hpp"
 #include "core/part_statistics.hpp"
 #include "core/sample_ring.hpp"
@@ -130,6 +131,7 @@ void TdoaEstimator::RunUpdate() {
   lag_search_->Search(windows_, &last_);
   pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_}, &state_);
   internal::UpdatePartStatistics(last_, &state_);
+  internal::CountLagDiagnostics(last_, scale.max_lag, &lag_diagnostics_);
   ++state_.updates;
 }
 
@@ -158,6 +160,7 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   if (state_.options.method == EstimatorMethod::kRobust && state_.options.follow_changes) {
     snapshot.restart_count = state_.restart_count;
   }
+  snapshot.lag_diagnostics = lag_diagnostics_;
   return snapshot;
 }
 

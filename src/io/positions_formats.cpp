@@ -17,25 +17,6 @@ bool EndsWith(const std::string& text, const std::string& suffix) {
          text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// A JSON (and YAML double-quoted) string literal.
-std::string Quoted(const std::string& text) {
-  static const char* kHex = "0123456789abcdef";
-  std::string out = "\"";
-  for (unsigned char c : text) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20 || c == 0x7f) {
-      out += "\\u00";
-      out += kHex[c >> 4];
-      out += kHex[c & 15];
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
 // The position padded to 3D (URDF and ODAS have no 2D form).
 double Coordinate(const Matrix& positions, int row, int axis) {
   return axis < positions.cols ? positions(row, axis) : 0.0;
@@ -47,11 +28,11 @@ std::string Frame(const PositionsDocument& d) {
 }
 
 void WriteJson(std::ostream& out, const PositionsDocument& d) {
-  out << "{\n  \"units\": " << Quoted(d.units.name) << ",\n  \"metres\": "
+  out << "{\n  \"units\": " << JsonString(d.units.name) << ",\n  \"metres\": "
       << (d.units.metres ? "true" : "false") << ",\n  \"dimensions\": " << d.positions.cols
-      << ",\n  \"frame\": " << Quoted(Frame(d)) << ",\n  \"sensors\": [";
+      << ",\n  \"frame\": " << JsonString(Frame(d)) << ",\n  \"sensors\": [";
   for (int r = 0; r < d.positions.rows; ++r) {
-    out << (r ? ",\n" : "\n") << "    {\"name\": " << Quoted(d.names[r]) << ", \"position\": [";
+    out << (r ? ",\n" : "\n") << "    {\"name\": " << JsonString(d.names[r]) << ", \"position\": [";
     for (int c = 0; c < d.positions.cols; ++c) {
       out << (c ? ", " : "") << FormatNumber(d.positions(r, c));
     }
@@ -61,11 +42,11 @@ void WriteJson(std::ostream& out, const PositionsDocument& d) {
 }
 
 void WriteYaml(std::ostream& out, const PositionsDocument& d) {
-  out << "units: " << Quoted(d.units.name) << "\nmetres: " << (d.units.metres ? "true" : "false")
-      << "\ndimensions: " << d.positions.cols << "\nframe: " << Quoted(Frame(d))
+  out << "units: " << JsonString(d.units.name) << "\nmetres: " << (d.units.metres ? "true" : "false")
+      << "\ndimensions: " << d.positions.cols << "\nframe: " << JsonString(Frame(d))
       << "\nsensors:\n";
   for (int r = 0; r < d.positions.rows; ++r) {
-    out << "  - name: " << Quoted(d.names[r]) << "\n    position: [";
+    out << "  - name: " << JsonString(d.names[r]) << "\n    position: [";
     for (int c = 0; c < d.positions.cols; ++c) {
       out << (c ? ", " : "") << FormatNumber(d.positions(r, c));
     }

@@ -104,6 +104,14 @@ class PyEstimator {
     const int n = s.num_sensors;
     py::dict d;
     d["positions"] = ToNumpy(s.positions);
+    const bodyschema::LagDiagnostics& lags = s.lag_diagnostics;
+    py::dict diagnostics;
+    diagnostics["updates"] = lags.updates;
+    diagnostics["pair_updates"] = lags.pair_updates;
+    diagnostics["measured"] = lags.measured;
+    diagnostics["on_edge"] = lags.on_edge;
+    diagnostics["weak"] = lags.weak;
+    d["lag_diagnostics"] = diagnostics;
     d["lag_statistic"] = ToNumpy(s.lag_statistic);
     d["correlation_statistic"] = ToNumpy(s.correlation_statistic);
     // their earlier names, kept for the scripts that use them
@@ -286,7 +294,8 @@ option, with the command line's message.)doc")
            "What the estimator knows now, as a dict of numpy arrays: positions (n x dim, TDOA "
            "samples, centred), lag_statistic and correlation_statistic (n x n: eq. 7's "
            "averages for the paper's method; tdoa_average and correlation_average are their "
-           "old names), counts "
+           "old names), lag_diagnostics (how this run's lag searches went: updates, "
+           "pair_updates, measured, on_edge, weak), counts "
            "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
            "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "

@@ -192,6 +192,54 @@ TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
 
 // The time column by another name, none at all, and what a wrong guess or
 // dropped rows look like: warnings that say what to do, never silence.
+// The summary says how the lag searches went, --diagnostics says it as JSON,
+// and a lag range too short for the motion gets a warning with its remedy,
+// in both.
+TEST_F(EstimateCli, DiagnosticsSayHowTheLagsWentAndWarnWhenTheRangeIsShort) {
+  const std::string rec = dir_ / "rec.csv";
+  CommandResult r = Run("estimate " + rec + " --diagnostics " + dir_ / "d.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("lags: measured in 100% of the pair updates; of those "), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("diagnostics written to " + dir_ / "d.json"), std::string::npos);
+  EXPECT_EQ(r.err, "");
+  std::string json = ReadFile(dir_ / "d.json");
+  for (const char* field :
+       {"\"recording\": ", "\"sensors\": 10,", "\"method\": \"paper\"",
+        "\"time_scale\": {\"window\": 60, \"max_lag\": 90", "\"lags\": {\"updates\": ",
+        "\"measured_share\": 1,", "\"map_stress\": ", "\"status\": \"ok\"",
+        "\"unmeasured_sensors\": []", "\"unknown_pairs\": []", "\"warnings\": []"}) {
+    EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
+  }
+  // a lag range of 2 samples for lags of up to tens
+  r = Run("estimate " + rec + " --max-lag 2 --diagnostics " + dir_ / "short.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string sentence = "of the measured lags sat on the edge of the lag range (max-lag 2)";
+  EXPECT_NE(r.err.find("warning: " + rec + ": "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(sentence), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("give a larger --max-lag (and --window), or --method robust"),
+            std::string::npos) << r.err;
+  json = ReadFile(dir_ / "short.json");
+  EXPECT_NE(json.find("\"warnings\": [\n    \""), std::string::npos) << json;
+  EXPECT_NE(json.find(sentence), std::string::npos) << json;
+  // a resumed run counts its own updates, and says so
+  const std::string head = dir_ / "head.csv";
+  std::istringstream lines(ReadFile(rec));
+  std::string text, line;
+  for (int k = 0; k < 2001 && std::getline(lines, line); ++k) text += line + "\n";
+  WriteFile(head, text);
+  ASSERT_EQ(Run("estimate " + head + " --save-state " + dir_ / "s.bin").exit_code, 0);
+  r = Run("estimate " + rec + " --resume " + dir_ / "s.bin");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find(" updates of this run)"), std::string::npos) << r.out;
+  // events have no lag search
+  WriteFile(dir_ / "ev.csv", "a,b,c\n0,1,2\n");
+  r = Run("estimate " + dir_ / "ev.csv" + " --format arrivals --diagnostics " + dir_ / "e.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bodyschema: error: option --diagnostics: only for recordings, not with "
+                   "--format arrivals\n");
+}
+
 TEST_F(EstimateCli, TheTimeColumnIsNamedCheckedAndReported) {
   const std::vector<double> rows = testing::SweepRecording(layout_, 3000, 21);
   const std::string csv = RecordingCsv(layout_, rows);

@@ -58,31 +58,6 @@ TEST(StreamingQuantile, TracksTheQuantileOfLongStreamsWithinOnePercentOfRank) {
   }
 }
 
-TEST(ArrivalStress, MatchesItsDefinition) {
-  std::mt19937_64 rng(2);
-  std::uniform_real_distribution<double> u(0.1, 2.0);
-  const int n = 7;
-  Dissimilarities d;
-  d.num_sensors = n;
-  d.values = Matrix(n, n);
-  d.known.assign(n * n, 0);
-  d.weights.assign(n * n, 1.0);
-  Matrix x(n, 2);
-  for (double& v : x.data) v = u(rng);
-  double misfit = 0.0, total = 0.0;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if ((i + j) % 4 == 0) continue;  // some pairs unknown
-      d.values(i, j) = d.values(j, i) = u(rng);
-      d.known[i * n + j] = d.known[j * n + i] = 1;
-      const double distance = std::hypot(x(i, 0) - x(j, 0), x(i, 1) - x(j, 1));
-      misfit += std::pow(distance - d.values(i, j), 2);
-      total += std::pow(d.values(i, j), 2);
-    }
-  }
-  EXPECT_NEAR(Stress(d, x), std::sqrt(misfit / total), 1e-14);
-}
-
 // The fenced mean is the plain mean of the values the fence keeps: clean
 // values in [1, 2] all pass, wild ones (1e6) never do.
 TEST(ArrivalEstimator, FencedMeanIsTheMeanOfTheCleanValues) {

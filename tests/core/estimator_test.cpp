@@ -282,6 +282,54 @@ INSTANTIATE_TEST_SUITE_P(AllBackends, NonFiniteSampleTest,
                          ::testing::Values(LagSearchBackend::kReference, LagSearchBackend::kDirect),
                          [](const auto& info) { return LagSearchBackendName(info.param); });
 
+// The lag diagnostics are each update's lags counted by their definition
+// (sensor 2's lags lie beyond T; a flat sensor is never measured).
+TEST(TdoaEstimator, LagDiagnosticsCountEachUpdatesLags) {
+  EstimatorOptions options;
+  options.window = 40;
+  options.max_lag = 10;
+  options.stride = 7;
+  const std::vector<int> delays = {0, 3, -25, 6};  // sensor 2 lags beyond T of every other
+  std::vector<double> rows = DelayedStream(delays, 1500, 4);
+  std::vector<double> with_flat;  // a fifth sensor that never changes
+  for (size_t r = 0; r < rows.size() / 4; ++r) {
+    with_flat.insert(with_flat.end(), rows.begin() + r * 4, rows.begin() + r * 4 + 4);
+    with_flat.push_back(1.0);
+  }
+  TdoaEstimator estimator(5, options);
+  LagDiagnostics expected;
+  for (size_t r = 0; r < with_flat.size() / 5; ++r) {
+    if (!estimator.AddSample(std::span<const double>(with_flat).subspan(r * 5, 5))) continue;
+    const LagSearchResult& lags = estimator.last_lag_search();
+    ++expected.updates;
+    for (int i = 0; i < 5; ++i) {
+      for (int j = 0; j < 5; ++j) {
+        if (i == j) continue;
+        ++expected.pair_updates;
+        if (!lags.valid[i * 5 + j]) continue;
+        ++expected.measured;
+        if (std::abs(lags.tdoa[i * 5 + j]) == options.max_lag) {
+          ++expected.on_edge;
+        } else if (lags.peak_correlation[i * 5 + j] < 0.0) {
+          ++expected.weak;
+        }
+      }
+    }
+  }
+  const LagDiagnostics got = estimator.TakeSnapshot().lag_diagnostics;
+  ASSERT_GT(expected.updates, 100);
+  EXPECT_EQ(got.updates, expected.updates);
+  EXPECT_EQ(got.pair_updates, expected.pair_updates);
+  EXPECT_EQ(got.measured, expected.measured);
+  EXPECT_EQ(got.on_edge, expected.on_edge);
+  EXPECT_EQ(got.weak, expected.weak);
+  // the flat sensor's 8 ordered pairs of 20 are never measured
+  EXPECT_NEAR(got.measured_share(), 12.0 / 20.0, 1e-12);
+  // a resumed estimator counts from its resume on
+  TdoaEstimator resumed(estimator.state());
+  EXPECT_EQ(resumed.TakeSnapshot().lag_diagnostics.updates, 0);
+}
+
 TEST(EstimatorOptions, RecordingLengthCheckNamesWhatItNeeds) {
   const EstimatorOptions k = EstimatorOptions::Khepera();
   EXPECT_FALSE(k.RecordingLengthProblem(240).has_value());

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/mds.hpp"
@@ -28,6 +29,53 @@ TEST(Mapper, NamesRoundTripAndTheFactoryBuildsEachKind) {
 
 // D_ij = (F_ij / c_ij + F_ji / c_ji) / 2 over the measured ordered pairs,
 // c = 1 - (1 - lambda)^count, computed here with std::pow.
+// Kruskal's stress-1 by hand: 0 for an exact map, and for three points
+// where one pair wants 6 and the map gives 5: sqrt(1 / (9 + 16 + 36)).
+TEST(MapStress, ZeroForAnExactMapAndTheDefinitionOtherwise) {
+  Dissimilarities d;
+  d.num_sensors = 3;
+  d.values = Matrix(3, 3);
+  d.values(0, 1) = d.values(1, 0) = 3.0;
+  d.values(0, 2) = d.values(2, 0) = 4.0;
+  d.values(1, 2) = d.values(2, 1) = 5.0;
+  d.known.assign(9, 1);
+  Matrix exact(3, 2);  // a right angle at sensor 0
+  exact(1, 0) = 3.0;
+  exact(2, 1) = 4.0;
+  EXPECT_NEAR(MapStress(d, exact), 0.0, 1e-15);
+  d.values(1, 2) = d.values(2, 1) = 6.0;  // the map's distance stays 5
+  EXPECT_NEAR(MapStress(d, exact), std::sqrt(1.0 / (9.0 + 16.0 + 36.0)), 1e-15);
+  d.known[1 * 3 + 2] = d.known[2 * 3 + 1] = 0;  // an unknown pair counts nothing
+  EXPECT_NEAR(MapStress(d, exact), 0.0, 1e-15);
+  EXPECT_THROW(MapStress(d, Matrix(2, 2)), std::invalid_argument);
+}
+
+// ... and on random maps with unknown pairs.
+TEST(MapStress, MatchesItsDefinitionOnARandomMap) {
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> u(0.1, 2.0);
+  const int n = 7;
+  Dissimilarities d;
+  d.num_sensors = n;
+  d.values = Matrix(n, n);
+  d.known.assign(n * n, 0);
+  d.weights.assign(n * n, 1.0);
+  Matrix x(n, 2);
+  for (double& v : x.data) v = u(rng);
+  double misfit = 0.0, total = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if ((i + j) % 4 == 0) continue;  // some pairs unknown
+      d.values(i, j) = d.values(j, i) = u(rng);
+      d.known[i * n + j] = d.known[j * n + i] = 1;
+      const double distance = std::hypot(x(i, 0) - x(j, 0), x(i, 1) - x(j, 1));
+      misfit += std::pow(distance - d.values(i, j), 2);
+      total += std::pow(d.values(i, j), 2);
+    }
+  }
+  EXPECT_NEAR(MapStress(d, x), std::sqrt(misfit / total), 1e-14);
+}
+
 TEST(TdoaEstimator, DissimilaritiesAreTheBiasCorrectedSymmetrisedAverages) {
   const Matrix layout = testing::RandomLayout(6, 2, 31);
   std::vector<double> rows = testing::SweepRecording(layout, 2500, 6);

@@ -181,6 +181,10 @@ def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recordi
                        ("correlation_statistic", (6, 6)), ("counts", (6, 6)),
                        ("dissimilarities", (6, 6)), ("known", (6, 6))]:
         assert snapshot[key].shape == shape, key
+    lags = snapshot["lag_diagnostics"]
+    assert lags["updates"] == snapshot["updates"]
+    assert lags["pair_updates"] == 6 * 5 * lags["updates"]
+    assert 0 <= lags["on_edge"] + lags["weak"] <= lags["measured"] <= lags["pair_updates"]
     # the earlier names: the same arrays
     assert snapshot["tdoa_average"] is snapshot["lag_statistic"]
     assert snapshot["correlation_average"] is snapshot["correlation_statistic"]
