@@ -228,6 +228,41 @@ install(TARGETS ${BODYSCHEMA_EXPORTED} EXPORT bodyschemaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS bodyschema RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# bash completion, and man pages made from each command's --help by help2man
+# (when it is installed; scripts/setup.sh installs it)
+install(FILES src/cli/completion/bodyschema.bash
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME bodyschema)
+find_program(BODYSCHEMA_HELP2MAN help2man)
+if(BODYSCHEMA_HELP2MAN)
+  set(BODYSCHEMA_MAN_DIR ${PROJECT_BINARY_DIR}/man)
+  set(BODYSCHEMA_MAN_PAGES)
+  set(BODYSCHEMA_MAN_COMMANDS estimate bench)
+  if(BODYSCHEMA_BUILD_SIM)
+    list(APPEND BODYSCHEMA_MAN_COMMANDS simulate experiment)
+  endif()
+  foreach(command IN ITEMS "" ${BODYSCHEMA_MAN_COMMANDS})
+    if(command STREQUAL "")
+      set(page bodyschema)
+      set(summary "learn where a robot's sensors are from when their signals change")
+    else()
+      set(page bodyschema-${command})
+      set(summary "the ${command} command of bodyschema")
+    endif()
+    # run as "bodyschema" from PATH, so the usage lines name no build folder
+    add_custom_command(OUTPUT ${BODYSCHEMA_MAN_DIR}/${page}.1
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${BODYSCHEMA_MAN_DIR}
+      COMMAND ${CMAKE_COMMAND} -E env "PATH=$<TARGET_FILE_DIR:bodyschema>:$ENV{PATH}"
+              ${BODYSCHEMA_HELP2MAN} --no-info --name=${summary}
+              "--help-option=${command} --help" --version-option=--version
+              --output=${BODYSCHEMA_MAN_DIR}/${page}.1 bodyschema
+      DEPENDS bodyschema VERBATIM)
+    list(APPEND BODYSCHEMA_MAN_PAGES ${BODYSCHEMA_MAN_DIR}/${page}.1)
+  endforeach()
+  add_custom_target(man_pages ALL DEPENDS ${BODYSCHEMA_MAN_PAGES})
+  install(FILES ${BODYSCHEMA_MAN_PAGES} DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man pages (apt-get install help2man)")
+endif()
 # sim.hpp only with the library it declares
 set(BODYSCHEMA_SIM_HEADER_EXCLUDE)
 if(NOT BODYSCHEMA_BUILD_SIM)

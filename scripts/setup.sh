@@ -5,13 +5,13 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
-packages=(cmake g++ make ninja-build libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+packages=(cmake g++ make ninja-build help2man libeigen3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
           nlohmann-json3-dev libmujoco-dev libqhull-dev libgl-dev libopengl-dev gnuplot-nox
           pybind11-dev python3-dev python3-numpy)
 # what only the tests need (scripts/test.sh passes --with-test-tools): pytest, the
-# sanitizers' and fuzzers' clang, the browser check's Chromium
+# sanitizers' and fuzzers' clang, the browser check's Chromium, man to render the man pages
 if [[ ${1:-} == --with-test-tools ]]; then
-  packages+=(python3-pytest python3-yaml clang libclang-rt-14-dev chromium chromium-driver)
+  packages+=(python3-pytest python3-yaml clang libclang-rt-14-dev chromium chromium-driver man-db)
 fi
 missing=()
 for p in "${packages[@]}"; do

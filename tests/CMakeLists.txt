@@ -168,6 +168,18 @@ if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_CORE_ONLY_CHECK)
   set_tests_properties(core_only_build PROPERTIES LABELS core_only)
 endif()
 
+# bash completion against the executable's own --help; the man pages
+add_test(NAME bash_completion
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/completion_test.sh
+          ${PROJECT_SOURCE_DIR}/src/cli/completion/bodyschema.bash $<TARGET_FILE:bodyschema>)
+set_tests_properties(bash_completion PROPERTIES LABELS cli)
+if(BODYSCHEMA_HELP2MAN)
+  add_test(NAME man_pages
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/man_pages_test.sh ${BODYSCHEMA_MAN_DIR}
+            ${BODYSCHEMA_MAN_COMMANDS})
+  set_tests_properties(man_pages PROPERTIES LABELS cli)
+endif()
+
 # the house's sizes: functions of at most 80 lines, files of at most 450
 add_test(NAME source_sizes
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/sizes.py ${PROJECT_SOURCE_DIR})

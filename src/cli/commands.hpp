@@ -75,6 +75,7 @@ struct EstimateOutputArgs {
   std::string plot;                   // the layout as FILE.png or FILE.svg
   std::string report;                 // a report folder for this estimate
   std::string diagnostics;            // what the estimator did, JSON (recordings only)
+  bool verbose = false;               // the summary's more diagnostic lines (recordings only)
   std::string command;                // the command line, quoted in the report
 };
 

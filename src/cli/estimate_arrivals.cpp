@@ -42,6 +42,7 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {!args.input.ego_turn_rate.empty(), "--ego-turn-rate"},
       {!args.outputs.parts.empty(), "--parts"},
       {!args.outputs.diagnostics.empty(), "--diagnostics"},
+      {args.outputs.verbose, "--verbose"},
       {args.method.num_parts.has_value(), "--num-parts"},
       {!f.follow_changes.empty(), "--follow-changes"},
       {!args.input.time_column.empty(), "--time-column"},

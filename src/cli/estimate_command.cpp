@@ -352,6 +352,10 @@ int SeriesEstimate::Finish() {
                      "no pair of sensors was ever measured (every signal is flat, or all but "
                      "one): no positions");
   }
+  // the map against what it was given, before a known distance scales it
+  const double map_stress = snapshot.status == MappingStatus::kOk
+                                ? MapStress(snapshot.dissimilarities, snapshot.positions)
+                                : 0.0;
   double scale = 1.0;  // TDOA samples to the known distance's unit
   if (known_distance_) {
     scale = ApplyKnownDistance(*known_distance_, args_.method.known_distance, names_,
@@ -372,6 +376,7 @@ int SeriesEstimate::Finish() {
   if (has_truth && !truth_bodies_.empty()) {
     PrintErrorsPerBody(summary, names_, truth_, truth_bodies_, snapshot, options_);
   }
+  if (args_.outputs.verbose) PrintVerboseDiagnostics(summary, names_, snapshot, map_stress);
   std::vector<std::string> part_labels;
   const Matrix positions = PartPositions(snapshot, scale, summary, &part_labels);
   if (known_distance_) PrintScale(summary, *known_distance_, names_, scale, "TDOA sample");
@@ -383,7 +388,7 @@ int SeriesEstimate::Finish() {
     outputs_->state->stream() << SerializeState(estimator_->state(), names_, previous_time_);
   }
   if (outputs_->diagnostics) {
-    WriteDiagnostics(outputs_->diagnostics->stream(), name, names_, options_, snapshot,
+    WriteDiagnostics(outputs_->diagnostics->stream(), name, names_, options_, snapshot, map_stress,
                      trust_warnings);
   }
   if (outputs_->parts) {

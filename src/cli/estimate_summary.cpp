@@ -23,8 +23,8 @@ namespace {
 constexpr double kSparseMeasuredShare = 0.5;
 // Above this share of the measured lags on the edge of [-T, T], the lag
 // range is too short for the motion: the built-in motions at their presets
-// give at most 0.081, khepera-rotate with a third of its T 0.15
-// (docs/results.md, "Diagnostics").
+// give at most 0.081, khepera-rotate with a quarter of its T 0.16-0.19 and
+// with a third 0.116-0.15 (docs/results.md, "Diagnostics").
 constexpr double kEdgeShareWarning = 0.12;
 // The pairs a change restarted, and the sensor in most of them (the one that
 // moved, when one did).
@@ -173,7 +173,9 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
             << "% of the pair updates; of those " << FormatNumber(100.0 * lags.on_edge_share(), 3)
             << "% on the edge of the lag range, " << FormatNumber(100.0 * lags.weak_share(), 3)
             << "% weak";
-    if (lags.updates != snapshot.updates) summary << " (the " << lags.updates << " updates of this run)";
+    if (lags.updates != snapshot.updates) {
+      summary << " (the " << lags.updates << " updates of this run)";
+    }
     summary << "\n";
   }
   summary << "sensors never measured: ";
@@ -225,13 +227,55 @@ std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const Estimator
   return warnings;
 }
 
+void PrintVerboseDiagnostics(std::ostream& summary, const std::vector<std::string>& names,
+                             const Snapshot& snapshot, double map_stress) {
+  constexpr size_t kPairsShown = 20, kSensorsShown = 10;
+  const int n = snapshot.num_sensors;
+  summary << "time scale used: window " << snapshot.window_used << ", max-lag "
+          << snapshot.max_lag_used << "\n";
+  summary << "map stress (Kruskal's stress-1): " << FormatNumber(map_stress, 3) << "\n";
+  std::vector<std::pair<int, int>> unknown;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (!snapshot.dissimilarities.is_known(i, j)) unknown.emplace_back(i, j);
+    }
+  }
+  summary << "unknown pairs: " << unknown.size();
+  for (size_t k = 0; k < std::min(unknown.size(), kPairsShown); ++k) {
+    summary << (k ? ", " : " (") << names[unknown[k].first] << "-" << names[unknown[k].second];
+  }
+  if (unknown.size() > kPairsShown) summary << ", ...";
+  summary << (unknown.empty() ? "\n" : ")\n");
+  if (snapshot.updates == 0) return;
+  // each sensor's share of its pair updates that were measured, over the state's updates
+  std::vector<std::pair<double, int>> shares;
+  for (int i = 0; i < n; ++i) {
+    double measured = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (j != i) measured += static_cast<double>(snapshot.valid_count[static_cast<size_t>(i) * n + j]);
+    }
+    shares.emplace_back(measured / (static_cast<double>(n - 1) * snapshot.updates), i);
+  }
+  std::stable_sort(shares.begin(), shares.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  summary << "least measured sensors:";
+  for (size_t k = 0; k < std::min(shares.size(), kSensorsShown); ++k) {
+    summary << (k ? ", " : " ") << names[shares[k].second] << " "
+            << FormatNumber(100.0 * shares[k].first, 3) << "%";
+  }
+  summary << "\n";
+}
+
 void WriteDiagnostics(std::ostream& out, const std::string& recording,
                       const std::vector<std::string>& names, const EstimatorOptions& options,
-                      const Snapshot& snapshot, const std::vector<std::string>& warnings) {
+                      const Snapshot& snapshot, double map_stress,
+                      const std::vector<std::string>& warnings) {
   const LagDiagnostics& lags = snapshot.lag_diagnostics;
   auto names_of = [&](const std::vector<int>& sensors) {
     std::string list;
-    for (size_t k = 0; k < sensors.size(); ++k) list += (k ? ", " : "") + JsonString(names[sensors[k]]);
+    for (size_t k = 0; k < sensors.size(); ++k) {
+      list += (k ? ", " : "") + JsonString(names[sensors[k]]);
+    }
     return "[" + list + "]";
   };
   out << "{\n  \"recording\": " << JsonString(recording) << ",\n  \"sensors\": " << names.size()
@@ -246,10 +290,7 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
       << ", \"measured_share\": " << FormatNumber(lags.measured_share())
       << ", \"on_edge_share\": " << FormatNumber(lags.on_edge_share())
       << ", \"weak_share\": " << FormatNumber(lags.weak_share()) << "},\n  \"map_stress\": "
-      << FormatNumber(snapshot.status == MappingStatus::kOk
-                          ? MapStress(snapshot.dissimilarities, snapshot.positions)
-                          : 0.0)
-      << ",\n  \"status\": "
+      << FormatNumber(map_stress) << ",\n  \"status\": "
       << JsonString(MappingStatusName(snapshot.status)) << ",\n  \"message\": "
       << JsonString(snapshot.message) << ",\n  \"unmeasured_sensors\": "
       << names_of(snapshot.unmeasured_sensors) << ",\n  \"unknown_pairs\": [";

@@ -42,12 +42,20 @@ void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned
 // for the similarity method), or most measured lags on the edge of the lag
 // range (a motion slower than the options expect).
 std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options);
+// --verbose: the summary's more lines: the time scale (every lag method),
+// the map's stress, the unknown pairs (the first 20), and the sensors
+// measured in the fewest updates (the 10 lowest shares).
+void PrintVerboseDiagnostics(std::ostream& summary, const std::vector<std::string>& names,
+                             const Snapshot& snapshot, double map_stress);
+
 // --diagnostics: what the estimator did, as JSON for tools (docs/cli.md,
 // "Diagnostics"): the time scale, the lag diagnostics, the mapping's status,
-// the sensors never measured, the unknown pairs and `warnings`.
+// the sensors never measured, the unknown pairs, the map's stress (MapStress
+// of the positions before any scaling) and `warnings`.
 void WriteDiagnostics(std::ostream& out, const std::string& recording,
                       const std::vector<std::string>& names, const EstimatorOptions& options,
-                      const Snapshot& snapshot, const std::vector<std::string>& warnings);
+                      const Snapshot& snapshot, double map_stress,
+                      const std::vector<std::string>& warnings);
 
 }  // namespace bodyschema::cli
 

@@ -175,6 +175,9 @@ CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estim
   estimate_command->add_option("--plot", estimate->outputs.plot,
                                "Draw the layout into FILE.png or FILE.svg (with --truth: aligned "
                                "onto the truth, both errors in the title; 3D as three views)");
+  estimate_command->add_flag("--verbose", estimate->outputs.verbose,
+                             "More diagnostic lines in the summary (recordings): the time scale, "
+                             "the map's stress, the unknown pairs, the least measured sensors");
   estimate_command->add_option("--diagnostics", estimate->outputs.diagnostics,
                                "Write what the estimator did as JSON (recordings): the time scale, "
                                "the shares of the lags measured, on the edge and weak, the unknown "

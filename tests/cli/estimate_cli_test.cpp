@@ -211,6 +211,14 @@ TEST_F(EstimateCli, DiagnosticsSayHowTheLagsWentAndWarnWhenTheRangeIsShort) {
         "\"unmeasured_sensors\": []", "\"unknown_pairs\": []", "\"warnings\": []"}) {
     EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
   }
+  // the stress is the map's against what it was given, whatever the scale
+  ASSERT_EQ(Run("estimate " + rec + " --known-distance s1,s2,5 --diagnostics " + dir_ / "k.json")
+                .exit_code, 0);
+  auto stress_of = [](const std::string& text) {
+    const size_t at = text.find("\"map_stress\": ");
+    return at == std::string::npos ? std::string("missing") : text.substr(at, text.find(',', at) - at);
+  };
+  EXPECT_EQ(stress_of(ReadFile(dir_ / "k.json")), stress_of(json));
   // a lag range of 2 samples for lags of up to tens
   r = Run("estimate " + rec + " --max-lag 2 --diagnostics " + dir_ / "short.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -232,11 +240,30 @@ TEST_F(EstimateCli, DiagnosticsSayHowTheLagsWentAndWarnWhenTheRangeIsShort) {
   r = Run("estimate " + rec + " --resume " + dir_ / "s.bin");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find(" updates of this run)"), std::string::npos) << r.out;
+  // --verbose: more lines; a dead sensor's pairs are unknown, and it is the least measured
+  std::istringstream rows(ReadFile(rec));
+  std::string with_dead;
+  for (bool header = true; std::getline(rows, line); header = false) {
+    with_dead += line + (header ? ",dead\n" : ",1\n");
+  }
+  WriteFile(dir_ / "dead.csv", with_dead);
+  r = Run("estimate " + dir_ / "dead.csv" + " --verbose");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* expected :
+       {"\ntime scale used: window 60, max-lag 90\n", "\nmap stress (Kruskal's stress-1): ",
+        "\nunknown pairs: 10 (s1-dead, s2-dead, s3-dead, ", "s10-dead)\n",
+        "\nleast measured sensors: dead 0%, s1 "}) {
+    EXPECT_NE(r.out.find(expected), std::string::npos) << expected << " in " << r.out;
+  }
   // events have no lag search
   WriteFile(dir_ / "ev.csv", "a,b,c\n0,1,2\n");
   r = Run("estimate " + dir_ / "ev.csv" + " --format arrivals --diagnostics " + dir_ / "e.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err, "bodyschema: error: option --diagnostics: only for recordings, not with "
+                   "--format arrivals\n");
+  r = Run("estimate " + dir_ / "ev.csv" + " --format arrivals --verbose");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "bodyschema: error: option --verbose: only for recordings, not with "
                    "--format arrivals\n");
 }
 

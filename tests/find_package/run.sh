@@ -5,6 +5,13 @@ set -euo pipefail
 build=$1; scratch=$2; here=$(cd "$(dirname "$0")" && pwd)
 rm -rf "$scratch" && mkdir -p "$scratch"
 cmake --install "$build" --prefix "$scratch/prefix" >/dev/null
+# the bash completion, and the man pages when help2man made them
+[[ -f $scratch/prefix/share/bash-completion/completions/bodyschema ]] ||
+  { echo "the bash completion was not installed" >&2; exit 1; }
+if [[ -f $build/man/bodyschema-estimate.1 && ! -f $scratch/prefix/share/man/man1/bodyschema-estimate.1 ]]; then
+  echo "the man pages were not installed" >&2
+  exit 1
+fi
 cmake -S "$here" -B "$scratch/build" -DCMAKE_PREFIX_PATH="$scratch/prefix" >/dev/null
 cmake --build "$scratch/build" >/dev/null
 "$scratch/build/consumer"
