@@ -12,12 +12,15 @@ completions() {
   _bodyschema
   printf '%s\n' "${COMPREPLY[@]}"
 }
+# (captured first: grep -q stops reading at a match, which with pipefail
+# would fail the pipe)
 expect() {
-  local want=$1
+  local want=$1 got
   shift
-  if ! completions "$@" | grep -qx -- "$want"; then
+  got=$(completions "$@")
+  if ! grep -qx -- "$want" <<<"$got"; then
     echo "completing '${*:2}' gave no '$want' but:" >&2
-    completions "$@" >&2
+    echo "$got" >&2
     exit 1
   fi
 }
@@ -30,7 +33,8 @@ if "$cli" simulate --list >/dev/null 2>&1; then
   expect khepera-rotate "$cli" simulate khepera-r
   expect --steps "$cli" simulate --st
 fi
-if completions "$cli" estimate --st | grep -qx -- --steps; then
+got=$(completions "$cli" estimate --st)
+if grep -qx -- --steps <<<"$got"; then
   echo "estimate offered simulate's --steps" >&2
   exit 1
 fi
