@@ -30,7 +30,8 @@ if grep -qE '^\.\.\. (bodyschema_sim|bodyschema_experiment|bodyschema_experiment
   echo "the core-only build has a simulator target" >&2
   exit 1
 fi
-if ldd "$executable" | grep -q mujoco; then
+libraries=$(ldd "$executable")  # captured: grep -q may stop reading early
+if grep -q mujoco <<<"$libraries"; then
   echo "core-only bodyschema links MuJoCo" >&2
   exit 1
 fi
@@ -38,5 +39,6 @@ if "$executable" simulate --list >/dev/null 2>&1; then
   echo "core-only bodyschema offers simulate" >&2
   exit 1
 fi
-"$executable" --help | grep -q "estimate" || { echo "core-only bodyschema has no estimate" >&2; exit 1; }
+help=$("$executable" --help)
+grep -q "estimate" <<<"$help" || { echo "core-only bodyschema has no estimate" >&2; exit 1; }
 echo "core-only: configures without MuJoCo and nlohmann-json; its executable links neither"
