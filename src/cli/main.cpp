@@ -38,15 +38,20 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "dim 2; the default) or quadruped (w 80, T 200, stride 10, "
                       "lambda 0.001, dim 3). Explicit options override it.");
   integer_options.Add(command, "--window,-w", &flags->window,
-                      "Correlation window w, samples (>= 2)");
+                      "Correlation window w, samples (>= 2; default: the preset's, khepera 60, "
+                      "quadruped 80)");
   integer_options.Add(command, "--max-lag,-T", &flags->max_lag,
-                      "Largest lag searched T, samples (>= 0): lags -T..T");
+                      "Largest lag searched T, samples (>= 0): lags -T..T (default: the "
+                      "preset's, khepera 90, quadruped 200)");
   integer_options.Add(command, "--stride", &flags->stride,
-                      "Samples between two TDOA updates (>= 1)");
+                      "Samples between two TDOA updates (>= 1; default: the preset's, 10)");
   command->add_option("--learning-rate,--rate", flags->rate,
-                      "Learning rate lambda of eq. 7, per update (0 < lambda <= 1); --rate is "
-                      "its old name (a learning rate, not a sample rate)");
-  integer_options.Add(command, "--dim", &flags->dim, "Dimension of the positions: 1, 2 or 3");
+                      "Learning rate lambda of eq. 7, per update (0 < lambda <= 1; default: the "
+                      "preset's, 0.001); --rate is its old name (a learning rate, not a sample "
+                      "rate)");
+  integer_options.Add(command, "--dim", &flags->dim,
+                      "Dimension of the positions: 1, 2 or 3 (default: the preset's, khepera 2, "
+                      "quadruped 3)");
   integer_options.Add(command, "--threads", &flags->threads,
                       "Threads a lag search may use (default: one per core); never changes a "
                       "result");
