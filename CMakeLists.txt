@@ -23,7 +23,7 @@ option(BODYSCHEMA_BUILD_SIM
 # time: Eigen's and gtest's templates are instantiated once per batch. So a
 # helper in an anonymous namespace needs a name no other file of its target
 # uses. -DCMAKE_UNITY_BUILD=OFF builds file by file (the same bits: the golden
-# sums are checked both ways).
+# sums passed both ways when unity builds came in).
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
