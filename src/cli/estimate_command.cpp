@@ -353,7 +353,9 @@ int SeriesEstimate::Finish() {
                      "one): no positions");
   }
   // the map against what it was given, before a known distance scales it
-  const double map_stress = snapshot.status == MappingStatus::kOk
+  // (only --verbose and --diagnostics show it)
+  const bool shows_stress = args_.outputs.verbose || outputs_->diagnostics != nullptr;
+  const double map_stress = shows_stress && snapshot.status == MappingStatus::kOk
                                 ? MapStress(snapshot.dissimilarities, snapshot.positions)
                                 : 0.0;
   double scale = 1.0;  // TDOA samples to the known distance's unit

@@ -26,6 +26,18 @@ constexpr double kSparseMeasuredShare = 0.5;
 // give at most 0.081, khepera-rotate with a quarter of its T 0.16-0.19 and
 // with a third 0.116-0.15 (docs/results.md, "Diagnostics").
 constexpr double kEdgeShareWarning = 0.12;
+
+// The pairs (i < j) never measured, row by row.
+std::vector<std::pair<int, int>> UnknownPairs(const Dissimilarities& d) {
+  std::vector<std::pair<int, int>> unknown;
+  for (int i = 0; i < d.num_sensors; ++i) {
+    for (int j = i + 1; j < d.num_sensors; ++j) {
+      if (!d.is_known(i, j)) unknown.emplace_back(i, j);
+    }
+  }
+  return unknown;
+}
+
 // The pairs a change restarted, and the sensor in most of them (the one that
 // moved, when one did).
 void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
@@ -234,12 +246,7 @@ void PrintVerboseDiagnostics(std::ostream& summary, const std::vector<std::strin
   summary << "time scale used: window " << snapshot.window_used << ", max-lag "
           << snapshot.max_lag_used << "\n";
   summary << "map stress (Kruskal's stress-1): " << FormatNumber(map_stress, 3) << "\n";
-  std::vector<std::pair<int, int>> unknown;
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (!snapshot.dissimilarities.is_known(i, j)) unknown.emplace_back(i, j);
-    }
-  }
+  const std::vector<std::pair<int, int>> unknown = UnknownPairs(snapshot.dissimilarities);
   summary << "unknown pairs: " << unknown.size();
   for (size_t k = 0; k < std::min(unknown.size(), kPairsShown); ++k) {
     summary << (k ? ", " : " (") << names[unknown[k].first] << "-" << names[unknown[k].second];
@@ -294,14 +301,9 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
       << JsonString(MappingStatusName(snapshot.status)) << ",\n  \"message\": "
       << JsonString(snapshot.message) << ",\n  \"unmeasured_sensors\": "
       << names_of(snapshot.unmeasured_sensors) << ",\n  \"unknown_pairs\": [";
-  const Dissimilarities& d = snapshot.dissimilarities;
-  bool first = true;
-  for (int i = 0; i < d.num_sensors; ++i) {
-    for (int j = i + 1; j < d.num_sensors; ++j) {
-      if (d.is_known(i, j)) continue;
-      out << (first ? "" : ", ") << names_of({i, j});
-      first = false;
-    }
+  const std::vector<std::pair<int, int>> unknown = UnknownPairs(snapshot.dissimilarities);
+  for (size_t k = 0; k < unknown.size(); ++k) {
+    out << (k ? ", " : "") << names_of({unknown[k].first, unknown[k].second});
   }
   out << "],\n  \"warnings\": [";
   for (size_t k = 0; k < warnings.size(); ++k) {

@@ -1,7 +1,5 @@
 #include "core/lag_diagnostics.hpp"
 
-#include <cstdlib>
-
 namespace bodyschema::internal {
 
 void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, LagDiagnostics* counts) {
@@ -13,10 +11,10 @@ void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, LagDiagnostic
       const size_t ij = static_cast<size_t>(i) * n + j;
       if (i == j || !lags.valid[ij]) continue;
       ++counts->measured;
-      if (max_lag > 0 && std::abs(lags.tdoa[ij]) == max_lag) {
-        ++counts->on_edge;
-      } else if (lags.peak_correlation[ij] < 0.0) {  // anti-correlated at every lag
-        ++counts->weak;
+      switch (ClassifyPeak(lags.tdoa[ij], lags.peak_correlation[ij], max_lag)) {
+        case PeakKind::kOnEdge: ++counts->on_edge; break;
+        case PeakKind::kWeak: ++counts->weak; break;
+        case PeakKind::kInRange: break;
       }
     }
   }

@@ -8,6 +8,17 @@
 
 namespace bodyschema::internal {
 
+// A measured pair's peak: inside the lag range; on its edge (|dT| = T > 0:
+// the lag is T or more, its size unknown); or weak (its correlation below 0:
+// anti-correlated at every lag). The robust method leaves the last two out
+// of its averages; the diagnostics count them.
+enum class PeakKind { kInRange, kOnEdge, kWeak };
+inline PeakKind ClassifyPeak(int tdoa, double peak_correlation, int max_lag) {
+  if (max_lag > 0 && (tdoa == max_lag || tdoa == -max_lag)) return PeakKind::kOnEdge;
+  if (peak_correlation < 0.0) return PeakKind::kWeak;
+  return PeakKind::kInRange;
+}
+
 // Adds one update's lags, searched over [-max_lag, max_lag], to `counts`.
 void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, LagDiagnostics* counts);
 

@@ -6,13 +6,13 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/lag_diagnostics.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
 namespace {
 
 struct RobustTuning {
-  double min_correlation = 0.0;  // below: weak (anti-correlated at every lag), not measured
   int warmup = 8;                // measured updates before clipping starts
   double clip = 6.0;             // a lag moves the location by at most clip x spread
   double spread_floor = 0.5;     // samples: the spread's floor in the clip (lags are integers)
@@ -71,12 +71,13 @@ void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* stat
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;
       if (i == j || !m.valid[ij]) continue;
-      // on the edge: the lag is at least T, its size unknown
-      if (T > 0 && std::abs(m.tdoa[ij]) == T) {
+      // edge and weak peaks are counted, not measured (ClassifyPeak)
+      const PeakKind peak = ClassifyPeak(m.tdoa[ij], m.peak_correlation[ij], T);
+      if (peak == PeakKind::kOnEdge) {
         ++state->edge_count[ij];
         continue;
       }
-      if (m.peak_correlation[ij] < tuning_.min_correlation) {
+      if (peak == PeakKind::kWeak) {
         ++state->weak_count[ij];
         continue;
       }
