@@ -72,6 +72,7 @@ bodyschema_library(core SOURCES
   src/core/paper_statistics.cpp
   src/core/robust_statistics.cpp
   src/core/similarity_statistics.cpp
+  src/core/fused_statistics.cpp
   src/core/part_statistics.cpp
   src/core/lag_diagnostics.cpp
   src/core/mapping.cpp
@@ -79,6 +80,7 @@ bodyschema_library(core SOURCES
   src/core/isomap.cpp
   src/core/mds.cpp
   src/core/smacof.cpp
+  src/core/cue_fusion.cpp
   src/core/time_scale.cpp
   src/core/error_measures.cpp
   src/core/evaluation.cpp

@@ -3,7 +3,7 @@
 
 For each case and seed: simulates the recording (10,000 steps), runs
 `bodyschema estimate --truth` with the preset only and --method paper, robust
-and similarity, and, with --peer, the peer script (a signal-similarity map:
+similarity and fused, and, with --peer, the peer script (a signal-similarity map:
 sqrt(1 - r) of 5-sample smoothed signals, then classical MDS or Isomap) on the
 same recording, scored with the module's Procrustes error (truth projected to
 the estimate's dimension). Prints the mean Procrustes error over the seeds per
@@ -33,7 +33,7 @@ CASES = [
     ("khepera-follow", "khepera-follow", None, "khepera"),
     ("quadruped-walk", "quadruped-walk", None, "quadruped"),
 ]
-METHODS = ("paper", "robust", "similarity")
+METHODS = ("paper", "robust", "similarity", "fused")
 
 
 def peer_error(args, rec, truth, how, dim):

@@ -99,7 +99,7 @@ def main():
     for seed in range(args.seed, args.seed + args.seeds):
         prefix = "%s-%d" % (args.prefix, seed)
         generate(prefix, args.rows, args.cols, args.samples, args.binary, seed)
-        for method in ("paper", "robust", "similarity"):
+        for method in ("paper", "robust", "similarity", "fused"):
             out = subprocess.run([args.estimate, "estimate", prefix + ".csv", "--truth",
                                   prefix + ".truth.csv", "--method", method, "-o", "/dev/null"],
                                  capture_output=True, text=True)

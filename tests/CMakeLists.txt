@@ -83,7 +83,7 @@ bodyschema_test(core_test
           core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
           core/nearest_name_test.cpp core/isomap_test.cpp core/published_cases_test.cpp
-          core/similarity_method_test.cpp
+          core/similarity_method_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp

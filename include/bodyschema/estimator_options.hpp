@@ -30,12 +30,19 @@ enum class EstimatorMethod {
   // smoothed over `smoothing` samples, from running sums over every sample
   // seen; dissimilarity sqrt(1 - r); mapped by Isomap (isomap.hpp)
   kSimilarity,
+  // ours, every cue in one map: the robust method's lags and the similarity
+  // map's correlations, both kept, each a cue that grows with distance at a
+  // rate of its own; nonmetric SMACOF fits one layout to both, each cue
+  // through a monotone curve of its own, weighted by how well it fits
+  // (cue_fusion.hpp; docs/method.md, "The fused method")
+  kFused,
 };
 
 inline constexpr EnumName<EstimatorMethod> kEstimatorMethodNames[] = {
     {EstimatorMethod::kPaper, "paper"},
     {EstimatorMethod::kRobust, "robust"},
-    {EstimatorMethod::kSimilarity, "similarity"}};
+    {EstimatorMethod::kSimilarity, "similarity"},
+    {EstimatorMethod::kFused, "fused"}};
 // Parses a name of the table; false for anything else.
 bool ParseEstimatorMethod(const std::string& name, EstimatorMethod* method);
 std::string EstimatorMethodName(EstimatorMethod method);
@@ -80,12 +87,21 @@ struct EstimatorOptions {
   static EstimatorOptions Khepera();
   static EstimatorOptions Quadruped();
 
+  // The robust method's lag statistics run (the robust and the fused method):
+  // the time scale from the autocorrelation, the clipped means.
+  bool robust_lags() const {
+    return method == EstimatorMethod::kRobust || method == EstimatorMethod::kFused;
+  }
+  // The similarity map's running sums run (the similarity and the fused method).
+  bool similarity_sums() const {
+    return method == EstimatorMethod::kSimilarity || method == EstimatorMethod::kFused;
+  }
   // The largest lag range searched: T for the paper's method; 3T for the
-  // robust one, whose T follows the motion (up to 3w windows).
-  int searched_lag() const { return method == EstimatorMethod::kRobust ? 3 * max_lag : max_lag; }
-  int largest_window() const { return method == EstimatorMethod::kRobust ? 3 * window : window; }
+  // robust lags, whose T follows the motion (up to 3w windows).
+  int searched_lag() const { return robust_lags() ? 3 * max_lag : max_lag; }
+  int largest_window() const { return robust_lags() ? 3 * window : window; }
   // Samples needed before the first update, and kept: w + 2T for the
-  // paper's method, 3w + 6T (the largest window and range) for the robust one.
+  // paper's method, 3w + 6T (the largest window and range) for robust lags.
   int buffer_length() const { return largest_window() + 2 * searched_lag(); }
 
   // The first constraint broken by the options alone (field and sentence,

@@ -73,6 +73,10 @@ enum class MapperKind {
   // Isomap: classical MDS of shortest paths through each sensor's nearest
   // known pairs (isomap.hpp): for cues that are only sure of near pairs
   kIsomap,
+  // nonmetric SMACOF (Kruskal 1964): fits distances to a monotone curve of
+  // the dissimilarities, not to their values (cue_fusion.hpp): for cues that
+  // grow with distance at an unknown rate; the fused method's, fed every cue
+  kNonmetricSmacof,
   // the estimator's method's own (DefaultMapper in estimator.hpp): what
   // EstimatorOptions asks for unless told otherwise; no mapper of its own
   kMethodDefault,
@@ -84,7 +88,8 @@ inline constexpr EnumName<MapperKind> kMapperKindNames[] = {
     {MapperKind::kClassicalMds, "classical-mds"},
     {MapperKind::kLandmarkMds, "landmark-mds"},
     {MapperKind::kWeightedSmacof, "weighted-smacof"},
-    {MapperKind::kIsomap, "isomap"}};
+    {MapperKind::kIsomap, "isomap"},
+    {MapperKind::kNonmetricSmacof, "nonmetric-smacof"}};
 // Parses a name of the table; returns false for anything else.
 bool ParseMapperKind(const std::string& name, MapperKind* kind);
 std::string MapperKindName(MapperKind kind);

@@ -126,7 +126,7 @@ struct ExperimentArgs {
   std::string out = "report";
   std::optional<int64_t> steps;  // shorter runs (tests); default the paper's
   uint64_t seed = 1;             // first seed
-  std::string method = "all";    // paper, robust, similarity, both or all
+  std::string method = "all";    // paper, robust, similarity, fused, both or all (= the four)
   std::string command;           // the command line, quoted in the report
 };
 

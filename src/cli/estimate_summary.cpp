@@ -160,17 +160,17 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
             << MapperKindName(options.mapper);
   }
-  if (options.method == EstimatorMethod::kSimilarity) summary << ", smoothing " << options.smoothing;
+  if (options.similarity_sums()) summary << ", smoothing " << options.smoothing;
   if (options.mapper == MapperKind::kIsomap) {
     summary << ", neighbours " << IsomapNeighbours(options.neighbours, n - static_cast<int>(
                                                        snapshot.unmeasured_sensors.size()));
   }
   if (options.ego_turn) summary << ", lags as the robot's turns";
-  if (options.method == EstimatorMethod::kRobust && !options.follow_changes) {
+  if (options.robust_lags() && !options.follow_changes) {
     summary << ", not following changes";
   }
   summary << "\n";
-  if (options.method == EstimatorMethod::kRobust && snapshot.updates > 0) {
+  if (options.robust_lags() && snapshot.updates > 0) {
     summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
     if (snapshot.period > 0.0) {
       summary << " (the motion's period: " << FormatNumber(snapshot.period) << " samples)\n";

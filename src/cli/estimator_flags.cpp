@@ -51,9 +51,9 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
 }
 
 void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options) {
-  if (!flags.follow_changes.empty() && options.method != EstimatorMethod::kRobust) {
+  if (!flags.follow_changes.empty() && !options.robust_lags()) {
     throw UsageError("option --follow-changes " + flags.follow_changes +
-                     ": needs --method robust (the paper's method never adapts)");
+                     ": needs --method robust or fused (the paper's method never adapts)");
   }
 }
 

@@ -63,7 +63,7 @@ std::pair<experiment::ExperimentOptions, experiment::ExperimentOptions> PlanExpe
     options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust};
   } else if (args.method == "all") {
     options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kRobust,
-                       EstimatorMethod::kSimilarity};
+                       EstimatorMethod::kSimilarity, EstimatorMethod::kFused};
   } else if (ParseEstimatorMethod(args.method, &method)) {
     options.methods = {method};
   } else {
@@ -122,7 +122,9 @@ int RunExperimentCommand(const ExperimentArgs& args) {
   std::cout << "experiment: " << paper_runs << " runs (" << options.conditions.size()
             << " conditions x " << options.runs << " seeds, " << options.jobs << " jobs";
   if (options.methods.size() == 2) std::cout << "; the paper's method and the robust one on each";
-  if (options.methods.size() > 2) std::cout << "; the paper's, the robust and the similarity method on each";
+  if (options.methods.size() > 2) {
+    std::cout << "; the paper's, the robust, the similarity and the fused method on each";
+  }
   std::cout << ")";
   if (!parts_options.conditions.empty()) {
     std::cout << " and " << total - paper_runs << " of the two-part robots for body parts";

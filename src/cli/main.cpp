@@ -59,31 +59,40 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Lag-search backend: auto (the default: fft from 32 sensors on, below "
                       "that float32 where the CPU has AVX2+FMA or AVX-512, else direct), fft, "
                       "float32, direct (float64) or reference (slow, from the definition)");
-  command->add_option("--method", flags->method,
-                      "paper (the default: the paper's method exactly), robust (ours: w and T "
-                      "from the signals' autocorrelation, edge and weak peaks as missing, a "
-                      "clipped running mean, weighted SMACOF; no tuning of w and T to the "
-                      "robot's motion needed) or similarity (no lags: sensors whose smoothed "
-                      "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
-                      "sensor map)");
-  integer_options.Add(command, "--smoothing", &flags->smoothing,
-                      "With --method similarity: samples each signal is averaged over before it "
-                      "is correlated (default 5; 1 = none)");
-  integer_options.Add(command, "--neighbours", &flags->neighbours,
-                      "With --mapper isomap (the similarity method's): nearest neighbours each "
-                      "sensor links to, below the sensor count (default: 8, or one fewer than "
-                      "the sensors measured)");
-  command->add_option("--follow-changes", flags->follow_changes,
-                      "With --method robust: on (the default) or off: a pair whose recent lags "
-                      "disagree with its average starts a fresh average, so the schema follows "
-                      "a body that changes");
+  command->add_option(
+      "--method", flags->method,
+      "paper (the default: the paper's method exactly), robust (ours: w and T "
+      "from the signals' autocorrelation, edge and weak peaks as missing, a "
+      "clipped running mean, weighted SMACOF; no tuning of w and T to the "
+      "robot's motion needed), similarity (no lags: sensors whose smoothed "
+      "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
+      "sensor map) or fused (ours: the robust lags and the similarity as two "
+      "cues, each through a monotone curve of its own, mapped together by "
+      "nonmetric SMACOF; the most accurate on every simulated motion and on touch)");
+  integer_options.Add(
+      command, "--smoothing", &flags->smoothing,
+      "With --method similarity or fused: samples each signal is averaged over before it "
+      "is correlated (default 5; 1 = none)");
+  integer_options.Add(
+      command, "--neighbours", &flags->neighbours,
+      "With --mapper isomap (the similarity method's) or --method fused: nearest neighbours each "
+      "sensor links to, below the sensor count (default: 8, or one fewer than "
+      "the sensors measured)");
+  command->add_option(
+      "--follow-changes", flags->follow_changes,
+      "With --method robust or fused: on (the default) or off: a pair whose recent lags "
+      "disagree with its average starts a fresh average, so the schema follows "
+      "a body that changes");
   command->add_option("--mapper", flags->mapper,
                       "Mapping: default (the method's own: classical-mds for paper, "
-                      "weighted-smacof for robust, isomap for similarity), classical-mds (the "
+                      "weighted-smacof for robust, isomap for similarity, nonmetric-smacof for "
+                      "fused, which takes no other), classical-mds (the "
                       "paper's), landmark-mds (classical MDS of 64 landmarks, the rest "
                       "triangulated: for thousands of sensors), weighted-smacof (the robust "
-                      "method's) or isomap (classical MDS of shortest paths through each "
-                      "sensor's nearest pairs: for cues sure of near pairs only)");
+                      "method's), isomap (classical MDS of shortest paths through each "
+                      "sensor's nearest pairs: for cues sure of near pairs only) or "
+                      "nonmetric-smacof (distances fitted to a monotone curve of the "
+                      "dissimilarities: for cues whose rate of growth with distance is unknown)");
 }
 
 // The commands' names, in the order --help lists them.
@@ -305,8 +314,9 @@ CLI::App* AddExperimentCommand(CLI::App* app, bodyschema::cli::ExperimentArgs* e
   experiment_command
       ->add_option("--method", experiment->method,
                    "paper (the paper's method, as the paper ran it), robust (ours, on the same "
-                   "presets), similarity (the signal-similarity sensor map), both (paper and "
-                   "robust) or all three, side by side on the same simulated readings")
+                   "presets), similarity (the signal-similarity sensor map), fused (ours: every "
+                   "cue), both (paper and robust) or all four, side by side on the same simulated "
+                   "readings")
       ->capture_default_str();
   return experiment_command;
 }

@@ -27,6 +27,7 @@ std::unique_ptr<internal::PairStatistics> CreatePairStatistics(EstimatorMethod m
     case EstimatorMethod::kPaper: return internal::CreatePaperStatistics();
     case EstimatorMethod::kRobust: return internal::CreateRobustStatistics();
     case EstimatorMethod::kSimilarity: return internal::CreateSimilarityStatistics();
+    case EstimatorMethod::kFused: return internal::CreateFusedStatistics();
   }
   throw std::invalid_argument("unknown estimator method");
 }
@@ -152,12 +153,12 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.window_used = scale.window;
   snapshot.max_lag_used = scale.max_lag;
   snapshot.period = scale.period;
-  MappingResult mapping = mapper_->Map(snapshot.dissimilarities, state_.options.dim);
+  MappingResult mapping = pair_statistics_->Map(state_, snapshot.dissimilarities, *mapper_);
   snapshot.status = mapping.status;
   snapshot.message = std::move(mapping.message);
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.unmeasured_sensors);
-  if (state_.options.method == EstimatorMethod::kRobust && state_.options.follow_changes) {
+  if (state_.options.robust_lags() && state_.options.follow_changes) {
     snapshot.restart_count = state_.restart_count;
   }
   snapshot.lag_diagnostics = lag_diagnostics_;

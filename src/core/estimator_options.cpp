@@ -20,6 +20,7 @@ MapperKind DefaultMapper(EstimatorMethod method) {
   switch (method) {
     case EstimatorMethod::kRobust: return MapperKind::kWeightedSmacof;
     case EstimatorMethod::kSimilarity: return MapperKind::kIsomap;
+    case EstimatorMethod::kFused: return MapperKind::kNonmetricSmacof;
     case EstimatorMethod::kPaper: break;
   }
   return MapperKind::kClassicalMds;
@@ -41,23 +42,26 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
   options.backend = choices.backend.value_or(options.backend);
   options.method = choices.method.value_or(options.method);
   if (choices.follow_changes) {
-    if (options.method != EstimatorMethod::kRobust) {
+    if (!options.robust_lags()) {
       throw OptionError("follow_changes",
-                        "follow_changes needs the robust method (the paper's method never adapts)");
+                        "follow_changes needs the robust or the fused method "
+                        "(the paper's method never adapts)");
     }
     options.follow_changes = *choices.follow_changes;
   }
   if (choices.smoothing) {
-    if (options.method != EstimatorMethod::kSimilarity) {
-      throw OptionError("smoothing", "smoothing needs the similarity method (the others "
-                                     "correlate windows of the raw signals)");
+    if (!options.similarity_sums()) {
+      throw OptionError("smoothing",
+                        "smoothing needs the similarity or the fused method (the "
+                        "others correlate windows of the raw signals)");
     }
     options.smoothing = *choices.smoothing;
   }
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
   options.mapper = ResolvedMapper(options);
-  if (choices.neighbours && options.mapper != MapperKind::kIsomap) {
+  if (choices.neighbours && options.mapper != MapperKind::kIsomap &&
+      options.method != EstimatorMethod::kFused) {
     throw OptionError("neighbours", "neighbours needs the isomap mapper (mapper " +
                                         MapperKindName(options.mapper) + " links every pair)");
   }
@@ -67,7 +71,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
 
 double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double n = num_sensors, nn = n * n;
-  const bool robust = options.method == EstimatorMethod::kRobust;
+  const bool robust = options.robust_lags();
   // the state's n x n arrays (6, and 9 more for the robust method), a
   // snapshot's, the lag search's and a mapping's working copies: 17 and 30 in
   // all, fitted to the peaks /usr/bin/time measured on 1,024 sensors
@@ -77,7 +81,7 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   // the similarity method: its products, and Isomap's graph and geodesics
   // (1,024 sensors: 167 MB measured, 178 MB estimated)
-  const double similarity = options.method == EstimatorMethod::kSimilarity ? 4.0 : 0.0;
+  const double similarity = options.similarity_sums() ? 4.0 : 0.0;
   return 8.0 * ((matrices + similarity) * nn + ring + autocorrelation);
 }
 
@@ -125,11 +129,16 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
   if (ego_turn && method != EstimatorMethod::kRobust) {
     return fail("ego_turn", "ego_turn (the robot's turns as angles) needs the robust method");
   }
+  if (method == EstimatorMethod::kFused && mapper != MapperKind::kMethodDefault &&
+      mapper != MapperKind::kNonmetricSmacof) {
+    return fail("mapper", "mapper " + MapperKindName(mapper) +
+                              ": the fused method maps its cues together with nonmetric-smacof");
+  }
   if (threads < 1 || threads > 1024) {
     return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
   }
   // the ring holds the samples a smoothed value averages (unused by the others)
-  if (smoothing < 1 || (method == EstimatorMethod::kSimilarity && smoothing > buffer_length())) {
+  if (smoothing < 1 || (similarity_sums() && smoothing > buffer_length())) {
     return fail("smoothing", "smoothing " + std::to_string(smoothing) + " must be 1.." +
                                  std::to_string(buffer_length()) + " (the buffer's length)");
   }
@@ -139,7 +148,7 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
   }
   // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
   constexpr int64_t kMaxBuffer = int64_t{1} << 26;
-  const bool robust = method == EstimatorMethod::kRobust;
+  const bool robust = robust_lags();
   const int64_t window_factor = robust ? 3 : 1, lag_factor = robust ? 6 : 2;
   if (window_factor * window + lag_factor * static_cast<int64_t>(max_lag) > kMaxBuffer) {
     return fail(window > kMaxBuffer / (2 * window_factor) ? "window" : "max_lag",
@@ -165,10 +174,10 @@ std::optional<OptionError> EstimatorOptions::ProblemFor(int num_sensors) const {
 
 std::optional<std::string> EstimatorOptions::RecordingLengthProblem(int64_t num_samples) const {
   if (num_samples >= buffer_length()) return std::nullopt;
-  if (method == EstimatorMethod::kRobust) {
-    return std::to_string(num_samples) + " samples, but the robust method's 3 x window " +
-           std::to_string(window) + " + 6 x max-lag " + std::to_string(max_lag) +
-           " needs at least " + std::to_string(buffer_length());
+  if (robust_lags()) {
+    return std::to_string(num_samples) + " samples, but the " + EstimatorMethodName(method) +
+           " method's 3 x window " + std::to_string(window) + " + 6 x max-lag " +
+           std::to_string(max_lag) + " needs at least " + std::to_string(buffer_length());
   }
   return std::to_string(num_samples) + " samples, but window " + std::to_string(window) +
          " + 2 x max-lag " + std::to_string(max_lag) + " needs at least " +

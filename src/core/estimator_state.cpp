@@ -11,8 +11,8 @@ namespace {
 using S = EstimatorState;
 
 size_t Pairs(const S& s) { return static_cast<size_t>(s.num_sensors) * s.num_sensors; }
-bool Robust(const S& s) { return s.options.method == EstimatorMethod::kRobust; }
-bool Similarity(const S& s) { return s.options.method == EstimatorMethod::kSimilarity; }
+bool Robust(const S& s) { return s.options.robust_lags(); }
+bool Similarity(const S& s) { return s.options.similarity_sums(); }
 
 constexpr StateArray kRing[] = {{"ring", &S::ring}};
 // eq. (7)'s averages and the part statistics: both methods

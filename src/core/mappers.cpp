@@ -1,11 +1,14 @@
 // The mappers: the paper's classical MDS of the dissimilarities, unknown
 // pairs filled with the mean of the known ones; landmark MDS, the same with
 // classical MDS on landmarks only, for thousands of sensors; weighted
-// SMACOF, the robust method's; Isomap, the similarity map's.
+// SMACOF, the robust method's; Isomap, the similarity map's; nonmetric
+// SMACOF, the fused method's (fed one cue here, every cue by the method).
+#include "core/mappers.hpp"
+
+#include "bodyschema/cue_fusion.hpp"
 #include "bodyschema/isomap.hpp"
 #include "bodyschema/mds.hpp"
 #include "bodyschema/smacof.hpp"
-#include "core/mappers.hpp"
 
 namespace bodyschema::internal {
 namespace {
@@ -46,7 +49,27 @@ class IsomapMapper final : public Mapper {
   int neighbours_;
 };
 
+// One cue: from the metric fit's layout (weighted SMACOF), then nonmetric,
+// in the dissimilarities' unit.
+class NonmetricSmacofMapper final : public Mapper {
+ public:
+  MapperKind kind() const override { return MapperKind::kNonmetricSmacof; }
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
+    const MappingResult start = WeightedSmacof(dissimilarities, dim);
+    if (start.status != MappingStatus::kOk) return start;
+    Dissimilarities cue = dissimilarities;
+    for (size_t ij = 0; ij < cue.weights.size(); ++ij) cue.weights[ij] = cue.known[ij];
+    MappingResult result = FuseCues({&cue, 1}, start.positions, dim);
+    if (result.status == MappingStatus::kOk) ScaleToFit(dissimilarities, &result.positions);
+    return result;
+  }
+};
+
 }  // namespace
+
+std::unique_ptr<Mapper> CreateNonmetricSmacofMapper() {
+  return std::make_unique<NonmetricSmacofMapper>();
+}
 
 std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours) {
   return std::make_unique<IsomapMapper>(neighbours);

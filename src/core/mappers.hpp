@@ -14,6 +14,7 @@ std::unique_ptr<Mapper> CreateClassicalMdsMapper();
 std::unique_ptr<Mapper> CreateLandmarkMdsMapper();
 std::unique_ptr<Mapper> CreateWeightedSmacofMapper();
 std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours);
+std::unique_ptr<Mapper> CreateNonmetricSmacofMapper();
 
 }  // namespace bodyschema::internal
 

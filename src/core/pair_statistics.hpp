@@ -46,11 +46,23 @@ class PairStatistics {
   // statistics in a resumed state are out of the range it can produce; the
   // arrays' sizes are checked before (CheckStateLayout).
   virtual void Check(const EstimatorState& state) const = 0;
+  // The positions: `mapper` of `dissimilarities` (CurrentDissimilarities)
+  // for most methods; the fused method maps all its cues at once.
+  virtual MappingResult Map(const EstimatorState& state, const Dissimilarities& dissimilarities,
+                            const Mapper& mapper) const {
+    return mapper.Map(dissimilarities, state.options.dim);
+  }
 };
 
 std::unique_ptr<PairStatistics> CreatePaperStatistics();   // paper_statistics.cpp
 std::unique_ptr<PairStatistics> CreateRobustStatistics();  // robust_statistics.cpp
 std::unique_ptr<PairStatistics> CreateSimilarityStatistics();  // similarity_statistics.cpp
+std::unique_ptr<PairStatistics> CreateFusedStatistics();       // fused_statistics.cpp
+
+// The similarity sums' own checks (similarity_statistics.cpp; the fused
+// method runs them too): Inconsistent unless they are what running sums of
+// samples_seen samples can hold.
+void CheckSimilaritySums(const EstimatorState& state);
 
 // Why a resumed state is refused.
 [[noreturn]] inline void Inconsistent(const std::string& what) {

@@ -113,6 +113,17 @@ void SimilarityStatistics::SnapshotStatistics(const EstimatorState& state, Matri
 }
 
 void SimilarityStatistics::Check(const EstimatorState& s) const {
+  CheckSimilaritySums(s);
+  for (size_t ij = 0; ij < s.tdoa_average.size(); ++ij) {
+    if (s.tdoa_average[ij] != 0.0 || s.correlation_average[ij] != 0.0 || s.valid_count[ij] != 0) {
+      Inconsistent("the similarity method keeps no eq. (7) averages");
+    }
+  }
+}
+
+}  // namespace
+
+void CheckSimilaritySums(const EstimatorState& s) {
   const size_t n = s.num_sensors;
   const int64_t expected = std::max<int64_t>(0, s.samples_seen - s.options.smoothing + 1);
   if (s.similarity_count != expected) Inconsistent("similarity_count disagrees with samples_seen");
@@ -137,14 +148,7 @@ void SimilarityStatistics::Check(const EstimatorState& s) const {
       }
     }
   }
-  for (size_t ij = 0; ij < n * n; ++ij) {
-    if (s.tdoa_average[ij] != 0.0 || s.correlation_average[ij] != 0.0 || s.valid_count[ij] != 0) {
-      Inconsistent("the similarity method keeps no eq. (7) averages");
-    }
-  }
 }
-
-}  // namespace
 
 std::unique_ptr<PairStatistics> CreateSimilarityStatistics() {
   return std::make_unique<SimilarityStatistics>();

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "bodyschema/mds.hpp"
+#include "core/principal_axes.hpp"
 
 namespace bodyschema {
 namespace {
@@ -201,22 +202,6 @@ bool Iterate(const SmacofFit& fit, const SmacofOptions& options, Eigen::MatrixXd
   return true;
 }
 
-// Centred, on principal axes, signs fixed, into the active sensors' rows.
-void PlaceOnPrincipalAxes(Eigen::MatrixXd x, const std::vector<int>& active, int dim,
-                          Matrix* positions) {
-  x.rowwise() -= x.colwise().mean();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);
-  Eigen::MatrixXd axes = x * svd.matrixV();
-  for (int c = 0; c < axes.cols(); ++c) {
-    Eigen::Index largest = 0;
-    axes.col(c).cwiseAbs().maxCoeff(&largest);
-    if (axes(largest, c) < 0.0) axes.col(c) *= -1.0;
-  }
-  for (size_t a = 0; a < active.size(); ++a) {
-    for (int c = 0; c < dim && c < axes.cols(); ++c) (*positions)(active[a], c) = axes(a, c);
-  }
-}
-
 }  // namespace
 
 MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
@@ -263,8 +248,26 @@ MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
     }
     return result;
   }
-  PlaceOnPrincipalAxes(std::move(x), active, dim, &result.positions);
+  internal::PlaceOnPrincipalAxes(std::move(x), active, dim, &result.positions);
   return result;
 }
 
+namespace internal {
+
+void PlaceOnPrincipalAxes(Eigen::MatrixXd x, const std::vector<int>& active, int dim,
+                          Matrix* positions) {
+  x.rowwise() -= x.colwise().mean();
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(x, Eigen::ComputeThinV);
+  Eigen::MatrixXd axes = x * svd.matrixV();
+  for (int c = 0; c < axes.cols(); ++c) {
+    Eigen::Index largest = 0;
+    axes.col(c).cwiseAbs().maxCoeff(&largest);
+    if (axes(largest, c) < 0.0) axes.col(c) *= -1.0;
+  }
+  for (size_t a = 0; a < active.size(); ++a) {
+    for (int c = 0; c < dim && c < axes.cols(); ++c) (*positions)(active[a], c) = axes(a, c);
+  }
+}
+
+}  // namespace internal
 }  // namespace bodyschema

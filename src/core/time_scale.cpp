@@ -117,15 +117,14 @@ namespace bodyschema::internal {
 void TimeScaleTracker::Choose(const EstimatorState& state) {
   const EstimatorOptions& options = state.options;
   scale_ = TimeScale{options.window, options.max_lag, 0.0};
-  if (options.method != EstimatorMethod::kRobust || state.autocorrelation_count == 0) return;
+  if (!options.robust_lags() || state.autocorrelation_count == 0) return;
   scale_ = ChooseTimeScale(state.autocorrelation, state.num_sensors, AutocorrelationStep(options),
                            options.window, options.max_lag, options.largest_window(),
                            options.searched_lag());
 }
 
 void TimeScaleTracker::BeforeUpdate(EstimatorState* state) {
-  if (state->options.method != EstimatorMethod::kRobust ||
-      state->updates % kAutocorrelationEvery != 0) {
+  if (!state->options.robust_lags() || state->updates % kAutocorrelationEvery != 0) {
     return;
   }
   UnrollRing(*state, &history_);
@@ -137,7 +136,7 @@ void TimeScaleTracker::BeforeUpdate(EstimatorState* state) {
 }
 
 void CheckAutocorrelation(const EstimatorState& s) {
-  const bool robust = s.options.method == EstimatorMethod::kRobust;
+  const bool robust = s.options.robust_lags();
   const int64_t refreshes = (s.updates + kAutocorrelationEvery - 1) / kAutocorrelationEvery;
   if (s.autocorrelation_count < 0 || s.autocorrelation_count > refreshes ||
       (!robust && s.autocorrelation_count != 0)) {

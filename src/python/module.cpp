@@ -42,8 +42,9 @@ EstimatorOptions ResolveKeywords(const EstimatorChoices& choices) {
     return ResolveEstimatorOptions(choices);
   } catch (const OptionError& error) {
     if (error.field() == "follow_changes") {
-      throw py::value_error("follow_changes: needs method=\"robust\" (the paper's method never "
-                            "adapts)");
+      throw py::value_error(
+          "follow_changes: needs method=\"robust\" or \"fused\" (the paper's method never "
+          "adapts)");
     }
     throw py::value_error(error.what());
   }
@@ -238,7 +239,7 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["backend"] = LagSearchBackendName(o.backend);
   d["method"] = EstimatorMethodName(o.method);
   d["mapper"] = MapperKindName(o.mapper);
-  d["follow_changes"] = o.method == EstimatorMethod::kRobust && o.follow_changes;
+  d["follow_changes"] = o.robust_lags() && o.follow_changes;
   d["smoothing"] = o.smoothing;
   d["neighbours"] = o.neighbours;
   return d;

@@ -46,6 +46,10 @@ std::string MethodDescription(EstimatorMethod method) {
     case EstimatorMethod::kSimilarity:
       return "the signal-similarity sensor map (`--method similarity`, docs/method.md: no lags; "
              "sqrt(1 - r) of the smoothed signals, Isomap)";
+    case EstimatorMethod::kFused:
+      return "our fused method (`--method fused`, docs/method.md: the robust method's lags and "
+             "the similarity map's correlations as two cues, each through a monotone curve of "
+             "its own, mapped together by nonmetric SMACOF)";
     case EstimatorMethod::kPaper: break;
   }
   return "the paper's method";

@@ -161,19 +161,25 @@ TEST_F(EstimateCli, LearningRateAndItsOldNameRateAreOneOption) {
 TEST_F(EstimateCli, ATypoIsNamedWithTheNearestValidName) {
   const std::string rec = dir_ / "rec.csv";
   const std::pair<std::string, std::string> cases[] = {
-      {"", "a command is needed: estimate, bench, simulate and experiment (bodyschema --help "
-           "says more)"},
-      {"estimat " + rec, "unknown command 'estimat' (did you mean 'estimate'?); the commands are "
-                         "estimate, bench, simulate and experiment"},
-      {"estimate " + rec + " --windw 30", "option --windw: estimate has no such option (did you "
-                                          "mean '--window'?); bodyschema estimate --help lists them"},
-      {"estimate " + rec + " --max_lag=30", "option --max_lag: estimate has no such option (did "
-                                            "you mean '--max-lag'?); bodyschema estimate --help "
-                                            "lists them"},
-      {"estimate " + rec + " --method robst", "option --method robst: must be paper, robust or similarity "
-                                              "(did you mean 'robust'?)"},
-      {"estimate " + rec + " --backend fftw", "option --backend fftw: must be auto, direct, "
-                                              "float32, fft or reference (did you mean 'fft'?)"},
+      {"",
+       "a command is needed: estimate, bench, simulate and experiment (bodyschema --help "
+       "says more)"},
+      {"estimat " + rec,
+       "unknown command 'estimat' (did you mean 'estimate'?); the commands are "
+       "estimate, bench, simulate and experiment"},
+      {"estimate " + rec + " --windw 30",
+       "option --windw: estimate has no such option (did you "
+       "mean '--window'?); bodyschema estimate --help lists them"},
+      {"estimate " + rec + " --max_lag=30",
+       "option --max_lag: estimate has no such option (did "
+       "you mean '--max-lag'?); bodyschema estimate --help "
+       "lists them"},
+      {"estimate " + rec + " --method robst",
+       "option --method robst: must be paper, robust, similarity or fused "
+       "(did you mean 'robust'?)"},
+      {"estimate " + rec + " --backend fftw",
+       "option --backend fftw: must be auto, direct, "
+       "float32, fft or reference (did you mean 'fft'?)"},
   };
   for (const auto& [arguments, message] : cases) {
     const CommandResult r = Run(arguments);
@@ -452,9 +458,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"Backend", "", "estimate $D/rec.csv --backend fftw", 2,
                  "option --backend fftw: must be auto, direct, float32, fft or reference"},
         BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
-                 "option --mapper smacof: must be default, classical-mds, landmark-mds, weighted-smacof or isomap"},
+                 "option --mapper smacof: must be default, classical-mds, landmark-mds, "
+                 "weighted-smacof, isomap or nonmetric-smacof"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
-                 "option --method fast: must be paper, robust or similarity"},
+                 "option --method fast: must be paper, robust, similarity or fused"},
         BadInput{"NeighboursAsManyAsTheSensors", "",
                  "estimate $D/rec.csv --method similarity --neighbours 10", 2,
                  "option --neighbours: neighbours 10 must be below the 10 sensors"},
@@ -462,7 +469,7 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --neighbours: neighbours needs the isomap mapper (mapper classical-mds "
                  "links every pair)"},
         BadInput{"SmoothingWithoutTheSimilarityMethod", "", "estimate $D/rec.csv --smoothing 3", 2,
-                 "option --smoothing: smoothing needs the similarity method"},
+                 "option --smoothing: smoothing needs the similarity or the fused method"},
         BadInput{"SmoothingLongerThanTheBuffer", "",
                  "estimate $D/rec.csv --method similarity --smoothing 241", 2,
                  "option --smoothing: smoothing 241 must be 1..240 (the buffer's length)"},
@@ -471,11 +478,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"NoPairEverMeasuredBySimilarity", FlatRecording(600),
                  "estimate $D/bad.csv --dim 1 --method similarity", 1,
                  "$D/bad.csv: no pair of sensors was ever measured"},
+        BadInput{"NoPairEverMeasuredByFused", FlatRecording(800),
+                 "estimate $D/bad.csv --dim 1 --method fused", 1,
+                 "$D/bad.csv: no pair of sensors was ever measured"},
+        BadInput{"FusedWithAnotherMapper", "", "estimate $D/rec.csv --method fused --mapper isomap",
+                 2,
+                 "option --mapper: mapper isomap: the fused method maps its cues together with "
+                 "nonmetric-smacof"},
         BadInput{"FollowChanges", "", "estimate $D/rec.csv --method robust --follow-changes maybe",
                  2, "option --follow-changes maybe: must be on or off"},
-        BadInput{"FollowChangesNeedsRobust", "", "estimate $D/rec.csv --follow-changes off", 2,
-                 "option --follow-changes off: needs --method robust (the paper's method never "
-                 "adapts)"},
+        BadInput{
+            "FollowChangesNeedsRobust", "", "estimate $D/rec.csv --follow-changes off", 2,
+            "option --follow-changes off: needs --method robust or fused (the paper's method never "
+            "adapts)"},
         BadInput{"NumPartsZero", "", "estimate $D/rec.csv --num-parts 0", 2,
                  "option --num-parts 0: must be >= 1"},
         BadInput{"NumPartsAboveTheSensors", "", "estimate $D/rec.csv --num-parts 11", 2,
@@ -483,16 +498,19 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"PartsAsJson", "", "estimate $D/rec.csv --parts $D/p.csv -o $D/pos.json", 2,
                  "option -o $D/pos.json: with body parts the positions come per part, as CSV "
                  "(sensor,x,y[,z],part) only"},
-        BadInput{"EgoColumnMissing", "", "estimate $D/rec.csv --method robust --ego-turn-rate yaw", 2,
-                 "option --ego-turn-rate yaw: $D/rec.csv has no column 'yaw'"},
+        BadInput{"EgoColumnMissing", "", "estimate $D/rec.csv --method robust --ego-turn-rate yaw",
+                 2, "option --ego-turn-rate yaw: $D/rec.csv has no column 'yaw'"},
         BadInput{"EgoNeedsRobust", "", "estimate $D/rec.csv --ego-turn-rate s3", 2,
                  "option --ego-turn-rate s3: needs --method robust"},
-        BadInput{"EgoNeedsTime", "a,b,c\n1,2,3\n", "estimate $D/bad.csv --method robust "
-                 "--ego-turn-rate c", 2,
+        BadInput{"EgoNeedsTime", "a,b,c\n1,2,3\n",
+                 "estimate $D/bad.csv --method robust "
+                 "--ego-turn-rate c",
+                 2,
                  "option --ego-turn-rate c: $D/bad.csv has no time column (t or time) to turn the "
                  "rate into angles"},
         BadInput{"RobustTooFewSamples", ShortRecording(719), "estimate $D/bad.csv --method robust",
-                 1, "$D/bad.csv: 719 samples, but the robust method's 3 x window 60 + 6 x max-lag "
+                 1,
+                 "$D/bad.csv: 719 samples, but the robust method's 3 x window 60 + 6 x max-lag "
                  "90 needs at least 720"},
         BadInput{"NotAnInteger", "", "estimate $D/rec.csv --window ten", 2,
                  "option --window ten: not an integer in -2147483648..2147483647"},

@@ -197,20 +197,24 @@ TEST(ExperimentCli, BothMethodsSideBySide) {
 // All three methods on the same runs: the similarity map beside the paper's
 // method and ours, each with its errors file, its rows and its curves, and
 // its numbers those of `estimate --method similarity` on the same recording.
-TEST(ExperimentCli, AllThreeMethodsSideBySide) {
+TEST(ExperimentCli, AllFourMethodsSideBySide) {
   TempDir dir;
   const int steps = 2000;  // the first checkpoint
-  // all three is the default
+  // all four is the default
   const CommandResult r = RunCommand(kCli + " experiment khepera --runs 1 --steps " +
                                          std::to_string(steps) + " --out " + dir / "report",
                                      dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("the paper's, the robust and the similarity method on each"),
-            std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the paper's, the robust, the similarity and the fused method on each"),
+            std::string::npos)
+      << r.out;
   const std::string similarity = ReadFile(dir / "report/errors-similarity.csv");
   EXPECT_EQ(Lines(similarity).size(), Lines(ReadFile(dir / "report/errors-robust.csv")).size());
+  EXPECT_EQ(Lines(similarity).size(), Lines(ReadFile(dir / "report/errors-fused.csv")).size());
   const std::string md = ReadFile(dir / "report/report.md");
   EXPECT_LT(md.find("| (a) rotation | robust |"), md.find("| (a) rotation | similarity |")) << md;
+  EXPECT_LT(md.find("| (a) rotation | similarity |"), md.find("| (a) rotation | fused |")) << md;
+  EXPECT_NE(md.find("our fused method"), std::string::npos);
   EXPECT_NE(md.find("the signal-similarity sensor map"), std::string::npos);
   EXPECT_NE(ReadFile(dir / "report/fig6.svg").find("(a) rotation, similarity"), std::string::npos);
 
@@ -229,16 +233,17 @@ TEST(ExperimentCli, AllThreeMethodsSideBySide) {
 TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
   TempDir dir;
   struct Case { std::string arguments, message; };
-  for (const Case& c : {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped or all"},
-                        Case{"experiment --runs 0", "option --runs 0: must be >= 1"},
-                        Case{"experiment --jobs -2", "option --jobs -2: must be >= 1"},
-                        Case{"experiment quadruped --steps 100 --method paper",
-                             "option --steps 100: must be >= 480 (window + 2 x max-lag)"},
-                        Case{"experiment khepera --steps 500",
-                             "option --steps 500: must be >= 720 (the robust method's 3 x window "
-                             "+ 6 x max-lag)"},
-                        Case{"experiment --method fast",
-                             "option --method fast: must be paper, robust, similarity, both or all"}}) {
+  for (const Case& c :
+       {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped or all"},
+        Case{"experiment --runs 0", "option --runs 0: must be >= 1"},
+        Case{"experiment --jobs -2", "option --jobs -2: must be >= 1"},
+        Case{"experiment quadruped --steps 100 --method paper",
+             "option --steps 100: must be >= 480 (window + 2 x max-lag)"},
+        Case{"experiment khepera --steps 500",
+             "option --steps 500: must be >= 720 (the robust method's 3 x window "
+             "+ 6 x max-lag)"},
+        Case{"experiment --method fast",
+             "option --method fast: must be paper, robust, similarity, fused, both or all"}}) {
     const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
     EXPECT_EQ(r.exit_code, 2) << c.arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + c.message + "\n") << c.arguments;

@@ -132,8 +132,9 @@ TEST_F(Resume, APaperStateRefusesFollowChanges) {
   ASSERT_EQ(Run("estimate whole.csv --save-state paper.bin -o /dev/null").exit_code, 0);
   const CommandResult r = Run("estimate whole.csv --resume paper.bin --follow-changes on");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(r.err, "bodyschema: error: option --follow-changes on: needs --method robust (the "
-                   "paper's method never adapts)\n");
+  EXPECT_EQ(r.err,
+            "bodyschema: error: option --follow-changes on: needs --method robust or fused (the "
+            "paper's method never adapts)\n");
 }
 
 TEST_F(Resume, SaveEveryNWritesTheStateOfTheLastMultiple) {

@@ -84,7 +84,7 @@ def test_the_robust_method_gives_the_numbers_of_the_command_line(recording, tmp_
     snapshot = estimator.snapshot()
     assert snapshot["window_used"] >= 60 and snapshot["max_lag_used"] >= 1
     assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
-    with pytest.raises(ValueError, match=r"^method fast: must be paper, robust or similarity$"):
+    with pytest.raises(ValueError, match=r"^method fast: must be paper, robust, similarity or fused$"):
         bodyschema.Estimator(6, method="fast")
 
 
@@ -106,6 +106,21 @@ def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recor
     assert np.allclose(estimator.snapshot()["correlation_statistic"], expected, atol=1e-9)
     with pytest.raises(ValueError, match=r"^neighbours 6 must be below the 6 sensors$"):
         bodyschema.Estimator(6, method="similarity", neighbours=6)
+
+
+def test_the_fused_method_is_the_command_lines(recording, tmp_path):
+    path, names, _ = recording
+    out = tmp_path / "fused.csv"
+    result = cli("estimate", path, "--method", "fused", "-o", out)
+    assert result.returncode == 0, result.stderr
+    samples, _ = bodyschema.read_recording(str(path))
+    positions = bodyschema.estimate(samples, names, method="fused")
+    assert positions_csv(names, positions) == out.read_text()
+    estimator = bodyschema.Estimator(6, method="fused", smoothing=4, follow_changes=False)
+    assert estimator.options["mapper"] == "nonmetric-smacof"
+    assert estimator.options["follow_changes"] is False
+    with pytest.raises(ValueError, match=r"^mapper isomap: the fused method maps its cues"):
+        bodyschema.Estimator(6, method="fused", mapper="isomap")
 
 
 def test_following_changes_is_the_command_lines(recording, tmp_path):

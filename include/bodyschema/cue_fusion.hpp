@@ -1,0 +1,76 @@
+// Nonmetric SMACOF of several cues at once: one layout whose distances fit,
+// for each cue, a monotone curve of that cue's dissimilarities (Kruskal
+// 1964, "Nonmetric multidimensional scaling: a numerical method"; Borg and
+// Groenen, "Modern Multidimensional Scaling", ch. 9). A cue need only grow
+// with distance: a TDOA that is offset or compressed for near pairs, a
+// signal similarity that saturates for far ones. The fused method's mapping
+// (docs/method.md, "The fused method").
+#ifndef BODYSCHEMA_CUE_FUSION_HPP_
+#define BODYSCHEMA_CUE_FUSION_HPP_
+
+#include <span>
+#include <vector>
+
+#include "bodyschema/mapping.hpp"
+#include "bodyschema/matrix.hpp"
+
+namespace bodyschema {
+
+// The weighted least-squares non-decreasing fit of `values` in their order
+// (the pool-adjacent-violators algorithm, O(m)): h minimises
+// sum_k weights_k (h_k - values_k)^2 subject to h_0 <= h_1 <= ...; a run of
+// zero weights takes its pool's value (or its neighbour's). Throws
+// std::invalid_argument if the sizes differ or a weight is negative or not
+// finite.
+std::vector<double> IsotonicRegression(std::span<const double> values,
+                                       std::span<const double> weights);
+
+struct CueFusionOptions {
+  int max_iterations = 100;
+  // stop once no position moves by more than this share of the layout's
+  // root-mean-square size in an iteration
+  double tolerance = 1e-7;
+  // weight each cue by 1 / sqrt(its stress) from the second iteration on
+  // (a cue that fits the layout badly counts less); false: equal weights
+  bool adapt_weights = true;
+};
+
+struct CueFusionReport {
+  int iterations = 0;
+  // per cue, after the last iteration: its normalised stress (below) and
+  // the weight it had
+  std::vector<double> cue_stress;
+  std::vector<double> cue_weight;
+};
+
+// Positions (n x dim) whose distances fit every cue's known pairs through a
+// monotone curve of its own, from `start` (n x dim: the cues are nonmetric,
+// so the start sets the scale and, the objective not being convex, the
+// basin):
+// - each iteration, for each cue c, the disparities h_c: the isotonic
+//   regression of the current distances on the order of the cue's values
+//   (ties ordered by the current distances: Kruskal's primary approach),
+//   each known pair weighted 1, scaled so that sum h_c^2 = sum d^2;
+// - the cue's normalised stress s_c = sum (h_c - d)^2 / sum d^2 and its
+//   weight a_c (1, then 1 / sqrt(s_c) of the iteration before with
+//   adapt_weights);
+// - a Guttman transform (smacof.hpp) towards the pairs' weighted mean
+//   disparity sum_c a_c h_c / sum_c a_c, weight sum_c a_c over the cues that
+//   know the pair.
+// The result is centred and on its principal axes (as WeightedSmacof's).
+// Sensors no cue knows a pair of sit at the origin (unmeasured_sensors);
+// fewer than two others: kNotEnoughData. O(m log m + n^3) an iteration (m
+// the known pairs). Throws std::invalid_argument for no cue, cues of
+// different sizes or a start of the wrong shape.
+MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
+                       const CueFusionOptions& options = {}, CueFusionReport* report = nullptr);
+
+// Scales `positions` (n x dim) by the factor whose distances fit the known
+// values of `cue` best in least squares (sum d delta / sum d^2), so that a
+// nonmetric layout comes out in the cue's unit; unchanged when no known pair
+// has a distance.
+void ScaleToFit(const Dissimilarities& cue, Matrix* positions);
+
+}  // namespace bodyschema
+
+#endif  // BODYSCHEMA_CUE_FUSION_HPP_

@@ -1,0 +1,255 @@
+// Nonmetric SMACOF of several cues: isotonic disparities per cue, cue
+// weights from their stress, Guttman transforms (cue_fusion.hpp).
+#include "bodyschema/cue_fusion.hpp"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "core/principal_axes.hpp"
+
+namespace bodyschema {
+
+std::vector<double> IsotonicRegression(std::span<const double> values,
+                                       std::span<const double> weights) {
+  if (values.size() != weights.size()) {
+    throw std::invalid_argument("IsotonicRegression: values and weights differ in size");
+  }
+  for (double w : weights) {
+    if (!(std::isfinite(w) && w >= 0.0)) {
+      throw std::invalid_argument("IsotonicRegression: a weight is negative or not finite");
+    }
+  }
+  // pools of adjacent values: their weighted mean, weight and length
+  struct Pool {
+    double mean, weight;
+    size_t length;
+  };
+  std::vector<Pool> pools;
+  pools.reserve(values.size());
+  for (size_t k = 0; k < values.size(); ++k) {
+    pools.push_back({values[k], weights[k], 1});
+    while (pools.size() > 1 && pools[pools.size() - 2].mean > pools.back().mean) {
+      const Pool last = pools.back();
+      pools.pop_back();
+      Pool& merged = pools.back();
+      const double weight = merged.weight + last.weight;
+      merged.mean = weight > 0.0 ? (merged.mean * merged.weight + last.mean * last.weight) / weight
+                                 : 0.5 * (merged.mean + last.mean);
+      merged.weight = weight;
+      merged.length += last.length;
+    }
+  }
+  std::vector<double> fit;
+  fit.reserve(values.size());
+  for (const Pool& pool : pools) fit.insert(fit.end(), pool.length, pool.mean);
+  return fit;
+}
+
+namespace {
+
+// One cue's known pairs among the active sensors (a < b), sorted once by
+// value; ties are ordered by the current distances each iteration.
+struct CuePairs {
+  std::vector<int> first, second;
+  std::vector<double> value;
+};
+
+void CheckCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim) {
+  if (cues.empty()) throw std::invalid_argument("FuseCues: no cue");
+  const int n = cues[0].num_sensors;
+  for (const Dissimilarities& cue : cues) {
+    if (cue.num_sensors != n || cue.values.rows != n || cue.values.cols != n ||
+        cue.known.size() != static_cast<size_t>(n) * n) {
+      throw std::invalid_argument("FuseCues: every cue must be n x n, of the same n");
+    }
+  }
+  if (dim < 1 || start.rows != n || start.cols != dim) {
+    throw std::invalid_argument("FuseCues: the start must be n x dim, dim >= 1");
+  }
+}
+
+// The sensors some cue knows a pair of, and the others.
+std::vector<int> ActiveSensors(std::span<const Dissimilarities> cues, MappingResult* result) {
+  const int n = cues[0].num_sensors;
+  std::vector<int> active;
+  for (int i = 0; i < n; ++i) {
+    bool any = false;
+    for (const Dissimilarities& cue : cues) {
+      for (int j = 0; j < n && !any; ++j) {
+        any = i != j && cue.is_known(i, j) && std::isfinite(cue.values(i, j));
+      }
+    }
+    (any ? active : result->unmeasured_sensors).push_back(i);
+  }
+  return active;
+}
+
+CuePairs KnownPairs(const Dissimilarities& cue, const std::vector<int>& active) {
+  CuePairs pairs;
+  const int m = static_cast<int>(active.size());
+  for (int a = 0; a < m; ++a) {
+    for (int b = a + 1; b < m; ++b) {
+      const double v = cue.values(active[a], active[b]);
+      if (!cue.is_known(active[a], active[b]) || !std::isfinite(v)) continue;
+      pairs.first.push_back(a);
+      pairs.second.push_back(b);
+      pairs.value.push_back(v);
+    }
+  }
+  return pairs;
+}
+
+// The cue's disparities (scaled to the distances' sum of squares) into
+// `target` and `weight` with weight `alpha`; returns its normalised stress.
+double AddDisparities(const CuePairs& pairs, const Eigen::MatrixXd& distance, double alpha,
+                      Eigen::MatrixXd* target, Eigen::MatrixXd* weight) {
+  const size_t count = pairs.value.size();
+  if (count == 0) return 0.0;
+  std::vector<size_t> order(count);
+  std::iota(order.begin(), order.end(), size_t{0});
+  auto d = [&](size_t k) { return distance(pairs.first[k], pairs.second[k]); };
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
+    if (pairs.value[x] != pairs.value[y]) return pairs.value[x] < pairs.value[y];
+    if (d(x) != d(y)) return d(x) < d(y);
+    return x < y;
+  });
+  std::vector<double> sorted(count);
+  for (size_t k = 0; k < count; ++k) sorted[k] = d(order[k]);
+  const std::vector<double> ones(count, 1.0);
+  const std::vector<double> fit = IsotonicRegression(sorted, ones);
+  double distance_squares = 0.0, fit_squares = 0.0;
+  for (size_t k = 0; k < count; ++k) {
+    distance_squares += sorted[k] * sorted[k];
+    fit_squares += fit[k] * fit[k];
+  }
+  const double scale = fit_squares > 0.0 ? std::sqrt(distance_squares / fit_squares) : 0.0;
+  double misfit = 0.0;
+  for (size_t k = 0; k < count; ++k) {
+    const double h = fit[k] * scale;
+    misfit += (h - sorted[k]) * (h - sorted[k]);
+    const int a = pairs.first[order[k]], b = pairs.second[order[k]];
+    (*target)(a, b) += alpha * h;
+    (*weight)(a, b) += alpha;
+  }
+  return distance_squares > 0.0 ? misfit / distance_squares : 0.0;
+}
+
+Eigen::MatrixXd Distances(const Eigen::MatrixXd& x) {
+  const Eigen::Index m = x.rows();
+  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    for (Eigen::Index b = a + 1; b < m; ++b) d(a, b) = d(b, a) = (x.row(a) - x.row(b)).norm();
+  }
+  return d;
+}
+
+// One Guttman transform X <- V^+ B(X) X with the pairs' weights and targets
+// (upper triangles). False if V cannot be factored or X stops being finite.
+bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
+                 const Eigen::MatrixXd& distance, Eigen::MatrixXd* x) {
+  const Eigen::Index m = x->rows();
+  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(m, m), b = Eigen::MatrixXd::Zero(m, m);
+  for (Eigen::Index a = 0; a < m; ++a) {
+    for (Eigen::Index c = a + 1; c < m; ++c) {
+      const double w = weight(a, c);
+      if (w <= 0.0) continue;
+      v(a, c) = v(c, a) = -w;
+      v(a, a) += w;
+      v(c, c) += w;
+      if (distance(a, c) <= 0.0) continue;
+      // the pair's mean disparity target(a, c) / w, times w, over the distance
+      const double entry = -target(a, c) / distance(a, c);
+      b(a, c) = b(c, a) = entry;
+      b(a, a) -= entry;
+      b(c, c) -= entry;
+    }
+  }
+  // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
+  v.array() += 1.0 / static_cast<double>(m);
+  const Eigen::LDLT<Eigen::MatrixXd> solver(v);
+  if (solver.info() != Eigen::Success) return false;
+  Eigen::MatrixXd next = solver.solve(b * *x);
+  if (!next.allFinite()) return false;
+  *x = std::move(next);
+  return true;
+}
+
+}  // namespace
+
+MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
+                       const CueFusionOptions& options, CueFusionReport* report) {
+  CheckCues(cues, start, dim);
+  const int n = cues[0].num_sensors;
+  MappingResult result;
+  result.positions = Matrix(n, dim);
+  const std::vector<int> active = ActiveSensors(cues, &result);
+  const int m = static_cast<int>(active.size());
+  if (m < 2) {
+    result.status = MappingStatus::kNotEnoughData;
+    result.message = "fewer than two sensors have a measured pair: no positions yet";
+    return result;
+  }
+  std::vector<CuePairs> pairs;
+  for (const Dissimilarities& cue : cues) pairs.push_back(KnownPairs(cue, active));
+  Eigen::MatrixXd x(m, dim);
+  for (int a = 0; a < m; ++a) {
+    for (int c = 0; c < dim; ++c) x(a, c) = start(active[a], c);
+  }
+  if (!x.allFinite()) throw std::invalid_argument("FuseCues: the start is not finite");
+  if (x.norm() == 0.0) {  // one point: spread it, as WeightedSmacof does
+    for (int a = 0; a < m; ++a) {
+      for (int c = 0; c < dim; ++c) x(a, c) = std::cos(0.7548776662 * (a + 1) * (c + 1));
+    }
+  }
+  std::vector<double> alpha(cues.size(), 1.0), used = alpha, stress(cues.size(), 0.0);
+  int iteration = 0;
+  while (iteration < options.max_iterations) {
+    const Eigen::MatrixXd distance = Distances(x);
+    Eigen::MatrixXd target = Eigen::MatrixXd::Zero(m, m), weight = Eigen::MatrixXd::Zero(m, m);
+    for (size_t c = 0; c < cues.size(); ++c) {
+      stress[c] = AddDisparities(pairs[c], distance, alpha[c], &target, &weight);
+    }
+    const Eigen::MatrixXd before = x;
+    if (!GuttmanStep(weight, target, distance, &x)) {
+      result.status = MappingStatus::kFailed;
+      result.message = "nonmetric SMACOF: an iteration gave a value that is not finite";
+      return result;
+    }
+    ++iteration;
+    used = alpha;
+    if (options.adapt_weights) {
+      for (size_t c = 0; c < cues.size(); ++c)
+        alpha[c] = 1.0 / std::sqrt(std::max(stress[c], 1e-6));
+    }
+    const double size = x.norm() / std::sqrt(static_cast<double>(m));
+    if ((x - before).cwiseAbs().maxCoeff() <= options.tolerance * size) break;
+  }
+  if (report) *report = CueFusionReport{iteration, stress, used};
+  internal::PlaceOnPrincipalAxes(std::move(x), active, dim, &result.positions);
+  return result;
+}
+
+void ScaleToFit(const Dissimilarities& cue, Matrix* positions) {
+  const int n = cue.num_sensors;
+  if (positions->rows != n) throw std::invalid_argument("ScaleToFit: n x dim positions");
+  double cross = 0.0, squares = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (!cue.is_known(i, j) || !std::isfinite(cue.values(i, j))) continue;
+      double d2 = 0.0;
+      for (int c = 0; c < positions->cols; ++c) {
+        const double e = (*positions)(i, c) - (*positions)(j, c);
+        d2 += e * e;
+      }
+      cross += std::sqrt(d2) * cue.values(i, j);
+      squares += d2;
+    }
+  }
+  if (!(squares > 0.0) || !(cross > 0.0)) return;
+  for (double& v : positions->data) v *= cross / squares;
+}
+
+}  // namespace bodyschema

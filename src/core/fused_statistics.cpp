@@ -1,0 +1,108 @@
+// The fused method (docs/method.md, "The fused method"): the robust method's
+// lag statistics and the similarity map's running sums side by side, two
+// cues of each pair's distance, mapped together by nonmetric SMACOF
+// (cue_fusion.hpp).
+#include <utility>
+
+#include "bodyschema/cue_fusion.hpp"
+#include "bodyschema/isomap.hpp"
+#include "bodyschema/smacof.hpp"
+#include "core/pair_statistics.hpp"
+
+namespace bodyschema::internal {
+namespace {
+
+// The lags' layout starts the fit when they know at least this share of the
+// pairs of the sensors measured; below it (a touch skin, whose far pairs are
+// never active together) the similarity's Isomap layout does.
+constexpr double kLagStartShare = 0.5;
+
+class FusedStatistics final : public PairStatistics {
+ public:
+  FusedStatistics() : lags_(CreateRobustStatistics()), similarity_(CreateSimilarityStatistics()) {}
+  void AddSample(EstimatorState* state) override { similarity_->AddSample(state); }
+  void Update(const MeasuredUpdate& update, EstimatorState* state) const override {
+    lags_->Update(update, state);
+  }
+  // the lag cue: what a TDOA matrix, a report and the body parts show
+  Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override {
+    return lags_->CurrentDissimilarities(state);
+  }
+  void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
+                          Matrix* correlation) const override {
+    lags_->SnapshotStatistics(state, lag, correlation);
+  }
+  void Check(const EstimatorState& state) const override {
+    lags_->Check(state);
+    CheckSimilaritySums(state);
+  }
+  MappingResult Map(const EstimatorState& state, const Dissimilarities& lags,
+                    const Mapper& mapper) const override;
+
+ private:
+  std::unique_ptr<PairStatistics> lags_, similarity_;
+};
+
+// The share of the pairs of sensors with a known pair that `d` knows.
+double KnownShare(const Dissimilarities& d) {
+  const int n = d.num_sensors;
+  int64_t known = 0, measured = 0;
+  for (int i = 0; i < n; ++i) {
+    int64_t pairs = 0;
+    for (int j = 0; j < n; ++j) pairs += i != j && d.is_known(i, j) ? 1 : 0;
+    known += pairs;
+    measured += pairs > 0 ? 1 : 0;
+  }
+  // known counts each pair twice
+  return measured >= 2 ? static_cast<double>(known) / static_cast<double>(measured * (measured - 1))
+                       : 0.0;
+}
+
+// The similarity as a cue that grows with distance beyond its neighbours:
+// the geodesics of Isomap's graph (a raw similarity saturates for far pairs).
+Dissimilarities GeodesicCue(const Dissimilarities& similarity, int neighbours) {
+  const int n = similarity.num_sensors;
+  Dissimilarities cue = NoneKnown(n);
+  cue.values = GeodesicDistances(similarity, neighbours);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      const size_t ij = static_cast<size_t>(i) * n + j;
+      if (i == j || !std::isfinite(cue.values(i, j))) {
+        cue.values(i, j) = 0.0;
+        continue;
+      }
+      cue.known[ij] = 1;
+      cue.weights[ij] = 1.0;
+    }
+  }
+  return cue;
+}
+
+MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilarities& lags,
+                                   const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
+  const int dim = state.options.dim, neighbours = state.options.neighbours;
+  const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
+  const bool lags_start = KnownShare(lags) >= kLagStartShare;
+  MappingResult start =
+      lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, neighbours);
+  if (start.status != MappingStatus::kOk) {
+    start = lags_start ? Isomap(similarity, dim, neighbours) : WeightedSmacof(lags, dim);
+  }
+  if (start.status != MappingStatus::kOk) return start;
+  // each cue with every known pair weighted alike: the lags' own weights
+  // grow with the lag, and would hand the far pairs to one cue
+  Dissimilarities lag_cue = lags;
+  for (size_t ij = 0; ij < lag_cue.weights.size(); ++ij) lag_cue.weights[ij] = lag_cue.known[ij];
+  const Dissimilarities cues[] = {std::move(lag_cue), GeodesicCue(similarity, neighbours)};
+  MappingResult fused = FuseCues(cues, start.positions, dim);
+  if (fused.status == MappingStatus::kOk) ScaleToFit(lags, &fused.positions);
+  return fused;
+}
+
+}  // namespace
+
+std::unique_ptr<PairStatistics> CreateFusedStatistics() {
+  return std::make_unique<FusedStatistics>();
+}
+
+}  // namespace bodyschema::internal

@@ -1,0 +1,112 @@
+// The fused method: both statistics kept, saved and resumed states, states
+// it cannot have written refused, its options, and a layout found.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/estimator.hpp"
+#include "support/synthetic.hpp"
+
+namespace bodyschema {
+namespace {
+
+EstimatorOptions FusedOptions() {
+  EstimatorOptions options;
+  options.method = EstimatorMethod::kFused;
+  options.window = 20;
+  options.max_lag = 10;
+  options.stride = 5;
+  return options;
+}
+
+TEST(FusedMethod, KeepsTheRobustLagsAndTheSimilaritySums) {
+  const Matrix layout = testing::RandomLayout(6, 2, 3);
+  const std::vector<double> rows = testing::SweepRecording(layout, 3000, 4);
+  EstimatorOptions robust = FusedOptions(), similarity = FusedOptions();
+  robust.method = EstimatorMethod::kRobust;
+  similarity.method = EstimatorMethod::kSimilarity;
+  TdoaEstimator fused(6, FusedOptions()), lags(6, robust), sums(6, similarity);
+  fused.AddBlock(rows);
+  lags.AddBlock(rows);
+  sums.AddBlock(rows);
+  EXPECT_EQ(fused.state().lag_location, lags.state().lag_location);
+  EXPECT_EQ(fused.state().valid_count, lags.state().valid_count);
+  EXPECT_EQ(fused.state().similarity_products, sums.state().similarity_products);
+  // what a TDOA matrix shows: the lag cue
+  const Snapshot snapshot = fused.TakeSnapshot();
+  EXPECT_EQ(snapshot.dissimilarities.values.data, lags.TakeSnapshot().dissimilarities.values.data);
+  EXPECT_EQ(fused.options().mapper, MapperKind::kNonmetricSmacof);
+}
+
+TEST(FusedMethod, AResumedStateGivesTheBitsOfOneRun) {
+  const Matrix layout = testing::RandomLayout(7, 2, 8);
+  const std::vector<double> rows = testing::SweepRecording(layout, 2500, 9);
+  TdoaEstimator whole(7, FusedOptions());
+  whole.AddBlock(rows);
+  for (size_t cut : {3u, 900u, 2499u}) {
+    TdoaEstimator first(7, FusedOptions());
+    first.AddBlock(std::span<const double>(rows).first(cut * 7));
+    TdoaEstimator rest(first.state());
+    rest.AddBlock(std::span<const double>(rows).subspan(cut * 7));
+    EXPECT_EQ(rest.TakeSnapshot().positions.data, whole.TakeSnapshot().positions.data) << cut;
+  }
+}
+
+TEST(FusedMethod, StatesItCannotHaveWrittenAreRefused) {
+  TdoaEstimator estimator(5, FusedOptions());
+  estimator.AddBlock(testing::SweepRecording(testing::RandomLayout(5, 2, 1), 600, 2));
+  EstimatorState count = estimator.state();
+  ++count.similarity_count;
+  EXPECT_THROW(TdoaEstimator{count}, std::invalid_argument);
+  EstimatorState location = estimator.state();
+  location.lag_location[1] = -1.0;
+  EXPECT_THROW(TdoaEstimator{location}, std::invalid_argument);
+  EstimatorState missing = estimator.state();
+  missing.similarity_products.pop_back();
+  EXPECT_THROW(TdoaEstimator{missing}, std::invalid_argument);
+  EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
+}
+
+TEST(FusedMethod, FindsASweptLayoutAtLeastAsWellAsEitherCue) {
+  const Matrix layout = testing::RandomLayout(12, 2, 31);
+  const std::vector<double> rows = testing::SweepRecording(layout, 20000, 32, 30.0, 2000, 0.1);
+  double errors[3];
+  const EstimatorMethod methods[] = {EstimatorMethod::kFused, EstimatorMethod::kRobust,
+                                     EstimatorMethod::kSimilarity};
+  for (int k = 0; k < 3; ++k) {
+    EstimatorOptions options = FusedOptions();
+    options.window = 60;
+    options.max_lag = 40;
+    options.method = methods[k];
+    TdoaEstimator estimator(12, options);
+    estimator.AddBlock(rows);
+    const Snapshot snapshot = estimator.TakeSnapshot();
+    ASSERT_EQ(snapshot.status, MappingStatus::kOk) << snapshot.message;
+    errors[k] = ProcrustesError(layout, snapshot.positions);
+  }
+  EXPECT_LT(errors[0], 0.1);
+  EXPECT_LE(errors[0], 1.1 * std::min(errors[1], errors[2]))
+      << "robust " << errors[1] << ", similarity " << errors[2];
+}
+
+TEST(FusedMethod, OptionsOutOfRangeAreNamed) {
+  EstimatorOptions options = FusedOptions();
+  options.mapper = MapperKind::kIsomap;
+  ASSERT_TRUE(options.Problem().has_value());
+  EXPECT_EQ(options.Problem()->field(), "mapper");
+  options.mapper = MapperKind::kNonmetricSmacof;
+  EXPECT_FALSE(options.Problem().has_value());
+  options.smoothing = 3;
+  options.follow_changes = false;
+  EXPECT_FALSE(options.Problem().has_value());
+  options.ego_turn = true;
+  ASSERT_TRUE(options.Problem().has_value());
+  EXPECT_EQ(options.Problem()->field(), "ego_turn");
+  EXPECT_EQ(
+      FusedOptions().RecordingLengthProblem(119).value_or(""),
+      "119 samples, but the fused method's 3 x window 20 + 6 x max-lag 10 needs at least 120");
+}
+
+}  // namespace
+}  // namespace bodyschema
