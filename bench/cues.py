@@ -32,8 +32,11 @@ CASES = [
     ("khepera-avoid", "khepera-avoid", None, "khepera"),
     ("khepera-follow", "khepera-follow", None, "khepera"),
     ("quadruped-walk", "quadruped-walk", None, "quadruped"),
+    ("skin-stroke", "skin-stroke", None, "khepera"),
+    ("skin-stroke-binary", "skin-stroke-binary", None, "khepera"),
 ]
 METHODS = ("paper", "robust", "similarity", "fused")
+FAILED = 1.0  # the score of a run that gave no positions (a collapsed layout's)
 
 
 def peer_error(args, rec, truth, how, dim):
@@ -57,10 +60,12 @@ def run_case(args, case, seed):
                         "-o", rec, "--truth", truth], check=True, capture_output=True)
     errors = {}
     for method in METHODS:
-        out = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth", truth,
-                              "--method", method, "-o", "/dev/null"], check=True,
-                             capture_output=True, text=True).stdout
-        errors[method] = float(re.search(r"procrustes error: (\S+)", out).group(1))
+        run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth", truth,
+                              "--method", method, "-o", "/dev/null"], capture_output=True,
+                             text=True)
+        # no positions at all (every pair unknown: exit 1) scores as a collapsed layout, 1
+        errors[method] = (float(re.search(r"procrustes error: (\S+)", run.stdout).group(1))
+                          if run.returncode == 0 else FAILED)
     if args.peer:
         dim = 3 if preset == "quadruped" else 2
         for how in ("mds", "isomap"):
@@ -95,10 +100,13 @@ def main():
     for case in cases:
         rows = [errors for name, errors in results if name == case[0]]
         means = [statistics.mean(r[c] for r in rows) for c in columns]
+        failed = [sum(1 for r in rows if r[c] is FAILED) for c in columns]
         best = min(means)
-        cells = [("**%.3f**" if m == best else "%.3f") % m for m in means]
+        cells = [("**%.3f**" if m == best else "%.3f") % m + (" (%d failed)" % f if f else "")
+                 for m, f in zip(means, failed)]
         print("| %s | %s |" % (case[0], " | ".join(cells)))
-    print("\nProcrustes error at 10,000 steps, mean of seeds %s, presets only." % args.seeds)
+    print("\nProcrustes error at 10,000 steps, mean of seeds %s, presets only; a run that gave "
+          "no positions counts as 1." % args.seeds)
 
 
 if __name__ == "__main__":

@@ -80,6 +80,15 @@ struct SensorMove {
   std::array<double, 3> offset{};     // m, in the body's frame
 };
 
+// How taxels read their MuJoCo touch sensors (the normal contact force in
+// the site's volume): force / full_scale plus the scenario's noise, or with
+// `binary`, 1 where that value exceeds `threshold`, else 0.
+struct TouchReading {
+  double full_scale = 0.03;  // N: the force that reads 1
+  bool binary = false;
+  double threshold = 0.1;  // of full scale, with binary
+};
+
 // A scenario file (JSON), resolved. See docs/scenarios.md for the schema.
 struct Scenario {
   std::string name;         // file stem, e.g. "khepera-rotate"
@@ -98,6 +107,7 @@ struct Scenario {
   double terrain_bump_height = 1.0;  // fraction of the hfield's elevation range
   BehaviourConfig behaviour;
   SensorMove move_sensor;
+  TouchReading touch;
 };
 
 // Loads a scenario: a built-in name (see BuiltInScenarios) or a path to a
@@ -137,7 +147,9 @@ class Simulation {
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // The light sensors: sites whose name starts with "light", in model order.
+  // The sensors, in model order: light sensors (sites whose name starts with
+  // "light") and taxels (sites named "taxel*", each with a MuJoCo touch
+  // sensor on it).
   const std::vector<std::string>& sensor_names() const;
   // Each sensor's position in the frame of the body it sits on (m), n x 3,
   // now; with a move_sensor, the layout before the move and the one the run

@@ -367,11 +367,7 @@ int SeriesEstimate::Finish() {
   for (const std::string& warning : trust_warnings) {
     std::cerr << "warning: " << name << ": " << warning << "\n";
   }
-  for (int s : snapshot.unmeasured_sensors) {
-    std::cerr << "warning: sensor '" << names_[s]
-              << "' never got a measurement (its signal is flat); it is placed at the "
-                 "centroid and left out of the errors\n";
-  }
+  WarnAboutUnmeasured(names_, snapshot.unmeasured_sensors);
   const bool has_truth = !args_.input.truth.empty();
   std::ostringstream summary;
   PrintSummary(summary, *recording_, names_, options_, snapshot, has_truth ? &truth_ : nullptr);

@@ -201,6 +201,27 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
 }
 
+void WarnAboutUnmeasured(const std::vector<std::string>& names,
+                         const std::vector<int>& unmeasured) {
+  // one line for all beyond a few: a skin of hundreds of taxels, most never
+  // touched, would scroll away
+  constexpr size_t kNamedUnmeasured = 5;
+  if (unmeasured.size() <= kNamedUnmeasured) {
+    for (int s : unmeasured) {
+      std::cerr << "warning: sensor '" << names[s]
+                << "' never got a measurement (its signal is flat); it is placed at the "
+                   "centroid and left out of the errors\n";
+    }
+    return;
+  }
+  std::cerr << "warning: " << unmeasured.size()
+            << " sensors never got a measurement (their signals are flat): ";
+  for (size_t k = 0; k < kNamedUnmeasured; ++k) std::cerr << names[unmeasured[k]] << ", ";
+  std::cerr << "and " << unmeasured.size() - kNamedUnmeasured
+            << " more (the summary lists them); they are placed at the centroid and left out "
+               "of the errors\n";
+}
+
 std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options) {
   std::vector<std::string> warnings;
   if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return warnings;

@@ -42,6 +42,9 @@ void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned
 // for the similarity method), or most measured lags on the edge of the lag
 // range (a motion slower than the options expect).
 std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options);
+// On stderr: each sensor that never got a measurement, one line each up to
+// five, else one line naming the first five and the count.
+void WarnAboutUnmeasured(const std::vector<std::string>& names, const std::vector<int>& unmeasured);
 // --verbose: the summary's more lines: the time scale (every lag method),
 // the map's stress, the unknown pairs (the first 20), and the sensors
 // measured in the fewest updates (the 10 lowest shares).

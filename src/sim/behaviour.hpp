@@ -75,6 +75,7 @@ const std::vector<BehaviourEntry>& BehaviourRegistry();
 std::vector<BehaviourEntry> KheperaBehaviours();    // khepera_behaviours.cpp
 std::vector<BehaviourEntry> QuadrupedBehaviours();  // quadruped_behaviours.cpp
 std::vector<BehaviourEntry> GenericBehaviours();    // generic_behaviours.cpp
+std::vector<BehaviourEntry> SkinBehaviours();       // skin_behaviours.cpp
 
 // Checks the parameters against the model and builds the behaviour; throws
 // ConfigError.

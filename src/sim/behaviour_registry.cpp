@@ -37,7 +37,8 @@ void Parameters::Fail(const std::string& name, const std::string& message) const
 const std::vector<BehaviourEntry>& BehaviourRegistry() {
   static const std::vector<BehaviourEntry> registry = [] {
     std::vector<BehaviourEntry> all;
-    for (auto family : {KheperaBehaviours, QuadrupedBehaviours, GenericBehaviours}) {
+    for (auto family :
+         {KheperaBehaviours, QuadrupedBehaviours, SkinBehaviours, GenericBehaviours}) {
       for (BehaviourEntry& entry : family()) all.push_back(std::move(entry));
     }
     return all;

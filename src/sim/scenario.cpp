@@ -202,7 +202,7 @@ BehaviourConfig ParseBehaviour(const json& value) {
 Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
   const Fields fields(root, "");
   fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
-                        "steps", "noise", "seed", "terrain", "behaviour", "move_sensor"});
+                        "steps", "noise", "seed", "terrain", "behaviour", "move_sensor", "touch"});
   Scenario scenario;
   scenario.description = fields.String("description", "");
   if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
@@ -229,6 +229,13 @@ Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
     terrain.RejectUnknown({"hfield", "bump_height"});
     scenario.terrain_hfield = terrain.String("hfield", "");
     scenario.terrain_bump_height = terrain.Positive("bump_height", 1.0);
+  }
+  if (fields.Has("touch")) {
+    const Fields touch(fields.Get("touch"), "touch");
+    touch.RejectUnknown({"full_scale", "binary", "threshold"});
+    scenario.touch.full_scale = touch.Positive("full_scale", scenario.touch.full_scale);
+    scenario.touch.binary = touch.Bool("binary", false);
+    scenario.touch.threshold = touch.Positive("threshold", scenario.touch.threshold);
   }
   if (!fields.Has("behaviour")) fields.Fail("behaviour", "missing");
   scenario.behaviour = ParseBehaviour(fields.Get("behaviour"));

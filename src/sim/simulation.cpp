@@ -81,6 +81,8 @@ struct Simulation::Impl {
   mjModel* model = nullptr;
   mjData* data = nullptr;
   std::vector<int> sites;
+  // per sensor: the sensordata address of a taxel's touch sensor; -1 for a light sensor
+  std::vector<int> touch_address;
   std::vector<std::string> names, bodies;
   int base_body = -1;
   std::unique_ptr<sim::Behaviour> behaviour;
@@ -136,14 +138,17 @@ struct Simulation::Impl {
 
     for (int s = 0; s < model->nsite; ++s) {
       const char* name = mj_id2name(model, mjOBJ_SITE, s);
-      if (name && std::strncmp(name, "light", 5) == 0) {
-        sites.push_back(s);
-        names.push_back(name);
-        bodies.push_back(mj_id2name(model, mjOBJ_BODY, model->site_bodyid[s]));
-      }
+      const bool light = name && std::strncmp(name, "light", 5) == 0;
+      const bool taxel = name && std::strncmp(name, "taxel", 5) == 0;
+      if (!light && !taxel) continue;
+      sites.push_back(s);
+      names.push_back(name);
+      bodies.push_back(mj_id2name(model, mjOBJ_BODY, model->site_bodyid[s]));
+      touch_address.push_back(light ? -1 : TouchSensorAddress(s, name));
     }
     if (sites.empty()) {
-      throw sim::ConfigError("the model has no light sensor (a site named light*)");
+      throw sim::ConfigError(
+          "the model has no light sensor or taxel (a site named light* or taxel*)");
     }
     for (size_t k = 0; k < sites.size(); ++k) {
       // a recording's header must read back: the rules of every input's names
@@ -181,6 +186,33 @@ struct Simulation::Impl {
     behaviour->Reset(context);
     mj_forward(model, data);
     ReadSensors();
+  }
+
+  // Where the touch sensor on taxel site `site` writes its force.
+  int TouchSensorAddress(int site, const char* name) const {
+    for (int k = 0; k < model->nsensor; ++k) {
+      if (model->sensor_type[k] == mjSENS_TOUCH && model->sensor_objid[k] == site) {
+        return model->sensor_adr[k];
+      }
+    }
+    throw sim::ConfigError("taxel site '" + std::string(name) +
+                           "' has no touch sensor (<touch site=\"" + name + "\"/>)");
+  }
+
+  // A taxel's reading: its force against the scenario's full scale (binary:
+  // above the threshold or not), noise before the threshold.
+  void ReadTaxel(size_t k) {
+    const TouchReading& touch = scenario.touch;
+    const double value = data->sensordata[touch_address[k]] / touch.full_scale;
+    const double noisy =
+        value + (scenario.noise > 0.0 ? scenario.noise * noise_random.Normal() : 0.0);
+    clean[k] = touch.binary ? (value > touch.threshold ? 1.0 : 0.0) : value;
+    readings[k] = touch.binary ? (noisy > touch.threshold ? 1.0 : 0.0) : noisy;
+    if (!std::isfinite(noisy)) {
+      throw std::runtime_error("taxel '" + names[k] + "' read a non-finite force at step " +
+                               std::to_string(steps_done) +
+                               " (the simulation is unstable; see MuJoCo's warnings)");
+    }
   }
 
   // The site's pose after scenario.move_sensor: turned about its body's z
@@ -232,6 +264,10 @@ struct Simulation::Impl {
   void ReadSensors() {
     const double* light = scenario.light.data();
     for (size_t k = 0; k < sites.size(); ++k) {
+      if (touch_address[k] >= 0) {
+        ReadTaxel(k);
+        continue;
+      }
       const int s = sites[k];
       const mjtNum* p = data->site_xpos + 3 * s;
       const mjtNum* r = data->site_xmat + 9 * s;

@@ -344,6 +344,22 @@ TEST_F(EstimateCli, ReferenceBackendAgreesWithTheDirectOne) {
   }
 }
 
+TEST_F(EstimateCli, ManyDeadChannelsAreOneWarning) {
+  std::vector<double> rows = testing::SweepRecording(layout_, 3000, 2);
+  for (size_t t = 0; t < rows.size() / 10; ++t) {
+    for (size_t s = 2; s < 9; ++s) rows[t * 10 + s] = 0.0;  // s3 .. s9 dead
+  }
+  WriteFile(dir_ / "dead.csv", RecordingCsv(layout_, rows));
+  const CommandResult r = Run("estimate " + dir_ / "dead.csv" + " -o " + dir_ / "out.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 7 sensors never got a measurement (their signals are flat): s3, "
+                       "s4, s5, s6, s7, and 2 more (the summary lists them)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("warning: sensor '"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("sensors never measured: s3, s4, s5, s6, s7, s8, s9"), std::string::npos);
+}
+
 TEST_F(EstimateCli, DeadChannelWarnsAndStaysFinite) {
   std::vector<double> rows = testing::SweepRecording(layout_, 3000, 2);
   for (size_t t = 0; t < rows.size() / 10; ++t) rows[t * 10 + 3] = 0.0;

@@ -35,12 +35,12 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
   ASSERT_EQ(r.exit_code, 0);
   for (const char* name : {"khepera-rotate ", "khepera-random ", "khepera-avoid ",
                            "khepera-follow ", "quadruped-walk ", "khepera-turret ",
-                           "quadruped-two-part "}) {
+                           "quadruped-two-part ", "skin-stroke ", "skin-stroke-binary "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
-  // a heading and seven scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
+  // a heading and nine scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
   EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 8);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 10);
   // then the example scenario files
   for (const char* file : {"tumbling-cube.json ", "waving-arm.json ", "khepera-kiks-rotate.json ",
                            "khepera-rotate-move.json "}) {
@@ -406,7 +406,8 @@ TEST(SimulateCli, ATypoInAScenarioIsNamedWithTheNearestValidName) {
        "'behavior': unknown key (did you mean 'behaviour'?)"},
       {"{" + models + ", \"behaviour\": {\"type\": \"khepera-rotat\"}}",
        "'behaviour.type': 'khepera-rotat' is not one of khepera-rotate, khepera-turret, "
-       "khepera-random, khepera-avoid, khepera-follow, quadruped-walk, free-body-script, "
+       "khepera-random, khepera-avoid, khepera-follow, quadruped-walk, finger-strokes, "
+       "free-body-script, "
        "sinusoid (did you mean 'khepera-rotate'?)"},
       {"{" + models + ", \"behaviour\": {\"type\": \"khepera-rotate\", \"turn_perid\": 9}}",
        "'behaviour.turn_perid': unknown parameter for khepera-rotate (did you mean "

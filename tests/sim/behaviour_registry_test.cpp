@@ -29,7 +29,7 @@ TEST(BuiltInBehaviours, NamesAndParametersAreUniqueAndDocumented) {
   }
   EXPECT_EQ(names, (std::set<std::string>{"khepera-rotate", "khepera-turret", "khepera-random",
                                           "khepera-avoid", "khepera-follow", "quadruped-walk",
-                                          "free-body-script", "sinusoid"}));
+                                          "finger-strokes", "free-body-script", "sinusoid"}));
 }
 
 // docs/scenarios.md has a heading per behaviour and a row per parameter with

@@ -2,6 +2,7 @@
 // facing away or shadowed (by the world or the robot's own body).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "bodyschema/io.hpp"
@@ -185,6 +186,60 @@ TEST(Simulation, ModelWithoutLightSitesIsAnInputError) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("the model has no light sensor"), std::string::npos);
+  }
+}
+
+// The skin: binary readings are the pressure ones thresholded (the same
+// physics: noise never moves the finger), a lifted finger touches nothing,
+// the taxels a press reaches lie under one fingertip, and a seed gives the
+// same readings again.
+TEST(TouchSensor, BinaryIsPressureThresholdedAndAPressIsLocal) {
+  Scenario pressure = LoadScenario("skin-stroke"), binary = LoadScenario("skin-stroke-binary");
+  Simulation a(pressure), b(binary), again(pressure);
+  const Matrix taxels = a.SensorPositionsInBody();
+  const size_t n = a.sensor_names().size();
+  ASSERT_EQ(n, 256u);
+  int pressed_steps = 0;
+  for (int step = 0; step < 600; ++step) {
+    if (step == 0) {  // the finger starts lifted
+      for (size_t k = 0; k < n; ++k) ASSERT_EQ(a.clean_readings()[k], 0.0);
+    }
+    std::vector<size_t> pressed;
+    for (size_t k = 0; k < n; ++k) {
+      const double force = a.clean_readings()[k];
+      ASSERT_GE(force, 0.0);
+      ASSERT_EQ(b.clean_readings()[k], force > binary.touch.threshold ? 1.0 : 0.0) << step;
+      const double r = b.readings()[k];
+      ASSERT_TRUE(r == 0.0 || r == 1.0);
+      if (force > 0.5) pressed.push_back(k);
+    }
+    for (size_t i : pressed) {
+      for (size_t j : pressed) {
+        const double dx = taxels(i, 0) - taxels(j, 0), dy = taxels(i, 1) - taxels(j, 1);
+        ASSERT_LT(std::hypot(dx, dy), 0.035) << "taxels " << i << " and " << j << ", step " << step;
+      }
+    }
+    pressed_steps += pressed.empty() ? 0 : 1;
+    ASSERT_TRUE(std::equal(a.readings().begin(), a.readings().end(), again.readings().begin()));
+    a.Step();
+    b.Step();
+    again.Step();
+  }
+  EXPECT_GT(pressed_steps, 100);
+}
+
+TEST(TouchSensor, ATaxelWithoutATouchSensorIsAnInputError) {
+  TempDir dir;
+  Scenario scenario = ProbeScenario(
+      dir, "<geom type=\"box\" size=\"0.05 0.05 0.01\"/><site name=\"taxel0\" pos=\"0 0 0.01\"/>",
+      {0, 0, 1}, {0, 0, 0}, {0, 0, 3});
+  try {
+    Simulation sim(scenario);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("taxel site 'taxel0' has no touch sensor"),
+              std::string::npos)
+        << e.what();
   }
 }
 

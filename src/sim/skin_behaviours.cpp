@@ -1,0 +1,131 @@
+// A finger stroking a tactile skin (skin_patch.xml): straight strokes from
+// random places in random directions at random speeds, lifted between them.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "sim/behaviour.hpp"
+#include "sim/config_error.hpp"
+#include "sim/model_helpers.hpp"
+
+namespace bodyschema::sim {
+namespace {
+
+// The finger's three position servos (finger_x, finger_y, finger_z, joint
+// coordinates from the finger body's rest pose) take their targets along a
+// stroke; between strokes the finger rises by lift_height, moves to the
+// next start and comes down, up and down at touch_speed (a finger dropped
+// onto the skin would read an impact many times its press). The press: the
+// fingertip's lowest point
+// press_depth below the skin's top (the servos' stiffness turns it into a
+// force, and the dome spreads it over the taxels under it).
+class FingerStrokes final : public Behaviour {
+ public:
+  FingerStrokes(const BehaviourConfig&, const Parameters& p, const mjModel* m, int)
+      : speed_min_(p.Positive("speed_min")),
+        speed_max_(p.Positive("speed_max")),
+        lift_min_(p.NonNegative("lift_min")),
+        lift_max_(p.NonNegative("lift_max")),
+        press_depth_(p.NonNegative("press_depth")),
+        lift_height_(p.Positive("lift_height")),
+        area_half_(p.Positive("area_half")),
+        stroke_min_(p.Positive("stroke_min")),
+        stroke_max_(p.Positive("stroke_max")),
+        touch_speed_(p.Positive("touch_speed")) {
+    if (speed_max_ < speed_min_) p.Fail("speed_max", "must be >= speed_min");
+    if (lift_max_ < lift_min_) p.Fail("lift_max", "must be >= lift_min");
+    if (stroke_max_ < stroke_min_) p.Fail("stroke_max", "must be >= stroke_min");
+    const std::string name = "finger-strokes";
+    for (int axis = 0; axis < 3; ++axis) {
+      actuator_[axis] = FindActuator(m, std::string("finger_") + "xyz"[axis], name);
+    }
+    const int skin = FindBody(m, "skin", name), finger = FindBody(m, "finger", name);
+    // the skin's top and the fingertip's lowest point, in the finger's joint frame
+    double top = -INFINITY, lowest = INFINITY;
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_BOX) {
+        top = std::max(
+            top, m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2]);
+      }
+      if (m->geom_bodyid[g] == finger) {
+        lowest = std::min(lowest, m->geom_pos[3 * g + 2] - m->geom_rbound[g]);
+      }
+    }
+    if (!std::isfinite(top) || !std::isfinite(lowest)) {
+      throw ConfigError("finger-strokes needs a box geom on body 'skin' and geoms on 'finger'");
+    }
+    contact_ = top - (m->body_pos[3 * finger + 2] + lowest);
+  }
+  void Reset(BehaviourContext& c) override {
+    target_ = {0.0, 0.0, contact_ + lift_height_};
+    height_ = target_[2];
+    lift_left_ = c.random->Uniform(lift_min_, lift_max_);
+    stroke_left_ = 0.0;
+    Apply(c);
+  }
+  void Control(BehaviourContext& c) override {
+    if (stroke_left_ > 0.0) {
+      const double step = std::min(stroke_left_, speed_ * c.step);
+      target_[0] += step * direction_[0];
+      target_[1] += step * direction_[1];
+      stroke_left_ -= step;
+      if (stroke_left_ <= 0.0) {  // lift, then choose the next stroke
+        height_ = contact_ + lift_height_;
+        lift_left_ = c.random->Uniform(lift_min_, lift_max_);
+      }
+    } else if ((lift_left_ -= c.step) <= 0.0) {
+      const double angle = c.random->Uniform(0.0, 2 * kPi);
+      target_[0] = c.random->Uniform(-area_half_, area_half_);
+      target_[1] = c.random->Uniform(-area_half_, area_half_);
+      height_ = contact_ - press_depth_;
+      direction_ = {std::cos(angle), std::sin(angle)};
+      speed_ = c.random->Uniform(speed_min_, speed_max_);
+      stroke_left_ = c.random->Uniform(stroke_min_, stroke_max_);
+    }
+    const double climb = touch_speed_ * c.step;
+    target_[2] += std::clamp(height_ - target_[2], -climb, climb);
+    Apply(c);
+  }
+
+ private:
+  void Apply(BehaviourContext& c) const {
+    for (int axis = 0; axis < 3; ++axis) c.data->ctrl[actuator_[axis]] = target_[axis];
+  }
+
+  double speed_min_, speed_max_, lift_min_, lift_max_, press_depth_, lift_height_, area_half_,
+      stroke_min_, stroke_max_, touch_speed_;
+  int actuator_[3] = {-1, -1, -1};
+  double contact_ = 0.0;  // finger_z where the fingertip touches the skin
+  std::array<double, 3> target_{};
+  double height_ = 0.0;  // where target_[2] is heading
+  std::array<double, 2> direction_{};
+  double speed_ = 0.0, stroke_left_ = 0.0, lift_left_ = 0.0;
+};
+
+}  // namespace
+
+std::vector<BehaviourEntry> SkinBehaviours() {
+  return {
+      {{"finger-strokes",
+        "a finger strokes a tactile skin (skin_patch.xml): straight strokes from a random "
+        "point of the square of half-side area_half round the skin's centre, in a random "
+        "direction, at a random speed, pressed press_depth into the skin; lifted by "
+        "lift_height (down and up at touch_speed) for a random time between strokes. Needs the "
+        "body 'skin' (a box geom, "
+        "taxel* sites with touch sensors), the body 'finger' on three slide joints and the "
+        "position servos finger_x, finger_y and finger_z.",
+        {{"speed_min", 0.05, "m/s, the slowest stroke"},
+         {"speed_max", 0.15, "m/s, the fastest stroke"},
+         {"lift_min", 0.1, "s, the shortest pause between strokes"},
+         {"lift_max", 0.4, "s, the longest pause"},
+         {"press_depth", 0.004, "m the fingertip is pressed into the skin"},
+         {"lift_height", 0.02, "m the finger rises between strokes"},
+         {"area_half", 0.06, "m, half the side of the square strokes start in"},
+         {"stroke_min", 0.05, "m, the shortest stroke"},
+         {"stroke_max", 0.15, "m, the longest stroke"},
+         {"touch_speed", 0.05, "m/s the finger comes down and rises at"}}},
+       MakeBehaviour<FingerStrokes>},
+  };
+}
+
+}  // namespace bodyschema::sim
