@@ -59,16 +59,15 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "Lag-search backend: auto (the default: fft from 32 sensors on, below "
                       "that float32 where the CPU has AVX2+FMA or AVX-512, else direct), fft, "
                       "float32, direct (float64) or reference (slow, from the definition)");
-  command->add_option(
-      "--method", flags->method,
-      "paper (the default: the paper's method exactly), robust (ours: w and T "
-      "from the signals' autocorrelation, edge and weak peaks as missing, a "
-      "clipped running mean, weighted SMACOF; no tuning of w and T to the "
-      "robot's motion needed), similarity (no lags: sensors whose smoothed "
-      "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
-      "sensor map) or fused (ours: the robust lags and the similarity as two "
-      "cues, each through a monotone curve of its own, mapped together by "
-      "nonmetric SMACOF; the most accurate on every simulated motion and on touch)");
+  command->add_option("--method", flags->method,
+                      "paper (the default: the paper's method exactly), robust (ours: w and T "
+                      "from the signals' autocorrelation, edge and weak peaks as missing, a "
+                      "clipped running mean, weighted SMACOF; no tuning of w and T to the "
+                      "robot's motion needed), similarity (no lags: sensors whose smoothed "
+                      "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
+                      "sensor map) or fused (ours: the robust lags and the similarity as two "
+                      "cues, each through a monotone curve of its own, mapped together by "
+                      "nonmetric SMACOF; the most accurate on our simulated motions and on touch)");
   integer_options.Add(
       command, "--smoothing", &flags->smoothing,
       "With --method similarity or fused: samples each signal is averaged over before it "

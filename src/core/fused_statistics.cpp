@@ -13,7 +13,7 @@ namespace bodyschema::internal {
 namespace {
 
 // The lags' layout starts the fit when they know at least this share of the
-// pairs of the sensors measured; below it (a touch skin, whose far pairs are
+// pairs of the sensors measured (by either cue); below it (a touch skin, whose far pairs are
 // never active together) the similarity's Isomap layout does.
 constexpr double kLagStartShare = 0.5;
 
@@ -43,15 +43,21 @@ class FusedStatistics final : public PairStatistics {
   std::unique_ptr<PairStatistics> lags_, similarity_;
 };
 
-// The share of the pairs of sensors with a known pair that `d` knows.
-double KnownShare(const Dissimilarities& d) {
-  const int n = d.num_sensors;
+// The share of the pairs of the sensors either cue measured that `lags`
+// knows (a few lag pairs among hundreds of taxels must not start the fit).
+double LagShare(const Dissimilarities& lags, const Dissimilarities& similarity) {
+  const int n = lags.num_sensors;
   int64_t known = 0, measured = 0;
   for (int i = 0; i < n; ++i) {
-    int64_t pairs = 0;
-    for (int j = 0; j < n; ++j) pairs += i != j && d.is_known(i, j) ? 1 : 0;
-    known += pairs;
-    measured += pairs > 0 ? 1 : 0;
+    int64_t lag_pairs = 0;
+    bool any = false;
+    for (int j = 0; j < n; ++j) {
+      if (i == j) continue;
+      lag_pairs += lags.is_known(i, j) ? 1 : 0;
+      any = any || lags.is_known(i, j) || similarity.is_known(i, j);
+    }
+    known += lag_pairs;
+    measured += any ? 1 : 0;
   }
   // known counts each pair twice
   return measured >= 2 ? static_cast<double>(known) / static_cast<double>(measured * (measured - 1))
@@ -82,7 +88,7 @@ MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilar
                                    const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
   const int dim = state.options.dim, neighbours = state.options.neighbours;
   const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
-  const bool lags_start = KnownShare(lags) >= kLagStartShare;
+  const bool lags_start = LagShare(lags, similarity) >= kLagStartShare;
   MappingResult start =
       lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, neighbours);
   if (start.status != MappingStatus::kOk) {

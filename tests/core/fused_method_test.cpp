@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
@@ -88,6 +89,61 @@ TEST(FusedMethod, FindsASweptLayoutAtLeastAsWellAsEitherCue) {
   EXPECT_LT(errors[0], 0.1);
   EXPECT_LE(errors[0], 1.1 * std::min(errors[1], errors[2]))
       << "robust " << errors[1] << ", similarity " << errors[2];
+}
+
+// Binary taxels of a grid under a disk that slides in straight
+// strokes (lifted between them), and three sensors that see a sweep all the
+// time: the lags know the three, the similarity every taxel.
+std::vector<double> TaxelsAndThreeLights(const Matrix& layout, int samples, unsigned seed) {
+  const int n = layout.rows;
+  std::vector<double> rows = testing::SweepRecording(layout, samples, seed);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double x = 0.0, y = 0.0, dx = 0.0, dy = 0.0;
+  int left = 0;
+  for (int t = 0; t < samples; ++t) {
+    if (left-- <= 0) {  // a new stroke after a lift
+      x = u(rng) * 2.0 - 1.0, y = u(rng) * 2.0 - 1.0;
+      const double angle = 6.283185307179586 * u(rng);
+      dx = 0.01 * std::cos(angle), dy = 0.01 * std::sin(angle);
+      left = 60 + static_cast<int>(u(rng) * 120);
+    }
+    x += dx, y += dy;
+    const bool down = left > 10;
+    for (int i = 3; i < n; ++i) {
+      const double d = std::hypot(layout(i, 0) - x, layout(i, 1) - y);
+      rows[static_cast<size_t>(t) * n + i] = down && d < 0.25 ? 1.0 : 0.0;
+    }
+  }
+  return rows;
+}
+
+TEST(FusedMethod, AFewLagPairsAmongManyTaxelsDoNotStartTheFit) {
+  constexpr int kSide = 10, n = 3 + kSide * kSide;
+  Matrix layout(n, 2);
+  for (int i = 0; i < n; ++i) {
+    layout(i, 0) = i < 3 ? 0.3 * i - 0.3 : -1.0 + 0.2 * ((i - 3) % kSide);
+    layout(i, 1) = i < 3 ? 0.0 : -1.0 + 0.2 * ((i - 3) / kSide);
+  }
+  const std::vector<double> rows = TaxelsAndThreeLights(layout, 10000, 5);
+  EstimatorOptions fused = FusedOptions(), similarity = FusedOptions();
+  similarity.method = EstimatorMethod::kSimilarity;
+  TdoaEstimator a(n, fused), b(n, similarity);
+  a.AddBlock(rows);
+  b.AddBlock(rows);
+  const Snapshot lags = a.TakeSnapshot(), sums = b.TakeSnapshot();
+  ASSERT_EQ(lags.status, MappingStatus::kOk) << lags.message;
+  ASSERT_EQ(sums.status, MappingStatus::kOk) << sums.message;
+  int lag_sensors = 0;
+  for (int i = 0; i < n; ++i) {
+    bool any = false;
+    for (int j = 0; j < n; ++j) any = any || (i != j && lags.dissimilarities.is_known(i, j));
+    lag_sensors += any ? 1 : 0;
+  }
+  EXPECT_LT(lag_sensors, 20);  // the case: the lags know few sensors
+  const double fused_error = ProcrustesError(layout, lags.positions);
+  EXPECT_LT(fused_error, 1.1 * ProcrustesError(layout, sums.positions) + 0.01);
+  EXPECT_LT(fused_error, 0.4);  // random positions: about 0.9
 }
 
 TEST(FusedMethod, OptionsOutOfRangeAreNamed) {
