@@ -71,7 +71,7 @@ TEST(FusedMethod, StatesItCannotHaveWrittenAreRefused) {
 
 TEST(FusedMethod, FindsASweptLayoutAtLeastAsWellAsEitherCue) {
   const Matrix layout = testing::RandomLayout(12, 2, 31);
-  const std::vector<double> rows = testing::SweepRecording(layout, 20000, 32, 30.0, 2000, 0.1);
+  const std::vector<double> rows = testing::SweepRecording(layout, 12000, 32, 30.0, 2000, 0.1);
   double errors[3];
   const EstimatorMethod methods[] = {EstimatorMethod::kFused, EstimatorMethod::kRobust,
                                      EstimatorMethod::kSimilarity};
@@ -79,6 +79,7 @@ TEST(FusedMethod, FindsASweptLayoutAtLeastAsWellAsEitherCue) {
     EstimatorOptions options = FusedOptions();
     options.window = 60;
     options.max_lag = 40;
+    options.stride = 20;  // a quick test under the sanitizers too
     options.method = methods[k];
     TdoaEstimator estimator(12, options);
     estimator.AddBlock(rows);
@@ -127,6 +128,7 @@ TEST(FusedMethod, AFewLagPairsAmongManyTaxelsDoNotStartTheFit) {
   }
   const std::vector<double> rows = TaxelsAndThreeLights(layout, 10000, 5);
   EstimatorOptions fused = FusedOptions(), similarity = FusedOptions();
+  fused.stride = 25;  // fewer lag searches of 103 sensors: quicker under the sanitizers
   similarity.method = EstimatorMethod::kSimilarity;
   TdoaEstimator a(n, fused), b(n, similarity);
   a.AddBlock(rows);
