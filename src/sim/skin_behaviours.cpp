@@ -16,9 +16,9 @@ namespace {
 // stroke; between strokes the finger rises by lift_height, moves to the
 // next start and comes down, up and down at touch_speed (a finger dropped
 // onto the skin would read an impact many times its press). The press: the
-// fingertip's lowest point
-// press_depth below the skin's top (the servos' stiffness turns it into a
-// force, and the dome spreads it over the taxels under it).
+// fingertip's lowest point press_depth below the skin's top (the servos'
+// stiffness turns it into a force, and the dome spreads it over the taxels
+// under it).
 class FingerStrokes final : public Behaviour {
  public:
   FingerStrokes(const BehaviourConfig&, const Parameters& p, const mjModel* m, int)
