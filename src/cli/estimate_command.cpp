@@ -348,6 +348,17 @@ int SeriesEstimate::Finish() {
   Snapshot snapshot = estimator_->TakeSnapshot();
   ThrowIfMappingFailed(snapshot);
   if (snapshot.status == MappingStatus::kNotEnoughData && snapshot.updates > 0) {
+    // the robust method drops the pairs measured in under a fifth of the
+    // updates (docs/method.md): say so, not that the signals are flat
+    const bool some_measured = std::any_of(snapshot.valid_count.begin(), snapshot.valid_count.end(),
+                                           [](int64_t count) { return count > 0; });
+    if (options_.method == EstimatorMethod::kRobust && some_measured) {
+      throw InputError(name, 0, 0,
+                       "no pair of sensors was measured in a fifth of the updates, the robust "
+                       "method's least (in the others a window was flat, as a tactile skin's "
+                       "taxels are between touches): no positions; --method similarity or "
+                       "fused suits signals that are flat most of the time");
+    }
     throw InputError(name, 0, 0,
                      "no pair of sensors was ever measured (every signal is flat, or all but "
                      "one): no positions");

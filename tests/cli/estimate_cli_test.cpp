@@ -124,6 +124,33 @@ TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod
   EXPECT_EQ(swept.err.find("a pair was measured in"), std::string::npos) << swept.err;
 }
 
+TEST_F(EstimateCli, TheRobustMethodSaysWhenEveryPairWasMeasuredTooRarely) {
+  // a finger over a strip of 12 taxels, down 5% of the time: the robust
+  // method's windows (3w + 6T) are flat in most updates
+  const int n = 12, samples = 12000;
+  std::vector<double> rows(static_cast<size_t>(samples) * n, 0.0);
+  for (int t = 0; t < samples; ++t) {
+    const int phase = t % 1200;
+    if (phase >= 60) continue;
+    const double finger = phase * (n - 1) / 60.0;
+    for (int i = 0; i < n; ++i) {
+      rows[static_cast<size_t>(t) * n + i] = std::max(0.0, 1.0 - std::abs(i - finger) / 1.5);
+    }
+  }
+  Matrix line(n, 2);
+  for (int i = 0; i < n; ++i) line(i, 0) = i;
+  WriteFile(dir_ / "rare.csv", RecordingCsv(line, rows));
+  const CommandResult robust = Run("estimate " + dir_ / "rare.csv" + " --method robust");
+  EXPECT_EQ(robust.exit_code, 1);
+  EXPECT_NE(robust.err.find(": no pair of sensors was measured in a fifth of the updates, the "
+                            "robust method's least"),
+            std::string::npos)
+      << robust.err;
+  EXPECT_NE(robust.err.find("--method similarity or fused suits signals"), std::string::npos);
+  const CommandResult fused = Run("estimate " + dir_ / "rare.csv" + " --method fused");
+  EXPECT_EQ(fused.exit_code, 0) << fused.err;
+}
+
 TEST_F(EstimateCliLong, SameInputGivesByteIdenticalOutputAndStdinWorks) {
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "a.csv").exit_code, 0);
   ASSERT_EQ(Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "b.csv").exit_code, 0);
