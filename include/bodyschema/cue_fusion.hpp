@@ -50,7 +50,8 @@ struct CueFusionReport {
 // - each iteration, for each cue c, the disparities h_c: the isotonic
 //   regression of the current distances on the order of the cue's values
 //   (ties ordered by the current distances: Kruskal's primary approach),
-//   each known pair weighted 1, scaled so that sum h_c^2 = sum d^2;
+//   each known pair weighted 1 (the cues' `weights` are not read), scaled so
+//   that sum h_c^2 = sum d^2;
 // - the cue's normalised stress s_c = sum (h_c - d)^2 / sum d^2 and its
 //   weight a_c (1, then 1 / sqrt(s_c) of the iteration before with
 //   adapt_weights);

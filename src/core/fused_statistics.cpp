@@ -95,11 +95,9 @@ MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilar
     start = lags_start ? Isomap(similarity, dim, neighbours) : WeightedSmacof(lags, dim);
   }
   if (start.status != MappingStatus::kOk) return start;
-  // each cue with every known pair weighted alike: the lags' own weights
-  // grow with the lag, and would hand the far pairs to one cue
-  Dissimilarities lag_cue = lags;
-  for (size_t ij = 0; ij < lag_cue.weights.size(); ++ij) lag_cue.weights[ij] = lag_cue.known[ij];
-  const Dissimilarities cues[] = {std::move(lag_cue), GeodesicCue(similarity, neighbours)};
+  // FuseCues weighs every known pair alike: the lags' own weights grow with
+  // the lag, and would hand the far pairs to one cue
+  const Dissimilarities cues[] = {lags, GeodesicCue(similarity, neighbours)};
   MappingResult fused = FuseCues(cues, start.positions, dim);
   if (fused.status == MappingStatus::kOk) ScaleToFit(lags, &fused.positions);
   return fused;

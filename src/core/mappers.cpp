@@ -57,9 +57,7 @@ class NonmetricSmacofMapper final : public Mapper {
   MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
     const MappingResult start = WeightedSmacof(dissimilarities, dim);
     if (start.status != MappingStatus::kOk) return start;
-    Dissimilarities cue = dissimilarities;
-    for (size_t ij = 0; ij < cue.weights.size(); ++ij) cue.weights[ij] = cue.known[ij];
-    MappingResult result = FuseCues({&cue, 1}, start.positions, dim);
+    MappingResult result = FuseCues({&dissimilarities, 1}, start.positions, dim);
     if (result.status == MappingStatus::kOk) ScaleToFit(dissimilarities, &result.positions);
     return result;
   }
