@@ -3,6 +3,7 @@
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 #include "bodyschema/error.hpp"
@@ -24,11 +25,16 @@ namespace {
 void CheckSteps(const ExperimentArgs& args, const experiment::ExperimentOptions& options) {
   if (!args.steps) return;
   int needed = 0;
-  bool robust_needs_more = false;
+  // the method whose buffer is the longest, when its lags are the robust ones
+  std::optional<EstimatorMethod> robust_lags_need_more;
   for (const experiment::Condition& c : options.conditions) {
     for (EstimatorMethod method : options.methods) {
-      const int length = experiment::OptionsFor(c, method).buffer_length();
-      if (length > needed) robust_needs_more = method == EstimatorMethod::kRobust;
+      const EstimatorOptions estimator = experiment::OptionsFor(c, method);
+      const int length = estimator.buffer_length();
+      if (length > needed) {
+        robust_lags_need_more =
+            estimator.robust_lags() ? std::optional<EstimatorMethod>(method) : std::nullopt;
+      }
       needed = std::max(needed, length);
     }
   }
@@ -37,10 +43,11 @@ void CheckSteps(const ExperimentArgs& args, const experiment::ExperimentOptions&
                      std::to_string(kMaxScenarioSteps));
   }
   if (*args.steps < needed) {
-    throw UsageError("option --steps " + std::to_string(*args.steps) + ": must be >= " +
-                     std::to_string(needed) +
-                     (robust_needs_more ? " (the robust method's 3 x window + 6 x max-lag)"
-                                        : " (window + 2 x max-lag)"));
+    throw UsageError(
+        "option --steps " + std::to_string(*args.steps) + ": must be >= " + std::to_string(needed) +
+        (robust_lags_need_more ? " (the " + EstimatorMethodName(*robust_lags_need_more) +
+                                     " method's 3 x window + 6 x max-lag)"
+                               : std::string(" (window + 2 x max-lag)")));
   }
 }
 

@@ -242,6 +242,9 @@ TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
         Case{"experiment khepera --steps 500",
              "option --steps 500: must be >= 720 (the robust method's 3 x window "
              "+ 6 x max-lag)"},
+        Case{"experiment khepera --steps 500 --method fused",
+             "option --steps 500: must be >= 720 (the fused method's 3 x window "
+             "+ 6 x max-lag)"},
         Case{"experiment --method fast",
              "option --method fast: must be paper, robust, similarity, fused, both or all"}}) {
     const CommandResult r = RunCommand(kCli + " " + c.arguments + " --out " + dir / "r", dir);
