@@ -7,6 +7,7 @@
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
+#include "support/refused_states.hpp"
 #include "support/synthetic.hpp"
 
 namespace bodyschema {
@@ -57,15 +58,11 @@ TEST(FusedMethod, AResumedStateGivesTheBitsOfOneRun) {
 TEST(FusedMethod, StatesItCannotHaveWrittenAreRefused) {
   TdoaEstimator estimator(5, FusedOptions());
   estimator.AddBlock(testing::SweepRecording(testing::RandomLayout(5, 2, 1), 600, 2));
-  EstimatorState count = estimator.state();
-  ++count.similarity_count;
-  EXPECT_THROW(TdoaEstimator{count}, std::invalid_argument);
-  EstimatorState location = estimator.state();
-  location.lag_location[1] = -1.0;
-  EXPECT_THROW(TdoaEstimator{location}, std::invalid_argument);
-  EstimatorState missing = estimator.state();
-  missing.similarity_products.pop_back();
-  EXPECT_THROW(TdoaEstimator{missing}, std::invalid_argument);
+  testing::ExpectEachRefused(
+      estimator.state(),
+      {{"similarity_count", [](EstimatorState& s) { ++s.similarity_count; }},
+       {"lag_location", [](EstimatorState& s) { s.lag_location[1] = -1.0; }},
+       {"similarity_products", [](EstimatorState& s) { s.similarity_products.pop_back(); }}});
   EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
 }
 

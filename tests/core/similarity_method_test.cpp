@@ -7,6 +7,7 @@
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
+#include "support/refused_states.hpp"
 #include "support/synthetic.hpp"
 
 namespace bodyschema {
@@ -115,18 +116,14 @@ TEST(SimilarityMethod, AResumedStateGivesTheBitsOfOneRun) {
 TEST(SimilarityMethod, StatesItCannotHaveWrittenAreRefused) {
   TdoaEstimator estimator(5, SimilarityOptions(5));
   estimator.AddBlock(testing::SweepRecording(testing::RandomLayout(5, 2, 1), 300, 2));
-  EstimatorState count = estimator.state();
-  ++count.similarity_count;
-  EXPECT_THROW(TdoaEstimator{count}, std::invalid_argument);
-  EstimatorState below = estimator.state();
-  below.similarity_products[5 * 1 + 0] = 0.5;  // (1, 0): below the diagonal
-  EXPECT_THROW(TdoaEstimator{below}, std::invalid_argument);
-  EstimatorState beyond = estimator.state();
-  beyond.similarity_products[1] = 1e9;  // past Cauchy-Schwarz
-  EXPECT_THROW(TdoaEstimator{beyond}, std::invalid_argument);
-  EstimatorState missing = estimator.state();
-  missing.similarity_sum.pop_back();
-  EXPECT_THROW(TdoaEstimator{missing}, std::invalid_argument);
+  testing::ExpectEachRefused(
+      estimator.state(),
+      {{"similarity_count", [](EstimatorState& s) { ++s.similarity_count; }},
+       // (1, 0): below the diagonal
+       {"similarity_products", [](EstimatorState& s) { s.similarity_products[5 * 1 + 0] = 0.5; }},
+       // past Cauchy-Schwarz
+       {"similarity_products", [](EstimatorState& s) { s.similarity_products[1] = 1e9; }},
+       {"similarity_sum", [](EstimatorState& s) { s.similarity_sum.pop_back(); }}});
   EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
 }
 
