@@ -12,11 +12,12 @@ bodyschema_generator() { [[ -f $1/CMakeCache.txt ]] || echo "-GNinja"; }
 
 asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
 # -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work anyway.
-# The tests' own code at -O0 (but core_test's: tests/CMakeLists.txt), half the time again
+# libFuzzer's coverage instrumentation only in the code the fuzzers read
+# (tests/fuzz/CMakeLists.txt): everywhere, it made the suite twice as slow.
 cmake -S . -B build-asan $(bodyschema_generator build-asan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
-  -DCMAKE_CXX_FLAGS="$asan -fsanitize=fuzzer-no-link" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
-  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF -DBODYSCHEMA_TEST_COMPILE_OPTIONS=-O0 >/dev/null
+  -DCMAKE_CXX_FLAGS="$asan" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 # by ctest label, not: golden (the GCC build's bits), package (it builds
 # again without the sanitizers), long (whole-length simulations and

@@ -14,10 +14,10 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
   BODYSCHEMA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   BODYSCHEMA_WITH_SIM=$<BOOL:${BODYSCHEMA_BUILD_SIM}>)
 
-# scripts/sanitize.sh builds the tests' own code at -O0 (half the compile
-# time; their work is in the libraries and the executable, which keep -O1),
-# but for core_test: its references run Eigen's solvers (10x slower at -O0)
-set(BODYSCHEMA_TEST_COMPILE_OPTIONS "" CACHE STRING
+# The tests' own code at -O0 (half its compile time; their work is in the
+# libraries and the executable, which keep the build's level), but for
+# core_test: its references run Eigen's solvers (10x slower at -O0)
+set(BODYSCHEMA_TEST_COMPILE_OPTIONS "-O0" CACHE STRING
   "Compile options added to the test sources but core_test's")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
