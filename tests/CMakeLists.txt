@@ -16,13 +16,13 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
 
 # The tests' own code at -O0 (half its compile time; their work is in the
 # libraries and the executable, which keep the build's level), but for
-# core_test: its references run Eigen's solvers (10x slower at -O0)
+# core_reference_test: its references run Eigen's solvers (10x slower at -O0)
 set(BODYSCHEMA_TEST_COMPILE_OPTIONS "-O0" CACHE STRING
-  "Compile options added to the test sources but core_test's")
+  "Compile options added to the test sources but core_reference_test's")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
-  if(NOT target STREQUAL "core_test")
+  if(NOT target STREQUAL "core_reference_test")
     target_compile_options(${target} PRIVATE ${BODYSCHEMA_TEST_COMPILE_OPTIONS})
   endif()
   target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
@@ -77,13 +77,17 @@ function(bodyschema_test name)
 endfunction()
 
 bodyschema_test(core_test
-  SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/mds_test.cpp
-          core/robust_method_test.cpp
+  SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/robust_method_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
-          core/format_test.cpp core/far_field_test.cpp core/arrivals_test.cpp
+          core/format_test.cpp core/arrivals_test.cpp
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
-          core/nearest_name_test.cpp core/isomap_test.cpp core/published_cases_test.cpp
+          core/nearest_name_test.cpp core/isomap_test.cpp
           core/similarity_method_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
+  LIBS bodyschema_core LABELS fast)
+# the tests whose references are Eigen's solvers, compiled apart: Eigen's
+# decompositions take most of a batch's compile time, once per batch
+bodyschema_test(core_reference_test
+  SOURCES core/mds_test.cpp core/far_field_test.cpp core/published_cases_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp

@@ -16,18 +16,6 @@
 namespace bodyschema {
 namespace {
 
-Matrix Distances(const Matrix& p) {
-  Matrix d(p.rows, p.rows);
-  for (int i = 0; i < p.rows; ++i) {
-    for (int j = 0; j < p.rows; ++j) {
-      double s = 0.0;
-      for (int c = 0; c < p.cols; ++c) s += (p(i, c) - p(j, c)) * (p(i, c) - p(j, c));
-      d(i, j) = std::sqrt(s);
-    }
-  }
-  return d;
-}
-
 class MdsDimensionTest : public ::testing::TestWithParam<int> {};
 
 TEST_P(MdsDimensionTest, ExactDistancesReproduceTheConfiguration) {
@@ -35,12 +23,12 @@ TEST_P(MdsDimensionTest, ExactDistancesReproduceTheConfiguration) {
   for (unsigned seed = 1; seed <= 10; ++seed) {
     const int n = dim + 1 + static_cast<int>(seed) * 3;
     const Matrix truth = testing::RandomLayout(n, dim, seed);
-    const Matrix estimate = ClassicalMds(Distances(truth), dim).positions;
+    const Matrix estimate = ClassicalMds(testing::EuclideanDistances(truth), dim).positions;
     ASSERT_EQ(estimate.rows, n);
     ASSERT_EQ(estimate.cols, dim);
     EXPECT_LT(ProcrustesError(truth, estimate), 1e-9);
     // same scale too: the pairwise distances themselves come back
-    const Matrix d0 = Distances(truth), d1 = Distances(estimate);
+    const Matrix d0 = testing::EuclideanDistances(truth), d1 = testing::EuclideanDistances(estimate);
     for (size_t e = 0; e < d0.data.size(); ++e) EXPECT_NEAR(d1.data[e], d0.data[e], 1e-9);
     // centred on the origin
     for (int c = 0; c < dim; ++c) {
@@ -55,7 +43,7 @@ INSTANTIATE_TEST_SUITE_P(OneTwoThree, MdsDimensionTest, ::testing::Values(1, 2, 
 
 TEST(ClassicalMds, ColumnsBeyondTheRankAreZero) {
   const Matrix line = testing::RandomLayout(6, 1, 3);
-  const Matrix estimate = ClassicalMds(Distances(line), 3).positions;
+  const Matrix estimate = ClassicalMds(testing::EuclideanDistances(line), 3).positions;
   for (int i = 0; i < 6; ++i) {
     EXPECT_NEAR(estimate(i, 1), 0.0, 1e-6);
     EXPECT_NEAR(estimate(i, 2), 0.0, 1e-6);
@@ -65,8 +53,8 @@ TEST(ClassicalMds, ColumnsBeyondTheRankAreZero) {
 
 TEST(ClassicalMds, SignIsDeterministic) {
   const Matrix truth = testing::RandomLayout(7, 2, 9);
-  const Matrix a = ClassicalMds(Distances(truth), 2).positions;
-  const Matrix b = ClassicalMds(Distances(truth), 2).positions;
+  const Matrix a = ClassicalMds(testing::EuclideanDistances(truth), 2).positions;
+  const Matrix b = ClassicalMds(testing::EuclideanDistances(truth), 2).positions;
   EXPECT_EQ(a, b);
   for (int c = 0; c < 2; ++c) {
     int largest = 0;
@@ -79,7 +67,7 @@ TEST(ClassicalMds, SignIsDeterministic) {
 
 TEST(ClassicalMdsWithGaps, IsolatedSensorsSitAtTheOrigin) {
   const Matrix truth = testing::RandomLayout(5, 2, 2);
-  const Matrix d = Distances(truth);
+  const Matrix d = testing::EuclideanDistances(truth);
   Dissimilarities dissimilarities{5, d, std::vector<double>(25, 1.0), std::vector<uint8_t>(25, 1)};
   for (int j = 0; j < 5; ++j) dissimilarities.known[3 * 5 + j] = dissimilarities.known[j * 5 + 3] = 0;
   const MappingResult result = ClassicalMdsWithGaps(dissimilarities, 2);
@@ -116,7 +104,7 @@ TEST(ClassicalMdsWithGaps, NothingKnownSaysSoAndGivesZeros) {
 // here directly, and MDS of that filled matrix is what comes back.
 TEST(ClassicalMdsWithGaps, FillsUnknownPairsWithTheMeanOfTheKnownOnes) {
   const Matrix truth = testing::RandomLayout(6, 2, 4);
-  Dissimilarities d{6, Distances(truth), std::vector<double>(36, 1.0), std::vector<uint8_t>(36, 1)};
+  Dissimilarities d{6, testing::EuclideanDistances(truth), std::vector<double>(36, 1.0), std::vector<uint8_t>(36, 1)};
   for (int i = 0; i < 6; ++i) d.known[i * 6 + i] = 0;
   d.known[0 * 6 + 4] = d.known[4 * 6 + 0] = 0;
   d.known[2 * 6 + 5] = d.known[5 * 6 + 2] = 0;
@@ -136,7 +124,7 @@ TEST(ClassicalMdsWithGaps, FillsUnknownPairsWithTheMeanOfTheKnownOnes) {
 }
 
 TEST(ClassicalMds, NonFiniteInputIsAFailureNotZeros) {
-  Matrix d = Distances(testing::RandomLayout(5, 2, 6));
+  Matrix d = testing::EuclideanDistances(testing::RandomLayout(5, 2, 6));
   for (double bad : {std::nan(""), std::numeric_limits<double>::infinity()}) {
     d(1, 3) = d(3, 1) = bad;
     const MappingResult result = ClassicalMds(d, 2);
@@ -150,7 +138,7 @@ TEST(ClassicalMds, NonFiniteInputIsAFailureNotZeros) {
 // so 1e200 does not overflow and 1e-200 does not underflow.
 TEST(ClassicalMds, AnyFiniteScaleReproducesTheConfiguration) {
   const Matrix truth = testing::RandomLayout(6, 2, 8);
-  const Matrix d = Distances(truth);
+  const Matrix d = testing::EuclideanDistances(truth);
   const Matrix ordinary = ClassicalMds(d, 2).positions;
   for (double scale : {1e200, 1e-200, 1e300, 1e-300}) {
     Matrix scaled = d;

@@ -10,6 +10,7 @@
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/mds.hpp"
 #include "bodyschema/smacof.hpp"
+#include "support/synthetic.hpp"
 
 namespace bodyschema {
 namespace {
@@ -22,18 +23,6 @@ Dissimilarities AllKnown(const Matrix& values) {
   d.weights.assign(static_cast<size_t>(n) * n, 1.0);
   d.known.assign(static_cast<size_t>(n) * n, 1);
   for (int i = 0; i < n; ++i) d.weights[i * n + i] = 0.0, d.known[i * n + i] = 0;
-  return d;
-}
-
-Matrix Distances(const Matrix& x) {
-  Matrix d(x.rows, x.rows);
-  for (int i = 0; i < x.rows; ++i) {
-    for (int j = 0; j < x.rows; ++j) {
-      double sum = 0.0;
-      for (int c = 0; c < x.cols; ++c) sum += std::pow(x(i, c) - x(j, c), 2);
-      d(i, j) = std::sqrt(sum);
-    }
-  }
   return d;
 }
 
@@ -73,7 +62,7 @@ TEST(PublishedCases, SmacofRecoversExactPointsWithStressBelowOneInAMillion) {
     Matrix points(12, dim);
     for (double& v : points.data) v = normal(rng);
     SmacofReport report;
-    const Dissimilarities d = AllKnown(Distances(points));
+    const Dissimilarities d = AllKnown(testing::EuclideanDistances(points));
     const MappingResult result = WeightedSmacof(d, dim, {}, &report);
     ASSERT_EQ(result.status, MappingStatus::kOk);
     EXPECT_LT(WeightedStress(d, result.positions), 1e-6) << dim;
@@ -105,7 +94,7 @@ TEST(PublishedCases, ClassicalMdsOfEuclideanDistancesIsPca) {
     if (pca(largest, c) < 0.0) pca.col(c) *= -1.0;
   }
   for (int dim = 1; dim <= 3; ++dim) {
-    const MappingResult mds = ClassicalMds(Distances(points), dim);
+    const MappingResult mds = ClassicalMds(testing::EuclideanDistances(points), dim);
     ASSERT_EQ(mds.status, MappingStatus::kOk);
     for (int i = 0; i < 20; ++i) {
       for (int c = 0; c < dim; ++c) EXPECT_NEAR(mds.positions(i, c), pca(i, c), 1e-9) << dim;

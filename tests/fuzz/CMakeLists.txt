@@ -7,17 +7,17 @@ endif()
 set(BODYSCHEMA_FUZZ_SECONDS 4 CACHE STRING "Seconds of each fuzz smoke test")
 
 # Coverage for the fuzzers' guidance in the code they read: the readers (io),
-# the scenario loader, the state and options checks, the arrival times and
-# their far-field fit. Not everywhere: under ASan it made the rest of the
-# suite (the lag search, the mappers) twice as slow.
+# the simulator's scenario loader, the state and options checks and the
+# arrival times. Not everywhere: under ASan it made the rest of the suite
+# (the lag search, the mappers) twice as slow. The far-field fit the arrivals
+# fuzzer also runs has none: its Eigen code compiled alone (coverage options
+# take a file out of its unity batch) cost half a minute of build.
 target_compile_options(bodyschema_io PRIVATE -fsanitize=fuzzer-no-link)
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/core/estimator_options.cpp
   ${PROJECT_SOURCE_DIR}/src/core/estimator_state.cpp ${PROJECT_SOURCE_DIR}/src/core/arrivals.cpp
-  ${PROJECT_SOURCE_DIR}/src/core/far_field.cpp
   TARGET_DIRECTORY bodyschema_core APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
 if(BODYSCHEMA_BUILD_SIM)
-  set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/sim/scenario.cpp TARGET_DIRECTORY bodyschema_sim
-    APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  target_compile_options(bodyschema_sim PRIVATE -fsanitize=fuzzer-no-link)
 endif()
 
 function(bodyschema_fuzzer name)

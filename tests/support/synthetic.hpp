@@ -83,6 +83,21 @@ inline Matrix RandomLayout(int n, int d, unsigned seed) {
   return m;
 }
 
+// The n x n Euclidean distances between the rows of `points`.
+inline Matrix EuclideanDistances(const Matrix& points) {
+  Matrix d(points.rows, points.rows);
+  for (int i = 0; i < points.rows; ++i) {
+    for (int j = 0; j < points.rows; ++j) {
+      double s = 0.0;
+      for (int c = 0; c < points.cols; ++c) {
+        s += (points(i, c) - points(j, c)) * (points(i, c) - points(j, c));
+      }
+      d(i, j) = std::sqrt(s);
+    }
+  }
+  return d;
+}
+
 }  // namespace bodyschema::testing
 
 #endif  // BODYSCHEMA_TESTS_SUPPORT_SYNTHETIC_HPP_
