@@ -83,6 +83,7 @@ bodyschema_library(core SOURCES
   src/core/cue_fusion.cpp
   src/core/time_scale.cpp
   src/core/error_measures.cpp
+  src/core/frames.cpp
   src/core/evaluation.cpp
   src/core/streaming_quantile.cpp
   src/core/arrivals.cpp
@@ -159,7 +160,8 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
   src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
-  src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/estimate_output.cpp)
+  src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/estimate_output.cpp
+  src/cli/output_frame.cpp)
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)
@@ -204,7 +206,8 @@ if(BODYSCHEMA_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 2.10 CONFIG REQUIRED)
-  pybind11_add_module(bodyschema_python NO_EXTRAS src/python/module.cpp)
+  pybind11_add_module(bodyschema_python NO_EXTRAS src/python/module.cpp
+    src/python/geometry_bindings.cpp)
   target_include_directories(bodyschema_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(bodyschema_python PRIVATE bodyschema_report bodyschema_io bodyschema_core)
   if(BODYSCHEMA_BUILD_SIM)

@@ -83,6 +83,7 @@ bodyschema_test(core_test
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
           core/nearest_name_test.cpp core/isomap_test.cpp
           core/similarity_method_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
+          core/frames_test.cpp
   LIBS bodyschema_core LABELS fast)
 # the tests whose references are Eigen's solvers, compiled apart: Eigen's
 # decompositions take most of a batch's compile time, once per batch
@@ -106,7 +107,7 @@ bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA
 # against the executable built without it.
 add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
   cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
-  cli/limits_cli_test.cpp)
+  cli/limits_cli_test.cpp cli/frame_cli_test.cpp)
 bodyschema_test_sources(cli_common_tests)
 target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
 set(BODYSCHEMA_CLI_TESTS)

@@ -45,6 +45,9 @@ struct PositionsDocument {
   Matrix positions;                // sensors x 1..3; 2D and 1D get z (and y) = 0 in URDF, ODAS
   PositionsUnits units;
   std::string parent_frame = "base_link";  // URDF: the link the sensors hang from
+  // the frame the positions are in, as a sentence; "" for the estimate's own
+  // (origin at the centroid, principal axes, up to a rotation and a mirror image)
+  std::string frame;
   std::string robot_name = "bodyschema";   // URDF: the robot element's name
 };
 

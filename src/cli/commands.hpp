@@ -67,6 +67,7 @@ struct EstimateOutputArgs {
   std::string positions;                   // -o; "-" = standard output
   std::string format;                      // "" = by -o's extension (csv for stdout)
   std::string parent_frame = "base_link";  // URDF output: the sensors' parent link
+  std::string frame = "axes";              // --frame: axes, anchor:A,B[,C[,D]], align:FILE, truth
   std::string history;
   int history_every = 100;
   std::string save_state;             // the estimator state at the end

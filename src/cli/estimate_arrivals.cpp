@@ -15,6 +15,7 @@
 #include "cli/choices.hpp"
 #include "cli/commands.hpp"
 #include "cli/estimate_output.hpp"
+#include "cli/output_frame.hpp"
 #include "cli/outputs.hpp"
 #include "cli/progress.hpp"
 #include "report/estimate_report.hpp"
@@ -302,7 +303,8 @@ void WriteArrivalPictures(const std::string& command, const std::vector<std::str
 int RunEstimateArrivals(const EstimateArgs& args) {
   CheckSharedEstimateFlags(args.outputs, args.method.max_memory);
   const ArrivalPlan plan = PlanArrivals(args);
-  const PositionsFormat output_format = ResolveOutputFormat(args.outputs, plan.units, true);
+  const PositionsUnits units = FramedUnits(args.outputs.frame, plan.units);
+  const PositionsFormat output_format = ResolveOutputFormat(args.outputs, units, true);
   CheckOutputs({{"-o", args.outputs.positions},
                 {"--history", args.outputs.history},
                 {"--plot", args.outputs.plot},
@@ -320,6 +322,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     known_distance = ParseKnownDistance(args.method.known_distance, names, "input");
   }
   const Matrix truth = ReadTruth(args.input.truth, names, plan.dim);
+  const OutputFrame frame = PlanOutputFrame(args.outputs.frame, args.input.truth, names, plan.dim);
   const bool has_truth = !args.input.truth.empty();
   std::optional<ArrivalEstimator> estimator;
   if (!plan.far_field) {
@@ -357,13 +360,16 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     PrintErrors(text, errors, n);
   }
   if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
+  Matrix framed = outcome.positions;  // the pictures stay in the estimate's frame
+  const std::string frame_sentence =
+      ApplyOutputFrame(frame, plan.units, outcome.unmeasured, input, &framed, text);
   std::ostream& summary = args.outputs.positions == "-" ? std::cerr : std::cout;
   summary << text.str();
   WriteArrivalPictures(args.outputs.command, names, outcome, plan, has_truth ? &truth : nullptr,
                        errors, input, text.str(), outputs);
-  WriteEstimatePositions(args.outputs.parent_frame, output_format, names, outcome.positions,
-                         plan.units, outputs);
-  return CommitEstimateOutputs(args.outputs, outputs, summary, "", names, outcome.positions);
+  WriteEstimatePositions(args.outputs.parent_frame, output_format, names, framed, units,
+                         frame_sentence, outputs);
+  return CommitEstimateOutputs(args.outputs, outputs, summary, "", names, framed);
 }
 
 }  // namespace bodyschema::cli

@@ -20,6 +20,7 @@
 #include "cli/estimate_output.hpp"
 #include "cli/estimate_summary.hpp"
 #include "cli/estimator_flags.hpp"
+#include "cli/output_frame.hpp"
 #include "cli/outputs.hpp"
 #include "cli/progress.hpp"
 #include "report/estimate_report.hpp"
@@ -131,7 +132,8 @@ class SeriesEstimate {
 
   const EstimateArgs& args_;
   EstimatorOptions options_;
-  PositionsUnits units_;
+  PositionsUnits estimate_units_, units_;  // before and after --frame
+  OutputFrame frame_;
   PositionsFormat format_ = PositionsFormat::kCsv;
   bool with_parts_ = false;
   std::optional<EstimateOutputs> outputs_;
@@ -156,8 +158,9 @@ class SeriesEstimate {
 void SeriesEstimate::Plan() {
   CheckSeriesFlags(args_);
   options_ = ResolveEstimatorOptions(args_.method.flags);
-  units_ = {args_.method.known_distance.empty() ? "TDOA samples" : "m",
-            !args_.method.known_distance.empty()};
+  estimate_units_ = {args_.method.known_distance.empty() ? "TDOA samples" : "m",
+                     !args_.method.known_distance.empty()};
+  units_ = FramedUnits(args_.outputs.frame, estimate_units_);
   format_ = ResolveOutputFormat(args_.outputs, units_, false);
   with_parts_ = !args_.outputs.parts.empty() || args_.method.num_parts.has_value();
   if (args_.method.num_parts && *args_.method.num_parts < 1) {
@@ -250,6 +253,7 @@ void SeriesEstimate::CreateEstimator() {
   }
   // truth, in the recording's sensor order and the estimate's dimension
   truth_ = ReadTruth(args_.input.truth, names_, options_.dim, &truth_bodies_);
+  frame_ = PlanOutputFrame(args_.outputs.frame, args_.input.truth, names_, options_.dim);
 }
 
 void SeriesEstimate::StartHistory() {
@@ -387,8 +391,10 @@ int SeriesEstimate::Finish() {
   }
   if (args_.outputs.verbose) PrintVerboseDiagnostics(summary, names_, snapshot, map_stress);
   std::vector<std::string> part_labels;
-  const Matrix positions = PartPositions(snapshot, scale, summary, &part_labels);
+  Matrix positions = PartPositions(snapshot, scale, summary, &part_labels);
   if (known_distance_) PrintScale(summary, *known_distance_, names_, scale, "TDOA sample");
+  const std::string frame = ApplyOutputFrame(frame_, estimate_units_, snapshot.unmeasured_sensors,
+                                             name, &positions, summary);
   // the summary goes to stderr when the positions take stdout
   std::ostream& out = args_.outputs.positions == "-" ? std::cerr : std::cout;
   out << summary.str();
@@ -406,8 +412,8 @@ int SeriesEstimate::Finish() {
       outputs_->parts->stream() << names_[i] << ',' << part_labels[i] << '\n';
     }
   }
-  WriteEstimatePositions(args_.outputs.parent_frame, format_, names_, positions, units_, *outputs_,
-                         part_labels);
+  WriteEstimatePositions(args_.outputs.parent_frame, format_, names_, positions, units_, frame,
+                         *outputs_, part_labels);
   const std::string resumed_line = resumed_ ? "resumed: " + args_.method.resume + " (" +
                                                   std::to_string(seen_before_) +
                                                   " samples seen before)\n"

@@ -216,8 +216,8 @@ void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutpu
 
 void WriteEstimatePositions(const std::string& parent_frame, PositionsFormat format,
                             const std::vector<std::string>& names, const Matrix& positions,
-                            const PositionsUnits& units, EstimateOutputs& outputs,
-                            const std::vector<std::string>& parts) {
+                            const PositionsUnits& units, const std::string& frame,
+                            EstimateOutputs& outputs, const std::vector<std::string>& parts) {
   if (!outputs.positions) return;
   if (!parts.empty()) {  // CSV only (checked before the work)
     WritePositionsCsv(outputs.positions->stream(), names, positions, "part", parts);
@@ -228,6 +228,7 @@ void WriteEstimatePositions(const std::string& parent_frame, PositionsFormat for
   document.positions = positions;
   document.units = units;
   document.parent_frame = parent_frame;
+  document.frame = frame;
   WritePositions(outputs.positions->stream(), format, document);
 }
 

@@ -98,11 +98,12 @@ void CheckOutputNames(const EstimateOutputArgs& paths, PositionsFormat format,
 void WriteEstimatePictures(const report::EstimateReportData& data, EstimateOutputs& outputs);
 
 // The positions to -o in `format` (nothing without -o: the summary shows
-// them). With `parts` (one label per sensor), CSV gets a last column `part`.
+// them), `frame` the sentence of --frame ("": the estimate's own). With
+// `parts` (one label per sensor), CSV gets a last column `part`.
 void WriteEstimatePositions(const std::string& parent_frame, PositionsFormat format,
                             const std::vector<std::string>& names, const Matrix& positions,
-                            const PositionsUnits& units, EstimateOutputs& outputs,
-                            const std::vector<std::string>& parts = {});
+                            const PositionsUnits& units, const std::string& frame,
+                            EstimateOutputs& outputs, const std::vector<std::string>& parts = {});
 
 // Commits every output (all or none), then says in the summary what was
 // written, with `resumed` (a line or "") after the pictures; without -o the

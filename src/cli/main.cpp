@@ -225,6 +225,13 @@ void AddEstimateInputOptions(CLI::App* estimate_command, bodyschema::cli::Estima
       ->add_option("--parent-frame", estimate->outputs.parent_frame,
                    "URDF output: the link the sensors are fixed to")
       ->capture_default_str();
+  estimate_command
+      ->add_option("--frame", estimate->outputs.frame,
+                   "The frame of the positions written: axes (the estimate's own), "
+                   "anchor:A,B[,C[,D]] (origin at sensor A, x towards B, C in the xy plane at "
+                   "y > 0, D at z > 0), align:FILE or truth (a positions CSV in metres, by "
+                   "least squares; scaled too when the estimate is not in metres)")
+      ->capture_default_str();
   estimate_command->add_option(
       "--ego-turn-rate", estimate->input.ego_turn_rate,
       "With --method robust: the recording column that holds the robot's own turn rate (rad per "

@@ -23,8 +23,11 @@ double Coordinate(const Matrix& positions, int row, int axis) {
 }
 
 std::string Frame(const PositionsDocument& d) {
-  return "the schema's own: origin at the sensors' centroid, axes of the estimate, up to a "
-         "rotation and a mirror image; " + std::to_string(d.positions.cols) + "D";
+  const std::string frame = d.frame.empty()
+                                ? "the schema's own: origin at the sensors' centroid, axes of the "
+                                  "estimate, up to a rotation and a mirror image"
+                                : d.frame;
+  return frame + "; " + std::to_string(d.positions.cols) + "D";
 }
 
 void WriteJson(std::ostream& out, const PositionsDocument& d) {

@@ -1,5 +1,6 @@
 // numpy arrays and Python keywords to the library's types, each bad value a
-// ValueError with the command line's message. Included by module.cpp only.
+// ValueError with the command line's message; the module's parts that live in
+// files of their own. Included by the Python module's sources only.
 #ifndef BODYSCHEMA_SRC_PYTHON_CONVERSIONS_HPP_
 #define BODYSCHEMA_SRC_PYTHON_CONVERSIONS_HPP_
 
@@ -68,6 +69,9 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
                           (std::is_integral_v<T> ? "an integer" : "a number"));
   }
 }
+
+// The error measures and the frames (geometry_bindings.cpp).
+void BindGeometry(py::module_& m);
 
 }  // namespace bodyschema::python
 

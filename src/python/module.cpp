@@ -328,50 +328,26 @@ option, with the command line's message.)doc")
       .def(py::pickle([](const PyEstimator& e) { return e.State(); },
                       [](const py::bytes& bytes) { return PyEstimator::FromState(bytes); }));
 
-  m.def("relative_error",
-        [](const Array& truth, const Array& estimate) {
-          return RelativeError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
-        },
-        py::arg("truth"), py::arg("estimate"),
-        "e_r of the paper's eq. 8 (mirror-resolved): both n x d, d in 1..3.");
-  m.def("body_parts",
-        [](const Array& lag_spread, int num_parts) {
-          const BodyParts parts = FindBodyParts(ToMatrix(lag_spread, "lag_spread"), num_parts);
-          py::dict d;
-          d["num_parts"] = parts.num_parts;
-          py::array_t<int> labels(static_cast<py::ssize_t>(parts.part.size()));
-          std::copy(parts.part.begin(), parts.part.end(), labels.mutable_data());
-          d["part"] = labels;
-          d["silhouette"] = parts.silhouette;
-          d["silhouettes"] = parts.silhouettes;
-          return d;
-        },
-        py::arg("lag_spread"), py::arg("num_parts") = 0,
-        "Body parts from a snapshot's lag_spread (n x n): a dict of num_parts, part (1..K per "
-        "sensor, numbered in the order of their first sensor), silhouette and silhouettes (of "
-        "each split tried, k = 2.. parts; None where a part would be one sensor). num_parts 0 "
-        "chooses by the mean silhouette "
-        "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix or count.");
-  m.def("procrustes_error",
-        [](const Array& truth, const Array& estimate) {
-          return ProcrustesError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
-        },
-        py::arg("truth"), py::arg("estimate"),
-        "RMS distance after the best similarity transform, the truth at unit RMS radius: 0 is "
-        "perfect, 1 a collapsed estimate.");
-  m.def("align",
-        [](const Array& truth, const Array& estimate) {
-          const ProcrustesAlignment a =
-              AlignProcrustes(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
-          return py::make_tuple(ToNumpy(a.aligned), a.error);
-        },
-        py::arg("truth"), py::arg("estimate"),
-        "(aligned, error): the estimate moved onto the truth (its frame and units) by the best "
-        "similarity transform, and the Procrustes error.");
-  m.def("truth_for_estimate",
-        [](const Array& truth, int dim) { return ToNumpy(TruthForEstimate(ToMatrix(truth, "truth"), dim)); },
-        py::arg("truth"), py::arg("dim"),
-        "The truth reduced to `dim` dimensions as `estimate --truth` compares it.");
+  bodyschema::python::BindGeometry(m);
+  m.def(
+      "body_parts",
+      [](const Array& lag_spread, int num_parts) {
+        const BodyParts parts = FindBodyParts(ToMatrix(lag_spread, "lag_spread"), num_parts);
+        py::dict d;
+        d["num_parts"] = parts.num_parts;
+        py::array_t<int> labels(static_cast<py::ssize_t>(parts.part.size()));
+        std::copy(parts.part.begin(), parts.part.end(), labels.mutable_data());
+        d["part"] = labels;
+        d["silhouette"] = parts.silhouette;
+        d["silhouettes"] = parts.silhouettes;
+        return d;
+      },
+      py::arg("lag_spread"), py::arg("num_parts") = 0,
+      "Body parts from a snapshot's lag_spread (n x n): a dict of num_parts, part (1..K per "
+      "sensor, numbered in the order of their first sensor), silhouette and silhouettes (of "
+      "each split tried, k = 2.. parts; None where a part would be one sensor). num_parts 0 "
+      "chooses by the mean silhouette "
+      "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix or count.");
   m.def("plot",
         [](const Array& positions, const std::string& path,
            std::optional<std::vector<std::string>> names, std::optional<Array> truth) {

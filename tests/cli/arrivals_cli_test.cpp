@@ -10,6 +10,7 @@
 #include "support/arrival_events.hpp"
 #include "support/recording_csv.hpp"
 #include "support/run_command.hpp"
+#include "support/synthetic.hpp"
 
 namespace bodyschema {
 namespace {
@@ -22,17 +23,8 @@ using testing::TempDir;
 using testing::WriteFile;
 
 using testing::kCli;
-const std::string kPyramic = std::string(BODYSCHEMA_SOURCE_DIR) + "/examples/pyramic/";
-
-double RmsRadius(const Matrix& p) {
-  double total = 0.0;
-  for (int c = 0; c < p.cols; ++c) {
-    double mean = 0.0;
-    for (int i = 0; i < p.rows; ++i) mean += p(i, c) / p.rows;
-    for (int i = 0; i < p.rows; ++i) total += (p(i, c) - mean) * (p(i, c) - mean);
-  }
-  return std::sqrt(total / p.rows);
-}
+using testing::kPyramic;
+using testing::RmsRadius;
 
 // The real data set, wild values left in: the two targets.
 TEST(ArrivalsCli, PyramicMeanPathIn2DIsWithinOnePointFivePercentOfTheHorizontalProjection) {

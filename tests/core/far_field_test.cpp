@@ -9,6 +9,7 @@
 
 #include "bodyschema/error_measures.hpp"
 #include "support/arrival_events.hpp"
+#include "support/synthetic.hpp"
 
 namespace bodyschema {
 namespace {
@@ -29,13 +30,6 @@ double RigidRmsError(const Matrix& truth, const Matrix& fit) {
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(b.transpose() * a, Eigen::ComputeFullU | Eigen::ComputeFullV);
   const Eigen::MatrixXd rotation = svd.matrixU() * svd.matrixV().transpose();
   return std::sqrt((b * rotation - a).squaredNorm() / a.rows());
-}
-
-double RmsRadius(const Matrix& layout) {
-  Eigen::MatrixXd a(layout.rows, layout.cols);
-  for (int i = 0; i < layout.rows; ++i) for (int c = 0; c < layout.cols; ++c) a(i, c) = layout(i, c);
-  a.rowwise() -= a.colwise().mean();
-  return std::sqrt(a.squaredNorm() / a.rows());
 }
 
 // The noise floor: the RMS position error of least squares given the true
@@ -103,7 +97,7 @@ TEST(FarField, NoisyArraysWithGapsAndWildValuesComeWithinTwiceTheNoiseFloor) {
     EXPECT_LE(error, 2.0 * floor) << c.sensors << " sensors " << c.dim << "D: error " << error
                                   << " m, floor " << floor << " m";
     // the Procrustes error (scale-free) of the target, for the record
-    EXPECT_LE(ProcrustesError(layout, fit.positions), 2.0 * floor / RmsRadius(layout));
+    EXPECT_LE(ProcrustesError(layout, fit.positions), 2.0 * floor / testing::RmsRadius(layout));
   }
 }
 

@@ -25,6 +25,8 @@ inline std::string CliUnderTest() {
   return core_only != nullptr && *core_only != '\0' ? core_only : BODYSCHEMA_CLI;
 }
 inline const std::string kCli = CliUnderTest();
+// The Pyramic array's recordings and calibration (examples/pyramic).
+inline const std::string kPyramic = std::string(BODYSCHEMA_SOURCE_DIR) + "/examples/pyramic/";
 
 // Whether the executable under test has the simulator.
 inline bool CliHasSimulator() {

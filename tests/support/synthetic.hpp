@@ -83,6 +83,17 @@ inline Matrix RandomLayout(int n, int d, unsigned seed) {
   return m;
 }
 
+// The RMS distance of the rows of `points` from their centroid.
+inline double RmsRadius(const Matrix& points) {
+  double total = 0.0;
+  for (int c = 0; c < points.cols; ++c) {
+    double mean = 0.0;
+    for (int r = 0; r < points.rows; ++r) mean += points(r, c) / points.rows;
+    for (int r = 0; r < points.rows; ++r) total += (points(r, c) - mean) * (points(r, c) - mean);
+  }
+  return std::sqrt(total / points.rows);
+}
+
 // The n x n Euclidean distances between the rows of `points`.
 inline Matrix EuclideanDistances(const Matrix& points) {
   Matrix d(points.rows, points.rows);

@@ -1,0 +1,99 @@
+// The geometry of the Python module: the error measures (eq. 8, Procrustes)
+// and the frames (frames.hpp), bound by BindGeometry.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <vector>
+
+#include "bodyschema/error_measures.hpp"
+#include "bodyschema/frames.hpp"
+#include "python/conversions.hpp"
+
+namespace bodyschema::python {
+
+namespace {
+
+// A sensor row of `positions` given as an optional int; -1 for None.
+int AnchorRow(const std::optional<int>& row) { return row ? *row : -1; }
+
+}  // namespace
+
+void BindGeometry(py::module_& m) {
+  m.def(
+      "relative_error",
+      [](const Array& truth, const Array& estimate) {
+        return RelativeError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+      },
+      py::arg("truth"), py::arg("estimate"),
+      "e_r of the paper's eq. 8 (mirror-resolved): both n x d, d in 1..3.");
+  m.def(
+      "procrustes_error",
+      [](const Array& truth, const Array& estimate) {
+        return ProcrustesError(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+      },
+      py::arg("truth"), py::arg("estimate"),
+      "RMS distance after the best similarity transform, the truth at unit RMS radius: 0 is "
+      "perfect, 1 a collapsed estimate.");
+  m.def(
+      "align",
+      [](const Array& truth, const Array& estimate) {
+        const ProcrustesAlignment a =
+            AlignProcrustes(ToMatrix(truth, "truth"), ToMatrix(estimate, "estimate"));
+        return py::make_tuple(ToNumpy(a.aligned), a.error);
+      },
+      py::arg("truth"), py::arg("estimate"),
+      "(aligned, error): the estimate moved onto the truth (its frame and units) by the best "
+      "similarity transform, and the Procrustes error.");
+  m.def(
+      "truth_for_estimate",
+      [](const Array& truth, int dim) {
+        return ToNumpy(TruthForEstimate(ToMatrix(truth, "truth"), dim));
+      },
+      py::arg("truth"), py::arg("dim"),
+      "The truth reduced to `dim` dimensions as `estimate --truth` compares it.");
+  m.def(
+      "anchor_frame",
+      [](const Array& positions, int origin, int axis, std::optional<int> plane,
+         std::optional<int> up) {
+        const FrameAnchors anchors{origin, axis, AnchorRow(plane), AnchorRow(up)};
+        return ToNumpy(AnchorPositions(ToMatrix(positions, "positions"), anchors));
+      },
+      py::arg("positions"), py::arg("origin"), py::arg("axis"), py::arg("plane") = py::none(),
+      py::arg("up") = py::none(),
+      "The positions (n x d) moved rigidly so that row `origin` is at 0, row `axis` on +x, "
+      "row `plane` in the xy plane at y > 0 (2D: optional, it fixes the mirror image; 3D: "
+      "required) and row `up` at z > 0 (3D, optional: it fixes the mirror image); the units "
+      "kept. As `estimate --frame anchor:A,B,C,D`. ValueError when the rows fix no frame.");
+  m.def(
+      "align_to_reference",
+      [](const Array& positions, const Array& reference, std::optional<std::vector<int>> rows,
+         bool fit_scale) {
+        const Matrix p = ToMatrix(positions, "positions");
+        std::vector<int> used;
+        if (rows) {
+          used = *rows;
+        } else {
+          for (int r = 0; r < p.rows; ++r) used.push_back(r);
+        }
+        const FrameAlignment fit =
+            AlignToReference(p, ToMatrix(reference, "reference"), used, fit_scale);
+        py::dict d;
+        d["positions"] = ToNumpy(fit.positions);
+        d["scale"] = fit.scale;
+        d["mirrored"] = fit.mirrored;
+        d["rms_residual"] = fit.rms_residual;
+        return d;
+      },
+      py::arg("positions"), py::arg("reference"), py::arg("rows") = py::none(),
+      py::arg("fit_scale") = false,
+      "The positions (n x d) moved by the rotation (a mirror image allowed) and translation, "
+      "and with fit_scale the scale, that bring their `rows` (default: all) closest in least "
+      "squares to the same rows of `reference` (n x d or more columns: a 2D estimate goes "
+      "into a 3D frame): a dict of positions, scale, mirrored and rms_residual (the "
+      "reference's units). As `estimate --frame align:FILE`. ValueError when the rows fix no "
+      "frame.");
+}
+
+}  // namespace bodyschema::python
