@@ -45,6 +45,7 @@ struct EstimateInputArgs {
   std::string format = "series";  // "series" (a recording) or "arrivals"
   std::string time_column;        // optional: the recording's time column by name
   bool no_time_column = false;    // every column is a sensor
+  std::optional<double> sample_rate;  // Hz: the rows' times where there is no time column
   std::string ego_turn_rate;      // optional: the recording column of the robot's turn rate
   std::string truth;              // optional: true positions, CSV
 };

@@ -47,7 +47,8 @@ void RejectSeriesOptions(const EstimateArgs& args) {
       {args.method.num_parts.has_value(), "--num-parts"},
       {!f.follow_changes.empty(), "--follow-changes"},
       {!args.input.time_column.empty(), "--time-column"},
-      {args.input.no_time_column, "--no-time-column"}};
+      {args.input.no_time_column, "--no-time-column"},
+      {args.input.sample_rate.has_value(), "--sample-rate"}};
   for (const auto& [given, flag] : series_only) {
     if (given) {
       throw UsageError(std::string("option ") + flag +

@@ -28,10 +28,10 @@
 namespace bodyschema::cli {
 namespace {
 
-
 // The turn-rate column of --ego-turn-rate: its index among the recording's
 // columns (-1 without the option). Needs a time column to integrate over.
-int FindEgoColumn(const std::string& name, const RecordingReader& recording) {
+int FindEgoColumn(const std::string& name, const RecordingReader& recording,
+                  std::optional<double> sample_rate) {
   if (name.empty()) return -1;
   const auto& columns = recording.sensor_names();
   const auto found = std::find(columns.begin(), columns.end(), name);
@@ -39,18 +39,12 @@ int FindEgoColumn(const std::string& name, const RecordingReader& recording) {
     throw UsageError("option --ego-turn-rate " + name + ": " + recording.name() +
                      " has no column '" + name + "'");
   }
-  if (!recording.has_time()) {
+  if (!recording.has_time() && !sample_rate) {
     throw UsageError("option --ego-turn-rate " + name + ": " + recording.name() +
-                     " has no time column (t or time) to turn the rate into angles");
+                     " has no time column (t or time) to turn the rate into angles; give one, "
+                     "or --sample-rate");
   }
   return static_cast<int>(found - columns.begin());
-}
-
-void ThrowIfMappingFailed(const Snapshot& snapshot) {
-  if (snapshot.status == MappingStatus::kFailed) {
-    throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
-                             " samples: " + snapshot.message);
-  }
 }
 
 // The history CSV: a header, then one row per evaluation.
@@ -81,6 +75,10 @@ void CheckSeriesFlags(const EstimateArgs& args) {
   CheckSharedEstimateFlags(args.outputs, args.method.max_memory);
   if (!args.input.time_column.empty() && args.input.no_time_column) {
     throw UsageError("option --no-time-column: not with --time-column " + args.input.time_column);
+  }
+  const std::optional<double> rate = args.input.sample_rate;
+  if (rate && !(*rate > 0.0 && std::isfinite(*rate))) {
+    throw UsageError("option --sample-rate " + FormatNumber(*rate) + ": must be a number > 0 (Hz)");
   }
   if (args.outputs.save_every && *args.outputs.save_every < 1) {
     throw UsageError("option --save-every " + std::to_string(*args.outputs.save_every) +
@@ -210,9 +208,15 @@ void SeriesEstimate::OpenRecording() {
   if (args_.input.no_time_column) time_column.mode = TimeColumnChoice::Mode::kNone;
   // read as a stream: memory stays flat whatever the number of rows
   recording_.emplace(args_.input.path, time_column);
+  if (args_.input.sample_rate && recording_->has_time()) {
+    throw UsageError("option --sample-rate: " + recording_->name() + " has a time column ('" +
+                     recording_->time_name() +
+                     "'), whose steps give the rate (--no-time-column "
+                     "reads it as a sensor)");
+  }
   time_like_names_ = !args_.input.no_time_column && WarnAboutTimeLikeNames(*recording_);
   // the sensors: the recording's columns but the turn rate's
-  ego_column_ = FindEgoColumn(args_.input.ego_turn_rate, *recording_);
+  ego_column_ = FindEgoColumn(args_.input.ego_turn_rate, *recording_, args_.input.sample_rate);
   names_ = recording_->sensor_names();
   if (ego_column_ >= 0) names_.erase(names_.begin() + ego_column_);
   const int n = static_cast<int>(names_.size());
@@ -273,6 +277,8 @@ void SeriesEstimate::Feed() {
   std::vector<double> sample;
   Progress progress("estimate: samples", 0);
   for (int64_t row = 0; row == 0 || recording_->Next(&row_values_, &time_); ++row) {
+    // row k of all the rows seen (a resumed run's included) at k / rate
+    if (args_.input.sample_rate) time_ = (seen_before_ + row) / *args_.input.sample_rate;
     if (ego_column_ < 0) {
       if (loop_) {
         loop_->AddSample(row_values_);
@@ -351,22 +357,7 @@ int SeriesEstimate::Finish() {
   }
   Snapshot snapshot = estimator_->TakeSnapshot();
   ThrowIfMappingFailed(snapshot);
-  if (snapshot.status == MappingStatus::kNotEnoughData && snapshot.updates > 0) {
-    // the robust method drops the pairs measured in under a fifth of the
-    // updates (docs/method.md): say so, not that the signals are flat
-    const bool some_measured = std::any_of(snapshot.valid_count.begin(), snapshot.valid_count.end(),
-                                           [](int64_t count) { return count > 0; });
-    if (options_.method == EstimatorMethod::kRobust && some_measured) {
-      throw InputError(name, 0, 0,
-                       "no pair of sensors was measured in a fifth of the updates, the robust "
-                       "method's least (in the others a window was flat, as a tactile skin's "
-                       "taxels are between touches): no positions; --method similarity or "
-                       "fused suits signals that are flat most of the time");
-    }
-    throw InputError(name, 0, 0,
-                     "no pair of sensors was ever measured (every signal is flat, or all but "
-                     "one): no positions");
-  }
+  ThrowIfNothingMeasured(snapshot, options_.method, name);
   // the map against what it was given, before a known distance scales it
   // (only --verbose and --diagnostics show it)
   const bool shows_stress = args_.outputs.verbose || outputs_->diagnostics != nullptr;
@@ -385,7 +376,8 @@ int SeriesEstimate::Finish() {
   WarnAboutUnmeasured(names_, snapshot.unmeasured_sensors);
   const bool has_truth = !args_.input.truth.empty();
   std::ostringstream summary;
-  PrintSummary(summary, *recording_, names_, options_, snapshot, has_truth ? &truth_ : nullptr);
+  PrintSummary(summary, *recording_, args_.input.sample_rate, names_, options_, snapshot,
+               has_truth ? &truth_ : nullptr);
   if (has_truth && !truth_bodies_.empty()) {
     PrintErrorsPerBody(summary, names_, truth_, truth_bodies_, snapshot, options_);
   }

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <iostream>
 #include <ostream>
+#include <stdexcept>
 
 #include "bodyschema/body_parts.hpp"
+#include "bodyschema/error.hpp"
 #include "bodyschema/error_measures.hpp"
-#include "bodyschema/isomap.hpp"
 #include "bodyschema/format.hpp"
+#include "bodyschema/isomap.hpp"
 #include "cli/estimate_output.hpp"
 
 namespace bodyschema::cli {
@@ -144,14 +146,17 @@ void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& n
 }
 
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
-                  const std::vector<std::string>& names, const EstimatorOptions& options,
-                  const Snapshot& snapshot, const Matrix* truth) {
+                  std::optional<double> sample_rate, const std::vector<std::string>& names,
+                  const EstimatorOptions& options, const Snapshot& snapshot, const Matrix* truth) {
   const int n = static_cast<int>(names.size());
   summary << "recording: " << recording.name() << " (" << n << " sensors, "
           << recording.samples_read() << " samples)\n";
   if (recording.time_steps().nominal > 0.0) {
     summary << "sample period: " << FormatNumber(recording.time_steps().nominal)
             << " (the median step of the time column '" << recording.time_name() << "')\n";
+  } else if (sample_rate) {
+    summary << "sample period: " << FormatNumber(1.0 / *sample_rate) << " (1 / --sample-rate "
+            << FormatNumber(*sample_rate) << ")\n";
   }
   summary << "options: window " << options.window << ", max-lag " << options.max_lag
           << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
@@ -374,6 +379,34 @@ void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned
   }
   std::cerr << (steps.irregular > static_cast<int64_t>(steps.lines.size()) ? ", ..." : "")
             << "): rows may be missing, and the estimator takes the rows as equally spaced\n";
+}
+
+void ThrowIfMappingFailed(const Snapshot& snapshot) {
+  if (snapshot.status == MappingStatus::kFailed) {
+    throw std::runtime_error("after " + std::to_string(snapshot.samples_seen) +
+                             " samples: " + snapshot.message);
+  }
+}
+
+// An update ran but no pair was measured (often enough): nothing to map.
+void ThrowIfNothingMeasured(const Snapshot& snapshot, EstimatorMethod method,
+                            const std::string& name) {
+  if (snapshot.status == MappingStatus::kNotEnoughData && snapshot.updates > 0) {
+    // the robust method drops the pairs measured in under a fifth of the
+    // updates (docs/method.md): say so, not that the signals are flat
+    const bool some_measured = std::any_of(snapshot.valid_count.begin(), snapshot.valid_count.end(),
+                                           [](int64_t count) { return count > 0; });
+    if (method == EstimatorMethod::kRobust && some_measured) {
+      throw InputError(name, 0, 0,
+                       "no pair of sensors was measured in a fifth of the updates, the robust "
+                       "method's least (in the others a window was flat, as a tactile skin's "
+                       "taxels are between touches): no positions; --method similarity or "
+                       "fused suits signals that are flat most of the time");
+    }
+    throw InputError(name, 0, 0,
+                     "no pair of sensors was ever measured (every signal is flat, or all but "
+                     "one): no positions");
+  }
 }
 
 }  // namespace bodyschema::cli

@@ -2,6 +2,7 @@
 #ifndef BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
 #define BODYSCHEMA_SRC_CLI_ESTIMATE_SUMMARY_HPP_
 
+#include <optional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -21,11 +22,12 @@ void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
 void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
                         const Matrix& truth, const std::vector<std::string>& bodies,
                         const Snapshot& snapshot, const EstimatorOptions& options);
-// The recording, the options, the updates, the time scale, the sensors
+// The recording and its sample period (the time column's, or 1 /
+// --sample-rate), the options, the updates, the time scale, the sensors
 // never measured, the changes followed, and with a truth both errors.
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
-                  const std::vector<std::string>& names, const EstimatorOptions& options,
-                  const Snapshot& snapshot, const Matrix* truth);
+                  std::optional<double> sample_rate, const std::vector<std::string>& names,
+                  const EstimatorOptions& options, const Snapshot& snapshot, const Matrix* truth);
 
 // A warning on stderr for each column named like a time ("timestamp",
 // "Time (s)", "ts") that is read as a sensor: said before the work, as a
@@ -59,6 +61,13 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
                       const std::vector<std::string>& names, const EstimatorOptions& options,
                       const Snapshot& snapshot, double map_stress,
                       const std::vector<std::string>& warnings);
+
+// A mapping that failed: a runtime_error with the estimator's message.
+void ThrowIfMappingFailed(const Snapshot& snapshot);
+// An update ran but no pair was measured (often enough, for the robust
+// method): an InputError naming `name` that says which.
+void ThrowIfNothingMeasured(const Snapshot& snapshot, EstimatorMethod method,
+                            const std::string& name);
 
 }  // namespace bodyschema::cli
 

@@ -182,6 +182,9 @@ CLI::App* AddEstimateCommand(CLI::App* app, bodyschema::cli::EstimateArgs* estim
   estimate_command->add_flag("--no-time-column", estimate->input.no_time_column,
                              "Every column of the recording is a sensor, a first column named t "
                              "included");
+  estimate_command->add_option("--sample-rate", estimate->input.sample_rate,
+                               "Hz: the rows' rate, for a recording without a time column (row k "
+                               "is at k / rate s): the summary's sample period, --ego-turn-rate");
   estimate_command->add_option("--max-memory", estimate->method.max_memory,
                                "GB the estimator's n x n statistics may take (default: this "
                                "machine's memory, or ulimit -v's limit); checked before the work");

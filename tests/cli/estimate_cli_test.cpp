@@ -354,6 +354,65 @@ TEST_F(EstimateCli, TheTimeColumnIsNamedCheckedAndReported) {
   EXPECT_EQ(both.err, "bodyschema: error: option --no-time-column: not with --time-column t\n");
 }
 
+TEST_F(EstimateCli, ASampleRateTimesTheRowsOfARecordingWithoutATimeColumn) {
+  // the sensors and a turn-rate column; rows at 64 Hz (k / 64 s is exact in a CSV)
+  const std::vector<double> sweep = testing::SweepRecording(layout_, 2000, 21);
+  std::vector<std::string> names = testing::SensorNames(layout_.rows);
+  names.push_back("turn_rate");
+  std::vector<double> rows;
+  for (size_t k = 0; k < 2000; ++k) {
+    rows.insert(rows.end(), sweep.begin() + k * 10, sweep.begin() + (k + 1) * 10);
+    rows.push_back(0.3 + 0.1 * std::sin(0.01 * static_cast<double>(k)));
+  }
+  WriteFile(dir_ / "timed.csv", testing::RecordingCsv(names, rows, 1.0 / 64));
+  WriteFile(dir_ / "untimed.csv", testing::RecordingCsv(names, rows, 0.0));
+  const std::string ego = " --method robust --ego-turn-rate turn_rate -o ";
+  ASSERT_EQ(Run("estimate " + dir_ / "timed.csv" + ego + dir_ / "timed_p.csv").exit_code, 0);
+  const CommandResult rated =
+      Run("estimate " + dir_ / "untimed.csv" + " --sample-rate 64" + ego + dir_ / "rated_p.csv");
+  ASSERT_EQ(rated.exit_code, 0) << rated.err;
+  EXPECT_NE(rated.out.find("sample period: 0.015625 (1 / --sample-rate 64)\n"), std::string::npos)
+      << rated.out;
+  // the same turns, so the same bits as with the time column
+  EXPECT_EQ(ReadFile(dir_ / "rated_p.csv"), ReadFile(dir_ / "timed_p.csv"));
+  // and resumed, the rows go on at the rate from where the saved run stopped
+  WriteFile(dir_ / "head.csv", testing::RecordingCsv(names, rows, 0.0, 9, 0, 1000));
+  WriteFile(dir_ / "tail.csv", testing::RecordingCsv(names, rows, 0.0, 9, 1000));
+  ASSERT_EQ(Run("estimate " + dir_ / "head.csv" + " --sample-rate 64 --save-state " +
+                dir_ / "s.bin" + ego + dir_ / "head_p.csv")
+                .exit_code,
+            0);
+  ASSERT_EQ(Run("estimate " + dir_ / "tail.csv" + " --sample-rate 64 --resume " + dir_ / "s.bin" +
+                " --ego-turn-rate turn_rate -o " + dir_ / "resumed_p.csv")
+                .exit_code,
+            0);
+  EXPECT_EQ(ReadFile(dir_ / "resumed_p.csv"), ReadFile(dir_ / "timed_p.csv"));
+  const struct {
+    std::string args, error;
+    int exit_code;
+  } cases[] = {
+      {dir_ / "untimed.csv" + ego + dir_ / "x.csv",
+       "option --ego-turn-rate turn_rate: " + dir_ / "untimed.csv" +
+           " has no time column (t or time) to turn the rate into angles; give one, or "
+           "--sample-rate",
+       2},
+      {dir_ / "timed.csv" + " --sample-rate 64",
+       "option --sample-rate: " + dir_ / "timed.csv" +
+           " has a time column ('t'), whose steps give the rate (--no-time-column reads it as a "
+           "sensor)",
+       2},
+      {dir_ / "untimed.csv" + " --sample-rate 0",
+       "option --sample-rate 0: must be a number > 0 (Hz)", 2},
+      {dir_ / "untimed.csv" + " --format arrivals --sample-rate 64",
+       "option --sample-rate: only for recordings, not with --format arrivals", 2},
+  };
+  for (const auto& c : cases) {
+    const CommandResult r = Run("estimate " + c.args);
+    EXPECT_EQ(r.exit_code, c.exit_code) << c.args;
+    EXPECT_EQ(r.err, "bodyschema: error: " + c.error + "\n") << c.args;
+  }
+}
+
 TEST_F(EstimateCli, ReferenceBackendAgreesWithTheDirectOne) {
   // a shorter recording: the reference backend is ~9x slower
   const Matrix layout = testing::RandomLayout(6, 2, 5);
