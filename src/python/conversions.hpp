@@ -70,8 +70,10 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
   }
 }
 
-// The error measures and the frames (geometry_bindings.cpp).
+// The error measures, frames, scale and exports (geometry_bindings.cpp).
 void BindGeometry(py::module_& m);
+// The arrival times (arrivals_bindings.cpp).
+void BindArrivals(py::module_& m);
 
 }  // namespace bodyschema::python
 

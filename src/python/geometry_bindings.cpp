@@ -1,14 +1,19 @@
-// The geometry of the Python module: the error measures (eq. 8, Procrustes)
-// and the frames (frames.hpp), bound by BindGeometry.
+// The geometry of the Python module: the error measures (eq. 8, Procrustes),
+// the frames (frames.hpp), the known-distance scale and the export formats
+// (positions_formats.hpp), bound by BindGeometry.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/frames.hpp"
+#include "bodyschema/output_file.hpp"
+#include "bodyschema/positions_formats.hpp"
 #include "python/conversions.hpp"
 
 namespace bodyschema::python {
@@ -18,9 +23,7 @@ namespace {
 // A sensor row of `positions` given as an optional int; -1 for None.
 int AnchorRow(const std::optional<int>& row) { return row ? *row : -1; }
 
-}  // namespace
-
-void BindGeometry(py::module_& m) {
+void BindErrorMeasures(py::module_& m) {
   m.def(
       "relative_error",
       [](const Array& truth, const Array& estimate) {
@@ -53,6 +56,9 @@ void BindGeometry(py::module_& m) {
       },
       py::arg("truth"), py::arg("dim"),
       "The truth reduced to `dim` dimensions as `estimate --truth` compares it.");
+}
+
+void BindFrames(py::module_& m) {
   m.def(
       "anchor_frame",
       [](const Array& positions, int origin, int axis, std::optional<int> plane,
@@ -94,6 +100,58 @@ void BindGeometry(py::module_& m) {
       "into a 3D frame): a dict of positions, scale, mirrored and rms_residual (the "
       "reference's units). As `estimate --frame align:FILE`. ValueError when the rows fix no "
       "frame.");
+}
+
+void BindExports(py::module_& m) {
+  m.def(
+      "known_distance_scale",
+      [](const Array& positions, int a, int b, double distance) {
+        return KnownDistanceScale(ToMatrix(positions, "positions"), a, b, distance);
+      },
+      py::arg("positions"), py::arg("a"), py::arg("b"), py::arg("distance"),
+      "The factor that puts rows a and b of the positions `distance` apart (multiply the "
+      "positions by it): `estimate --known-distance A,B,D`'s scale.");
+  m.def(
+      "write_positions",
+      [](const std::string& path, const std::vector<std::string>& names, const Array& positions,
+         const std::optional<std::string>& format, const std::string& units,
+         const std::string& parent_frame, const std::string& frame) {
+        PositionsDocument document;
+        document.names = names;
+        document.positions = ToMatrix(positions, "positions");
+        if (static_cast<int>(names.size()) != document.positions.rows) {
+          throw py::value_error("names: " + std::to_string(names.size()) + " names for " +
+                                std::to_string(document.positions.rows) + " rows of positions");
+        }
+        document.units = {units, units == "m"};
+        document.parent_frame = parent_frame;
+        document.frame = frame;
+        const std::optional<PositionsFormat> by_path = PositionsFormatForPath(path);
+        if (!format && !by_path) {
+          throw py::value_error("path " + path +
+                                ": no format for its extension (.csv, .json, "
+                                ".yaml, .urdf, .cfg); give format");
+        }
+        const PositionsFormat chosen =
+            format ? ParseKeyword(kPositionsFormatNames, "format", *format) : *by_path;
+        std::ostringstream text;
+        WritePositions(text, chosen, document);
+        WriteFileAtomically(path, text.str());
+      },
+      py::arg("path"), py::arg("names"), py::arg("positions"), py::kw_only(),
+      py::arg("format") = py::none(), py::arg("units") = "TDOA samples",
+      py::arg("parent_frame") = "base_link", py::arg("frame") = "",
+      "Writes positions as `estimate -o` does, the format by the extension unless given (csv, "
+      "json, yaml, urdf, odas). `units` \"m\" means metres (URDF and ODAS need them); "
+      "`frame` is the sentence the header states (\"\": the estimate's own).");
+}
+
+}  // namespace
+
+void BindGeometry(py::module_& m) {
+  BindErrorMeasures(m);
+  BindFrames(m);
+  BindExports(m);
 }
 
 }  // namespace bodyschema::python

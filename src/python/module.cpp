@@ -329,6 +329,7 @@ option, with the command line's message.)doc")
                       [](const py::bytes& bytes) { return PyEstimator::FromState(bytes); }));
 
   bodyschema::python::BindGeometry(m);
+  bodyschema::python::BindArrivals(m);
   m.def(
       "body_parts",
       [](const Array& lag_spread, int num_parts) {
