@@ -156,16 +156,19 @@ set_tests_properties(find_package_consumer PROPERTIES LABELS package)
 
 # The build without the simulator, checked where the option changes anything:
 # its executable (main.cpp without simulate and experiment, linked without
-# the simulator's libraries) runs the command-line tests that need no
-# simulator; a configure with MuJoCo and nlohmann-json made unfindable shows
-# that nothing else needs them. (Only from the full build, so that the
-# core-only build does not recurse.)
+# the simulator's libraries) runs a smoke set of the command-line tests that
+# need no simulator, each command and the pictures once (the rest of them
+# run the same code, against the full executable); a configure with MuJoCo
+# and nlohmann-json made unfindable shows that nothing else needs them.
+# (Only from the full build, so that the core-only build does not recurse.)
+set(BODYSCHEMA_CORE_ONLY_TESTS
+  "EstimateCli.*:ArrivalsCli.*:BenchCli.*:EstimatePictures.*:FrameCli.*")
 if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_CORE_ONLY_CHECK)
   add_executable(cli_core_only_test $<TARGET_OBJECTS:cli_common_tests>)
   target_link_libraries(cli_core_only_test PRIVATE bodyschema_io GTest::gtest_main)
   add_dependencies(cli_core_only_test bodyschema_core_only)
   gtest_discover_tests(cli_core_only_test DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    TEST_PREFIX "core_only:" TEST_FILTER "-${BODYSCHEMA_LONG_TESTS}"
+    TEST_PREFIX "core_only:" TEST_FILTER "${BODYSCHEMA_CORE_ONLY_TESTS}-${BODYSCHEMA_LONG_TESTS}"
     PROPERTIES LABELS core_only ENVIRONMENT BODYSCHEMA_CORE_ONLY_CLI=${BODYSCHEMA_CORE_ONLY_CLI})
   add_test(NAME core_only_build
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/core_only/run.sh ${PROJECT_SOURCE_DIR}

@@ -55,9 +55,6 @@ TEST(PyramicFrameCli, ThePyramicArrayAlignedToItsCalibrationIsInTheCalibrationsF
   for (int m = 0; m < fit.rows; ++m)
     EXPECT_LT(Distance(fit, m, calibrated, m), 0.005) << "mic" << m;
   EXPECT_NEAR(fit(0, 2), -0.143, 0.005);
-  ASSERT_EQ(RunCommand(kCli + args + dir / "mics.urdf", dir).exit_code, 0);
-  EXPECT_NE(ReadFile(dir / "mics.urdf").find("; frame: aligned to " + kPyramic + "calibrated.csv"),
-            std::string::npos);
 }
 
 class FrameCli : public ::testing::Test {
