@@ -69,6 +69,11 @@ struct SchemaErrors {
   double relative = 0.0;    // e_r, eq. (8)
   double procrustes = 0.0;  // Procrustes error
   int sensors_used = 0;
+  // the sensor whose true position fixes eq. (8)'s frame (a row of the
+  // truth), and its distance from the centroid over the truth's RMS radius:
+  // near 0, an error in that sensor turns the whole frame and inflates e_r
+  int frame_sensor = 0;
+  double frame_sensor_radius = 0.0;
 };
 SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
                             const std::vector<int>& excluded);

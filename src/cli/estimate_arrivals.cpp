@@ -358,7 +358,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   SchemaErrors errors;
   if (has_truth) {
     errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);
-    PrintErrors(text, errors, n);
+    PrintErrors(text, errors, names);
   }
   if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
   Matrix framed = outcome.positions;  // the pictures stay in the estimate's frame

@@ -69,12 +69,20 @@ void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
                        " GB); give --max-memory GB to go on anyway");
 }
 
-void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors) {
+void PrintErrors(std::ostream& summary, const SchemaErrors& errors,
+                 const std::vector<std::string>& names) {
+  const int sensors = static_cast<int>(names.size());
   if (errors.valid) {
     summary << "relative error e_r (eq. 8): " << FormatNumber(errors.relative, 6) << "\n";
     summary << "procrustes error: " << FormatNumber(errors.procrustes, 6) << "\n";
     if (errors.sensors_used < sensors) {
       summary << "(errors over " << errors.sensors_used << " of " << sensors << " sensors)\n";
+    }
+    if (errors.relative > 3.0 * errors.procrustes) {
+      summary << "(e_r is measured in a frame that one sensor fixes, " << names[errors.frame_sensor]
+              << ", at " << FormatNumber(errors.frame_sensor_radius, 2)
+              << " of the layout's RMS radius from its centroid: an error in that sensor turns "
+                 "the whole frame; the Procrustes error fits the frame to every sensor)\n";
     }
   } else {
     summary << "errors: not defined (fewer than two measured sensors)\n";

@@ -34,8 +34,11 @@ Matrix ReadTruth(const std::string& truth, const std::vector<std::string>& names
 void CheckMemoryNeed(double bytes, int sensors, const std::string& input,
                      std::optional<double> max_memory);
 
-// The summary's error lines for an estimate of `sensors` sensors.
-void PrintErrors(std::ostream& summary, const SchemaErrors& errors, int sensors);
+// The summary's error lines for an estimate of the sensors `names`; a note
+// when e_r is more than 3x the Procrustes error (its frame sensor near the
+// centroid, or badly placed).
+void PrintErrors(std::ostream& summary, const SchemaErrors& errors,
+                 const std::vector<std::string>& names);
 
 // "A,B,D" of --known-distance: two sensors of the input and their distance.
 struct KnownDistance {

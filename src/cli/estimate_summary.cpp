@@ -203,7 +203,8 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
   summary << "\n";
   if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
   if (!truth) return;
-  PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors), n);
+  PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors),
+              names);
 }
 
 void WarnAboutUnmeasured(const std::vector<std::string>& names,

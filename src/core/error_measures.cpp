@@ -205,6 +205,10 @@ SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
   errors.relative = RelativeError(t, e);
   errors.procrustes = ProcrustesError(t, e);
   errors.sensors_used = m;
+  const int first = PickReferences(centred).first;
+  errors.frame_sensor = keep[first];
+  errors.frame_sensor_radius =
+      centred.row(first).norm() / std::sqrt(centred.squaredNorm() / static_cast<double>(m));
   return errors;
 }
 

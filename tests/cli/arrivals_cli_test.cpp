@@ -39,6 +39,13 @@ TEST(ArrivalsCli, PyramicMeanPathIn2DIsWithinOnePointFivePercentOfTheHorizontalP
   const double error = SummaryNumber(r.out, "procrustes error");
   EXPECT_GE(error, 0.0);
   EXPECT_LE(error, 0.015);
+  // e_r is 0.217 here: its frame sensor, mic0, sits near the centroid, and the summary says so
+  EXPECT_GT(SummaryNumber(r.out, "relative error e_r \\(eq. 8\\)"), 3 * error);
+  EXPECT_NE(r.out.find("(e_r is measured in a frame that one sensor fixes, mic0, at 0.29 of the "
+                       "layout's RMS radius from its centroid: an error in that sensor turns the "
+                       "whole frame; the Procrustes error fits the frame to every sensor)\n"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(ArrivalsCli, PyramicFarFieldIn3DIsWithinOnePercentAndInMetres) {
@@ -51,6 +58,7 @@ TEST(ArrivalsCli, PyramicFarFieldIn3DIsWithinOnePercentAndInMetres) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("units: m\n"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("events used 540 of 540"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("(e_r is measured"), std::string::npos) << r.out;  // e_r 0.006 here
   const double error = SummaryNumber(r.out, "procrustes error");
   EXPECT_GE(error, 0.0);
   EXPECT_LE(error, 0.01);

@@ -197,6 +197,17 @@ TEST(RelativeError, ReferenceSensorAtTheCentroidFallsBackToTheNext) {
   EXPECT_NEAR(RelativeError(truth, estimate), expected, 1e-12);
 }
 
+TEST(EvaluateSchema, NamesTheSensorThatFixesEquationEightsFrameAndHowFarOutItSits) {
+  Matrix truth(4, 2);
+  truth.data = {0, 0.5, 1, 0, -1, 0, 0, 1.5};  // sensor 1 at the centroid (0, 0.5)
+  const SchemaErrors errors = EvaluateSchema(truth, testing::RandomLayout(4, 2, 31), {});
+  EXPECT_EQ(errors.frame_sensor, 1);  // the next, as eq. (8) falls back
+  // |(1, -0.5)| over the RMS radius sqrt((0 + 1.25 + 1.25 + 1) / 4)
+  EXPECT_NEAR(errors.frame_sensor_radius, std::sqrt(1.25) / std::sqrt(3.5 / 4.0), 1e-12);
+  // a sensor left out is skipped: the frame sensor is a row of the truth
+  EXPECT_EQ(EvaluateSchema(truth, testing::RandomLayout(4, 2, 31), {1}).frame_sensor, 0);
+}
+
 TEST(ErrorMeasures, BadShapesThrow) {
   EXPECT_THROW(RelativeError(Matrix(3, 2), Matrix(3, 3)), std::invalid_argument);
   EXPECT_THROW(ProcrustesError(Matrix(3, 2), Matrix(3, 2)), std::invalid_argument);
