@@ -92,6 +92,10 @@ bodyschema_library(core SOURCES
   src/core/sensor_names.cpp
   src/core/nearest_name.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
+# core in one translation unit: its files instantiate Eigen's decompositions
+# (the symmetric eigensolver in three of them), once per batch; one batch
+# compiles in 52 s against 62 s for four (GCC)
+set_target_properties(bodyschema_core PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
 # the FFT kernels' lanes must run the same operations whatever the vector
 # width: no fused multiply-adds (fft_lag_search.cpp)
 set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

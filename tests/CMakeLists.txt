@@ -85,6 +85,7 @@ bodyschema_test(core_test
           core/similarity_method_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
           core/frames_test.cpp
   LIBS bodyschema_core LABELS fast)
+set_target_properties(core_test PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # gtest's templates once
 # the tests whose references are Eigen's solvers, compiled apart: Eigen's
 # decompositions take most of a batch's compile time, once per batch
 bodyschema_test(core_reference_test
