@@ -232,7 +232,9 @@ std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const Estimator
   std::vector<std::string> warnings;
   if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return warnings;
   // the lag methods measure a pair only in updates where neither window is
-  // flat; signals that are flat most of the time want the similarity map
+  // flat; signals that are flat most of the time want the similarity map,
+  // which the fused method carries where its lags are unknown
+  const bool sparse_is_expected = options.method == EstimatorMethod::kFused;
   const size_t n = snapshot.num_sensors;
   double share = 0.0;
   for (size_t i = 0; i < n; ++i) {
@@ -242,11 +244,11 @@ std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const Estimator
     }
   }
   share /= static_cast<double>(n * (n - 1) / 2);
-  if (share < kSparseMeasuredShare) {
+  if (share < kSparseMeasuredShare && !sparse_is_expected) {
     warnings.push_back("a pair was measured in " + FormatNumber(100.0 * share, 2) +
                        "% of the updates on average (in the others one of its windows was flat, "
                        "as a tactile skin's taxels are between touches); --method similarity "
-                       "suits signals that are flat most of the time");
+                       "or fused suits signals that are flat most of the time");
   }
   // a lag on the edge of [-T, T] is at least T: its size is unknown
   const LagDiagnostics& lags = snapshot.lag_diagnostics;

@@ -112,8 +112,14 @@ TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod
   const CommandResult paper = Run("estimate " + dir_ / "touch.csv" + " -o " + dir_ / "p.csv");
   ASSERT_EQ(paper.exit_code, 0) << paper.err;
   EXPECT_NE(paper.err.find(": a pair was measured in "), std::string::npos) << paper.err;
-  EXPECT_NE(paper.err.find("--method similarity suits signals that are flat most of the time"),
-            std::string::npos) << paper.err;
+  EXPECT_NE(paper.err.find("--method similarity or fused suits signals that are flat most of the "
+                           "time"),
+            std::string::npos)
+      << paper.err;
+  // the fused method, whose similarity carries the pairs its lags miss, is not warned
+  const CommandResult fused = Run("estimate " + dir_ / "touch.csv" + " --method fused");
+  ASSERT_EQ(fused.exit_code, 0) << fused.err;
+  EXPECT_EQ(fused.err.find("a pair was measured in"), std::string::npos) << fused.err;
   const CommandResult similarity = Run("estimate " + dir_ / "touch.csv" + " --truth " +
                                        dir_ / "touch_truth.csv" +
                                        " --method similarity --neighbours 2");
