@@ -165,6 +165,10 @@ void SeriesEstimate::Plan() {
     throw UsageError("option --num-parts " + std::to_string(*args_.method.num_parts) +
                      ": must be >= 1");
   }
+  if (with_parts_ && args_.outputs.frame != "axes") {
+    throw UsageError("option --frame " + args_.outputs.frame +
+                     ": not with body parts (each part comes in a frame of its own)");
+  }
   if (with_parts_ && !args_.outputs.positions.empty() && format_ != PositionsFormat::kCsv) {
     throw UsageError("option -o " + args_.outputs.positions +
                      ": with body parts the positions come per part, as CSV "

@@ -1,5 +1,6 @@
-// estimate --frame: the frame of the positions written (-o, --parts, the
-// summary). The history and the pictures stay in the estimate's own frame.
+// estimate --frame: the frame of the positions written (-o, the summary;
+// body parts keep a frame each). The history and the pictures stay in the
+// estimate's own frame.
 #ifndef BODYSCHEMA_SRC_CLI_OUTPUT_FRAME_HPP_
 #define BODYSCHEMA_SRC_CLI_OUTPUT_FRAME_HPP_
 

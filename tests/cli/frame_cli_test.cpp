@@ -157,6 +157,9 @@ TEST_F(FrameCli, BadFramesGetOneLineErrors) {
       {"--frame align:" + dir_ / "none.csv", dir_ / "none.csv", 1},
       {"--frame align:" + dir_ / "stranger.csv", "sensor 'zz' is not in the input", 1},
       {"--frame align:" + dir_ / "line.csv", "the reference positions lie on a line or a point", 1},
+      {"--frame anchor:s1,s2 --num-parts 2",
+       "option --frame anchor:s1,s2: not with body parts (each part comes in a frame of its own)",
+       2},
   };
   for (const auto& c : cases) {
     const CommandResult r = Run(c.args);
