@@ -310,7 +310,9 @@ int RunEstimateArrivals(const EstimateArgs& args) {
                 {"--history", args.outputs.history},
                 {"--plot", args.outputs.plot},
                 {"--report", args.outputs.report}},
-               {{"the input arrival times", args.input.path}, {"the truth", args.input.truth}});
+               {{"the input arrival times", args.input.path},
+                {"the truth", args.input.truth},
+                {"the --frame reference", FrameReferencePath(args.outputs.frame)}});
   // opened first, so that a bad path fails before the work; committed all or none
   EstimateOutputs outputs = OpenEstimateOutputs(args.outputs);
   ArrivalReader reader(args.input.path);

@@ -98,7 +98,9 @@ void CheckOutputPaths(const EstimateArgs& args) {
                 {"--report", args.outputs.report},
                 {"--parts", args.outputs.parts},
                 {"--diagnostics", args.outputs.diagnostics}},
-               {{"the input recording", args.input.path}, {"the truth", args.input.truth}});
+               {{"the input recording", args.input.path},
+                {"the truth", args.input.truth},
+                {"the --frame reference", FrameReferencePath(args.outputs.frame)}});
   // the resumed state may be saved over (that is how a run goes on), nothing else may
   CheckOutputs({{"-o", args.outputs.positions},
                 {"--history", args.outputs.history},

@@ -96,6 +96,10 @@ void PlanReference(const std::string& path, const std::vector<std::string>& name
   }
 }
 
+bool AlignsToReference(const std::string& spec) {
+  return spec == "truth" || spec.rfind("align:", 0) == 0;
+}
+
 bool Unmeasured(const std::vector<int>& unmeasured, int sensor) {
   return std::find(unmeasured.begin(), unmeasured.end(), sensor) != unmeasured.end();
 }
@@ -170,9 +174,9 @@ OutputFrame PlanOutputFrame(const std::string& spec, const std::string& truth,
     PlanAnchors(spec.substr(7), flag, names, dim, &frame);
     return frame;
   }
-  if (spec == "truth" || spec.rfind("align:", 0) == 0) {
+  if (AlignsToReference(spec)) {
     frame.kind = OutputFrame::Kind::kAligned;
-    frame.reference_path = spec == "truth" ? truth : spec.substr(6);
+    frame.reference_path = spec == "truth" ? truth : FrameReferencePath(spec);
     if (frame.reference_path.empty()) {
       throw UsageError(flag + (spec == "truth" ? "needs --truth" : "expected align:FILE"));
     }
@@ -184,9 +188,12 @@ OutputFrame PlanOutputFrame(const std::string& spec, const std::string& truth,
       DidYouMean(spec.substr(0, spec.find(':')), {"axes", "anchor", "align", "truth"}));
 }
 
+std::string FrameReferencePath(const std::string& spec) {
+  return spec.rfind("align:", 0) == 0 ? spec.substr(6) : "";
+}
+
 PositionsUnits FramedUnits(const std::string& spec, const PositionsUnits& units) {
-  const bool aligned = spec == "truth" || spec.rfind("align:", 0) == 0;
-  if (aligned && !units.metres) return {"m", true};
+  if (AlignsToReference(spec) && !units.metres) return {"m", true};
   return units;
 }
 

@@ -33,6 +33,10 @@ struct OutputFrame {
 OutputFrame PlanOutputFrame(const std::string& spec, const std::string& truth,
                             const std::vector<std::string>& names, int dim);
 
+// The file --frame `spec` names ("align:FILE"), "" for the other forms
+// (`truth` aligns to --truth's file): an input no output may overwrite.
+std::string FrameReferencePath(const std::string& spec);
+
 // The units the positions will be in under --frame `spec` (known before the
 // input is read): an alignment of positions that are not in metres fits a
 // scale too, and gives metres.

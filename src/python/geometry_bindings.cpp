@@ -20,9 +20,6 @@ namespace bodyschema::python {
 
 namespace {
 
-// A sensor row of `positions` given as an optional int; -1 for None.
-int AnchorRow(const std::optional<int>& row) { return row ? *row : -1; }
-
 void BindErrorMeasures(py::module_& m) {
   m.def(
       "relative_error",
@@ -63,7 +60,7 @@ void BindFrames(py::module_& m) {
       "anchor_frame",
       [](const Array& positions, int origin, int axis, std::optional<int> plane,
          std::optional<int> up) {
-        const FrameAnchors anchors{origin, axis, AnchorRow(plane), AnchorRow(up)};
+        const FrameAnchors anchors{origin, axis, plane.value_or(-1), up.value_or(-1)};
         return ToNumpy(AnchorPositions(ToMatrix(positions, "positions"), anchors));
       },
       py::arg("positions"), py::arg("origin"), py::arg("axis"), py::arg("plane") = py::none(),

@@ -157,6 +157,8 @@ TEST_F(FrameCli, BadFramesGetOneLineErrors) {
       {"--frame align:" + dir_ / "none.csv", dir_ / "none.csv", 1},
       {"--frame align:" + dir_ / "stranger.csv", "sensor 'zz' is not in the input", 1},
       {"--frame align:" + dir_ / "line.csv", "the reference positions lie on a line or a point", 1},
+      {"--frame align:" + dir_ / "stranger.csv" + " -o " + dir_ / "stranger.csv",
+       "option -o " + dir_ / "stranger.csv" + ": is the --frame reference", 2},
       {"--frame anchor:s1,s2 --num-parts 2",
        "option --frame anchor:s1,s2: not with body parts (each part comes in a frame of its own)",
        2},
@@ -168,6 +170,8 @@ TEST_F(FrameCli, BadFramesGetOneLineErrors) {
     EXPECT_EQ(testing::Lines(r.err).size(), 1u) << c.args << ": " << r.err;
     EXPECT_EQ(r.out, "") << c.args;
   }
+  // the reference -o was refused for is the user's, untouched
+  EXPECT_EQ(ReadFile(dir_ / "stranger.csv"), "sensor,x,y\ns1,0,0\ns2,1,0\nzz,0,1\n");
   const CommandResult dead =
       RunCommand(kCli + " estimate " + dir_ / "flat.csv" + " --frame anchor:dead,s1", dir_);
   EXPECT_EQ(dead.exit_code, 1);
