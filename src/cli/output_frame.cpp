@@ -63,9 +63,10 @@ void PlanReference(const std::string& path, const std::vector<std::string>& name
   const SensorPositions table = ReadPositionsCsv(path);
   if (table.positions.cols < dim) {
     throw InputError(path, 0, 0,
-                     "the reference has " + std::to_string(table.positions.cols) +
-                         " coordinates, the estimate " + std::to_string(dim) +
-                         ": --frame align needs at least the estimate's");
+                     "the reference is " + std::to_string(table.positions.cols) +
+                         "D and the estimate " + std::to_string(dim) +
+                         "D: --frame align needs a reference of the estimate's dimensions or "
+                         "more");
   }
   const int columns = table.positions.cols;  // a 2D estimate may go into a 3D frame
   frame->reference = Matrix(static_cast<int>(names.size()), columns);

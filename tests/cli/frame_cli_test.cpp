@@ -133,6 +133,8 @@ TEST_F(FrameCli, AlignedToTheTruthTheEstimateIsInMetresWhereTheTruthIs) {
 TEST_F(FrameCli, BadFramesGetOneLineErrors) {
   WriteFile(dir_ / "stranger.csv", "sensor,x,y\ns1,0,0\ns2,1,0\nzz,0,1\n");
   WriteFile(dir_ / "line.csv", "sensor,x,y\ns1,0,0\ns2,1,1\ns3,2,2\ns4,3,3\n");
+  WriteFile(dir_ / "flat_ref.csv", "sensor,x\ns1,0\ns2,1\ns3,2\n");
+  WriteFile(dir_ / "two.csv", "sensor,x,y\ns1,0,0\ns2,1,0\n");
   std::string flat = "t,s1,s2,s3,dead\n";  // a sensor that never changes is never measured
   const std::vector<double> rows = testing::SweepRecording(testing::RandomLayout(3, 2, 1), 2000, 2);
   for (int t = 0; t < 2000; ++t) {
@@ -159,6 +161,12 @@ TEST_F(FrameCli, BadFramesGetOneLineErrors) {
       {"--frame align:" + dir_ / "line.csv", "the reference positions lie on a line or a point", 1},
       {"--frame align:" + dir_ / "stranger.csv" + " -o " + dir_ / "stranger.csv",
        "option -o " + dir_ / "stranger.csv" + ": is the --frame reference", 2},
+      {"--frame align:" + dir_ / "flat_ref.csv",
+       "the reference is 1D and the estimate 2D: --frame align needs a reference of the "
+       "estimate's dimensions or more",
+       1},
+      {"--frame align:" + dir_ / "two.csv",
+       "aligning in 2D needs 3 sensors in the reference, not 2", 1},
       {"--frame anchor:s1,s2 --num-parts 2",
        "option --frame anchor:s1,s2: not with body parts (each part comes in a frame of its own)",
        2},
