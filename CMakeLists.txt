@@ -88,6 +88,8 @@ bodyschema_library(core SOURCES
   src/core/streaming_quantile.cpp
   src/core/arrivals.cpp
   src/core/far_field.cpp
+  src/core/far_field_factors.cpp
+  src/core/far_field_refinement.cpp
   src/core/body_parts.cpp
   src/core/sensor_names.cpp
   src/core/nearest_name.cpp)

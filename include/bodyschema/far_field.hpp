@@ -35,6 +35,9 @@ struct FarFieldResult {
   int64_t cells_observed = 0;    // non-missing cells
   int64_t cells_rejected = 0;    // of which rejected as wild
   double residual_rms = 0.0;     // of the cells kept, in time units
+  // the fit's own expected RMS position error for timing noise of
+  // residual_rms (the Cramer-Rao bound at the fit), in speed x time units
+  double position_uncertainty = 0.0;
   std::vector<int> unmeasured_sensors;  // in fewer than dim + 1 usable events: at the origin
 };
 

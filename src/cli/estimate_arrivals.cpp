@@ -268,7 +268,8 @@ ArrivalOutcome FarFieldOutcome(std::vector<double>* all_times, int n, const Arri
   method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
          << "; events used " << used << " of " << m << "; cells rejected as wild "
          << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
-         << FormatNumber(fit.residual_rms, 3) << " (time units)";
+         << FormatNumber(fit.residual_rms, 3) << " (time units); expected position error "
+         << FormatNumber(fit.position_uncertainty, 3) << " (speed x time units)";
   outcome.method = method.str();
   return outcome;
 }

@@ -1,13 +1,12 @@
-// Far-field (plane-wave) factorisation of an arrival-time matrix with missing
-// and wild cells. Steps (docs/method.md, "Far-field events"):
-//  1. a coarse screen: cells far from their event's median are wild;
-//  2. alternating least squares for t_ik = o_k + a_i . b_k over the kept
-//     cells (rank dim plus a per-event offset), started from the top
-//     eigenvectors of the event-centred matrix's Gram matrix;
-//  3. cells whose residual exceeds outlier_sigmas robust sigmas are dropped
-//     and 2 repeats, until none is;
-//  4. the metric upgrade: p_i = L^T a_i, u_k = c L^-1 b_k with L L^T = G^-1,
-//     G the symmetric matrix that best fits b_k^T G b_k = 1 / c^2.
+// Far-field (plane-wave) fit of an arrival-time matrix with missing and wild
+// cells (docs/method.md, "Far-field events"). far_field_factors.cpp: 1. the
+// coarse screen; 2. the robust factorisation t_ik = o_k + a_i . b_k (a start
+// from the safe cells, Huber's weights); 3. rejection by standardised
+// residuals. Here: 4. the metric upgrade, p_i = L^T a_i, u_k = c L^-1 b_k
+// with L L^T = G^-1, G the symmetric matrix that best fits b_k^T G b_k = 1 / c^2
+// (errors in b_k corrected for); 5. the full model refined
+// (far_field_refinement.hpp), every screened cell judged again by its
+// residual until the kept cells settle; 6. the checks that refuse a fit.
 #include "bodyschema/far_field.hpp"
 
 #include <Eigen/Dense>
@@ -15,361 +14,319 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "far_field_problem.hpp"
+#include "far_field_refinement.hpp"
+
 namespace bodyschema {
 
+namespace far_field {
 namespace {
 
-double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  const size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  double median = values[mid];
-  if (values.size() % 2 == 0) {
-    median = 0.5 * (median + *std::max_element(values.begin(), values.begin() + mid));
-  }
-  return median;
-}
-
-// Cells a coarse screen calls wild: more than kScreen x the typical distance
-// from their event's median time (an array's spread is the typical distance).
-constexpr double kScreen = 50.0;
-constexpr int kMaxSweeps = 2000;
-constexpr int kMaxRejectionRounds = 30;
-
-struct Problem {
-  int n = 0, m = 0, r = 0;
-  Eigen::MatrixXd t;                 // n x m arrival times (NaN missing)
-  Eigen::Matrix<bool, -1, -1> keep;  // n x m cells in use
-  std::vector<uint8_t> event_used, sensor_used;
-};
-
-// Which events and sensors have enough kept cells: an event needs r + 1
-// sensors (its offset and r direction terms), a sensor r usable events.
-void MarkUsable(Problem& p) {
-  const int need = p.r + 1;
-  p.event_used.assign(p.m, 0);
-  p.sensor_used.assign(p.n, 0);
-  for (int pass = 0; pass < 2; ++pass) {  // sensors dropped can unseat events
-    for (int k = 0; k < p.m; ++k) {
-      int count = 0;
-      for (int i = 0; i < p.n; ++i) count += p.keep(i, k) && (pass == 0 || p.sensor_used[i]);
-      p.event_used[k] = count >= need;
-    }
+// The covariance of each used event's b_k, sigma^2 times its block of the
+// event's normal matrix inverse (b_k's least squares with the sensors' a_i).
+std::vector<Eigen::MatrixXd> EventFactorCovariances(const Problem& p, const Eigen::MatrixXd& a,
+                                                    double sigma) {
+  std::vector<Eigen::MatrixXd> covariance(p.m);
+  Eigen::VectorXd x(p.r + 1);
+  for (int k = 0; k < p.m; ++k) {
+    if (!p.event_used[k]) continue;
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p.r + 1, p.r + 1);
     for (int i = 0; i < p.n; ++i) {
-      int count = 0;
-      for (int k = 0; k < p.m; ++k) count += p.keep(i, k) && p.event_used[k];
-      p.sensor_used[i] = count >= need;
+      if (!Active(p, i, k)) continue;
+      x(0) = 1.0;
+      x.tail(p.r) = a.row(i).transpose();
+      normal += x * x.transpose();
     }
+    const Eigen::MatrixXd inverse =
+        normal.ldlt().solve(Eigen::MatrixXd::Identity(p.r + 1, p.r + 1));
+    covariance[k] = sigma * sigma * inverse.bottomRightCorner(p.r, p.r);
+    if (!covariance[k].allFinite()) covariance[k].setZero();
   }
-}
-
-bool Active(const Problem& p, int i, int k) {
-  return p.keep(i, k) && p.event_used[k] && p.sensor_used[i];
-}
-
-// The normal equations of a small least-squares problem; each diagonal entry
-// raised by 1e-13 of itself keeps a rank-deficient one (sensors in a line)
-// solvable without biasing a well-posed one beyond rounding.
-Eigen::VectorXd SolveSmall(const Eigen::MatrixXd& normal, const Eigen::VectorXd& rhs) {
-  Eigen::MatrixXd regularised = normal;
-  regularised.diagonal() = regularised.diagonal() * (1.0 + 1e-13) +
-                           Eigen::VectorXd::Constant(normal.rows(), 1e-300);
-  return regularised.ldlt().solve(rhs);
-}
-
-// Whether the weakest of the r factors stands out of the noise: its squared
-// singular value above twice the largest a rank-one fit of pure noise gets,
-// sigma^2 (sqrt(n) + sqrt(m))^2 (the Marchenko-Pastur edge), and above 1e-10
-// of the strongest (data of lower rank, fitted to rounding: a factor 1e-5 as
-// strong as the first is no dimension of the array).
-bool WeakestFactorIsSupported(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double sigma,
-                              int sensors, int events) {
-  // the squared singular values of a b^T: the eigenvalues of R (b^T b) R^T, a^T a = R^T R
-  const Eigen::LLT<Eigen::MatrixXd> a_factor(a.transpose() * a);
-  if (a_factor.info() != Eigen::Success) return false;
-  const Eigen::MatrixXd r = a_factor.matrixU();
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> energy(r * (b.transpose() * b) * r.transpose());
-  const double weakest = energy.eigenvalues()(0), strongest = energy.eigenvalues().maxCoeff();
-  const double edge = sigma * sigma * std::pow(std::sqrt(sensors) + std::sqrt(events), 2);
-  return weakest > 2.0 * edge && weakest > 1e-10 * strongest;
-}
-
-// Alternating least squares for t = o + A B^T; returns the sum of squared residuals.
-double FitLowRank(const Problem& p, Eigen::MatrixXd& a, Eigen::MatrixXd& b, Eigen::VectorXd& o) {
-  const int r = p.r;
-  double previous = std::numeric_limits<double>::infinity(), sse = 0.0;
-  for (int sweep = 0; sweep < kMaxSweeps; ++sweep) {
-    for (int k = 0; k < p.m; ++k) {  // event step: (o_k, b_k)
-      if (!p.event_used[k]) continue;
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(r + 1, r + 1);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(r + 1);
-      Eigen::VectorXd x(r + 1);
-      for (int i = 0; i < p.n; ++i) {
-        if (!Active(p, i, k)) continue;
-        x(0) = 1.0;
-        x.tail(r) = a.row(i).transpose();
-        normal += x * x.transpose();
-        rhs += x * p.t(i, k);
-      }
-      const Eigen::VectorXd solution = SolveSmall(normal, rhs);
-      o(k) = solution(0);
-      b.row(k) = solution.tail(r).transpose();
-    }
-    sse = 0.0;
-    for (int i = 0; i < p.n; ++i) {  // sensor step: a_i
-      if (!p.sensor_used[i]) continue;
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(r, r);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(r);
-      for (int k = 0; k < p.m; ++k) {
-        if (!Active(p, i, k)) continue;
-        normal += b.row(k).transpose() * b.row(k);
-        rhs += b.row(k).transpose() * (p.t(i, k) - o(k));
-      }
-      a.row(i) = SolveSmall(normal, rhs).transpose();
-      for (int k = 0; k < p.m; ++k) {
-        if (!Active(p, i, k)) continue;
-        const double e = p.t(i, k) - o(k) - a.row(i).dot(b.row(k));
-        sse += e * e;
-      }
-    }
-    if (sweep > 0 && previous - sse <= 1e-13 * previous) break;
-    previous = sse;
-  }
-  return sse;
+  return covariance;
 }
 
 // G of the metric upgrade: the symmetric matrix with b_k^T G b_k = 1 / c^2
-// for the used events, in the least-squares sense. An event whose b_k does
-// not fit (a few cells left after rejections, a bad direction) has great
-// leverage, so equations more than 6 robust sigmas off are dropped and G
-// refitted until none is.
-Eigen::MatrixXd FitMetric(const Eigen::MatrixXd& b, const std::vector<uint8_t>& event_used,
-                          double speed) {
-  const int r = static_cast<int>(b.cols()), m = static_cast<int>(b.rows());
+// for the used events, in weighted least squares. b_k is noisy: its outer
+// product minus its covariance is what has b_k^T G b_k's expected value
+// (without that, G comes out low, and a weakly observed axis, as heights
+// under events near the horizon, below zero). Equations are weighted by
+// the inverse of their variance, 4 c^4 (G b)^T cov (G b), once a G is there;
+// those more than 6 robust sigmas off are dropped and G refitted until none is.
+Eigen::MatrixXd FitMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                          double sigma, double speed) {
+  const int r = p.r, m = p.m;
+  const std::vector<Eigen::MatrixXd> covariance = EventFactorCovariances(p, a, sigma);
   std::vector<std::pair<int, int>> entries;
   for (int x = 0; x < r; ++x) for (int y = x; y < r; ++y) entries.emplace_back(x, y);
-  std::vector<uint8_t> in_fit = event_used;
-  Eigen::MatrixXd g(r, r);
+  const int unknowns = static_cast<int>(entries.size());
+  std::vector<uint8_t> in_fit = p.event_used;
+  std::vector<double> weight(m, 1.0);
+  Eigen::MatrixXd g = Eigen::MatrixXd::Zero(r, r);
+  auto outer = [&](int k) {
+    return Eigen::MatrixXd(b.row(k).transpose() * b.row(k) - covariance[k]);
+  };
   for (int round = 0; round < kMaxRejectionRounds; ++round) {
-    const int rows = static_cast<int>(std::count(in_fit.begin(), in_fit.end(), 1));
-    Eigen::MatrixXd design(rows, static_cast<int>(entries.size()));
-    int row = 0;
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(unknowns, unknowns);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(unknowns), row(unknowns);
+    int rows = 0;
     for (int k = 0; k < m; ++k) {
       if (!in_fit[k]) continue;
-      for (size_t e = 0; e < entries.size(); ++e) {
+      const Eigen::MatrixXd product = outer(k);
+      for (int e = 0; e < unknowns; ++e) {
         const auto [x, y] = entries[e];
-        design(row, static_cast<int>(e)) = (x == y ? 1.0 : 2.0) * b(k, x) * b(k, y) * speed * speed;
+        row(e) = (x == y ? 1.0 : 2.0) * product(x, y) * speed * speed;
       }
-      ++row;
+      normal += weight[k] * row * row.transpose();
+      rhs += weight[k] * row;
+      ++rows;
     }
-    const Eigen::VectorXd solution = SolveSmall(design.transpose() * design,
-                                                design.transpose() * Eigen::VectorXd::Ones(rows));
-    for (size_t e = 0; e < entries.size(); ++e) {
+    const Eigen::VectorXd solution = SolveSmall(normal, rhs);
+    for (int e = 0; e < unknowns; ++e) {
       const auto [x, y] = entries[e];
-      g(x, y) = g(y, x) = solution(static_cast<int>(e));
+      g(x, y) = g(y, x) = solution(e);
     }
-    // |u_k|^2 - 1 of each equation
+    // each equation's misfit in its own standard deviations
     std::vector<double> misfit(m, 0.0), magnitudes;
     for (int k = 0; k < m; ++k) {
       if (!in_fit[k]) continue;
-      misfit[k] = std::abs(speed * speed * b.row(k).dot(g * b.row(k).transpose()) - 1.0);
+      const Eigen::VectorXd gb = g * b.row(k).transpose();
+      const double variance = 4.0 * std::pow(speed, 4) * gb.dot(covariance[k] * gb);
+      weight[k] = 1.0 / std::max(variance, 1e-24);
+      misfit[k] =
+          std::abs(speed * speed * (outer(k).cwiseProduct(g)).sum() - 1.0) * std::sqrt(weight[k]);
       magnitudes.push_back(misfit[k]);
     }
-    const double sigma = std::max(1.4826 * Median(magnitudes), 1e-12);
+    const double spread = std::max(1.4826 * Median(magnitudes), 1e-12);
     int dropped = 0;
     for (int k = 0; k < m; ++k) {
-      if (in_fit[k] && misfit[k] > 6.0 * sigma && rows - dropped > static_cast<int>(entries.size()) + 1) {
+      if (in_fit[k] && misfit[k] > 6.0 * spread && rows - dropped > unknowns + 1) {
         in_fit[k] = 0;
         ++dropped;
       }
     }
-    if (dropped == 0) break;
+    if (dropped == 0 && round > 0) break;
   }
   return g;
 }
 
-// 1. The coarse screen: a cell farther from its event's median than kScreen
-// typical deviations is wild. Returns the typical deviation.
-double ScreenWildCells(Problem& p, FarFieldResult* result) {
-  std::vector<double> event_median(p.m, 0.0), deviations;
+// q_i = L^T a_i / c and u_k = c L^-1 b_k for a positive definite G = (L L^T)^-1.
+far_field::PlaneWaveModel ModelFromMetric(const Problem& p, const Eigen::MatrixXd& a,
+                                          const Eigen::MatrixXd& b, const Eigen::VectorXd& o,
+                                          const Eigen::MatrixXd& g, double speed) {
+  const Eigen::MatrixXd g_inverse = g.llt().solve(Eigen::MatrixXd::Identity(p.r, p.r));
+  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g_inverse).matrixL();
+  far_field::PlaneWaveModel model;
+  model.q = a * l / speed;
+  // u_k = c L^-1 b_k: a triangular solve
+  model.u = speed * l.triangularView<Eigen::Lower>().solve(b.transpose()).transpose();
+  model.o = o;
   for (int k = 0; k < p.m; ++k) {
-    std::vector<double> column;
-    for (int i = 0; i < p.n; ++i) if (p.keep(i, k)) column.push_back(p.t(i, k));
-    event_median[k] = Median(column);
-    for (double v : column) deviations.push_back(std::abs(v - event_median[k]));
+    if (!p.event_used[k]) model.u.row(k).setZero(), model.u(k, 0) = 1.0;
   }
-  const double typical = Median(deviations);
-  for (int i = 0; i < p.n; ++i) {
-    for (int k = 0; k < p.m; ++k) {
-      if (p.keep(i, k) && std::abs(p.t(i, k) - event_median[k]) > kScreen * typical) {
-        p.keep(i, k) = false;
-        ++result->cells_rejected;
-      }
+  return model;
+}
+
+// 4. The metric upgrade: G from the events' unit directions, then the model
+// it gives, refined. A G with eigenvalues at or below zero (noise tipped a
+// weakly observed axis, as heights under events near the horizon) leaves
+// that axis's scale open: each of a few scales for it is refined, and the
+// lowest cost wins. False if G has no positive eigenvalue or is not finite.
+bool UpgradeToMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
+                     const Eigen::VectorXd& o, double sigma, double speed,
+                     far_field::PlaneWaveModel* model) {
+  const Eigen::MatrixXd fitted = FitMetric(p, a, b, sigma, speed);
+  if (!fitted.allFinite()) return false;
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> spectrum(fitted);
+  const Eigen::VectorXd eigenvalues = spectrum.eigenvalues();
+  const double largest = eigenvalues.maxCoeff();
+  if (!(largest > 0.0)) return false;
+  double weakest_positive = largest;
+  for (int c = 0; c < p.r; ++c) {
+    if (eigenvalues(c) > 0.0) weakest_positive = std::min(weakest_positive, eigenvalues(c));
+  }
+  std::vector<double> scales{1.0};
+  if (eigenvalues.minCoeff() <= 1e-6 * largest) scales = {1e-6, 1e-3, 1e-2, 1e-1, 1.0};
+  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  double best = std::numeric_limits<double>::infinity();
+  for (double scale : scales) {
+    Eigen::VectorXd lifted = eigenvalues;
+    for (int c = 0; c < p.r; ++c) {
+      if (lifted(c) <= 1e-6 * largest) lifted(c) = scale * weakest_positive;
     }
+    const Eigen::MatrixXd g =
+        spectrum.eigenvectors() * lifted.asDiagonal() * spectrum.eigenvectors().transpose();
+    far_field::PlaneWaveModel candidate = ModelFromMetric(p, a, b, o, g, speed);
+    if (!candidate.q.allFinite() || !candidate.u.allFinite()) continue;
+    const double cost = far_field::RefinePlaneWaves(cells, candidate);
+    if (cost < best) best = cost, *model = std::move(candidate);
   }
-  return typical;
+  return std::isfinite(best);
 }
 
-// 2. The start: an SVD of the event-centred matrix, gaps as zeros; the top
-// r eigenpairs of the sensors' Gram matrix give centred ~ a b^T.
-void StartFactors(const Problem& p, Eigen::MatrixXd* a, Eigen::MatrixXd* b, Eigen::VectorXd* o) {
-  Eigen::MatrixXd centred = Eigen::MatrixXd::Zero(p.n, p.m);
-  for (int k = 0; k < p.m; ++k) {
-    if (!p.event_used[k]) continue;
-    double sum = 0.0;
-    int count = 0;
-    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) sum += p.t(i, k), ++count;
-    for (int i = 0; i < p.n; ++i) if (Active(p, i, k)) centred(i, k) = p.t(i, k) - sum / count;
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> gram(centred * centred.transpose());
-  const Eigen::MatrixXd top = gram.eigenvectors().rightCols(p.r);
-  const Eigen::VectorXd root = gram.eigenvalues().tail(p.r).cwiseMax(0.0).cwiseSqrt();
-  *a = top * root.asDiagonal();
-  *b = centred.transpose() * top * root.cwiseMax(1e-300).cwiseInverse().asDiagonal();
-  *o = Eigen::VectorXd::Zero(p.m);
-}
-
-// 2-3. Fit, reject the cells beyond outlier_sigmas robust sigmas, refit,
-// until none is rejected. Returns the fit's sum of squared residuals.
-double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::MatrixXd& a,
-                    Eigen::MatrixXd& b, Eigen::VectorXd& o, FarFieldResult* result) {
-  double sse = FitLowRank(p, a, b, o);
-  auto residual = [&](int i, int k) { return std::abs(p.t(i, k) - o(k) - a.row(i).dot(b.row(k))); };
+// 5. The full model refined, then every cell the screen let in judged by
+// its residuals: those within outlier_sigmas robust sigmas (standardised by
+// their leverage) are kept, the others rejected, and the model refined
+// again until the kept cells stay the same. A good cell an earlier, worse
+// fit rejected comes back. Returns the sum of squares.
+double RefineAndReject(Problem& p, double typical, double outlier_sigmas,
+                       far_field::PlaneWaveModel& model) {
+  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  double cost = far_field::RefinePlaneWaves(cells, model);
+  std::vector<Eigen::MatrixXd> tangent(p.m);
+  Eigen::VectorXd x(p.r);
   for (int round = 0; round < kMaxRejectionRounds; ++round) {
-    std::vector<double> residuals;
+    const Eigen::MatrixXd residual =
+        (p.t - model.q * model.u.transpose()).rowwise() - model.o.transpose();
+    for (int k = 0; k < p.m; ++k) tangent[k] = far_field::TangentBasis(model.u.row(k).transpose());
+    // the event's unknowns: its time and its direction's r - 1 tangent steps
+    const Eigen::MatrixXd leverage = CellLeverage(
+        p, p.r,
+        [&](int i, int k) {
+          x(0) = 1.0;
+          x.tail(p.r - 1) = tangent[k].transpose() * model.q.row(i).transpose();
+          return x;
+        },
+        [&](int, int k) { return Eigen::VectorXd(model.u.row(k).transpose()); });
+    std::vector<double> magnitudes;
+    Eigen::MatrixXd standardised = Eigen::MatrixXd::Zero(p.n, p.m);
     for (int i = 0; i < p.n; ++i) {
       for (int k = 0; k < p.m; ++k) {
-        if (Active(p, i, k)) residuals.push_back(residual(i, k));
+        if (!p.screened_in(i, k)) continue;
+        // a cell out of the fit has no leverage on it
+        standardised(i, k) =
+            std::abs(residual(i, k)) / std::sqrt(std::max(1.0 - leverage(i, k), 0.05));
+        if (Active(p, i, k)) magnitudes.push_back(standardised(i, k));
       }
     }
-    // never below rounding: an exact fit rejects nothing
-    const double sigma = std::max(1.4826 * Median(residuals), 1e-9 * typical);
-    if (!(sigma > 0.0)) break;
-    int rejected = 0;
+    const double sigma = RobustSigma(magnitudes, 1e-9 * typical);
+    Eigen::Matrix<bool, -1, -1> keep = p.screened_in;
     for (int i = 0; i < p.n; ++i) {
       for (int k = 0; k < p.m; ++k) {
-        if (Active(p, i, k) && residual(i, k) > outlier_sigmas * sigma) {
-          p.keep(i, k) = false;
-          ++rejected;
+        // an event or sensor out of the fit has no model to judge its cells by
+        const bool judged = p.event_used[k] && p.sensor_used[i];
+        if (keep(i, k) && (judged ? standardised(i, k) > outlier_sigmas * sigma : !p.keep(i, k))) {
+          keep(i, k) = false;
         }
       }
     }
-    if (rejected == 0) break;
-    result->cells_rejected += rejected;
+    if (keep == p.keep) break;
+    p.keep = keep;
+    // beyond the share the fit may reject it is refused anyway: no more rounds
+    if (keep.count() < (1.0 - kMostRejected) * p.screened_in.count()) break;
     MarkUsable(p);
-    sse = FitLowRank(p, a, b, o);
+    cost = far_field::RefinePlaneWaves(cells, model);
   }
-  return sse;
+  return cost;
 }
 
-int64_t KeptCells(const Problem& p) {
-  int64_t kept = 0;
-  for (int i = 0; i < p.n; ++i) for (int k = 0; k < p.m; ++k) kept += Active(p, i, k);
-  return kept;
+// Whether the fitted directions span r dimensions: the weakest eigenvalue of
+// their mean outer product above 1e-4 (an elevation spread of about 0.6
+// degrees in 3D; a band of +-20 degrees gives about 0.04).
+bool DirectionsSpan(const Problem& p, const far_field::PlaneWaveModel& model) {
+  Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(p.r, p.r);
+  int used = 0;
+  for (int k = 0; k < p.m; ++k) {
+    if (p.event_used[k]) spread += model.u.row(k).transpose() * model.u.row(k), ++used;
+  }
+  if (used == 0) return false;
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(spread / used).eigenvalues()(0) > 1e-4;
 }
 
-// Every factor must be in the data (dim 3 of events in one plane is not):
-// a is known up to a shift the offsets absorb, so centred, a b^T is the data's.
-bool FactorsSpanned(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                    double sse, int used_events) {
-  Eigen::MatrixXd a_used = a, b_used = b;
-  Eigen::RowVectorXd mean = Eigen::RowVectorXd::Zero(p.r);
-  int sensors = 0;
-  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) mean += a.row(i), ++sensors;
-  mean /= std::max(sensors, 1);
+// A sensor whose own expected position error exceeds this share of the
+// sensors' median distance from their centroid is not placed by the events
+// (on synthetic arrays such fits were 0.7 and more, fits near the truth
+// below 0.2); a fit where that holds for half of them has an axis open.
+constexpr double kMostUncertainty = 0.3;
+
+// Marks the sensors the events do not place as unused (the fit's own
+// position uncertainty, far_field::PositionUncertainties); returns their
+// share of the used sensors and stores the RMS uncertainty of the others,
+// in speed x time units.
+double DropUnplacedSensors(Problem& p, const far_field::PlaneWaveModel& model, double noise,
+                           double speed, FarFieldResult* result) {
+  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  const std::vector<double> uncertainty = far_field::PositionUncertainties(cells, model, noise);
+  std::vector<double> distances;
+  for (int i = 0; i < p.n; ++i)
+    if (p.sensor_used[i]) distances.push_back(model.q.row(i).norm());
+  const double scale = Median(distances);
+  int dropped = 0, kept = 0;
+  double sum = 0.0;
   for (int i = 0; i < p.n; ++i) {
-    if (p.sensor_used[i]) {
-      a_used.row(i) -= mean;
+    if (!p.sensor_used[i]) continue;
+    if (!(uncertainty[i] <= kMostUncertainty * scale)) {
+      p.sensor_used[i] = 0;
+      ++dropped;
     } else {
-      a_used.row(i).setZero();
+      sum += uncertainty[i] * uncertainty[i];
+      ++kept;
     }
   }
-  for (int k = 0; k < p.m; ++k) if (!p.event_used[k]) b_used.row(k).setZero();
-  const int64_t kept = KeptCells(p);
-  const double sigma = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
-  return WeakestFactorIsSupported(a_used, b_used, sigma, p.n, used_events);
+  result->position_uncertainty = speed * std::sqrt(sum / std::max(kept, 1));
+  return static_cast<double>(dropped) / std::max(dropped + kept, 1);
 }
 
-// 4. The metric upgrade: G from the events' unit directions, then positions
-// a L (centred on the used sensors) and directions c L^-1 b_k. False if G is
-// not positive definite (the factors do not span r dimensions).
-bool UpgradeToMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b,
-                     double speed, FarFieldResult* result) {
-  const Eigen::MatrixXd g = FitMetric(b, p.event_used, speed);
-  // LLT fails on a G that is not positive definite
-  const Eigen::LLT<Eigen::MatrixXd> g_factor(g);
-  if (!g.allFinite() || g_factor.info() != Eigen::Success ||
-      !(g_factor.matrixLLT().diagonal().minCoeff() > 0.0)) {
-    return false;
-  }
-  const Eigen::MatrixXd g_inverse = g_factor.solve(Eigen::MatrixXd::Identity(p.r, p.r));
-  const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(g_inverse).matrixL();
-  Eigen::MatrixXd positions = a * l;
+void StoreModel(const Problem& p, const far_field::PlaneWaveModel& model, double speed,
+                FarFieldResult* result) {
   for (int i = 0; i < p.n; ++i) {
     if (!p.sensor_used[i]) {
-      positions.row(i).setZero();
       result->unmeasured_sensors.push_back(i);
+      continue;
     }
+    for (int c = 0; c < p.r; ++c) result->positions(i, c) = speed * model.q(i, c);
   }
-  Eigen::RowVectorXd centroid = Eigen::RowVectorXd::Zero(p.r);
-  const int used_sensors = p.n - static_cast<int>(result->unmeasured_sensors.size());
-  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) centroid += positions.row(i);
-  centroid /= used_sensors;
-  for (int i = 0; i < p.n; ++i) if (p.sensor_used[i]) positions.row(i) -= centroid;
-  // u_k = c L^-1 b_k: a triangular solve
-  const Eigen::MatrixXd directions =
-      speed * l.triangularView<Eigen::Lower>().solve(b.transpose()).transpose();
-  for (int i = 0; i < p.n; ++i) {
-    for (int c = 0; c < p.r; ++c) result->positions(i, c) = positions(i, c);
+  // centred on the sensors placed
+  const int placed = p.n - static_cast<int>(result->unmeasured_sensors.size());
+  for (int c = 0; c < p.r && placed > 0; ++c) {
+    double mean = 0.0;
+    for (int i = 0; i < p.n; ++i)
+      if (p.sensor_used[i]) mean += result->positions(i, c) / placed;
+    for (int i = 0; i < p.n; ++i)
+      if (p.sensor_used[i]) result->positions(i, c) -= mean;
   }
   result->event_used = p.event_used;
   for (int k = 0; k < p.m; ++k) {
     if (!p.event_used[k]) continue;
-    const double norm = directions.row(k).norm();
-    for (int c = 0; c < p.r; ++c) result->directions(k, c) = directions(k, c) / norm;
+    for (int c = 0; c < p.r; ++c) result->directions(k, c) = model.u(k, c);
   }
-  if (!positions.allFinite()) {
-    result->status = MappingStatus::kFailed;
-    result->message = "the far-field fit did not converge";
-    result->positions = Matrix(p.n, p.r);
-  }
-  return true;
 }
 
-}  // namespace
-
-FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& options) {
-  if (options.dim < 1 || options.dim > 3) throw std::invalid_argument("dim must be 1, 2 or 3");
-  if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
-    throw std::invalid_argument("the wave speed must be a finite number > 0");
-  }
+// The cells of `arrival_times`, all present ones kept, weights 1.
+Problem LoadProblem(const Matrix& arrival_times, int dim, FarFieldResult* result) {
   Problem p;
   p.n = arrival_times.rows;
   p.m = arrival_times.cols;
-  p.r = options.dim;
-  FarFieldResult result;
-  result.positions = Matrix(p.n, p.r);
-  result.directions = Matrix(p.m, p.r);
-  auto fail = [&result](const std::string& message) {
-    result.status = MappingStatus::kNotEnoughData;
-    result.message = message;
-    return result;
-  };
-  if (p.n < p.r + 2) {
-    return fail("the far-field model in " + std::to_string(p.r) + "D needs at least " +
-                std::to_string(p.r + 2) + " sensors");
-  }
+  p.r = dim;
   p.t.resize(p.n, p.m);
   p.keep.resize(p.n, p.m);
+  p.weight = Eigen::MatrixXd::Ones(p.n, p.m);
   for (int i = 0; i < p.n; ++i) {
     for (int k = 0; k < p.m; ++k) {
       const double v = arrival_times(i, k);
       p.t(i, k) = v;
       p.keep(i, k) = !std::isnan(v);
-      result.cells_observed += p.keep(i, k);
+      result->cells_observed += p.keep(i, k);
     }
   }
+  return p;
+}
+
+FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions& options) {
+  FarFieldResult result;
+  result.positions = Matrix(arrival_times.rows, options.dim);
+  result.directions = Matrix(arrival_times.cols, options.dim);
+  auto fail = [&result](const std::string& message) {
+    result.status = MappingStatus::kNotEnoughData;
+    result.message = message;
+    return result;
+  };
+  if (arrival_times.rows < options.dim + 2) {
+    return fail("the far-field model in " + std::to_string(options.dim) + "D needs at least " +
+                std::to_string(options.dim + 2) + " sensors");
+  }
+  Problem p = LoadProblem(arrival_times, options.dim, &result);
   const double typical = ScreenWildCells(p, &result);
+  p.screened_in = p.keep;
   MarkUsable(p);
   const int used_events = static_cast<int>(std::count(p.event_used.begin(), p.event_used.end(), 1));
   const int constraints = p.r * (p.r + 1) / 2;
@@ -386,10 +343,47 @@ FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& o
                                   " dimensions (they lie in a plane or along a line); try a "
                                   "lower --dim";
   if (!FactorsSpanned(p, a, b, sse, used_events)) return fail(not_spanned);
-  if (!UpgradeToMetric(p, a, b, options.speed, &result)) return fail(not_spanned);
+  far_field::PlaneWaveModel model;
+  const double sigma = std::sqrt(sse / static_cast<double>(std::max<int64_t>(KeptCells(p), 1)));
+  if (!UpgradeToMetric(p, a, b, o, sigma, options.speed, &model)) return fail(not_spanned);
+  const double cost = RefineAndReject(p, typical, options.outlier_sigmas, model);
+  result.cells_rejected = 0;
+  for (int i = 0; i < p.n; ++i) {
+    for (int k = 0; k < p.m; ++k) result.cells_rejected += !std::isnan(p.t(i, k)) && !p.keep(i, k);
+  }
+  // a model that holds for wild cells only is one that fits a few: refused
+  if (result.cells_rejected > kMostRejected * result.cells_observed) {
+    return fail("the far-field model fits only " +
+                std::to_string(100 - (100 * result.cells_rejected) / result.cells_observed) +
+                "% of the cells (the rest lie off any plane wave): wild values, sources near the "
+                "array, or too few sensors heard each event");
+  }
+  if (!DirectionsSpan(p, model)) return fail(not_spanned);
   const int64_t kept = KeptCells(p);
-  result.residual_rms = kept ? std::sqrt(sse / static_cast<double>(kept)) : 0.0;
+  result.residual_rms = kept ? std::sqrt(cost / static_cast<double>(kept)) : 0.0;
+  if (DropUnplacedSensors(p, model, result.residual_rms, options.speed, &result) >= 0.5) {
+    return fail("the events' directions do not span " + std::to_string(p.r) +
+                " dimensions well enough to place the sensors (their expected position "
+                "errors exceed 30% of the array's size); try a lower --dim or more events");
+  }
+  if (!model.q.allFinite() || !std::isfinite(cost)) {
+    result.status = MappingStatus::kFailed;
+    result.message = "the far-field fit did not converge";
+    return result;
+  }
+  StoreModel(p, model, options.speed, &result);
   return result;
+}
+
+}  // namespace
+}  // namespace far_field
+
+FarFieldResult FitFarField(const Matrix& arrival_times, const FarFieldOptions& options) {
+  if (options.dim < 1 || options.dim > 3) throw std::invalid_argument("dim must be 1, 2 or 3");
+  if (!(options.speed > 0.0) || !std::isfinite(options.speed)) {
+    throw std::invalid_argument("the wave speed must be a finite number > 0");
+  }
+  return far_field::FitPlaneWaves(arrival_times, options);
 }
 
 }  // namespace bodyschema

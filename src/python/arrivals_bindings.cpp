@@ -76,6 +76,7 @@ py::dict FarField(const Matrix& times, int dim, double speed) {
   d["cells_observed"] = fit.cells_observed;
   d["cells_rejected"] = fit.cells_rejected;
   d["residual_rms"] = fit.residual_rms;
+  d["position_uncertainty"] = fit.position_uncertainty;
   d["unmeasured_sensors"] = IndexArray(fit.unmeasured_sensors);
   return d;
 }

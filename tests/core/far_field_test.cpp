@@ -6,9 +6,14 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <numbers>
+#include <string>
 
 #include "bodyschema/error_measures.hpp"
 #include "support/arrival_events.hpp"
+#include "support/plane_wave_reference.hpp"
 #include "support/synthetic.hpp"
 
 namespace bodyschema {
@@ -17,20 +22,9 @@ namespace {
 using testing::EventNoise;
 using testing::EventSet;
 using testing::FarFieldEvents;
-
-// The RMS distance between the fit and the truth after a rotation (and
-// mirror) and a translation, but no scaling: the fit must be metric.
-double RigidRmsError(const Matrix& truth, const Matrix& fit) {
-  Eigen::MatrixXd a(truth.rows, truth.cols), b(fit.rows, fit.cols);
-  for (int i = 0; i < truth.rows; ++i) {
-    for (int c = 0; c < truth.cols; ++c) a(i, c) = truth(i, c), b(i, c) = fit(i, c);
-  }
-  a.rowwise() -= a.colwise().mean();
-  b.rowwise() -= b.colwise().mean();
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(b.transpose() * a, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  const Eigen::MatrixXd rotation = svd.matrixU() * svd.matrixV().transpose();
-  return std::sqrt((b * rotation - a).squaredNorm() / a.rows());
-}
+using testing::GeometryCase;
+using testing::kGeometries;
+using testing::RigidRmsError;
 
 // The noise floor: the RMS position error of least squares given the true
 // directions and event times, sigma c sqrt(tr((sum_k u_k u_k^T)^-1)) for a
@@ -101,6 +95,65 @@ TEST(FarField, NoisyArraysWithGapsAndWildValuesComeWithinTwiceTheNoiseFloor) {
   }
 }
 
+EventSet GeometryArray(const GeometryCase& g, double missing, double wild, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const Matrix layout = testing::BallLayout(g.dim == 3 ? 16 : 12, g.dim, 0.15, rng);
+  return FarFieldEvents(layout, 400, 343.0, EventNoise{20e-6, missing, wild, 5e-3}, seed + 1,
+                        g.spread);
+}
+
+// Procrustes errors against the truth, and the floor in the same units.
+struct FitScore {
+  double error = 0.0, floor = 0.0;
+};
+
+FitScore ScoreFit(const GeometryCase& g, const EventSet& set) {
+  FarFieldOptions options;
+  options.dim = g.dim;
+  options.speed = 343.0;
+  const FarFieldResult fit = FitFarField(set.times, options);
+  EXPECT_EQ(fit.status, MappingStatus::kOk) << g.name << ": " << fit.message;
+  const double radius = testing::RmsRadius(set.layout);
+  return {ProcrustesError(set.layout, fit.positions),
+          testing::PlaneWaveNoiseFloor(set, 20e-6, 343.0) / radius};
+}
+
+// The target: within 1.25 x the noise floor + 0.005 (in the mean of
+// the arrays; each within 2 x, as one array's error scatters about it).
+TEST(FarField, EveryGeometryWithGapsAndWildCellsComesToTheNoiseFloor) {
+  for (const GeometryCase& g : kGeometries) {
+    double error = 0.0, floor = 0.0;
+    constexpr int kArrays = 5;
+    for (unsigned seed = 0; seed < kArrays; ++seed) {
+      const FitScore score = ScoreFit(g, GeometryArray(g, 0.15, 0.01, 100 + 7 * seed));
+      EXPECT_LE(score.error, 2.0 * score.floor + 0.005) << g.name << " array " << seed;
+      error += score.error / kArrays;
+      floor += score.floor / kArrays;
+    }
+    EXPECT_LE(error, 1.25 * floor + 0.005)
+        << g.name << ": mean error " << error << ", floor " << floor;
+  }
+}
+
+// The far end of the faults the model takes: 30% missing, 5% wild cells,
+// wild by +-5 ms or by +-0.3 ms (inside the array's own spread of times).
+TEST(FarField, ThirtyPercentMissingAndFivePercentWildCellsStillFit) {
+  for (const GeometryCase& g : {kGeometries[0], kGeometries[1], kGeometries[3]}) {
+    for (double wild_scale : {5e-3, 3e-4}) {
+      for (unsigned seed = 0; seed < 2; ++seed) {
+        std::mt19937_64 rng(seed);
+        const Matrix layout = testing::BallLayout(g.dim == 3 ? 16 : 12, g.dim, 0.15, rng);
+        const EventSet set = FarFieldEvents(
+            layout, 400, 343.0, EventNoise{20e-6, 0.3, 0.05, wild_scale}, seed, g.spread);
+        const FitScore score = ScoreFit(g, set);
+        EXPECT_LE(score.error, 1.25 * score.floor + 0.005)
+            << g.name << ", wild +-" << wild_scale << " s, array " << seed << ": floor "
+            << score.floor;
+      }
+    }
+  }
+}
+
 TEST(FarField, DirectionsInOnePlaneCannotGiveThreeDimensions) {
   std::mt19937_64 rng(4);
   const Matrix layout = testing::UniformLayout(10, 3, 0.2, rng);
@@ -133,6 +186,44 @@ TEST(FarField, DirectionsInOnePlaneCannotGiveThreeDimensions) {
   const FarFieldResult noisy = FitFarField(set.times, options);
   EXPECT_NE(noisy.status, MappingStatus::kOk);
   EXPECT_NE(noisy.message.find("do not span 3 dimensions"), std::string::npos) << noisy.message;
+}
+
+// A 3D fit of `times` at 343 m/s must be refused with a message that says `why`.
+void ExpectRefusal(const Matrix& times, const std::string& why) {
+  FarFieldOptions options;
+  options.dim = 3;
+  options.speed = 343.0;
+  const FarFieldResult fit = FitFarField(times, options);
+  EXPECT_NE(fit.status, MappingStatus::kOk);
+  EXPECT_NE(fit.message.find(why), std::string::npos) << fit.message;
+}
+
+// Plane waves within 1 degree of the horizon: heights are not in the data.
+TEST(FarField, DirectionsInAThinBandAreSaidNotToSpanThreeDimensions) {
+  std::mt19937_64 rng(5);
+  const Matrix layout = testing::BallLayout(16, 3, 0.15, rng);
+  EventSet set = FarFieldEvents(layout, 400, 343.0, EventNoise{}, 9);
+  std::uniform_real_distribution<double> azimuth(0.0, 2 * std::numbers::pi), tilt(-1.0, 1.0);
+  std::normal_distribution<double> noise(0.0, 20e-6);
+  for (int k = 0; k < 400; ++k) {
+    const double a = azimuth(rng), e = tilt(rng) * std::numbers::pi / 180.0;
+    for (int i = 0; i < 16; ++i) {
+      set.times(i, k) = 1.0 + noise(rng) +
+                        (layout(i, 0) * std::cos(e) * std::cos(a) +
+                         layout(i, 1) * std::cos(e) * std::sin(a) + layout(i, 2) * std::sin(e)) /
+                            343.0;
+    }
+  }
+  ExpectRefusal(set.times, "do not span 3 dimensions");
+}
+
+// A table where a third of the cells are wild: no plane-wave fit of the rest
+// is trusted, and the message says how much of the table it would fit.
+TEST(FarField, ATableMostlyOffTheModelIsRefusedWithTheShareItFits) {
+  std::mt19937_64 rng(12);
+  const Matrix layout = testing::BallLayout(16, 3, 0.15, rng);
+  const EventSet set = FarFieldEvents(layout, 300, 343.0, EventNoise{2e-6, 0.0, 0.3, 5e-3}, 4);
+  ExpectRefusal(set.times, "the far-field model fits only");
 }
 
 TEST(FarField, TooLittleDataIsSaidNotGuessed) {

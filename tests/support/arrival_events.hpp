@@ -56,19 +56,36 @@ inline void Spoil(EventSet& set, const EventNoise& noise, std::mt19937_64& rng) 
   }
 }
 
-// Plane waves from uniformly random directions (on the circle in 2D, the
-// sphere in 3D), speed `speed`, each event at a random time offset in [0, 10).
+// Where plane waves come from: the whole circle (2D) or sphere (3D), the
+// upper hemisphere, or a band within 20 degrees of the horizon (3D, as the
+// Pyramic recordings' loudspeakers).
+enum class DirectionSpread { kAll, kHemisphere, kHorizonBand };
+
+// Plane waves from uniformly random directions of `spread`, speed `speed`,
+// each event at a random time offset in [0, 10).
 inline EventSet FarFieldEvents(const Matrix& layout, int events, double speed,
-                               const EventNoise& noise, unsigned seed) {
+                               const EventNoise& noise, unsigned seed,
+                               DirectionSpread spread = DirectionSpread::kAll) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0);
-  std::uniform_real_distribution<double> offset(0.0, 10.0);
+  std::uniform_real_distribution<double> offset(0.0, 10.0), unit(-1.0, 1.0);
   const int n = layout.rows, d = layout.cols;
   EventSet set{layout, Matrix(n, events), Matrix(events, d), Matrix()};
   for (int k = 0; k < events; ++k) {
     double norm = 0.0;
     for (int c = 0; c < d; ++c) norm += std::pow(set.directions(k, c) = gauss(rng), 2);
     for (int c = 0; c < d; ++c) set.directions(k, c) /= std::sqrt(norm);
+    if (d == 3 && spread == DirectionSpread::kHemisphere) {
+      set.directions(k, 2) = std::abs(set.directions(k, 2));
+    }
+    if (d == 3 && spread == DirectionSpread::kHorizonBand) {
+      // uniform in azimuth, elevation uniform in +-20 degrees
+      const double azimuth = std::atan2(set.directions(k, 1), set.directions(k, 0));
+      const double elevation = unit(rng) * 20.0 * std::numbers::pi / 180.0;
+      set.directions(k, 0) = std::cos(elevation) * std::cos(azimuth);
+      set.directions(k, 1) = std::cos(elevation) * std::sin(azimuth);
+      set.directions(k, 2) = std::sin(elevation);
+    }
     const double o = offset(rng);
     for (int i = 0; i < n; ++i) {
       double along = 0.0;
@@ -78,6 +95,20 @@ inline EventSet FarFieldEvents(const Matrix& layout, int events, double speed,
   }
   Spoil(set, noise, rng);
   return set;
+}
+
+// n sensors uniformly in a ball (disc in 2D) of radius `radius` about the origin.
+inline Matrix BallLayout(int n, int dim, double radius, std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Matrix layout(n, dim);
+  for (int i = 0; i < n; ++i) {
+    double norm = 0.0;
+    for (int c = 0; c < dim; ++c) norm += std::pow(layout(i, c) = gauss(rng), 2);
+    const double r = radius * std::pow(u(rng), 1.0 / dim) / std::sqrt(norm);
+    for (int c = 0; c < dim; ++c) layout(i, c) *= r;
+  }
+  return layout;
 }
 
 // Touches at uniformly random points of [0, size]^2 (2D layouts), a surface
