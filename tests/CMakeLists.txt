@@ -5,8 +5,8 @@ include(GoogleTest)
 #   fast       the loop for a change: the libraries' tests and the house style (under a minute)
 #   cli        runs the bodyschema executable; sim: the simulator and the experiment
 #   core_only  the build without the simulator
-#   long       whole-length runs: each built-in scenario, 20,000-step estimates (suites ...Long);
-#              the far-field fit against its dense reference (not under the sanitizers)
+#   long       whole-length runs: each built-in scenario, 20,000-step estimates, the far-field
+#              fit against its dense reference (suites ...Long; not under the sanitizers)
 #   golden     byte-identical outputs (the GCC build's bits); package: install + find_package
 #   python, browser, fuzz (the libFuzzer smoke runs), bench (the benchmarks, one short pass)
 
@@ -17,13 +17,13 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
 
 # The tests' own code at -O0 (half its compile time; their work is in the
 # libraries and the executable, which keep the build's level), but for
-# the reference tests: their references run Eigen's solvers (10x slower at -O0)
+# core_reference_test: its references run Eigen's solvers (10x slower at -O0)
 set(BODYSCHEMA_TEST_COMPILE_OPTIONS "-O0" CACHE STRING
-  "Compile options added to the test sources but the reference tests'")
+  "Compile options added to the test sources but core_reference_test's")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
-  if(NOT target MATCHES "^(core|far_field)_reference_test$")
+  if(NOT target STREQUAL "core_reference_test")
     target_compile_options(${target} PRIVATE ${BODYSCHEMA_TEST_COMPILE_OPTIONS})
   endif()
   target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
@@ -89,13 +89,13 @@ bodyschema_test(core_test
 set_target_properties(core_test PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # gtest's templates once
 # the tests whose references are Eigen's solvers, compiled apart: Eigen's
 # decompositions take most of a batch's compile time, once per batch
+# (FarFieldReferenceLong: the far-field fit against a dense reference on
+# random arrays, labelled long as its dense Levenberg-Marquardt is slow
+# under the sanitizers)
 bodyschema_test(core_reference_test
   SOURCES core/mds_test.cpp core/far_field_test.cpp core/published_cases_test.cpp
+          core/far_field_reference_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
-# the far-field fit against a dense reference on random arrays: long, as the
-# reference's dense Levenberg-Marquardt is slow under the sanitizers
-bodyschema_test(far_field_reference_test SOURCES core/far_field_reference_test.cpp
-  LIBS bodyschema_core Eigen3::Eigen LABELS long)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
   LIBS bodyschema_io LABELS fast)

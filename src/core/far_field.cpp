@@ -172,8 +172,8 @@ double RefineAndReject(Problem& p, double typical, double outlier_sigmas,
                        far_field::PlaneWaveModel& model) {
   const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
   double cost = far_field::RefinePlaneWaves(cells, model);
-  std::vector<Eigen::MatrixXd> tangent(p.m);
-  Eigen::VectorXd x(p.r);
+  std::vector<SmallMatrix> tangent(p.m);
+  SmallVector x(p.r);
   for (int round = 0; round < kMaxRejectionRounds; ++round) {
     const Eigen::MatrixXd residual =
         (p.t - model.q * model.u.transpose()).rowwise() - model.o.transpose();
@@ -186,7 +186,7 @@ double RefineAndReject(Problem& p, double typical, double outlier_sigmas,
           x.tail(p.r - 1) = tangent[k].transpose() * model.q.row(i).transpose();
           return x;
         },
-        [&](int, int k) { return Eigen::VectorXd(model.u.row(k).transpose()); });
+        [&](int, int k) { return SmallVector(model.u.row(k).transpose()); });
     std::vector<double> magnitudes;
     Eigen::MatrixXd standardised = Eigen::MatrixXd::Zero(p.n, p.m);
     for (int i = 0; i < p.n; ++i) {

@@ -31,10 +31,10 @@ void MarkUsable(Problem& p) {
 // The normal equations of a small least-squares problem; each diagonal entry
 // raised by 1e-13 of itself keeps a rank-deficient one (sensors in a line)
 // solvable without biasing a well-posed one beyond rounding.
-Eigen::VectorXd SolveSmall(const Eigen::MatrixXd& normal, const Eigen::VectorXd& rhs) {
-  Eigen::MatrixXd regularised = normal;
+SmallVector SolveSmall(const SmallMatrix& normal, const SmallVector& rhs) {
+  SmallMatrix regularised = normal;
   regularised.diagonal() =
-      regularised.diagonal() * (1.0 + 1e-13) + Eigen::VectorXd::Constant(normal.rows(), 1e-300);
+      regularised.diagonal() * (1.0 + 1e-13) + SmallVector::Constant(normal.rows(), 1e-300);
   return regularised.ldlt().solve(rhs);
 }
 
@@ -98,9 +98,9 @@ double FitLowRank(const Problem& p, Eigen::MatrixXd& a, Eigen::MatrixXd& b, Eige
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     for (int k = 0; k < p.m; ++k) {  // event step: (o_k, b_k)
       if (!p.event_used[k]) continue;
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(r + 1, r + 1);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(r + 1);
-      Eigen::VectorXd x(r + 1);
+      SmallMatrix normal = SmallMatrix::Zero(r + 1, r + 1);
+      SmallVector rhs = SmallVector::Zero(r + 1);
+      SmallVector x(r + 1);
       for (int i = 0; i < p.n; ++i) {
         if (!Active(p, i, k)) continue;
         x(0) = 1.0;
@@ -108,15 +108,15 @@ double FitLowRank(const Problem& p, Eigen::MatrixXd& a, Eigen::MatrixXd& b, Eige
         normal += p.weight(i, k) * x * x.transpose();
         rhs += p.weight(i, k) * x * p.t(i, k);
       }
-      const Eigen::VectorXd solution = SolveSmall(normal, rhs);
+      const SmallVector solution = SolveSmall(normal, rhs);
       o(k) = solution(0);
       b.row(k) = solution.tail(r).transpose();
     }
     sse = 0.0;
     for (int i = 0; i < p.n; ++i) {  // sensor step: a_i
       if (!p.sensor_used[i]) continue;
-      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(r, r);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(r);
+      SmallMatrix normal = SmallMatrix::Zero(r, r);
+      SmallVector rhs = SmallVector::Zero(r);
       for (int k = 0; k < p.m; ++k) {
         if (!Active(p, i, k)) continue;
         normal += p.weight(i, k) * b.row(k).transpose() * b.row(k);
@@ -260,7 +260,7 @@ double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::Ma
                     Eigen::MatrixXd& b, Eigen::VectorXd& o, FarFieldResult* result) {
   FitHuber(p, typical, a, b, o);
   double sse = 0.0;
-  Eigen::VectorXd x(p.r + 1);
+  SmallVector x(p.r + 1);
   for (int round = 0; round < kMaxRejectionRounds; ++round) {
     const Eigen::MatrixXd residual = (p.t - a * b.transpose()).rowwise() - o.transpose();
     const Eigen::MatrixXd leverage = CellLeverage(
@@ -270,7 +270,7 @@ double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::Ma
           x.tail(p.r) = a.row(i).transpose();
           return x;
         },
-        [&](int, int k) { return Eigen::VectorXd(b.row(k).transpose()); });
+        [&](int, int k) { return SmallVector(b.row(k).transpose()); });
     const int rejected =
         RejectStandardised(p, residual, leverage, outlier_sigmas, 1e-9 * typical, result);
     // the refinement polishes the fit: 1e-9 is close enough to judge cells by

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bodyschema/far_field.hpp"
+#include "far_field_refinement.hpp"
 
 namespace bodyschema::far_field {
 
@@ -51,7 +52,7 @@ inline bool Active(const Problem& p, int i, int k) {
 
 // The normal equations of a small least-squares problem, solved with each
 // diagonal entry raised by 1e-13 of itself (a rank-deficient one stays solvable).
-Eigen::VectorXd SolveSmall(const Eigen::MatrixXd& normal, const Eigen::VectorXd& rhs);
+SmallVector SolveSmall(const SmallMatrix& normal, const SmallVector& rhs);
 
 // 1.4826 x the median absolute residual, never below `floor` (rounding: an
 // exact fit rejects nothing).
@@ -71,22 +72,22 @@ Eigen::MatrixXd CellLeverage(const Problem& p, int event_unknowns, EventRow even
   Eigen::MatrixXd leverage = Eigen::MatrixXd::Zero(p.n, p.m);
   for (int k = 0; k < p.m; ++k) {
     if (!p.event_used[k]) continue;
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(event_unknowns, event_unknowns);
+    SmallMatrix normal = SmallMatrix::Zero(event_unknowns, event_unknowns);
     for (int i = 0; i < p.n; ++i) {
       if (Active(p, i, k)) normal += event_row(i, k) * event_row(i, k).transpose();
     }
-    const Eigen::LDLT<Eigen::MatrixXd> solver(normal);
+    const Eigen::LDLT<SmallMatrix> solver(normal);
     for (int i = 0; i < p.n; ++i) {
       if (Active(p, i, k)) leverage(i, k) += event_row(i, k).dot(solver.solve(event_row(i, k)));
     }
   }
   for (int i = 0; i < p.n; ++i) {
     if (!p.sensor_used[i]) continue;
-    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(p.r, p.r);
+    SmallMatrix normal = SmallMatrix::Zero(p.r, p.r);
     for (int k = 0; k < p.m; ++k) {
       if (Active(p, i, k)) normal += sensor_row(i, k) * sensor_row(i, k).transpose();
     }
-    const Eigen::LDLT<Eigen::MatrixXd> solver(normal);
+    const Eigen::LDLT<SmallMatrix> solver(normal);
     for (int k = 0; k < p.m; ++k) {
       if (Active(p, i, k)) leverage(i, k) += sensor_row(i, k).dot(solver.solve(sensor_row(i, k)));
     }

@@ -10,9 +10,9 @@
 
 namespace bodyschema::far_field {
 
-Eigen::MatrixXd TangentBasis(const Eigen::VectorXd& u) {
+SmallMatrix TangentBasis(const SmallVector& u) {
   const int d = static_cast<int>(u.size());
-  Eigen::MatrixXd basis(d, std::max(d - 1, 0));
+  SmallMatrix basis(d, std::max(d - 1, 0));
   if (d == 2) basis.col(0) << -u(1), u(0);
   if (d == 3) {
     int axis = 0;
@@ -42,30 +42,30 @@ namespace {
 // The undamped normal equations at one point, by blocks: sensors (A, gq),
 // events (C, ge: o_k then the tangent step) and their coupling W_ik.
 struct PlaneWaveBlocks {
-  std::vector<Eigen::MatrixXd> a, c;
-  std::vector<Eigen::VectorXd> gq, ge;
+  std::vector<SmallMatrix> a, c;
+  std::vector<SmallVector> gq, ge;
   // per event: its sensors, and their W_ik stacked (sensors d x d)
   std::vector<std::vector<int>> sensors;
   std::vector<Eigen::MatrixXd> w;
-  std::vector<Eigen::MatrixXd> tangent;  // per event: B_k
+  std::vector<SmallMatrix> tangent;  // per event: B_k
 };
 
 PlaneWaveBlocks BuildPlaneWaveBlocks(const PlaneWaveCells& cells, const PlaneWaveModel& model) {
   const int n = static_cast<int>(cells.t->rows()), m = static_cast<int>(cells.t->cols());
   const int d = static_cast<int>(model.q.cols());
   PlaneWaveBlocks blocks;
-  blocks.a.assign(n, Eigen::MatrixXd::Zero(d, d));
-  blocks.gq.assign(n, Eigen::VectorXd::Zero(d));
-  blocks.c.assign(m, Eigen::MatrixXd::Zero(d, d));
-  blocks.ge.assign(m, Eigen::VectorXd::Zero(d));
+  blocks.a.assign(n, SmallMatrix::Zero(d, d));
+  blocks.gq.assign(n, SmallVector::Zero(d));
+  blocks.c.assign(m, SmallMatrix::Zero(d, d));
+  blocks.ge.assign(m, SmallVector::Zero(d));
   blocks.sensors.resize(m);
   blocks.w.resize(m);
   blocks.tangent.resize(m);
-  std::vector<Eigen::MatrixXd> coupling;
-  Eigen::VectorXd e(d);
+  std::vector<SmallMatrix> coupling;
+  SmallVector e(d);
   for (int k = 0; k < m; ++k) {
     if (!(*cells.event_used)[k]) continue;
-    const Eigen::VectorXd u = model.u.row(k).transpose();
+    const SmallVector u = model.u.row(k).transpose();
     blocks.tangent[k] = TangentBasis(u);
     coupling.clear();
     for (int i = 0; i < n; ++i) {
@@ -89,8 +89,8 @@ PlaneWaveBlocks BuildPlaneWaveBlocks(const PlaneWaveCells& cells, const PlaneWav
 }
 
 // Marquardt's damping: the diagonal raised by lambda of itself.
-Eigen::MatrixXd Damped(const Eigen::MatrixXd& block, double lambda) {
-  Eigen::MatrixXd damped = block;
+SmallMatrix Damped(const SmallMatrix& block, double lambda) {
+  SmallMatrix damped = block;
   damped.diagonal() *= 1.0 + lambda;
   return damped;
 }
@@ -98,21 +98,21 @@ Eigen::MatrixXd Damped(const Eigen::MatrixXd& block, double lambda) {
 // The reduced system over the sensors (the Schur complement of the event
 // blocks) at damping lambda, its right-hand side, and each event block's inverse.
 Eigen::MatrixXd ReducedSystem(const PlaneWaveBlocks& blocks, double lambda, int d,
-                              Eigen::VectorXd* rhs, std::vector<Eigen::MatrixXd>* c_inverse) {
+                              Eigen::VectorXd* rhs, std::vector<SmallMatrix>* c_inverse) {
   const int n = static_cast<int>(blocks.a.size()), m = static_cast<int>(blocks.c.size());
   Eigen::MatrixXd reduced = Eigen::MatrixXd::Zero(n * d, n * d);
   rhs->resize(n * d);
   for (int i = 0; i < n; ++i) {
     // a sensor out of the fit gets an identity block and no step
     reduced.block(i * d, i * d, d, d) =
-        blocks.a[i].trace() > 0.0 ? Damped(blocks.a[i], lambda) : Eigen::MatrixXd::Identity(d, d);
+        blocks.a[i].trace() > 0.0 ? Damped(blocks.a[i], lambda) : SmallMatrix::Identity(d, d);
     rhs->segment(i * d, d) = blocks.gq[i];
   }
-  c_inverse->assign(m, Eigen::MatrixXd());
+  c_inverse->assign(m, SmallMatrix());
   for (int k = 0; k < m; ++k) {
     const std::vector<int>& sensors = blocks.sensors[k];
     if (sensors.empty()) continue;
-    (*c_inverse)[k] = Damped(blocks.c[k], lambda).ldlt().solve(Eigen::MatrixXd::Identity(d, d));
+    (*c_inverse)[k] = Damped(blocks.c[k], lambda).ldlt().solve(SmallMatrix::Identity(d, d));
     const Eigen::MatrixXd v = blocks.w[k] * (*c_inverse)[k];
     const Eigen::VectorXd v_ge = v * blocks.ge[k];
     const Eigen::MatrixXd product = v * blocks.w[k].transpose();
@@ -134,7 +134,7 @@ void SolvePlaneWaveStep(const PlaneWaveBlocks& blocks, double lambda, Eigen::Mat
   const int n = static_cast<int>(blocks.a.size()), m = static_cast<int>(blocks.c.size());
   const int d = static_cast<int>(dq->cols());
   Eigen::VectorXd rhs;
-  std::vector<Eigen::MatrixXd> c_inverse;
+  std::vector<SmallMatrix> c_inverse;
   const Eigen::MatrixXd reduced = ReducedSystem(blocks, lambda, d, &rhs, &c_inverse);
   const Eigen::VectorXd step = reduced.ldlt().solve(rhs);
   for (int i = 0; i < n; ++i) dq->row(i) = step.segment(i * d, d).transpose();
@@ -158,7 +158,7 @@ PlaneWaveModel ApplyPlaneWaveStep(const PlaneWaveBlocks& blocks, const PlaneWave
   for (int k = 0; k < model.u.rows(); ++k) {
     if (blocks.sensors[k].empty()) continue;
     next.o(k) += de(k, 0);
-    const Eigen::VectorXd moved =
+    const SmallVector moved =
         model.u.row(k).transpose() + blocks.tangent[k] * de.row(k).tail(d - 1).transpose();
     next.u.row(k) = moved.normalized().transpose();
   }
@@ -187,7 +187,7 @@ std::vector<double> PositionUncertainties(const PlaneWaveCells& cells, const Pla
   const int d = static_cast<int>(model.q.cols()), n = static_cast<int>(model.q.rows());
   const PlaneWaveBlocks blocks = BuildPlaneWaveBlocks(cells, model);
   Eigen::VectorXd rhs;
-  std::vector<Eigen::MatrixXd> c_inverse;
+  std::vector<SmallMatrix> c_inverse;
   Eigen::MatrixXd information = ReducedSystem(blocks, 1e-9, d, &rhs, &c_inverse);
   for (int i = 0; i < n; ++i) {  // a sensor out of the fit: decoupled, and left out below
     if (!(*cells.sensor_used)[i]) information.block(i * d, i * d, d, d) *= 1e300;

@@ -11,6 +11,12 @@
 
 namespace bodyschema::far_field {
 
+// Matrices and vectors of at most 6 rows and columns (an event's or a
+// sensor's block, G's 6 unknowns): on the stack, no allocation in the
+// inner loops (which the sanitizers' allocator makes 30x slower).
+using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
+using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+
 struct PlaneWaveModel {
   Eigen::MatrixXd q;  // n x d: positions / speed, time units
   Eigen::MatrixXd u;  // m x d: unit propagation directions
@@ -45,7 +51,7 @@ std::vector<double> PositionUncertainties(const PlaneWaveCells& cells, const Pla
                                           double sigma);
 
 // An orthonormal basis of the plane normal to the unit vector u (d x d-1).
-Eigen::MatrixXd TangentBasis(const Eigen::VectorXd& u);
+SmallMatrix TangentBasis(const SmallVector& u);
 
 }  // namespace bodyschema::far_field
 

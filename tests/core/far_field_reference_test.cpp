@@ -1,6 +1,6 @@
 // The fast far-field fit against the slow, obviously right one
-// (plane_wave_reference.hpp) on random small arrays. Labelled long: the
-// dense reference is slow under the sanitizers. BODYSCHEMA_REFERENCE_ARRAYS
+// (plane_wave_reference.hpp) on random small arrays. A ...Long suite (label
+// long): the dense reference is slow under the sanitizers. BODYSCHEMA_REFERENCE_ARRAYS
 // sets the number of arrays (16 by default) and prints the counts.
 #include <gtest/gtest.h>
 
@@ -136,7 +136,7 @@ int ReferenceArrays() {
 // be an optimum of the slow fit's cost (the slow fit started there gains
 // nothing), as good as the one the slow fit reaches from the truth, and the
 // same positions where the two optima are one.
-TEST(FarField, OnCleanCellsTheFastFitIsAnOptimumAsGoodAsTheSlowReferences) {
+TEST(FarFieldReferenceLong, OnCleanCellsTheFastFitIsAnOptimumAsGoodAsTheSlowReferences) {
   std::mt19937_64 rng(2024);
   std::uniform_int_distribution<int> gaps(0, 2);
   int fitted = 0, optimal = 0, same_optimum = 0, refused_elsewhere = 0;
@@ -176,7 +176,7 @@ TEST(FarField, OnCleanCellsTheFastFitIsAnOptimumAsGoodAsTheSlowReferences) {
 // With wild cells the fast fit rejects them and the slow one weighs them by
 // Huber's loss at 3 sigma: two robust estimates of one geometry, which must
 // agree to within the noise.
-TEST(FarField, WithWildCellsTheFastFitAgreesWithTheRobustReference) {
+TEST(FarFieldReferenceLong, WithWildCellsTheFastFitAgreesWithTheRobustReference) {
   std::mt19937_64 rng(7);
   std::uniform_int_distribution<int> scale(0, 1);
   const int arrays = ReferenceArrays();

@@ -118,9 +118,12 @@ FitScore ScoreFit(const GeometryCase& g, const EventSet& set) {
           testing::PlaneWaveNoiseFloor(set, 20e-6, 343.0) / radius};
 }
 
+// FarFieldLong: 400-event arrays, labelled long (30-50x slower under the
+// sanitizers, where the lighter tests here and arrivals_fuzz run the fit).
+//
 // The target: within 1.25 x the noise floor + 0.005 (in the mean of
 // the arrays; each within 2 x, as one array's error scatters about it).
-TEST(FarField, EveryGeometryWithGapsAndWildCellsComesToTheNoiseFloor) {
+TEST(FarFieldLong, EveryGeometryWithGapsAndWildCellsComesToTheNoiseFloor) {
   for (const GeometryCase& g : kGeometries) {
     double error = 0.0, floor = 0.0;
     constexpr int kArrays = 5;
@@ -137,7 +140,7 @@ TEST(FarField, EveryGeometryWithGapsAndWildCellsComesToTheNoiseFloor) {
 
 // The far end of the faults the model takes: 30% missing, 5% wild cells,
 // wild by +-5 ms or by +-0.3 ms (inside the array's own spread of times).
-TEST(FarField, ThirtyPercentMissingAndFivePercentWildCellsStillFit) {
+TEST(FarFieldLong, ThirtyPercentMissingAndFivePercentWildCellsStillFit) {
   for (const GeometryCase& g : {kGeometries[0], kGeometries[1], kGeometries[3]}) {
     for (double wild_scale : {5e-3, 3e-4}) {
       for (unsigned seed = 0; seed < 2; ++seed) {
@@ -219,7 +222,7 @@ TEST(FarField, DirectionsInAThinBandAreSaidNotToSpanThreeDimensions) {
 
 // A table where a third of the cells are wild: no plane-wave fit of the rest
 // is trusted, and the message says how much of the table it would fit.
-TEST(FarField, ATableMostlyOffTheModelIsRefusedWithTheShareItFits) {
+TEST(FarFieldLong, ATableMostlyOffTheModelIsRefusedWithTheShareItFits) {
   std::mt19937_64 rng(12);
   const Matrix layout = testing::BallLayout(16, 3, 0.15, rng);
   const EventSet set = FarFieldEvents(layout, 300, 343.0, EventNoise{2e-6, 0.0, 0.3, 5e-3}, 4);
