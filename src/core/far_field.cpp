@@ -234,8 +234,9 @@ bool DirectionsSpan(const Problem& p, const far_field::PlaneWaveModel& model) {
 
 // A sensor whose own expected position error exceeds this share of the
 // sensors' median distance from their centroid is not placed by the events
-// (on synthetic arrays such fits were 0.7 and more, fits near the truth
-// below 0.2); a fit where that holds for half of them has an axis open.
+// (on synthetic arrays the RMS uncertainty of wrong fits was 0.7-1.8 of the
+// array's RMS radius, of fits near the truth below 0.2); a fit where that
+// holds for half of them has an axis open.
 constexpr double kMostUncertainty = 0.3;
 
 // Marks the sensors the events do not place as unused (the fit's own
