@@ -95,6 +95,18 @@ SmallMatrix Damped(const SmallMatrix& block, double lambda) {
   return damped;
 }
 
+// Sensor a's row of an event's coupling product, D x D blocks, taken from
+// the reduced system at the sensors' places.
+template <int D>
+void SubtractRow(const Eigen::MatrixXd& product, const std::vector<int>& sensors, size_t a,
+                 Eigen::MatrixXd* reduced) {
+  const int ia = static_cast<int>(a) * D;
+  for (size_t b = 0; b < sensors.size(); ++b) {
+    reduced->template block<D, D>(sensors[a] * D, sensors[b] * D) -=
+        product.template block<D, D>(ia, static_cast<int>(b) * D);
+  }
+}
+
 // The reduced system over the sensors (the Schur complement of the event
 // blocks) at damping lambda, its right-hand side, and each event block's inverse.
 Eigen::MatrixXd ReducedSystem(const PlaneWaveBlocks& blocks, double lambda, int d,
@@ -119,9 +131,16 @@ Eigen::MatrixXd ReducedSystem(const PlaneWaveBlocks& blocks, double lambda, int 
     for (size_t a = 0; a < sensors.size(); ++a) {
       const int ia = static_cast<int>(a) * d;
       rhs->segment(sensors[a] * d, d) -= v_ge.segment(ia, d);
-      for (size_t b = 0; b < sensors.size(); ++b) {
-        reduced.block(sensors[a] * d, sensors[b] * d, d, d) -=
-            product.block(ia, static_cast<int>(b) * d, d, d);
+      switch (d) {  // fixed-size blocks: the inner loop of the whole fit
+        case 1:
+          SubtractRow<1>(product, sensors, a, &reduced);
+          break;
+        case 2:
+          SubtractRow<2>(product, sensors, a, &reduced);
+          break;
+        default:
+          SubtractRow<3>(product, sensors, a, &reduced);
+          break;
       }
     }
   }
