@@ -187,18 +187,8 @@ double RefineAndReject(Problem& p, double typical, double outlier_sigmas,
           return x;
         },
         [&](int, int k) { return SmallVector(model.u.row(k).transpose()); });
-    std::vector<double> magnitudes;
-    Eigen::MatrixXd standardised = Eigen::MatrixXd::Zero(p.n, p.m);
-    for (int i = 0; i < p.n; ++i) {
-      for (int k = 0; k < p.m; ++k) {
-        if (!p.screened_in(i, k)) continue;
-        // a cell out of the fit has no leverage on it
-        standardised(i, k) =
-            std::abs(residual(i, k)) / std::sqrt(std::max(1.0 - leverage(i, k), 0.05));
-        if (Active(p, i, k)) magnitudes.push_back(standardised(i, k));
-      }
-    }
-    const double sigma = RobustSigma(magnitudes, 1e-9 * typical);
+    Eigen::MatrixXd standardised;
+    const double sigma = StandardiseResiduals(p, residual, leverage, 1e-9 * typical, &standardised);
     Eigen::Matrix<bool, -1, -1> keep = p.screened_in;
     for (int i = 0; i < p.n; ++i) {
       for (int k = 0; k < p.m; ++k) {
@@ -326,7 +316,7 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
                 std::to_string(options.dim + 2) + " sensors");
   }
   Problem p = LoadProblem(arrival_times, options.dim, &result);
-  const double typical = ScreenWildCells(p, &result);
+  const double typical = ScreenWildCells(p);
   p.screened_in = p.keep;
   MarkUsable(p);
   const int used_events = static_cast<int>(std::count(p.event_used.begin(), p.event_used.end(), 1));
@@ -339,7 +329,7 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
   Eigen::MatrixXd a, b;
   Eigen::VectorXd o;
   StartFactors(p, &a, &b, &o);
-  const double sse = FitAndReject(p, typical, options.outlier_sigmas, a, b, o, &result);
+  const double sse = FitAndReject(p, typical, options.outlier_sigmas, a, b, o);
   const std::string not_spanned = "the events' directions do not span " + std::to_string(p.r) +
                                   " dimensions (they lie in a plane or along a line); try a "
                                   "lower --dim";
@@ -348,8 +338,7 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
   const double sigma = std::sqrt(sse / static_cast<double>(std::max<int64_t>(KeptCells(p), 1)));
   if (!UpgradeToMetric(p, a, b, o, sigma, options.speed, &model)) return fail(not_spanned);
   const double cost = RefineAndReject(p, typical, options.outlier_sigmas, model);
-  result.cells_rejected = 0;
-  for (int i = 0; i < p.n; ++i) {
+  for (int i = 0; i < p.n; ++i) {  // screened out or rejected, once and for all
     for (int k = 0; k < p.m; ++k) result.cells_rejected += !std::isnan(p.t(i, k)) && !p.keep(i, k);
   }
   // a model that holds for wild cells only is one that fits a few: refused
@@ -365,7 +354,9 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
   if (DropUnplacedSensors(p, model, result.residual_rms, options.speed, &result) >= 0.5) {
     return fail("the events' directions do not span " + std::to_string(p.r) +
                 " dimensions well enough to place the sensors (their expected position "
-                "errors exceed 30% of the array's size); try a lower --dim or more events");
+                "errors exceed " +
+                std::to_string(std::lround(100 * kMostUncertainty)) +
+                "% of the array's size); try a lower --dim or more events");
   }
   if (!model.q.allFinite() || !std::isfinite(cost)) {
     result.status = MappingStatus::kFailed;

@@ -38,6 +38,23 @@ SmallVector SolveSmall(const SmallMatrix& normal, const SmallVector& rhs) {
   return regularised.ldlt().solve(rhs);
 }
 
+double StandardiseResiduals(const Problem& p, const Eigen::MatrixXd& residual,
+                            const Eigen::MatrixXd& leverage, double floor,
+                            Eigen::MatrixXd* standardised) {
+  *standardised = Eigen::MatrixXd::Zero(p.n, p.m);
+  std::vector<double> magnitudes;
+  for (int i = 0; i < p.n; ++i) {
+    for (int k = 0; k < p.m; ++k) {
+      if (!p.screened_in(i, k)) continue;
+      // a cell that alone fixes an unknown (h near 1) says nothing of its own error
+      (*standardised)(i, k) =
+          std::abs(residual(i, k)) / std::sqrt(std::max(1.0 - leverage(i, k), 0.05));
+      if (Active(p, i, k)) magnitudes.push_back((*standardised)(i, k));
+    }
+  }
+  return RobustSigma(magnitudes, floor);
+}
+
 int64_t KeptCells(const Problem& p) {
   int64_t kept = 0;
   for (int i = 0; i < p.n; ++i)
@@ -47,7 +64,7 @@ int64_t KeptCells(const Problem& p) {
 
 // 1. The coarse screen: a cell farther from its event's median than kScreen
 // typical deviations is wild. Returns the typical deviation.
-double ScreenWildCells(Problem& p, FarFieldResult* result) {
+double ScreenWildCells(Problem& p) {
   std::vector<double> event_median(p.m, 0.0), deviations;
   for (int k = 0; k < p.m; ++k) {
     std::vector<double> column;
@@ -61,7 +78,6 @@ double ScreenWildCells(Problem& p, FarFieldResult* result) {
     for (int k = 0; k < p.m; ++k) {
       if (p.keep(i, k) && std::abs(p.t(i, k) - event_median[k]) > kScreen * typical) {
         p.keep(i, k) = false;
-        ++result->cells_rejected;
       }
     }
   }
@@ -209,22 +225,12 @@ void FitHuber(Problem& p, double typical, Eigen::MatrixXd& a, Eigen::MatrixXd& b
   p.weight.setOnes();
 }
 
-// Rejects the active cells whose standardised residual, |r| / sqrt(1 - h),
-// exceeds outlier_sigmas robust sigmas of all; returns how many.
+// Rejects the active cells whose standardised residual exceeds
+// outlier_sigmas robust sigmas of all; returns how many.
 int RejectStandardised(Problem& p, const Eigen::MatrixXd& residual, const Eigen::MatrixXd& leverage,
-                       double outlier_sigmas, double floor, FarFieldResult* result) {
-  Eigen::MatrixXd standardised = Eigen::MatrixXd::Zero(p.n, p.m);
-  std::vector<double> magnitudes;
-  for (int i = 0; i < p.n; ++i) {
-    for (int k = 0; k < p.m; ++k) {
-      if (!Active(p, i, k)) continue;
-      // a cell that alone fixes an unknown (h near 1) says nothing of its own error
-      standardised(i, k) =
-          std::abs(residual(i, k)) / std::sqrt(std::max(1.0 - leverage(i, k), 0.05));
-      magnitudes.push_back(standardised(i, k));
-    }
-  }
-  const double sigma = RobustSigma(magnitudes, floor);
+                       double outlier_sigmas, double floor) {
+  Eigen::MatrixXd standardised;
+  const double sigma = StandardiseResiduals(p, residual, leverage, floor, &standardised);
   int rejected = 0;
   for (int i = 0; i < p.n; ++i) {
     for (int k = 0; k < p.m; ++k) {
@@ -234,7 +240,6 @@ int RejectStandardised(Problem& p, const Eigen::MatrixXd& residual, const Eigen:
       }
     }
   }
-  result->cells_rejected += rejected;
   if (rejected > 0) MarkUsable(p);
   return rejected;
 }
@@ -257,7 +262,7 @@ void StartFactors(Problem& p, Eigen::MatrixXd* a, Eigen::MatrixXd* b, Eigen::Vec
 // 2-3. Fit, reject the cells beyond outlier_sigmas robust sigmas, refit,
 // until none is rejected. Returns the fit's sum of squared residuals.
 double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::MatrixXd& a,
-                    Eigen::MatrixXd& b, Eigen::VectorXd& o, FarFieldResult* result) {
+                    Eigen::MatrixXd& b, Eigen::VectorXd& o) {
   FitHuber(p, typical, a, b, o);
   double sse = 0.0;
   SmallVector x(p.r + 1);
@@ -271,8 +276,7 @@ double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::Ma
           return x;
         },
         [&](int, int k) { return SmallVector(b.row(k).transpose()); });
-    const int rejected =
-        RejectStandardised(p, residual, leverage, outlier_sigmas, 1e-9 * typical, result);
+    const int rejected = RejectStandardised(p, residual, leverage, outlier_sigmas, 1e-9 * typical);
     // the refinement polishes the fit: 1e-9 is close enough to judge cells by
     sse = FitLowRank(p, a, b, o, 1e-9, 500);
     if (rejected == 0) break;

@@ -95,11 +95,18 @@ Eigen::MatrixXd CellLeverage(const Problem& p, int event_unknowns, EventRow even
   return leverage;
 }
 
+// Each screened cell's standardised residual, |r| / sqrt(1 - h) (h its
+// leverage; 0 for a cell out of the fit), into `standardised`; returns their
+// robust sigma over the active cells, never below `floor`.
+double StandardiseResiduals(const Problem& p, const Eigen::MatrixXd& residual,
+                            const Eigen::MatrixXd& leverage, double floor,
+                            Eigen::MatrixXd* standardised);
+
 int64_t KeptCells(const Problem& p);
 
 // 1. The coarse screen: a cell farther from its event's median than kScreen
-// typical deviations is wild. Returns the typical deviation.
-double ScreenWildCells(Problem& p, FarFieldResult* result);
+// typical deviations is wild (no longer kept). Returns the typical deviation.
+double ScreenWildCells(Problem& p);
 
 // 2. The start of the factorisation t ~ o + a b^T (a: n x r, b: m x r).
 void StartFactors(Problem& p, Eigen::MatrixXd* a, Eigen::MatrixXd* b, Eigen::VectorXd* o);
@@ -107,7 +114,7 @@ void StartFactors(Problem& p, Eigen::MatrixXd* a, Eigen::MatrixXd* b, Eigen::Vec
 // 2-3. Huber's fit, then the cells beyond outlier_sigmas robust sigmas
 // rejected and the factors refitted until none is; returns the sum of squares.
 double FitAndReject(Problem& p, double typical, double outlier_sigmas, Eigen::MatrixXd& a,
-                    Eigen::MatrixXd& b, Eigen::VectorXd& o, FarFieldResult* result);
+                    Eigen::MatrixXd& b, Eigen::VectorXd& o);
 
 // Whether every factor stands out of the noise (events in one plane give no
 // third one).

@@ -2,7 +2,9 @@
 // synthetic skins, the output formats, the history, and every bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <sstream>
 
 #include "bodyschema/format.hpp"
@@ -122,6 +124,37 @@ TEST(ArrivalsCli, HistoryHasARowEveryKEventsAndAtTheEnd) {
   std::vector<std::string> events;
   while (std::getline(history, line)) events.push_back(line.substr(0, line.find(',')));
   EXPECT_EQ(events, (std::vector<std::string>{"250", "500", "600"}));
+}
+
+// The far-field fit's refusals reach the user as one line naming the file,
+// exit code 1, and no output written.
+TEST(ArrivalsCli, AFarFieldTableTheModelDoesNotFitIsRefusedInOneLine) {
+  TempDir dir;
+  std::mt19937_64 rng(12);
+  const Matrix layout = testing::BallLayout(16, 3, 0.15, rng);
+  const auto names = testing::SensorNames(16, "mic", 0);
+  // a third of the cells wild
+  WriteFile(dir / "wild.csv",
+            testing::ArrivalsCsv(
+                names, testing::FarFieldEvents(layout, 100, 343.0, {2e-6, 0.0, 0.3, 5e-3}, 4)));
+  // plane waves in the horizontal plane, fitted in 3D
+  auto flat = testing::FarFieldEvents(testing::BallLayout(16, 2, 0.15, rng), 200, 343.0,
+                                      {2e-6, 0.0, 0.0}, 5);
+  WriteFile(dir / "flat.csv", testing::ArrivalsCsv(names, flat));
+  for (const auto& [file, message] :
+       {std::pair{std::string("wild.csv"), std::string(": the far-field model fits only ")},
+        std::pair{std::string("flat.csv"),
+                  std::string(": the events' directions do not span 3 dimensions")}}) {
+    const CommandResult r = RunCommand(kCli + " estimate " + dir / file +
+                                           " --format arrivals --model far-field --speed 343 "
+                                           "--dim 3 -o " +
+                                           dir / "out.csv",
+                                       dir);
+    EXPECT_EQ(r.exit_code, 1) << file;
+    EXPECT_EQ(r.err.rfind("bodyschema: error: " + dir / file + message, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv")) << file;
+  }
 }
 
 // Each format from -o's extension; the metric ones need a scale.
