@@ -95,15 +95,39 @@ SmallMatrix Damped(const SmallMatrix& block, double lambda) {
   return damped;
 }
 
-// Sensor a's row of an event's coupling product, D x D blocks, taken from
-// the reduced system at the sensors' places.
+// An event's coupling, V W^T, subtracted from the reduced system at its
+// sensors' places, D x D block by block. Plain loops over the column-major
+// storage: the whole product would allocate (n_k D)^2 doubles per event, and
+// Eigen's small-block expressions cost 50x more than these loops in an
+// unoptimised (sanitizer) build.
 template <int D>
-void SubtractRow(const Eigen::MatrixXd& product, const std::vector<int>& sensors, size_t a,
-                 Eigen::MatrixXd* reduced) {
-  const int ia = static_cast<int>(a) * D;
-  for (size_t b = 0; b < sensors.size(); ++b) {
-    reduced->template block<D, D>(sensors[a] * D, sensors[b] * D) -=
-        product.template block<D, D>(ia, static_cast<int>(b) * D);
+void SubtractCoupling(const Eigen::MatrixXd& v, const Eigen::MatrixXd& w,
+                      const std::vector<int>& sensors, Eigen::MatrixXd* reduced) {
+  const Eigen::Index v_rows = v.rows(), w_rows = w.rows(), r_rows = reduced->rows();
+  const double* v_data = v.data();
+  const double* w_data = w.data();
+  double* r_data = reduced->data();
+  for (size_t a = 0; a < sensors.size(); ++a) {
+    double va[D][D];  // va[r][t] = V(a D + r, t)
+    for (int r = 0; r < D; ++r) {
+      for (int t = 0; t < D; ++t)
+        va[r][t] = v_data[static_cast<Eigen::Index>(a) * D + r + t * v_rows];
+    }
+    const Eigen::Index row0 = static_cast<Eigen::Index>(sensors[a]) * D;
+    for (size_t b = 0; b < sensors.size(); ++b) {
+      const Eigen::Index col0 = static_cast<Eigen::Index>(sensors[b]) * D;
+      for (int c = 0; c < D; ++c) {
+        double wc[D];  // W(b D + c, t)
+        for (int t = 0; t < D; ++t)
+          wc[t] = w_data[static_cast<Eigen::Index>(b) * D + c + t * w_rows];
+        double* column = r_data + (col0 + c) * r_rows + row0;
+        for (int r = 0; r < D; ++r) {
+          double sum = 0.0;
+          for (int t = 0; t < D; ++t) sum += va[r][t] * wc[t];
+          column[r] -= sum;
+        }
+      }
+    }
   }
 }
 
@@ -127,21 +151,19 @@ Eigen::MatrixXd ReducedSystem(const PlaneWaveBlocks& blocks, double lambda, int 
     (*c_inverse)[k] = Damped(blocks.c[k], lambda).ldlt().solve(SmallMatrix::Identity(d, d));
     const Eigen::MatrixXd v = blocks.w[k] * (*c_inverse)[k];
     const Eigen::VectorXd v_ge = v * blocks.ge[k];
-    const Eigen::MatrixXd product = v * blocks.w[k].transpose();
     for (size_t a = 0; a < sensors.size(); ++a) {
-      const int ia = static_cast<int>(a) * d;
-      rhs->segment(sensors[a] * d, d) -= v_ge.segment(ia, d);
-      switch (d) {  // fixed-size blocks: the inner loop of the whole fit
-        case 1:
-          SubtractRow<1>(product, sensors, a, &reduced);
-          break;
-        case 2:
-          SubtractRow<2>(product, sensors, a, &reduced);
-          break;
-        default:
-          SubtractRow<3>(product, sensors, a, &reduced);
-          break;
-      }
+      rhs->segment(sensors[a] * d, d) -= v_ge.segment(static_cast<int>(a) * d, d);
+    }
+    switch (d) {  // fixed-size blocks: the inner loop of the whole fit
+      case 1:
+        SubtractCoupling<1>(v, blocks.w[k], sensors, &reduced);
+        break;
+      case 2:
+        SubtractCoupling<2>(v, blocks.w[k], sensors, &reduced);
+        break;
+      default:
+        SubtractCoupling<3>(v, blocks.w[k], sensors, &reduced);
+        break;
     }
   }
   return reduced;
