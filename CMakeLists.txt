@@ -90,6 +90,9 @@ bodyschema_library(core SOURCES
   src/core/far_field.cpp
   src/core/far_field_factors.cpp
   src/core/far_field_refinement.cpp
+  src/core/eliminated_least_squares.cpp
+  src/core/point_source.cpp
+  src/core/point_source_model.cpp
   src/core/body_parts.cpp
   src/core/sensor_names.cpp
   src/core/nearest_name.cpp)
@@ -166,7 +169,7 @@ endif()
 find_package(CLI11 CONFIG REQUIRED)
 bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
   src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
-  src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/estimate_output.cpp
+  src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/arrival_models.cpp src/cli/estimate_output.cpp
   src/cli/output_frame.cpp)
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)

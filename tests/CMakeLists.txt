@@ -94,7 +94,7 @@ set_target_properties(core_test PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # gtest's 
 # under the sanitizers)
 bodyschema_test(core_reference_test
   SOURCES core/mds_test.cpp core/far_field_test.cpp core/published_cases_test.cpp
-          core/far_field_reference_test.cpp
+          core/far_field_reference_test.cpp core/point_source_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
@@ -112,7 +112,8 @@ bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA
 # cli_test, and (with the simulator) into cli_core_only_test, which runs them
 # against the executable built without it.
 add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
-  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/output_safety_cli_test.cpp
+  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/point_source_cli_test.cpp
+  cli/output_safety_cli_test.cpp
   cli/limits_cli_test.cpp cli/frame_cli_test.cpp)
 bodyschema_test_sources(cli_common_tests)
 target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)

@@ -16,6 +16,7 @@
 #include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
 #include "bodyschema/mds.hpp"
+#include "bodyschema/point_source.hpp"
 #include "bodyschema/positions_formats.hpp"
 #include "bodyschema/smacof.hpp"
 

@@ -58,8 +58,8 @@ struct EstimateMethodArgs {
   std::optional<int> num_parts;      // optional: a fixed number of body parts
   std::string known_distance;        // optional "A,B,D": scale the positions so A and B are D apart
   std::optional<double> max_memory;  // GB an estimator may take (default: the machine's)
-  std::string model;                 // arrivals: "" (pairwise statistics) or "far-field"
-  std::optional<double> speed;       // far-field: wave speed, distance per time unit
+  std::string model;               // arrivals: "" (pairwise statistics), far-field or point-source
+  std::optional<double> speed;     // the models': wave speed, distance per time unit
   std::string statistic = "auto";  // arrivals without a model: auto, mean or upper
 };
 
@@ -77,6 +77,7 @@ struct EstimateOutputArgs {
   std::string plot;                   // the layout as FILE.png or FILE.svg
   std::string report;                 // a report folder for this estimate
   std::string diagnostics;            // what the estimator did, JSON (recordings only)
+  std::string sources;                // the point-source model's sources, CSV (arrivals only)
   bool verbose = false;               // the summary's more diagnostic lines (recordings only)
   std::string command;                // the command line, quoted in the report
 };

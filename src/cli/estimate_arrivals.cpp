@@ -9,9 +9,9 @@
 
 #include "bodyschema/arrivals.hpp"
 #include "bodyschema/error_measures.hpp"
-#include "bodyschema/far_field.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/output_file.hpp"
+#include "cli/arrival_models.hpp"
 #include "cli/choices.hpp"
 #include "cli/commands.hpp"
 #include "cli/estimate_output.hpp"
@@ -57,31 +57,26 @@ void RejectSeriesOptions(const EstimateArgs& args) {
   }
 }
 
-struct ArrivalPlan {
-  bool far_field = false;
-  ArrivalStatistic statistic = ArrivalStatistic::kAuto;
-  int dim = 2;
-  double speed = 1.0;
-  PositionsUnits units;
-};
-
 ArrivalPlan PlanArrivals(const EstimateArgs& args) {
   RejectSeriesOptions(args);
   ArrivalPlan plan;
-  if (!args.method.model.empty() && args.method.model != "far-field") {
-    throw UsageError("option --model " + args.method.model + ": must be far-field");
+  if (auto model = ParseChoice(kArrivalModelNames, "--model", args.method.model)) {
+    plan.model = *model;
   }
-  plan.far_field = !args.method.model.empty();
+  const bool fitted = plan.model != ArrivalModel::kNone;
+  const std::string model_name =
+      fitted ? std::string(EnumNameOf(kArrivalModelNames, plan.model)) : "";
   plan.statistic = RequireChoice(kArrivalStatisticNames, "--statistic", args.method.statistic);
-  if (plan.far_field && args.method.statistic != "auto") {
-    throw UsageError("option --statistic " + args.method.statistic +
-                     ": not with --model far-field (the model uses every event, not a statistic)");
+  if (fitted && args.method.statistic != "auto") {
+    throw UsageError("option --statistic " + args.method.statistic + ": not with --model " +
+                     model_name + " (the model uses every event, not a statistic)");
   }
   if (args.method.speed) {
     const std::string flag = "option --speed " + FormatNumber(*args.method.speed) + ": ";
-    if (!plan.far_field) {
-      throw UsageError(flag + "needs --model far-field (a pairwise statistic has no metric "
-                              "scale; give --known-distance A,B,D instead)");
+    if (!fitted) {
+      throw UsageError(flag +
+                       "needs --model far-field or point-source (a pairwise statistic has "
+                       "no metric scale; give --known-distance A,B,D instead)");
     }
     if (!(*args.method.speed > 0.0) || !std::isfinite(*args.method.speed)) {
       throw UsageError(flag + "must be a number > 0 (343 for sound in air, in m/s)");
@@ -95,11 +90,30 @@ ArrivalPlan PlanArrivals(const EstimateArgs& args) {
     }
     plan.dim = *args.method.flags.dim;
   }
-  if (plan.far_field && !args.outputs.history.empty()) {
-    throw UsageError("option --history: not with --model far-field (one fit of all events)");
+  if (plan.model == ArrivalModel::kPointSource && plan.dim < 2) {
+    throw UsageError(
+        "option --dim 1: --model point-source needs 2 (sources on a patch) or 3 (a "
+        "room)");
+  }
+  if (fitted && !args.outputs.history.empty()) {
+    throw UsageError("option --history: not with --model " + model_name +
+                     " (one fit of all "
+                     "events)");
+  }
+  if (!args.outputs.sources.empty()) {
+    if (plan.model != ArrivalModel::kPointSource) {
+      throw UsageError("option --sources " + args.outputs.sources +
+                       ": needs --model point-source (only it places the sources)");
+    }
+    if (args.outputs.frame != "axes") {
+      throw UsageError("option --sources " + args.outputs.sources + ": not with --frame " +
+                       args.outputs.frame + " (the sources stay in the estimate's frame)");
+    }
   }
   const bool metric = !args.method.known_distance.empty() || args.method.speed.has_value();
-  plan.units = {metric ? "m" : plan.far_field ? "arrival-time units" : "arrival-time units, up to scale",
+  plan.units = {metric   ? "m"
+                : fitted ? "arrival-time units"
+                         : "arrival-time units, up to scale",
                 metric};
   return plan;
 }
@@ -168,16 +182,10 @@ struct ArrivalSpread {
   }
 };
 
-struct ArrivalOutcome {
-  Matrix positions;
-  std::vector<int> unmeasured;
-  Matrix dissimilarities;  // n x n; 0 x 0 for the far-field model
-  std::string method;      // the summary's line
-};
-
 // What the events' pass counted and kept.
 struct ArrivalTally {
-  std::vector<double> all_times;  // far-field: event-major, n per event
+  std::vector<double> all_times;    // the models': event-major, n per event
+  std::vector<std::string> labels;  // the models': each kept event's label
   std::vector<int64_t> sensor_events;
   int64_t events = 0, skipped = 0;
   ArrivalSpread spread;
@@ -193,7 +201,8 @@ ArrivalTally ReadEvents(ArrivalReader& reader, ArrivalEstimator* estimator,
   tally.sensor_events.assign(n, 0);
   Progress progress("estimate: events", 0);
   std::vector<double> times;
-  while (reader.Next(&times)) {
+  std::string label;
+  while (reader.Next(&times, &label)) {
     ++tally.events;
     int seen = 0;
     for (int s = 0; s < n; ++s) {
@@ -205,6 +214,7 @@ ArrivalTally ReadEvents(ArrivalReader& reader, ArrivalEstimator* estimator,
       estimator->AddEvent(times);  // counts a skipped event too
     } else if (seen >= 2) {
       tally.all_times.insert(tally.all_times.end(), times.begin(), times.end());
+      tally.labels.push_back(label);
     }
     if (history && tally.events % history_every == 0) history->Write(estimator->TakeSnapshot());
     if (tally.events % 1024 == 0) progress.Update(tally.events);
@@ -247,31 +257,15 @@ ArrivalOutcome PairwiseOutcome(const ArrivalEstimator& estimator, const ArrivalP
   return outcome;
 }
 
-ArrivalOutcome FarFieldOutcome(std::vector<double>* all_times, int n, const ArrivalPlan& plan,
-                               const std::string& input) {
-  const int m = static_cast<int>(all_times->size() / n);
+ArrivalOutcome ModelOutcome(ArrivalTally* tally, int n, const ArrivalPlan& plan,
+                            const std::string& input) {
+  const int m = static_cast<int>(tally->all_times.size() / n);
   Matrix matrix(n, m);
   for (int k = 0; k < m; ++k) {
-    for (int s = 0; s < n; ++s) matrix(s, k) = (*all_times)[static_cast<size_t>(k) * n + s];
+    for (int s = 0; s < n; ++s) matrix(s, k) = tally->all_times[static_cast<size_t>(k) * n + s];
   }
-  std::vector<double>().swap(*all_times);  // the fit's copies are enough
-  FarFieldOptions options;
-  options.dim = plan.dim;
-  options.speed = plan.speed;
-  const FarFieldResult fit = FitFarField(matrix, options);
-  if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
-  ArrivalOutcome outcome;
-  outcome.positions = fit.positions;
-  outcome.unmeasured = fit.unmeasured_sensors;
-  const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
-  std::ostringstream method;
-  method << "model: far-field, dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
-         << "; events used " << used << " of " << m << "; cells rejected as wild "
-         << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
-         << FormatNumber(fit.residual_rms, 3) << " (time units); expected position error "
-         << FormatNumber(fit.position_uncertainty, 3) << " (speed x time units)";
-  outcome.method = method.str();
-  return outcome;
+  std::vector<double>().swap(tally->all_times);  // the fit's copies are enough
+  return FitArrivalModel(matrix, tally->labels, plan, input);
 }
 
 void WriteArrivalPictures(const std::string& command, const std::vector<std::string>& names,
@@ -310,7 +304,8 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   CheckOutputs({{"-o", args.outputs.positions},
                 {"--history", args.outputs.history},
                 {"--plot", args.outputs.plot},
-                {"--report", args.outputs.report}},
+                {"--report", args.outputs.report},
+                {"--sources", args.outputs.sources}},
                {{"the input arrival times", args.input.path},
                 {"the truth", args.input.truth},
                 {"the --frame reference", FrameReferencePath(args.outputs.frame)}});
@@ -329,7 +324,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   const OutputFrame frame = PlanOutputFrame(args.outputs.frame, args.input.truth, names, plan.dim);
   const bool has_truth = !args.input.truth.empty();
   std::optional<ArrivalEstimator> estimator;
-  if (!plan.far_field) {
+  if (plan.model == ArrivalModel::kNone) {
     CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.method.max_memory);
     estimator.emplace(n, plan.dim, plan.statistic);
   }
@@ -343,7 +338,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   ArrivalOutcome outcome = estimator
                                ? PairwiseOutcome(*estimator, plan, history_writer, tally.events,
                                                  args.outputs.history_every, input)
-                               : FarFieldOutcome(&tally.all_times, n, plan, input);
+                               : ModelOutcome(&tally, n, plan, input);
   double scale = 1.0;
   if (known_distance) {
     scale = ApplyKnownDistance(*known_distance, args.method.known_distance, names,
@@ -373,6 +368,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
                        errors, input, text.str(), outputs);
   WriteEstimatePositions(args.outputs.parent_frame, output_format, names, framed, units,
                          frame_sentence, outputs);
+  if (outputs.sources) WriteSourcesCsv(outputs.sources->stream(), outcome.sources, scale);
   return CommitEstimateOutputs(args.outputs, outputs, summary, "", names, framed);
 }
 

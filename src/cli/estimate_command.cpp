@@ -69,7 +69,8 @@ class HistoryWriter {
 void CheckSeriesFlags(const EstimateArgs& args) {
   for (const auto& [given, flag] : {std::pair{!args.method.model.empty(), "--model"},
                                     std::pair{args.method.speed.has_value(), "--speed"},
-                                    std::pair{args.method.statistic != "auto", "--statistic"}}) {
+                                    std::pair{args.method.statistic != "auto", "--statistic"},
+                                    std::pair{!args.outputs.sources.empty(), "--sources"}}) {
     if (given) throw UsageError(std::string("option ") + flag + ": only with --format arrivals");
   }
   CheckSharedEstimateFlags(args.outputs, args.method.max_memory);

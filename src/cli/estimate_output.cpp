@@ -214,6 +214,7 @@ EstimateOutputs OpenEstimateOutputs(const EstimateOutputArgs& paths) {
   outputs.plot = add(paths.plot);
   outputs.parts = add(paths.parts);
   outputs.diagnostics = add(paths.diagnostics);
+  outputs.sources = add(paths.sources);
   return outputs;
 }
 
@@ -251,6 +252,7 @@ int CommitEstimateOutputs(const EstimateOutputArgs& paths, EstimateOutputs& outp
   if (outputs.state) summary << "state saved to " << paths.save_state << "\n";
   if (outputs.parts) summary << "parts written to " << paths.parts << "\n";
   if (outputs.diagnostics) summary << "diagnostics written to " << paths.diagnostics << "\n";
+  if (outputs.sources) summary << "sources written to " << paths.sources << "\n";
   if (!outputs.positions) {
     summary << "positions:\n";
     WritePositionsCsv(summary, names, positions, parts.empty() ? "" : "part", parts);

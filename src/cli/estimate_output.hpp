@@ -86,6 +86,7 @@ struct EstimateOutputs {
   OutputFile* plot = nullptr;
   OutputFile* parts = nullptr;
   OutputFile* diagnostics = nullptr;
+  OutputFile* sources = nullptr;  // --sources
   OutputFolder* report = nullptr;
 };
 // Throws InputError for a path that cannot be written, or a report folder

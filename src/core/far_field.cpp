@@ -146,7 +146,7 @@ bool UpgradeToMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::Ma
   }
   std::vector<double> scales{1.0};
   if (eigenvalues.minCoeff() <= 1e-6 * largest) scales = {1e-6, 1e-3, 1e-2, 1e-1, 1.0};
-  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  const far_field::ActiveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
   double best = std::numeric_limits<double>::infinity();
   for (double scale : scales) {
     Eigen::VectorXd lifted = eigenvalues;
@@ -170,7 +170,7 @@ bool UpgradeToMetric(const Problem& p, const Eigen::MatrixXd& a, const Eigen::Ma
 // fit rejected comes back. Returns the sum of squares.
 double RefineAndReject(Problem& p, double typical, double outlier_sigmas,
                        far_field::PlaneWaveModel& model) {
-  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  const far_field::ActiveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
   double cost = far_field::RefinePlaneWaves(cells, model);
   std::vector<SmallMatrix> tangent(p.m);
   SmallVector x(p.r);
@@ -222,39 +222,18 @@ bool DirectionsSpan(const Problem& p, const far_field::PlaneWaveModel& model) {
   return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(spread / used).eigenvalues()(0) > 1e-4;
 }
 
-// A sensor whose own expected position error exceeds this share of the
-// sensors' median distance from their centroid is not placed by the events
-// (on synthetic arrays the RMS uncertainty of wrong fits was 0.7-1.8 of the
-// array's RMS radius, of fits near the truth below 0.2); a fit where that
-// holds for half of them has an axis open.
-constexpr double kMostUncertainty = 0.3;
-
 // Marks the sensors the events do not place as unused (the fit's own
 // position uncertainty, far_field::PositionUncertainties); returns their
 // share of the used sensors and stores the RMS uncertainty of the others,
 // in speed x time units.
 double DropUnplacedSensors(Problem& p, const far_field::PlaneWaveModel& model, double noise,
                            double speed, FarFieldResult* result) {
-  const far_field::PlaneWaveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
-  const std::vector<double> uncertainty = far_field::PositionUncertainties(cells, model, noise);
-  std::vector<double> distances;
-  for (int i = 0; i < p.n; ++i)
-    if (p.sensor_used[i]) distances.push_back(model.q.row(i).norm());
-  const double scale = Median(distances);
-  int dropped = 0, kept = 0;
-  double sum = 0.0;
-  for (int i = 0; i < p.n; ++i) {
-    if (!p.sensor_used[i]) continue;
-    if (!(uncertainty[i] <= kMostUncertainty * scale)) {
-      p.sensor_used[i] = 0;
-      ++dropped;
-    } else {
-      sum += uncertainty[i] * uncertainty[i];
-      ++kept;
-    }
-  }
-  result->position_uncertainty = speed * std::sqrt(sum / std::max(kept, 1));
-  return static_cast<double>(dropped) / std::max(dropped + kept, 1);
+  const far_field::ActiveCells cells{&p.t, &p.keep, &p.sensor_used, &p.event_used};
+  double kept_rms = 0.0;
+  const double share = far_field::DropUnplacedSensors(
+      p, far_field::PositionUncertainties(cells, model, noise), model.q, &kept_rms);
+  result->position_uncertainty = speed * kept_rms;
+  return share;
 }
 
 void StoreModel(const Problem& p, const far_field::PlaneWaveModel& model, double speed,

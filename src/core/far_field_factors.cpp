@@ -11,14 +11,14 @@
 namespace bodyschema::far_field {
 
 void MarkUsable(Problem& p) {
-  const int need = p.r + 1;
+  const int event_need = std::max(p.event_unknowns, p.r) + 1, need = p.r + 1;
   p.event_used.assign(p.m, 0);
   p.sensor_used.assign(p.n, 0);
   for (int pass = 0; pass < 2; ++pass) {  // sensors dropped can unseat events
     for (int k = 0; k < p.m; ++k) {
       int count = 0;
       for (int i = 0; i < p.n; ++i) count += p.keep(i, k) && (pass == 0 || p.sensor_used[i]);
-      p.event_used[k] = count >= need;
+      p.event_used[k] = count >= event_need;
     }
     for (int i = 0; i < p.n; ++i) {
       int count = 0;
@@ -64,6 +64,33 @@ int64_t KeptCells(const Problem& p) {
 
 // 1. The coarse screen: a cell farther from its event's median than kScreen
 // typical deviations is wild. Returns the typical deviation.
+double DropUnplacedSensors(Problem& p, const std::vector<double>& uncertainty,
+                           const Eigen::MatrixXd& q, double* kept_rms) {
+  Eigen::RowVectorXd centroid = Eigen::RowVectorXd::Zero(q.cols());
+  int used = 0;
+  for (int i = 0; i < p.n; ++i)
+    if (p.sensor_used[i]) centroid += q.row(i), ++used;
+  if (used > 0) centroid /= used;
+  std::vector<double> distances;
+  for (int i = 0; i < p.n; ++i)
+    if (p.sensor_used[i]) distances.push_back((q.row(i) - centroid).norm());
+  const double scale = Median(distances);
+  int dropped = 0, kept = 0;
+  double sum = 0.0;
+  for (int i = 0; i < p.n; ++i) {
+    if (!p.sensor_used[i]) continue;
+    if (!(uncertainty[i] <= kMostUncertainty * scale)) {
+      p.sensor_used[i] = 0;
+      ++dropped;
+    } else {
+      sum += uncertainty[i] * uncertainty[i];
+      ++kept;
+    }
+  }
+  *kept_rms = std::sqrt(sum / std::max(kept, 1));
+  return static_cast<double>(dropped) / std::max(dropped + kept, 1);
+}
+
 double ScreenWildCells(Problem& p) {
   std::vector<double> event_median(p.m, 0.0), deviations;
   for (int k = 0; k < p.m; ++k) {

@@ -1,5 +1,5 @@
-// The far-field fit's shared parts (far_field.cpp and far_field_factors.cpp):
-// the problem, its cells in use, and the robust scales both stages use.
+// The arrival-time models' shared parts (the far-field fit's stages and the
+// point-source fit): the problem, its cells in use, and the robust scales.
 #ifndef BODYSCHEMA_SRC_CORE_FAR_FIELD_PROBLEM_HPP_
 #define BODYSCHEMA_SRC_CORE_FAR_FIELD_PROBLEM_HPP_
 
@@ -34,7 +34,8 @@ inline constexpr int kMaxRejectionRounds = 30;
 inline constexpr double kMostRejected = 0.2;
 
 struct Problem {
-  int n = 0, m = 0, r = 0;
+  int n = 0, m = 0, r = 0;  // sensors, events, each sensor's unknowns (the dimension)
+  int event_unknowns = 0;   // each event's: r for a plane wave, r + 1 for a point source
   Eigen::MatrixXd t;                        // n x m arrival times (NaN missing)
   Eigen::Matrix<bool, -1, -1> keep;         // n x m cells in use
   Eigen::MatrixXd weight;                   // n x m, Huber's weights while they settle, else 1
@@ -42,8 +43,8 @@ struct Problem {
   std::vector<uint8_t> event_used, sensor_used;
 };
 
-// Which events and sensors have enough kept cells: an event needs r + 1
-// sensors (its offset and r direction terms), a sensor r usable events.
+// Which events and sensors have enough kept cells: an event needs one more
+// than its unknowns, a sensor r + 1 usable events.
 void MarkUsable(Problem& p);
 
 inline bool Active(const Problem& p, int i, int k) {
@@ -103,6 +104,20 @@ double StandardiseResiduals(const Problem& p, const Eigen::MatrixXd& residual,
                             Eigen::MatrixXd* standardised);
 
 int64_t KeptCells(const Problem& p);
+
+// A sensor whose own expected position error exceeds this share of the
+// sensors' median distance from their centroid is not placed by the events
+// (on synthetic arrays the RMS uncertainty of wrong far-field fits was
+// 0.7-1.8 of the array's RMS radius, of fits near the truth below 0.2); a
+// fit where that holds for half of them has an axis open.
+inline constexpr double kMostUncertainty = 0.3;
+
+// Marks the used sensors whose `uncertainty` (q's units) exceeds
+// kMostUncertainty of their median distance from their centroid in `q` as
+// unused; returns their share of the used sensors, and the RMS uncertainty
+// of the others in *kept_rms.
+double DropUnplacedSensors(Problem& p, const std::vector<double>& uncertainty,
+                           const Eigen::MatrixXd& q, double* kept_rms);
 
 // 1. The coarse screen: a cell farther from its event's median than kScreen
 // typical deviations is wild (no longer kept). Returns the typical deviation.

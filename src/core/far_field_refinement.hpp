@@ -9,13 +9,13 @@
 #include <cstdint>
 #include <vector>
 
+#include "eliminated_least_squares.hpp"
+
 namespace bodyschema::far_field {
 
-// Matrices and vectors of at most 6 rows and columns (an event's or a
-// sensor's block, G's 6 unknowns): on the stack, no allocation in the
-// inner loops (which the sanitizers' allocator makes 30x slower).
-using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;
-using SmallVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 6, 1>;
+using least_squares::ActiveCells;
+using least_squares::SmallMatrix;
+using least_squares::SmallVector;
 
 struct PlaneWaveModel {
   Eigen::MatrixXd q;  // n x d: positions / speed, time units
@@ -23,23 +23,13 @@ struct PlaneWaveModel {
   Eigen::VectorXd o;  // m: the events' times
 };
 
-// The cells a fit uses: t (n x m), keep(i, k), and which sensors and events
-// take part (a cell counts only where all three hold).
-struct PlaneWaveCells {
-  const Eigen::MatrixXd* t = nullptr;
-  const Eigen::Matrix<bool, -1, -1>* keep = nullptr;
-  const std::vector<uint8_t>* sensor_used = nullptr;
-  const std::vector<uint8_t>* event_used = nullptr;
-  bool Active(int i, int k) const { return (*keep)(i, k) && (*sensor_used)[i] && (*event_used)[k]; }
-};
-
 // The sum of squared residuals over the active cells.
-double PlaneWaveCost(const PlaneWaveCells& cells, const PlaneWaveModel& model);
+double PlaneWaveCost(const ActiveCells& cells, const PlaneWaveModel& model);
 
 // Least squares from `model` (directions normalised first) to a relative
 // decrease of 1e-12 or 200 steps; returns the final cost. The sensors' mean
 // is moved to the origin (the offsets absorb it).
-double RefinePlaneWaves(const PlaneWaveCells& cells, PlaneWaveModel& model);
+double RefinePlaneWaves(const ActiveCells& cells, PlaneWaveModel& model);
 
 // Each sensor's position uncertainty (RMS, time units: q's) in the
 // least-squares fit at `model` for timing noise sigma: sigma sqrt(tr) of its
@@ -47,7 +37,7 @@ double RefinePlaneWaves(const PlaneWaveCells& cells, PlaneWaveModel& model);
 // unknowns eliminated, its pseudo-inverse leaving out the gauge (shifts and
 // rotations); 0 for a sensor out of the fit. Large where the events leave a
 // sensor, or an axis of the whole array, undetermined.
-std::vector<double> PositionUncertainties(const PlaneWaveCells& cells, const PlaneWaveModel& model,
+std::vector<double> PositionUncertainties(const ActiveCells& cells, const PlaneWaveModel& model,
                                           double sigma);
 
 // An orthonormal basis of the plane normal to the unit vector u (d x d-1).

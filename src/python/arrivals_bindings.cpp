@@ -15,6 +15,7 @@
 #include "bodyschema/far_field.hpp"
 #include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
+#include "bodyschema/point_source.hpp"
 #include "python/conversions.hpp"
 
 namespace bodyschema::python {
@@ -58,19 +59,21 @@ py::dict Pairwise(const Matrix& times, int dim, ArrivalStatistic statistic) {
   return d;
 }
 
-py::dict FarField(const Matrix& times, int dim, double speed) {
-  Matrix by_sensor(times.cols, times.rows);  // FitFarField takes sensors x events
+// Sensors x events, as the fits take them.
+Matrix BySensor(const Matrix& times) {
+  Matrix by_sensor(times.cols, times.rows);
   for (int k = 0; k < times.rows; ++k) {
     for (int s = 0; s < times.cols; ++s) by_sensor(s, k) = times(k, s);
   }
-  FarFieldOptions options;
-  options.dim = dim;
-  options.speed = speed;
-  const FarFieldResult fit = FitFarField(by_sensor, options);
+  return by_sensor;
+}
+
+// The fields both models' results share.
+template <typename Result>
+py::dict ModelFields(const Result& fit) {
   if (fit.status != MappingStatus::kOk) throw py::value_error(fit.message);
   py::dict d;
   d["positions"] = ToNumpy(fit.positions);
-  d["directions"] = ToNumpy(fit.directions);
   d["events_used"] =
       static_cast<int64_t>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
   d["cells_observed"] = fit.cells_observed;
@@ -78,6 +81,34 @@ py::dict FarField(const Matrix& times, int dim, double speed) {
   d["residual_rms"] = fit.residual_rms;
   d["position_uncertainty"] = fit.position_uncertainty;
   d["unmeasured_sensors"] = IndexArray(fit.unmeasured_sensors);
+  return d;
+}
+
+py::dict FarField(const Matrix& times, int dim, double speed) {
+  FarFieldOptions options;
+  options.dim = dim;
+  options.speed = speed;
+  const FarFieldResult fit = FitFarField(BySensor(times), options);
+  py::dict d = ModelFields(fit);
+  d["directions"] = ToNumpy(fit.directions);
+  return d;
+}
+
+py::dict PointSource(const Matrix& times, int dim, double speed) {
+  if (dim < 2) throw py::value_error("dim 1: model=\"point-source\" needs 2 or 3");
+  PointSourceOptions options;
+  options.dim = dim;
+  options.speed = speed;
+  const PointSourceResult fit = FitPointSources(BySensor(times), options);
+  py::dict d = ModelFields(fit);
+  d["sources"] = ToNumpy(fit.sources);
+  d["source_directions"] = ToNumpy(fit.source_directions);
+  py::array_t<bool> far(static_cast<int64_t>(fit.source_far.size()));
+  std::copy(fit.source_far.begin(), fit.source_far.end(), far.mutable_data());
+  d["source_far"] = far;
+  py::array_t<double> emitted(static_cast<int64_t>(fit.emission_times.size()));
+  std::copy(fit.emission_times.begin(), fit.emission_times.end(), emitted.mutable_data());
+  d["emission_times"] = emitted;
   return d;
 }
 
@@ -109,25 +140,26 @@ void BindArrivals(py::module_& m) {
         if (model == "pairwise") {
           if (c) {
             throw py::value_error(
-                "speed: needs model=\"far-field\" (a pairwise statistic has "
+                "speed: needs model=\"far-field\" or \"point-source\" (a pairwise statistic has "
                 "no metric scale)");
           }
           return Pairwise(events, dim,
                           ParseKeyword(kArrivalStatisticNames, "statistic", statistic));
         }
-        if (model != "far-field") {
-          throw py::value_error("model " + model + ": must be pairwise or far-field" +
-                                DidYouMean(model, {"pairwise", "far-field"}));
+        if (model != "far-field" && model != "point-source") {
+          throw py::value_error("model " + model + ": must be pairwise, far-field or point-source" +
+                                DidYouMean(model, {"pairwise", "far-field", "point-source"}));
         }
         if (statistic != "auto") {
-          throw py::value_error("statistic " + statistic +
-                                ": not with model=\"far-field\" (the model uses every event)");
+          throw py::value_error("statistic " + statistic + ": not with model=\"" + model +
+                                "\" (the model uses every event)");
         }
         if (c && !(*c > 0.0 && std::isfinite(*c))) {
           throw py::value_error("speed " + FormatNumber(*c) +
                                 ": must be a number > 0 (343 for "
                                 "sound in air, in m/s)");
         }
+        if (model == "point-source") return PointSource(events, dim, c.value_or(1.0));
         return FarField(events, dim, c.value_or(1.0));
       },
       py::arg("times"), py::kw_only(), py::arg("model") = "pairwise", py::arg("dim") = 2,
@@ -136,7 +168,9 @@ void BindArrivals(py::module_& m) {
       "event), as `estimate --format arrivals`: model \"pairwise\" (each pair's fenced "
       "statistic of |t_j - t_i|, `statistic` auto, mean or upper, mapped; up to scale) or "
       "\"far-field\" (plane waves: sensors, directions and times fitted together; in speed x "
-      "time units, metres for a speed in m/s). A dict of positions (n x dim), "
+      "time units, metres for a speed in m/s) or \"point-source\" (sources at unknown places "
+      "and times: sensors, sources and emission times fitted together, dim 2 or 3; the same "
+      "units; `sources` and `emission_times` in the dict). A dict of positions (n x dim), "
       "unmeasured_sensors and the model's own fields. ValueError as the command's errors.");
 }
 

@@ -125,7 +125,7 @@ def test_exports_and_the_known_distance_are_the_commands(tmp_path):
 
 def test_bad_arrival_keywords_are_one_line_value_errors():
     times = np.full((3, 4), np.nan)
-    with pytest.raises(ValueError, match=r"^model far: must be pairwise or far-field"):
+    with pytest.raises(ValueError, match=r"^model far: must be pairwise, far-field or point-source"):
         bodyschema.estimate_arrivals(times, model="far")
     with pytest.raises(ValueError, match=r"^speed: needs model=\"far-field\""):
         bodyschema.estimate_arrivals(times, speed=343.0)
@@ -135,3 +135,34 @@ def test_bad_arrival_keywords_are_one_line_value_errors():
         bodyschema.estimate_arrivals(times, model="far-field", statistic="upper")
     with pytest.raises(ValueError, match="infinite"):
         bodyschema.estimate_arrivals(np.full((3, 4), np.inf))
+    with pytest.raises(ValueError, match=r"^dim 1: model=\"point-source\" needs 2 or 3$"):
+        bodyschema.estimate_arrivals(times, model="point-source", dim=1)
+
+
+def test_point_sources_give_the_commands_positions_and_their_sources(tmp_path):
+    # touches on a 0.2 m patch of 12 taxels, a 20 m/s surface wave, onsets to 0.2 ms
+    rng = np.random.default_rng(3)
+    taxels = rng.uniform(0.0, 0.2, (12, 2))
+    touches = rng.uniform(0.0, 0.2, (60, 2))
+    emitted = rng.uniform(0.0, 10.0, 60)
+    times = emitted[:, None] + np.linalg.norm(touches[:, None, :] - taxels[None, :, :],
+                                              axis=2) / 20.0
+    times += rng.normal(0.0, 2e-4, times.shape)
+    names = [f"t{i}" for i in range(12)]
+    path = tmp_path / "touches.csv"
+    with open(path, "w") as out:
+        out.write(",".join(names) + "\n")
+        for row in times:
+            out.write(",".join(repr(float(t)) for t in row) + "\n")
+    fit = bodyschema.estimate_arrivals(bodyschema.read_arrivals(str(path))[0],
+                                       model="point-source", dim=2, speed=20.0)
+    cli = cli_positions(tmp_path, "cli.csv", str(path), "--format", "arrivals", "--model",
+                        "point-source", "--speed", "20")
+    np.testing.assert_allclose(fit["positions"], bodyschema.read_positions(str(cli), names),
+                               atol=1e-8)
+    assert fit["sources"].shape == (60, 2) and not fit["source_far"].any()
+    assert fit["emission_times"].shape == (60,)
+    # in metres: the taxels' spread and the touches' times come back
+    spread = lambda p: np.sqrt(((p - p.mean(0)) ** 2).sum(1).mean())
+    assert abs(spread(fit["positions"]) / spread(taxels) - 1.0) < 0.05
+    assert np.median(np.abs(fit["emission_times"] - emitted)) < 1e-3

@@ -23,6 +23,8 @@ struct EventSet {
   Matrix times;       // sensors x events; NaN = missing
   Matrix directions;  // events x dim (far field), else empty
   Matrix wild;        // sensors x events: 1 where a wild value was put
+  Matrix sources;     // events x dim (point sources), else empty
+  std::vector<double> emitted;  // events: emission times (point sources)
 };
 
 struct EventNoise {
@@ -70,7 +72,7 @@ inline EventSet FarFieldEvents(const Matrix& layout, int events, double speed,
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> offset(0.0, 10.0), unit(-1.0, 1.0);
   const int n = layout.rows, d = layout.cols;
-  EventSet set{layout, Matrix(n, events), Matrix(events, d), Matrix()};
+  EventSet set{layout, Matrix(n, events), Matrix(events, d), Matrix(), Matrix(), {}};
   for (int k = 0; k < events; ++k) {
     double norm = 0.0;
     for (int c = 0; c < d; ++c) norm += std::pow(set.directions(k, c) = gauss(rng), 2);
@@ -118,11 +120,35 @@ inline EventSet SkinEvents(const Matrix& layout, int events, double size, double
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> where(0.0, size), offset(0.0, 10.0);
   const int n = layout.rows;
-  EventSet set{layout, Matrix(n, events), Matrix(), Matrix()};
+  EventSet set{layout, Matrix(n, events), Matrix(), Matrix(), Matrix(events, 2), {}};
   for (int k = 0; k < events; ++k) {
     const double sx = where(rng), sy = where(rng), o = offset(rng);
+    set.sources(k, 0) = sx, set.sources(k, 1) = sy;
+    set.emitted.push_back(o);
     for (int i = 0; i < n; ++i) {
       set.times(i, k) = o + std::hypot(layout(i, 0) - sx, layout(i, 1) - sy) / speed;
+    }
+  }
+  Spoil(set, noise, rng);
+  return set;
+}
+
+// Claps in a room: sources uniformly in the box [-2, 2] x [-2, 2] x [-1, 1.5]
+// m about the array (3D layouts), t_ik = o_k + |p_i - s_k| / speed.
+inline EventSet RoomEvents(const Matrix& layout, int events, double speed, const EventNoise& noise,
+                           unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> across(-2.0, 2.0), height(-1.0, 1.5), offset(0.0, 10.0);
+  const int n = layout.rows;
+  EventSet set{layout, Matrix(n, events), Matrix(), Matrix(), Matrix(events, 3), {}};
+  for (int k = 0; k < events; ++k) {
+    const double source[3] = {across(rng), across(rng), height(rng)}, o = offset(rng);
+    for (int c = 0; c < 3; ++c) set.sources(k, c) = source[c];
+    set.emitted.push_back(o);
+    for (int i = 0; i < n; ++i) {
+      set.times(i, k) = o + std::hypot(layout(i, 0) - source[0], layout(i, 1) - source[1],
+                                       layout(i, 2) - source[2]) /
+                                speed;
     }
   }
   Spoil(set, noise, rng);

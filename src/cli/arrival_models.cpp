@@ -1,0 +1,79 @@
+// The metric arrival-time models through the command line (arrival_models.hpp).
+#include "cli/arrival_models.hpp"
+
+#include <algorithm>
+#include <ostream>
+#include <sstream>
+
+#include "bodyschema/error.hpp"
+#include "bodyschema/far_field.hpp"
+#include "bodyschema/format.hpp"
+#include "bodyschema/point_source.hpp"
+
+namespace bodyschema::cli {
+
+namespace {
+
+// "model: NAME, dim D, speed C; events used U of M; cells rejected as wild R
+// of O; residual rms ...; expected position error ..."
+template <typename Fit>
+std::string ModelLine(const char* name, const ArrivalPlan& plan, const Fit& fit) {
+  const int used = static_cast<int>(std::count(fit.event_used.begin(), fit.event_used.end(), 1));
+  std::ostringstream line;
+  line << "model: " << name << ", dim " << plan.dim << ", speed " << FormatNumber(plan.speed)
+       << "; events used " << used << " of " << fit.event_used.size() << "; cells rejected as wild "
+       << fit.cells_rejected << " of " << fit.cells_observed << "; residual rms "
+       << FormatNumber(fit.residual_rms, 3) << " (time units); expected position error "
+       << FormatNumber(fit.position_uncertainty, 3) << " (speed x time units)";
+  return line.str();
+}
+
+}  // namespace
+
+ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
+                               const ArrivalPlan& plan, const std::string& input) {
+  ArrivalOutcome outcome;
+  if (plan.model == ArrivalModel::kFarField) {
+    FarFieldOptions options;
+    options.dim = plan.dim;
+    options.speed = plan.speed;
+    const FarFieldResult fit = FitFarField(arrival_times, options);
+    if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+    outcome.positions = fit.positions;
+    outcome.unmeasured = fit.unmeasured_sensors;
+    outcome.method = ModelLine("far-field", plan, fit);
+    return outcome;
+  }
+  PointSourceOptions options;
+  options.dim = plan.dim;
+  options.speed = plan.speed;
+  const PointSourceResult fit = FitPointSources(arrival_times, options);
+  if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+  outcome.positions = fit.positions;
+  outcome.unmeasured = fit.unmeasured_sensors;
+  const int far = static_cast<int>(std::count(fit.source_far.begin(), fit.source_far.end(), 1));
+  outcome.method = ModelLine("point-source", plan, fit) + "; sources too far to place " +
+                   std::to_string(far) + " (plane waves: their directions only)";
+  outcome.sources = {events,         fit.sources,   fit.source_directions, fit.emission_times,
+                     fit.source_far, fit.event_used};
+  return outcome;
+}
+
+void WriteSourcesCsv(std::ostream& out, const ArrivalSources& sources, double scale) {
+  const int dim = sources.places.cols;
+  const char* axes[] = {"x", "y", "z"};
+  out << "event";
+  for (int c = 0; c < dim; ++c) out << ',' << axes[c];
+  for (int c = 0; c < dim; ++c) out << ",direction_" << axes[c];
+  out << ",emission_time,far\n";
+  for (size_t k = 0; k < sources.events.size(); ++k) {
+    if (!sources.used[k]) continue;
+    out << sources.events[k];  // a CSV cell of the input: no comma, no line break
+    const int row = static_cast<int>(k);
+    for (int c = 0; c < dim; ++c) out << ',' << FormatNumber(scale * sources.places(row, c));
+    for (int c = 0; c < dim; ++c) out << ',' << FormatNumber(sources.directions(row, c));
+    out << ',' << FormatNumber(sources.emission_times[k]) << ',' << int{sources.far[k]} << '\n';
+  }
+}
+
+}  // namespace bodyschema::cli

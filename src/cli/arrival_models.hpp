@@ -1,0 +1,61 @@
+// `estimate --format arrivals --model ...`: the metric models' fits of a
+// whole table of arrival times, their summary lines and the --sources file.
+#ifndef BODYSCHEMA_SRC_CLI_ARRIVAL_MODELS_HPP_
+#define BODYSCHEMA_SRC_CLI_ARRIVAL_MODELS_HPP_
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "bodyschema/arrivals.hpp"
+#include "bodyschema/enum_table.hpp"
+#include "bodyschema/matrix.hpp"
+#include "bodyschema/positions_formats.hpp"
+
+namespace bodyschema::cli {
+
+enum class ArrivalModel {
+  kNone,         // the pairwise statistics (no --model)
+  kFarField,     // plane waves
+  kPointSource,  // sources at unknown places and times
+};
+inline constexpr EnumName<ArrivalModel> kArrivalModelNames[] = {
+    {ArrivalModel::kFarField, "far-field"}, {ArrivalModel::kPointSource, "point-source"}};
+
+struct ArrivalPlan {
+  ArrivalModel model = ArrivalModel::kNone;
+  ArrivalStatistic statistic = ArrivalStatistic::kAuto;
+  int dim = 2;
+  double speed = 1.0;
+  PositionsUnits units;
+};
+
+// The point-source model's sources, for --sources.
+struct ArrivalSources {
+  std::vector<std::string> events;  // the events' labels (the `event` cells or row numbers)
+  Matrix places;                    // events x dim; 0 for a far one
+  Matrix directions;                // events x dim, unit vectors from the sensors' centroid
+  std::vector<double> emission_times;
+  std::vector<uint8_t> far, used;
+};
+
+struct ArrivalOutcome {
+  Matrix positions;
+  std::vector<int> unmeasured;
+  Matrix dissimilarities;  // n x n; 0 x 0 for the models
+  std::string method;      // the summary's line
+  ArrivalSources sources;  // the point-source model's
+};
+
+// The table (sensors x events, NaN where not seen) fitted by plan.model;
+// throws InputError naming `input` when the model refuses it.
+ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
+                               const ArrivalPlan& plan, const std::string& input);
+
+// The --sources CSV: event,x,y[,z],direction_x,...,emission_time,far, a row
+// per event the model used; places scaled by `scale` (--known-distance).
+void WriteSourcesCsv(std::ostream& out, const ArrivalSources& sources, double scale);
+
+}  // namespace bodyschema::cli
+
+#endif  // BODYSCHEMA_SRC_CLI_ARRIVAL_MODELS_HPP_
