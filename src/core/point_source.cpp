@@ -1,9 +1,10 @@
 // The point-source fit (point_source.hpp; docs/method.md, "Point-source
-// events"): 1. the coarse screen of wild cells, 2. a start from the pairwise
-// arrival statistic (classical MDS of each pair's upper |t_j - t_i|, about
-// |p_i - p_j| / c), 3. each source located with the sensors fixed, 4.
-// Levenberg-Marquardt over every unknown with every cell judged again after
-// each fit, 5. the checks.
+// events"): 1. the coarse screen of wild cells, 2. two starts for the
+// sensors (the pairwise statistic's layout, the far-field fit's), each
+// through 3. every event located with the sensors fixed and Huber's fit, and
+// 4. rejection by standardised residuals with the sensors relocated and
+// Levenberg-Marquardt over every unknown, until the kept cells settle; the
+// start that fits best kept; 5. the checks.
 #include "bodyschema/point_source.hpp"
 
 #include <algorithm>
