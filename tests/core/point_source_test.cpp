@@ -24,7 +24,7 @@ using testing::EventNoise;
 using testing::EventSet;
 using testing::RigidRmsError;
 
-// The cases: a skin patch of 30 taxels (0.2 m, a surface wave of
+// The target cases: a skin patch of 30 taxels (0.2 m, a surface wave of
 // 20 m/s, 600 touches on it) and a room (12 microphones in a ball of 0.25 m,
 // 40 claps about them, 343 m/s).
 struct PointSourceCase {
@@ -111,7 +111,7 @@ TEST(PointSource, ExactSkinsAndRoomsComeBackExactlyWithTheirSourcesAndTimes) {
   }
 }
 
-// The cases, 10-20 s in all: labelled long.
+// The target cases, 10-20 s in all: labelled long.
 TEST(PointSourceLong, NoisyTablesWithGapsAndWildCellsComeWithinOneAndAHalfNoiseFloors) {
   // the skin: touch onsets to 0.2 ms (4 mm of a 20 m/s wave), 10% missing,
   // 1% wild; the room: 20 us, 15% missing, 1% wild of up to 5 ms
@@ -127,7 +127,7 @@ TEST(PointSourceLong, NoisyTablesWithGapsAndWildCellsComeWithinOneAndAHalfNoiseF
       const double floor = testing::PointSourceNoiseFloor(set, sigma, speed);
       EXPECT_LT(error, 1.5 * floor) << kind.name << " seed " << seed << ": floor " << floor;
       if (kind.dim == 2) {
-        EXPECT_LT(error, 0.02) << "seed " << seed;  // the target, in m
+        EXPECT_LT(error, 0.02) << "seed " << seed;  // the target, in m
       }
       // the fit's own uncertainty is the floor at the fit: within a factor 1.5
       EXPECT_GT(fit.position_uncertainty, floor / 1.5) << kind.name << " seed " << seed;
