@@ -92,13 +92,11 @@ ArrivalPlan PlanArrivals(const EstimateArgs& args) {
   }
   if (plan.model == ArrivalModel::kPointSource && plan.dim < 2) {
     throw UsageError(
-        "option --dim 1: --model point-source needs 2 (sources on a patch) or 3 (a "
-        "room)");
+        "option --dim 1: --model point-source needs 2 (sources on a patch) or 3 (a room)");
   }
   if (fitted && !args.outputs.history.empty()) {
     throw UsageError("option --history: not with --model " + model_name +
-                     " (one fit of all "
-                     "events)");
+                     " (one fit of all events)");
   }
   if (!args.outputs.sources.empty()) {
     if (plan.model != ArrivalModel::kPointSource) {
