@@ -3,10 +3,11 @@
 // Model: event k is emitted at the unknown place x_k at the unknown time o_k
 // and spreads at speed c (a touch on a skin, a tap on a shell, a clap in a
 // room); sensor i at p_i hears it at t_ik = o_k + |p_i - x_k| / c. Sensors,
-// sources and emission times are fitted together: a start from the pairwise
-// arrival statistic, each source located from it, then Levenberg-Marquardt
-// over every unknown with the events eliminated, and cells that do not fit
-// rejected (docs/method.md, "Point-source events").
+// sources and emission times are fitted together: two starts for the sensors
+// (the pairwise arrival statistic's layout, the far-field fit's), each source
+// located from them, then Levenberg-Marquardt over every unknown with the
+// events eliminated, and cells that do not fit rejected; the start that fits
+// best is kept (docs/method.md, "Point-source events").
 //
 // The scale comes from c alone: scaling every place and c by one factor
 // gives the same times, so without a known speed the positions are in
