@@ -21,6 +21,17 @@ namespace {
 // left out of its location (4: a normal cell's chance is 6e-5).
 constexpr double kTrim = 4.0;
 
+// The cells of `heard` within kTrim robust sigmas of their residuals'
+// magnitudes (the same order).
+std::vector<int> Trimmed(const std::vector<int>& heard, const std::vector<double>& magnitudes) {
+  const double sigma = far_field::RobustSigma(magnitudes, 0.0);
+  std::vector<int> trimmed;
+  for (size_t a = 0; a < heard.size(); ++a) {
+    if (magnitudes[a] <= kTrim * sigma) trimmed.push_back(heard[a]);
+  }
+  return trimmed;
+}
+
 double Delay(const SmallVector& q, const SmallVector& u, double rho, double* s) {
   *s = (rho * q - u).norm();
   return (rho * q.squaredNorm() - 2.0 * u.dot(q)) / (*s + 1.0);
@@ -278,11 +289,7 @@ void LocateSource(const ActiveCells& cells, int k, PointSourceModel& model) {
         std::abs((*cells.t)(i, k) - x.o -
                  ArrivalDelay(SmallVector(model.q.row(i).transpose()), x.u, x.rho)));
   }
-  const double sigma = 1.4826 * far_field::Median(magnitudes);
-  std::vector<int> trimmed;
-  for (size_t a = 0; a < heard.size(); ++a) {
-    if (magnitudes[a] <= kTrim * sigma) trimmed.push_back(heard[a]);
-  }
+  const std::vector<int> trimmed = Trimmed(heard, magnitudes);
   if (trimmed.size() < heard.size() && static_cast<int>(trimmed.size()) >= d + 2) {
     FitEventFromStarts(cells, model.q, k, trimmed, &x);
   }
@@ -380,11 +387,7 @@ void LocateSensor(const ActiveCells& cells, int i, PointSourceModel& model) {
         std::abs((*cells.t)(i, k) - model.o(k) -
                  ArrivalDelay(best_q, SmallVector(model.u.row(k).transpose()), model.rho(k))));
   }
-  const double sigma = 1.4826 * far_field::Median(magnitudes);
-  std::vector<int> trimmed;
-  for (size_t a = 0; a < heard.size(); ++a) {
-    if (magnitudes[a] <= kTrim * sigma) trimmed.push_back(heard[a]);
-  }
+  const std::vector<int> trimmed = Trimmed(heard, magnitudes);
   if (static_cast<int>(trimmed.size()) >= d + 1) {
     best = std::numeric_limits<double>::infinity();
     for (SmallVector& q : starts) {
