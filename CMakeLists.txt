@@ -93,6 +93,8 @@ bodyschema_library(core SOURCES
   src/core/eliminated_least_squares.cpp
   src/core/point_source.cpp
   src/core/point_source_model.cpp
+  src/core/arrival_model_choice.cpp
+  src/core/motion_time_scale.cpp
   src/core/body_parts.cpp
   src/core/sensor_names.cpp
   src/core/nearest_name.cpp)

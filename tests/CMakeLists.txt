@@ -80,7 +80,7 @@ endfunction()
 bodyschema_test(core_test
   SOURCES core/lag_search_test.cpp core/estimator_test.cpp core/robust_method_test.cpp
           core/mapping_test.cpp core/error_measures_test.cpp core/evaluation_test.cpp
-          core/format_test.cpp core/arrivals_test.cpp
+          core/format_test.cpp core/arrivals_test.cpp core/motion_time_scale_test.cpp
           core/body_parts_test.cpp core/estimator_options_test.cpp core/sensor_names_test.cpp
           core/nearest_name_test.cpp core/isomap_test.cpp
           core/similarity_method_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
@@ -95,6 +95,7 @@ set_target_properties(core_test PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # gtest's 
 bodyschema_test(core_reference_test
   SOURCES core/mds_test.cpp core/far_field_test.cpp core/published_cases_test.cpp
           core/far_field_reference_test.cpp core/point_source_test.cpp
+          core/arrival_model_choice_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp
@@ -112,7 +113,7 @@ bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA
 # cli_test, and (with the simulator) into cli_core_only_test, which runs them
 # against the executable built without it.
 add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
-  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/point_source_cli_test.cpp
+  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/point_source_cli_test.cpp cli/model_auto_cli_test.cpp
   cli/output_safety_cli_test.cpp
   cli/limits_cli_test.cpp cli/frame_cli_test.cpp)
 bodyschema_test_sources(cli_common_tests)
@@ -127,7 +128,7 @@ if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
-       cli/reliability_cli_test.cpp cli/resume_cli_test.cpp)
+       cli/reliability_cli_test.cpp cli/resume_cli_test.cpp cli/motion_scale_cli_test.cpp)
 
   # the experiment's and an estimate's report.html in headless Chromium
   add_test(NAME browser_reports

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "bodyschema/arrival_model_choice.hpp"
 #include "bodyschema/error.hpp"
 #include "bodyschema/far_field.hpp"
 #include "bodyschema/format.hpp"
@@ -28,27 +29,19 @@ std::string ModelLine(const char* name, const ArrivalPlan& plan, const Fit& fit)
   return line.str();
 }
 
-}  // namespace
-
-ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
-                               const ArrivalPlan& plan, const std::string& input) {
+ArrivalOutcome FarFieldOutcome(const FarFieldResult& fit, const ArrivalPlan& plan) {
   ArrivalOutcome outcome;
-  if (plan.model == ArrivalModel::kFarField) {
-    FarFieldOptions options;
-    options.dim = plan.dim;
-    options.speed = plan.speed;
-    const FarFieldResult fit = FitFarField(arrival_times, options);
-    if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
-    outcome.positions = fit.positions;
-    outcome.unmeasured = fit.unmeasured_sensors;
-    outcome.method = ModelLine("far-field", plan, fit);
-    return outcome;
-  }
-  PointSourceOptions options;
-  options.dim = plan.dim;
-  options.speed = plan.speed;
-  const PointSourceResult fit = FitPointSources(arrival_times, options);
-  if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+  outcome.model = ArrivalModel::kFarField;
+  outcome.positions = fit.positions;
+  outcome.unmeasured = fit.unmeasured_sensors;
+  outcome.method = ModelLine("far-field", plan, fit);
+  return outcome;
+}
+
+ArrivalOutcome PointSourceOutcome(const PointSourceResult& fit,
+                                  const std::vector<std::string>& events, const ArrivalPlan& plan) {
+  ArrivalOutcome outcome;
+  outcome.model = ArrivalModel::kPointSource;
   outcome.positions = fit.positions;
   outcome.unmeasured = fit.unmeasured_sensors;
   const int far = static_cast<int>(std::count(fit.source_far.begin(), fit.source_far.end(), 1));
@@ -57,6 +50,41 @@ ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<st
   outcome.sources = {events,         fit.sources,   fit.source_directions, fit.emission_times,
                      fit.source_far, fit.event_used};
   return outcome;
+}
+
+// --model auto: both fits, and the one the table follows (or neither).
+ArrivalOutcome ChosenOutcome(const Matrix& arrival_times, const std::vector<std::string>& events,
+                             const ArrivalPlan& plan) {
+  const ArrivalModelChoice choice = ChooseArrivalModel(arrival_times, plan.dim, plan.speed);
+  ArrivalOutcome outcome;
+  if (choice.model == ArrivalModelKind::kFarField) {
+    outcome = FarFieldOutcome(choice.far_field_fit, plan);
+  } else if (choice.model == ArrivalModelKind::kPointSource) {
+    outcome = PointSourceOutcome(choice.point_source_fit, events, plan);
+  }
+  outcome.choice = "model choice: " + choice.reason;
+  return outcome;
+}
+
+}  // namespace
+
+ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
+                               const ArrivalPlan& plan, const std::string& input) {
+  if (plan.model == ArrivalModel::kAuto) return ChosenOutcome(arrival_times, events, plan);
+  if (plan.model == ArrivalModel::kFarField) {
+    FarFieldOptions options;
+    options.dim = plan.dim;
+    options.speed = plan.speed;
+    const FarFieldResult fit = FitFarField(arrival_times, options);
+    if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+    return FarFieldOutcome(fit, plan);
+  }
+  PointSourceOptions options;
+  options.dim = plan.dim;
+  options.speed = plan.speed;
+  const PointSourceResult fit = FitPointSources(arrival_times, options);
+  if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
+  return PointSourceOutcome(fit, events, plan);
 }
 
 void WriteSourcesCsv(std::ostream& out, const ArrivalSources& sources, double scale) {

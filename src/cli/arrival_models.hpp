@@ -15,18 +15,23 @@
 namespace bodyschema::cli {
 
 enum class ArrivalModel {
-  kNone,         // the pairwise statistics (no --model)
+  kPairwise,     // the pairwise statistics (the default)
   kFarField,     // plane waves
   kPointSource,  // sources at unknown places and times
+  kAuto,         // the one of the three the table follows (arrival_model_choice.hpp)
 };
 inline constexpr EnumName<ArrivalModel> kArrivalModelNames[] = {
-    {ArrivalModel::kFarField, "far-field"}, {ArrivalModel::kPointSource, "point-source"}};
+    {ArrivalModel::kPairwise, "pairwise"},
+    {ArrivalModel::kFarField, "far-field"},
+    {ArrivalModel::kPointSource, "point-source"},
+    {ArrivalModel::kAuto, "auto"}};
 
 struct ArrivalPlan {
-  ArrivalModel model = ArrivalModel::kNone;
+  ArrivalModel model = ArrivalModel::kPairwise;
   ArrivalStatistic statistic = ArrivalStatistic::kAuto;
   int dim = 2;
   double speed = 1.0;
+  bool speed_given = false, known_distance = false;  // --speed, --known-distance
   PositionsUnits units;
 };
 
@@ -40,6 +45,8 @@ struct ArrivalSources {
 };
 
 struct ArrivalOutcome {
+  ArrivalModel model = ArrivalModel::kPairwise;  // the one used (never kAuto)
+  std::string choice;  // --model auto's line ("model choice: ..."); else empty
   Matrix positions;
   std::vector<int> unmeasured;
   Matrix dissimilarities;  // n x n; 0 x 0 for the models
@@ -47,8 +54,10 @@ struct ArrivalOutcome {
   ArrivalSources sources;  // the point-source model's
 };
 
-// The table (sensors x events, NaN where not seen) fitted by plan.model;
-// throws InputError naming `input` when the model refuses it.
+// The table (sensors x events, NaN where not seen) fitted by plan.model
+// (far-field, point-source or auto); throws InputError naming `input` when
+// the model refuses it. With auto, an outcome of model kPairwise has only
+// `choice` set: the caller runs the pairwise statistics.
 ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
                                const ArrivalPlan& plan, const std::string& input);
 

@@ -58,7 +58,7 @@ struct EstimateMethodArgs {
   std::optional<int> num_parts;      // optional: a fixed number of body parts
   std::string known_distance;        // optional "A,B,D": scale the positions so A and B are D apart
   std::optional<double> max_memory;  // GB an estimator may take (default: the machine's)
-  std::string model;               // arrivals: "" (pairwise statistics), far-field or point-source
+  std::string model;  // arrivals: "" or pairwise (the statistics), far-field, point-source or auto
   std::optional<double> speed;     // the models': wave speed, distance per time unit
   std::string statistic = "auto";  // arrivals without a model: auto, mean or upper
 };

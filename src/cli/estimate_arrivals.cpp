@@ -57,17 +57,27 @@ void RejectSeriesOptions(const EstimateArgs& args) {
   }
 }
 
+// The positions' units for the model used (auto: planned as a model's, set
+// again once it has chosen).
+PositionsUnits ArrivalUnits(const ArrivalPlan& plan, ArrivalModel used) {
+  const bool metric = plan.known_distance || plan.speed_given;
+  return {metric                            ? "m"
+          : used != ArrivalModel::kPairwise ? "arrival-time units"
+                                            : "arrival-time units, up to scale",
+          metric};
+}
+
 ArrivalPlan PlanArrivals(const EstimateArgs& args) {
   RejectSeriesOptions(args);
   ArrivalPlan plan;
   if (auto model = ParseChoice(kArrivalModelNames, "--model", args.method.model)) {
     plan.model = *model;
   }
-  const bool fitted = plan.model != ArrivalModel::kNone;
-  const std::string model_name =
-      fitted ? std::string(EnumNameOf(kArrivalModelNames, plan.model)) : "";
+  const bool fitted = plan.model != ArrivalModel::kPairwise;
+  const std::string model_name = EnumNameOf(kArrivalModelNames, plan.model);
   plan.statistic = RequireChoice(kArrivalStatisticNames, "--statistic", args.method.statistic);
-  if (fitted && args.method.statistic != "auto") {
+  // with auto, the statistic is the pairwise path's if neither model fits
+  if (fitted && plan.model != ArrivalModel::kAuto && args.method.statistic != "auto") {
     throw UsageError("option --statistic " + args.method.statistic + ": not with --model " +
                      model_name + " (the model uses every event, not a statistic)");
   }
@@ -75,13 +85,14 @@ ArrivalPlan PlanArrivals(const EstimateArgs& args) {
     const std::string flag = "option --speed " + FormatNumber(*args.method.speed) + ": ";
     if (!fitted) {
       throw UsageError(flag +
-                       "needs --model far-field or point-source (a pairwise statistic has "
-                       "no metric scale; give --known-distance A,B,D instead)");
+                       "needs --model far-field, point-source or auto (a pairwise statistic "
+                       "has no metric scale; give --known-distance A,B,D instead)");
     }
     if (!(*args.method.speed > 0.0) || !std::isfinite(*args.method.speed)) {
       throw UsageError(flag + "must be a number > 0 (343 for sound in air, in m/s)");
     }
     plan.speed = *args.method.speed;
+    plan.speed_given = true;
   }
   if (args.method.flags.dim) {
     if (*args.method.flags.dim < 1 || *args.method.flags.dim > 3) {
@@ -108,11 +119,8 @@ ArrivalPlan PlanArrivals(const EstimateArgs& args) {
                        args.outputs.frame + " (the sources stay in the estimate's frame)");
     }
   }
-  const bool metric = !args.method.known_distance.empty() || args.method.speed.has_value();
-  plan.units = {metric   ? "m"
-                : fitted ? "arrival-time units"
-                         : "arrival-time units, up to scale",
-                metric};
+  plan.known_distance = !args.method.known_distance.empty();
+  plan.units = ArrivalUnits(plan, plan.model);
   return plan;
 }
 
@@ -263,7 +271,27 @@ ArrivalOutcome ModelOutcome(ArrivalTally* tally, int n, const ArrivalPlan& plan,
     for (int s = 0; s < n; ++s) matrix(s, k) = tally->all_times[static_cast<size_t>(k) * n + s];
   }
   std::vector<double>().swap(tally->all_times);  // the fit's copies are enough
-  return FitArrivalModel(matrix, tally->labels, plan, input);
+  ArrivalOutcome outcome = FitArrivalModel(matrix, tally->labels, plan, input);
+  if (outcome.model != ArrivalModel::kPairwise) return outcome;
+  // --model auto found that neither model fits: the pairwise statistics, as
+  // without a model (an event seen by fewer than two sensors adds nothing but its count)
+  if (plan.speed_given && !plan.known_distance) {
+    throw InputError(input, 0, 0,
+                     "--model auto: " + outcome.choice.substr(outcome.choice.find(':') + 2) +
+                         "; the pairwise statistics it falls back to have no metric scale, so "
+                         "--speed cannot give metres: give --known-distance A,B,D instead");
+  }
+  ArrivalEstimator estimator(n, plan.dim, plan.statistic);
+  std::vector<double> times(n, std::numeric_limits<double>::quiet_NaN());
+  for (int64_t k = 0; k < tally->skipped; ++k) estimator.AddEvent(times);
+  for (int k = 0; k < m; ++k) {
+    for (int s = 0; s < n; ++s) times[s] = matrix(s, k);
+    estimator.AddEvent(times);
+  }
+  std::string choice = std::move(outcome.choice);
+  outcome = PairwiseOutcome(estimator, plan, nullptr, tally->events, 1, input);
+  outcome.choice = std::move(choice);
+  return outcome;
 }
 
 void WriteArrivalPictures(const std::string& command, const std::vector<std::string>& names,
@@ -296,8 +324,8 @@ void WriteArrivalPictures(const std::string& command, const std::vector<std::str
 
 int RunEstimateArrivals(const EstimateArgs& args) {
   CheckSharedEstimateFlags(args.outputs, args.method.max_memory);
-  const ArrivalPlan plan = PlanArrivals(args);
-  const PositionsUnits units = FramedUnits(args.outputs.frame, plan.units);
+  ArrivalPlan plan = PlanArrivals(args);
+  PositionsUnits units = FramedUnits(args.outputs.frame, plan.units);
   const PositionsFormat output_format = ResolveOutputFormat(args.outputs, units, true);
   CheckOutputs({{"-o", args.outputs.positions},
                 {"--history", args.outputs.history},
@@ -322,9 +350,9 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   const OutputFrame frame = PlanOutputFrame(args.outputs.frame, args.input.truth, names, plan.dim);
   const bool has_truth = !args.input.truth.empty();
   std::optional<ArrivalEstimator> estimator;
-  if (plan.model == ArrivalModel::kNone) {
+  if (plan.model != ArrivalModel::kFarField && plan.model != ArrivalModel::kPointSource) {
     CheckMemoryNeed(ArrivalEstimator::MemoryBytes(n), n, input, args.method.max_memory);
-    estimator.emplace(n, plan.dim, plan.statistic);
+    if (plan.model == ArrivalModel::kPairwise) estimator.emplace(n, plan.dim, plan.statistic);
   }
   std::optional<EventHistoryWriter> history;
   if (outputs.history) {
@@ -337,6 +365,8 @@ int RunEstimateArrivals(const EstimateArgs& args) {
                                ? PairwiseOutcome(*estimator, plan, history_writer, tally.events,
                                                  args.outputs.history_every, input)
                                : ModelOutcome(&tally, n, plan, input);
+  plan.units = ArrivalUnits(plan, outcome.model);  // auto: the model it chose
+  units = FramedUnits(args.outputs.frame, plan.units);
   double scale = 1.0;
   if (known_distance) {
     scale = ApplyKnownDistance(*known_distance, args.method.known_distance, names,
@@ -350,7 +380,9 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   std::ostringstream text;
   text << "arrivals: " << input << " (" << n << " sensors, " << tally.events << " events";
   if (tally.skipped) text << ", " << tally.skipped << " skipped: seen by fewer than two sensors";
-  text << ")\n" << outcome.method << "\nunits: " << plan.units.name << "\n";
+  text << ")\n";
+  if (!outcome.choice.empty()) text << outcome.choice << "\n";
+  text << outcome.method << "\nunits: " << plan.units.name << "\n";
   SchemaErrors errors;
   if (has_truth) {
     errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);

@@ -13,6 +13,7 @@
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/isomap.hpp"
+#include "bodyschema/motion_time_scale.hpp"
 #include "bodyschema/output_file.hpp"
 #include "bodyschema/state_file.hpp"
 #include "cli/choices.hpp"
@@ -153,6 +154,7 @@ class SeriesEstimate {
   Matrix truth_;
   std::optional<HistoryWriter> history_;
   std::optional<EvaluationLoop> loop_;
+  std::optional<MotionTimeScale> motion_scale_;  // the paper's method's (none with ego turns)
   std::vector<ErrorAtStep> error_history_;  // the report's error curves
 };
 
@@ -265,6 +267,10 @@ void SeriesEstimate::CreateEstimator() {
   // truth, in the recording's sensor order and the estimate's dimension
   truth_ = ReadTruth(args_.input.truth, names_, options_.dim, &truth_bodies_);
   frame_ = PlanOutputFrame(args_.outputs.frame, args_.input.truth, names_, options_.dim);
+  // the paper's method keeps its lag range: the motion's own, to warn when they differ
+  if (options_.method == EstimatorMethod::kPaper && ego_column_ < 0) {
+    motion_scale_.emplace(static_cast<int>(names_.size()), options_.window, options_.max_lag);
+  }
 }
 
 void SeriesEstimate::StartHistory() {
@@ -292,6 +298,7 @@ void SeriesEstimate::Feed() {
       } else {
         estimator_->AddSample(row_values_);
       }
+      if (motion_scale_) motion_scale_->AddSample(row_values_);
     } else {
       // the angle turned since the previous row (none before the very first)
       const double turn =
@@ -376,7 +383,8 @@ int SeriesEstimate::Finish() {
     scale = ApplyKnownDistance(*known_distance_, args_.method.known_distance, names_,
                                snapshot.unmeasured_sensors, name, &snapshot.positions);
   }
-  const std::vector<std::string> trust_warnings = TrustWarnings(snapshot, options_);
+  const std::vector<std::string> trust_warnings =
+      TrustWarnings(snapshot, options_, motion_scale_ ? &*motion_scale_ : nullptr);
   for (const std::string& warning : trust_warnings) {
     std::cerr << "warning: " << name << ": " << warning << "\n";
   }

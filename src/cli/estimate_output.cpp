@@ -162,10 +162,11 @@ PositionsFormat ResolveOutputFormat(const EstimateOutputArgs& outputs, const Pos
     flag = "option -o " + outputs.positions;
   }
   if (FormatIsMetric(format) && !units.metres) {
-    throw UsageError(flag + ": " + PositionsFormatName(format) +
-                     " positions are in metres, but these would be in " + units.name +
-                     ": give --known-distance A,B,D (D in metres)" +
-                     (arrivals ? " or, for plane waves, --model far-field --speed C (m/s)" : ""));
+    throw UsageError(
+        flag + ": " + PositionsFormatName(format) +
+        " positions are in metres, but these would be in " + units.name +
+        ": give --known-distance A,B,D (D in metres)" +
+        (arrivals ? " or, with a model, --model far-field|point-source|auto --speed C (m/s)" : ""));
   }
   return format;
 }

@@ -228,7 +228,35 @@ void WarnAboutUnmeasured(const std::vector<std::string>& names,
                "of the errors\n";
 }
 
-std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options) {
+namespace {
+
+// The motion's period against the paper's fixed lag range: lags reach about
+// 0.43 x the period (docs/method.md, "The robust method"); beyond 1.5x the
+// range they are cut off, below 1 / 1.5 of it the search can take a peak a
+// period away.
+constexpr double kLagRangeMismatch = 1.5;
+
+std::optional<std::string> MotionScaleWarning(const MotionTimeScale& motion, int max_lag) {
+  const int needed = motion.lag_range();
+  if (needed == 0 ||
+      (needed <= kLagRangeMismatch * max_lag && kLagRangeMismatch * needed >= max_lag)) {
+    return std::nullopt;
+  }
+  const bool longer = needed > max_lag;
+  return "the motion repeats every " + FormatNumber(motion.period(), 3) +
+         " samples (the signals' autocorrelation), so its lags reach about " +
+         std::to_string(needed) + (longer ? ", beyond" : ", well inside") +
+         " the lag range (max-lag " + std::to_string(max_lag) + ")" +
+         (longer ? ": far pairs' lags are cut off" : ": the search can take a peak a period away") +
+         " and the map cannot be trusted; --method robust finds the time scale itself, or give "
+         "--max-lag " +
+         std::to_string(needed) + " (and a --window to suit)";
+}
+
+}  // namespace
+
+std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options,
+                                       const MotionTimeScale* motion) {
   std::vector<std::string> warnings;
   if (options.method == EstimatorMethod::kSimilarity || snapshot.updates == 0) return warnings;
   // the lag methods measure a pair only in updates where neither window is
@@ -264,6 +292,9 @@ std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const Estimator
                        "): the lag range is short for this motion, so many pairs' lags are longer "
                        "than it and the map cannot be trusted; " +
                        remedy);
+  }
+  if (motion) {
+    if (auto warning = MotionScaleWarning(*motion, options.max_lag)) warnings.push_back(*warning);
   }
   return warnings;
 }

@@ -11,6 +11,7 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/matrix.hpp"
+#include "bodyschema/motion_time_scale.hpp"
 
 namespace bodyschema::cli {
 
@@ -41,9 +42,11 @@ void WarnAboutTime(const RecordingReader& recording, int ego_column, bool warned
 // Why the estimate may not be trusted, each a sentence with its remedy
 // (none for the similarity method): the lag methods' pairs measured in under
 // half of the updates (windows flat most of the time: touch-like signals,
-// for the similarity method), or most measured lags on the edge of the lag
-// range (a motion slower than the options expect).
-std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options);
+// for the similarity method), most measured lags on the edge of the lag
+// range, or (`motion`, the paper's method's) a motion whose period asks for
+// a lag range unlike the options' (a motion slower or faster than they expect).
+std::vector<std::string> TrustWarnings(const Snapshot& snapshot, const EstimatorOptions& options,
+                                       const MotionTimeScale* motion);
 // On stderr: each sensor that never got a measurement, one line each up to
 // five, else one line naming the first five and the count.
 void WarnAboutUnmeasured(const std::vector<std::string>& names, const std::vector<int>& unmeasured);

@@ -213,12 +213,16 @@ void AddEstimateInputOptions(CLI::App* estimate_command, bodyschema::cli::Estima
                                "Input: series (a recording, the default) or arrivals (one row per "
                                "event, the time each sensor saw it; empty where it did not)");
   estimate_command->add_option("--model", estimate->method.model,
-                               "Arrivals: far-field (plane waves from unknown directions) or "
+                               "Arrivals: pairwise (the default: each pair's statistic, up to "
+                               "scale), far-field (plane waves from unknown directions), "
                                "point-source (sources at unknown places and times: touches on a "
-                               "skin, claps in a room): metric positions, 3D with --dim 3");
-  estimate_command->add_option("--speed", estimate->method.speed,
-                               "With --model: the wave speed, distance per time unit (343 for "
-                               "sound in m/s): positions in metres");
+                               "skin, claps in a room) or auto (the one the table follows, and "
+                               "why, in the summary); the models give metric positions, 3D with "
+                               "--dim 3");
+  estimate_command->add_option(
+      "--speed", estimate->method.speed,
+      "With a model (not pairwise): the wave speed, distance per time unit (343 for "
+      "sound in m/s): positions in metres");
   estimate_command->add_option("--sources", estimate->outputs.sources,
                                "With --model point-source: write each event's source (place, "
                                "direction, emission time) as CSV");

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/arrival_model_choice.hpp"
 #include "bodyschema/arrivals.hpp"
 #include "bodyschema/far_field.hpp"
 #include "bodyschema/format.hpp"
@@ -52,6 +53,7 @@ py::dict Pairwise(const Matrix& times, int dim, ArrivalStatistic statistic) {
     throw py::value_error("after " + std::to_string(times.rows) + " events: " + snapshot.message);
   }
   py::dict d;
+  d["model"] = "pairwise";
   d["positions"] = ToNumpy(snapshot.positions);
   d["statistic"] = ArrivalStatisticName(snapshot.statistic);
   d["events_skipped"] = snapshot.events_skipped;
@@ -84,23 +86,16 @@ py::dict ModelFields(const Result& fit) {
   return d;
 }
 
-py::dict FarField(const Matrix& times, int dim, double speed) {
-  FarFieldOptions options;
-  options.dim = dim;
-  options.speed = speed;
-  const FarFieldResult fit = FitFarField(BySensor(times), options);
+py::dict FarFieldFields(const FarFieldResult& fit) {
   py::dict d = ModelFields(fit);
+  d["model"] = "far-field";
   d["directions"] = ToNumpy(fit.directions);
   return d;
 }
 
-py::dict PointSource(const Matrix& times, int dim, double speed) {
-  if (dim < 2) throw py::value_error("dim 1: model=\"point-source\" needs 2 or 3");
-  PointSourceOptions options;
-  options.dim = dim;
-  options.speed = speed;
-  const PointSourceResult fit = FitPointSources(BySensor(times), options);
+py::dict PointSourceFields(const PointSourceResult& fit) {
   py::dict d = ModelFields(fit);
+  d["model"] = "point-source";
   d["sources"] = ToNumpy(fit.sources);
   d["source_directions"] = ToNumpy(fit.source_directions);
   py::array_t<bool> far(static_cast<int64_t>(fit.source_far.size()));
@@ -109,6 +104,32 @@ py::dict PointSource(const Matrix& times, int dim, double speed) {
   py::array_t<double> emitted(static_cast<int64_t>(fit.emission_times.size()));
   std::copy(fit.emission_times.begin(), fit.emission_times.end(), emitted.mutable_data());
   d["emission_times"] = emitted;
+  return d;
+}
+
+py::dict FarField(const Matrix& times, int dim, double speed) {
+  FarFieldOptions options;
+  options.dim = dim;
+  options.speed = speed;
+  return FarFieldFields(FitFarField(BySensor(times), options));
+}
+
+py::dict PointSource(const Matrix& times, int dim, double speed) {
+  if (dim < 2) throw py::value_error("dim 1: model=\"point-source\" needs 2 or 3");
+  PointSourceOptions options;
+  options.dim = dim;
+  options.speed = speed;
+  return PointSourceFields(FitPointSources(BySensor(times), options));
+}
+
+// model="auto": the chosen model's dict, with "model_choice" (the reason).
+py::dict Chosen(const Matrix& times, int dim, double speed, ArrivalStatistic statistic) {
+  const ArrivalModelChoice choice = ChooseArrivalModel(BySensor(times), dim, speed);
+  py::dict d = choice.model == ArrivalModelKind::kFarField ? FarFieldFields(choice.far_field_fit)
+               : choice.model == ArrivalModelKind::kPointSource
+                   ? PointSourceFields(choice.point_source_fit)
+                   : Pairwise(times, dim, statistic);
+  d["model_choice"] = choice.reason;
   return d;
 }
 
@@ -140,17 +161,23 @@ void BindArrivals(py::module_& m) {
         if (model == "pairwise") {
           if (c) {
             throw py::value_error(
-                "speed: needs model=\"far-field\" or \"point-source\" (a pairwise statistic has "
+                "speed: needs model=\"far-field\", \"point-source\" or \"auto\" (a pairwise "
+                "statistic has "
                 "no metric scale)");
           }
           return Pairwise(events, dim,
                           ParseKeyword(kArrivalStatisticNames, "statistic", statistic));
         }
-        if (model != "far-field" && model != "point-source") {
-          throw py::value_error("model " + model + ": must be pairwise, far-field or point-source" +
-                                DidYouMean(model, {"pairwise", "far-field", "point-source"}));
+        if (!ParseEnum(kArrivalModelKindNames, model) && model != "auto") {
+          std::vector<std::string> models = EnumNames(kArrivalModelKindNames);
+          models.push_back("auto");
+          throw py::value_error("model " + model +
+                                ": must be pairwise, far-field, point-source or auto" +
+                                DidYouMean(model, models));
         }
-        if (statistic != "auto") {
+        const ArrivalStatistic parsed =
+            ParseKeyword(kArrivalStatisticNames, "statistic", statistic);
+        if (model != "auto" && statistic != "auto") {
           throw py::value_error("statistic " + statistic + ": not with model=\"" + model +
                                 "\" (the model uses every event)");
         }
@@ -159,6 +186,7 @@ void BindArrivals(py::module_& m) {
                                 ": must be a number > 0 (343 for "
                                 "sound in air, in m/s)");
         }
+        if (model == "auto") return Chosen(events, dim, c.value_or(1.0), parsed);
         if (model == "point-source") return PointSource(events, dim, c.value_or(1.0));
         return FarField(events, dim, c.value_or(1.0));
       },
@@ -170,8 +198,11 @@ void BindArrivals(py::module_& m) {
       "\"far-field\" (plane waves: sensors, directions and times fitted together; in speed x "
       "time units, metres for a speed in m/s) or \"point-source\" (sources at unknown places "
       "and times: sensors, sources and emission times fitted together, dim 2 or 3; the same "
-      "units; `sources` and `emission_times` in the dict). A dict of positions (n x dim), "
-      "unmeasured_sensors and the model's own fields. ValueError as the command's errors.");
+      "units; `sources` and `emission_times` in the dict) or \"auto\" (the one of the three the "
+      "table follows: both models fitted and scored, `model_choice` saying why; `statistic` "
+      "applies if it falls back to pairwise). A dict of positions (n x dim), "
+      "unmeasured_sensors, `model` (the one used) and the model's own fields. ValueError as the "
+      "command's errors.");
 }
 
 }  // namespace bodyschema::python

@@ -222,15 +222,16 @@ TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
   struct Case { std::string args, message; int code; };
   const Case cases[] = {
       {ev + " --speed 0",
-       "option --speed 0: needs --model far-field or point-source (a pairwise statistic has no "
-       "metric scale; give --known-distance A,B,D instead)",
+       "option --speed 0: needs --model far-field, point-source or auto (a pairwise statistic "
+       "has no metric scale; give --known-distance A,B,D instead)",
        2},
       {ev + " --model far-field --speed 0",
        "option --speed 0: must be a number > 0 (343 for sound in air, in m/s)", 2},
       {ev + " --model far-field --speed -343",
        "option --speed -343: must be a number > 0 (343 for sound in air, in m/s)", 2},
       {ev + " --model near-field",
-       "option --model near-field: must be far-field or point-source (did you mean 'far-field'?)",
+       "option --model near-field: must be pairwise, far-field, point-source or auto (did you mean "
+       "'far-field'?)",
        2},
       {ev + " --statistic max", "option --statistic max: must be auto, mean or upper", 2},
       {ev + " --model far-field --statistic mean",
@@ -261,8 +262,8 @@ TEST(ArrivalsCli, BadInputGetsOneLineAndAnExitCode) {
       {ev + " -o " + dir / "p.urdf",
        "option -o " + dir / "p.urdf" +
            ": urdf positions are in metres, but these would be in arrival-time units, up to scale: "
-           "give --known-distance A,B,D (D in metres) or, for plane waves, --model far-field "
-           "--speed C (m/s)",
+           "give --known-distance A,B,D (D in metres) or, with a model, --model "
+           "far-field|point-source|auto --speed C (m/s)",
        2},
       {ev + " --known-distance a,x,1", "option --known-distance a,x,1: no sensor 'x' in the input",
        2},

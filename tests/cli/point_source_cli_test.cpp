@@ -83,8 +83,8 @@ TEST(PointSourceCli, BadOptionsGetOneLineAndExitCodeTwo) {
   const std::string run = kCli + " estimate " + dir / "touches.csv" + " --format arrivals ";
   const std::pair<std::string, std::string> cases[] = {
       {"--model poin-source",
-       "option --model poin-source: must be far-field or point-source (did you mean "
-       "'point-source'?)"},
+       "option --model poin-source: must be pairwise, far-field, point-source or auto (did you "
+       "mean 'point-source'?)"},
       {"--model point-source --dim 1",
        "option --dim 1: --model point-source needs 2 (sources on a patch) or 3 (a room)"},
       {"--sources " + (dir / "s.csv"),
@@ -103,6 +103,15 @@ TEST(PointSourceCli, BadOptionsGetOneLineAndExitCodeTwo) {
        "option --history: not with --model point-source (one fit of all events)"},
       {"--model point-source --sources " + (dir / "touches.csv"),
        "option --sources " + (dir / "touches.csv") + ": is the input arrival times"},
+      // --model auto: the model is not known before the end
+      {"--model aut",
+       "option --model aut: must be pairwise, far-field, point-source or auto (did you mean "
+       "'auto'?)"},
+      {"--model auto --history " + (dir / "h.csv"),
+       "option --history: not with --model auto (one fit of all events)"},
+      {"--model auto --sources " + (dir / "s.csv"),
+       "option --sources " + (dir / "s.csv") +
+           ": needs --model point-source (only it places the sources)"},
   };
   for (const auto& [options, message] : cases) {
     const CommandResult r = RunCommand(run + options, dir);

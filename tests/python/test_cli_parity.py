@@ -125,7 +125,8 @@ def test_exports_and_the_known_distance_are_the_commands(tmp_path):
 
 def test_bad_arrival_keywords_are_one_line_value_errors():
     times = np.full((3, 4), np.nan)
-    with pytest.raises(ValueError, match=r"^model far: must be pairwise, far-field or point-source"):
+    with pytest.raises(ValueError,
+                       match=r"^model far: must be pairwise, far-field, point-source or auto"):
         bodyschema.estimate_arrivals(times, model="far")
     with pytest.raises(ValueError, match=r"^speed: needs model=\"far-field\""):
         bodyschema.estimate_arrivals(times, speed=343.0)
@@ -166,3 +167,13 @@ def test_point_sources_give_the_commands_positions_and_their_sources(tmp_path):
     spread = lambda p: np.sqrt(((p - p.mean(0)) ** 2).sum(1).mean())
     assert abs(spread(fit["positions"]) / spread(taxels) - 1.0) < 0.05
     assert np.median(np.abs(fit["emission_times"] - emitted)) < 1e-3
+    # model="auto" chooses the point sources, as the command does, and says why
+    chosen = bodyschema.estimate_arrivals(bodyschema.read_arrivals(str(path))[0], model="auto",
+                                          dim=2, speed=20.0)
+    assert chosen["model"] == "point-source"
+    assert chosen["model_choice"].startswith("point-source (the lower information criterion")
+    np.testing.assert_array_equal(chosen["positions"], fit["positions"])
+    cli = cli_positions(tmp_path, "auto.csv", str(path), "--format", "arrivals", "--model",
+                        "auto", "--speed", "20")
+    np.testing.assert_allclose(fit["positions"], bodyschema.read_positions(str(cli), names),
+                               atol=1e-8)

@@ -155,6 +155,28 @@ inline EventSet RoomEvents(const Matrix& layout, int events, double speed, const
   return set;
 }
 
+// Strokes across a 2D layout that follow neither model: each a straight
+// front in a random direction, its speed drawn from [0.5, 2] x `speed` anew
+// for every event, t_ik = o_k + p_i . u_k / speed_k.
+inline EventSet StrokeEvents(const Matrix& layout, int events, double speed,
+                             const EventNoise& noise, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * std::numbers::pi), scale(0.5, 2.0),
+      offset(0.0, 10.0);
+  const int n = layout.rows;
+  EventSet set{layout, Matrix(n, events), Matrix(events, 2), Matrix(), Matrix(), {}};
+  for (int k = 0; k < events; ++k) {
+    const double a = angle(rng), v = speed * scale(rng), o = offset(rng);
+    set.directions(k, 0) = std::cos(a), set.directions(k, 1) = std::sin(a);
+    for (int i = 0; i < n; ++i) {
+      set.times(i, k) =
+          o + (layout(i, 0) * set.directions(k, 0) + layout(i, 1) * set.directions(k, 1)) / v;
+    }
+  }
+  Spoil(set, noise, rng);
+  return set;
+}
+
 // Event k's times as AddEvent takes them.
 inline std::vector<double> EventTimes(const EventSet& set, int k) {
   std::vector<double> times(set.times.rows);
