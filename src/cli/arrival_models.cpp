@@ -2,6 +2,8 @@
 #include "cli/arrival_models.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
@@ -35,6 +37,7 @@ ArrivalOutcome FarFieldOutcome(const FarFieldResult& fit, const ArrivalPlan& pla
   outcome.positions = fit.positions;
   outcome.unmeasured = fit.unmeasured_sensors;
   outcome.method = ModelLine("far-field", plan, fit);
+  outcome.position_uncertainty = fit.position_uncertainty;
   return outcome;
 }
 
@@ -47,6 +50,7 @@ ArrivalOutcome PointSourceOutcome(const PointSourceResult& fit,
   const int far = static_cast<int>(std::count(fit.source_far.begin(), fit.source_far.end(), 1));
   outcome.method = ModelLine("point-source", plan, fit) + "; sources too far to place " +
                    std::to_string(far) + " (plane waves: their directions only)";
+  outcome.position_uncertainty = fit.position_uncertainty;
   outcome.sources = {events,         fit.sources,   fit.source_directions, fit.emission_times,
                      fit.source_far, fit.event_used};
   return outcome;
@@ -85,6 +89,26 @@ ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<st
   const PointSourceResult fit = FitPointSources(arrival_times, options);
   if (fit.status != MappingStatus::kOk) throw InputError(input, 0, 0, fit.message);
   return PointSourceOutcome(fit, events, plan);
+}
+
+void PrintSpeedAgainstDistance(std::ostream& summary, const ArrivalPlan& plan,
+                               const ArrivalOutcome& outcome, double scale,
+                               const KnownDistance& known, const std::vector<std::string>& names,
+                               const std::string& input) {
+  if (outcome.model == ArrivalModel::kPairwise || !plan.speed_given) return;
+  const double implied = plan.speed * scale;
+  const double fitted = known.distance / scale;  // the pair's distance before the scale
+  const double departure = std::abs(scale - 1.0) * fitted;
+  if (std::abs(scale - 1.0) > 0.05 &&
+      departure > 3.0 * std::sqrt(2.0) * outcome.position_uncertainty) {
+    std::cerr << "warning: " << input << ": --speed " << FormatNumber(plan.speed)
+              << " contradicts --known-distance: the fit puts " << names[known.a] << " and "
+              << names[known.b] << " " << FormatNumber(fitted, 4)
+              << " apart, which makes the wave speed " << FormatNumber(implied, 4)
+              << "; check the speed and its unit, or the distance\n";
+  }
+  summary << "speed from the known distance: " << FormatNumber(implied, 6) << " (--speed "
+          << FormatNumber(plan.speed) << ")\n";
 }
 
 void WriteSourcesCsv(std::ostream& out, const ArrivalSources& sources, double scale) {

@@ -11,6 +11,7 @@
 #include "bodyschema/enum_table.hpp"
 #include "bodyschema/matrix.hpp"
 #include "bodyschema/positions_formats.hpp"
+#include "cli/estimate_output.hpp"
 
 namespace bodyschema::cli {
 
@@ -51,6 +52,8 @@ struct ArrivalOutcome {
   std::vector<int> unmeasured;
   Matrix dissimilarities;  // n x n; 0 x 0 for the models
   std::string method;      // the summary's line
+  double position_uncertainty =
+      0.0;                 // the models': expected RMS position error, speed x time units
   ArrivalSources sources;  // the point-source model's
 };
 
@@ -60,6 +63,17 @@ struct ArrivalOutcome {
 // `choice` set: the caller runs the pairwise statistics.
 ArrivalOutcome FitArrivalModel(const Matrix& arrival_times, const std::vector<std::string>& events,
                                const ArrivalPlan& plan, const std::string& input);
+
+// With --speed and --known-distance on a model's fit (`scale` the known
+// distance's factor): the speed it implies (speed x scale) as a summary
+// line, and a warning on stderr naming `input` when that departs from
+// --speed by more than 5% and by more than 3 x the pair's expected distance
+// error (the fit's position error x sqrt 2): a wrong speed or unit, or a
+// wrong distance. Nothing without both.
+void PrintSpeedAgainstDistance(std::ostream& summary, const ArrivalPlan& plan,
+                               const ArrivalOutcome& outcome, double scale,
+                               const KnownDistance& known, const std::vector<std::string>& names,
+                               const std::string& input);
 
 // The --sources CSV: event,x,y[,z],direction_x,...,emission_time,far, a row
 // per event the model used; places scaled by `scale` (--known-distance).

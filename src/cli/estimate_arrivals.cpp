@@ -241,6 +241,14 @@ ArrivalTally ReadEvents(ArrivalReader& reader, ArrivalEstimator* estimator,
   return tally;
 }
 
+void WarnAboutUnplaced(const std::vector<std::string>& names, const std::vector<int>& unmeasured) {
+  for (int s : unmeasured) {
+    std::cerr << "warning: sensor '" << names[s]
+              << "' shares too few events with the others; it is placed at the centroid and left "
+                 "out of the errors\n";
+  }
+}
+
 ArrivalOutcome PairwiseOutcome(const ArrivalEstimator& estimator, const ArrivalPlan& plan,
                                EventHistoryWriter* history, int64_t events, int history_every,
                                const std::string& input) {
@@ -372,11 +380,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     scale = ApplyKnownDistance(*known_distance, args.method.known_distance, names,
                                outcome.unmeasured, input, &outcome.positions);
   }
-  for (int s : outcome.unmeasured) {
-    std::cerr << "warning: sensor '" << names[s]
-              << "' shares too few events with the others; it is placed at the centroid and left "
-                 "out of the errors\n";
-  }
+  WarnAboutUnplaced(names, outcome.unmeasured);
   std::ostringstream text;
   text << "arrivals: " << input << " (" << n << " sensors, " << tally.events << " events";
   if (tally.skipped) text << ", " << tally.skipped << " skipped: seen by fewer than two sensors";
@@ -388,7 +392,10 @@ int RunEstimateArrivals(const EstimateArgs& args) {
     errors = EvaluateSchema(truth, outcome.positions, outcome.unmeasured);
     PrintErrors(text, errors, names);
   }
-  if (known_distance) PrintScale(text, *known_distance, names, scale, "unit");
+  if (known_distance) {
+    PrintScale(text, *known_distance, names, scale, "unit");
+    PrintSpeedAgainstDistance(text, plan, outcome, scale, *known_distance, names, input);
+  }
   Matrix framed = outcome.positions;  // the pictures stay in the estimate's frame
   const std::string frame_sentence =
       ApplyOutputFrame(frame, plan.units, outcome.unmeasured, input, &framed, text);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/format.hpp"
 #include "bodyschema/io.hpp"
 #include "support/arrival_events.hpp"
 #include "support/recording_csv.hpp"
@@ -123,6 +124,33 @@ TEST(PointSourceCli, BadOptionsGetOneLineAndExitCodeTwo) {
       RunCommand(kCli + " estimate " + dir / "touches.csv" + " --sources " + dir / "s.csv", dir);
   EXPECT_EQ(series.exit_code, 2);
   EXPECT_EQ(series.err, "bodyschema: error: option --sources: only with --format arrivals\n");
+}
+
+// The speed scales the whole fit, so the times alone never contradict it; a
+// known distance does: the speed it implies is in the summary, and a speed
+// a unit off (cm/s for m/s) gets a warning naming both.
+TEST(PointSourceCli, ASpeedTheKnownDistanceContradictsIsNamed) {
+  TempDir dir;
+  const testing::EventSet set = WriteSmallSkin(dir);
+  const double distance =
+      std::hypot(set.layout(0, 0) - set.layout(1, 0), set.layout(0, 1) - set.layout(1, 1));
+  const std::string command = kCli + " estimate " + dir / "touches.csv" +
+                              " --format arrivals --model point-source --known-distance t1,t2," +
+                              FormatNumber(distance) + " --speed ";
+  CommandResult r = RunCommand(command + "20", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const double implied = SummaryNumber(r.out, "speed from the known distance");
+  EXPECT_NEAR(implied, 20.0, 2.0) << r.out;
+  r = RunCommand(command + "2000", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + dir / "touches.csv" +
+                       ": --speed 2000 contradicts --known-distance: the fit puts t1 and t2 "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("check the speed and its unit, or the distance\n"), std::string::npos);
+  // the same positions either way: the distance sets the scale
+  EXPECT_NEAR(SummaryNumber(r.out, "speed from the known distance"), implied, 1e-6 * implied);
 }
 
 TEST(PointSourceCli, TooFewSensorsAreRefusedNamingTheFile) {

@@ -8,10 +8,12 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "bodyschema/matrix.hpp"
 #include "support/arrival_events.hpp"
+#include "support/dense_levenberg_marquardt.hpp"
 
 namespace bodyschema::testing {
 
@@ -68,60 +70,44 @@ inline PlaneWaveParameters ReferencePlaneWaveFit(const Matrix& times, PlaneWaveP
                                                  double delta, bool offsets_only = false) {
   const int n = times.rows, m = times.cols, d = static_cast<int>(x.q.cols());
   const int unknowns = n * d + m * d + m;
-  double cost = HuberCost(times, x, delta), lambda = 1e-3;
   int cells = 0;
   for (double t : times.data) cells += !std::isnan(t);
-  for (int iteration = 0; iteration < 2000; ++iteration) {
-    // the weighted Jacobian, a row per observed cell: sqrt(w) d(model)/d(unknowns)
-    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(cells, unknowns);
-    Eigen::VectorXd residual(cells);
+  // the weighted Jacobian, a row per observed cell: sqrt(w) d(model)/d(unknowns)
+  auto linearise = [&](const PlaneWaveParameters& at, Eigen::MatrixXd* jacobian,
+                       Eigen::VectorXd* residual) {
+    *jacobian = Eigen::MatrixXd::Zero(cells, unknowns);
+    residual->resize(cells);
     int row = 0;
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < m; ++k) {
         if (std::isnan(times(i, k))) continue;
-        const double length = x.v.row(k).norm();
-        const Eigen::VectorXd u = x.v.row(k).transpose() / length;
-        const double r = times(i, k) - x.o(k) - x.q.row(i).dot(u);
+        const double length = at.v.row(k).norm();
+        const Eigen::VectorXd u = at.v.row(k).transpose() / length;
+        const double r = times(i, k) - at.o(k) - at.q.row(i).dot(u);
         const double root = std::sqrt(std::abs(r) <= delta ? 1.0 : delta / std::abs(r));
         const Eigen::MatrixXd projector = Eigen::MatrixXd::Identity(d, d) - u * u.transpose();
-        jacobian.block(row, i * d, 1, d) = root * u.transpose();
-        jacobian.block(row, n * d + k * d, 1, d) =
-            root * (projector * x.q.row(i).transpose()).transpose() / length;
-        jacobian(row, n * d + m * d + k) = root;
-        residual(row) = root * r;
+        jacobian->block(row, i * d, 1, d) = root * u.transpose();
+        jacobian->block(row, n * d + k * d, 1, d) =
+            root * (projector * at.q.row(i).transpose()).transpose() / length;
+        (*jacobian)(row, n * d + m * d + k) = root;
+        (*residual)(row) = root * r;
         ++row;
       }
     }
-    if (offsets_only) jacobian.leftCols(n * d + m * d).setZero();
-    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
-    bool improved = false;
-    while (lambda < 1e12 && !improved) {
-      Eigen::MatrixXd damped = normal;
-      damped.diagonal() *= 1.0 + lambda;
-      damped.diagonal().array() += 1e-30;
-      const Eigen::VectorXd step = damped.ldlt().solve(gradient);
-      PlaneWaveParameters trial = x;
-      for (int i = 0; i < n; ++i) trial.q.row(i) += step.segment(i * d, d).transpose();
-      for (int k = 0; k < m; ++k) {
-        trial.v.row(k) += step.segment(n * d + k * d, d).transpose();
-        trial.v.row(k).normalize();  // the model sees its direction only
-        trial.o(k) += step(n * d + m * d + k);
-      }
-      const double trial_cost = HuberCost(times, trial, delta);
-      if (trial_cost < cost) {
-        improved = (cost - trial_cost) > 1e-13 * cost;
-        x = trial;
-        cost = trial_cost;
-        lambda /= 3.0;
-        if (!improved) return x;
-      } else {
-        lambda *= 4.0;
-      }
+    if (offsets_only) jacobian->leftCols(n * d + m * d).setZero();
+  };
+  auto moved = [&](PlaneWaveParameters trial, const Eigen::VectorXd& step) {
+    for (int i = 0; i < n; ++i) trial.q.row(i) += step.segment(i * d, d).transpose();
+    for (int k = 0; k < m; ++k) {
+      trial.v.row(k) += step.segment(n * d + k * d, d).transpose();
+      trial.v.row(k).normalize();  // the model sees its direction only
+      trial.o(k) += step(n * d + m * d + k);
     }
-    if (!improved) break;
-  }
-  return x;
+    return trial;
+  };
+  return DenseLevenbergMarquardt(
+      std::move(x), 2000,
+      [&](const PlaneWaveParameters& at) { return HuberCost(times, at, delta); }, linearise, moved);
 }
 
 // The noise floor: the RMS position error (metres) an efficient estimator

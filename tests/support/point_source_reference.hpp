@@ -7,10 +7,12 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include "bodyschema/matrix.hpp"
 #include "support/arrival_events.hpp"
+#include "support/dense_levenberg_marquardt.hpp"
 
 namespace bodyschema::testing {
 
@@ -51,52 +53,37 @@ inline PointSourceParameters ReferencePointSourceFit(const Matrix& times, PointS
   const int unknowns = n * d + m * d + m;
   int cells = 0;
   for (double t : times.data) cells += !std::isnan(t);
-  double cost = PointSourceCost(times, x), lambda = 1e-3;
-  for (int iteration = 0; iteration < 500; ++iteration) {
-    Eigen::MatrixXd jacobian = Eigen::MatrixXd::Zero(cells, unknowns);
-    Eigen::VectorXd residual(cells);
+  auto linearise = [&](const PointSourceParameters& at, Eigen::MatrixXd* jacobian,
+                       Eigen::VectorXd* residual) {
+    *jacobian = Eigen::MatrixXd::Zero(cells, unknowns);
+    residual->resize(cells);
     int row = 0;
     for (int i = 0; i < n; ++i) {
       for (int k = 0; k < m; ++k) {
         if (std::isnan(times(i, k))) continue;
-        const Eigen::RowVectorXd difference = x.q.row(i) - x.y.row(k);
+        const Eigen::RowVectorXd difference = at.q.row(i) - at.y.row(k);
         const double distance = difference.norm();
         const Eigen::RowVectorXd g = difference / distance;
-        jacobian.block(row, i * d, 1, d) = g;
-        jacobian.block(row, n * d + k * d, 1, d) = -g;
-        jacobian(row, n * d + m * d + k) = 1.0;
-        residual(row) = times(i, k) - x.o(k) - distance;
+        jacobian->block(row, i * d, 1, d) = g;
+        jacobian->block(row, n * d + k * d, 1, d) = -g;
+        (*jacobian)(row, n * d + m * d + k) = 1.0;
+        (*residual)(row) = times(i, k) - at.o(k) - distance;
         ++row;
       }
     }
-    const Eigen::MatrixXd normal = jacobian.transpose() * jacobian;
-    const Eigen::VectorXd gradient = jacobian.transpose() * residual;
-    bool improved = false;
-    while (lambda < 1e12 && !improved) {
-      Eigen::MatrixXd damped = normal;
-      damped.diagonal() *= 1.0 + lambda;
-      damped.diagonal().array() += 1e-30;
-      const Eigen::VectorXd step = damped.ldlt().solve(gradient);
-      PointSourceParameters trial = x;
-      for (int i = 0; i < n; ++i) trial.q.row(i) += step.segment(i * d, d).transpose();
-      for (int k = 0; k < m; ++k) {
-        trial.y.row(k) += step.segment(n * d + k * d, d).transpose();
-        trial.o(k) += step(n * d + m * d + k);
-      }
-      const double trial_cost = PointSourceCost(times, trial);
-      if (trial_cost < cost) {
-        improved = (cost - trial_cost) > 1e-13 * cost;
-        x = trial;
-        cost = trial_cost;
-        lambda /= 3.0;
-        if (!improved) return x;
-      } else {
-        lambda *= 4.0;
-      }
+  };
+  auto moved = [&](PointSourceParameters trial, const Eigen::VectorXd& step) {
+    for (int i = 0; i < n; ++i) trial.q.row(i) += step.segment(i * d, d).transpose();
+    for (int k = 0; k < m; ++k) {
+      trial.y.row(k) += step.segment(n * d + k * d, d).transpose();
+      trial.o(k) += step(n * d + m * d + k);
     }
-    if (!improved) break;
-  }
-  return x;
+    return trial;
+  };
+  return DenseLevenbergMarquardt(
+      std::move(x), 500,
+      [&](const PointSourceParameters& at) { return PointSourceCost(times, at); }, linearise,
+      moved);
 }
 
 // The noise floor: the RMS position error (in the layout's units) an
