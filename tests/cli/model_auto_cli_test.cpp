@@ -61,7 +61,9 @@ TEST(ModelAutoCli, ASkinGetsThePointSourceFitByteForByte) {
   EXPECT_EQ(chosen, Positions(dir, dir / "touches.csv" + " --model point-source --speed 20"));
 }
 
-TEST(ModelAutoCli, StrokesOfChangingSpeedGetThePairwiseStatisticsByteForByte) {
+// (Long: both fits of 24 x 150 strokes that fit neither, three times; the
+// skin's test runs the choice under the sanitizers.)
+TEST(ModelAutoCliLong, StrokesOfChangingSpeedGetThePairwiseStatisticsByteForByte) {
   TempDir dir;
   WriteTables(dir);
   CommandResult r;
@@ -72,11 +74,11 @@ TEST(ModelAutoCli, StrokesOfChangingSpeedGetThePairwiseStatisticsByteForByte) {
   EXPECT_NE(r.out.find("\nunits: arrival-time units, up to scale\n"), std::string::npos) << r.out;
   EXPECT_EQ(chosen, Positions(dir, dir / "strokes.csv"));
   EXPECT_EQ(chosen, Positions(dir, dir / "strokes.csv" + " --model pairwise"));
-  // the statistic applies when it falls back
-  EXPECT_EQ(Positions(dir, dir / "strokes.csv" + " --model auto --statistic upper"),
-            Positions(dir, dir / "strokes.csv" + " --statistic upper"));
-  // metres from a known distance, not from a speed the fallback has no use for
-  Positions(dir, dir / "strokes.csv" + " --model auto --known-distance t1,t2,0.1", &r);
+  // the statistic applies when it falls back, and metres come from a known
+  // distance, not from a speed the fallback has no use for
+  const std::string scaled = " --statistic upper --known-distance t1,t2,0.1";
+  EXPECT_EQ(Positions(dir, dir / "strokes.csv" + " --model auto" + scaled, &r),
+            Positions(dir, dir / "strokes.csv" + scaled));
   EXPECT_NE(r.out.find("\nunits: m\n"), std::string::npos) << r.out;
   const CommandResult speed = RunCommand(
       kCli + " estimate --format arrivals " + dir / "strokes.csv" + " --model auto --speed 20",

@@ -128,8 +128,9 @@ TEST(PointSourceCli, BadOptionsGetOneLineAndExitCodeTwo) {
 
 // The speed scales the whole fit, so the times alone never contradict it; a
 // known distance does: the speed it implies is in the summary, and a speed
-// a unit off (cm/s for m/s) gets a warning naming both.
-TEST(PointSourceCli, ASpeedTheKnownDistanceContradictsIsNamed) {
+// a unit off (cm/s for m/s) gets a warning naming both. (Long: two skin
+// fits, 7.5 s under ASan.)
+TEST(PointSourceCliLong, ASpeedTheKnownDistanceContradictsIsNamed) {
   TempDir dir;
   const testing::EventSet set = WriteSmallSkin(dir);
   const double distance =

@@ -183,7 +183,8 @@ ReferenceScore Recompute(const Matrix& times, const Matrix& positions,
           (explained / explained_dof) / (left / left_dof)};
 }
 
-TEST(ArrivalModelChoice, ScoresMatchAPlainRecomputationFromTheFits) {
+// (Long: 34 s under ASan; the ordinary build runs it.)
+TEST(ArrivalModelChoiceLong, ScoresMatchAPlainRecomputationFromTheFits) {
   for (const char* kind : {"room", "skin"}) {
     const Table table = MakeTable(kind, 4);
     const ArrivalModelChoice choice = ChooseArrivalModel(table.set.times, table.dim, table.speed);
