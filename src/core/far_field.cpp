@@ -309,9 +309,12 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
   Eigen::VectorXd o;
   StartFactors(p, &a, &b, &o);
   const double sse = FitAndReject(p, typical, options.outlier_sigmas, a, b, o);
-  const std::string not_spanned = "the events' directions do not span " + std::to_string(p.r) +
-                                  " dimensions (they lie in a plane or along a line); try a "
-                                  "lower --dim";
+  // in 1D every direction spans the line: what fails is the model itself
+  const std::string not_spanned =
+      p.r == 1 ? "the events do not fit plane waves along a line (the array is not 1D); try "
+                 "--dim 2 or 3"
+               : "the events' directions do not span " + std::to_string(p.r) +
+                     " dimensions (they lie in a plane or along a line); try a lower --dim";
   if (!FactorsSpanned(p, a, b, sse, used_events)) return fail(not_spanned);
   far_field::PlaneWaveModel model;
   const double sigma = std::sqrt(sse / static_cast<double>(std::max<int64_t>(KeptCells(p), 1)));
@@ -332,10 +335,10 @@ FarFieldResult FitPlaneWaves(const Matrix& arrival_times, const FarFieldOptions&
   result.residual_rms = kept ? std::sqrt(cost / static_cast<double>(kept)) : 0.0;
   if (DropUnplacedSensors(p, model, result.residual_rms, options.speed, &result) >= 0.5) {
     return fail("the events' directions do not span " + std::to_string(p.r) +
-                " dimensions well enough to place the sensors (their expected position "
-                "errors exceed " +
-                std::to_string(std::lround(100 * kMostUncertainty)) +
-                "% of the array's size); try a lower --dim or more events");
+                (p.r == 1 ? " dimension" : " dimensions") +
+                " well enough to place the sensors (their expected position errors exceed " +
+                std::to_string(std::lround(100 * kMostUncertainty)) + "% of the array's size); " +
+                (p.r == 1 ? "try more events" : "try a lower --dim or more events"));
   }
   if (!model.q.allFinite() || !std::isfinite(cost)) {
     result.status = MappingStatus::kFailed;

@@ -235,6 +235,15 @@ TEST(ArrivalModelChoice, OneDimensionTriesThePlaneWavesOnlyAndABadDimThrows) {
   EXPECT_NE(choice.reason.find("point-source refused (point sources need dim 2 or 3)"),
             std::string::npos)
       << choice.reason;
+  // a table no plane wave along a line fits: both refused, each saying why
+  Matrix three(3, 5);
+  three.data = {0, 1, 1, 0.5, 0.1, 1, 0, 1, 1, 0.3, 1, 1, 0, 0.2, 0.9};  // sensors x events
+  const ArrivalModelChoice neither = ChooseArrivalModel(three, 1, 1.0);
+  EXPECT_EQ(neither.model, ArrivalModelKind::kPairwise);
+  EXPECT_EQ(neither.reason,
+            "neither model fits: both refused the table; far-field refused (the events do not "
+            "fit plane waves along a line (the array is not 1D); try --dim 2 or 3); point-source "
+            "refused (point sources need dim 2 or 3)");
   EXPECT_THROW(ChooseArrivalModel(line.times, 4, 343.0), std::invalid_argument);
   EXPECT_THROW(ChooseArrivalModel(line.times, 1, 0.0), std::invalid_argument);
 }
