@@ -19,8 +19,8 @@ class MotionTimeScale {
   static constexpr int kMostChannels = 64;
 
   // For `num_sensors` sensors and an estimator's window w and lag range T
-  // (samples): the robust method's buffer of 3w + 6T samples and its
-  // autocorrelation's lags, refreshed every half buffer.
+  // (samples): the robust method's buffer (3w + 6T samples) and its
+  // autocorrelation's lags (EstimatorOptions), refreshed every half buffer.
   // std::invalid_argument for num_sensors < 1, w < 1 or T < 1.
   MotionTimeScale(int num_sensors, int window, int max_lag);
 

@@ -66,7 +66,7 @@ ArrivalOutcome ChosenOutcome(const Matrix& arrival_times, const std::vector<std:
   } else if (choice.model == ArrivalModelKind::kPointSource) {
     outcome = PointSourceOutcome(choice.point_source_fit, events, plan);
   }
-  outcome.choice = "model choice: " + choice.reason;
+  outcome.choice = choice.reason;
   return outcome;
 }
 

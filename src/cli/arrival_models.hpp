@@ -47,7 +47,7 @@ struct ArrivalSources {
 
 struct ArrivalOutcome {
   ArrivalModel model = ArrivalModel::kPairwise;  // the one used (never kAuto)
-  std::string choice;  // --model auto's line ("model choice: ..."); else empty
+  std::string choice;  // --model auto's reason (the summary's "model choice:"); else empty
   Matrix positions;
   std::vector<int> unmeasured;
   Matrix dissimilarities;  // n x n; 0 x 0 for the models

@@ -285,7 +285,7 @@ ArrivalOutcome ModelOutcome(ArrivalTally* tally, int n, const ArrivalPlan& plan,
   // without a model (an event seen by fewer than two sensors adds nothing but its count)
   if (plan.speed_given && !plan.known_distance) {
     throw InputError(input, 0, 0,
-                     "--model auto: " + outcome.choice.substr(outcome.choice.find(':') + 2) +
+                     "--model auto: " + outcome.choice +
                          "; the pairwise statistics it falls back to have no metric scale, so "
                          "--speed cannot give metres: give --known-distance A,B,D instead");
   }
@@ -385,7 +385,7 @@ int RunEstimateArrivals(const EstimateArgs& args) {
   text << "arrivals: " << input << " (" << n << " sensors, " << tally.events << " events";
   if (tally.skipped) text << ", " << tally.skipped << " skipped: seen by fewer than two sensors";
   text << ")\n";
-  if (!outcome.choice.empty()) text << outcome.choice << "\n";
+  if (!outcome.choice.empty()) text << "model choice: " << outcome.choice << "\n";
   text << outcome.method << "\nunits: " << plan.units.name << "\n";
   SchemaErrors errors;
   if (has_truth) {

@@ -123,9 +123,9 @@ double NeighbourCorrelation(const Matrix& residuals, const Matrix& positions, do
 double PositionTrend(const Matrix& residuals, const Matrix& positions, double sigma) {
   const int n = residuals.rows, m = residuals.cols, dim = positions.cols;
   double explained = 0.0, remaining = 0.0, explained_dof = 0.0, remaining_dof = 0.0;
+  Eigen::MatrixXd design(n, dim + 1);  // each event's rows on top
+  Eigen::VectorXd y(n);
   for (int k = 0; k < m; ++k) {
-    Eigen::MatrixXd design(n, dim + 1);
-    Eigen::VectorXd y(n);
     int rows = 0;
     for (int i = 0; i < n; ++i) {
       const double r = residuals(i, k);
@@ -159,9 +159,8 @@ struct Scored {
 
 template <typename Fit>
 Scored Score(const Matrix& times, const Fit& fit, const Matrix& travel, int event_parameters) {
-  Scored scored;
+  Scored scored;  // of a fit whose status is kOk
   scored.event_parameters = event_parameters;
-  if (fit.status != MappingStatus::kOk) return scored;
   scored.score.fitted = true;
   scored.events = fit.event_used;
   scored.residuals = Residuals(times, &travel, fit.event_used, fit.unmeasured_sensors);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "bodyschema/estimator_options.hpp"
+#include "core/sample_ring.hpp"
 #include "core/time_scale.hpp"
 
 namespace bodyschema {
@@ -20,11 +22,14 @@ MotionTimeScale::MotionTimeScale(int num_sensors, int window, int max_lag) {
     channels_.push_back(static_cast<int>(static_cast<int64_t>(c) * num_sensors / watched));
   }
   window_ = window;
-  // as the robust method's: a buffer of its largest window and twice its
-  // searched lag, lags while w samples overlap
-  length_ = 3 * window + 6 * max_lag;
-  step_ = std::max(1, max_lag / 45);
-  lags_ = (length_ - window) / step_ + 1;
+  // the robust method's buffer and autocorrelation lags for these w and T
+  EstimatorOptions robust;
+  robust.method = EstimatorMethod::kRobust;
+  robust.window = window;
+  robust.max_lag = max_lag;
+  length_ = robust.buffer_length();
+  step_ = AutocorrelationStep(robust);
+  lags_ = AutocorrelationLags(robust);
   ring_.assign(static_cast<size_t>(length_) * watched, 0.0);
   sums_.assign(static_cast<size_t>(watched) * lags_, 0.0);
 }
@@ -39,12 +44,8 @@ void MotionTimeScale::AddSample(std::span<const double> values) {
 
 void MotionTimeScale::Refresh() {
   const int watched = static_cast<int>(channels_.size());
-  history_.resize(static_cast<size_t>(watched) * length_);
-  const int64_t head = seen_ % length_;  // the oldest sample
-  for (int k = 0; k < length_; ++k) {
-    const double* row = ring_.data() + static_cast<size_t>((head + k) % length_) * watched;
-    for (int c = 0; c < watched; ++c) history_[static_cast<size_t>(c) * length_ + k] = row[c];
-  }
+  // the oldest sample is the next one to be overwritten
+  internal::UnrollRing(ring_.data(), seen_ % length_, length_, watched, &history_);
   internal::AddAutocorrelation(history_.data(), watched, length_, step_, &sums_);
   // the period only: no limit on the lag it implies
   constexpr int kNoLimit = std::numeric_limits<int>::max() / 4;

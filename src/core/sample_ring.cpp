@@ -93,12 +93,16 @@ void SearchedWindows(const EstimatorState& state, int window, int max_lag,
 }
 
 void UnrollRing(const EstimatorState& state, std::vector<double>* history) {
-  const int n = state.num_sensors;
-  const int L = state.options.buffer_length();
-  history->resize(static_cast<size_t>(n) * L);
-  for (int k = 0; k < L; ++k) {
-    const double* row = state.ring.data() + static_cast<size_t>((state.ring_head + k) % L) * n;
-    for (int c = 0; c < n; ++c) (*history)[static_cast<size_t>(c) * L + k] = row[c];
+  UnrollRing(state.ring.data(), state.ring_head, state.options.buffer_length(), state.num_sensors,
+             history);
+}
+
+void UnrollRing(const double* ring, int64_t head, int length, int channels,
+                std::vector<double>* history) {
+  history->resize(static_cast<size_t>(channels) * length);
+  for (int k = 0; k < length; ++k) {
+    const double* row = ring + static_cast<size_t>((head + k) % length) * channels;
+    for (int c = 0; c < channels; ++c) (*history)[static_cast<size_t>(c) * length + k] = row[c];
   }
 }
 

@@ -29,6 +29,10 @@ void SearchedWindows(const EstimatorState& state, int window, int max_lag,
 
 // The whole ring, oldest first, channel-major: history[c * L + k].
 void UnrollRing(const EstimatorState& state, std::vector<double>* history);
+// The same for any ring of `length` samples of `channels` values each,
+// sample-major (ring[s * channels + c]), its oldest sample at `head`.
+void UnrollRing(const double* ring, int64_t head, int length, int channels,
+                std::vector<double>* history);
 
 // Throws (Inconsistent) if the ring's counters disagree, or a value or
 // heading is not finite.
