@@ -182,8 +182,10 @@ void Compare(Scored* a, Scored* b) {
     int64_t cells = 0;
     const double sigma = RobustScale(s->residuals, common, &cells);
     const double n = std::max<double>(static_cast<double>(cells), 2.0);
-    // a floor of the times' own precision, so exact tables compare by the penalty
-    const double floored = std::max(sigma, 1e-9 * s->spread);
+    // a floor of the times' own precision, so exact tables compare by the
+    // penalty (and of the smallest double, where most cells sit on their
+    // event's median and even the spread is 0: the logarithm stays finite)
+    const double floored = std::max({sigma, 1e-9 * s->spread, 1e-150});
     s->score.criterion =
         n * std::log(floored * floored) + events * s->event_parameters * std::log(n);
   }

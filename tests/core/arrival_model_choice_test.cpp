@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <regex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -246,6 +247,30 @@ TEST(ArrivalModelChoice, OneDimensionTriesThePlaneWavesOnlyAndABadDimThrows) {
             "refused (point sources need dim 2 or 3)");
   EXPECT_THROW(ChooseArrivalModel(line.times, 4, 343.0), std::invalid_argument);
   EXPECT_THROW(ChooseArrivalModel(line.times, 1, 0.0), std::invalid_argument);
+}
+
+// Times on a coarse clock (ticks of half the array's travel time): many
+// cells tie with their event's median. Both models fit, and the scores and
+// the reason stay finite.
+TEST(ArrivalModelChoice, TimesOnACoarseClockGiveFiniteScores) {
+  std::mt19937_64 rng(8);
+  EventNoise noise = kFaults;
+  noise.wild = 0.0;
+  const EventSet set =
+      testing::FarFieldEvents(testing::BallLayout(10, 2, 0.15, rng), 80, 343.0, noise, 9);
+  Matrix coarse = set.times;
+  for (double& t : coarse.data) {
+    if (!std::isnan(t)) t = std::round(t / 2e-4) * 2e-4;  // 0.2 ms ticks, 0.9 ms across
+  }
+  const ArrivalModelChoice choice = ChooseArrivalModel(coarse, 2, 343.0);
+  ASSERT_TRUE(choice.far_field.fitted && choice.point_source.fitted) << choice.reason;
+  for (const ArrivalModelScore* score : {&choice.far_field, &choice.point_source}) {
+    EXPECT_TRUE(std::isfinite(score->residual_share));
+    EXPECT_TRUE(std::isfinite(score->neighbour_correlation));
+    EXPECT_TRUE(std::isfinite(score->position_trend));
+    EXPECT_TRUE(std::isfinite(score->criterion));
+  }
+  EXPECT_FALSE(std::regex_search(choice.reason, std::regex("\\b(nan|inf)\\b"))) << choice.reason;
 }
 
 }  // namespace
