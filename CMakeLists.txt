@@ -140,9 +140,10 @@ if(BODYSCHEMA_BUILD_SIM)
   list(APPEND BODYSCHEMA_EXPORTED bodyschema_sim)
 
   # --- experiment: the paper's conditions and runner (sim, io, core) ------------
-  bodyschema_library(experiment SOURCES src/experiment/conditions.cpp src/experiment/runner.cpp)
+  bodyschema_library(experiment SOURCES src/experiment/conditions.cpp src/experiment/runner.cpp
+    src/experiment/shard_file.cpp)
   target_link_libraries(bodyschema_experiment PUBLIC bodyschema_core
-    PRIVATE bodyschema_sim bodyschema_io Threads::Threads)
+    PRIVATE bodyschema_sim bodyschema_io Threads::Threads nlohmann_json::nlohmann_json)
 
 endif()
 
@@ -172,11 +173,13 @@ find_package(CLI11 CONFIG REQUIRED)
 bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
   src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
   src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/arrival_models.cpp src/cli/estimate_output.cpp
-  src/cli/output_frame.cpp)
+  src/cli/output_frame.cpp src/cli/exit_codes.cpp)
 set_target_properties(bodyschema_cli PROPERTIES POSITION_INDEPENDENT_CODE OFF)
 target_link_libraries(bodyschema_cli PUBLIC bodyschema_io bodyschema_report)
 if(BODYSCHEMA_BUILD_SIM)
-  bodyschema_library(cli_sim SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp)
+  bodyschema_library(cli_sim SOURCES src/cli/simulate_command.cpp src/cli/experiment_command.cpp
+    src/cli/experiment_plan.cpp src/cli/experiment_merge.cpp)
+  target_compile_definitions(bodyschema_cli_sim PRIVATE BODYSCHEMA_VERSION="${PROJECT_VERSION}")
   set_target_properties(bodyschema_cli_sim PROPERTIES POSITION_INDEPENDENT_CODE OFF)
   target_link_libraries(bodyschema_cli_sim PUBLIC bodyschema_cli bodyschema_sim
     bodyschema_experiment bodyschema_experiment_report)

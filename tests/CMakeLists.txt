@@ -125,9 +125,10 @@ if(BODYSCHEMA_BUILD_SIM)
     SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
             sim/behaviour_registry_test.cpp
     LIBS bodyschema_sim bodyschema_io LABELS sim)
-  bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp
+  bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp experiment/shard_file_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
   list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
+       cli/experiment_shard_cli_test.cpp
        cli/reliability_cli_test.cpp cli/resume_cli_test.cpp cli/motion_scale_cli_test.cpp)
 
   # the experiment's and an estimate's report.html in headless Chromium

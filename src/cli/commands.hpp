@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "bodyschema/estimator.hpp"
 
@@ -130,10 +131,20 @@ struct ExperimentArgs {
   std::optional<int64_t> steps;  // shorter runs (tests); default the paper's
   uint64_t seed = 1;             // first seed
   std::string method = "all";    // paper, robust, similarity, fused, both or all (= the four)
+  std::string shard;             // "I/N": only the runs of shard I of N; "" = every run
   std::string command;           // the command line, quoted in the report
 };
 
 int RunExperimentCommand(const ExperimentArgs& args);
+
+// `experiment merge DIR... --out DIR`: the shards' runs as one report.
+struct ExperimentMergeArgs {
+  std::vector<std::string> shards;  // folders written by experiment --shard
+  std::string out = "report";
+  std::string command;
+};
+
+int RunExperimentMerge(const ExperimentMergeArgs& args);
 
 }  // namespace bodyschema::cli
 

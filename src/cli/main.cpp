@@ -1,26 +1,19 @@
-// Command-line entry point: parses arguments (CLI11 lives only here) and
-// turns every error into one line on stderr and a non-zero exit code.
+// Command-line entry point: parses arguments (CLI11 lives only here); every
+// error becomes one line on stderr and a non-zero exit code (cli/exit_codes).
 // `simulate` and `experiment` exist when the simulator is built
 // (BODYSCHEMA_WITH_SIM).
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cerrno>
-#include <charconv>
-#include <cstring>
-#include <functional>
 #include <iostream>
-#include <limits>
-#include <list>
 #if defined(__GLIBC__) || __has_include(<malloc.h>)
 #include <malloc.h>
 #endif
-#include <new>
 #include <optional>
-#include <type_traits>
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/nearest_name.hpp"
 #include "cli/commands.hpp"
+#include "cli/exit_codes.hpp"
 #include "cli/integer_options.hpp"
 
 namespace {
@@ -28,7 +21,6 @@ namespace {
 using bodyschema::cli::EstimatorFlags;
 using bodyschema::cli::IntegerOptions;
 using bodyschema::cli::UsageError;
-
 
 IntegerOptions integer_options;
 
@@ -124,18 +116,26 @@ std::optional<std::string> UnknownOption(CLI::App& app, int argc, char** argv) {
   if (argc < 2) return std::nullopt;
   CLI::App* command = app.get_subcommand_ptr(argv[1]).get();
   if (!command) return std::nullopt;
+  std::string command_name = command->get_name();
+  int first = 2;  // a command of the command's (experiment merge) has its own options
+  for (CLI::App* own : command->get_subcommands(
+           [&](CLI::App* c) { return argc > 2 && c->get_name() == argv[2]; })) {
+    command = own;
+    command_name += " " + own->get_name();
+    first = 3;
+  }
   std::vector<std::string> options;
   for (const CLI::Option* option : command->get_options()) {
     for (const std::string& name : option->get_lnames()) options.push_back("--" + name);
   }
-  for (int k = 2; k < argc; ++k) {
+  for (int k = first; k < argc; ++k) {
     const std::string argument = argv[k];
     if (argument == "--") break;
     if (argument.size() < 3 || argument.compare(0, 2, "--") != 0) continue;
     const std::string name = argument.substr(0, argument.find('='));
     if (std::find(options.begin(), options.end(), name) != options.end()) continue;
-    return "option " + name + ": " + command->get_name() + " has no such option" +
-           bodyschema::DidYouMean(name, options) + "; bodyschema " + command->get_name() +
+    return "option " + name + ": " + command_name + " has no such option" +
+           bodyschema::DidYouMean(name, options) + "; bodyschema " + command_name +
            " --help lists them";
   }
   return std::nullopt;
@@ -335,16 +335,38 @@ CLI::App* AddExperimentCommand(CLI::App* app, bodyschema::cli::ExperimentArgs* e
                    "cue), both (paper and robust) or all four, side by side on the same simulated "
                    "readings")
       ->capture_default_str();
+  experiment_command->add_option(
+      "--shard", experiment->shard,
+      "I/N: run only shard I of N (every N-th run, from the I-th) and write its runs to "
+      "--out/shard.json, for experiment merge (docs/cli.md: GNU parallel, Slurm)");
   return experiment_command;
 }
-#endif
 
-// The command line as typed, for the reports: "bodyschema estimate rec.csv ...".
-std::string QuotedCommandLine(int argc, char** argv) {
-  std::string line = "bodyschema";
-  for (int k = 1; k < argc; ++k) line += std::string(" ") + argv[k];
-  return line;
+CLI::App* AddExperimentMergeCommand(CLI::App* experiment_command,
+                                    bodyschema::cli::ExperimentMergeArgs* merge) {
+  CLI::App* merge_command = experiment_command->add_subcommand(
+      "merge",
+      "Join the shards of one experiment (experiment --shard I/N) into the report one unsharded "
+      "run writes: the same errors files, byte for byte");
+  merge_command->add_option("shards", merge->shards, "Every shard's --out folder")->required();
+  merge_command
+      ->add_option("--out", merge->out,
+                   "Report folder; one that exists is replaced only if bodyschema wrote it")
+      ->capture_default_str();
+  return merge_command;
 }
+
+// `experiment merge` takes the plan from its shards: an option of
+// `experiment` given before `merge` would go unused.
+void RefuseExperimentOptions(const CLI::App& experiment_command) {
+  for (const CLI::Option* option : experiment_command.get_options()) {
+    if (option->count() == 0) continue;
+    throw UsageError((option->nonpositional() ? "option " + option->get_name()
+                                              : "argument " + option->results().front()) +
+                     ": not with experiment merge (the shards' own options make the report)");
+  }
+}
+#endif
 
 // CLI11's parse, its errors as one line each; an exit code when the parse
 // ends the run (an error, --help, --version), else nothing.
@@ -369,38 +391,6 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
     return 2;
   }
   return std::nullopt;
-}
-
-// Runs `command`, its errors as one line: 2 for a bad option, 1 for bad
-// input or a failure; then the summary and any output on standard output: a
-// full or closed stdout is an error.
-int RunReportingErrors(const std::function<int()>& command) {
-  int code = 0;
-  try {
-    integer_options.ParseAll();
-    code = command();
-  } catch (const bodyschema::cli::UsageError& e) {
-    std::cerr << "bodyschema: error: " << e.what() << "\n";
-    return 2;
-  } catch (const bodyschema::InputError& e) {
-    std::cerr << "bodyschema: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "bodyschema: error: out of memory (under a memory limit such as ulimit -v? "
-                 "fewer --threads, --jobs or sensors need less)\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "bodyschema: error: " << e.what() << "\n";
-    return 1;
-  }
-  errno = 0;
-  std::cout.flush();
-  if (!std::cout) {
-    std::cerr << "bodyschema: error: <stdout>: write failed"
-              << (errno ? std::string(": ") + std::strerror(errno) : std::string()) << "\n";
-    return 1;
-  }
-  return code;
 }
 
 }  // namespace
@@ -429,18 +419,26 @@ int main(int argc, char** argv) {
   CLI::App* simulate_command = AddSimulateCommand(&app, &simulate);
   bodyschema::cli::ExperimentArgs experiment;
   CLI::App* experiment_command = AddExperimentCommand(&app, &experiment);
+  bodyschema::cli::ExperimentMergeArgs merge;
+  CLI::App* merge_command = AddExperimentMergeCommand(experiment_command, &merge);
 #endif
   if (const std::optional<int> code = ParseCommandLine(app, argc, argv)) return *code;
-  return RunReportingErrors([&] {
+  return bodyschema::cli::RunReportingErrors([&] {
+    integer_options.ParseAll();
     if (estimate_command->parsed()) {
-      estimate.outputs.command = QuotedCommandLine(argc, argv);
+      estimate.outputs.command = bodyschema::cli::QuotedCommandLine(argc, argv);
       return bodyschema::cli::RunEstimate(estimate);
     }
     if (bench_command->parsed()) return bodyschema::cli::RunBench(bench);
 #if BODYSCHEMA_WITH_SIM
     if (simulate_command->parsed()) return bodyschema::cli::RunSimulate(simulate);
+    if (merge_command->parsed()) {
+      RefuseExperimentOptions(*experiment_command);
+      merge.command = bodyschema::cli::QuotedCommandLine(argc, argv);
+      return bodyschema::cli::RunExperimentMerge(merge);
+    }
     if (experiment_command->parsed()) {
-      experiment.command = QuotedCommandLine(argc, argv);
+      experiment.command = bodyschema::cli::QuotedCommandLine(argc, argv);
       return bodyschema::cli::RunExperimentCommand(experiment);
     }
 #endif

@@ -40,6 +40,12 @@ struct ExperimentOptions {
   // at 0, 5,000 and 40,000 of 40,000
   std::map<std::string, std::vector<double>> snapshot_fractions = {
       {"khepera", {0.0, 0.2, 1.0}}, {"quadruped", {0.0, 0.125, 1.0}}};
+  // this process's share of the runs (experiment --shard I/N): job k, counted
+  // in condition then run order from first_job, runs when
+  // k % shard_count == shard_index; each run is the same whichever shard has it
+  int shard_index = 0;  // 0 .. shard_count - 1
+  int shard_count = 1;
+  int64_t first_job = 0;
 };
 
 // Both errors at one step of a run (a row of errors.csv).
@@ -91,8 +97,9 @@ struct ExperimentResults {
   // errors.csv or Figs. 5-8, whose one frame for all sensors they lack
   std::vector<Condition> parts_conditions;
   std::vector<RunResult> parts_runs;
-  double wall_seconds = 0.0;    // of the runs
+  double wall_seconds = 0.0;    // of the runs (merged: the longest shard's)
   std::string command;          // how it was invoked
+  int shards = 1;               // merged from this many shards (experiment merge)
 };
 
 }  // namespace bodyschema::experiment

@@ -108,16 +108,31 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
   return results;
 }
 
+namespace {
+
+struct Job {
+  size_t condition;
+  int run;
+};
+
+// The options' shard of the (condition, run) jobs, in condition then run order.
+std::vector<Job> ShardJobs(const ExperimentOptions& options) {
+  std::vector<Job> jobs;
+  const int64_t count = std::max(1, options.shard_count);
+  int64_t job_index = options.first_job;
+  for (size_t c = 0; c < options.conditions.size(); ++c) {
+    for (int r = 1; r <= options.runs; ++r, ++job_index) {
+      if (job_index % count == options.shard_index) jobs.push_back({c, r});
+    }
+  }
+  return jobs;
+}
+
+}  // namespace
+
 std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
                                      const std::function<void(int, int)>& progress) {
-  struct Job {
-    size_t condition;
-    int run;
-  };
-  std::vector<Job> jobs;
-  for (size_t c = 0; c < options.conditions.size(); ++c) {
-    for (int r = 1; r <= options.runs; ++r) jobs.push_back({c, r});
-  }
+  const std::vector<Job> jobs = ShardJobs(options);
   // longest first (the quadruped), so the pool finishes together
   std::vector<size_t> order(jobs.size());
   for (size_t k = 0; k < order.size(); ++k) order[k] = k;

@@ -12,8 +12,8 @@
 
 namespace bodyschema::experiment {
 
-// Runs every condition x run, `jobs` at a time; the results come back in
-// condition then run order whatever `jobs` is. `progress(done, total)` is
+// Runs every condition x run of the options' shard, `jobs` at a time; the
+// results come back in condition then run order whatever `jobs` is. `progress(done, total)` is
 // called from the calling thread after each run.
 std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
                                      const std::function<void(int, int)>& progress);

@@ -84,12 +84,19 @@ const RunResult* RobotRun(const ExperimentSummary& s, const std::string& robot) 
 void AddIntroduction(Document& doc, const ExperimentSummary& s) {
   const experiment::ExperimentOptions& o = s.results->options;
   doc.Heading(1, "Body schema from TDOA: reproduction of Sugiura et al., experiment I");
-  doc.Paragraph("Produced by `" + s.results->command + "` in " + Fixed(s.results->wall_seconds, 1) +
-                " s of wall time. Each condition was simulated in MuJoCo for " +
-                std::to_string(o.runs) + " seeds (" + std::to_string(o.first_seed) + " to " +
+  // the timing line, a paragraph of its own: the one a merged report
+  // (experiment merge) writes otherwise
+  doc.Paragraph("Produced by `" + s.results->command +
+                (s.results->shards > 1
+                     ? "` from " + std::to_string(s.results->shards) + " shards, the longest " +
+                           Fixed(s.results->wall_seconds, 1) + " s of wall time."
+                     : "` in " + Fixed(s.results->wall_seconds, 1) + " s of wall time."));
+  doc.Paragraph("Each condition was simulated in MuJoCo for " + std::to_string(o.runs) +
+                " seeds (" + std::to_string(o.first_seed) + " to " +
                 std::to_string(o.first_seed + o.runs - 1) +
                 ") and its body schema estimated while the robot moved; errors were recorded "
-                "every " + std::to_string(o.error_every) +
+                "every " +
+                std::to_string(o.error_every) +
                 " steps (`errors.csv`). Before the first TDOA update (w + 2T samples) there is "
                 "no estimate, and the error cells are empty.");
   if (s.methods.size() > 1) {

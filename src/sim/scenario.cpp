@@ -14,6 +14,7 @@
 #include "bodyschema/sim.hpp"
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
+#include "sim/json_errors.hpp"
 
 namespace bodyschema {
 
@@ -35,20 +36,6 @@ std::string ModelsDirectory() {
 }
 
 namespace {
-
-// 1-based line and column of a byte offset.
-std::pair<int, int> LineColumn(const std::string& text, size_t offset) {
-  int line = 1, column = 1;
-  for (size_t k = 0; k < offset && k < text.size(); ++k) {
-    if (text[k] == '\n') {
-      ++line;
-      column = 1;
-    } else {
-      ++column;
-    }
-  }
-  return {line, column};
-}
 
 // Typed access to a JSON object with errors naming the key (ConfigError);
 // rejects unknown keys.
@@ -309,12 +296,7 @@ Scenario ParseScenarioText(const std::string& text, const std::string& file) {
   try {
     root = json::parse(text, find_duplicates);
   } catch (const json::parse_error& e) {
-    const auto [line, column] = LineColumn(text, e.byte > 0 ? e.byte - 1 : 0);
-    std::string message = e.what();
-    if (const size_t at = message.find("syntax error"); at != std::string::npos) {
-      message = message.substr(at);
-    }
-    throw InputError(file, line, column, "invalid JSON: " + message);
+    throw JsonSyntaxError(file, text, e);
   } catch (const json::exception& e) {  // e.g. a number beyond double's range
     throw InputError(file, 0, 0, std::string("invalid JSON: ") + e.what());
   }

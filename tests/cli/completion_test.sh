@@ -32,6 +32,8 @@ expect --sensors "$cli" bench --sen
 if "$cli" simulate --list >/dev/null 2>&1; then
   expect khepera-rotate "$cli" simulate khepera-r
   expect --steps "$cli" simulate --st
+  expect merge "$cli" experiment me
+  expect --shard "$cli" experiment --sh
 fi
 got=$(completions "$cli" estimate --st)
 if grep -qx -- --steps <<<"$got"; then

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/io.hpp"
 #include "bodyschema/sim.hpp"
@@ -108,6 +110,38 @@ TEST(RunExperiment, ResultsComeBackInConditionThenRunOrder) {
   EXPECT_EQ(runs[1].run, 2);
   EXPECT_EQ(runs[1].seed, 2u);
   EXPECT_EQ(runs[2].condition, "rotate");
+}
+
+// A shard runs job k (condition then run order, counted from first_job) when
+// k % shard_count == shard_index, and each of its runs is the unsharded one.
+TEST(RunExperiment, AShardRunsItsShareOfTheJobsAndTheSameRuns) {
+  ExperimentOptions options;
+  options.conditions = {ConditionNamed("random"), ConditionNamed("rotate")};
+  options.runs = 3;
+  options.jobs = 2;
+  options.steps = 260;
+  const std::vector<RunResult> all = RunExperiment(options, [](int, int) {});
+  ASSERT_EQ(all.size(), 6u);
+  options.shard_count = 4;
+  options.first_job = 2;  // jobs 2 .. 7: shard index 0 has job 4 only, index 2 has 2 and 6
+  std::vector<std::pair<std::string, int>> seen;
+  for (int shard = 0; shard < 4; ++shard) {
+    options.shard_index = shard;
+    for (const RunResult& r : RunExperiment(options, [](int, int) {})) {
+      const int k = 2 + (r.condition == "rotate" ? 3 : 0) + r.run - 1;
+      EXPECT_EQ(k % 4, shard) << r.condition << " run " << r.run;
+      const RunResult& whole = all[static_cast<size_t>(k - 2)];
+      EXPECT_EQ(r.condition, whole.condition);
+      EXPECT_EQ(r.seed, whole.seed);
+      EXPECT_EQ(r.final_dissimilarity, whole.final_dissimilarity);
+      ASSERT_EQ(r.error_rows.size(), whole.error_rows.size());
+      EXPECT_EQ(r.error_rows.back().errors.procrustes, whole.error_rows.back().errors.procrustes);
+      seen.push_back({r.condition, r.run});
+    }
+  }
+  EXPECT_EQ(seen.size(), 6u);  // each job in exactly one shard
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::unique(seen.begin(), seen.end()), seen.end());
 }
 
 }  // namespace

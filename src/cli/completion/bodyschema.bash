@@ -1,7 +1,8 @@
 # Bash completion for bodyschema (installed by cmake --install into
 # share/bash-completion/completions). Commands and each command's options
 # are read from the program's own --help, so they never go stale; after
-# `simulate`, the built-in scenarios from `simulate --list`; else file names.
+# `simulate`, the built-in scenarios from `simulate --list`; after
+# `experiment`, its robots and `merge`; else file names.
 _bodyschema() {
   local cur=${COMP_WORDS[COMP_CWORD]}
   local program=${COMP_WORDS[0]}
@@ -19,6 +20,10 @@ _bodyschema() {
     options=$("$program" "$command" --help 2>/dev/null |
       grep -oE '^ +(-[A-Za-z],)?--[a-z][-a-z0-9]*' | sed -E 's/^ +//; s/^-[A-Za-z],//')
     mapfile -t COMPREPLY < <(compgen -W "$options" -- "$cur")
+    return
+  fi
+  if [[ $command == experiment && $COMP_CWORD -eq 2 ]]; then
+    mapfile -t COMPREPLY < <(compgen -W "khepera quadruped all merge" -- "$cur")
     return
   fi
   if [[ $command == simulate && $COMP_CWORD -eq 2 ]]; then
