@@ -80,6 +80,7 @@ bodyschema_library(core SOURCES
   src/core/isomap.cpp
   src/core/mds.cpp
   src/core/smacof.cpp
+  src/core/sparse_smacof.cpp
   src/core/cue_fusion.cpp
   src/core/time_scale.cpp
   src/core/error_measures.cpp

@@ -2,6 +2,8 @@ find_package(benchmark CONFIG REQUIRED)
 
 add_executable(lag_search_benchmark lag_search_benchmark.cpp)
 target_link_libraries(lag_search_benchmark PRIVATE bodyschema_core benchmark::benchmark_main)
+add_executable(mapping_benchmark mapping_benchmark.cpp)
+target_link_libraries(mapping_benchmark PRIVATE bodyschema_core benchmark::benchmark_main)
 
 if(BODYSCHEMA_BUILD_SIM)
   add_executable(sim_benchmark sim_benchmark.cpp)
@@ -13,6 +15,9 @@ if(BODYSCHEMA_BUILD_TESTS)
   add_test(NAME benchmarks_smoke_lag_search
     COMMAND lag_search_benchmark --benchmark_filter=/8/60/90 --benchmark_min_time=0.01)
   set_tests_properties(benchmarks_smoke_lag_search PROPERTIES LABELS bench)
+  add_test(NAME benchmarks_smoke_mapping
+    COMMAND mapping_benchmark --benchmark_filter=/256/ --benchmark_min_time=0.01)
+  set_tests_properties(benchmarks_smoke_mapping PROPERTIES LABELS bench)
   if(BODYSCHEMA_BUILD_SIM)
     add_test(NAME benchmarks_smoke_sim
       COMMAND sim_benchmark --benchmark_filter=khepera_rotate --benchmark_min_time=0.01)

@@ -55,6 +55,53 @@ struct SmacofReport {
 MappingResult WeightedSmacof(const Dissimilarities& dissimilarities, int dim,
                              const SmacofOptions& options = {}, SmacofReport* report = nullptr);
 
+// --- The same fit over a list of pairs, for thousands of sensors ---------------
+
+// The known pairs alone: each unordered pair once, i < j, with its
+// dissimilarity (TDOA samples, finite, >= 0) and weight (a pair whose weight
+// is not finite and > 0 is left out, as an unknown pair of Dissimilarities).
+struct SparsePair {
+  int i = 0;
+  int j = 0;
+  double dissimilarity = 0.0;
+  double weight = 0.0;
+};
+struct SparseDissimilarities {
+  int num_sensors = 0;
+  std::vector<SparsePair> pairs;
+};
+
+// WeightedStress over the pairs of the list.
+double SparseWeightedStress(const SparseDissimilarities& dissimilarities, const Matrix& positions);
+
+struct SparseSmacofOptions : SmacofOptions {
+  // the start without options.start: landmark MDS (mds.hpp) of this many
+  // landmarks, farthest-first, each one's distances the shortest paths
+  // along the pairs (Dijkstra)
+  int landmarks = 64;
+  // each Guttman transform solves V X' = B(X) X by conjugate gradients
+  // (Jacobi-preconditioned, from X) to this residual, relative to B(X) X
+  double solve_tolerance = 1e-10;
+};
+
+// Weighted SMACOF of the pairs, in `dim` dimensions: WeightedSmacof's
+// iterations, each Guttman transform solved by conjugate gradients on the
+// sparse V instead of a dense factorisation, so that an iteration costs
+// O(pairs x dim x CG steps) and memory O(n + pairs) (no n x n matrix); the
+// start is landmark MDS of shortest paths (O(landmarks x pairs log n)) or
+// options.start, the previous map, for an online update. From the same start
+// its iterates are WeightedSmacof's on the same known pairs, to the CG
+// tolerance. Known pairs that fall apart into groups: consecutive groups
+// are tied by one pair of a tiny weight (1e-6 of the mean) at the mean
+// dissimilarity, which holds them in one frame without moving a fit within
+// a group. Sensors in no pair sit at the origin (unmeasured_sensors); fewer
+// than two in a pair: kNotEnoughData; a dissimilarity that is not finite and
+// >= 0: kFailed. Throws std::invalid_argument for a pair out of range, with
+// i >= j, or listed twice.
+MappingResult SparseWeightedSmacof(const SparseDissimilarities& dissimilarities, int dim,
+                                   const SparseSmacofOptions& options = {},
+                                   SmacofReport* report = nullptr);
+
 }  // namespace bodyschema
 
 #endif  // BODYSCHEMA_SMACOF_HPP_

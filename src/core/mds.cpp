@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "core/landmarks.hpp"
 #include "core/scaling.hpp"
 #include "core/top_eigenpairs.hpp"
 
@@ -242,10 +243,21 @@ MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks) {
   for (double v : dissimilarity.data) largest = std::max(largest, std::abs(v));
   const int shift = internal::NormalisingShift(largest);
   auto scaled = [&](int i, int j) { return std::ldexp(dissimilarity(i, j), shift); };
-  Matrix landmark_d(m, m);
+  Matrix landmark_d(m, m), to_landmarks(n, m);
   for (int a = 0; a < m; ++a) {
     for (int b = 0; b < m; ++b) landmark_d(a, b) = scaled(chosen[a], chosen[b]);
   }
+  for (int i = 0; i < n; ++i) {
+    for (int a = 0; a < m; ++a) to_landmarks(i, a) = scaled(i, chosen[a]);
+  }
+  return internal::TriangulateFromLandmarks(landmark_d, to_landmarks, dim, shift);
+}
+
+namespace internal {
+
+MappingResult TriangulateFromLandmarks(const Matrix& landmark_d, const Matrix& to_landmarks,
+                                       int dim, int shift) {
+  const int m = landmark_d.rows, n = to_landmarks.rows;
   MappingResult result = ClassicalMds(landmark_d, dim);
   if (result.status != MappingStatus::kOk) return result;
   const Matrix& l = result.positions;  // m x dim, column c = v_c sqrt(lambda_c)
@@ -263,7 +275,7 @@ MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks) {
   Matrix positions(n, dim);
   for (int i = 0; i < n; ++i) {
     for (int a = 0; a < m; ++a) {
-      const double d = scaled(i, chosen[a]);
+      const double d = to_landmarks(i, a);
       const double excess = d * d - mean_squared[a];
       for (int c = 0; c < dim; ++c) positions(i, c) += -0.5 * excess * l(a, c) * inverse_norm[c];
     }
@@ -276,5 +288,7 @@ MappingResult LandmarkMds(const Matrix& dissimilarity, int dim, int landmarks) {
   result.positions = std::move(positions);
   return result;
 }
+
+}  // namespace internal
 
 }  // namespace bodyschema

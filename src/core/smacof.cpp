@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "bodyschema/mds.hpp"
+#include "core/guttman_loop.hpp"
 #include "core/principal_axes.hpp"
 
 namespace bodyschema {
@@ -163,17 +164,13 @@ bool Iterate(const SmacofFit& fit, const SmacofOptions& options, Eigen::MatrixXd
     result->message = "SMACOF: the weight matrix could not be factored";
     return false;
   }
-  double stress = Stress(fit.weight, fit.delta, *x);
-  if (report) report->stress.push_back(stress);
   Eigen::MatrixXd b(m, m);
-  int iteration = 0;
-  bool converged = stress == 0.0;
-  while (!converged && iteration < options.max_iterations) {
+  auto transform = [&](const Eigen::MatrixXd& current) -> Eigen::MatrixXd {
     for (int a = 0; a < m; ++a) {
       double diagonal = 0.0;
       for (int c = 0; c < m; ++c) {
         if (a == c) continue;
-        const double d = Distance(*x, a, c);
+        const double d = Distance(current, a, c);
         const double entry =
             fit.weight(a, c) > 0.0 && d > 0.0 ? -fit.weight(a, c) * fit.delta(a, c) / d : 0.0;
         b(a, c) = entry;
@@ -181,25 +178,12 @@ bool Iterate(const SmacofFit& fit, const SmacofOptions& options, Eigen::MatrixXd
       }
       b(a, a) = diagonal;
     }
-    const Eigen::MatrixXd next = solver.solve(b * *x);
-    if (!next.allFinite()) {
-      result->status = MappingStatus::kFailed;
-      result->message = "SMACOF: an iteration gave a value that is not finite";
-      return false;
-    }
-    const double next_stress = Stress(fit.weight, fit.delta, next);
-    ++iteration;
-    if (report) report->stress.push_back(next_stress);
-    // majorisation never increases sigma; rounding may, by a hair: then stop
-    if (next_stress <= stress) *x = next;
-    converged = !(stress - next_stress > options.relative_tolerance * stress);
-    stress = std::min(stress, next_stress);
-  }
-  if (report) {
-    report->iterations = iteration;
-    report->converged = converged;
-  }
-  return true;
+    return solver.solve(b * current);
+  };
+  return internal::GuttmanLoop(
+      options, transform,
+      [&](const Eigen::MatrixXd& positions) { return Stress(fit.weight, fit.delta, positions); }, x,
+      report, result);
 }
 
 }  // namespace
