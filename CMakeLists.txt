@@ -81,6 +81,7 @@ bodyschema_library(core SOURCES
   src/core/mds.cpp
   src/core/smacof.cpp
   src/core/sparse_smacof.cpp
+  src/core/candidate_pairs.cpp
   src/core/cue_fusion.cpp
   src/core/time_scale.cpp
   src/core/error_measures.cpp

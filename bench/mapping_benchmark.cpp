@@ -5,7 +5,8 @@
 // dissimilarities noised afresh), as an online update does. Beside it, in
 // the same run: dense weighted SMACOF of the same pairs, and classical MDS of
 // every pair (the paper's mapper), at the sizes they finish in. Compare by
-// ratios within one run; absolute times on a shared machine are noise.
+// ratios within one run; absolute times on a shared machine are noise. Both
+// fits stop by the dense one's rule (1e-9), so they run the same iterations.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -80,6 +81,7 @@ void BM_SparseSmacof(benchmark::State& state) {
   const bool warm = state.range(2) != 0;
   const Layout layout = MakeLayout(n, k, 2);
   bodyschema::SparseSmacofOptions options;
+  options.relative_tolerance = 1e-9;  // the dense fit's stopping rule: the same iterations
   Matrix previous;
   if (warm) {
     previous = bodyschema::SparseWeightedSmacof(MakeLayout(n, k, 3).pairs, 2).positions;

@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,25 @@ struct LagSearchResult {
   void Resize(int n);
 };
 
+// An ordered pair whose lag a search measures (LagSearch::SearchPairs): the
+// candidate pairs of a large array, so that work and memory go with the pairs
+// kept instead of n^2. (i, j) is LagSearchResult's entry i * n + j.
+struct SensorPair {
+  int i = 0;
+  int j = 0;
+  bool operator==(const SensorPair&) const = default;
+};
+
+// One SEM update over a list of pairs: entry k is what LagSearchResult holds
+// at (pairs[k].i, pairs[k].j), with its sign convention and validity.
+struct PairLagResult {
+  std::vector<int> tdoa;
+  std::vector<double> peak_correlation;
+  std::vector<uint8_t> valid;
+
+  void Resize(size_t num_pairs);
+};
+
 // A window counts as flat (zero variance, no defined correlation) when its
 // variance is at most 1e-12 of its channel's variance over the whole buffer,
 // plus 1e-20 of the channel's mean square there (to absorb the rounding of a
@@ -97,6 +117,14 @@ class LagSearch {
   virtual LagSearchBackend backend() const = 0;
   // Fills `result` (resized to windows.num_sensors).
   virtual void Search(const SensorWindows& windows, LagSearchResult* result) = 0;
+  // Fills `result` (resized to pairs.size()) with each listed pair's lag, peak
+  // and validity: Search's at that entry, bit for bit, for any list order and
+  // thread count. O(pairs (2T + 1) w) work and O(n L + pairs) memory. Throws
+  // std::invalid_argument for a sensor out of range. The fast backends take
+  // each lagged channel's pairs together, their templates gathered into the
+  // blocks their kernels run (a template's lane never changes its bits).
+  virtual void SearchPairs(const SensorWindows& windows, std::span<const SensorPair> pairs,
+                           PairLagResult* result) = 0;
 };
 
 // The backend that `backend` means for `num_sensors` sensors: itself, unless

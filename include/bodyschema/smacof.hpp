@@ -75,6 +75,11 @@ struct SparseDissimilarities {
 double SparseWeightedStress(const SparseDissimilarities& dissimilarities, const Matrix& positions);
 
 struct SparseSmacofOptions : SmacofOptions {
+  // at thousands of sensors SMACOF crawls: stop at 1e-6 (an iteration that
+  // lowers sigma by less than 1e-6 of it), which at 1,024 and 4,096 sensors
+  // ends at the stress 1e-9 reaches, to three digits, in 1/3 to 2/3 of the
+  // iterations (docs/results.md, "Candidate pairs")
+  SparseSmacofOptions() { relative_tolerance = 1e-6; }
   // the start without options.start: landmark MDS (mds.hpp) of this many
   // landmarks, farthest-first, each one's distances the shortest paths
   // along the pairs (Dijkstra)

@@ -1,16 +1,23 @@
 // `bodyschema bench`: how long one lag search and one whole update take at a
 // given size, on synthetic data with a fixed seed, so a user can choose a
 // backend and a thread count for their sensors.
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
+#include "bodyschema/candidate_pairs.hpp"
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/format.hpp"
+#include "bodyschema/smacof.hpp"
 #include "cli/commands.hpp"
 
 namespace bodyschema::cli {
@@ -65,6 +72,104 @@ std::string Seconds(double s) {
   return text;
 }
 
+// The process's peak resident memory so far, MB (0 where it cannot be read).
+double PeakMegabytes() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // KB on Linux
+}
+
+void PrintRow(const std::string& stage, const Timing& t) {
+  char line[160];
+  std::snprintf(line, sizeof line, "%-30s  %-11s  %-11s  %d\n", stage.c_str(),
+                Seconds(t.best).c_str(), Seconds(t.median).c_str(), t.runs);
+  std::cout << line;
+}
+
+// From this many sensors on, --pairs auto keeps each sensor's nearest 16
+// (docs/results.md, "Candidate pairs").
+constexpr int kNearestPairsFromSensors = 2048;
+constexpr int kAutoNearest = 16;
+
+// --pairs: 0 for all, else K.
+int NearestOf(const std::vector<std::string>& pairs, int n) {
+  std::string shown;
+  for (const std::string& p : pairs) shown += (shown.empty() ? "" : " ") + p;
+  if (pairs.size() == 1 && pairs[0] == "all") return 0;
+  if (pairs.size() == 1 && pairs[0] == "auto")
+    return n >= kNearestPairsFromSensors ? kAutoNearest : 0;
+  if (pairs.size() != 2 || pairs[0] != "nearest") {
+    throw UsageError("option --pairs " + shown + ": must be all, auto or nearest K");
+  }
+  const std::optional<int> k = [&]() -> std::optional<int> {
+    int value = 0;
+    const auto [end, error] =
+        std::from_chars(pairs[1].data(), pairs[1].data() + pairs[1].size(), value);
+    if (error != std::errc() || end != pairs[1].data() + pairs[1].size()) return std::nullopt;
+    return value;
+  }();
+  if (!k || *k < 1 || *k >= n) {
+    throw UsageError("option --pairs " + shown + ": K must be 1 to " + std::to_string(n - 1) +
+                     " (below the " + std::to_string(n) + " sensors)");
+  }
+  return *k;
+}
+
+// The lag search on candidate pairs and the sparse map of its lags.
+int RunPairBench(const BenchArgs& args, const EstimatorOptions& options,
+                 const SensorWindows& windows, int nearest) {
+  const int n = windows.num_sensors;
+  CandidatePairOptions candidates;
+  candidates.nearest = nearest;
+  std::vector<SensorPair> unordered;
+  const Timing choosing =
+      Time(args.seconds / 2, [&] { unordered = CandidatePairs(windows, candidates); });
+  const std::vector<SensorPair> pairs = BothOrders(unordered);
+  const auto search = CreateLagSearch(options.backend, options.threads, n);
+  PairLagResult lags;
+  const Timing lag = Time(args.seconds, [&] { search->SearchPairs(windows, pairs, &lags); });
+  // one map of the lags of that search: |dT| of the two orders averaged
+  SparseDissimilarities d;
+  d.num_sensors = n;
+  for (size_t k = 0; k < unordered.size(); ++k) {
+    const int valid = lags.valid[2 * k] + lags.valid[2 * k + 1];
+    if (valid == 0) continue;
+    const double sum = (lags.valid[2 * k] ? std::abs(lags.tdoa[2 * k]) : 0) +
+                       (lags.valid[2 * k + 1] ? std::abs(lags.tdoa[2 * k + 1]) : 0);
+    d.pairs.push_back({unordered[k].i, unordered[k].j, sum / valid, static_cast<double>(valid)});
+  }
+  SmacofReport report;
+  const Timing mapping = Time(args.seconds / 2, [&] {
+    const MappingResult map = SparseWeightedSmacof(d, options.dim, {}, &report);
+    if (map.status == MappingStatus::kFailed) throw std::runtime_error("bench: " + map.message);
+  });
+  const double all_pairs = static_cast<double>(n) * (n - 1);
+  std::cout << "bench: " << n << " sensors, window " << options.window << ", max-lag "
+            << options.max_lag << ", backend " << LagSearchBackendName(search->backend())
+            << (options.backend == LagSearchBackend::kAuto ? " (auto)" : "") << ", "
+            << options.threads << " threads\n"
+            << "pairs: nearest " << nearest << " and " << candidates.far
+            << " far per sensor: " << pairs.size() << " ordered pairs, "
+            << FormatNumber(100.0 * pairs.size() / all_pairs, 3) << "% of all\n"
+            << "stage                           best (s)     median (s)   runs\n";
+  PrintRow("candidate pairs (zero-lag r)", choosing);
+  PrintRow("lag search (SEM), pairs", lag);
+  PrintRow("mapping (sparse SMACOF)", mapping);
+  std::cout << "(the map: " << report.iterations << " SMACOF iterations from its own start, "
+            << "stress " << FormatNumber(report.stress.empty() ? 0.0 : report.stress.back(), 3)
+            << ")\n";
+  const double peak = PeakMegabytes();
+  std::cout << "(the estimator keeps n x n statistics: estimate takes no --pairs yet, so there is "
+               "no update row)\n"
+            << "peak memory: " << FormatNumber(peak, 4) << " MB\n"
+            << "bench: sensors " << n << " window " << options.window << " max_lag "
+            << options.max_lag << " backend " << LagSearchBackendName(search->backend())
+            << " threads " << options.threads << " pairs " << pairs.size() << " lag_search_best "
+            << Seconds(lag.best) << " mapping_best " << Seconds(mapping.best) << " peak_mb "
+            << FormatNumber(peak, 4) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int RunBench(const BenchArgs& args) {
@@ -92,6 +197,8 @@ int RunBench(const BenchArgs& args) {
   for (int k = 0; k < length; ++k) {
     for (int c = 0; c < n; ++c) windows.samples[static_cast<size_t>(c) * length + k] = rows[k * n + c];
   }
+  const int nearest = NearestOf(args.pairs, n);
+  if (nearest > 0) return RunPairBench(args, options, windows, nearest);
   const auto search = CreateLagSearch(options.backend, options.threads, n);
   LagSearchResult result;
   const Timing lag = Time(args.seconds, [&] { search->Search(windows, &result); });
@@ -114,22 +221,19 @@ int RunBench(const BenchArgs& args) {
             << LagSearchBackendName(search->backend())
             << (options.backend == LagSearchBackend::kAuto ? " (auto)" : "") << ", "
             << options.threads << " threads\n"
-            << "stage                       best (s)     median (s)   runs\n";
-  auto row = [](const char* stage, const Timing& t) {
-    char line[128];
-    std::snprintf(line, sizeof line, "%-26s  %-11s  %-11s  %d\n", stage, Seconds(t.best).c_str(),
-                  Seconds(t.median).c_str(), t.runs);
-    std::cout << line;
-  };
-  row("lag search (SEM)", lag);
-  const std::string mapping_stage = "mapping (" + MapperKindName(options.mapper) + ")";
-  row(mapping_stage.c_str(), mapping);
-  row("update (stride + mapping)", update);
-  std::cout << "(SEM: the paper's Similarity Extraction Module, eqs. 1-6: the lag search)\n";
+            << "stage                           best (s)     median (s)   runs\n";
+  PrintRow("lag search (SEM)", lag);
+  PrintRow("mapping (" + MapperKindName(options.mapper) + ")", mapping);
+  PrintRow("update (stride + mapping)", update);
+  const double peak = PeakMegabytes();
+  std::cout << "(SEM: the paper's Similarity Extraction Module, eqs. 1-6: the lag search)\n"
+            << "pairs: all, " << static_cast<int64_t>(n) * (n - 1) << " ordered pairs\n"
+            << "peak memory: " << FormatNumber(peak, 4) << " MB\n";
   std::cout << "bench: sensors " << n << " window " << options.window << " max_lag "
             << options.max_lag << " backend " << LagSearchBackendName(search->backend())
             << " threads " << options.threads << " lag_search_best " << Seconds(lag.best)
-            << " update_best " << Seconds(update.best) << "\n";
+            << " update_best " << Seconds(update.best) << " pairs "
+            << static_cast<int64_t>(n) * (n - 1) << " peak_mb " << FormatNumber(peak, 4) << "\n";
   return 0;
 }
 

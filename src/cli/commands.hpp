@@ -102,6 +102,7 @@ struct BenchArgs {
   int sensors = 8;
   EstimatorFlags flags;   // the estimator's options, as for estimate
   double seconds = 1.0;   // time spent on each stage
+  std::vector<std::string> pairs = {"auto"};  // all, auto, or nearest K
 };
 
 // `bodyschema bench`: times one lag search and one whole update on synthetic

@@ -269,6 +269,10 @@ CLI::App* AddBenchCommand(CLI::App* app, bodyschema::cli::BenchArgs* bench) {
   AddEstimatorFlags(bench_command, &bench->flags);
   bench_command->add_option("--seconds", bench->seconds, "Seconds spent timing each stage")
       ->capture_default_str();
+  const char* pairs_help =
+      "all, nearest K (each sensor's K partners most correlated at zero lag and 2 random far "
+      "ones, mapped by sparse SMACOF) or auto (all below 2,048 sensors, else nearest 16)";
+  bench_command->add_option("--pairs", bench->pairs, pairs_help)->expected(1, 2);
   return bench_command;
 }
 
@@ -356,8 +360,7 @@ CLI::App* AddExperimentMergeCommand(CLI::App* experiment_command,
   return merge_command;
 }
 
-// `experiment merge` takes the plan from its shards: an option of
-// `experiment` given before `merge` would go unused.
+// `experiment merge` takes the plan from its shards: experiment's options would go unused.
 void RefuseExperimentOptions(const CLI::App& experiment_command) {
   for (const CLI::Option* option : experiment_command.get_options()) {
     if (option->count() == 0) continue;

@@ -7,9 +7,14 @@
 #include <algorithm>
 #include <exception>
 #include <mutex>
+#include <span>
+#include <stdexcept>
+#include <string>
 #include <system_error>
 #include <thread>
 #include <vector>
+
+#include "bodyschema/lag_search.hpp"
 
 namespace bodyschema::internal {
 
@@ -51,6 +56,32 @@ void SplitOverChannels(int threads, Search search) {
   for (std::thread& thread : pool) thread.join();
   if (failure) std::rethrow_exception(failure);
 }
+
+// A list of pairs (LagSearch::SearchPairs) grouped by lagged channel j, as
+// the backends split their work: the indices of channel j's pairs are
+// order[offsets[j] .. offsets[j + 1]), in list order. Throws
+// std::invalid_argument for a sensor outside 0 .. n - 1.
+struct PairsByChannel {
+  std::vector<int> offsets, order;
+
+  void Build(std::span<const SensorPair> pairs, int n) {
+    offsets.assign(static_cast<size_t>(n) + 1, 0);
+    for (const SensorPair& p : pairs) {
+      if (p.i < 0 || p.i >= n || p.j < 0 || p.j >= n) {
+        throw std::invalid_argument("SearchPairs: pair (" + std::to_string(p.i) + ", " +
+                                    std::to_string(p.j) + ") is outside the " + std::to_string(n) +
+                                    " sensors");
+      }
+      ++offsets[p.j + 1];
+    }
+    for (int j = 0; j < n; ++j) offsets[j + 1] += offsets[j];
+    order.resize(pairs.size());
+    std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+    for (size_t k = 0; k < pairs.size(); ++k) order[fill[pairs[k].j]++] = static_cast<int>(k);
+  }
+  int count(int j) const { return offsets[j + 1] - offsets[j]; }
+  const int* of(int j) const { return order.data() + offsets[j]; }
+};
 
 }  // namespace bodyschema::internal
 

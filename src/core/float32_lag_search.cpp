@@ -160,12 +160,37 @@ class Float32LagSearch final : public LagSearch {
   LagSearchBackend backend() const override { return LagSearchBackend::kFloat32; }
 
   void Search(const SensorWindows& windows, LagSearchResult* result) override {
-    const int n = windows.num_sensors, w = windows.window, L = windows.length();
+    const int n = windows.num_sensors, w = windows.window;
     const int num_lags = 2 * windows.max_lag + 1;
     result->Resize(n);
+    Prepare(windows);
+    const double work = static_cast<double>(n) * n * num_lags * w;
+    const int threads = ThreadsFor(work, threads_, n);
+    SplitOverChannels(threads, [&](int, int first, int step) {
+      for (int j = first; j < n; j += step) SearchChannel(windows, j, result);
+    });
+  }
+
+  void SearchPairs(const SensorWindows& windows, std::span<const SensorPair> pairs,
+                   PairLagResult* result) override {
+    const int n = windows.num_sensors;
+    by_channel_.Build(pairs, n);
+    result->Resize(pairs.size());
+    Prepare(windows);
+    const double work =
+        static_cast<double>(pairs.size()) * (2 * windows.max_lag + 1) * windows.window;
+    const int threads = ThreadsFor(work, threads_, n);
+    SplitOverChannels(threads, [&](int, int first, int step) {
+      for (int j = first; j < n; j += step) SearchChannelPairs(windows, j, pairs, result);
+    });
+  }
+
+ private:
+  // The operands in float32: channels padded with zeros, templates in blocks
+  // of eight transposed so that one sample's eight values are adjacent.
+  void Prepare(const SensorWindows& windows) {
+    const int n = windows.num_sensors, w = windows.window, L = windows.length();
     stats_.Compute(windows);
-    // the operands in float32: channels padded with zeros, templates in
-    // blocks of eight transposed so that one sample's eight values are adjacent
     stride_ = L + kLagPadding;
     channels_.resize(static_cast<size_t>(n) * stride_);
     for (int j = 0; j < n; ++j) {
@@ -185,46 +210,83 @@ class Float32LagSearch final : public LagSearch {
       float* block = templates_.data() + static_cast<size_t>(i / kTemplates) * w * kTemplates;
       for (int k = 0; k < w; ++k) block[k * kTemplates + i % kTemplates] = static_cast<float>(a[k]);
     }
-    const double work = static_cast<double>(n) * n * num_lags * w;
-    const int threads = ThreadsFor(work, threads_, n);
-    SplitOverChannels(threads, [&](int, int first, int step) {
-      for (int j = first; j < n; j += step) SearchChannel(windows, j, result);
-    });
   }
 
- private:
-  void SearchChannel(const SensorWindows& windows, int j, LagSearchResult* result) const {
-    if (!stats_.any_lag_unflat(j)) return;
-    const int n = windows.num_sensors, w = windows.window, T = windows.max_lag;
-    const int num_lags = 2 * T + 1;
-    const int lanes = lags_per_run_;
-    // the slides' scales, 0 past the last lag so those lanes never win
-    std::vector<double> scale(static_cast<size_t>(num_lags) + lanes, 0.0);
+  // The slides' scales of channel j, 0 past the last lag so those lanes never win.
+  std::vector<double> ChannelScale(int j, int num_lags) const {
+    std::vector<double> scale(static_cast<size_t>(num_lags) + lags_per_run_, 0.0);
     std::copy(stats_.lag_scale(j), stats_.lag_scale(j) + num_lags, scale.begin());
+    return scale;
+  }
+
+  // One block of eight templates against channel j: chosen[b], the slide of
+  // template b's peak (-1: none). eq. (3) across the lanes: the largest R,
+  // and of equal ones the smallest slide, which is the first maximum in s
+  // order (s = T - dt).
+  void BlockPeaks(const float* block, int j, int w, int num_lags, const std::vector<double>& scale,
+                  int chosen[kTemplates]) const {
+    const int lanes = lags_per_run_;
     const float* x = channels_.data() + static_cast<size_t>(j) * stride_;
     double best[kTemplates * kAvx512Lags], best_s[kTemplates * kAvx512Lags];
-    for (int i0 = 0; i0 < n; i0 += kTemplates) {
-      const float* block = templates_.data() + static_cast<size_t>(i0 / kTemplates) * w * kTemplates;
-      std::fill(best, best + kTemplates * lanes, -std::numeric_limits<double>::infinity());
-      std::fill(best_s, best_s + kTemplates * lanes, -1.0);
-      for (int s0 = 0; s0 < num_lags; s0 += lanes) {
-        kernel_(block, x + s0, w, scale.data() + s0, s0, best, best_s);
+    std::fill(best, best + kTemplates * lanes, -std::numeric_limits<double>::infinity());
+    std::fill(best_s, best_s + kTemplates * lanes, -1.0);
+    for (int s0 = 0; s0 < num_lags; s0 += lanes) {
+      kernel_(block, x + s0, w, scale.data() + s0, s0, best, best_s);
+    }
+    for (int b = 0; b < kTemplates; ++b) {
+      chosen[b] = -1;
+      double peak = 0.0;
+      for (int v = 0; v < lanes; ++v) {
+        const int s = static_cast<int>(best_s[b * lanes + v]);
+        if (s < 0) continue;
+        const double r = best[b * lanes + v];
+        if (chosen[b] < 0 || r > peak || (r == peak && s < chosen[b])) chosen[b] = s, peak = r;
       }
+    }
+  }
+
+  void SearchChannel(const SensorWindows& windows, int j, LagSearchResult* result) const {
+    if (!stats_.any_lag_unflat(j)) return;
+    const int n = windows.num_sensors, w = windows.window, num_lags = 2 * windows.max_lag + 1;
+    const std::vector<double> scale = ChannelScale(j, num_lags);
+    int chosen[kTemplates];
+    for (int i0 = 0; i0 < n; i0 += kTemplates) {
+      BlockPeaks(templates_.data() + static_cast<size_t>(i0 / kTemplates) * w * kTemplates, j, w,
+                 num_lags, scale, chosen);
       for (int b = 0; b < kTemplates && i0 + b < n; ++b) {
         const int i = i0 + b;
-        if (!stats_.template_unflat(i)) continue;
-        // eq. (3) across the lanes: the largest R, and of equal ones the
-        // smallest slide, which is the first maximum in s order (s = T - dt)
-        int chosen = -1;
-        double peak = 0.0;
-        for (int v = 0; v < lanes; ++v) {
-          const int s = static_cast<int>(best_s[b * lanes + v]);
-          if (s < 0) continue;
-          const double r = best[b * lanes + v];
-          if (chosen < 0 || r > peak || (r == peak && s < chosen)) chosen = s, peak = r;
+        if (!stats_.template_unflat(i) || chosen[b] < 0) continue;
+        stats_.RecordPeak(i, j, chosen[b], result);  // the peak in float64
+      }
+    }
+  }
+
+  // Channel j's pairs, their templates gathered eight at a time into a block
+  // (each lane computes alone: a template's lane does not change its bits).
+  void SearchChannelPairs(const SensorWindows& windows, int j, std::span<const SensorPair> pairs,
+                          PairLagResult* result) const {
+    if (!stats_.any_lag_unflat(j)) return;
+    const int w = windows.window, num_lags = 2 * windows.max_lag + 1;
+    const std::vector<double> scale = ChannelScale(j, num_lags);
+    const int* listed = by_channel_.of(j);
+    const int count = by_channel_.count(j);
+    std::vector<float> block(static_cast<size_t>(w) * kTemplates, 0.0f);
+    int chosen[kTemplates];
+    for (int k0 = 0; k0 < count; k0 += kTemplates) {
+      const int size = std::min(kTemplates, count - k0);
+      for (int b = 0; b < size; ++b) {
+        const int i = pairs[listed[k0 + b]].i;
+        const float* source =
+            templates_.data() + static_cast<size_t>(i / kTemplates) * w * kTemplates;
+        for (int k = 0; k < w; ++k) {
+          block[k * kTemplates + b] = source[k * kTemplates + i % kTemplates];
         }
-        if (chosen < 0) continue;
-        stats_.RecordPeak(i, j, chosen, result);  // the peak in float64
+      }
+      BlockPeaks(block.data(), j, w, num_lags, scale, chosen);
+      for (int b = 0; b < size; ++b) {
+        const int k = listed[k0 + b], i = pairs[k].i;
+        if (!stats_.template_unflat(i) || chosen[b] < 0) continue;
+        stats_.RecordPairPeak(i, j, chosen[b], k, result);
       }
     }
   }
@@ -233,6 +295,7 @@ class Float32LagSearch final : public LagSearch {
   Kernel kernel_;
   int lags_per_run_;
   WindowStatistics stats_;
+  PairsByChannel by_channel_;
   size_t stride_ = 0;
   std::vector<float> channels_, templates_;
 };

@@ -21,6 +21,12 @@ void LagSearchResult::Resize(int n) {
   valid.assign(nn, 0);
 }
 
+void PairLagResult::Resize(size_t num_pairs) {
+  tdoa.assign(num_pairs, 0);
+  peak_correlation.assign(num_pairs, 0.0);
+  valid.assign(num_pairs, 0);
+}
+
 bool ParseLagSearchBackend(const std::string& name, LagSearchBackend* backend) {
   const auto parsed = ParseEnum(kLagSearchBackendNames, name);
   if (parsed) *backend = *parsed;
@@ -76,51 +82,78 @@ class ReferenceLagSearch final : public LagSearch {
   LagSearchBackend backend() const override { return LagSearchBackend::kReference; }
 
   void Search(const SensorWindows& windows, LagSearchResult* result) override {
-    const int n = windows.num_sensors, w = windows.window, T = windows.max_lag;
-    const int L = windows.length();
+    const int n = windows.num_sensors;
     result->Resize(n);
+    const std::vector<double> flat = FlatThresholds(windows);
     for (int i = 0; i < n; ++i) {
-      const double* xi = windows.channel(i);
-      const double flat_i = FlatThreshold(xi, L);
       for (int j = 0; j < n; ++j) {
-        const double* xj = windows.channel(j);
-        const double flat_j = FlatThreshold(xj, L);
-        bool found = false;
-        double best = 0.0;
-        int best_lag = 0;
-        // scan dt from +T down to -T so that ties keep the largest dt
-        for (int dt = T; dt >= -T; --dt) {
-          const double* a = xi + T;       // X_i(k), k = 0..w-1
-          const double* b = xj + T - dt;  // X_j(k - dt)
-          const double mean_a = Mean(a, w), mean_b = Mean(b, w);
-          double cov = 0.0, var_a = 0.0, var_b = 0.0;
-          for (int k = 0; k < w; ++k) {
-            cov += (a[k] - mean_a) * (b[k] - mean_b);  // eq. (2)
-            var_a += (a[k] - mean_a) * (a[k] - mean_a);
-            var_b += (b[k] - mean_b) * (b[k] - mean_b);
-          }
-          cov /= w;
-          var_a /= w;
-          var_b /= w;
-          if (var_a <= flat_i || var_b <= flat_j) continue;
-          const double r = cov / std::sqrt(var_a * var_b);  // eq. (1)
-          if (!found || r > best) {  // eq. (3), first maximum kept
-            found = true;
-            best = r;
-            best_lag = dt;
-          }
-        }
         const size_t ij = static_cast<size_t>(i) * n + j;
-        if (found) {
-          result->tdoa[ij] = best_lag;
-          result->peak_correlation[ij] = best;
+        int lag = 0;
+        double peak = 0.0;
+        if (PeakOf(windows, i, j, flat, &lag, &peak)) {
+          result->tdoa[ij] = lag;
+          result->peak_correlation[ij] = peak;
           result->valid[ij] = 1;
         }
       }
     }
   }
 
+  void SearchPairs(const SensorWindows& windows, std::span<const SensorPair> pairs,
+                   PairLagResult* result) override {
+    internal::PairsByChannel().Build(pairs, windows.num_sensors);  // the range check
+    result->Resize(pairs.size());
+    const std::vector<double> flat = FlatThresholds(windows);
+    for (size_t k = 0; k < pairs.size(); ++k) {
+      int lag = 0;
+      double peak = 0.0;
+      if (PeakOf(windows, pairs[k].i, pairs[k].j, flat, &lag, &peak)) {
+        result->tdoa[k] = lag;
+        result->peak_correlation[k] = peak;
+        result->valid[k] = 1;
+      }
+    }
+  }
+
  private:
+  // The pair (i, j) from the definition; false when no lag has a correlation.
+  static bool PeakOf(const SensorWindows& windows, int i, int j, const std::vector<double>& flat,
+                     int* best_lag, double* best) {
+    const int w = windows.window, T = windows.max_lag;
+    const double* xi = windows.channel(i);
+    const double* xj = windows.channel(j);
+    bool found = false;
+    // scan dt from +T down to -T so that ties keep the largest dt
+    for (int dt = T; dt >= -T; --dt) {
+      const double* a = xi + T;       // X_i(k), k = 0..w-1
+      const double* b = xj + T - dt;  // X_j(k - dt)
+      const double mean_a = Mean(a, w), mean_b = Mean(b, w);
+      double cov = 0.0, var_a = 0.0, var_b = 0.0;
+      for (int k = 0; k < w; ++k) {
+        cov += (a[k] - mean_a) * (b[k] - mean_b);  // eq. (2)
+        var_a += (a[k] - mean_a) * (a[k] - mean_a);
+        var_b += (b[k] - mean_b) * (b[k] - mean_b);
+      }
+      cov /= w;
+      var_a /= w;
+      var_b /= w;
+      if (var_a <= flat[i] || var_b <= flat[j]) continue;
+      const double r = cov / std::sqrt(var_a * var_b);  // eq. (1)
+      if (!found || r > *best) {                        // eq. (3), first maximum kept
+        found = true;
+        *best = r;
+        *best_lag = dt;
+      }
+    }
+    return found;
+  }
+  static std::vector<double> FlatThresholds(const SensorWindows& windows) {
+    std::vector<double> flat(windows.num_sensors);
+    for (int c = 0; c < windows.num_sensors; ++c) {
+      flat[c] = FlatThreshold(windows.channel(c), windows.length());
+    }
+    return flat;
+  }
   static double Mean(const double* x, int count) {
     double sum = 0.0;
     for (int k = 0; k < count; ++k) sum += x[k];
@@ -163,6 +196,23 @@ class DirectLagSearch final : public LagSearch {
     });
   }
 
+  void SearchPairs(const SensorWindows& windows, std::span<const SensorPair> pairs,
+                   PairLagResult* result) override {
+    const int n = windows.num_sensors, num_lags = 2 * windows.max_lag + 1;
+    by_channel_.Build(pairs, n);
+    result->Resize(pairs.size());
+    stats_.Compute(windows);
+    const double work = static_cast<double>(pairs.size()) * num_lags * windows.window;
+    const int threads = internal::ThreadsFor(work, threads_, n);
+    scratch_.resize(threads);
+    for (auto& correlation : scratch_) correlation.resize(static_cast<size_t>(4) * num_lags);
+    internal::SplitOverChannels(threads, [&](int t, int first, int step) {
+      for (int j = first; j < n; j += step) {
+        SearchChannelPairs(windows, j, pairs, scratch_[t].data(), result);
+      }
+    });
+  }
+
  private:
 
   // the lagged channels j = first, first + step, ... against every template
@@ -181,18 +231,9 @@ class DirectLagSearch final : public LagSearch {
         for (int b = 0; b < block; ++b) {
           const int i = i0 + b;
           if (!stats_.template_unflat(i)) continue;
-          const double* c = correlation + static_cast<size_t>(b) * num_lags;
-          // eq. (3): first maximum in s order, s = T - dt
-          int best_s = -1;
           double best = 0.0;
-          for (int s = 0; s < num_lags; ++s) {
-            if (scale_j[s] == 0.0) continue;
-            const double r = c[s] * scale_j[s];
-            if (best_s < 0 || r > best) {
-              best_s = s;
-              best = r;
-            }
-          }
+          const int best_s =
+              BestSlide(correlation + static_cast<size_t>(b) * num_lags, scale_j, num_lags, &best);
           if (best_s < 0) continue;
           const size_t ij = static_cast<size_t>(i) * n + j;
           result->tdoa[ij] = T - best_s;
@@ -203,8 +244,53 @@ class DirectLagSearch final : public LagSearch {
     }
   }
 
+  // Channel j's pairs, their templates four at a time.
+  void SearchChannelPairs(const SensorWindows& windows, int j, std::span<const SensorPair> pairs,
+                          double* correlation, PairLagResult* result) const {
+    const int T = windows.max_lag, num_lags = 2 * T + 1;
+    if (!stats_.any_lag_unflat(j)) return;
+    const int* listed = by_channel_.of(j);
+    const int count = by_channel_.count(j);
+    for (int k0 = 0; k0 < count; k0 += 4) {
+      const int block = std::min(4, count - k0);
+      const double* templates[4] = {};
+      for (int b = 0; b < block; ++b) {
+        templates[b] = stats_.normalised_template(pairs[listed[k0 + b]].i);
+      }
+      SlidingDotProducts(templates, block, stats_.centred(j), windows.window, num_lags,
+                         correlation);
+      for (int b = 0; b < block; ++b) {
+        const int k = listed[k0 + b];
+        if (!stats_.template_unflat(pairs[k].i)) continue;
+        double best = 0.0;
+        const int best_s = BestSlide(correlation + static_cast<size_t>(b) * num_lags,
+                                     stats_.lag_scale(j), num_lags, &best);
+        if (best_s < 0) continue;
+        result->tdoa[k] = T - best_s;
+        result->peak_correlation[k] = std::clamp(best, -1.0, 1.0);
+        result->valid[k] = 1;
+      }
+    }
+  }
+
+  // eq. (3) over one template's sliding dot products: the first maximum in s
+  // order (s = T - dt) of c[s] scale[s] over the unflat slides; -1 if none.
+  static int BestSlide(const double* c, const double* scale, int num_lags, double* best) {
+    int best_s = -1;
+    for (int s = 0; s < num_lags; ++s) {
+      if (scale[s] == 0.0) continue;
+      const double r = c[s] * scale[s];
+      if (best_s < 0 || r > *best) {
+        best_s = s;
+        *best = r;
+      }
+    }
+    return best_s;
+  }
+
   int threads_;
   WindowStatistics stats_;
+  internal::PairsByChannel by_channel_;
   std::vector<std::vector<double>> scratch_;  // one correlation buffer per thread
 };
 

@@ -106,14 +106,23 @@ class WindowStatistics {
   // term, so a float32 backend that picks the direct backend's lag reports its
   // peak bit for bit.
   void RecordPeak(int i, int j, int s, LagSearchResult* result) const {
+    const size_t ij = static_cast<size_t>(i) * n_ + j;
+    result->tdoa[ij] = T_ - s;
+    result->peak_correlation[ij] = PeakAt(i, j, s);
+    result->valid[ij] = 1;
+  }
+  // The same for entry k of a pair list.
+  void RecordPairPeak(int i, int j, int s, size_t k, PairLagResult* result) const {
+    result->tdoa[k] = T_ - s;
+    result->peak_correlation[k] = PeakAt(i, j, s);
+    result->valid[k] = 1;
+  }
+  double PeakAt(int i, int j, int s) const {
     const double* a = normalised_template(i);
     const double* xs = centred(j) + s;
     double dot = 0.0;
     for (int k = 0; k < w_; ++k) dot += a[k] * xs[k];
-    const size_t ij = static_cast<size_t>(i) * n_ + j;
-    result->tdoa[ij] = T_ - s;
-    result->peak_correlation[ij] = std::clamp(dot * lag_scale(j)[s], -1.0, 1.0);
-    result->valid[ij] = 1;
+    return std::clamp(dot * lag_scale(j)[s], -1.0, 1.0);
   }
   bool any_lag_unflat(int c) const { return any_lag_unflat_[c] != 0; }
 

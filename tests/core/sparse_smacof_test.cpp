@@ -97,6 +97,7 @@ TEST(SparseSmacof, FromOneStartItsIteratesAreTheDenseOnes) {
     SparseSmacofOptions sparse_options;
     sparse_options.start = &start;
     sparse_options.max_iterations = 40;
+    sparse_options.relative_tolerance = dense_options.relative_tolerance;  // one stopping rule
     SmacofReport dense_report, sparse_report;
     const MappingResult dense =
         WeightedSmacof(Dense(layout.sparse), dim, dense_options, &dense_report);
