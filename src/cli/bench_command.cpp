@@ -115,9 +115,42 @@ int NearestOf(const std::vector<std::string>& pairs, int n) {
   return *k;
 }
 
-// The lag search on candidate pairs and the sparse map of its lags.
+// The searched windows of rows first .. first + w + 2T - 1 (row-major rows of n).
+SensorWindows WindowsAt(const std::vector<double>& rows, int n, const EstimatorOptions& options,
+                        int first) {
+  SensorWindows windows;
+  windows.num_sensors = n;
+  windows.window = options.window;
+  windows.max_lag = options.max_lag;
+  const int length = windows.length();
+  windows.samples.resize(static_cast<size_t>(n) * length);
+  for (int k = 0; k < length; ++k) {
+    for (int c = 0; c < n; ++c) {
+      windows.samples[static_cast<size_t>(c) * length + k] = rows[(first + k) * n + c];
+    }
+  }
+  return windows;
+}
+
+// One search's lags as dissimilarities: |dT| of the two orders averaged,
+// weighted by how many were measured.
+SparseDissimilarities PairDissimilarities(const std::vector<SensorPair>& unordered,
+                                          const PairLagResult& lags, int n) {
+  SparseDissimilarities d;
+  d.num_sensors = n;
+  for (size_t k = 0; k < unordered.size(); ++k) {
+    const int valid = lags.valid[2 * k] + lags.valid[2 * k + 1];
+    if (valid == 0) continue;
+    const double sum = (lags.valid[2 * k] ? std::abs(lags.tdoa[2 * k]) : 0) +
+                       (lags.valid[2 * k + 1] ? std::abs(lags.tdoa[2 * k + 1]) : 0);
+    d.pairs.push_back({unordered[k].i, unordered[k].j, sum / valid, static_cast<double>(valid)});
+  }
+  return d;
+}
+
+// The lag search on candidate pairs and the sparse maps of its lags.
 int RunPairBench(const BenchArgs& args, const EstimatorOptions& options,
-                 const SensorWindows& windows, int nearest) {
+                 const SensorWindows& windows, const SensorWindows& next_windows, int nearest) {
   const int n = windows.num_sensors;
   CandidatePairOptions candidates;
   candidates.nearest = nearest;
@@ -128,20 +161,22 @@ int RunPairBench(const BenchArgs& args, const EstimatorOptions& options,
   const auto search = CreateLagSearch(options.backend, options.threads, n);
   PairLagResult lags;
   const Timing lag = Time(args.seconds, [&] { search->SearchPairs(windows, pairs, &lags); });
-  // one map of the lags of that search: |dT| of the two orders averaged
-  SparseDissimilarities d;
-  d.num_sensors = n;
-  for (size_t k = 0; k < unordered.size(); ++k) {
-    const int valid = lags.valid[2 * k] + lags.valid[2 * k + 1];
-    if (valid == 0) continue;
-    const double sum = (lags.valid[2 * k] ? std::abs(lags.tdoa[2 * k]) : 0) +
-                       (lags.valid[2 * k + 1] ? std::abs(lags.tdoa[2 * k + 1]) : 0);
-    d.pairs.push_back({unordered[k].i, unordered[k].j, sum / valid, static_cast<double>(valid)});
-  }
-  SmacofReport report;
+  // one map of the lags of that search from its own start, and one of the
+  // next update's (stride samples on) from that map, as an online update maps
+  const SparseDissimilarities d = PairDissimilarities(unordered, lags, n);
+  SmacofReport report, warm_report;
+  MappingResult map;
   const Timing mapping = Time(args.seconds / 2, [&] {
-    const MappingResult map = SparseWeightedSmacof(d, options.dim, {}, &report);
+    map = SparseWeightedSmacof(d, options.dim, {}, &report);
     if (map.status == MappingStatus::kFailed) throw std::runtime_error("bench: " + map.message);
+  });
+  search->SearchPairs(next_windows, pairs, &lags);
+  const SparseDissimilarities next = PairDissimilarities(unordered, lags, n);
+  SparseSmacofOptions from_previous;
+  from_previous.start = &map.positions;
+  const Timing warm_mapping = Time(args.seconds / 2, [&] {
+    const MappingResult warm = SparseWeightedSmacof(next, options.dim, from_previous, &warm_report);
+    if (warm.status == MappingStatus::kFailed) throw std::runtime_error("bench: " + warm.message);
   });
   const double all_pairs = static_cast<double>(n) * (n - 1);
   std::cout << "bench: " << n << " sensors, window " << options.window << ", max-lag "
@@ -155,9 +190,11 @@ int RunPairBench(const BenchArgs& args, const EstimatorOptions& options,
   PrintRow("candidate pairs (zero-lag r)", choosing);
   PrintRow("lag search (SEM), pairs", lag);
   PrintRow("mapping (sparse SMACOF)", mapping);
-  std::cout << "(the map: " << report.iterations << " SMACOF iterations from its own start, "
-            << "stress " << FormatNumber(report.stress.empty() ? 0.0 : report.stress.back(), 3)
-            << ")\n";
+  PrintRow("mapping, from the last map", warm_mapping);
+  std::cout << "(the maps: " << report.iterations << " SMACOF iterations from its own start, "
+            << warm_report.iterations << " from the map of the update before, stress "
+            << FormatNumber(report.stress.back(), 3) << " and "
+            << FormatNumber(warm_report.stress.back(), 3) << ")\n";
   const double peak = PeakMegabytes();
   std::cout << "(the estimator keeps n x n statistics: estimate takes no --pairs yet, so there is "
                "no update row)\n"
@@ -188,17 +225,12 @@ int RunBench(const BenchArgs& args) {
   const std::vector<double> rows = SyntheticRows(n, L + 64 * options.stride);
 
   // one lag search on the options' w and T (the robust method's own may differ)
-  SensorWindows windows;
-  windows.num_sensors = n;
-  windows.window = options.window;
-  windows.max_lag = options.max_lag;
-  const int length = windows.length();
-  windows.samples.resize(static_cast<size_t>(n) * length);
-  for (int k = 0; k < length; ++k) {
-    for (int c = 0; c < n; ++c) windows.samples[static_cast<size_t>(c) * length + k] = rows[k * n + c];
-  }
+  const SensorWindows windows = WindowsAt(rows, n, options, 0);
   const int nearest = NearestOf(args.pairs, n);
-  if (nearest > 0) return RunPairBench(args, options, windows, nearest);
+  if (nearest > 0) {
+    return RunPairBench(args, options, windows, WindowsAt(rows, n, options, options.stride),
+                        nearest);
+  }
   const auto search = CreateLagSearch(options.backend, options.threads, n);
   LagSearchResult result;
   const Timing lag = Time(args.seconds, [&] { search->Search(windows, &result); });
