@@ -223,7 +223,8 @@ if(BODYSCHEMA_BUILD_PYTHON)
   find_package(Python COMPONENTS Interpreter Development.Module REQUIRED)
   find_package(pybind11 2.10 CONFIG REQUIRED)
   pybind11_add_module(bodyschema_python NO_EXTRAS src/python/module.cpp
-    src/python/geometry_bindings.cpp src/python/arrivals_bindings.cpp)
+    src/python/geometry_bindings.cpp src/python/arrivals_bindings.cpp
+    src/python/large_array_bindings.cpp)
   target_include_directories(bodyschema_python PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(bodyschema_python PRIVATE bodyschema_report bodyschema_io bodyschema_core)
   if(BODYSCHEMA_BUILD_SIM)

@@ -74,6 +74,8 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
 void BindGeometry(py::module_& m);
 // The arrival times (arrivals_bindings.cpp).
 void BindArrivals(py::module_& m);
+// Candidate pairs, the pair search and sparse SMACOF (large_array_bindings.cpp).
+void BindLargeArrays(py::module_& m);
 
 }  // namespace bodyschema::python
 

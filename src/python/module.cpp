@@ -330,6 +330,7 @@ option, with the command line's message.)doc")
 
   bodyschema::python::BindGeometry(m);
   bodyschema::python::BindArrivals(m);
+  bodyschema::python::BindLargeArrays(m);
   m.def(
       "body_parts",
       [](const Array& lag_spread, int num_parts) {

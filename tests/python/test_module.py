@@ -399,3 +399,56 @@ def test_a_misspelt_keyword_a_repr_and_a_clean_namespace():
     public = {name for name in dir(bodyschema) if not name.startswith("_")}
     assert not public & {"np", "List", "Optional", "Sequence", "Tuple"}, public
     assert set(bodyschema.__all__) <= set(dir(bodyschema))
+
+
+def test_large_arrays_candidate_pairs_their_lags_and_a_sparse_map():
+    # 120 sensors on a line under a wave that sweeps along it: near sensors
+    # correlate, a pair's lag grows with its distance
+    rng = np.random.default_rng(4)
+    n, w, T = 120, 40, 30
+    x = np.sort(rng.uniform(0.0, 1.0, n))
+    t = np.arange(w + 2 * T)[:, None]
+    delay = 25.0 * x[None, :]  # samples: the far end sees a change 25 samples later
+    samples = np.sin(0.15 * (t - delay)) + 0.5 * np.sin(0.07 * (t - delay)) \
+        + 0.01 * rng.standard_normal((w + 2 * T, n))
+    # 12 partners: the start's shortest paths of one update's integer lags need
+    # enough of them (docs/method.md, "Sparse weighted SMACOF")
+    pairs = bodyschema.candidate_pairs(samples, nearest=12, far=1, seed=3)
+    assert pairs.shape[1] == 2 and pairs.dtype.kind == "i"
+    assert np.all(pairs[:, 0] < pairs[:, 1])
+    assert len({tuple(p) for p in pairs}) == len(pairs)
+    # nearest partners by correlation are near on the line
+    near = np.abs(x[pairs[:, 0]] - x[pairs[:, 1]])
+    assert np.median(near) < 0.05
+    ordered = np.concatenate([pairs, pairs[:, ::-1]])
+    lags = bodyschema.search_pairs(samples, w, T, ordered, backend="direct")
+    reference = bodyschema.search_pairs(samples, w, T, ordered, backend="reference")
+    assert np.array_equal(lags["tdoa"], reference["tdoa"])
+    assert np.array_equal(lags["valid"], reference["valid"])
+    assert lags["valid"].all()
+    # the two orders of a pair: lags of opposite sign (eq. 3's convention; the
+    # windows of the two orders differ, so within a sample)
+    half = len(pairs)
+    assert np.mean(np.abs(lags["tdoa"][:half] + lags["tdoa"][half:]) <= 1) > 0.95
+    d = 0.5 * (np.abs(lags["tdoa"][:half]) + np.abs(lags["tdoa"][half:]))
+    keep = d > 0
+    mapped = bodyschema.sparse_smacof(n, pairs[keep], d[keep], np.ones(keep.sum()), dim=1)
+    assert mapped["status"] == "ok", mapped["message"]
+    measured = [i for i in range(n) if i not in mapped["unmeasured_sensors"]]
+    # the line comes back, in samples of lag along it (or mirrored)
+    assert abs(np.corrcoef(mapped["positions"][measured, 0], x[measured])[0, 1]) > 0.99
+    extent = np.ptp(mapped["positions"][measured, 0])
+    assert 22.0 < extent < 28.0  # 25 samples end to end
+    again = bodyschema.sparse_smacof(n, pairs[keep], d[keep], np.ones(keep.sum()), dim=1,
+                                     start=mapped["positions"])
+    assert again["iterations"] <= mapped["iterations"]
+    with pytest.raises(ValueError, match="nearest 120 must be 1 .. 119"):
+        bodyschema.candidate_pairs(samples, nearest=120)
+    with pytest.raises(ValueError, match="window \\+ 2 max_lag rows"):
+        bodyschema.search_pairs(samples, w, T + 1, ordered)
+    with pytest.raises(ValueError, match="outside the 120 sensors"):
+        bodyschema.search_pairs(samples, w, T, np.array([[0, 120]]))
+    with pytest.raises(ValueError, match="one entry per pair"):
+        bodyschema.sparse_smacof(n, pairs, d[:3], np.ones(3))
+    with pytest.raises(ValueError, match="listed twice"):
+        bodyschema.sparse_smacof(n, np.array([[0, 1], [0, 1]]), np.ones(2), np.ones(2))

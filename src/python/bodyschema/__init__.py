@@ -11,14 +11,16 @@ from typing import List as _List, Optional as _Optional, Sequence as _Sequence, 
 import numpy as _np
 
 from ._core import (HAS_SIM, Estimator, __version__, align, align_to_reference, anchor_frame,
-                    body_parts, estimate_arrivals, known_distance_scale, plot, procrustes_error,
-                    read_arrivals, read_positions, read_recording, relative_error,
-                    truth_for_estimate, write_positions)
+                    body_parts, candidate_pairs, estimate_arrivals, known_distance_scale, plot,
+                    procrustes_error, read_arrivals, read_positions, read_recording,
+                    relative_error, search_pairs, sparse_smacof, truth_for_estimate,
+                    write_positions)
 
 __all__ = ["Estimator", "estimate", "simulate", "estimate_arrivals", "relative_error",
            "procrustes_error", "align", "truth_for_estimate", "anchor_frame", "align_to_reference",
            "known_distance_scale", "body_parts", "plot", "read_recording", "read_positions",
-           "read_arrivals", "write_positions", "HAS_SIM", "__version__"]
+           "read_arrivals", "write_positions", "candidate_pairs", "search_pairs", "sparse_smacof",
+           "HAS_SIM", "__version__"]
 
 
 def estimate(samples: _np.ndarray, names: _Optional[_Sequence[str]] = None,
