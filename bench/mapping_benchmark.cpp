@@ -82,6 +82,7 @@ void BM_SparseSmacof(benchmark::State& state) {
   const Layout layout = MakeLayout(n, k, 2);
   bodyschema::SparseSmacofOptions options;
   options.relative_tolerance = 1e-9;  // the dense fit's stopping rule: the same iterations
+  options.solve_tolerance = 1e-10;    // and the same iterates
   Matrix previous;
   if (warm) {
     previous = bodyschema::SparseWeightedSmacof(MakeLayout(n, k, 3).pairs, 2).positions;

@@ -85,8 +85,10 @@ struct SparseSmacofOptions : SmacofOptions {
   // along the pairs (Dijkstra)
   int landmarks = 64;
   // each Guttman transform solves V X' = B(X) X by conjugate gradients
-  // (Jacobi-preconditioned, from X) to this residual, relative to B(X) X
-  double solve_tolerance = 1e-10;
+  // (Jacobi-preconditioned, from X) to this residual, relative to B(X) X:
+  // 1e-6 ends at the stress 1e-10 does, to three digits, in half the time at
+  // 1,024 and 4,096 sensors; 1e-10 gives the dense fit's iterates
+  double solve_tolerance = 1e-6;
 };
 
 // Weighted SMACOF of the pairs, in `dim` dimensions: WeightedSmacof's
@@ -95,8 +97,8 @@ struct SparseSmacofOptions : SmacofOptions {
 // O(pairs x dim x CG steps) and memory O(n + pairs) (no n x n matrix); the
 // start is landmark MDS of shortest paths (O(landmarks x pairs log n)) or
 // options.start, the previous map, for an online update. From the same start
-// its iterates are WeightedSmacof's on the same known pairs, to the CG
-// tolerance. Known pairs that fall apart into groups: consecutive groups
+// (and solve_tolerance 1e-10) its iterates are WeightedSmacof's on the same
+// known pairs. Known pairs that fall apart into groups: consecutive groups
 // are tied by one pair of a tiny weight (1e-6 of the mean) at the mean
 // dissimilarity, which holds them in one frame without moving a fit within
 // a group. Sensors in no pair sit at the origin (unmeasured_sensors); fewer

@@ -98,6 +98,7 @@ TEST(SparseSmacof, FromOneStartItsIteratesAreTheDenseOnes) {
     sparse_options.start = &start;
     sparse_options.max_iterations = 40;
     sparse_options.relative_tolerance = dense_options.relative_tolerance;  // one stopping rule
+    sparse_options.solve_tolerance = 1e-10;  // each transform solved as a factorisation does
     SmacofReport dense_report, sparse_report;
     const MappingResult dense =
         WeightedSmacof(Dense(layout.sparse), dim, dense_options, &dense_report);
