@@ -50,7 +50,9 @@ TEST(ArrivalsCli, PyramicMeanPathIn2DIsWithinOnePointFivePercentOfTheHorizontalP
       << r.out;
 }
 
-TEST(ArrivalsCli, PyramicFarFieldIn3DIsWithinOnePercentAndInMetres) {
+// label long: the whole Pyramic recording in 3D (11 s under ASan; the far
+// field's code runs there in FarField's tests)
+TEST(ArrivalsCliLong, PyramicFarFieldIn3DIsWithinOnePercentAndInMetres) {
   TempDir dir;
   const CommandResult r = RunCommand(kCli + " estimate " + kPyramic + "arrivals.csv" +
                                          " --format arrivals --model far-field --speed 345.08736"
@@ -190,7 +192,9 @@ TEST(ArrivalsCli, OutputFormatsByExtensionWithTheirUnits) {
 
 using testing::HaveGnuplot;
 
-TEST(ArrivalsCli, PlotAndReportShowTheLayoutInItsUnits) {
+// label long: gnuplot twice (13 s under ASan; the plot and report code runs
+// there in EstimatePictures' tests)
+TEST(ArrivalsCliLong, PlotAndReportShowTheLayoutInItsUnits) {
   if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
   TempDir dir;
   WriteSkin(dir);

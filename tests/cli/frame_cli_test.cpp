@@ -36,7 +36,8 @@ double RmsDistance(const Matrix& a, const Matrix& b) {
 
 // The example: mic0 came out at x = +0.141 m where the calibration
 // has it at z = -0.143 m. Aligned, the estimate is a drop-in for the robot's.
-TEST(PyramicFrameCli, ThePyramicArrayAlignedToItsCalibrationIsInTheCalibrationsFrame) {
+// label long: the whole Pyramic recording in 3D, as ArrivalsCliLong's
+TEST(PyramicFrameCliLong, ThePyramicArrayAlignedToItsCalibrationIsInTheCalibrationsFrame) {
   TempDir dir;
   const std::string args = " estimate " + kPyramic +
                            "arrivals.csv --format arrivals --model "
