@@ -4,7 +4,6 @@
 #include <sys/resource.h>
 
 #include <algorithm>
-#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -19,6 +18,7 @@
 #include "bodyschema/format.hpp"
 #include "bodyschema/smacof.hpp"
 #include "cli/commands.hpp"
+#include "cli/whole_integer.hpp"
 
 namespace bodyschema::cli {
 namespace {
@@ -101,13 +101,7 @@ int NearestOf(const std::vector<std::string>& pairs, int n) {
   if (pairs.size() != 2 || pairs[0] != "nearest") {
     throw UsageError("option --pairs " + shown + ": must be all, auto or nearest K");
   }
-  const std::optional<int> k = [&]() -> std::optional<int> {
-    int value = 0;
-    const auto [end, error] =
-        std::from_chars(pairs[1].data(), pairs[1].data() + pairs[1].size(), value);
-    if (error != std::errc() || end != pairs[1].data() + pairs[1].size()) return std::nullopt;
-    return value;
-  }();
+  const std::optional<int> k = WholeInteger<int>(pairs[1]);
   if (!k || *k < 1 || *k >= n) {
     throw UsageError("option --pairs " + shown + ": K must be 1 to " + std::to_string(n - 1) +
                      " (below the " + std::to_string(n) + " sensors)");

@@ -2,12 +2,12 @@
 #include "cli/experiment_plan.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <optional>
 #include <thread>
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/sim.hpp"
+#include "cli/whole_integer.hpp"
 #include "experiment/conditions.hpp"
 #include "experiment/runner.hpp"
 
@@ -44,15 +44,6 @@ void CheckSteps(const ExperimentArgs& args, const experiment::ExperimentOptions&
                                      " method's 3 x window + 6 x max-lag)"
                                : std::string(" (window + 2 x max-lag)")));
   }
-}
-
-// A whole decimal integer, or nullopt.
-template <typename Integer>
-std::optional<Integer> WholeInteger(const std::string& text) {
-  Integer value{};
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (error != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
-  return value;
 }
 
 }  // namespace

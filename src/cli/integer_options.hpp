@@ -4,7 +4,6 @@
 #define BODYSCHEMA_SRC_CLI_INTEGER_OPTIONS_HPP_
 
 #include <CLI/CLI.hpp>
-#include <charconv>
 #include <functional>
 #include <limits>
 #include <list>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "cli/whole_integer.hpp"
 
 namespace bodyschema::cli {
 
@@ -21,18 +21,14 @@ namespace bodyschema::cli {
 // integer within T's range (out-of-range values are refused, never clamped).
 template <typename T>
 T ParseInteger(const std::string& flag, const std::string& text) {
-  const char* begin = text.data();
-  const char* end = begin + text.size();
-  if (begin != end && *begin == '+') ++begin;
-  T value{};
-  const auto [ptr, ec] = std::from_chars(begin, end, value);
-  if (begin == end || ec != std::errc() || ptr != end) {
+  const std::optional<T> value = WholeInteger<T>(text.rfind('+', 0) == 0 ? text.substr(1) : text);
+  if (!value) {
     const std::string shown = text.size() <= 40 ? text : text.substr(0, 40) + "...";
     throw UsageError("option " + flag + " " + shown + ": not an integer in " +
                      std::to_string(std::numeric_limits<T>::min()) + ".." +
                      std::to_string(std::numeric_limits<T>::max()));
   }
-  return value;
+  return *value;
 }
 
 // Integer options are taken as text and parsed by ParseInteger after CLI11 is
