@@ -1,19 +1,14 @@
 // `bodyschema experiment`: the paper's Figures 5-8 as a report.
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
-#include <optional>
-#include <thread>
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
 #include "bodyschema/output_file.hpp"
-#include "bodyschema/sim.hpp"
 #include "cli/commands.hpp"
 #include "cli/experiment_plan.hpp"
 #include "cli/progress.hpp"
-#include "experiment/conditions.hpp"
 #include "experiment/runner.hpp"
 #include "experiment/shard_file.hpp"
 #include "report/figures.hpp"

@@ -29,9 +29,8 @@ Eigen::MatrixXd NormalisedChannels(const SensorWindows& windows) {
       mean_square += x[k] * x[k];
     }
     // flat: a variance no more than the rounding of a constant's
-    // (flat_variance.hpp), or none at all
-    const bool flat =
-        !(sum2 / L > internal::kFlatVarianceRounding * (mean_square / L)) || sum2 == 0.0;
+    // (flat_variance.hpp), none at all included
+    const bool flat = !(sum2 / L > internal::kFlatVarianceRounding * (mean_square / L));
     const double scale = flat ? 0.0 : 1.0 / std::sqrt(sum2);
     for (int k = 0; k < L; ++k) z(k, c) = (x[k] - mean) * scale;
   }

@@ -57,6 +57,17 @@ void SplitOverChannels(int threads, Search search) {
   if (failure) std::rethrow_exception(failure);
 }
 
+// Throws std::invalid_argument for a pair with a sensor outside 0 .. n - 1.
+inline void CheckPairsInRange(std::span<const SensorPair> pairs, int n) {
+  for (const SensorPair& p : pairs) {
+    if (p.i < 0 || p.i >= n || p.j < 0 || p.j >= n) {
+      throw std::invalid_argument("SearchPairs: pair (" + std::to_string(p.i) + ", " +
+                                  std::to_string(p.j) + ") is outside the " + std::to_string(n) +
+                                  " sensors");
+    }
+  }
+}
+
 // A list of pairs (LagSearch::SearchPairs) grouped by lagged channel j, as
 // the backends split their work: the indices of channel j's pairs are
 // order[offsets[j] .. offsets[j + 1]), in list order. Throws
@@ -65,15 +76,9 @@ struct PairsByChannel {
   std::vector<int> offsets, order;
 
   void Build(std::span<const SensorPair> pairs, int n) {
+    CheckPairsInRange(pairs, n);
     offsets.assign(static_cast<size_t>(n) + 1, 0);
-    for (const SensorPair& p : pairs) {
-      if (p.i < 0 || p.i >= n || p.j < 0 || p.j >= n) {
-        throw std::invalid_argument("SearchPairs: pair (" + std::to_string(p.i) + ", " +
-                                    std::to_string(p.j) + ") is outside the " + std::to_string(n) +
-                                    " sensors");
-      }
-      ++offsets[p.j + 1];
-    }
+    for (const SensorPair& p : pairs) ++offsets[p.j + 1];
     for (int j = 0; j < n; ++j) offsets[j + 1] += offsets[j];
     order.resize(pairs.size());
     std::vector<int> fill(offsets.begin(), offsets.end() - 1);

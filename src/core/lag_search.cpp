@@ -101,7 +101,7 @@ class ReferenceLagSearch final : public LagSearch {
 
   void SearchPairs(const SensorWindows& windows, std::span<const SensorPair> pairs,
                    PairLagResult* result) override {
-    internal::PairsByChannel().Build(pairs, windows.num_sensors);  // the range check
+    internal::CheckPairsInRange(pairs, windows.num_sensors);
     result->Resize(pairs.size());
     const std::vector<double> flat = FlatThresholds(windows);
     for (size_t k = 0; k < pairs.size(); ++k) {
