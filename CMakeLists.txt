@@ -72,6 +72,7 @@ bodyschema_library(core SOURCES
   src/core/paper_statistics.cpp
   src/core/robust_statistics.cpp
   src/core/similarity_statistics.cpp
+  src/core/activation_statistics.cpp
   src/core/fused_statistics.cpp
   src/core/part_statistics.cpp
   src/core/lag_diagnostics.cpp

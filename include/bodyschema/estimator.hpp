@@ -85,6 +85,10 @@ struct Snapshot {
   // sensors that never got a measurement with any other sensor; they sit at
   // the origin (the centroid of the others) in `positions`
   std::vector<int> unmeasured_sensors;
+  // the similarity and fused methods: the sensors whose readings rest at a
+  // level until an event (a touch) moves them; for two of them the similarity
+  // cue is how alike their activity is (docs/method.md, "Event-like channels")
+  std::vector<int> event_like_sensors;
   // the robust method with follow_changes: per ordered pair, how often a
   // change restarted its running mean (n x n, row-major; empty otherwise)
   std::vector<int64_t> restart_count;

@@ -81,6 +81,38 @@ struct EstimatorState {
   std::vector<double> similarity_sum;
   std::vector<double> similarity_products;
   int64_t similarity_count = 0;
+  // The similarity method's event-like channels (docs/method.md, "Event-like
+  // channels"; empty and 0 for the other methods). Whenever samples_seen is a
+  // multiple of buffer_length(), each sensor's ring is a block: its median
+  // reading and median |step| between samples take the slot rest_blocks mod
+  // 64 of the newest 64 blocks' (sensor-major, 64 per sensor), and the
+  // medians of those kept give its rest level and rest_step (reading units;
+  // 0 for a binary taxel at rest; Gaussian noise of sigma has a median |step|
+  // of 0.954 sigma; a median of m values is the (m/2+1)-th smallest); then
+  // the block's readings within 5 noise sigmas of that level, at rest, give
+  // the slot's count and the sums of their offsets from similarity_shift and
+  // of the offsets' squares; the others, active, the sum of their |reading -
+  // rest level|.
+  // Per sample, as the similarity sums (from the smoothing-th on; those before
+  // the first block once it is measured, with its band): the running sums of
+  // each sensor's activity a = the share of its newest `smoothing` readings
+  // beyond that band (per sensor the sum of a; per pair, i <= j, n x n
+  // row-major, the sum of a_i a_j); activity_count the samples they hold
+  // (= similarity_count from the first block on) and rest_blocks the blocks
+  // measured (both 0 until the first block; in a state resumed from a file of
+  // version 5 they start at its next block and hold fewer samples).
+  std::vector<double> rest_level;
+  std::vector<double> rest_step;
+  std::vector<double> activity_sum;
+  std::vector<double> block_level;
+  std::vector<double> block_step;
+  std::vector<int64_t> block_rest_count;
+  std::vector<double> block_rest_sum;
+  std::vector<double> block_rest_square;
+  std::vector<double> block_active_deviation;
+  std::vector<double> activity_products;
+  int64_t activity_count = 0;
+  int64_t rest_blocks = 0;
 };
 
 // One array of a state: a name for messages, and the member that holds it

@@ -17,15 +17,20 @@
 // for the paper's method), its autocorrelation sums (float64, one row of
 // lags per sensor) and their count (int64), and with ego_turn the heading of each ring slot
 // and the heading now (float64); the similarity method's sums (float64) and
-// its count (int64); last, the recording's last time (float64).
+// its count (int64), its rest levels, rest steps and activity sums (float64)
+// with the blocks' count (int64), its 64 blocks a sensor (level and step as
+// float64, the count at rest as int64, the rest's sum and square and the
+// active readings' deviation as float64), and its activity products
+// (float64) with their count (int64); last, the recording's last time (float64).
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
 // statistics, version 3 follow_changes, its innovation test and the part
 // statistics, version 4 an autocorrelation per sensor (it was their mean),
-// version 5 smoothing, neighbours and the similarity method's sums. Versions
-// 4 and 5 are read (a version 4 file has the defaults of what it lacks);
-// others are refused.
+// version 5 smoothing, neighbours and the similarity method's sums, version
+// 6 its rest levels and activity sums. Versions 4 to 6 are read (a version 4
+// file has the defaults of the options it lacks; a stage an older file lacks
+// starts from zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -37,7 +42,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 5;
+inline constexpr uint32_t kStateFileVersion = 6;
 inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {

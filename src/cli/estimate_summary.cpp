@@ -195,6 +195,10 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     }
     summary << "\n";
   }
+  if (!snapshot.event_like_sensors.empty()) {
+    summary << "event-like sensors: " << snapshot.event_like_sensors.size() << " of " << n
+            << " (at rest until touched: their activity is the similarity cue)\n";
+  }
   summary << "sensors never measured: ";
   if (snapshot.unmeasured_sensors.empty()) summary << "none";
   for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "core/activation_statistics.hpp"
 #include "core/lag_diagnostics.hpp"
 #include "core/pair_statistics.hpp"
 #include "core/part_statistics.hpp"
@@ -158,6 +159,13 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.message = std::move(mapping.message);
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.unmeasured_sensors);
+  if (state_.options.similarity_sums()) {
+    const std::vector<internal::SensorActivity> kinds = internal::ClassifySensors(state_);
+    for (int c = 0; c < state_.num_sensors; ++c) {
+      if (kinds[c] == internal::SensorActivity::kEventLike)
+        snapshot.event_like_sensors.push_back(c);
+    }
+  }
   if (state_.options.robust_lags() && state_.options.follow_changes) {
     snapshot.restart_count = state_.restart_count;
   }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "core/activation_statistics.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema {
@@ -35,6 +36,18 @@ constexpr StateArray kSimilaritySums[] = {{"similarity_shift", &S::similarity_sh
                                           {"similarity_sum", &S::similarity_sum}};
 constexpr StateArray kSimilarityProducts[] = {{"similarity_products", &S::similarity_products}};
 constexpr StateScalar kSimilarityCount[] = {{"similarity_count", nullptr, &S::similarity_count}};
+constexpr StateArray kRest[] = {{"rest_level", &S::rest_level},
+                                {"rest_step", &S::rest_step},
+                                {"activity_sum", &S::activity_sum}};
+constexpr StateScalar kRestBlocks[] = {{"rest_blocks", nullptr, &S::rest_blocks}};
+constexpr StateArray kBlocks[] = {{"block_level", &S::block_level},
+                                  {"block_step", &S::block_step},
+                                  {"block_rest_count", nullptr, &S::block_rest_count},
+                                  {"block_rest_sum", &S::block_rest_sum},
+                                  {"block_rest_square", &S::block_rest_square},
+                                  {"block_active_deviation", &S::block_active_deviation}};
+constexpr StateArray kActivityProducts[] = {{"activity_products", &S::activity_products}};
+constexpr StateScalar kActivityCount[] = {{"activity_count", nullptr, &S::activity_count}};
 
 const StateGroup kGroups[] = {
     {"the ring", kRing, {},
@@ -54,6 +67,15 @@ const StateGroup kGroups[] = {
      [](const S& s) { return Similarity(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 5},
     {"the similarity products", kSimilarityProducts, kSimilarityCount,
      [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 5},
+    {"the rest levels", kRest, kRestBlocks,
+     [](const S& s) { return Similarity(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 6},
+    {"the rest blocks", kBlocks, {},
+     [](const S& s) {
+       return Similarity(s) ? static_cast<size_t>(s.num_sensors) * internal::kRestHistory : 0;
+     },
+     6},
+    {"the activity products", kActivityProducts, kActivityCount,
+     [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 6},
 };
 
 }  // namespace

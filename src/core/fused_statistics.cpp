@@ -2,19 +2,22 @@
 // lag statistics and the similarity map's running sums side by side, two
 // cues of each pair's distance, mapped together by nonmetric SMACOF
 // (cue_fusion.hpp).
+#include <algorithm>
 #include <utility>
 
 #include "bodyschema/cue_fusion.hpp"
 #include "bodyschema/isomap.hpp"
 #include "bodyschema/smacof.hpp"
+#include "core/activation_statistics.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
 namespace {
 
 // The lags' layout starts the fit when they know at least this share of the
-// pairs of the sensors measured (by either cue); below it (a touch skin, whose far pairs are
-// never active together) the similarity's Isomap layout does.
+// pairs of the sensors measured (by either cue) and most sensors are not
+// event-like; else (a touch skin, whose far pairs are never active together)
+// the similarity's Isomap layout does.
 constexpr double kLagStartShare = 0.5;
 
 class FusedStatistics final : public PairStatistics {
@@ -64,6 +67,14 @@ double LagShare(const Dissimilarities& lags, const Dissimilarities& similarity) 
                        : 0.0;
 }
 
+// A skin of pressure taxels: their windows hold noise, never flat, so the
+// lags know every pair, and most of them are noise.
+bool MostlyEventLike(const EstimatorState& state) {
+  const std::vector<SensorActivity> kinds = ClassifySensors(state);
+  const auto event_like = std::count(kinds.begin(), kinds.end(), SensorActivity::kEventLike);
+  return 2 * event_like > static_cast<ptrdiff_t>(kinds.size());
+}
+
 // The similarity as a cue that grows with distance beyond its neighbours:
 // the geodesics of Isomap's graph (a raw similarity saturates for far pairs).
 Dissimilarities GeodesicCue(const Dissimilarities& similarity, int neighbours) {
@@ -88,7 +99,7 @@ MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilar
                                    const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
   const int dim = state.options.dim, neighbours = state.options.neighbours;
   const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
-  const bool lags_start = LagShare(lags, similarity) >= kLagStartShare;
+  const bool lags_start = LagShare(lags, similarity) >= kLagStartShare && !MostlyEventLike(state);
   MappingResult start =
       lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, neighbours);
   if (start.status != MappingStatus::kOk) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/activation_statistics.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
@@ -25,8 +26,9 @@ class SimilarityStatistics final : public PairStatistics {
   void Check(const EstimatorState& state) const override;
 
  private:
-  // Pearson's r of every pair (n x n, 1 on the diagonal), and which sensors
-  // are flat (0 for a pair with one).
+  // Pearson's r of every pair (n x n, 1 on the diagonal): of their
+  // activity for two event-like sensors, else of their readings; and which
+  // sensors are flat or at rest (0 for a pair with one).
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
 
   std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
@@ -56,19 +58,21 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
     for (int j = i; j < n; ++j) row[j] += y[i] * y[j];
   }
   ++state->similarity_count;
+  AddActivationSample(state, &smoothed_);
 }
 
-Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
-                                          std::vector<char>* flat) const {
-  const int n = state.num_sensors;
-  const double count = static_cast<double>(state.similarity_count);
+// Pearson's r of every pair from running sums over `count` samples (sums
+// per sensor, products i <= j row-major; the values' shift cancels), 1 on the
+// diagonal; flat sensors (0 for a pair with one) marked in `flat`.
+Matrix CorrelationsFromSums(int n, double count, const std::vector<double>& sum,
+                            const std::vector<double>& products, std::vector<char>* flat) {
   Matrix r(n, n);
   flat->assign(static_cast<size_t>(n), 1);
   if (count == 0.0) return r;
   std::vector<double> mean(n), deviation(n);
   for (int i = 0; i < n; ++i) {
-    mean[i] = state.similarity_sum[i] / count;
-    const double square = state.similarity_products[static_cast<size_t>(i) * n + i] / count;
+    mean[i] = sum[i] / count;
+    const double square = products[static_cast<size_t>(i) * n + i] / count;
     const double variance = square - mean[i] * mean[i];
     (*flat)[i] = !(variance > kFlatShare * square);
     deviation[i] = (*flat)[i] ? 0.0 : std::sqrt(variance);
@@ -78,9 +82,39 @@ Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
     for (int j = i + 1; j < n; ++j) {
       if ((*flat)[i] || (*flat)[j]) continue;
       const double covariance =
-          state.similarity_products[static_cast<size_t>(i) * n + j] / count - mean[i] * mean[j];
+          products[static_cast<size_t>(i) * n + j] / count - mean[i] * mean[j];
       r(i, j) = r(j, i) = std::clamp(covariance / (deviation[i] * deviation[j]), -1.0, 1.0);
     }
+  }
+  return r;
+}
+
+Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
+                                          std::vector<char>* flat) const {
+  const int n = state.num_sensors;
+  Matrix r = CorrelationsFromSums(n, static_cast<double>(state.similarity_count),
+                                  state.similarity_sum, state.similarity_products, flat);
+  // two event-like sensors: how alike their activity is, not their
+  // readings; a sensor that only ever read noise at rest: unmeasured
+  const std::vector<SensorActivity> kinds = ClassifySensors(state);
+  if (std::all_of(kinds.begin(), kinds.end(),
+                  [](SensorActivity k) { return k == SensorActivity::kContinuous; })) {
+    return r;
+  }
+  std::vector<char> inactive;
+  const Matrix activity =
+      CorrelationsFromSums(n, static_cast<double>(state.activity_count), state.activity_sum,
+                           state.activity_products, &inactive);
+  auto event_like = [&](int i) { return kinds[i] == SensorActivity::kEventLike && !inactive[i]; };
+  for (int i = 0; i < n; ++i) {
+    if (kinds[i] == SensorActivity::kAtRest) (*flat)[i] = 1;
+    for (int j = i + 1; j < n; ++j) {
+      if (event_like(i) && event_like(j)) r(i, j) = r(j, i) = activity(i, j);
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!(*flat)[i]) continue;
+    for (int j = 0; j < n; ++j) r(i, j) = r(j, i) = 0.0;
   }
   return r;
 }
@@ -148,6 +182,7 @@ void CheckSimilaritySums(const EstimatorState& s) {
       }
     }
   }
+  CheckActivationStatistics(s);
 }
 
 std::unique_ptr<PairStatistics> CreateSimilarityStatistics() {

@@ -241,7 +241,15 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.samples_seen = in.I64();
   s.updates = in.I64();
   for (const StateGroup& group : StateGroups()) {
-    if (group.version > version) continue;
+    if (group.version > version) {
+      // a stage the file's version did not keep starts from nothing
+      const size_t missing = group.length(s);
+      for (const StateArray& array : group.arrays) {
+        if (array.reals) (s.*array.reals).assign(missing, 0.0);
+        if (array.counts) (s.*array.counts).assign(missing, 0);
+      }
+      continue;
+    }
     const uint64_t length = in.U64();
     for (const StateArray& array : group.arrays) {
       if (array.reals) {

@@ -132,6 +132,7 @@ class PyEstimator {
               weights.mutable_data());
     d["weights"] = weights;
     d["unmeasured_sensors"] = s.unmeasured_sensors;
+    d["event_like_sensors"] = s.event_like_sensors;
     d["samples_seen"] = s.samples_seen;
     d["updates"] = s.updates;
     d["window_used"] = s.window_used;
@@ -298,7 +299,8 @@ option, with the command line's message.)doc")
            "old names), lag_diagnostics (how this run's lag searches went: updates, "
            "pair_updates, measured, on_edge, weak), counts "
            "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
-           "unmeasured_sensors, samples_seen, updates, status ('ok', 'not enough data', "
+           "unmeasured_sensors, event_like_sensors (the similarity and fused methods: sensors "
+           "at rest until touched), samples_seen, updates, status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "
            "(n x n: how often a change restarted each ordered pair).")
       .def_property_readonly("num_sensors", [](const PyEstimator& e) {

@@ -128,6 +128,30 @@ TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
   }
 }
 
+// States of file version 5 (tests/data/states, written by the version
+// before the similarity sums gained their rest levels, from the first 1234
+// rows of `simulate khepera-rotate --steps 3000 --seed 3`): resumed, they
+// give one whole run's positions (the light sensors are not event-like, so
+// the sums the file lacks change nothing).
+TEST_F(Resume, StatesOfVersionFiveLoadAndResume) {
+  const std::string states = std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/";
+  ASSERT_EQ(Run("simulate khepera-rotate --steps 3000 --seed 3 -o sim.csv").exit_code, 0);
+  std::istringstream in(ReadFile(dir() / "sim.csv"));
+  std::string line, rest;
+  for (int k = 0; std::getline(in, line); ++k) {
+    if (k == 0 || k > 1234) rest += line + "\n";
+  }
+  WriteFile(dir() / "sim_rest.csv", rest);
+  for (const std::string method : {"fused", "similarity"}) {
+    ASSERT_EQ(Run("estimate sim.csv --method " + method + " -o whole_pos.csv").exit_code, 0);
+    const CommandResult resumed =
+        Run("estimate sim_rest.csv --resume '" + states + method + "-v5.state' -o rest_pos.csv");
+    ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+    EXPECT_NE(resumed.out.find("1234 samples seen before"), std::string::npos) << resumed.out;
+    EXPECT_EQ(ReadFile(dir() / "rest_pos.csv"), ReadFile(dir() / "whole_pos.csv")) << method;
+  }
+}
+
 TEST_F(Resume, APaperStateRefusesFollowChanges) {
   ASSERT_EQ(Run("estimate whole.csv --save-state paper.bin -o /dev/null").exit_code, 0);
   const CommandResult r = Run("estimate whole.csv --resume paper.bin --follow-changes on");
@@ -172,7 +196,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 7; this bodyschema reads versions 4 to 5", 1},
+                "version.bin: state file version 7; this bodyschema reads versions 4 to 6", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

@@ -9,7 +9,9 @@
 # period" line, and nothing else, when the time column's steps were checked;
 # the robust method, the direct backend and the state files were added with
 # sums from the code before the estimator became stages; the state files
-# changed once more, and only they, when version 5 added two options).
+# changed once more, and only they, when version 5 added two options, and
+# again when version 6 added the similarity sums' rest levels: the version,
+# and the three new groups' lengths, 0 for these methods).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

@@ -63,16 +63,19 @@ TEST(SimilarityMethod, StreamingCorrelationsMatchTheTwoPassDefinition) {
     std::vector<double> offset(n), scale(n);
     // offsets up to a million times the signal: the sums must not cancel
     for (int c = 0; c < n; ++c) offset[c] = (c % 2 ? 1e6 : -3.0), scale[c] = 0.5 + c;
+    // continuous signals: a sine well above the noise on every sensor (none
+    // is event-like or at rest, activation_statistics_test.cpp has those)
     for (int t = 0; t < samples; ++t) {
       const double common = std::sin(0.05 * t);
       for (int c = 0; c < n; ++c) {
         rows[static_cast<size_t>(t) * n + c] =
-            offset[c] + scale[c] * (common * (c + 1) / n + 0.5 * noise(rng));
+            offset[c] + scale[c] * (common * (0.7 + (c + 1.0) / n) + 0.5 * noise(rng));
       }
     }
     TdoaEstimator estimator(n, SimilarityOptions(smoothing));
     estimator.AddBlock(rows);
     const Snapshot snapshot = estimator.TakeSnapshot();
+    EXPECT_TRUE(snapshot.event_like_sensors.empty()) << trial;
     const Matrix expected = ReferenceCorrelations(rows, n, smoothing);
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {

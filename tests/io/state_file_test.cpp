@@ -86,7 +86,8 @@ TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
 TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
-  EXPECT_EQ(StateErrorOf(bytes), "s.bin: state file version 1; this bodyschema reads versions 4 to 5");
+  EXPECT_EQ(StateErrorOf(bytes),
+            "s.bin: state file version 1; this bodyschema reads versions 4 to 6");
 }
 
 std::string FileErrorOf(const std::string& path) {

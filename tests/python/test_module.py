@@ -104,6 +104,15 @@ def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recor
     smoothed = np.stack([np.convolve(c, kernel, "valid") for c in samples.T], axis=1)
     expected = np.corrcoef(smoothed.T)
     assert np.allclose(estimator.snapshot()["correlation_statistic"], expected, atol=1e-9)
+    # a swept field moves every signal: none rests until touched
+    assert list(estimator.snapshot()["event_like_sensors"]) == []
+    # a taxel at rest (noise about 0.2) but for presses of 1 is event-like
+    rng = np.random.default_rng(3)
+    taxels = np.column_stack([samples, 0.2 + 0.01 * rng.standard_normal(len(samples))])
+    taxels[(np.arange(len(samples)) % 97) < 6, 6] += 1.0
+    skin = bodyschema.Estimator(7, method="similarity")
+    skin.add_samples(taxels)
+    assert list(skin.snapshot()["event_like_sensors"]) == [6]
     with pytest.raises(ValueError, match=r"^neighbours 6 must be below the 6 sensors$"):
         bodyschema.Estimator(6, method="similarity", neighbours=6)
 

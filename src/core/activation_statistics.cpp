@@ -1,0 +1,204 @@
+// Event-like channels: each sensor's rest level, noise and rest variance
+// from its newest blocks, and running sums of its activity
+// (activation_statistics.hpp).
+#include "core/activation_statistics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/pair_statistics.hpp"
+
+namespace bodyschema::internal {
+namespace {
+
+// The (m / 2 + 1)-th smallest of m values: exact, so a binary taxel at rest
+// has a median |step| of exactly 0.
+double UpperMedian(std::vector<double>* values) {
+  auto middle = values->begin() + static_cast<ptrdiff_t>(values->size() / 2);
+  std::nth_element(values->begin(), middle, values->end());
+  return *middle;
+}
+
+double Band(const EstimatorState& state, int sensor) {
+  return kActiveNoiseSigmas * kNoiseSigmaPerMedianStep * state.rest_step[sensor];
+}
+
+// The ring, oldest sample first, is one block (activation_statistics.hpp).
+void MeasureBlock(EstimatorState* state, std::vector<double>* scratch) {
+  const int n = state->num_sensors, L = state->options.buffer_length();
+  const size_t slot = static_cast<size_t>(state->rest_blocks % kRestHistory);
+  const size_t kept = static_cast<size_t>(std::min<int64_t>(state->rest_blocks + 1, kRestHistory));
+  std::vector<double>& values = *scratch;
+  std::vector<double> block(static_cast<size_t>(L)), steps(static_cast<size_t>(L - 1));
+  for (int c = 0; c < n; ++c) {
+    for (int k = 0; k < L; ++k) {
+      block[k] = state->ring[static_cast<size_t>((state->ring_head + k) % L) * n + c];
+    }
+    for (int k = 1; k < L; ++k) steps[k - 1] = std::abs(block[k] - block[k - 1]);
+    const size_t first = static_cast<size_t>(c) * kRestHistory;
+    values = block;
+    state->block_level[first + slot] = UpperMedian(&values);
+    state->block_step[first + slot] = UpperMedian(&steps);
+    values.assign(state->block_level.begin() + first, state->block_level.begin() + first + kept);
+    state->rest_level[c] = UpperMedian(&values);
+    values.assign(state->block_step.begin() + first, state->block_step.begin() + first + kept);
+    state->rest_step[c] = UpperMedian(&values);
+    // the readings at rest, as offsets from the similarity's shift (fixed
+    // per sensor, so blocks of other rest levels pool)
+    const double level = state->rest_level[c], band = Band(*state, c);
+    const double shift = state->similarity_shift[c];
+    int64_t at_rest = 0;
+    double sum = 0.0, square = 0.0, beyond = 0.0;
+    for (double v : block) {
+      if (std::abs(v - level) > band) {
+        beyond += std::abs(v - level);
+        continue;
+      }
+      ++at_rest, sum += v - shift, square += (v - shift) * (v - shift);
+    }
+    state->block_rest_count[first + slot] = at_rest;
+    state->block_rest_sum[first + slot] = sum;
+    state->block_rest_square[first + slot] = square;
+    state->block_active_deviation[first + slot] = beyond;
+  }
+  ++state->rest_blocks;
+}
+
+}  // namespace
+
+namespace {
+
+// Adds the activity of the sample `back` samples before the newest (0: the
+// newest) to the sums: the share of the `smoothing` samples ending there
+// beyond the band.
+void AddActivity(EstimatorState* state, int back, std::vector<double>* scratch) {
+  const int n = state->num_sensors, L = state->options.buffer_length();
+  const int smoothing = state->options.smoothing;
+  std::vector<double>& activity = *scratch;
+  activity.assign(static_cast<size_t>(n), 0.0);
+  // the newest sample sits in the slot before ring_head
+  for (int k = back + 1; k <= back + smoothing; ++k) {
+    const double* row =
+        state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
+    for (int c = 0; c < n; ++c) {
+      activity[c] += std::abs(row[c] - state->rest_level[c]) > Band(*state, c) ? 1.0 : 0.0;
+    }
+  }
+  for (int c = 0; c < n; ++c) {
+    activity[c] /= smoothing;
+    state->activity_sum[c] += activity[c];
+  }
+  for (int i = 0; i < n; ++i) {
+    if (activity[i] == 0.0) continue;  // a row of zeros adds nothing
+    double* row = state->activity_products.data() + static_cast<size_t>(i) * n;
+    for (int j = i; j < n; ++j) row[j] += activity[i] * activity[j];
+  }
+  ++state->activity_count;
+}
+
+}  // namespace
+
+void AddActivationSample(EstimatorState* state, std::vector<double>* scratch) {
+  const int L = state->options.buffer_length(), smoothing = state->options.smoothing;
+  if (state->samples_seen >= L && state->samples_seen % L == 0) {
+    const bool first = state->rest_blocks == 0;
+    MeasureBlock(state, scratch);
+    // the ring's earlier samples, oldest first, with the first block's band:
+    // so the activity sums hold the samples the similarity's sums hold
+    if (first) {
+      for (int back = L - smoothing; back >= 1; --back) AddActivity(state, back, scratch);
+    }
+  }
+  if (state->rest_blocks > 0) AddActivity(state, 0, scratch);
+}
+
+std::vector<SensorActivity> ClassifySensors(const EstimatorState& state) {
+  const int n = state.num_sensors;
+  std::vector<SensorActivity> kinds(static_cast<size_t>(n), SensorActivity::kContinuous);
+  if (state.activity_count == 0) return kinds;
+  const size_t kept = static_cast<size_t>(std::min<int64_t>(state.rest_blocks, kRestHistory));
+  const double readings = static_cast<double>(kept) * state.options.buffer_length();
+  for (int c = 0; c < n; ++c) {
+    const size_t first = static_cast<size_t>(c) * kRestHistory;
+    double at_rest = 0.0, sum = 0.0, square = 0.0, beyond = 0.0;
+    for (size_t k = first; k < first + kept; ++k) {
+      at_rest += static_cast<double>(state.block_rest_count[k]);
+      sum += state.block_rest_sum[k];
+      square += state.block_rest_square[k];
+      beyond += state.block_active_deviation[k];
+    }
+    if (at_rest < kRestShare * readings) continue;
+    // the variance at rest over the blocks kept; a binary taxel's is 0, or rounding
+    const double noise = kNoiseSigmaPerMedianStep * state.rest_step[c];
+    const double mean = sum / at_rest, mean_square = square / at_rest;
+    if (mean_square - mean * mean > kRestVarianceRatio * noise * noise + 1e-12 * mean_square) {
+      continue;
+    }
+    if (state.activity_sum[c] == 0.0) {
+      kinds[c] = SensorActivity::kAtRest;
+      continue;
+    }
+    // noise's own tails pass the band by little, a touch by far; a sensor
+    // quiet in the blocks kept but active before keeps its activity
+    const double active_readings = readings - at_rest;
+    const bool clear =
+        active_readings == 0.0 || beyond >= kActiveNoiseSigmasMean * noise * active_readings;
+    if (clear) kinds[c] = SensorActivity::kEventLike;
+  }
+  return kinds;
+}
+
+void CheckActivationStatistics(const EstimatorState& s) {
+  const size_t n = s.num_sensors;
+  const int64_t L = s.options.buffer_length();
+  // a state resumed from a version-5 file starts these at its next block
+  // (then the activity sums hold fewer samples than the similarity's)
+  const bool fresh = s.rest_blocks > 0 && s.rest_blocks == s.samples_seen / L;
+  if (s.rest_blocks < 0 || s.rest_blocks > s.samples_seen / L || s.activity_count < 0 ||
+      s.activity_count > s.similarity_count || (fresh && s.activity_count != s.similarity_count) ||
+      (s.rest_blocks == 0) != (s.activity_count == 0)) {
+    Inconsistent("rest_blocks or activity_count disagrees with samples_seen");
+  }
+  const size_t kept = static_cast<size_t>(std::min<int64_t>(s.rest_blocks, kRestHistory));
+  std::vector<double> values;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t first = i * kRestHistory;
+    for (size_t k = first; k < first + kRestHistory; ++k) {
+      const bool used = k < first + kept;
+      if (!std::isfinite(s.block_level[k]) || !(s.block_step[k] >= 0.0) ||
+          !std::isfinite(s.block_step[k]) || s.block_rest_count[k] < 0 ||
+          s.block_rest_count[k] > L || !std::isfinite(s.block_rest_sum[k]) ||
+          !(s.block_active_deviation[k] >= 0.0) || !std::isfinite(s.block_active_deviation[k]) ||
+          (s.block_rest_count[k] == L && s.block_active_deviation[k] != 0.0) ||
+          !(s.block_rest_square[k] >= 0.0) || !std::isfinite(s.block_rest_square[k]) ||
+          (!used && (s.block_level[k] != 0.0 || s.block_step[k] != 0.0 ||
+                     s.block_rest_count[k] != 0 || s.block_rest_sum[k] != 0.0 ||
+                     s.block_active_deviation[k] != 0.0 || s.block_rest_square[k] != 0.0))) {
+        Inconsistent("block statistics out of range");
+      }
+    }
+    double rest_level = 0.0, rest_step = 0.0;
+    if (kept > 0) {
+      values.assign(s.block_level.begin() + first, s.block_level.begin() + first + kept);
+      rest_level = UpperMedian(&values);
+      values.assign(s.block_step.begin() + first, s.block_step.begin() + first + kept);
+      rest_step = UpperMedian(&values);
+    }
+    if (s.rest_level[i] != rest_level || s.rest_step[i] != rest_step) {
+      Inconsistent("rest_level or rest_step is not the median of its blocks");
+    }
+    if (!(s.activity_sum[i] >= 0.0 && s.activity_sum[i] <= s.activity_count * (1.0 + 1e-12))) {
+      Inconsistent("activity_sum out of range");
+    }
+    for (size_t j = 0; j < n; ++j) {
+      const double p = s.activity_products[i * n + j];
+      // activities lie in [0, 1]: a product sum is at most either sensor's sum
+      const double bound = std::min(s.activity_sum[i], s.activity_sum[j]) * (1.0 + 1e-9);
+      if ((j < i && p != 0.0) || (j >= i && !(p >= 0.0 && p <= bound + 1e-300))) {
+        Inconsistent("activity_products out of range");
+      }
+    }
+  }
+}
+
+}  // namespace bodyschema::internal

@@ -1,0 +1,58 @@
+// Event-like channels for the similarity cue (docs/method.md, "Event-like
+// channels"): a taxel rests at one level, with noise, until it is touched.
+// Pearson's r of such readings follows how a press shares its force between
+// the taxels under it; r of their activity (beyond the noise, or not) follows
+// whether they were touched together. Internal to the similarity and fused
+// methods; the numbers live in EstimatorState's rest and activity arrays.
+#ifndef BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
+#define BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
+
+#include <vector>
+
+#include "bodyschema/estimator_state.hpp"
+
+namespace bodyschema::internal {
+
+// A reading is active beyond this many noise sigmas from its rest level
+// (the binary skin's own threshold: 10% of full scale over 2% noise).
+inline constexpr double kActiveNoiseSigmas = 5.0;
+// Gaussian noise of sigma has a median |step| between samples of
+// 0.6745 sqrt(2) sigma.
+inline constexpr double kNoiseSigmaPerMedianStep = 1.0 / (0.6744897501960817 * 1.4142135623730951);
+// The blocks (buffer_length() samples each) whose medians give a sensor's
+// rest level and step: the newest 64.
+inline constexpr int kRestHistory = 64;
+// A sensor is at rest when, over the blocks kept, at least kRestShare of
+// its readings lie in the band and those vary (about their mean over all the
+// blocks) no more than kRestVarianceRatio times its noise variance
+// (measured: 0.9-1.3 for simulated taxels, 2-7 for the Khepera's light
+// sensors and the quadruped's). Never active, it only ever read noise;
+// else it is event-like if its active readings lie on average at least
+// kActiveNoiseSigmasMean noise sigmas from rest (simulated taxels: 31-175),
+// or with none in the blocks kept; else (a weak signal whose peaks pass the
+// band by little, as light sensors' do: 5.7-7.8) it is continuous.
+inline constexpr double kRestShare = 0.5;
+inline constexpr double kRestVarianceRatio = 1.8;
+inline constexpr double kActiveNoiseSigmasMean = 10.0;
+
+enum class SensorActivity {
+  kContinuous,  // its readings' r is the similarity cue
+  kEventLike,   // its activity's r, with another event-like sensor
+  kAtRest,      // never active, only noise about its rest level: unmeasured by the similarity
+};
+
+// After each sample is pushed and the similarity sums are added: measures a
+// block when one ends, then adds the sample to the rest and activity sums.
+// `scratch` keeps allocations out of the per-sample path.
+void AddActivationSample(EstimatorState* state, std::vector<double>* scratch);
+
+// Per sensor, by the rules above (all kContinuous before the first block).
+std::vector<SensorActivity> ClassifySensors(const EstimatorState& state);
+
+// Throws (Inconsistent) unless the rest and activity arrays are what the
+// sums above can hold.
+void CheckActivationStatistics(const EstimatorState& state);
+
+}  // namespace bodyschema::internal
+
+#endif  // BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
