@@ -146,8 +146,11 @@ struct StateGroup {
 // The groups, in the order a state file holds them.
 std::span<const StateGroup> StateGroups();
 
-// Sizes every group's arrays for the state's options and sensors, zeroed,
-// and zeroes the scalars.
+// Sizes one group's arrays for the state's options and sensors, zeroed, and
+// zeroes its scalars (a stage an older state file lacks starts so).
+void AllocateGroup(const StateGroup& group, EstimatorState* state);
+
+// The same for every group.
 void AllocateState(EstimatorState* state);
 
 }  // namespace bodyschema

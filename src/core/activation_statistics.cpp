@@ -64,10 +64,6 @@ void MeasureBlock(EstimatorState* state, std::vector<double>* scratch) {
   ++state->rest_blocks;
 }
 
-}  // namespace
-
-namespace {
-
 // Adds the activity of the sample `back` samples before the newest (0: the
 // newest) to the sums: the share of the `smoothing` samples ending there
 // beyond the band.

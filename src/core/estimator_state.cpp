@@ -82,18 +82,20 @@ const StateGroup kGroups[] = {
 
 std::span<const StateGroup> StateGroups() { return kGroups; }
 
-void AllocateState(EstimatorState* state) {
-  for (const StateGroup& group : kGroups) {
-    const size_t length = group.length(*state);
-    for (const StateArray& array : group.arrays) {
-      if (array.reals) (state->*array.reals).assign(length, 0.0);
-      if (array.counts) (state->*array.counts).assign(length, 0);
-    }
-    for (const StateScalar& scalar : group.scalars) {
-      if (scalar.real) state->*scalar.real = 0.0;
-      if (scalar.count) state->*scalar.count = 0;
-    }
+void AllocateGroup(const StateGroup& group, EstimatorState* state) {
+  const size_t length = group.length(*state);
+  for (const StateArray& array : group.arrays) {
+    if (array.reals) (state->*array.reals).assign(length, 0.0);
+    if (array.counts) (state->*array.counts).assign(length, 0);
   }
+  for (const StateScalar& scalar : group.scalars) {
+    if (scalar.real) state->*scalar.real = 0.0;
+    if (scalar.count) state->*scalar.count = 0;
+  }
+}
+
+void AllocateState(EstimatorState* state) {
+  for (const StateGroup& group : kGroups) AllocateGroup(group, state);
 }
 
 namespace internal {

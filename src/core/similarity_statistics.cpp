@@ -107,13 +107,13 @@ Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
                            state.activity_products, &inactive);
   auto event_like = [&](int i) { return kinds[i] == SensorActivity::kEventLike && !inactive[i]; };
   for (int i = 0; i < n; ++i) {
-    if (kinds[i] == SensorActivity::kAtRest) (*flat)[i] = 1;
     for (int j = i + 1; j < n; ++j) {
       if (event_like(i) && event_like(j)) r(i, j) = r(j, i) = activity(i, j);
     }
   }
   for (int i = 0; i < n; ++i) {
-    if (!(*flat)[i]) continue;
+    if (kinds[i] != SensorActivity::kAtRest) continue;
+    (*flat)[i] = 1;  // as a flat sensor's: no pair, 0 in r
     for (int j = 0; j < n; ++j) r(i, j) = r(j, i) = 0.0;
   }
   return r;

@@ -242,12 +242,7 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.updates = in.I64();
   for (const StateGroup& group : StateGroups()) {
     if (group.version > version) {
-      // a stage the file's version did not keep starts from nothing
-      const size_t missing = group.length(s);
-      for (const StateArray& array : group.arrays) {
-        if (array.reals) (s.*array.reals).assign(missing, 0.0);
-        if (array.counts) (s.*array.counts).assign(missing, 0);
-      }
+      AllocateGroup(group, &s);  // a stage the file's version did not keep
       continue;
     }
     const uint64_t length = in.U64();
