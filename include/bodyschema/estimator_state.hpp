@@ -86,10 +86,11 @@ struct EstimatorState {
   // multiple of buffer_length(), each sensor's ring is a block: its median
   // reading and median |step| between samples take the slot rest_blocks mod
   // 64 of the newest 64 blocks' (sensor-major, 64 per sensor), and the
-  // medians of those kept give its rest level and rest_step (reading units;
-  // 0 for a binary taxel at rest; Gaussian noise of sigma has a median |step|
-  // of 0.954 sigma; a median of m values is the (m/2+1)-th smallest); then
-  // the block's readings within 5 noise sigmas of that level, at rest, give
+  // medians of those kept give its rest level and rest step (reading units;
+  // derived, not kept; 0 for a binary taxel at rest; Gaussian noise of sigma
+  // has a median |step| of 0.954 sigma; a median of m values is the
+  // (m/2+1)-th smallest); then the block's readings within 5 noise sigmas of
+  // that level, at rest, give
   // the slot's count and the sums of their offsets from similarity_shift and
   // of the offsets' squares; the others, active, the sum of their |reading -
   // rest level|.
@@ -101,8 +102,6 @@ struct EstimatorState {
   // (= similarity_count from the first block on) and rest_blocks the blocks
   // measured (both 0 until the first block; in a state resumed from a file of
   // version 5 they start at its next block and hold fewer samples).
-  std::vector<double> rest_level;
-  std::vector<double> rest_step;
   std::vector<double> activity_sum;
   std::vector<double> block_level;
   std::vector<double> block_step;

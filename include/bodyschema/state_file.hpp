@@ -17,8 +17,8 @@
 // for the paper's method), its autocorrelation sums (float64, one row of
 // lags per sensor) and their count (int64), and with ego_turn the heading of each ring slot
 // and the heading now (float64); the similarity method's sums (float64) and
-// its count (int64), its rest levels, rest steps and activity sums (float64)
-// with the blocks' count (int64), its 64 blocks a sensor (level and step as
+// its count (int64), its activity sums (float64) with the blocks' count
+// (int64), its 64 blocks a sensor (level and step as
 // float64, the count at rest as int64, the rest's sum and square and the
 // active readings' deviation as float64), and its activity products
 // (float64) with their count (int64); last, the recording's last time (float64).

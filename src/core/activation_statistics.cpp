@@ -19,15 +19,26 @@ double UpperMedian(std::vector<double>* values) {
   return *middle;
 }
 
-double Band(const EstimatorState& state, int sensor) {
-  return kActiveNoiseSigmas * kNoiseSigmaPerMedianStep * state.rest_step[sensor];
+double Band(const RestLevels& rest, int sensor) {
+  return kActiveNoiseSigmas * kNoiseSigmaPerMedianStep * rest.step[sensor];
+}
+
+// Sensor c's rest level and step from its kept blocks.
+void RestOf(const EstimatorState& state, int c, RestLevels* rest, std::vector<double>* scratch) {
+  const size_t first = static_cast<size_t>(c) * kRestHistory;
+  const size_t kept = static_cast<size_t>(std::min<int64_t>(state.rest_blocks, kRestHistory));
+  std::vector<double>& values = *scratch;
+  values.assign(state.block_level.begin() + first, state.block_level.begin() + first + kept);
+  rest->level[c] = kept > 0 ? UpperMedian(&values) : 0.0;
+  values.assign(state.block_step.begin() + first, state.block_step.begin() + first + kept);
+  rest->step[c] = kept > 0 ? UpperMedian(&values) : 0.0;
 }
 
 // The ring, oldest sample first, is one block (activation_statistics.hpp).
-void MeasureBlock(EstimatorState* state, std::vector<double>* scratch) {
+void MeasureBlock(EstimatorState* state, RestLevels* rest, std::vector<double>* scratch) {
   const int n = state->num_sensors, L = state->options.buffer_length();
   const size_t slot = static_cast<size_t>(state->rest_blocks % kRestHistory);
-  const size_t kept = static_cast<size_t>(std::min<int64_t>(state->rest_blocks + 1, kRestHistory));
+  ++state->rest_blocks;  // the block below is kept from here on
   std::vector<double>& values = *scratch;
   std::vector<double> block(static_cast<size_t>(L)), steps(static_cast<size_t>(L - 1));
   for (int c = 0; c < n; ++c) {
@@ -39,13 +50,10 @@ void MeasureBlock(EstimatorState* state, std::vector<double>* scratch) {
     values = block;
     state->block_level[first + slot] = UpperMedian(&values);
     state->block_step[first + slot] = UpperMedian(&steps);
-    values.assign(state->block_level.begin() + first, state->block_level.begin() + first + kept);
-    state->rest_level[c] = UpperMedian(&values);
-    values.assign(state->block_step.begin() + first, state->block_step.begin() + first + kept);
-    state->rest_step[c] = UpperMedian(&values);
+    RestOf(*state, c, rest, scratch);
     // the readings at rest, as offsets from the similarity's shift (fixed
     // per sensor, so blocks of other rest levels pool)
-    const double level = state->rest_level[c], band = Band(*state, c);
+    const double level = rest->level[c], band = Band(*rest, c);
     const double shift = state->similarity_shift[c];
     int64_t at_rest = 0;
     double sum = 0.0, square = 0.0, beyond = 0.0;
@@ -61,13 +69,13 @@ void MeasureBlock(EstimatorState* state, std::vector<double>* scratch) {
     state->block_rest_square[first + slot] = square;
     state->block_active_deviation[first + slot] = beyond;
   }
-  ++state->rest_blocks;
 }
 
 // Adds the activity of the sample `back` samples before the newest (0: the
 // newest) to the sums: the share of the `smoothing` samples ending there
 // beyond the band.
-void AddActivity(EstimatorState* state, int back, std::vector<double>* scratch) {
+void AddActivity(EstimatorState* state, const RestLevels& rest, int back,
+                 std::vector<double>* scratch) {
   const int n = state->num_sensors, L = state->options.buffer_length();
   const int smoothing = state->options.smoothing;
   std::vector<double>& activity = *scratch;
@@ -77,7 +85,7 @@ void AddActivity(EstimatorState* state, int back, std::vector<double>* scratch) 
     const double* row =
         state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
     for (int c = 0; c < n; ++c) {
-      activity[c] += std::abs(row[c] - state->rest_level[c]) > Band(*state, c) ? 1.0 : 0.0;
+      activity[c] += std::abs(row[c] - rest.level[c]) > Band(rest, c) ? 1.0 : 0.0;
     }
   }
   for (int c = 0; c < n; ++c) {
@@ -94,18 +102,30 @@ void AddActivity(EstimatorState* state, int back, std::vector<double>* scratch) 
 
 }  // namespace
 
-void AddActivationSample(EstimatorState* state, std::vector<double>* scratch) {
+RestLevels CurrentRestLevels(const EstimatorState& state) {
+  RestLevels rest;
+  rest.level.assign(static_cast<size_t>(state.num_sensors), 0.0);
+  rest.step.assign(static_cast<size_t>(state.num_sensors), 0.0);
+  std::vector<double> scratch;
+  for (int c = 0; c < state.num_sensors; ++c) RestOf(state, c, &rest, &scratch);
+  return rest;
+}
+
+void AddActivationSample(EstimatorState* state, RestLevels* rest, std::vector<double>* scratch) {
   const int L = state->options.buffer_length(), smoothing = state->options.smoothing;
+  if (rest->level.size() != static_cast<size_t>(state->num_sensors)) {
+    *rest = CurrentRestLevels(*state);
+  }
   if (state->samples_seen >= L && state->samples_seen % L == 0) {
     const bool first = state->rest_blocks == 0;
-    MeasureBlock(state, scratch);
+    MeasureBlock(state, rest, scratch);
     // the ring's earlier samples, oldest first, with the first block's band:
     // so the activity sums hold the samples the similarity's sums hold
     if (first) {
-      for (int back = L - smoothing; back >= 1; --back) AddActivity(state, back, scratch);
+      for (int back = L - smoothing; back >= 1; --back) AddActivity(state, *rest, back, scratch);
     }
   }
-  if (state->rest_blocks > 0) AddActivity(state, 0, scratch);
+  if (state->rest_blocks > 0) AddActivity(state, *rest, 0, scratch);
 }
 
 std::vector<SensorActivity> ClassifySensors(const EstimatorState& state) {
@@ -114,6 +134,7 @@ std::vector<SensorActivity> ClassifySensors(const EstimatorState& state) {
   if (state.activity_count == 0) return kinds;
   const size_t kept = static_cast<size_t>(std::min<int64_t>(state.rest_blocks, kRestHistory));
   const double readings = static_cast<double>(kept) * state.options.buffer_length();
+  const RestLevels rest = CurrentRestLevels(state);
   for (int c = 0; c < n; ++c) {
     const size_t first = static_cast<size_t>(c) * kRestHistory;
     double at_rest = 0.0, sum = 0.0, square = 0.0, beyond = 0.0;
@@ -125,7 +146,7 @@ std::vector<SensorActivity> ClassifySensors(const EstimatorState& state) {
     }
     if (at_rest < kRestShare * readings) continue;
     // the variance at rest over the blocks kept; a binary taxel's is 0, or rounding
-    const double noise = kNoiseSigmaPerMedianStep * state.rest_step[c];
+    const double noise = kNoiseSigmaPerMedianStep * rest.step[c];
     const double mean = sum / at_rest, mean_square = square / at_rest;
     if (mean_square - mean * mean > kRestVarianceRatio * noise * noise + 1e-12 * mean_square) {
       continue;
@@ -156,7 +177,6 @@ void CheckActivationStatistics(const EstimatorState& s) {
     Inconsistent("rest_blocks or activity_count disagrees with samples_seen");
   }
   const size_t kept = static_cast<size_t>(std::min<int64_t>(s.rest_blocks, kRestHistory));
-  std::vector<double> values;
   for (size_t i = 0; i < n; ++i) {
     const size_t first = i * kRestHistory;
     for (size_t k = first; k < first + kRestHistory; ++k) {
@@ -172,16 +192,6 @@ void CheckActivationStatistics(const EstimatorState& s) {
                      s.block_active_deviation[k] != 0.0 || s.block_rest_square[k] != 0.0))) {
         Inconsistent("block statistics out of range");
       }
-    }
-    double rest_level = 0.0, rest_step = 0.0;
-    if (kept > 0) {
-      values.assign(s.block_level.begin() + first, s.block_level.begin() + first + kept);
-      rest_level = UpperMedian(&values);
-      values.assign(s.block_step.begin() + first, s.block_step.begin() + first + kept);
-      rest_step = UpperMedian(&values);
-    }
-    if (s.rest_level[i] != rest_level || s.rest_step[i] != rest_step) {
-      Inconsistent("rest_level or rest_step is not the median of its blocks");
     }
     if (!(s.activity_sum[i] >= 0.0 && s.activity_sum[i] <= s.activity_count * (1.0 + 1e-12))) {
       Inconsistent("activity_sum out of range");

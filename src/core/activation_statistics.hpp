@@ -41,10 +41,19 @@ enum class SensorActivity {
   kAtRest,      // never active, only noise about its rest level: unmeasured by the similarity
 };
 
+// Each sensor's rest level and median |step| (reading units): the medians of
+// its kept blocks' (0 before the first block). Derived from the state, so
+// not saved; the similarity stage keeps them between blocks.
+struct RestLevels {
+  std::vector<double> level, step;
+};
+RestLevels CurrentRestLevels(const EstimatorState& state);
+
 // After each sample is pushed and the similarity sums are added: measures a
-// block when one ends, then adds the sample to the rest and activity sums.
-// `scratch` keeps allocations out of the per-sample path.
-void AddActivationSample(EstimatorState* state, std::vector<double>* scratch);
+// block when one ends (and updates `rest`), then adds the sample to the
+// activity sums. `rest` empty (a stage new to a resumed state) is derived
+// first; `scratch` keeps allocations out of the per-sample path.
+void AddActivationSample(EstimatorState* state, RestLevels* rest, std::vector<double>* scratch);
 
 // Per sensor, by the rules above (all kContinuous before the first block).
 std::vector<SensorActivity> ClassifySensors(const EstimatorState& state);

@@ -36,9 +36,7 @@ constexpr StateArray kSimilaritySums[] = {{"similarity_shift", &S::similarity_sh
                                           {"similarity_sum", &S::similarity_sum}};
 constexpr StateArray kSimilarityProducts[] = {{"similarity_products", &S::similarity_products}};
 constexpr StateScalar kSimilarityCount[] = {{"similarity_count", nullptr, &S::similarity_count}};
-constexpr StateArray kRest[] = {{"rest_level", &S::rest_level},
-                                {"rest_step", &S::rest_step},
-                                {"activity_sum", &S::activity_sum}};
+constexpr StateArray kActivitySums[] = {{"activity_sum", &S::activity_sum}};
 constexpr StateScalar kRestBlocks[] = {{"rest_blocks", nullptr, &S::rest_blocks}};
 constexpr StateArray kBlocks[] = {{"block_level", &S::block_level},
                                   {"block_step", &S::block_step},
@@ -67,7 +65,7 @@ const StateGroup kGroups[] = {
      [](const S& s) { return Similarity(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 5},
     {"the similarity products", kSimilarityProducts, kSimilarityCount,
      [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 5},
-    {"the rest levels", kRest, kRestBlocks,
+    {"the activity sums", kActivitySums, kRestBlocks,
      [](const S& s) { return Similarity(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 6},
     {"the rest blocks", kBlocks, {},
      [](const S& s) {

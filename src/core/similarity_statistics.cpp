@@ -32,6 +32,7 @@ class SimilarityStatistics final : public PairStatistics {
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
 
   std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
+  RestLevels rest_;               // derived from the state's blocks, kept between them
 };
 
 void SimilarityStatistics::AddSample(EstimatorState* state) {
@@ -58,7 +59,7 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
     for (int j = i; j < n; ++j) row[j] += y[i] * y[j];
   }
   ++state->similarity_count;
-  AddActivationSample(state, &smoothed_);
+  AddActivationSample(state, &rest_, &smoothed_);
 }
 
 // Pearson's r of every pair from running sums over `count` samples (sums

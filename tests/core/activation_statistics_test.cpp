@@ -9,6 +9,7 @@
 
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/estimator.hpp"
+#include "core/activation_statistics.hpp"
 #include "support/refused_states.hpp"
 
 namespace bodyschema {
@@ -155,8 +156,9 @@ TEST(ActivationStatistics, MatchATwoPassReference) {
     const ReferenceSums want = Reference(rows, n, s.options.buffer_length(), smoothing);
     EXPECT_EQ(s.rest_blocks, want.blocks);
     EXPECT_EQ(s.activity_count, want.samples);
-    EXPECT_EQ(s.rest_level, want.level) << trial;  // exact: medians of the readings
-    EXPECT_EQ(s.rest_step, want.step) << trial;
+    const internal::RestLevels rest = internal::CurrentRestLevels(s);
+    EXPECT_EQ(rest.level, want.level) << trial;  // exact: medians of the readings
+    EXPECT_EQ(rest.step, want.step) << trial;
     EXPECT_EQ(s.block_rest_count, want.block_count) << trial;
     ExpectNearEach(s.block_rest_sum, want.block_sum, "block_rest_sum");
     ExpectNearEach(s.block_rest_square, want.block_square, "block_rest_square");
@@ -277,7 +279,7 @@ TEST(ActivationStatistics, AStateWithoutThemStartsThemAtTheNextBlock) {
   TdoaEstimator first(n, SmallOptions(EstimatorMethod::kSimilarity, 5));
   first.AddBlock(std::span<const double>(rows).first(505 * n));
   EstimatorState old = first.state();
-  for (auto* v : {&old.rest_level, &old.rest_step, &old.activity_sum, &old.activity_products,
+  for (auto* v : {&old.activity_sum, &old.activity_products,
                   &old.block_level, &old.block_step, &old.block_rest_sum, &old.block_rest_square,
                   &old.block_active_deviation}) {
     std::fill(v->begin(), v->end(), 0.0);
@@ -300,7 +302,6 @@ TEST(ActivationStatistics, StatesItCannotHaveWrittenAreRefused) {
       {{"activity_count", [](EstimatorState& s) { s.activity_count = s.samples_seen; }},
        {"activity_count", [](EstimatorState& s) { --s.activity_count; }},
        {"rest_blocks", [](EstimatorState& s) { ++s.rest_blocks; }},
-       {"rest_step", [](EstimatorState& s) { s.rest_step[2] = -1.0; }},
        {"block statistics", [](EstimatorState& s) { s.block_step[2 * 64] = -1.0; }},
        {"block statistics", [](EstimatorState& s) { s.block_level[3 * 64 + 63] = 0.5; }},
        {"activity_sum", [](EstimatorState& s) { s.activity_sum[0] = 1e9; }},
@@ -308,7 +309,7 @@ TEST(ActivationStatistics, StatesItCannotHaveWrittenAreRefused) {
        {"block statistics", [](EstimatorState& s) { s.block_rest_square[5] = -1.0; }},
        {"activity_products", [](EstimatorState& s) { s.activity_products[6 * 1 + 0] = 0.5; }},
        {"activity_products", [](EstimatorState& s) { s.activity_products[1] = -0.5; }},
-       {"rest_level", [](EstimatorState& s) { s.rest_level.pop_back(); }}});
+       {"block_level", [](EstimatorState& s) { s.block_level.pop_back(); }}});
   EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
 }
 
