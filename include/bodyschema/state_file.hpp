@@ -28,7 +28,7 @@
 // statistics, version 3 follow_changes, its innovation test and the part
 // statistics, version 4 an autocorrelation per sensor (it was their mean),
 // version 5 smoothing, neighbours and the similarity method's sums, version
-// 6 its rest levels and activity sums. Versions 4 to 6 are read (a version 4
+// 6 its blocks and activity sums. Versions 4 to 6 are read (a version 4
 // file has the defaults of the options it lacks; a stage an older file lacks
 // starts from zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_

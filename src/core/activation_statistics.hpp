@@ -3,7 +3,7 @@
 // Pearson's r of such readings follows how a press shares its force between
 // the taxels under it; r of their activity (beyond the noise, or not) follows
 // whether they were touched together. Internal to the similarity and fused
-// methods; the numbers live in EstimatorState's rest and activity arrays.
+// methods; the numbers live in EstimatorState's block and activity arrays.
 #ifndef BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
 
@@ -58,7 +58,7 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, std::vector<do
 // Per sensor, by the rules above (all kContinuous before the first block).
 std::vector<SensorActivity> ClassifySensors(const EstimatorState& state);
 
-// Throws (Inconsistent) unless the rest and activity arrays are what the
+// Throws (Inconsistent) unless the block and activity arrays are what the
 // sums above can hold.
 void CheckActivationStatistics(const EstimatorState& state);
 
