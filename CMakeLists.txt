@@ -33,6 +33,9 @@ find_package(Eigen3 3.3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
 option(BODYSCHEMA_FUZZ "Build the libFuzzer targets (clang; see scripts/sanitize.sh)" OFF)
+option(BODYSCHEMA_CLI_TESTS
+  "With the tests: also the command-line tests, which run the executable as a user would (the sanitizer build runs the library's tests and the fuzzers without them)"
+  ON)
 option(BODYSCHEMA_CORE_ONLY_CHECK
   "With the tests and the simulator: also build core_only/bodyschema, without the simulator, and test it"
   ON)

@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The second half of the README's test command (scripts/test.sh runs it):
-#  1. the whole test suite built with clang under ASan + UBSan (every report
-#     is fatal), with the libFuzzer targets and a short fuzz run of each;
+#  1. the library's tests built with clang under ASan + UBSan (every report
+#     is fatal), with the libFuzzer targets and a short fuzz run of each (the
+#     command-line tests, which run the executable as a user would, run in the
+#     ordinary build: under ASan they were half of this suite's time, running
+#     the library code the library's tests run here);
 #  2. a parallel experiment and a threaded lag search under TSan (clang:
 #     GCC's TSan breaks on the target_clones resolvers of the lag search).
 # Build folders: build-asan/, build-tsan/.
@@ -17,18 +20,34 @@ asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-poi
 cmake -S . -B build-asan $(bodyschema_generator build-asan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="$asan" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
-  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF >/dev/null
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF -DBODYSCHEMA_CLI_TESTS=OFF >/dev/null
 cmake --build build-asan -j "$jobs"
 # by ctest label, not: golden (the GCC build's bits), package (it builds
 # again without the sanitizers), long (whole-length simulations and
 # estimates, 10 s to a minute each under ASan: shorter runs execute the same
-# code, and TSan checks the threads) and browser (Chromium's part is the
-# same; the reports are written under ASan by the experiment's and the
-# pictures' tests). The core-only executable is not built: the option
-# changes which code is linked, not the code. The ordinary build runs all.
+# code, and TSan checks the threads), browser (Chromium's part is the same;
+# the reports are written under ASan by the report's tests) and cli (the
+# completion and man page checks). The core-only executable is not built:
+# the option changes which code is linked, not the code. The ordinary build
+# runs all.
 (cd build-asan &&
   ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1" \
-  ctest --output-on-failure -j "$jobs" --timeout 900 -LE '^(golden|package|long|browser)$')
+  ctest --output-on-failure -j "$jobs" --timeout 900 -LE '^(golden|package|long|browser|cli)$')
+# and the executable end to end under ASan, as a user runs it: an experiment
+# of every method on both robots with its report, and an estimate with every
+# output, saved and resumed
+asan_run() {
+  ASAN_OPTIONS="abort_on_error=1:detect_leaks=1" UBSAN_OPTIONS="print_stacktrace=1"     build-asan/bodyschema "$@" >/dev/null
+}
+rm -rf build-asan/end_to_end && mkdir build-asan/end_to_end
+e2e=build-asan/end_to_end
+asan_run experiment all --runs 1 --steps 1500 --jobs "$jobs" --out $e2e/experiment
+asan_run simulate khepera-rotate --steps 3000 -o $e2e/r.csv --truth $e2e/t.csv
+head -n 2001 $e2e/r.csv >$e2e/first.csv
+(head -n 1 $e2e/r.csv && tail -n +2002 $e2e/r.csv) >$e2e/rest.csv
+asan_run estimate $e2e/first.csv --method fused --save-state $e2e/s.state -o $e2e/first_positions.csv
+asan_run estimate $e2e/rest.csv --truth $e2e/t.csv --resume $e2e/s.state --history $e2e/h.csv \
+  --report $e2e/report --plot $e2e/p.svg --parts $e2e/parts.csv -o $e2e/p.csv
 
 cmake -S . -B build-tsan $(bodyschema_generator build-tsan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \

@@ -111,14 +111,17 @@ bodyschema_test(report_test SOURCES ${BODYSCHEMA_REPORT_TESTS} LIBS ${BODYSCHEMA
 
 # The command-line tests that need no simulator, compiled once: linked into
 # cli_test, and (with the simulator) into cli_core_only_test, which runs them
-# against the executable built without it.
-add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
-  cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/point_source_cli_test.cpp cli/model_auto_cli_test.cpp
-  cli/output_safety_cli_test.cpp
-  cli/limits_cli_test.cpp cli/frame_cli_test.cpp)
-bodyschema_test_sources(cli_common_tests)
-target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
-set(BODYSCHEMA_CLI_TESTS)
+# against the executable built without it. Without BODYSCHEMA_CLI_TESTS (the
+# sanitizer build) none of the command-line tests is built.
+if(BODYSCHEMA_CLI_TESTS)
+  add_library(cli_common_tests OBJECT cli/estimate_cli_test.cpp cli/estimate_pictures_test.cpp
+    cli/bench_cli_test.cpp cli/arrivals_cli_test.cpp cli/point_source_cli_test.cpp
+    cli/model_auto_cli_test.cpp cli/output_safety_cli_test.cpp cli/limits_cli_test.cpp
+    cli/frame_cli_test.cpp)
+  bodyschema_test_sources(cli_common_tests)
+  target_link_libraries(cli_common_tests PRIVATE bodyschema_io GTest::gtest)
+endif()
+set(BODYSCHEMA_CLI_TEST_SOURCES)
 
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test RUNS_CLI
@@ -127,7 +130,7 @@ if(BODYSCHEMA_BUILD_SIM)
     LIBS bodyschema_sim bodyschema_io LABELS sim)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp experiment/shard_file_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)
-  list(APPEND BODYSCHEMA_CLI_TESTS cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
+  list(APPEND BODYSCHEMA_CLI_TEST_SOURCES cli/simulate_cli_test.cpp cli/experiment_cli_test.cpp
        cli/experiment_shard_cli_test.cpp
        cli/reliability_cli_test.cpp cli/resume_cli_test.cpp cli/motion_scale_cli_test.cpp)
 
@@ -143,11 +146,13 @@ if(BODYSCHEMA_BUILD_SIM)
             ${CMAKE_CURRENT_BINARY_DIR}/outputs_unchanged_scratch)
   set_tests_properties(outputs_unchanged PROPERTIES LABELS golden)
 endif()
-add_executable(cli_test ${BODYSCHEMA_CLI_TESTS} $<TARGET_OBJECTS:cli_common_tests>)
-bodyschema_test_sources(cli_test)
-target_link_libraries(cli_test PRIVATE bodyschema_io GTest::gtest_main)
-add_dependencies(cli_test bodyschema)
-bodyschema_discover_tests(cli_test LABELS cli)
+if(BODYSCHEMA_CLI_TESTS)
+  add_executable(cli_test ${BODYSCHEMA_CLI_TEST_SOURCES} $<TARGET_OBJECTS:cli_common_tests>)
+  bodyschema_test_sources(cli_test)
+  target_link_libraries(cli_test PRIVATE bodyschema_io GTest::gtest_main)
+  add_dependencies(cli_test bodyschema)
+  bodyschema_discover_tests(cli_test LABELS cli)
+endif()
 
 # the Python module, with Debian's pytest, against the binary
 if(BODYSCHEMA_BUILD_PYTHON)
@@ -172,7 +177,7 @@ set_tests_properties(find_package_consumer PROPERTIES LABELS package)
 # (Only from the full build, so that the core-only build does not recurse.)
 set(BODYSCHEMA_CORE_ONLY_TESTS
   "EstimateCli.*:ArrivalsCli.*:BenchCli.*:EstimatePictures.*:FrameCli.*")
-if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_CORE_ONLY_CHECK)
+if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_CORE_ONLY_CHECK AND BODYSCHEMA_CLI_TESTS)
   add_executable(cli_core_only_test $<TARGET_OBJECTS:cli_common_tests>)
   target_link_libraries(cli_core_only_test PRIVATE bodyschema_io GTest::gtest_main)
   add_dependencies(cli_core_only_test bodyschema_core_only)

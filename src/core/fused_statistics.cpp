@@ -3,6 +3,7 @@
 // cues of each pair's distance, mapped together by nonmetric SMACOF
 // (cue_fusion.hpp).
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "bodyschema/cue_fusion.hpp"
