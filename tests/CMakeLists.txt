@@ -20,10 +20,17 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
 # core_reference_test: its references run Eigen's solvers (10x slower at -O0)
 set(BODYSCHEMA_TEST_COMPILE_OPTIONS "-O0" CACHE STRING
   "Compile options added to the test sources but core_reference_test's")
+# the sanitizer build: -fno-sanitize=all (its Eigen references compiled
+# without the sanitizers, half the compile time; the library code they test
+# keeps them)
+set(BODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS "" CACHE STRING
+  "Compile options added to core_reference_test's sources")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(${target} PRIVATE ${BODYSCHEMA_WARNINGS})
-  if(NOT target STREQUAL "core_reference_test")
+  if(target STREQUAL "core_reference_test")
+    target_compile_options(${target} PRIVATE ${BODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS})
+  else()
     target_compile_options(${target} PRIVATE ${BODYSCHEMA_TEST_COMPILE_OPTIONS})
   endif()
   target_compile_definitions(${target} PRIVATE ${BODYSCHEMA_TEST_DEFINITIONS})
@@ -45,15 +52,16 @@ endif()
 
 # Its tests found at test time (ctest runs --gtest_list_tests), not after
 # each link; suites named ...Long (whole-length runs) get the label "long"
-# and the shared recordings, the others LABELS. PROPERTIES: more test
-# properties, each with one value.
+# and the shared recordings (and a COST, so that ctest starts them before
+# the short ones: a fresh build folder has no test times to order by), the
+# others LABELS. PROPERTIES: more test properties, each with one value.
 set(BODYSCHEMA_LONG_TESTS "*Long.*")
 function(bodyschema_discover_tests target)
   cmake_parse_arguments(ARG "" "PREFIX" "LABELS;PROPERTIES" ${ARGN})
   foreach(kind IN ITEMS other long)
     if(kind STREQUAL "long")
       set(filter "${BODYSCHEMA_LONG_TESTS}")
-      set(properties LABELS long ${BODYSCHEMA_USES_RECORDINGS})
+      set(properties LABELS long COST 100 ${BODYSCHEMA_USES_RECORDINGS})
     else()
       set(filter "-${BODYSCHEMA_LONG_TESTS}")
       set(properties LABELS ${ARG_LABELS})
@@ -138,13 +146,13 @@ if(BODYSCHEMA_BUILD_SIM)
   add_test(NAME browser_reports
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/check_reports.py
             $<TARGET_FILE:bodyschema> ${CMAKE_CURRENT_BINARY_DIR}/browser_reports)
-  set_tests_properties(browser_reports PROPERTIES TIMEOUT 300 LABELS browser)
+  set_tests_properties(browser_reports PROPERTIES TIMEOUT 300 LABELS browser COST 50)
 
   # simulate, estimate and experiment outputs byte-identical to the golden sums
   add_test(NAME outputs_unchanged
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compat/outputs_unchanged.sh $<TARGET_FILE:bodyschema>
             ${CMAKE_CURRENT_BINARY_DIR}/outputs_unchanged_scratch)
-  set_tests_properties(outputs_unchanged PROPERTIES LABELS golden)
+  set_tests_properties(outputs_unchanged PROPERTIES LABELS golden COST 50)
 endif()
 if(BODYSCHEMA_CLI_TESTS)
   add_executable(cli_test ${BODYSCHEMA_CLI_TEST_SOURCES} $<TARGET_OBJECTS:cli_common_tests>)
@@ -158,7 +166,7 @@ endif()
 if(BODYSCHEMA_BUILD_PYTHON)
   add_test(NAME python_module
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_module PROPERTIES LABELS python ENVIRONMENT
+  set_tests_properties(python_module PROPERTIES LABELS python COST 50 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;BODYSCHEMA_CLI=$<TARGET_FILE:bodyschema>;BODYSCHEMA_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
 
@@ -166,7 +174,7 @@ endif()
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/find_package/run.sh ${PROJECT_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/find_package_scratch)
-set_tests_properties(find_package_consumer PROPERTIES LABELS package)
+set_tests_properties(find_package_consumer PROPERTIES LABELS package COST 50)
 
 # The build without the simulator, checked where the option changes anything:
 # its executable (main.cpp without simulate and experiment, linked without

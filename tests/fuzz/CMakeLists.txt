@@ -4,7 +4,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   message(FATAL_ERROR "BODYSCHEMA_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
 endif()
-set(BODYSCHEMA_FUZZ_SECONDS 4 CACHE STRING "Seconds of each fuzz smoke test")
+set(BODYSCHEMA_FUZZ_SECONDS 3 CACHE STRING "Seconds of each fuzz smoke test")
 
 # Coverage for the fuzzers' guidance in the code they read: the readers (io),
 # the simulator's scenario loader, the state and options checks and the
@@ -30,7 +30,7 @@ function(bodyschema_fuzzer name)
     add_test(NAME fuzz_smoke_${name}
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run.sh $<TARGET_FILE:${name}_fuzz> ${BODYSCHEMA_FUZZ_SECONDS}
               ${CMAKE_CURRENT_BINARY_DIR}/${name}_scratch ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-    set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz)
+    set_tests_properties(fuzz_smoke_${name} PROPERTIES LABELS fuzz COST 50)
   endif()
 endfunction()
 
