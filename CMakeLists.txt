@@ -136,7 +136,8 @@ if(BODYSCHEMA_BUILD_SIM)
     src/sim/khepera_behaviours.cpp
     src/sim/quadruped_behaviours.cpp
     src/sim/generic_behaviours.cpp
-    src/sim/skin_behaviours.cpp)
+    src/sim/skin_behaviours.cpp
+    src/sim/skin_model.cpp)
   target_link_libraries(bodyschema_sim PUBLIC bodyschema_core
     PRIVATE mujoco::mujoco nlohmann_json::nlohmann_json)
   target_compile_definitions(bodyschema_sim PRIVATE

@@ -134,7 +134,7 @@ set(BODYSCHEMA_CLI_TEST_SOURCES)
 if(BODYSCHEMA_BUILD_SIM)
   bodyschema_test(sim_test RUNS_CLI
     SOURCES sim/sensor_model_test.cpp sim/scenario_test.cpp sim/builtin_scenarios_test.cpp
-            sim/behaviour_registry_test.cpp
+            sim/behaviour_registry_test.cpp sim/skin_model_test.cpp
     LIBS bodyschema_sim bodyschema_io LABELS sim)
   bodyschema_test(experiment_test SOURCES experiment/runner_test.cpp experiment/shard_file_test.cpp
     LIBS bodyschema_experiment bodyschema_sim bodyschema_io LABELS sim)

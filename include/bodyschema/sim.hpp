@@ -89,12 +89,39 @@ struct TouchReading {
   double threshold = 0.1;  // of full scale, with binary
 };
 
+// A tactile skin made for the scenario (its "skin" object) rather than read
+// from a file: rows x cols taxels (MuJoCo touch sensors on box sites,
+// `pitch` apart) on the top of a flat patch (radius 0) or round a cylinder
+// of `radius` whose axis runs along x (a forearm: a row of taxels runs along
+// the axis, the rows follow each other round it), and a finger to stroke it
+// (a dome of small spheres on three slide joints with position servos, as
+// finger-strokes needs). Taxel k = row * cols + col sits at x = (col - (cols
+// - 1) / 2) pitch and, on the flat patch, y = (row - (rows - 1) / 2) pitch; on
+// the cylinder at the angle (row - (rows - 1) / 2) pitch / radius from its
+// top, so neighbours along the surface stay `pitch` apart.
+struct GeneratedSkin {
+  int rows = 0;  // 0: none
+  int cols = 0;
+  double pitch = 0.01;  // m
+  double radius = 0.0;  // m; 0 = flat
+};
+inline constexpr int kMaxSkinTaxels = 65536;
+// The rows may span at most this angle round a cylinder (radians, 120
+// degrees), so that the finger, pressing straight down, meets the skin.
+inline constexpr double kMaxSkinArc = 2.0943951023931953;
+// What is wrong with `skin` ("rows x cols is 70000 taxels: at most 65536"),
+// or "" when GeneratedSkinModel can build it.
+std::string GeneratedSkinProblem(const GeneratedSkin& skin);
+// The MJCF text of a `skin` without a problem.
+std::string GeneratedSkinModel(const GeneratedSkin& skin);
+
 // A scenario file (JSON), resolved. See docs/scenarios.md for the schema.
 struct Scenario {
   std::string name;         // file stem, e.g. "khepera-rotate"
   std::string description;
   std::string file;         // where it was read from
   std::vector<std::string> model_files;  // MJCF files, composed in this order
+  GeneratedSkin skin;                    // composed before the files when rows > 0
   std::string base_body;    // the robot's body; "" = root body of the first sensor
   std::array<double, 3> light{0.0, 0.0, 0.5};  // point light, m, world frame
   double step = 0.064;      // control and recording step, s

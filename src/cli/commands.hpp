@@ -114,6 +114,8 @@ struct SimulateArgs {
   std::optional<int64_t> steps;
   std::optional<uint64_t> seed;
   std::optional<double> noise;
+  std::string taxels;                 // "ROWSxCOLS": the generated skin's size; "" = the scenario's
+  std::optional<double> skin_radius;  // m, the generated skin's cylinder; 0 = flat
   std::string output;      // recording CSV, "-" = standard output
   std::string truth;       // optional positions CSV (the layout the run ends with)
   std::string truth_before_move;  // optional: with a move_sensor, the layout before it

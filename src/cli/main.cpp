@@ -1,7 +1,6 @@
-// Command-line entry point: parses arguments (CLI11 lives only here); every
-// error becomes one line on stderr and a non-zero exit code (cli/exit_codes).
-// `simulate` and `experiment` exist when the simulator is built
-// (BODYSCHEMA_WITH_SIM).
+// Command-line entry point: parses arguments (CLI11 lives only here); every error becomes one
+// line on stderr and a non-zero exit code (cli/exit_codes). `simulate` and `experiment` exist
+// when the simulator is built (BODYSCHEMA_WITH_SIM).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <iostream>
@@ -280,8 +279,8 @@ CLI::App* AddBenchCommand(CLI::App* app, bodyschema::cli::BenchArgs* bench) {
 CLI::App* AddSimulateCommand(CLI::App* app, bodyschema::cli::SimulateArgs* simulate) {
   CLI::App* simulate_command = app->add_subcommand(
       "simulate",
-      "Simulate a scenario in MuJoCo and write a recording CSV (time column in seconds, one "
-      "column per light sensor, readings in [0, 1] plus noise).");
+      "Simulate a scenario in MuJoCo and write a recording CSV (time column in seconds, one column "
+      "per light sensor or taxel, readings in [0, 1] plus noise).");
   simulate_command->add_option("scenario", simulate->scenario,
                                "A built-in scenario name (see --list) or a scenario JSON file");
   simulate_command->add_flag("--list", simulate->list,
@@ -294,6 +293,10 @@ CLI::App* AddSimulateCommand(CLI::App* app, bodyschema::cli::SimulateArgs* simul
                                "scenario's)");
   simulate_command->add_option("--noise", simulate->noise,
                                "Gaussian noise sigma, fraction of full scale (0.1 = 10%; 0 = none)");
+  simulate_command->add_option("--taxels", simulate->taxels,
+                               "ROWSxCOLS: a generated skin's size (at most 65536 taxels)");
+  simulate_command->add_option("--skin-radius", simulate->skin_radius,
+                               "m: a generated skin round a cylinder along x; 0 = flat");
   simulate_command->add_option("-o,--output", simulate->output, "Recording CSV; - = stdout");
   simulate_command->add_option("--truth", simulate->truth,
                                "Write each sensor's position in its body's frame (m): "
@@ -383,11 +386,7 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::ExtrasError& e) {
     std::cerr << "bodyschema: error: " << UnknownOption(app, argc, argv).value_or(e.what()) << "\n";
     return 2;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::Success& e) {
+  } catch (const CLI::Success& e) {  // --help, --help-all, --version: CLI11's own ends
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::cerr << "bodyschema: error: " << e.what() << "\n";

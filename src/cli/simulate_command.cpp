@@ -1,5 +1,6 @@
 // `bodyschema simulate`: a scenario in, a recording (and truth, trajectory) out.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -60,7 +61,43 @@ void PrintScenarioList() {
   }
 }
 
-// The scenario named, with --steps, --seed and --noise applied and checked.
+// --taxels ROWSxCOLS and --skin-radius on the scenario's generated skin.
+void ApplySkinOptions(const SimulateArgs& args, Scenario* scenario) {
+  if (args.taxels.empty() && !args.skin_radius) return;
+  const std::string option = args.taxels.empty() ? "--skin-radius" : "--taxels";
+  if (scenario->skin.rows == 0) {
+    throw UsageError("option " + option + ": " + scenario->file +
+                     " has no generated skin (no \"skin\" object)");
+  }
+  GeneratedSkin skin = scenario->skin;
+  const std::string quoted =
+      "option" + (args.taxels.empty() ? "" : " --taxels " + args.taxels) +
+      (args.skin_radius ? " --skin-radius " + FormatNumber(*args.skin_radius) : "");
+  if (!args.taxels.empty()) {
+    const size_t x = args.taxels.find('x');
+    const auto whole = [&](const std::string& text, int* value) {
+      int64_t parsed = 0;
+      const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), parsed);
+      if (text.empty() || error != std::errc() || end != text.data() + text.size() || parsed < 1 ||
+          parsed > kMaxSkinTaxels) {
+        throw UsageError(quoted + ": expected ROWSxCOLS, each 1 to " +
+                         std::to_string(kMaxSkinTaxels) + " (e.g. 64x64)");
+      }
+      *value = static_cast<int>(parsed);
+    };
+    if (x == std::string::npos) whole("", &skin.rows);
+    whole(args.taxels.substr(0, x), &skin.rows);
+    whole(args.taxels.substr(x + 1), &skin.cols);
+  }
+  if (args.skin_radius) skin.radius = *args.skin_radius;
+  if (const std::string problem = GeneratedSkinProblem(skin); !problem.empty()) {
+    throw UsageError(quoted + ": " + problem);
+  }
+  scenario->skin = skin;
+}
+
+// The scenario named, with --steps, --seed, --noise and the skin's options
+// applied and checked.
 Scenario ScenarioOfArgs(const SimulateArgs& args) {
   if (args.scenario.empty()) throw UsageError("simulate needs a SCENARIO (or --list)");
   if (args.output.empty()) throw UsageError("simulate needs -o RECORDING.csv (- = stdout)");
@@ -93,6 +130,7 @@ Scenario ScenarioOfArgs(const SimulateArgs& args) {
     }
     scenario.noise = *args.noise;
   }
+  ApplySkinOptions(args, &scenario);
   return scenario;
 }
 

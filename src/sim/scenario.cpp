@@ -135,6 +135,22 @@ std::string ResolveModel(const std::string& model, const fs::path& scenario_dir)
                          "' not found next to the scenario or in the models folder");
 }
 
+GeneratedSkin ParseSkin(const json& value) {
+  const Fields fields(value, "skin");
+  fields.RejectUnknown({"rows", "cols", "pitch", "radius"});
+  if (!fields.Has("rows")) fields.Fail("rows", "missing");
+  if (!fields.Has("cols")) fields.Fail("cols", "missing");
+  GeneratedSkin skin;
+  skin.rows = static_cast<int>(fields.Integer("rows", 0, 1, kMaxSkinTaxels));
+  skin.cols = static_cast<int>(fields.Integer("cols", 0, 1, kMaxSkinTaxels));
+  skin.pitch = fields.Positive("pitch", skin.pitch);
+  skin.radius = fields.Number("radius", 0.0);
+  if (const std::string problem = GeneratedSkinProblem(skin); !problem.empty()) {
+    throw sim::ConfigError("'skin': " + problem);
+  }
+  return skin;
+}
+
 BehaviourConfig ParseBehaviour(const json& value) {
   const Fields fields(value, "behaviour");
   BehaviourConfig config;
@@ -188,16 +204,21 @@ BehaviourConfig ParseBehaviour(const json& value) {
 // The scenario's fields, checked; model files resolved against its folder.
 Scenario ParseScenario(const json& root, const fs::path& scenario_dir) {
   const Fields fields(root, "");
-  fields.RejectUnknown({"description", "models", "base_body", "light", "step", "physics_substeps",
-                        "steps", "noise", "seed", "terrain", "behaviour", "move_sensor", "touch"});
+  fields.RejectUnknown({"description", "models", "skin", "base_body", "light", "step",
+                        "physics_substeps", "steps", "noise", "seed", "terrain", "behaviour",
+                        "move_sensor", "touch"});
   Scenario scenario;
   scenario.description = fields.String("description", "");
-  if (!fields.Has("models") || !fields.Get("models").is_array() || fields.Get("models").empty()) {
-    fields.Fail("models", "expected a non-empty array of MJCF file names");
-  }
-  for (const json& model : fields.Get("models")) {
-    if (!model.is_string()) fields.Fail("models", "expected a non-empty array of MJCF file names");
-    scenario.model_files.push_back(ResolveModel(model.get<std::string>(), scenario_dir));
+  if (fields.Has("skin")) scenario.skin = ParseSkin(fields.Get("skin"));
+  // with a generated skin the files are optional
+  const char* kModels = "expected a non-empty array of MJCF file names";
+  if (fields.Has("models") || scenario.skin.rows == 0) {
+    if (!fields.Has("models") || !fields.Get("models").is_array()) fields.Fail("models", kModels);
+    if (fields.Get("models").empty() && scenario.skin.rows == 0) fields.Fail("models", kModels);
+    for (const json& model : fields.Get("models")) {
+      if (!model.is_string()) fields.Fail("models", kModels);
+      scenario.model_files.push_back(ResolveModel(model.get<std::string>(), scenario_dir));
+    }
   }
   scenario.base_body = fields.String("base_body", "");
   scenario.light = fields.Vector3("light", scenario.light);

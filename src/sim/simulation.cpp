@@ -36,6 +36,14 @@ void InstallMujocoHandlers() {
   });
 }
 
+// `text` as the file `name` of `vfs` (MuJoCo's virtual files, read before the disk).
+void AddVirtualFile(mjVFS* vfs, const char* name, const std::string& text) {
+  if (mj_makeEmptyFileVFS(vfs, name, static_cast<int>(text.size())) != 0) {
+    throw std::runtime_error(std::string("MuJoCo: cannot create the virtual model file ") + name);
+  }
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs, name)], text.data(), text.size());
+}
+
 // A ray that starts on a surface hits it at once: start this far out.
 constexpr double kRayOffset = 1e-4;  // m
 
@@ -93,6 +101,7 @@ struct Simulation::Impl {
   int64_t facing = 0, shadowed = 0;  // readings with n . l > 0, and of those blocked
   // the moved sensor's index in `sites` (-1: none), its site before and after
   int moved = -1;
+  bool model_sensors_on = true;  // unless the model's own flags disable them
   std::array<mjtNum, 3> original_position{}, moved_position{};
   std::array<mjtNum, 4> moved_quaternion{};
 
@@ -102,8 +111,10 @@ struct Simulation::Impl {
   }
 
   void Load() {
-    // compose: one file including every model file of the scenario
+    // compose: one file including the generated skin, then every model file
     std::string xml = "<mujoco model=\"" + EscapeXml(scenario.name) + "\">\n";
+    const char* kSkin = "generated_skin.xml";
+    if (scenario.skin.rows > 0) xml += std::string("  <include file=\"") + kSkin + "\"/>\n";
     for (const std::string& file : scenario.model_files) {
       xml += "  <include file=\"" + EscapeXml(file) + "\"/>\n";
     }
@@ -111,10 +122,8 @@ struct Simulation::Impl {
     auto vfs = std::make_unique<mjVFS>();  // ~2 MB: on the heap
     mj_defaultVFS(vfs.get());
     const char* kMain = "scenario.xml";
-    if (mj_makeEmptyFileVFS(vfs.get(), kMain, static_cast<int>(xml.size())) != 0) {
-      throw std::runtime_error("MuJoCo: cannot create the virtual model file");
-    }
-    std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), kMain)], xml.data(), xml.size());
+    AddVirtualFile(vfs.get(), kMain, xml);
+    if (scenario.skin.rows > 0) AddVirtualFile(vfs.get(), kSkin, GeneratedSkinModel(scenario.skin));
     char error[1024] = "";
     {
       // the MJCF parser of MuJoCo 2.2 is not documented as thread-safe
@@ -125,6 +134,7 @@ struct Simulation::Impl {
     mj_deleteVFS(vfs.get());
     if (!model) throw sim::ConfigError(std::string("MuJoCo: ") + error);
     model->opt.timestep = scenario.step / scenario.physics_substeps;
+    model_sensors_on = !(model->opt.disableflags & mjDSBL_SENSOR);
 
     if (!scenario.terrain_hfield.empty()) {
       const int hfield = mj_name2id(model, mjOBJ_HFIELD, scenario.terrain_hfield.c_str());
@@ -309,7 +319,16 @@ struct Simulation::Impl {
       mj_forward(model, data);
       data->time += scenario.step;
     } else {
-      for (int k = 0; k < scenario.physics_substeps; ++k) mj_step(model, data);
+      // the sensors (the taxels' touch, most of a large skin's time) only in
+      // the last substep, whose values are read: they do not act on the physics
+      for (int k = 0; k < scenario.physics_substeps; ++k) {
+        if (k + 1 < scenario.physics_substeps || !model_sensors_on) {
+          model->opt.disableflags |= mjDSBL_SENSOR;
+        } else {
+          model->opt.disableflags &= ~mjDSBL_SENSOR;
+        }
+        mj_step(model, data);
+      }
       mj_kinematics(model, data);  // mj_step leaves the poses of before the step
     }
     ++steps_done;

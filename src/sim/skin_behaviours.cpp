@@ -1,5 +1,6 @@
-// A finger stroking a tactile skin (skin_patch.xml): straight strokes from
-// random places in random directions at random speeds, lifted between them.
+// A finger stroking a tactile skin (a generated skin, or skin_patch.xml):
+// straight strokes from random places in random directions at random
+// speeds, lifted between them.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -18,7 +19,8 @@ namespace {
 // onto the skin would read an impact many times its press). The press: the
 // fingertip's lowest point press_depth below the skin's top (the servos'
 // stiffness turns it into a force, and the dome spreads it over the taxels
-// under it).
+// under it). On a cylinder along x the press follows the surface's height
+// under the fingertip as the stroke goes round it.
 class FingerStrokes final : public Behaviour {
  public:
   FingerStrokes(const BehaviourConfig&, const Parameters& p, const mjModel* m, int)
@@ -28,7 +30,8 @@ class FingerStrokes final : public Behaviour {
         lift_max_(p.NonNegative("lift_max")),
         press_depth_(p.NonNegative("press_depth")),
         lift_height_(p.Positive("lift_height")),
-        area_half_(p.Positive("area_half")),
+        area_half_(p.NonNegative("area_half")),
+        area_margin_(p.NonNegative("area_margin")),
         stroke_min_(p.Positive("stroke_min")),
         stroke_max_(p.Positive("stroke_max")),
         touch_speed_(p.Positive("touch_speed")) {
@@ -40,24 +43,42 @@ class FingerStrokes final : public Behaviour {
       actuator_[axis] = FindActuator(m, std::string("finger_") + "xyz"[axis], name);
     }
     const int skin = FindBody(m, "skin", name), finger = FindBody(m, "finger", name);
-    // the skin's top and the fingertip's lowest point, in the finger's joint frame
+    // the skin's top (a box's, or a cylinder's axis height and radius) and
+    // the fingertip's lowest point, in the finger's joint frame
     double top = -INFINITY, lowest = INFINITY;
     for (int g = 0; g < m->ngeom; ++g) {
       if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_BOX) {
         top = std::max(
             top, m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2]);
       }
+      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_CYLINDER && radius_ == 0.0) {
+        if (!AlongX(m->geom_quat + 4 * g)) {
+          throw ConfigError("finger-strokes: the skin's cylinder must lie along x");
+        }
+        radius_ = m->geom_size[3 * g];
+        top = m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2];  // the axis
+      }
       if (m->geom_bodyid[g] == finger) {
         lowest = std::min(lowest, m->geom_pos[3 * g + 2] - m->geom_rbound[g]);
       }
     }
     if (!std::isfinite(top) || !std::isfinite(lowest)) {
-      throw ConfigError("finger-strokes needs a box geom on body 'skin' and geoms on 'finger'");
+      throw ConfigError(
+          "finger-strokes needs a box or cylinder geom on body 'skin' and geoms on 'finger'");
     }
     contact_ = top - (m->body_pos[3 * finger + 2] + lowest);
+    if (area_half_ > 0.0) {
+      area_ = {area_half_, area_half_};
+    } else {  // the outermost taxels', less the margin
+      area_ = TaxelExtent(m, skin);
+      for (double& half : area_) half -= area_margin_;
+      if (!(area_[0] > 0.0 && area_[1] > 0.0)) {
+        p.Fail("area_margin", "leaves no room for strokes within the skin's taxels");
+      }
+    }
   }
   void Reset(BehaviourContext& c) override {
-    target_ = {0.0, 0.0, contact_ + lift_height_};
+    target_ = {0.0, 0.0, Contact(0.0) + lift_height_};
     height_ = target_[2];
     lift_left_ = c.random->Uniform(lift_min_, lift_max_);
     stroke_left_ = 0.0;
@@ -69,15 +90,18 @@ class FingerStrokes final : public Behaviour {
       target_[0] += step * direction_[0];
       target_[1] += step * direction_[1];
       stroke_left_ -= step;
-      if (stroke_left_ <= 0.0) {  // lift, then choose the next stroke
-        height_ = contact_ + lift_height_;
+      if (stroke_left_ <= 0.0) {  // lift (above the skin's top), then choose the next stroke
+        height_ = Contact(0.0) + lift_height_;
         lift_left_ = c.random->Uniform(lift_min_, lift_max_);
+      } else if (radius_ > 0.0) {
+        height_ = Contact(target_[1]) - press_depth_;
       }
-    } else if ((lift_left_ -= c.step) <= 0.0) {
+    } else if ((lift_left_ -= c.step) <= 0.0 && target_[2] >= Contact(0.0)) {
+      // (clear of the top: on a cylinder the way to the next start may pass over it)
       const double angle = c.random->Uniform(0.0, 2 * kPi);
-      target_[0] = c.random->Uniform(-area_half_, area_half_);
-      target_[1] = c.random->Uniform(-area_half_, area_half_);
-      height_ = contact_ - press_depth_;
+      target_[0] = c.random->Uniform(-area_[0], area_[0]);
+      target_[1] = c.random->Uniform(-area_[1], area_[1]);
+      height_ = Contact(target_[1]) - press_depth_;
       direction_ = {std::cos(angle), std::sin(angle)};
       speed_ = c.random->Uniform(speed_min_, speed_max_);
       stroke_left_ = c.random->Uniform(stroke_min_, stroke_max_);
@@ -88,14 +112,40 @@ class FingerStrokes final : public Behaviour {
   }
 
  private:
+  // finger_z where the fingertip touches the skin above lateral position y
+  double Contact(double y) const {
+    if (radius_ == 0.0) return contact_;
+    return contact_ + std::sqrt(std::max(radius_ * radius_ - y * y, 0.0));
+  }
+  // whether a geom's quaternion turns its z axis (a cylinder's) onto +-x
+  static bool AlongX(const mjtNum* quat) {
+    mjtNum z[3], local[3] = {0, 0, 1};
+    mju_rotVecQuat(z, local, quat);
+    return std::abs(std::abs(z[0]) - 1.0) < 1e-6;
+  }
+  // the largest |x| and |y| of the skin's taxel* sites, in its body's frame
+  static std::array<double, 2> TaxelExtent(const mjModel* m, int skin) {
+    std::array<double, 2> extent{0.0, 0.0};
+    for (int s = 0; s < m->nsite; ++s) {
+      const char* site = mj_id2name(m, mjOBJ_SITE, s);
+      if (m->site_bodyid[s] != skin || !site || std::string(site).rfind("taxel", 0) != 0) continue;
+      for (int axis = 0; axis < 2; ++axis) {
+        extent[axis] = std::max(extent[axis], std::abs(m->site_pos[3 * s + axis]));
+      }
+    }
+    return extent;
+  }
   void Apply(BehaviourContext& c) const {
     for (int axis = 0; axis < 3; ++axis) c.data->ctrl[actuator_[axis]] = target_[axis];
   }
 
   double speed_min_, speed_max_, lift_min_, lift_max_, press_depth_, lift_height_, area_half_,
-      stroke_min_, stroke_max_, touch_speed_;
+      area_margin_, stroke_min_, stroke_max_, touch_speed_;
   int actuator_[3] = {-1, -1, -1};
-  double contact_ = 0.0;  // finger_z where the fingertip touches the skin
+  // finger_z where the fingertip touches a box skin's top, or a cylinder's axis
+  double contact_ = 0.0;
+  double radius_ = 0.0;           // the cylinder's, m; 0 = a box
+  std::array<double, 2> area_{};  // half-sides of the rectangle strokes start in, m
   std::array<double, 3> target_{};
   double height_ = 0.0;  // where target_[2] is heading
   std::array<double, 2> direction_{};
@@ -107,11 +157,12 @@ class FingerStrokes final : public Behaviour {
 std::vector<BehaviourEntry> SkinBehaviours() {
   return {
       {{"finger-strokes",
-        "a finger strokes a tactile skin (skin_patch.xml): straight strokes from a random "
-        "point of the square of half-side area_half round the skin's centre, in a random "
-        "direction, at a random speed, pressed press_depth into the skin; lifted by "
-        "lift_height (down and up at touch_speed) for a random time between strokes. Needs the "
-        "body 'skin' (a box geom, "
+        "a finger strokes a tactile skin (a scenario's generated skin, or skin_patch.xml): "
+        "straight strokes from a random point of the rectangle of the outermost taxels less "
+        "area_margin (or the square of half-side area_half) round the skin's centre, in a "
+        "random direction, at a random speed, pressed press_depth into the skin (following a "
+        "cylinder's surface); lifted by lift_height (down and up at touch_speed) for a random "
+        "time between strokes. Needs the body 'skin' (a box geom, or a cylinder along x, "
         "taxel* sites with touch sensors), the body 'finger' on three slide joints and the "
         "position servos finger_x, finger_y and finger_z.",
         {{"speed_min", 0.05, "m/s, the slowest stroke"},
@@ -120,7 +171,8 @@ std::vector<BehaviourEntry> SkinBehaviours() {
          {"lift_max", 0.4, "s, the longest pause"},
          {"press_depth", 0.004, "m the fingertip is pressed into the skin"},
          {"lift_height", 0.02, "m the finger rises between strokes"},
-         {"area_half", 0.06, "m, half the side of the square strokes start in"},
+         {"area_half", 0, "m, half the side of the square strokes start in; 0 = from the taxels"},
+         {"area_margin", 0.015, "m strokes start inside the outermost taxels, with area_half 0"},
          {"stroke_min", 0.05, "m, the shortest stroke"},
          {"stroke_max", 0.15, "m, the longest stroke"},
          {"touch_speed", 0.05, "m/s the finger comes down and rises at"}}},
