@@ -98,14 +98,17 @@ struct TouchReading {
 // finger-strokes needs). Taxel k = row * cols + col sits at x = (col - (cols
 // - 1) / 2) pitch and, on the flat patch, y = (row - (rows - 1) / 2) pitch; on
 // the cylinder at the angle (row - (rows - 1) / 2) pitch / radius from its
-// top, so neighbours along the surface stay `pitch` apart.
+// top, so neighbours along the surface stay `pitch` apart. More `fingers`
+// (finger, finger1, ...: each strokes on its own) pass through each other.
 struct GeneratedSkin {
   int rows = 0;  // 0: none
   int cols = 0;
   double pitch = 0.01;  // m
   double radius = 0.0;  // m; 0 = flat
+  int fingers = 1;
 };
 inline constexpr int kMaxSkinTaxels = 65536;
+inline constexpr int kMaxSkinFingers = 10;
 // The rows may span at most this angle round a cylinder (radians, 120
 // degrees), so that the finger, pressing straight down, meets the skin.
 inline constexpr double kMaxSkinArc = 2.0943951023931953;

@@ -116,6 +116,7 @@ struct SimulateArgs {
   std::optional<double> noise;
   std::string taxels;                 // "ROWSxCOLS": the generated skin's size; "" = the scenario's
   std::optional<double> skin_radius;  // m, the generated skin's cylinder; 0 = flat
+  std::optional<int64_t> fingers;     // the generated skin's fingers
   std::string output;      // recording CSV, "-" = standard output
   std::string truth;       // optional positions CSV (the layout the run ends with)
   std::string truth_before_move;  // optional: with a move_sensor, the layout before it

@@ -297,6 +297,8 @@ CLI::App* AddSimulateCommand(CLI::App* app, bodyschema::cli::SimulateArgs* simul
                                "ROWSxCOLS: a generated skin's size (at most 65536 taxels)");
   simulate_command->add_option("--skin-radius", simulate->skin_radius,
                                "m: a generated skin round a cylinder along x; 0 = flat");
+  integer_options.Add(simulate_command, "--fingers", &simulate->fingers,
+                      "Fingers stroking a generated skin, each on its own (1 to 10)");
   simulate_command->add_option("-o,--output", simulate->output, "Recording CSV; - = stdout");
   simulate_command->add_option("--truth", simulate->truth,
                                "Write each sensor's position in its body's frame (m): "
@@ -399,10 +401,9 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
 #ifdef M_TRIM_THRESHOLD
-  // Keep freed memory for the next update instead of giving it back to the
-  // system: with thousands of sensors every snapshot's n x n matrices would
-  // otherwise come back as fresh pages, faulted in one by one, which took
-  // three quarters of a snapshot at 1,024 sensors (docs/results.md).
+  // Keep freed memory for the next update instead of giving it back to the system: with thousands
+  // of sensors every snapshot's n x n matrices would otherwise come back as fresh pages, faulted
+  // in one by one, which took three quarters of a snapshot at 1,024 sensors (docs/results.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
 #endif

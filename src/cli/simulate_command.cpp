@@ -63,8 +63,9 @@ void PrintScenarioList() {
 
 // --taxels ROWSxCOLS and --skin-radius on the scenario's generated skin.
 void ApplySkinOptions(const SimulateArgs& args, Scenario* scenario) {
-  if (args.taxels.empty() && !args.skin_radius) return;
-  const std::string option = args.taxels.empty() ? "--skin-radius" : "--taxels";
+  if (args.taxels.empty() && !args.skin_radius && !args.fingers) return;
+  const std::string option =
+      !args.taxels.empty() ? "--taxels" : (args.skin_radius ? "--skin-radius" : "--fingers");
   if (scenario->skin.rows == 0) {
     throw UsageError("option " + option + ": " + scenario->file +
                      " has no generated skin (no \"skin\" object)");
@@ -72,7 +73,8 @@ void ApplySkinOptions(const SimulateArgs& args, Scenario* scenario) {
   GeneratedSkin skin = scenario->skin;
   const std::string quoted =
       "option" + (args.taxels.empty() ? "" : " --taxels " + args.taxels) +
-      (args.skin_radius ? " --skin-radius " + FormatNumber(*args.skin_radius) : "");
+      (args.skin_radius ? " --skin-radius " + FormatNumber(*args.skin_radius) : "") +
+      (args.fingers ? " --fingers " + std::to_string(*args.fingers) : "");
   if (!args.taxels.empty()) {
     const size_t x = args.taxels.find('x');
     const auto whole = [&](const std::string& text, int* value) {
@@ -90,6 +92,9 @@ void ApplySkinOptions(const SimulateArgs& args, Scenario* scenario) {
     whole(args.taxels.substr(x + 1), &skin.cols);
   }
   if (args.skin_radius) skin.radius = *args.skin_radius;
+  if (args.fingers) {  // kept in range for the int: GeneratedSkinProblem names the limit
+    skin.fingers = static_cast<int>(std::clamp<int64_t>(*args.fingers, 0, kMaxSkinFingers + 1));
+  }
   if (const std::string problem = GeneratedSkinProblem(skin); !problem.empty()) {
     throw UsageError(quoted + ": " + problem);
   }

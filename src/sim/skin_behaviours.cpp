@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "sim/behaviour.hpp"
 #include "sim/config_error.hpp"
@@ -38,35 +40,12 @@ class FingerStrokes final : public Behaviour {
     if (speed_max_ < speed_min_) p.Fail("speed_max", "must be >= speed_min");
     if (lift_max_ < lift_min_) p.Fail("lift_max", "must be >= lift_min");
     if (stroke_max_ < stroke_min_) p.Fail("stroke_max", "must be >= stroke_min");
-    const std::string name = "finger-strokes";
-    for (int axis = 0; axis < 3; ++axis) {
-      actuator_[axis] = FindActuator(m, std::string("finger_") + "xyz"[axis], name);
+    const int skin = FindBody(m, "skin", kName);
+    const double top = SkinTop(m, skin);
+    // finger, then finger1, finger2, ... while the model has them
+    for (int f = 0; f == 0 || mj_name2id(m, mjOBJ_BODY, FingerName(f).c_str()) >= 0; ++f) {
+      fingers_.push_back(MakeFinger(m, FingerName(f), top));
     }
-    const int skin = FindBody(m, "skin", name), finger = FindBody(m, "finger", name);
-    // the skin's top (a box's, or a cylinder's axis height and radius) and
-    // the fingertip's lowest point, in the finger's joint frame
-    double top = -INFINITY, lowest = INFINITY;
-    for (int g = 0; g < m->ngeom; ++g) {
-      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_BOX) {
-        top = std::max(
-            top, m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2]);
-      }
-      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_CYLINDER && radius_ == 0.0) {
-        if (!AlongX(m->geom_quat + 4 * g)) {
-          throw ConfigError("finger-strokes: the skin's cylinder must lie along x");
-        }
-        radius_ = m->geom_size[3 * g];
-        top = m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2];  // the axis
-      }
-      if (m->geom_bodyid[g] == finger) {
-        lowest = std::min(lowest, m->geom_pos[3 * g + 2] - m->geom_rbound[g]);
-      }
-    }
-    if (!std::isfinite(top) || !std::isfinite(lowest)) {
-      throw ConfigError(
-          "finger-strokes needs a box or cylinder geom on body 'skin' and geoms on 'finger'");
-    }
-    contact_ = top - (m->body_pos[3 * finger + 2] + lowest);
     if (area_half_ > 0.0) {
       area_ = {area_half_, area_half_};
     } else {  // the outermost taxels', less the margin
@@ -78,44 +57,107 @@ class FingerStrokes final : public Behaviour {
     }
   }
   void Reset(BehaviourContext& c) override {
-    target_ = {0.0, 0.0, Contact(0.0) + lift_height_};
-    height_ = target_[2];
-    lift_left_ = c.random->Uniform(lift_min_, lift_max_);
-    stroke_left_ = 0.0;
-    Apply(c);
+    for (Finger& f : fingers_) {
+      f.target = {0.0, 0.0, Contact(f, 0.0) + lift_height_};
+      f.height = f.target[2];
+      f.lift_left = c.random->Uniform(lift_min_, lift_max_);
+      f.stroke_left = 0.0;
+      Apply(f, c);
+    }
   }
   void Control(BehaviourContext& c) override {
-    if (stroke_left_ > 0.0) {
-      const double step = std::min(stroke_left_, speed_ * c.step);
-      target_[0] += step * direction_[0];
-      target_[1] += step * direction_[1];
-      stroke_left_ -= step;
-      if (stroke_left_ <= 0.0) {  // lift (above the skin's top), then choose the next stroke
-        height_ = Contact(0.0) + lift_height_;
-        lift_left_ = c.random->Uniform(lift_min_, lift_max_);
-      } else if (radius_ > 0.0) {
-        height_ = Contact(target_[1]) - press_depth_;
-      }
-    } else if ((lift_left_ -= c.step) <= 0.0 && target_[2] >= Contact(0.0)) {
-      // (clear of the top: on a cylinder the way to the next start may pass over it)
-      const double angle = c.random->Uniform(0.0, 2 * kPi);
-      target_[0] = c.random->Uniform(-area_[0], area_[0]);
-      target_[1] = c.random->Uniform(-area_[1], area_[1]);
-      height_ = Contact(target_[1]) - press_depth_;
-      direction_ = {std::cos(angle), std::sin(angle)};
-      speed_ = c.random->Uniform(speed_min_, speed_max_);
-      stroke_left_ = c.random->Uniform(stroke_min_, stroke_max_);
+    for (Finger& f : fingers_) {
+      Control(f, c);
+      Apply(f, c);
     }
-    const double climb = touch_speed_ * c.step;
-    target_[2] += std::clamp(height_ - target_[2], -climb, climb);
-    Apply(c);
   }
 
  private:
+  static constexpr const char* kName = "finger-strokes";
+  // One finger's servos and stroke.
+  struct Finger {
+    int actuator[3] = {-1, -1, -1};
+    // finger_z where the fingertip touches a box skin's top, or a cylinder's axis
+    double contact = 0.0;
+    std::array<double, 3> target{};
+    double height = 0.0;  // where target[2] is heading
+    std::array<double, 2> direction{};
+    double speed = 0.0, stroke_left = 0.0, lift_left = 0.0;
+  };
+
+  static std::string FingerName(int f) { return f == 0 ? "finger" : "finger" + std::to_string(f); }
+
+  // The skin's top: a box's, or a cylinder's axis height (radius_ set).
+  double SkinTop(const mjModel* m, int skin) {
+    double top = -INFINITY;
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_BOX) {
+        top = std::max(
+            top, m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2] + m->geom_size[3 * g + 2]);
+      }
+      if (m->geom_bodyid[g] == skin && m->geom_type[g] == mjGEOM_CYLINDER && radius_ == 0.0) {
+        if (!AlongX(m->geom_quat + 4 * g)) {
+          throw ConfigError("finger-strokes: the skin's cylinder must lie along x");
+        }
+        radius_ = m->geom_size[3 * g];
+        top = m->body_pos[3 * skin + 2] + m->geom_pos[3 * g + 2];
+      }
+    }
+    if (!std::isfinite(top)) {
+      throw ConfigError("finger-strokes needs a box or cylinder geom on body 'skin'");
+    }
+    return top;
+  }
+
+  // The finger body `name`, its servos NAME_x, NAME_y, NAME_z, and where its
+  // fingertip's lowest point meets the skin's `top`, in its joints' frame.
+  static Finger MakeFinger(const mjModel* m, const std::string& name, double top) {
+    Finger f;
+    for (int axis = 0; axis < 3; ++axis) {
+      f.actuator[axis] = FindActuator(m, name + "_" + "xyz"[axis], kName);
+    }
+    const int body = FindBody(m, name, kName);
+    double lowest = INFINITY;
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] == body) {
+        lowest = std::min(lowest, m->geom_pos[3 * g + 2] - m->geom_rbound[g]);
+      }
+    }
+    if (!std::isfinite(lowest)) throw ConfigError("finger-strokes needs geoms on '" + name + "'");
+    f.contact = top - (m->body_pos[3 * body + 2] + lowest);
+    return f;
+  }
+
+  void Control(Finger& f, BehaviourContext& c) const {
+    if (f.stroke_left > 0.0) {
+      const double step = std::min(f.stroke_left, f.speed * c.step);
+      f.target[0] += step * f.direction[0];
+      f.target[1] += step * f.direction[1];
+      f.stroke_left -= step;
+      if (f.stroke_left <= 0.0) {  // lift (above the skin's top), then choose the next stroke
+        f.height = Contact(f, 0.0) + lift_height_;
+        f.lift_left = c.random->Uniform(lift_min_, lift_max_);
+      } else if (radius_ > 0.0) {
+        f.height = Contact(f, f.target[1]) - press_depth_;
+      }
+    } else if ((f.lift_left -= c.step) <= 0.0 && f.target[2] >= Contact(f, 0.0)) {
+      // (clear of the top: on a cylinder the way to the next start may pass over it)
+      const double angle = c.random->Uniform(0.0, 2 * kPi);
+      f.target[0] = c.random->Uniform(-area_[0], area_[0]);
+      f.target[1] = c.random->Uniform(-area_[1], area_[1]);
+      f.height = Contact(f, f.target[1]) - press_depth_;
+      f.direction = {std::cos(angle), std::sin(angle)};
+      f.speed = c.random->Uniform(speed_min_, speed_max_);
+      f.stroke_left = c.random->Uniform(stroke_min_, stroke_max_);
+    }
+    const double climb = touch_speed_ * c.step;
+    f.target[2] += std::clamp(f.height - f.target[2], -climb, climb);
+  }
+
   // finger_z where the fingertip touches the skin above lateral position y
-  double Contact(double y) const {
-    if (radius_ == 0.0) return contact_;
-    return contact_ + std::sqrt(std::max(radius_ * radius_ - y * y, 0.0));
+  double Contact(const Finger& f, double y) const {
+    if (radius_ == 0.0) return f.contact;
+    return f.contact + std::sqrt(std::max(radius_ * radius_ - y * y, 0.0));
   }
   // whether a geom's quaternion turns its z axis (a cylinder's) onto +-x
   static bool AlongX(const mjtNum* quat) {
@@ -135,21 +177,15 @@ class FingerStrokes final : public Behaviour {
     }
     return extent;
   }
-  void Apply(BehaviourContext& c) const {
-    for (int axis = 0; axis < 3; ++axis) c.data->ctrl[actuator_[axis]] = target_[axis];
+  static void Apply(const Finger& f, BehaviourContext& c) {
+    for (int axis = 0; axis < 3; ++axis) c.data->ctrl[f.actuator[axis]] = f.target[axis];
   }
 
   double speed_min_, speed_max_, lift_min_, lift_max_, press_depth_, lift_height_, area_half_,
       area_margin_, stroke_min_, stroke_max_, touch_speed_;
-  int actuator_[3] = {-1, -1, -1};
-  // finger_z where the fingertip touches a box skin's top, or a cylinder's axis
-  double contact_ = 0.0;
   double radius_ = 0.0;           // the cylinder's, m; 0 = a box
   std::array<double, 2> area_{};  // half-sides of the rectangle strokes start in, m
-  std::array<double, 3> target_{};
-  double height_ = 0.0;  // where target_[2] is heading
-  std::array<double, 2> direction_{};
-  double speed_ = 0.0, stroke_left_ = 0.0, lift_left_ = 0.0;
+  std::vector<Finger> fingers_;
 };
 
 }  // namespace
@@ -164,7 +200,8 @@ std::vector<BehaviourEntry> SkinBehaviours() {
         "cylinder's surface); lifted by lift_height (down and up at touch_speed) for a random "
         "time between strokes. Needs the body 'skin' (a box geom, or a cylinder along x, "
         "taxel* sites with touch sensors), the body 'finger' on three slide joints and the "
-        "position servos finger_x, finger_y and finger_z.",
+        "position servos finger_x, finger_y and finger_z; finger1, finger2, ... with theirs "
+        "(finger1_x, ...) stroke too, each on its own.",
         {{"speed_min", 0.05, "m/s, the slowest stroke"},
          {"speed_max", 0.15, "m/s, the fastest stroke"},
          {"lift_min", 0.1, "s, the shortest pause between strokes"},

@@ -93,6 +93,25 @@ TEST(GeneratedSkin, AFingerStrokesACurvedSkinAllOverAndLocally) {
   EXPECT_GT(touched_taxels.size(), 0.8 * n);
 }
 
+// Each finger strokes on its own, and they pass through each other: two
+// presses far apart at once, which one fingertip (3 cm across) cannot make.
+TEST(GeneratedSkin, SeveralFingersPressInSeveralPlacesAtOnce) {
+  Simulation sim(StrokedSkin({24, 24, 0.01, 0.0, 3}, 2000));
+  const Matrix p = sim.SensorPositionsInBody();
+  double widest = 0.0;
+  for (int step = 0; step < 2000; ++step) {
+    std::vector<int> pressed;
+    for (int k = 0; k < 24 * 24; ++k) {
+      if (sim.clean_readings()[k] > 0.5) pressed.push_back(k);
+    }
+    for (int i : pressed) {
+      for (int j : pressed) widest = std::max(widest, std::hypot(p(i, 0) - p(j, 0), p(i, 1) - p(j, 1)));
+    }
+    sim.Step();
+  }
+  EXPECT_GT(widest, 0.06);
+}
+
 std::string SkinErrorOf(const std::string& skin, const TempDir& dir) {
   WriteFile(dir / "s.json",
             "{\"skin\": " + skin + ", \"behaviour\": {\"type\": \"finger-strokes\"}}");
@@ -120,6 +139,8 @@ TEST(GeneratedSkin, BadSizesAreRefusedNamingTheField) {
       {"{\"rows\": 40, \"cols\": 4, \"radius\": 0.1}",
        "'skin': the rows span 4 rad round the cylinder (rows x pitch / radius): at most 2.09"},
       {"{\"rows\": 4, \"cols\": 4, \"depth\": 1}", "'skin.depth': unknown key"},
+      {"{\"rows\": 4, \"cols\": 4, \"fingers\": 0}", "'skin.fingers': must be >= 1"},
+      {"{\"rows\": 4, \"cols\": 4, \"fingers\": 11}", "'skin.fingers': must be at most 10"},
   };
   for (const auto& [skin, message] : cases) {
     EXPECT_EQ(SkinErrorOf(skin, dir).substr(0, f.size() + 2 + message.size()), f + ": " + message)
@@ -133,7 +154,8 @@ TEST(GeneratedSkin, SimulateSizesTheSkinAndRefusesBadSizesInOneLine) {
   TempDir dir;
   const std::string cli = BODYSCHEMA_CLI;
   const testing::CommandResult ok = testing::RunCommand(
-      cli + " simulate skin-stroke --taxels 6x8 --skin-radius 0.03 --steps 20 -o " + dir / "r.csv",
+      cli + " simulate skin-stroke --taxels 6x8 --skin-radius 0.03 --fingers 2 --steps 20 -o " +
+          dir / "r.csv",
       dir);
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
   const Recording recording = ReadRecordingCsv(dir / "r.csv");
@@ -155,6 +177,8 @@ TEST(GeneratedSkin, SimulateSizesTheSkinAndRefusesBadSizesInOneLine) {
       {"skin-stroke --taxels 64x64 --skin-radius 0.1",
        "option --taxels 64x64 --skin-radius 0.1: the rows span 6.4 rad"},
       {"khepera-rotate --taxels 4x4", "option --taxels: "},
+      {"skin-stroke --fingers 0", "option --fingers 0: fingers must be 1 to 10"},
+      {"skin-stroke --fingers 99999999999", "option --fingers 99999999999: fingers must be 1 to 10"},
   };
   for (const auto& [args, message] : bad) {
     const testing::CommandResult r =
