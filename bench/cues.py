@@ -11,6 +11,9 @@ case and method, one table; docs/results.md quotes it.
 
 Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
                      [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
+                     [--methods paper,fused]
+The large skin (32 x 32 taxels, three fingers; about a minute an estimate)
+runs only when --cases names it.
 """
 import argparse
 import os
@@ -23,7 +26,7 @@ from concurrent.futures import ThreadPoolExecutor
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from robust_method import scenario_file  # noqa: E402  the scaled-turn scenario files
 
-# name, scenario, turn-period factor, preset
+# name, scenario, turn-period factor, preset[, simulate's extra arguments]
 CASES = [
     ("khepera-rotate", "khepera-rotate", 1.0, "khepera"),
     ("rotate x0.5", "khepera-rotate", 0.5, "khepera"),
@@ -34,6 +37,10 @@ CASES = [
     ("quadruped-walk", "quadruped-walk", None, "quadruped"),
     ("skin-stroke", "skin-stroke", None, "khepera"),
     ("skin-stroke-binary", "skin-stroke-binary", None, "khepera"),
+]
+LARGE_CASES = [
+    ("skin 32x32 x3", "skin-stroke-binary", None, "khepera",
+     ["--taxels", "32x32", "--fingers", "3"]),
 ]
 METHODS = ("paper", "robust", "similarity", "fused")
 FAILED = 1.0  # the score of a run that gave no positions (a collapsed layout's)
@@ -51,15 +58,16 @@ def peer_error(args, rec, truth, how, dim):
 
 
 def run_case(args, case, seed):
-    name, scenario, factor, preset = case
+    name, scenario, factor, preset = case[:4]
+    extra = case[4] if len(case) > 4 else []
     tag = re.sub(r"[^a-z0-9.]+", "_", name) + "-%d" % seed
     rec, truth = os.path.join(args.work, tag + ".csv"), os.path.join(args.work, tag + ".truth.csv")
     if not os.path.exists(rec):
         source = scenario if factor in (None, 1.0) else scenario_file(args.work, scenario, factor)
         subprocess.run([args.binary, "simulate", source, "--steps", "10000", "--seed", str(seed),
-                        "-o", rec, "--truth", truth], check=True, capture_output=True)
+                        "-o", rec, "--truth", truth] + extra, check=True, capture_output=True)
     errors = {}
-    for method in METHODS:
+    for method in args.methods:
         run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth", truth,
                               "--method", method, "-o", "/dev/null"], capture_output=True,
                              text=True)
@@ -86,15 +94,20 @@ def main():
     parser.add_argument("--seeds", default="11-15")
     parser.add_argument("--work", default="/tmp/bodyschema-cues")
     parser.add_argument("--jobs", type=int, default=2)
-    parser.add_argument("--cases", help="comma-separated case names (default: all)")
+    parser.add_argument("--cases", help="comma-separated case names (default: all but the "
+                        "large skin)")
+    parser.add_argument("--methods", default=",".join(METHODS),
+                        help="comma-separated methods (default: all four)")
     args = parser.parse_args()
+    args.methods = args.methods.split(",")
     sys.path.insert(0, args.python)
     os.makedirs(args.work, exist_ok=True)
-    cases = [c for c in CASES if not args.cases or c[0] in args.cases.split(",")]
+    cases = ([c for c in CASES + LARGE_CASES if c[0] in args.cases.split(",")] if args.cases
+             else CASES)
     jobs = [(case, seed) for case in cases for seed in seeds(args.seeds)]
     with ThreadPoolExecutor(args.jobs) as pool:
         results = list(pool.map(lambda job: run_case(args, *job), jobs))
-    columns = list(METHODS) + (["peer mds", "peer isomap"] if args.peer else [])
+    columns = list(args.methods) + (["peer mds", "peer isomap"] if args.peer else [])
     print("| case | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 1) + "|")
     for case in cases:

@@ -85,6 +85,9 @@ struct Snapshot {
   // sensors that never got a measurement with any other sensor; they sit at
   // the origin (the centroid of the others) in `positions`
   std::vector<int> unmeasured_sensors;
+  // the graph of Isomap's geodesics (the Isomap mapper and the fused method;
+  // isomap.hpp, ChooseNeighbourGraph), else empty
+  std::optional<NeighbourGraph> neighbour_graph;
   // the similarity and fused methods: the sensors whose readings rest at a
   // level until an event (a touch) moves them; for two of them the similarity
   // cue is how alike their activity is (docs/method.md, "Event-like channels")

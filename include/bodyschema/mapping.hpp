@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,15 @@ inline std::string MappingStatusName(MappingStatus status) {
 double MapStress(const Dissimilarities& dissimilarities, const Matrix& positions);
 
 // Positions and how they came about. Never silently zero: a failure says so.
+// Which links Isomap's neighbour graph keeps (isomap.hpp): each sensor
+// chooses its `neighbours` nearest known pairs (ties to the lower index),
+// and a link is kept if either end chose it, or, `mutual`, only if both did.
+struct NeighbourGraph {
+  int neighbours = 8;
+  bool mutual = false;
+  bool operator==(const NeighbourGraph&) const = default;
+};
+
 struct MappingResult {
   MappingStatus status = MappingStatus::kOk;
   std::string message;  // one sentence when status != kOk, else empty
@@ -62,6 +72,9 @@ struct MappingResult {
   // sensors with no known pair at all: at the origin (the centroid of the
   // others) in `positions`
   std::vector<int> unmeasured_sensors;
+  // the graph Isomap's geodesics took (Isomap, and the fused method's
+  // mapping); empty for the other mappers
+  std::optional<NeighbourGraph> neighbour_graph;
 };
 
 enum class MapperKind {

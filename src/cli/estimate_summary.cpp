@@ -166,9 +166,9 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
             << MapperKindName(options.mapper);
   }
   if (options.similarity_sums()) summary << ", smoothing " << options.smoothing;
-  if (options.mapper == MapperKind::kIsomap) {
-    summary << ", neighbours " << IsomapNeighbours(options.neighbours, n - static_cast<int>(
-                                                       snapshot.unmeasured_sensors.size()));
+  if (snapshot.neighbour_graph) {
+    summary << ", neighbours " << snapshot.neighbour_graph->neighbours
+            << (snapshot.neighbour_graph->mutual ? " mutual" : "");
   }
   if (options.ego_turn) summary << ", lags as the robot's turns";
   if (options.robust_lags() && !options.follow_changes) {

@@ -66,8 +66,8 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
   integer_options.Add(
       command, "--neighbours", &flags->neighbours,
       "With --mapper isomap (the similarity method's) or --method fused: nearest neighbours each "
-      "sensor links to, below the sensor count (default: 8, or one fewer than "
-      "the sensors measured)");
+      "sensor links to, below the sensor count (default: the graph of least residual "
+      "variance among 8 and mutual 4 to 12)");
   command->add_option(
       "--follow-changes", flags->follow_changes,
       "With --method robust or fused: on (the default) or off: a pair whose recent lags "

@@ -159,6 +159,7 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.message = std::move(mapping.message);
   snapshot.positions = std::move(mapping.positions);
   snapshot.unmeasured_sensors = std::move(mapping.unmeasured_sensors);
+  snapshot.neighbour_graph = mapping.neighbour_graph;
   if (state_.options.similarity_sums()) {
     const std::vector<internal::SensorActivity> kinds = internal::ClassifySensors(state_);
     for (int c = 0; c < state_.num_sensors; ++c) {

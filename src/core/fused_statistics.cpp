@@ -78,10 +78,10 @@ bool MostlyEventLike(const EstimatorState& state) {
 
 // The similarity as a cue that grows with distance beyond its neighbours:
 // the geodesics of Isomap's graph (a raw similarity saturates for far pairs).
-Dissimilarities GeodesicCue(const Dissimilarities& similarity, int neighbours) {
+Dissimilarities GeodesicCue(const Dissimilarities& similarity, NeighbourGraph graph) {
   const int n = similarity.num_sensors;
   Dissimilarities cue = NoneKnown(n);
-  cue.values = GeodesicDistances(similarity, neighbours);
+  cue.values = GeodesicDistances(similarity, graph);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;
@@ -98,19 +98,20 @@ Dissimilarities GeodesicCue(const Dissimilarities& similarity, int neighbours) {
 
 MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilarities& lags,
                                    const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
-  const int dim = state.options.dim, neighbours = state.options.neighbours;
+  const int dim = state.options.dim;
   const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
+  const NeighbourGraph graph = ChooseNeighbourGraph(similarity, dim, state.options.neighbours);
   const bool lags_start = LagShare(lags, similarity) >= kLagStartShare && !MostlyEventLike(state);
-  MappingResult start =
-      lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, neighbours);
+  MappingResult start = lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, graph);
   if (start.status != MappingStatus::kOk) {
-    start = lags_start ? Isomap(similarity, dim, neighbours) : WeightedSmacof(lags, dim);
+    start = lags_start ? Isomap(similarity, dim, graph) : WeightedSmacof(lags, dim);
   }
   if (start.status != MappingStatus::kOk) return start;
   // FuseCues weighs every known pair alike: the lags' own weights grow with
   // the lag, and would hand the far pairs to one cue
-  const Dissimilarities cues[] = {lags, GeodesicCue(similarity, neighbours)};
+  const Dissimilarities cues[] = {lags, GeodesicCue(similarity, graph)};
   MappingResult fused = FuseCues(cues, start.positions, dim);
+  fused.neighbour_graph = graph;
   if (fused.status == MappingStatus::kOk) ScaleToFit(lags, &fused.positions);
   return fused;
 }

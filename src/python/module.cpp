@@ -133,6 +133,13 @@ class PyEstimator {
     d["weights"] = weights;
     d["unmeasured_sensors"] = s.unmeasured_sensors;
     d["event_like_sensors"] = s.event_like_sensors;
+    d["neighbour_graph"] = py::none();
+    if (s.neighbour_graph) {
+      py::dict graph;
+      graph["neighbours"] = s.neighbour_graph->neighbours;
+      graph["mutual"] = s.neighbour_graph->mutual;
+      d["neighbour_graph"] = graph;
+    }
     d["samples_seen"] = s.samples_seen;
     d["updates"] = s.updates;
     d["window_used"] = s.window_used;
@@ -300,7 +307,9 @@ option, with the command line's message.)doc")
            "pair_updates, measured, on_edge, weak), counts "
            "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
            "unmeasured_sensors, event_like_sensors (the similarity and fused methods: sensors "
-           "at rest until touched), samples_seen, updates, status ('ok', 'not enough data', "
+           "at rest until touched), neighbour_graph (Isomap's graph, the similarity and fused "
+           "methods: a dict of neighbours and mutual; else None), samples_seen, updates, "
+           "status ('ok', 'not enough data', "
            "'failed') and message; the robust method following changes adds restart_count "
            "(n x n: how often a change restarted each ordered pair).")
       .def_property_readonly("num_sensors", [](const PyEstimator& e) {

@@ -120,12 +120,16 @@ TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod
   const CommandResult fused = Run("estimate " + dir_ / "touch.csv" + " --method fused");
   ASSERT_EQ(fused.exit_code, 0) << fused.err;
   EXPECT_EQ(fused.err.find("a pair was measured in"), std::string::npos) << fused.err;
+  // its options name the graph of its similarity's geodesics: among 12
+  // sensors, the fixed 8 (no mutual graph is local among so few)
+  EXPECT_NE(fused.out.find(", neighbours 8\n"), std::string::npos) << fused.out;
   const CommandResult similarity = Run("estimate " + dir_ / "touch.csv" + " --truth " +
                                        dir_ / "touch_truth.csv" +
                                        " --method similarity --neighbours 2");
   ASSERT_EQ(similarity.exit_code, 0) << similarity.err;
   EXPECT_EQ(similarity.err, "");
   EXPECT_LT(SummaryNumber(similarity.out, "procrustes error"), 0.1) << similarity.out;
+  EXPECT_NE(similarity.out.find(", neighbours 2\n"), std::string::npos) << similarity.out;
   const CommandResult swept = Run("estimate " + dir_ / "rec.csv" + " -o " + dir_ / "s.csv");
   EXPECT_EQ(swept.err.find("a pair was measured in"), std::string::npos) << swept.err;
 }

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <numeric>
 #include <random>
 
 #include "bodyschema/error_measures.hpp"
@@ -45,22 +46,28 @@ Dissimilarities Euclidean(const Matrix& points) {
 }
 
 // By the definition: sensor i's k nearest known pairs (value, then index),
-// a link if either end chose it, the groups joined by their shortest known
-// pairs one at a time, then Floyd-Warshall.
-Matrix ReferenceGeodesics(const Dissimilarities& d, int k) {
+// a link if either end chose it (mutual: both), the groups joined by their
+// shortest known pairs one at a time, then Floyd-Warshall.
+Matrix ReferenceGeodesics(const Dissimilarities& d, int k, bool mutual = false) {
   const int n = d.num_sensors;
   auto known = [&](int i, int j) { return i != j && d.is_known(i, j); };
-  Matrix g(n, n);
-  std::fill(g.data.begin(), g.data.end(), kInf);
+  std::vector<std::vector<bool>> chose(n, std::vector<bool>(n, false));
   for (int i = 0; i < n; ++i) {
-    g(i, i) = 0.0;
     std::vector<std::pair<double, int>> near;
     for (int j = 0; j < n; ++j) {
       if (known(i, j)) near.push_back({d.values(i, j), j});
     }
     std::sort(near.begin(), near.end());
-    for (int c = 0; c < k && c < static_cast<int>(near.size()); ++c) {
-      g(i, near[c].second) = g(near[c].second, i) = near[c].first;
+    for (int c = 0; c < k && c < static_cast<int>(near.size()); ++c)
+      chose[i][near[c].second] = true;
+  }
+  Matrix g(n, n);
+  std::fill(g.data.begin(), g.data.end(), kInf);
+  for (int i = 0; i < n; ++i) {
+    g(i, i) = 0.0;
+    for (int j = 0; j < n; ++j) {
+      if (mutual ? chose[i][j] && chose[j][i] : chose[i][j] || chose[j][i])
+        g(i, j) = d.values(i, j);
     }
   }
   auto group = [&](const Matrix& links) {  // each sensor's group: the lowest index it reaches
@@ -98,30 +105,167 @@ Matrix ReferenceGeodesics(const Dissimilarities& d, int k) {
   return g;
 }
 
-TEST(Isomap, GeodesicsMatchTheSlowReferenceOnRandomInputs) {
-  std::mt19937_64 rng(17);
+Dissimilarities RandomDissimilarities(std::mt19937_64& rng, int n, double missing) {
   std::uniform_real_distribution<double> value(0.1, 3.0), unit(0.0, 1.0);
-  for (int trial = 0; trial < 200; ++trial) {
-    const int n = 2 + static_cast<int>(rng() % 14);
-    const double missing = unit(rng) * 0.8;
-    Matrix values(n, n);
-    std::vector<uint8_t> known(static_cast<size_t>(n) * n, 0);
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        values(i, j) = values(j, i) = value(rng);
-        known[i * n + j] = known[j * n + i] = unit(rng) >= missing;
+  Matrix values(n, n);
+  std::vector<uint8_t> known(static_cast<size_t>(n) * n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      values(i, j) = values(j, i) = value(rng);
+      known[i * n + j] = known[j * n + i] = unit(rng) >= missing;
+    }
+  }
+  return FromMatrix(values, known);
+}
+
+int Measured(const Dissimilarities& d) {
+  int measured = 0;
+  for (int i = 0; i < d.num_sensors; ++i) {
+    bool any = false;
+    for (int j = 0; j < d.num_sensors; ++j) any = any || (i != j && d.is_known(i, j));
+    measured += any;
+  }
+  return measured;
+}
+
+// 1 - r^2 of the geodesics against the distances of their classical MDS
+// layout, by two-pass means (the reachable pairs of the measured sensors).
+double ReferenceResidualVariance(const Dissimilarities& d, const Matrix& g, int dim) {
+  std::vector<int> active;
+  for (int i = 0; i < d.num_sensors; ++i) {
+    for (int j = 0; j < d.num_sensors; ++j) {
+      if (i != j && d.is_known(i, j)) {
+        active.push_back(i);
+        break;
       }
     }
-    const int k = 1 + static_cast<int>(rng() % n);
-    const Dissimilarities d = FromMatrix(values, known);
-    int measured = 0;
-    for (int i = 0; i < n; ++i) {
-      bool any = false;
-      for (int j = 0; j < n; ++j) any = any || (i != j && d.is_known(i, j));
-      measured += any;
+  }
+  const int m = static_cast<int>(active.size());
+  double largest = 0.0;
+  for (int a : active) {
+    for (int b : active) {
+      if (std::isfinite(g(a, b))) largest = std::max(largest, g(a, b));
     }
-    const Matrix fast = GeodesicDistances(d, k);
-    const Matrix slow = ReferenceGeodesics(d, IsomapNeighbours(k, measured));
+  }
+  Matrix reduced(m, m);
+  for (int a = 0; a < m; ++a) {
+    for (int b = 0; b < m; ++b) {
+      reduced(a, b) =
+          std::isfinite(g(active[a], active[b])) ? g(active[a], active[b]) : 1.5 * largest;
+    }
+  }
+  const Matrix layout = ClassicalMds(reduced, dim).positions;
+  std::vector<double> xs, ys;
+  for (int a = 0; a < m; ++a) {
+    for (int b = a + 1; b < m; ++b) {
+      if (!std::isfinite(g(active[a], active[b]))) continue;
+      double sum = 0.0;
+      for (int c = 0; c < dim; ++c) sum += std::pow(layout(a, c) - layout(b, c), 2);
+      xs.push_back(g(active[a], active[b]));
+      ys.push_back(std::sqrt(sum));
+    }
+  }
+  const double mx = std::accumulate(xs.begin(), xs.end(), 0.0) / xs.size();
+  const double my = std::accumulate(ys.begin(), ys.end(), 0.0) / ys.size();
+  double vx = 0, vy = 0, cxy = 0;
+  for (size_t p = 0; p < xs.size(); ++p) {
+    vx += (xs[p] - mx) * (xs[p] - mx), vy += (ys[p] - my) * (ys[p] - my);
+    cxy += (xs[p] - mx) * (ys[p] - my);
+  }
+  return xs.size() < 2 || !(vx > 0 && vy > 0) ? 1.0 : 1.0 - cxy * cxy / (vx * vy);
+}
+
+TEST(Isomap, TheChosenGraphMatchesTheSlowReferenceOnRandomInputs) {
+  std::mt19937_64 rng(23);
+  const NeighbourGraph candidates[] = {{8, false}, {4, true},  {5, true}, {6, true},
+                                       {8, true},  {10, true}, {12, true}};
+  int chose_mutual = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const int n = 3 + static_cast<int>(rng() % 58);
+    const int dim = 1 + static_cast<int>(rng() % 2);
+    const Dissimilarities d = RandomDissimilarities(rng, n, 0.3 * (trial % 3));
+    const int m = Measured(d);
+    if (m < 3) continue;
+    // every candidate's residual variance, each of them by its definition
+    double least = kInf;
+    std::vector<double> residual;
+    for (NeighbourGraph c : candidates) {
+      if (c.mutual && 4 * c.neighbours > m) {  // not local among so few
+        residual.push_back(kInf);
+        continue;
+      }
+      residual.push_back(ReferenceResidualVariance(
+          d, ReferenceGeodesics(d, std::min(c.neighbours, m - 1), c.mutual), dim));
+      least = std::min(least, residual.back());
+    }
+    const NeighbourGraph chosen = ChooseNeighbourGraph(d, dim, 0);
+    chose_mutual += chosen.mutual;
+    // the chosen one is the least, up to rounding between equal graphs
+    const auto at =
+        std::find_if(std::begin(candidates), std::end(candidates), [&](NeighbourGraph c) {
+          return c.mutual == chosen.mutual && std::min(c.neighbours, m - 1) == chosen.neighbours;
+        });
+    if (m < 16) EXPECT_EQ(chosen, (NeighbourGraph{std::min(8, m - 1), false})) << trial;
+    ASSERT_NE(at, std::end(candidates)) << trial;
+    EXPECT_NEAR(residual[at - std::begin(candidates)], least, 1e-9) << trial;
+    // and its geodesics are the reference's
+    const Matrix fast = GeodesicDistances(d, chosen);
+    const Matrix slow = ReferenceGeodesics(d, chosen.neighbours, chosen.mutual);
+    for (size_t k = 0; k < fast.data.size(); ++k) {
+      EXPECT_TRUE(std::isinf(slow.data[k])
+                      ? std::isinf(fast.data[k])
+                      : std::abs(fast.data[k] - slow.data[k]) <= 1e-12 * (1 + slow.data[k]))
+          << trial;
+    }
+    // a number of neighbours given is taken as it is, either end
+    EXPECT_EQ(ChooseNeighbourGraph(d, dim, 3), (NeighbourGraph{std::min(3, m - 1), false}));
+  }
+  EXPECT_GT(chose_mutual, 0);  // the random cases exercise both kinds
+}
+
+// A sheet of 20 x 20 sensors whose dissimilarity saturates with distance (a
+// signal similarity's), and six far pairs, each of a sensor on the border and
+// one inside, that look as alike as diagonal neighbours (two taxels touched
+// at once by two fingers). Among a border sensor's 8 nearest, not among the
+// inner one's: linked if either end chose them, they short-circuit the
+// geodesics. Without them the candidate graphs give 0.03-0.11 (the sheet's
+// own distortion under a saturating cue).
+TEST(Isomap, FarPairsThatLookNearDoNotFoldTheDefaultLayout) {
+  const int side = 20, n = side * side;
+  Matrix sheet(n, 2);
+  for (int i = 0; i < n; ++i) sheet(i, 0) = i % side, sheet(i, 1) = i / side;
+  Dissimilarities d = Euclidean(sheet);
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      d.values(i, j) = d.values(j, i) =
+          std::sqrt(1.0 - std::exp(-d.values(i, j) / 2.0)) + noise(rng);
+    }
+  }
+  const double near_level = std::sqrt(1.0 - std::exp(-1.45 / 2.0));  // a diagonal's, about
+  const int far[][2] = {{3, 250}, {10, 330}, {16, 288}, {60, 236}, {140, 317}, {379, 44}};
+  for (const auto& pair : far) d.values(pair[0], pair[1]) = d.values(pair[1], pair[0]) = near_level;
+  const MappingResult fixed = Isomap(d, 2, 8);
+  const MappingResult chosen = Isomap(d, 2, 0);
+  ASSERT_EQ(chosen.status, MappingStatus::kOk);
+  ASSERT_TRUE(chosen.neighbour_graph.has_value());
+  EXPECT_TRUE(chosen.neighbour_graph->mutual);
+  EXPECT_EQ(fixed.neighbour_graph, (NeighbourGraph{8, false}));
+  EXPECT_GT(ProcrustesError(sheet, fixed.positions), 0.5);    // 0.88
+  EXPECT_LT(ProcrustesError(sheet, chosen.positions), 0.06);  // 0.048
+}
+
+TEST(Isomap, GeodesicsMatchTheSlowReferenceOnRandomInputs) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 2 + static_cast<int>(rng() % 14);
+    const Dissimilarities d = RandomDissimilarities(rng, n, unit(rng) * 0.8);
+    const NeighbourGraph graph{1 + static_cast<int>(rng() % n), trial % 2 == 1};
+    const Matrix fast = GeodesicDistances(d, graph);
+    const Matrix slow =
+        ReferenceGeodesics(d, IsomapNeighbours(graph.neighbours, Measured(d)), graph.mutual);
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
         if (std::isinf(slow(i, j))) {
@@ -165,7 +309,7 @@ TEST(Isomap, GroupsNoPairJoinsAreStillPlacedAndUnmeasuredSensorsSitAtTheOrigin) 
     }
   }
   const Dissimilarities d = FromMatrix(values, known);
-  EXPECT_TRUE(std::isinf(GeodesicDistances(d, 2)(0, 4)));
+  EXPECT_TRUE(std::isinf(GeodesicDistances(d, NeighbourGraph{2})(0, 4)));
   const MappingResult apart = Isomap(d, 2, 2);
   ASSERT_EQ(apart.status, MappingStatus::kOk);
   EXPECT_EQ(apart.unmeasured_sensors, std::vector<int>{6});
@@ -176,7 +320,7 @@ TEST(Isomap, GroupsNoPairJoinsAreStillPlacedAndUnmeasuredSensorsSitAtTheOrigin) 
   Dissimilarities joined = d;
   joined.values(2, 3) = joined.values(3, 2) = 5.0;
   joined.known[2 * n + 3] = joined.known[3 * n + 2] = 1;
-  EXPECT_DOUBLE_EQ(GeodesicDistances(joined, 2)(0, 4), 1.2 + 5.0 + 1.1);
+  EXPECT_DOUBLE_EQ(GeodesicDistances(joined, NeighbourGraph{2})(0, 4), 1.2 + 5.0 + 1.1);
   EXPECT_EQ(Isomap(joined, 2, 2).status, MappingStatus::kOk);
 }
 

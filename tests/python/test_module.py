@@ -113,6 +113,14 @@ def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recor
     skin = bodyschema.Estimator(7, method="similarity")
     skin.add_samples(taxels)
     assert list(skin.snapshot()["event_like_sensors"]) == [6]
+    # Isomap's graph: as given, or the data's (of 6 sensors: every pair); none for lags
+    assert estimator.snapshot()["neighbour_graph"] == {"neighbours": 5, "mutual": False}
+    given = bodyschema.Estimator(6, method="similarity", neighbours=3)
+    given.add_samples(samples)
+    assert given.snapshot()["neighbour_graph"] == {"neighbours": 3, "mutual": False}
+    paper = bodyschema.Estimator(6)
+    paper.add_samples(samples)
+    assert paper.snapshot()["neighbour_graph"] is None
     with pytest.raises(ValueError, match=r"^neighbours 6 must be below the 6 sensors$"):
         bodyschema.Estimator(6, method="similarity", neighbours=6)
 
