@@ -130,7 +130,16 @@ std::string GeneratedSkinModel(const GeneratedSkin& skin) {
   if (skin.fingers > 1) xml += Format(", %d fingers", skin.fingers);
   xml += skin.radius > 0.0 ? Format(" round a cylinder of radius %g m -->\n", skin.radius)
                            : std::string(", flat -->\n");
-  xml += "  <option gravity=\"0 0 0\"/>\n  <worldbody>\n";
+  xml += "  <option gravity=\"0 0 0\"/>\n";
+  // MuJoCo's own buffers hold a hundred contacts: several fingers of 37
+  // spheres each, pressed down at once, need more (room for 64 a finger,
+  // each contact's pyramid up to 6 constraint rows); one finger keeps the
+  // patch's text
+  if (skin.fingers > 1) {
+    xml +=
+        Format("  <size nconmax=\"%d\" njmax=\"%d\"/>\n", 64 * skin.fingers, 6 * 64 * skin.fingers);
+  }
+  xml += "  <worldbody>\n";
   xml += "    <light pos=\"0 0 1\" dir=\"0 0 -1\"/>\n";
   const auto finger = [](int f) { return f == 0 ? std::string("finger") : Format("finger%d", f); };
   xml += SkinBody(skin);

@@ -95,8 +95,9 @@ TEST(GeneratedSkin, AFingerStrokesACurvedSkinAllOverAndLocally) {
 
 // Each finger strokes on its own, and they pass through each other: two
 // presses far apart at once, which one fingertip (3 cm across) cannot make.
+// (Four fingers: with MuJoCo's own contact buffer, theirs overflowed.)
 TEST(GeneratedSkin, SeveralFingersPressInSeveralPlacesAtOnce) {
-  Simulation sim(StrokedSkin({24, 24, 0.01, 0.0, 3}, 2000));
+  Simulation sim(StrokedSkin({24, 24, 0.01, 0.0, 4}, 2000));
   const Matrix p = sim.SensorPositionsInBody();
   double widest = 0.0;
   for (int step = 0; step < 2000; ++step) {
@@ -110,6 +111,7 @@ TEST(GeneratedSkin, SeveralFingersPressInSeveralPlacesAtOnce) {
     sim.Step();
   }
   EXPECT_GT(widest, 0.06);
+  EXPECT_EQ(sim.warnings(), std::vector<std::string>{});
 }
 
 std::string SkinErrorOf(const std::string& skin, const TempDir& dir) {
