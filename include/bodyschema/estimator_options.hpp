@@ -79,8 +79,9 @@ struct EstimatorOptions {
   // The similarity method: each signal is averaged over this many samples
   // (1 = none) before it is correlated, 1..buffer_length().
   int smoothing = 5;
-  // Isomap (MapperKind::kIsomap): the nearest neighbours each sensor links
-  // to, 1..num_sensors - 1; 0 = min(8, the sensors measured - 1).
+  // Isomap (MapperKind::kIsomap) and the fused method's geodesics: the
+  // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
+  // graph the data choose (isomap.hpp, ChooseNeighbourGraph).
   int neighbours = 0;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).

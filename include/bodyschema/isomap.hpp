@@ -10,9 +10,9 @@
 
 namespace bodyschema {
 
-// The neighbours used for `neighbours` (0: the default) among `measured`
-// sensors with a known pair: min(8, measured - 1) for 0, else
-// min(neighbours, measured - 1).
+// The fixed graph's neighbours for `neighbours` (0: the fixed default)
+// among `measured` sensors with a known pair: min(8, measured - 1) for 0,
+// else min(neighbours, measured - 1).
 int IsomapNeighbours(int neighbours, int measured);
 
 // The graph for `neighbours` among the sensors with a known pair (m of them):

@@ -119,8 +119,8 @@ class Mapper {
 
 // What some mappers take besides the dissimilarities.
 struct MapperOptions {
-  // Isomap's nearest neighbours per sensor; 0 = min(8, the sensors with a
-  // known pair - 1)
+  // Isomap's nearest neighbours per sensor, linked if either end chose
+  // them; 0 = the graph the data choose (isomap.hpp, ChooseNeighbourGraph)
   int neighbours = 0;
 };
 

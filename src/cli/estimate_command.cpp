@@ -12,7 +12,6 @@
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/evaluation.hpp"
 #include "bodyschema/io.hpp"
-#include "bodyschema/isomap.hpp"
 #include "bodyschema/motion_time_scale.hpp"
 #include "bodyschema/output_file.hpp"
 #include "bodyschema/state_file.hpp"

@@ -13,7 +13,6 @@
 #include "bodyschema/error.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/format.hpp"
-#include "bodyschema/isomap.hpp"
 #include "cli/estimate_output.hpp"
 
 namespace bodyschema::cli {
