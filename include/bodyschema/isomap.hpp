@@ -24,7 +24,10 @@ int IsomapNeighbours(int neighbours, int measured);
 //   of an earlier one is skipped), the one whose Isomap layout in `dim` dimensions
 //   leaves the least residual variance, 1 - r^2 between the geodesics and
 //   the layout's distances (Tenenbaum, de Silva and Langford 2000; Samko,
-//   Marshall and Rosin 2006), the first on ties. A few links between far
+//   Marshall and Rosin 2006), the first on ties. Above 512 such sensors it
+//   is the landmark form's (de Silva and Tenenbaum 2003): paths from 128
+//   sensors spread over the indices, the rest triangulated from them, and
+//   the pairs of a landmark and a sensor. A few links between far
 //   sensors (two taxels touched at once by two fingers) short-circuit the
 //   geodesics and bend the layout; mutual links leave most of them out, and
 //   the residual variance tells which graph kept none. docs/method.md,

@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "bodyschema/mds.hpp"
+#include "core/landmarks.hpp"
+#include "core/scaling.hpp"
 
 namespace bodyschema {
 namespace {
@@ -20,6 +22,9 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr int kDefaultNeighbours = 8;
 // a mutual candidate's k is at most this share of the sensors
 constexpr int kLocalShare = 4;
+// above this many sensors the residual variance is the landmark form's
+constexpr int kFullResidualUpTo = 512;
+constexpr int kResidualLandmarks = 128;
 // ChooseNeighbourGraph's candidates, in order: the fixed default first, so
 // that where every candidate gives its graph (a few sensors) nothing changes
 constexpr NeighbourGraph kCandidateGraphs[] = {{8, false}, {4, true},  {5, true}, {6, true},
@@ -87,8 +92,10 @@ std::vector<std::pair<int, int>> NeighbourLinks(const Dissimilarities& d, Neighb
   return links;
 }
 
-// Dijkstra from each sensor over `links`.
-Matrix ShortestPaths(const Dissimilarities& d, const std::vector<std::pair<int, int>>& links) {
+// Dijkstra over `links` from each of `sources`: row s holds sources[s]'s
+// distances to every sensor.
+Matrix PathsFrom(const Dissimilarities& d, const std::vector<std::pair<int, int>>& links,
+                 const std::vector<int>& sources) {
   const int n = d.num_sensors;
   std::vector<std::vector<Link>> graph(n);
   for (const auto& [i, j] : links) {
@@ -98,29 +105,37 @@ Matrix ShortestPaths(const Dissimilarities& d, const std::vector<std::pair<int, 
   for (auto& out : graph) {
     std::sort(out.begin(), out.end(), [](const Link& a, const Link& b) { return a.to < b.to; });
   }
-  Matrix geodesic(n, n);
-  std::fill(geodesic.data.begin(), geodesic.data.end(), kInfinity);
+  Matrix paths(static_cast<int>(sources.size()), n);
+  std::fill(paths.data.begin(), paths.data.end(), kInfinity);
   using Item = std::pair<double, int>;
-  for (int source = 0; source < n; ++source) {
+  for (int s = 0; s < static_cast<int>(sources.size()); ++s) {
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    geodesic(source, source) = 0.0;
-    queue.push({0.0, source});
+    paths(s, sources[s]) = 0.0;
+    queue.push({0.0, sources[s]});
     while (!queue.empty()) {
       const auto [distance, at] = queue.top();
       queue.pop();
-      if (distance > geodesic(source, at)) continue;
+      if (distance > paths(s, at)) continue;
       for (const Link& link : graph[at]) {
         const double through = distance + link.length;
-        if (through < geodesic(source, link.to)) {
-          geodesic(source, link.to) = through;
+        if (through < paths(s, link.to)) {
+          paths(s, link.to) = through;
           queue.push({through, link.to});
         }
       }
     }
   }
+  return paths;
+}
+
+// Every sensor's shortest paths over `links` (n x n).
+Matrix ShortestPaths(const Dissimilarities& d, const std::vector<std::pair<int, int>>& links) {
+  std::vector<int> everyone(d.num_sensors);
+  std::iota(everyone.begin(), everyone.end(), 0);
+  Matrix geodesic = PathsFrom(d, links, everyone);
   // rounding may differ between the two directions: the smaller for both
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
+  for (int i = 0; i < d.num_sensors; ++i) {
+    for (int j = i + 1; j < d.num_sensors; ++j) {
       geodesic(i, j) = geodesic(j, i) = std::min(geodesic(i, j), geodesic(j, i));
     }
   }
@@ -166,31 +181,84 @@ Matrix Reduced(const Matrix& geodesic, const std::vector<int>& active) {
   return reduced;
 }
 
-// 1 - r^2 between the geodesics of the pairs a path joins and the distances
-// of their classical MDS layout; 1 where the layout fails or r is undefined.
-double ResidualVariance(const Matrix& geodesic, const std::vector<int>& active, int dim) {
-  const MappingResult layout = ClassicalMds(Reduced(geodesic, active), dim);
-  if (layout.status != MappingStatus::kOk) return 1.0;
+// 1 - r^2 of pairs (x, y) added one at a time; 1 where r is undefined.
+class ResidualOfFit {
+ public:
+  void Add(double x, double y) {
+    count_ += 1, sx_ += x, sy_ += y, sxx_ += x * x, syy_ += y * y, sxy_ += x * y;
+  }
+  double Value() const {
+    if (count_ < 2) return 1.0;
+    const double vx = sxx_ - sx_ * sx_ / count_, vy = syy_ - sy_ * sy_ / count_;
+    const double cxy = sxy_ - sx_ * sy_ / count_;
+    return vx > 0.0 && vy > 0.0 ? 1.0 - cxy * cxy / (vx * vy) : 1.0;
+  }
+
+ private:
+  double count_ = 0, sx_ = 0, sy_ = 0, sxx_ = 0, syy_ = 0, sxy_ = 0;
+};
+
+double Distance(const Matrix& positions, int a, int b) {
+  double sum = 0.0;
+  for (int c = 0; c < positions.cols; ++c) {
+    sum += (positions(a, c) - positions(b, c)) * (positions(a, c) - positions(b, c));
+  }
+  return std::sqrt(sum);
+}
+
+// The residual variance of `links`' Isomap layout: 1 - r^2 between the
+// geodesics of the pairs a path joins and the layout's distances; 1 where
+// the layout fails. Up to kFullResidualUpTo sensors every pair's; above, the
+// landmark form's (de Silva and Tenenbaum 2003): paths from
+// kResidualLandmarks sensors spread over the indices, the others
+// triangulated from them, the pairs of a landmark and a sensor.
+double ResidualVariance(const Dissimilarities& d, const std::vector<std::pair<int, int>>& links,
+                        const std::vector<int>& active, int dim) {
   const int m = static_cast<int>(active.size());
-  double count = 0, sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
-  for (int a = 0; a < m; ++a) {
-    for (int b = a + 1; b < m; ++b) {
-      const double x = geodesic(active[a], active[b]);
-      if (!std::isfinite(x)) continue;
-      double y = 0.0;
-      for (int c = 0; c < dim; ++c) {
-        y += (layout.positions(a, c) - layout.positions(b, c)) *
-             (layout.positions(a, c) - layout.positions(b, c));
+  ResidualOfFit fit;
+  if (m <= kFullResidualUpTo) {
+    const Matrix geodesic = ShortestPaths(d, links);
+    const MappingResult layout = ClassicalMds(Reduced(geodesic, active), dim);
+    if (layout.status != MappingStatus::kOk) return 1.0;
+    for (int a = 0; a < m; ++a) {
+      for (int b = a + 1; b < m; ++b) {
+        const double x = geodesic(active[a], active[b]);
+        if (std::isfinite(x)) fit.Add(x, Distance(layout.positions, a, b));
       }
-      y = std::sqrt(y);
-      count += 1, sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+    }
+    return fit.Value();
+  }
+  std::vector<int> landmark(kResidualLandmarks), sources(kResidualLandmarks);
+  for (int l = 0; l < kResidualLandmarks; ++l) {
+    landmark[l] = static_cast<int>(static_cast<int64_t>(l) * m / kResidualLandmarks);
+    sources[l] = active[landmark[l]];
+  }
+  const Matrix paths = PathsFrom(d, links, sources);
+  double largest = 0.0;
+  for (double v : paths.data) {
+    if (std::isfinite(v)) largest = std::max(largest, v);
+  }
+  const int shift = internal::NormalisingShift(1.5 * largest);
+  auto scaled = [&](double v) { return std::ldexp(std::isfinite(v) ? v : 1.5 * largest, shift); };
+  Matrix landmark_d(kResidualLandmarks, kResidualLandmarks), to_landmarks(m, kResidualLandmarks);
+  for (int l = 0; l < kResidualLandmarks; ++l) {
+    for (int k = 0; k < kResidualLandmarks; ++k) {
+      landmark_d(l, k) = scaled(std::min(paths(l, sources[k]), paths(k, sources[l])));
+    }
+    for (int a = 0; a < m; ++a) to_landmarks(a, l) = scaled(paths(l, active[a]));
+  }
+  const MappingResult layout =
+      internal::TriangulateFromLandmarks(landmark_d, to_landmarks, dim, shift);
+  if (layout.status != MappingStatus::kOk) return 1.0;
+  for (int l = 0; l < kResidualLandmarks; ++l) {
+    for (int a = 0; a < m; ++a) {
+      const double x = paths(l, active[a]);
+      if (a != landmark[l] && std::isfinite(x)) {
+        fit.Add(x, Distance(layout.positions, landmark[l], a));
+      }
     }
   }
-  if (count < 2) return 1.0;
-  const double vx = sxx - sx * sx / count, vy = syy - sy * sy / count;
-  const double cxy = sxy - sx * sy / count;
-  if (!(vx > 0.0 && vy > 0.0)) return 1.0;
-  return 1.0 - cxy * cxy / (vx * vy);
+  return fit.Value();
 }
 
 }  // namespace
@@ -223,9 +291,8 @@ NeighbourGraph ChooseNeighbourGraph(const Dissimilarities& d, int dim, int neigh
     candidate.neighbours = std::min(candidate.neighbours, measured - 1);
     auto links = NeighbourLinks(d, candidate);
     if (std::find(tried.begin(), tried.end(), links) != tried.end()) continue;
-    const Matrix geodesic = ShortestPaths(d, links);
+    const double residual = ResidualVariance(d, links, active, dim);
     tried.push_back(std::move(links));
-    const double residual = ResidualVariance(geodesic, active, dim);
     if (residual < least) least = residual, best = candidate;
   }
   return best;

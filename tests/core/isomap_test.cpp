@@ -223,37 +223,45 @@ TEST(Isomap, TheChosenGraphMatchesTheSlowReferenceOnRandomInputs) {
   EXPECT_GT(chose_mutual, 0);  // the random cases exercise both kinds
 }
 
-// A sheet of 20 x 20 sensors whose dissimilarity saturates with distance (a
-// signal similarity's), and six far pairs, each of a sensor on the border and
-// one inside, that look as alike as diagonal neighbours (two taxels touched
-// at once by two fingers). Among a border sensor's 8 nearest, not among the
-// inner one's: linked if either end chose them, they short-circuit the
-// geodesics. Without them the candidate graphs give 0.03-0.11 (the sheet's
-// own distortion under a saturating cue).
+// A sheet of side x side sensors whose dissimilarity saturates with distance
+// (a signal similarity's), and six far pairs, each of a sensor on the border
+// and one inside, that look as alike as diagonal neighbours (two taxels
+// touched at once by two fingers). Among a border sensor's 8 nearest, not
+// among the inner one's: linked if either end chose them, they short-circuit
+// the geodesics. Without them the candidate graphs give 0.03-0.11 on 20 x 20
+// (the sheet's own distortion under a saturating cue). 24 x 24 is above the
+// size where the choice measures the landmark form's residual variance.
 TEST(Isomap, FarPairsThatLookNearDoNotFoldTheDefaultLayout) {
-  const int side = 20, n = side * side;
-  Matrix sheet(n, 2);
-  for (int i = 0; i < n; ++i) sheet(i, 0) = i % side, sheet(i, 1) = i / side;
-  Dissimilarities d = Euclidean(sheet);
-  std::mt19937_64 rng(5);
-  std::normal_distribution<double> noise(0.0, 0.005);
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      d.values(i, j) = d.values(j, i) =
-          std::sqrt(1.0 - std::exp(-d.values(i, j) / 2.0)) + noise(rng);
+  for (const int side : {20, 24}) {
+    const int n = side * side;
+    Matrix sheet(n, 2);
+    for (int i = 0; i < n; ++i) sheet(i, 0) = i % side, sheet(i, 1) = i / side;
+    Dissimilarities d = Euclidean(sheet);
+    std::mt19937_64 rng(5);
+    std::normal_distribution<double> noise(0.0, 0.005);
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        d.values(i, j) = d.values(j, i) =
+            std::sqrt(1.0 - std::exp(-d.values(i, j) / 2.0)) + noise(rng);
+      }
     }
+    const double near_level = std::sqrt(1.0 - std::exp(-1.45 / 2.0));  // a diagonal's, about
+    // (row, col) of each end: the first on the border
+    const int far[][4] = {{0, 3, 12, 10}, {0, 10, 16, 10}, {0, 16, 14, 8},
+                          {3, 0, 11, 16}, {7, 0, 15, 17},  {18, side - 1, 2, 4}};
+    for (const auto& p : far) {
+      const int i = p[0] * side + p[1], j = p[2] * side + p[3];
+      d.values(i, j) = d.values(j, i) = near_level;
+    }
+    const MappingResult fixed = Isomap(d, 2, 8);
+    const MappingResult chosen = Isomap(d, 2, 0);
+    ASSERT_EQ(chosen.status, MappingStatus::kOk);
+    ASSERT_TRUE(chosen.neighbour_graph.has_value());
+    EXPECT_TRUE(chosen.neighbour_graph->mutual) << side;
+    EXPECT_EQ(fixed.neighbour_graph, (NeighbourGraph{8, false}));
+    EXPECT_GT(ProcrustesError(sheet, fixed.positions), 0.5) << side;    // 0.88, 0.72
+    EXPECT_LT(ProcrustesError(sheet, chosen.positions), 0.06) << side;  // 0.048, 0.047
   }
-  const double near_level = std::sqrt(1.0 - std::exp(-1.45 / 2.0));  // a diagonal's, about
-  const int far[][2] = {{3, 250}, {10, 330}, {16, 288}, {60, 236}, {140, 317}, {379, 44}};
-  for (const auto& pair : far) d.values(pair[0], pair[1]) = d.values(pair[1], pair[0]) = near_level;
-  const MappingResult fixed = Isomap(d, 2, 8);
-  const MappingResult chosen = Isomap(d, 2, 0);
-  ASSERT_EQ(chosen.status, MappingStatus::kOk);
-  ASSERT_TRUE(chosen.neighbour_graph.has_value());
-  EXPECT_TRUE(chosen.neighbour_graph->mutual);
-  EXPECT_EQ(fixed.neighbour_graph, (NeighbourGraph{8, false}));
-  EXPECT_GT(ProcrustesError(sheet, fixed.positions), 0.5);    // 0.88
-  EXPECT_LT(ProcrustesError(sheet, chosen.positions), 0.06);  // 0.048
 }
 
 TEST(Isomap, GeodesicsMatchTheSlowReferenceOnRandomInputs) {
