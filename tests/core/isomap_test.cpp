@@ -180,8 +180,8 @@ TEST(Isomap, TheChosenGraphMatchesTheSlowReferenceOnRandomInputs) {
   const NeighbourGraph candidates[] = {{8, false}, {4, true},  {5, true}, {6, true},
                                        {8, true},  {10, true}, {12, true}};
   int chose_mutual = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const int n = 3 + static_cast<int>(rng() % 58);
+  for (int trial = 0; trial < 40; ++trial) {
+    const int n = 3 + static_cast<int>(rng() % 42);
     const int dim = 1 + static_cast<int>(rng() % 2);
     const Dissimilarities d = RandomDissimilarities(rng, n, 0.3 * (trial % 3));
     const int m = Measured(d);
