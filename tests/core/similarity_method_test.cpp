@@ -142,6 +142,57 @@ TEST(SimilarityMethod, FindsASweptLayout) {
   EXPECT_LT(ProcrustesError(layout, snapshot.positions), 0.2);
 }
 
+// A 12 x 12 binary skin stroked by a finger (a disk of radius 1.25 pitches
+// sliding in random strokes, lifted between them), a tenth of its taxels
+// flickering: each reading flipped with probability 0.01.
+std::vector<double> FlickeringSkin(const Matrix& layout, int samples, unsigned seed) {
+  const int n = layout.rows;
+  std::vector<double> rows(static_cast<size_t>(samples) * n, 0.0);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double x = 0.0, y = 0.0, dx = 0.0, dy = 0.0;
+  int left = 0;
+  for (int t = 0; t < samples; ++t) {
+    if (left-- <= 0) {
+      x = u(rng) * 11.0, y = u(rng) * 11.0;
+      const double angle = 6.283185307179586 * u(rng);
+      dx = 0.3 * std::cos(angle), dy = 0.3 * std::sin(angle);
+      left = 20 + static_cast<int>(u(rng) * 40);
+    }
+    x += dx, y += dy;
+    for (int i = 0; i < n; ++i) {
+      const bool touched = left > 5 && std::hypot(layout(i, 0) - x, layout(i, 1) - y) < 1.25;
+      const bool flips = i % 10 == 3 && u(rng) < 0.01;
+      rows[static_cast<size_t>(t) * n + i] = touched != flips ? 1.0 : 0.0;
+    }
+  }
+  return rows;
+}
+
+// A flickering taxel is weakly like every other: with each sensor's 8
+// nearest linked from either end, it joins far taxels and folds the map;
+// the graph chosen from the data (mutual links) leaves it at its place.
+TEST(SimilarityMethod, FlickeringTaxelsDoNotFoldASkin) {
+  constexpr int kSide = 12, n = kSide * kSide;
+  Matrix layout(n, 2);
+  for (int i = 0; i < n; ++i) layout(i, 0) = i % kSide, layout(i, 1) = i / kSide;
+  const std::vector<double> rows = FlickeringSkin(layout, 8000, 7);
+  EstimatorOptions options = SimilarityOptions(5);
+  options.window = 60, options.max_lag = 30, options.stride = 20;
+  TdoaEstimator chosen(n, options);
+  options.neighbours = 8;
+  TdoaEstimator fixed(n, options);
+  chosen.AddBlock(rows);
+  fixed.AddBlock(rows);
+  const Snapshot a = chosen.TakeSnapshot(), b = fixed.TakeSnapshot();
+  ASSERT_EQ(a.status, MappingStatus::kOk) << a.message;
+  ASSERT_TRUE(a.neighbour_graph.has_value());
+  EXPECT_TRUE(a.neighbour_graph->mutual);
+  // seeds 7-10: chosen 0.040-0.067, fixed 0.23-0.41 (this one: 0.040, 0.31)
+  EXPECT_LT(ProcrustesError(layout, a.positions), 0.08);
+  EXPECT_GT(ProcrustesError(layout, b.positions), 0.15);
+}
+
 TEST(SimilarityMethod, OptionsOutOfRangeAreNamed) {
   EstimatorOptions options = SimilarityOptions(21);  // the buffer holds 20
   ASSERT_TRUE(options.Problem().has_value());
