@@ -55,7 +55,6 @@ inline std::string MappingStatusName(MappingStatus status) {
 // known pair has D_ij > 0. std::invalid_argument for mismatched sizes.
 double MapStress(const Dissimilarities& dissimilarities, const Matrix& positions);
 
-// Positions and how they came about. Never silently zero: a failure says so.
 // Which links Isomap's neighbour graph keeps (isomap.hpp): each sensor
 // chooses its `neighbours` nearest known pairs (ties to the lower index),
 // and a link is kept if either end chose it, or, `mutual`, only if both did.
@@ -65,6 +64,7 @@ struct NeighbourGraph {
   bool operator==(const NeighbourGraph&) const = default;
 };
 
+// Positions and how they came about. Never silently zero: a failure says so.
 struct MappingResult {
   MappingStatus status = MappingStatus::kOk;
   std::string message;  // one sentence when status != kOk, else empty

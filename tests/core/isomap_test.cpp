@@ -118,28 +118,23 @@ Dissimilarities RandomDissimilarities(std::mt19937_64& rng, int n, double missin
   return FromMatrix(values, known);
 }
 
-int Measured(const Dissimilarities& d) {
-  int measured = 0;
+// The sensors with a known pair, in order.
+std::vector<int> MeasuredSensors(const Dissimilarities& d) {
+  std::vector<int> measured;
   for (int i = 0; i < d.num_sensors; ++i) {
     bool any = false;
     for (int j = 0; j < d.num_sensors; ++j) any = any || (i != j && d.is_known(i, j));
-    measured += any;
+    if (any) measured.push_back(i);
   }
   return measured;
 }
 
+int Measured(const Dissimilarities& d) { return static_cast<int>(MeasuredSensors(d).size()); }
+
 // 1 - r^2 of the geodesics against the distances of their classical MDS
 // layout, by two-pass means (the reachable pairs of the measured sensors).
 double ReferenceResidualVariance(const Dissimilarities& d, const Matrix& g, int dim) {
-  std::vector<int> active;
-  for (int i = 0; i < d.num_sensors; ++i) {
-    for (int j = 0; j < d.num_sensors; ++j) {
-      if (i != j && d.is_known(i, j)) {
-        active.push_back(i);
-        break;
-      }
-    }
-  }
+  const std::vector<int> active = MeasuredSensors(d);
   const int m = static_cast<int>(active.size());
   double largest = 0.0;
   for (int a : active) {
@@ -205,7 +200,9 @@ TEST(Isomap, TheChosenGraphMatchesTheSlowReferenceOnRandomInputs) {
         std::find_if(std::begin(candidates), std::end(candidates), [&](NeighbourGraph c) {
           return c.mutual == chosen.mutual && std::min(c.neighbours, m - 1) == chosen.neighbours;
         });
-    if (m < 16) EXPECT_EQ(chosen, (NeighbourGraph{std::min(8, m - 1), false})) << trial;
+    if (m < 16) {
+      EXPECT_EQ(chosen, (NeighbourGraph{std::min(8, m - 1), false})) << trial;
+    }
     ASSERT_NE(at, std::end(candidates)) << trial;
     EXPECT_NEAR(residual[at - std::begin(candidates)], least, 1e-9) << trial;
     // and its geodesics are the reference's
