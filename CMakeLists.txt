@@ -216,6 +216,17 @@ if(BODYSCHEMA_BUILD_SIM AND BODYSCHEMA_BUILD_TESTS AND BODYSCHEMA_CORE_ONLY_CHEC
   set_target_properties(bodyschema_core_only PROPERTIES OUTPUT_NAME bodyschema
     RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/core_only)
 endif()
+# The sanitizer builds (scripts/sanitize.sh) compile the command line and the
+# reports at -O0: CLI11's templates at -O1 took a third of their compile time,
+# and none of that code is hot.
+set(BODYSCHEMA_CLI_COMPILE_OPTIONS "" CACHE STRING
+  "Compile options added to the command line's and the reports' sources")
+foreach(target bodyschema_cli bodyschema_cli_sim bodyschema_report bodyschema_experiment_report
+    bodyschema bodyschema_core_only)
+  if(TARGET ${target})
+    target_compile_options(${target} PRIVATE ${BODYSCHEMA_CLI_COMPILE_OPTIONS})
+  endif()
+endforeach()
 
 # --- python: the module bodyschema (pybind11), into build/python/bodyschema -------
 option(BODYSCHEMA_BUILD_PYTHON "Build the Python module (pybind11, numpy)" ON)

@@ -15,8 +15,12 @@ cd "$(dirname "${BASH_SOURCE[0]}")/.."
 jobs=${BODYSCHEMA_JOBS:-$(nproc)}
 bodyschema_generator() { [[ -f $1/CMakeCache.txt ]] || echo "-GNinja"; }
 
-asan="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
-# -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work anyway.
+# UBSan without object-size: ASan reports every access past an object that
+# check can see, and the check cost a tenth of the build.
+asan="-fsanitize=address,undefined -fno-sanitize=object-size -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
+# -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work
+# anyway. The command line and the reports at -O0 (both builds): CLI11's
+# templates at -O1 were a third of the build, and none of that code is hot.
 # libFuzzer's coverage instrumentation only in the code the fuzzers read
 # (tests/fuzz/CMakeLists.txt): everywhere, it made the suite twice as slow.
 # core_reference_test's own code (Eigen's solvers as references) without
@@ -25,12 +29,12 @@ cmake -S . -B build-asan $(bodyschema_generator build-asan) -DCMAKE_BUILD_TYPE=R
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="$asan" -DBODYSCHEMA_FUZZ=ON -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF -DBODYSCHEMA_CLI_TESTS=OFF \
-  -DBODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS=-fno-sanitize=all >/dev/null
+  -DBODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS=-fno-sanitize=all -DBODYSCHEMA_CLI_COMPILE_OPTIONS=-O0 >/dev/null
 cmake --build build-asan -j "$jobs"
 cmake -S . -B build-tsan $(bodyschema_generator build-tsan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
-  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF >/dev/null
+  -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CLI_COMPILE_OPTIONS=-O0 >/dev/null
 cmake --build build-tsan -j "$jobs" --target bodyschema
 [[ ${1:-} == --build-only ]] && exit 0
 

@@ -20,10 +20,11 @@ set(BODYSCHEMA_TEST_DEFINITIONS BODYSCHEMA_CLI="$<TARGET_FILE:bodyschema>"
 # core_reference_test: its references run Eigen's solvers (10x slower at -O0)
 set(BODYSCHEMA_TEST_COMPILE_OPTIONS "-O0" CACHE STRING
   "Compile options added to the test sources but core_reference_test's")
-# the sanitizer build: -fno-sanitize=all (its Eigen references compiled
+# -O1: Eigen's solvers compile in 26 s against 42 s at -O3 and run 10% slower
+# (2 s); the sanitizer build: -fno-sanitize=all (its Eigen references compiled
 # without the sanitizers, half the compile time; the library code they test
 # keeps them)
-set(BODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS "" CACHE STRING
+set(BODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS "-O1" CACHE STRING
   "Compile options added to core_reference_test's sources")
 function(bodyschema_test_sources target)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
