@@ -86,6 +86,7 @@ bodyschema_library(core SOURCES
   src/core/smacof.cpp
   src/core/sparse_smacof.cpp
   src/core/candidate_pairs.cpp
+  src/core/candidate_search.cpp
   src/core/cue_fusion.cpp
   src/core/time_scale.cpp
   src/core/error_measures.cpp

@@ -11,9 +11,10 @@ case and method, one table; docs/results.md quotes it.
 
 Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
                      [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
-                     [--methods paper,fused]
+                     [--methods paper,fused] [--pairs "all,nearest 16"]
 The large skin (32 x 32 taxels, three fingers; about a minute an estimate)
-runs only when --cases names it.
+runs only when --cases names it. --pairs runs each method with each of
+estimate's --pairs modes, side by side (a column per method and mode).
 """
 import argparse
 import os
@@ -57,6 +58,10 @@ def peer_error(args, rec, truth, how, dim):
     return bodyschema.procrustes_error(bodyschema.truth_for_estimate(true, dim), estimate)
 
 
+def column(method, pairs):
+    return method if pairs == "all" else method + " " + pairs
+
+
 def run_case(args, case, seed):
     name, scenario, factor, preset = case[:4]
     extra = case[4] if len(case) > 4 else []
@@ -68,12 +73,14 @@ def run_case(args, case, seed):
                         "-o", rec, "--truth", truth] + extra, check=True, capture_output=True)
     errors = {}
     for method in args.methods:
-        run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth", truth,
-                              "--method", method, "-o", "/dev/null"], capture_output=True,
-                             text=True)
-        # no positions at all (every pair unknown: exit 1) scores as a collapsed layout, 1
-        errors[method] = (float(re.search(r"procrustes error: (\S+)", run.stdout).group(1))
-                          if run.returncode == 0 else FAILED)
+        for pairs in args.pairs:
+            run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth",
+                                  truth, "--method", method, "--pairs"] + pairs.split() +
+                                 ["-o", "/dev/null"], capture_output=True, text=True)
+            # no positions at all (every pair unknown: exit 1) scores as a collapsed layout, 1
+            errors[column(method, pairs)] = (
+                float(re.search(r"procrustes error: (\S+)", run.stdout).group(1))
+                if run.returncode == 0 else FAILED)
     if args.peer:
         dim = 3 if preset == "quadruped" else 2
         for how in ("mds", "isomap"):
@@ -98,8 +105,11 @@ def main():
                         "large skin)")
     parser.add_argument("--methods", default=",".join(METHODS),
                         help="comma-separated methods (default: all four)")
+    parser.add_argument("--pairs", default="all",
+                        help="comma-separated --pairs modes of estimate (default: all)")
     args = parser.parse_args()
     args.methods = args.methods.split(",")
+    args.pairs = args.pairs.split(",")
     sys.path.insert(0, args.python)
     os.makedirs(args.work, exist_ok=True)
     cases = ([c for c in CASES + LARGE_CASES if c[0] in args.cases.split(",")] if args.cases
@@ -107,7 +117,8 @@ def main():
     jobs = [(case, seed) for case in cases for seed in seeds(args.seeds)]
     with ThreadPoolExecutor(args.jobs) as pool:
         results = list(pool.map(lambda job: run_case(args, *job), jobs))
-    columns = list(args.methods) + (["peer mds", "peer isomap"] if args.peer else [])
+    columns = ([column(m, p) for m in args.methods for p in args.pairs] +
+               (["peer mds", "peer isomap"] if args.peer else []))
     print("| case | " + " | ".join(columns) + " |")
     print("|---" * (len(columns) + 1) + "|")
     for case in cases:

@@ -94,6 +94,7 @@ bodyschema_test(core_test
           core/nearest_name_test.cpp core/isomap_test.cpp
           core/similarity_method_test.cpp core/activation_statistics_test.cpp core/cue_fusion_test.cpp core/fused_method_test.cpp
           core/frames_test.cpp core/sparse_smacof_test.cpp core/candidate_pairs_test.cpp
+          core/candidate_search_test.cpp
   LIBS bodyschema_core LABELS fast)
 set_target_properties(core_test PROPERTIES UNITY_BUILD_BATCH_SIZE 0)  # gtest's templates once
 # the tests whose references are Eigen's solvers, compiled apart: Eigen's

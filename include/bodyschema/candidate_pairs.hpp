@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bodyschema/lag_search.hpp"
+#include "bodyschema/matrix.hpp"
 
 namespace bodyschema {
 
@@ -29,6 +30,13 @@ struct CandidatePairOptions {
 // std::invalid_argument for K outside 1 .. n - 1 or far < 0.
 std::vector<SensorPair> CandidatePairs(const SensorWindows& windows,
                                        const CandidatePairOptions& options);
+
+// The same choice from given correlations (n x n, symmetric; a flat sensor's
+// row all 0): the estimator's fused method chooses from its similarity sums,
+// the whole recording's correlations rather than one buffer's. Throws
+// std::invalid_argument as CandidatePairs does, or for a matrix not square.
+std::vector<SensorPair> CandidatePairsFromCorrelations(const Matrix& correlations,
+                                                       const CandidatePairOptions& options);
 
 // Both orders of each pair, (i, j) then (j, i): what a lag search of the
 // candidates measures (the estimator averages both orders, eq. 7).

@@ -26,6 +26,7 @@
 
 namespace bodyschema {
 namespace internal {
+class CandidatePairSearch;
 class PairStatistics;
 class TimeScaleTracker;
 }  // namespace internal
@@ -37,7 +38,7 @@ class TimeScaleTracker;
 // flat).
 struct LagDiagnostics {
   int64_t updates = 0;
-  int64_t pair_updates = 0;  // n (n - 1) per update
+  int64_t pair_updates = 0;  // ordered pairs searched: n (n - 1) per update, or the candidates'
   int64_t measured = 0;      // neither window flat
   int64_t on_edge = 0;       // of the measured: |dT_ij| = T, the lag range's edge
   int64_t weak = 0;          // of the measured, not on the edge: peak R_ij < 0
@@ -150,9 +151,12 @@ class TdoaEstimator {
 
   EstimatorState state_;
   // the stages (docs/architecture.md): the ring is state_'s; then the time
-  // scale, the lag search, the method's pair statistics, the mapper
+  // scale, the lag search (of every pair, or of the candidates), the
+  // method's pair statistics, the mapper
   std::unique_ptr<internal::TimeScaleTracker> time_scale_;
   std::unique_ptr<LagSearch> lag_search_;
+  // with candidate pairs (options.nearest_pairs >= 1), the search over them
+  std::unique_ptr<internal::CandidatePairSearch> candidate_search_;
   std::unique_ptr<internal::PairStatistics> pair_statistics_;
   std::unique_ptr<const Mapper> mapper_;
   SensorWindows windows_;

@@ -83,6 +83,16 @@ struct EstimatorOptions {
   // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
   // graph the data choose (isomap.hpp, ChooseNeighbourGraph).
   int neighbours = 0;
+  // Candidate pairs (candidate_pairs.hpp), for thousands of sensors: 0 (the
+  // default) searches every pair's lag; K >= 1 only each sensor's K partners
+  // of largest zero-lag correlation and 2 random far ones, chosen at the
+  // first update and again every kCandidateRefreshUpdates (from the buffer;
+  // the similarity and fused methods from their sums, the whole history), so that a
+  // lag search costs O(n K) instead of O(n^2); kAutoNearestPairs: all below
+  // kNearestPairsFromSensors sensors, else kAutoNearestPartners (the
+  // similarity method's lags are its body parts'). The statistics stay n x n
+  // (a pair searched once keeps its averages).
+  int nearest_pairs = 0;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -110,7 +120,8 @@ struct EstimatorOptions {
   std::optional<OptionError> Problem() const;
   // The constraints against the data's sensor count (at least dim + 1
   // sensors, field "num_sensors"; fewer neighbours than sensors, field
-  // "neighbours"), or nothing. Assumes Problem() found nothing.
+  // "neighbours"; nearest_pairs below the sensors, field "pairs"), or nothing.
+  // Assumes Problem() found nothing.
   std::optional<OptionError> ProblemFor(int num_sensors) const;
   // Why a recording of `num_samples` samples is too short for one update
   // ("239 samples, but window 60 + 2 x max-lag 90 needs at least 240"), or
@@ -118,13 +129,28 @@ struct EstimatorOptions {
   std::optional<std::string> RecordingLengthProblem(int64_t num_samples) const;
 };
 
+// EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
+// which sparse maps of the pairs overtake classical MDS of all: docs/results.md,
+// "Candidate pairs").
+inline constexpr int kAutoNearestPairs = -1;
+inline constexpr int kNearestPairsFromSensors = 2048;
+inline constexpr int kAutoNearestPartners = 16;
+inline constexpr int kCandidateFarPartners = 2;
+inline constexpr int kCandidateRefreshUpdates = 16;
+
+// The K an estimator of `num_sensors` sensors searches with these options:
+// options.nearest_pairs, auto resolved.
+int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors);
+
 // About the bytes an estimator of `num_sensors` sensors holds with these
 // options: its n x n statistics, its ring, and a snapshot's and a mapping's
 // n x n matrices. What a caller checks before making one of thousands of
 // sensors.
 double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
 
-// options.mapper, or the method's own for kMethodDefault.
+// options.mapper, or the method's own for kMethodDefault: with nearest pairs
+// (nearest_pairs >= 1), sparse SMACOF for the paper's and the robust method
+// (classical MDS would fill the pairs never searched with the mean).
 MapperKind ResolvedMapper(const EstimatorOptions& options);
 
 // The presets of Table 1 by name.
@@ -144,6 +170,7 @@ struct EstimatorChoices {
   std::optional<MapperKind> mapper;  // unset or kMethodDefault: the method's own
   std::optional<bool> follow_changes;
   std::optional<int> smoothing, neighbours;
+  std::optional<int> nearest_pairs;  // EstimatorOptions::nearest_pairs
 };
 
 // The preset, then the overrides, then the method's defaults (its mapper).

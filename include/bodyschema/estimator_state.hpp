@@ -112,6 +112,13 @@ struct EstimatorState {
   std::vector<double> activity_products;
   int64_t activity_count = 0;
   int64_t rest_blocks = 0;
+  // With candidate pairs (options.nearest_pairs = K >= 1; else empty and 0):
+  // the unordered pairs i < j the lag search measures, sorted, in the first
+  // candidate_count slots of n (K + 2) (the rest -1), chosen at the first
+  // update and again every kCandidateRefreshUpdates (none before the first).
+  std::vector<int64_t> candidate_first;
+  std::vector<int64_t> candidate_second;
+  int64_t candidate_count = 0;
 };
 
 // One array of a state: a name for messages, and the member that holds it

@@ -90,6 +90,10 @@ enum class MapperKind {
   // the dissimilarities, not to their values (cue_fusion.hpp): for cues that
   // grow with distance at an unknown rate; the fused method's, fed every cue
   kNonmetricSmacof,
+  // weighted SMACOF of the known pairs as a list (SparseWeightedSmacof,
+  // smacof.hpp): O(pairs) per iteration, no n x n matrix; the paper's and the
+  // robust method's with candidate pairs (EstimatorOptions::nearest_pairs)
+  kSparseSmacof,
   // the estimator's method's own (DefaultMapper in estimator.hpp): what
   // EstimatorOptions asks for unless told otherwise; no mapper of its own
   kMethodDefault,
@@ -101,6 +105,7 @@ inline constexpr EnumName<MapperKind> kMapperKindNames[] = {
     {MapperKind::kClassicalMds, "classical-mds"},
     {MapperKind::kLandmarkMds, "landmark-mds"},
     {MapperKind::kWeightedSmacof, "weighted-smacof"},
+    {MapperKind::kSparseSmacof, "sparse-smacof"},
     {MapperKind::kIsomap, "isomap"},
     {MapperKind::kNonmetricSmacof, "nonmetric-smacof"}};
 // Parses a name of the table; returns false for anything else.

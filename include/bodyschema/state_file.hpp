@@ -7,7 +7,7 @@
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
 // max_lag, stride as int32; rate as float64; dim as int32; the backend,
 // mapper and method names as strings; ego_turn and follow_changes as uint32 0
-// or 1; smoothing and neighbours as int32), num_sensors, the sensor names,
+// or 1; smoothing, neighbours and nearest_pairs as int32), num_sensors, the sensor names,
 // ring_head, samples_seen, updates, then each group of StateGroups()
 // (estimator_state.hpp) in turn: the ring, the two averages (float64)
 // and the counts (int64), the part statistics (count as int64, mean and
@@ -21,14 +21,16 @@
 // (int64), its 64 blocks a sensor (level and step as
 // float64, the count at rest as int64, the rest's sum and square and the
 // active readings' deviation as float64), and its activity products
-// (float64) with their count (int64); last, the recording's last time (float64).
+// (float64) with their count (int64); with candidate pairs their two
+// sensors (int64 each) and count (int64); last, the recording's last time (float64).
 // Each array is preceded by its uint64 length where
 // the layout does not fix it. Strings are a uint32 length and bytes. Doubles
 // are stored bit for bit. Version 2 added the method and the robust method's
 // statistics, version 3 follow_changes, its innovation test and the part
 // statistics, version 4 an autocorrelation per sensor (it was their mean),
 // version 5 smoothing, neighbours and the similarity method's sums, version
-// 6 its blocks and activity sums. Versions 4 to 6 are read (a version 4
+// 6 its blocks and activity sums, version 7 nearest_pairs and the candidate
+// pairs. Versions 4 to 7 are read (a version 4
 // file has the defaults of the options it lacks; a stage an older file lacks
 // starts from zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
@@ -42,7 +44,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 6;
+inline constexpr uint32_t kStateFileVersion = 7;
 inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {

@@ -86,27 +86,18 @@ void PrintRow(const std::string& stage, const Timing& t) {
   std::cout << line;
 }
 
-// From this many sensors on, --pairs auto keeps each sensor's nearest 16
-// (docs/results.md, "Candidate pairs").
-constexpr int kNearestPairsFromSensors = 2048;
-constexpr int kAutoNearest = 16;
-
-// --pairs: 0 for all, else K.
+// --pairs (unset: auto): 0 for all, else K (auto: EstimatorOptions'
+// kAutoNearestPartners from kNearestPairsFromSensors sensors on).
 int NearestOf(const std::vector<std::string>& pairs, int n) {
   std::string shown;
   for (const std::string& p : pairs) shown += (shown.empty() ? "" : " ") + p;
-  if (pairs.size() == 1 && pairs[0] == "all") return 0;
-  if (pairs.size() == 1 && pairs[0] == "auto")
-    return n >= kNearestPairsFromSensors ? kAutoNearest : 0;
-  if (pairs.size() != 2 || pairs[0] != "nearest") {
-    throw UsageError("option --pairs " + shown + ": must be all, auto or nearest K");
-  }
-  const std::optional<int> k = WholeInteger<int>(pairs[1]);
-  if (!k || *k < 1 || *k >= n) {
+  const int k = ParsePairsFlag(pairs).value_or(kAutoNearestPairs);
+  if (k == kAutoNearestPairs) return n >= kNearestPairsFromSensors ? kAutoNearestPartners : 0;
+  if (k >= n) {
     throw UsageError("option --pairs " + shown + ": K must be 1 to " + std::to_string(n - 1) +
                      " (below the " + std::to_string(n) + " sensors)");
   }
-  return *k;
+  return k;
 }
 
 // The searched windows of rows first .. first + w + 2T - 1 (row-major rows of n).
@@ -210,7 +201,11 @@ int RunBench(const BenchArgs& args) {
   if (!(args.seconds > 0.0 && args.seconds <= 3600.0)) {
     throw UsageError("option --seconds " + FormatNumber(args.seconds) + ": must be in (0, 3600]");
   }
-  const EstimatorOptions options = ResolveEstimatorOptions(args.flags);
+  // --pairs is the bench's own choice of path (NearestOf): the estimator
+  // timed on the all-pairs path searches every pair
+  EstimatorFlags flags = args.flags;
+  flags.pairs.clear();
+  const EstimatorOptions options = ResolveEstimatorOptions(flags);
   CheckFollowChanges(args.flags, options);
   if (auto error = options.ProblemFor(args.sensors)) {
     throw UsageError("option --sensors " + std::to_string(args.sensors) + ": " + error->what());
@@ -220,7 +215,7 @@ int RunBench(const BenchArgs& args) {
 
   // one lag search on the options' w and T (the robust method's own may differ)
   const SensorWindows windows = WindowsAt(rows, n, options, 0);
-  const int nearest = NearestOf(args.pairs, n);
+  const int nearest = NearestOf(args.flags.pairs, n);
   if (nearest > 0) {
     return RunPairBench(args, options, windows, WindowsAt(rows, n, options, options.stride),
                         nearest);

@@ -30,10 +30,14 @@ struct EstimatorFlags {
   std::string method;   // "" = paper
   std::string follow_changes;  // "" = on (the robust method's), "on" or "off"
   std::optional<int> smoothing, neighbours;  // the similarity method's, isomap's
+  std::vector<std::string> pairs;  // empty (all), or all, auto, nearest K
 };
 
 // Preset (khepera when none) with explicit flags on top. Throws UsageError.
 EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags);
+// --pairs: 0 (all), kAutoNearestPairs or K >= 1 (below the sensors: checked
+// with them); unset if not given. Throws UsageError.
+std::optional<int> ParsePairsFlag(const std::vector<std::string>& pairs);
 // --follow-changes given for options whose method does not adapt: UsageError.
 void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options);
 // The flag that sets an EstimatorOptions field ("max_lag" -> "--max-lag").
@@ -101,8 +105,7 @@ inline constexpr int kMaxRuns = 100'000;
 struct BenchArgs {
   int sensors = 8;
   EstimatorFlags flags;   // the estimator's options, as for estimate
-  double seconds = 1.0;   // time spent on each stage
-  std::vector<std::string> pairs = {"auto"};  // all, auto, or nearest K
+  double seconds = 1.0;   // time spent on each stage (flags.pairs: unset, auto)
 };
 
 // `bodyschema bench`: times one lag search and one whole update on synthetic

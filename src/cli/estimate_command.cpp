@@ -184,7 +184,8 @@ void SeriesEstimate::Plan() {
   if (!args_.method.resume.empty()) {
     resumed_ = ReadStateFile(args_.method.resume);
     options_ =
-        CheckResumedOptions(args_.method.flags, resumed_->state.options, args_.method.resume);
+        CheckResumedOptions(args_.method.flags, resumed_->state.options,
+                            resumed_->state.num_sensors, args_.method.resume);
     resumed_->state.options.threads = options_.threads;
     if (options_.ego_turn != !args_.input.ego_turn_rate.empty()) {
       throw UsageError(options_.ego_turn
@@ -259,6 +260,9 @@ void SeriesEstimate::CreateEstimator() {
       throw InputError(recording_->name(), 0, 0, e.what());
     }
   }
+  // what the estimator resolved for these sensors (auto pairs, and their mapper)
+  options_.nearest_pairs = estimator_->state().options.nearest_pairs;
+  options_.mapper = estimator_->state().options.mapper;
   seen_before_ = estimator_->samples_seen();
   if (!args_.method.known_distance.empty()) {
     known_distance_ = ParseKnownDistance(args_.method.known_distance, names_, "recording");

@@ -14,6 +14,7 @@
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/format.hpp"
 #include "cli/estimate_output.hpp"
+#include "cli/estimator_flags.hpp"
 
 namespace bodyschema::cli {
 namespace {
@@ -157,23 +158,7 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << "sample period: " << FormatNumber(1.0 / *sample_rate) << " (1 / --sample-rate "
             << FormatNumber(*sample_rate) << ")\n";
   }
-  summary << "options: window " << options.window << ", max-lag " << options.max_lag
-          << ", stride " << options.stride << ", rate " << FormatNumber(options.rate)
-          << ", dim " << options.dim;
-  if (options.method != EstimatorMethod::kPaper) {
-    summary << ", method " << EstimatorMethodName(options.method) << ", mapper "
-            << MapperKindName(options.mapper);
-  }
-  if (options.similarity_sums()) summary << ", smoothing " << options.smoothing;
-  if (snapshot.neighbour_graph) {
-    summary << ", neighbours " << snapshot.neighbour_graph->neighbours
-            << (snapshot.neighbour_graph->mutual ? " mutual" : "");
-  }
-  if (options.ego_turn) summary << ", lags as the robot's turns";
-  if (options.robust_lags() && !options.follow_changes) {
-    summary << ", not following changes";
-  }
-  summary << "\n";
+  summary << EstimatorOptionsLine(options, snapshot.neighbour_graph) << "\n";
   if (options.robust_lags() && snapshot.updates > 0) {
     summary << "time scale: window " << snapshot.window_used << ", max-lag " << snapshot.max_lag_used;
     if (snapshot.period > 0.0) {

@@ -1,13 +1,16 @@
 // The estimator's flags: resolved into options, checked against a resumed
 // state's. For `estimate` (series and arrivals alike).
+#include "cli/estimator_flags.hpp"
+
 #include <algorithm>
+#include <sstream>
 #include <thread>
 
 #include "bodyschema/error.hpp"
 #include "bodyschema/format.hpp"
 #include "cli/choices.hpp"
 #include "cli/commands.hpp"
-#include "cli/estimator_flags.hpp"
+#include "cli/whole_integer.hpp"
 
 namespace bodyschema::cli {
 
@@ -17,6 +20,21 @@ std::string FlagForField(const std::string& field) {
   std::string flag = "--" + field;
   std::replace(flag.begin(), flag.end(), '_', '-');
   return flag;
+}
+
+std::optional<int> ParsePairsFlag(const std::vector<std::string>& pairs) {
+  if (pairs.empty()) return std::nullopt;
+  std::string shown;
+  for (const std::string& p : pairs) shown += (shown.empty() ? "" : " ") + p;
+  if (pairs.size() == 1 && pairs[0] == "all") return 0;
+  if (pairs.size() == 1 && pairs[0] == "auto") return kAutoNearestPairs;
+  const std::optional<int> k =
+      pairs.size() == 2 && pairs[0] == "nearest" ? WholeInteger<int>(pairs[1]) : std::nullopt;
+  if (pairs.size() == 2 && pairs[0] == "nearest" && (!k || *k < 1)) {
+    throw UsageError("option --pairs " + shown + ": K must be a whole number >= 1");
+  }
+  if (!k) throw UsageError("option --pairs " + shown + ": must be all, auto or nearest K");
+  return *k;
 }
 
 EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
@@ -39,6 +57,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags) {
   choices.mapper = ParseChoice(kMapperKindNames, "--mapper", flags.mapper);
   choices.smoothing = flags.smoothing;
   choices.neighbours = flags.neighbours;
+  choices.nearest_pairs = ParsePairsFlag(flags.pairs);
   try {
     EstimatorOptions options = bodyschema::ResolveEstimatorOptions(choices);
     // set here, not among the choices: CheckFollowChanges checks it against
@@ -57,9 +76,8 @@ void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& opt
   }
 }
 
-
 EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const EstimatorOptions& saved,
-                                     const std::string& file) {
+                                     int saved_sensors, const std::string& file) {
   const EstimatorOptions given = ResolveEstimatorOptions(flags);
   auto check = [&](bool asked, const std::string& flag, const std::string& value,
                    const std::string& saved_value) {
@@ -92,9 +110,43 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.smoothing));
   check(flags.neighbours.has_value(), "--neighbours", std::to_string(given.neighbours),
         std::to_string(saved.neighbours));
+  // auto resolves by the sensors: compared as the state resolved it
+  const int given_pairs = given.nearest_pairs == kAutoNearestPairs
+                              ? ResolvedNearestPairs(given, saved_sensors)
+                              : given.nearest_pairs;
+  auto pairs_name = [](int k) {
+    return k == 0 ? std::string("all") : "nearest " + std::to_string(k);
+  };
+  check(!flags.pairs.empty(), "--pairs", pairs_name(given_pairs), pairs_name(saved.nearest_pairs));
   EstimatorOptions resumed = saved;
   resumed.threads = given.threads;  // a speed, not part of the state
   return resumed;
+}
+
+std::string EstimatorOptionsLine(const EstimatorOptions& options,
+                                 const std::optional<NeighbourGraph>& graph) {
+  std::ostringstream line;
+  line << "options: window " << options.window << ", max-lag " << options.max_lag << ", stride "
+       << options.stride << ", rate " << FormatNumber(options.rate) << ", dim " << options.dim;
+  if (options.method != EstimatorMethod::kPaper) {
+    line << ", method " << EstimatorMethodName(options.method) << ", mapper "
+         << MapperKindName(options.mapper);
+  }
+  if (options.nearest_pairs >= 1) {
+    line << ", pairs nearest " << options.nearest_pairs;
+    if (options.method == EstimatorMethod::kPaper) {
+      line << ", mapper " << MapperKindName(options.mapper);
+    }
+  }
+  if (options.similarity_sums()) line << ", smoothing " << options.smoothing;
+  if (graph) {
+    line << ", neighbours " << graph->neighbours << (graph->mutual ? " mutual" : "");
+  }
+  if (options.ego_turn) line << ", lags as the robot's turns";
+  if (options.robust_lags() && !options.follow_changes) {
+    line << ", not following changes";
+  }
+  return line.str();
 }
 
 TdoaEstimator ResumeEstimator(const SavedState& saved, const std::vector<std::string>& names,

@@ -39,23 +39,30 @@ Eigen::MatrixXd NormalisedChannels(const SensorWindows& windows) {
 
 }  // namespace candidate_pairs
 
-std::vector<SensorPair> CandidatePairs(const SensorWindows& windows,
-                                       const CandidatePairOptions& options) {
-  const int n = windows.num_sensors;
+namespace {
+
+void CheckCandidateOptions(int n, const CandidatePairOptions& options) {
   if (options.nearest < 1 || options.nearest >= n) {
     throw std::invalid_argument("CandidatePairs: nearest " + std::to_string(options.nearest) +
                                 " must be 1 .. " + std::to_string(n - 1) + " (below the " +
                                 std::to_string(n) + " sensors)");
   }
   if (options.far < 0) throw std::invalid_argument("CandidatePairs: far must be >= 0");
-  const Eigen::MatrixXd z = candidate_pairs::NormalisedChannels(windows);
+}
+
+// For each sensor i in turn, its K partners of largest r(i, j) from
+// `correlations(first, rows)` (rows x n, sensors first .. first + rows - 1),
+// then the random far ones; sorted, each pair once.
+template <typename RowBlock>
+std::vector<SensorPair> ChoosePartners(int n, const CandidatePairOptions& options,
+                                       RowBlock correlations) {
   std::vector<SensorPair> chosen;
   chosen.reserve(static_cast<size_t>(n) * (options.nearest + options.far));
   constexpr int kRowsPerBlock = 256;
   std::vector<int> order(n);
   for (int first = 0; first < n; first += kRowsPerBlock) {
     const int rows = std::min(kRowsPerBlock, n - first);
-    const Eigen::MatrixXd r = z.middleCols(first, rows).transpose() * z;  // rows x n
+    const Eigen::MatrixXd r = correlations(first, rows);
     for (int b = 0; b < rows; ++b) {
       const int i = first + b;
       order.clear();
@@ -83,6 +90,34 @@ std::vector<SensorPair> CandidatePairs(const SensorWindows& windows,
   });
   chosen.erase(std::unique(chosen.begin(), chosen.end()), chosen.end());
   return chosen;
+}
+
+}  // namespace
+
+std::vector<SensorPair> CandidatePairs(const SensorWindows& windows,
+                                       const CandidatePairOptions& options) {
+  const int n = windows.num_sensors;
+  CheckCandidateOptions(n, options);
+  const Eigen::MatrixXd z = candidate_pairs::NormalisedChannels(windows);
+  return ChoosePartners(n, options, [&](int first, int rows) -> Eigen::MatrixXd {
+    return z.middleCols(first, rows).transpose() * z;
+  });
+}
+
+std::vector<SensorPair> CandidatePairsFromCorrelations(const Matrix& correlations,
+                                                       const CandidatePairOptions& options) {
+  const int n = correlations.rows;
+  if (correlations.cols != n) {
+    throw std::invalid_argument("CandidatePairsFromCorrelations: the matrix is not square");
+  }
+  CheckCandidateOptions(n, options);
+  return ChoosePartners(n, options, [&](int first, int rows) -> Eigen::MatrixXd {
+    Eigen::MatrixXd block(rows, n);
+    for (int b = 0; b < rows; ++b) {
+      for (int j = 0; j < n; ++j) block(b, j) = correlations(first + b, j);
+    }
+    return block;
+  });
 }
 
 std::vector<SensorPair> BothOrders(const std::vector<SensorPair>& pairs) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/activation_statistics.hpp"
+#include "core/candidate_search.hpp"
 #include "core/lag_diagnostics.hpp"
 #include "core/pair_statistics.hpp"
 #include "core/part_statistics.hpp"
@@ -38,7 +39,8 @@ std::unique_ptr<internal::PairStatistics> CreatePairStatistics(EstimatorMethod m
 TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   ThrowIfInvalid(options, num_sensors);
   state_.options = options;
-  state_.options.mapper = ResolvedMapper(options);
+  state_.options.nearest_pairs = ResolvedNearestPairs(options, num_sensors);
+  state_.options.mapper = ResolvedMapper(state_.options);
   state_.num_sensors = num_sensors;
   AllocateState(&state_);
   CreateStages();
@@ -46,12 +48,14 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
+  state_.options.nearest_pairs = ResolvedNearestPairs(state_.options, state_.num_sensors);
   state_.options.mapper = ResolvedMapper(state_.options);
   // the layout first: every later check reads the arrays
   internal::CheckStateLayout(state_);
   internal::CheckRing(state_);
   internal::CheckPairCounts(state_);
   internal::CheckAutocorrelation(state_);
+  internal::CheckCandidates(state_);
   CreateStages();
   pair_statistics_->Check(state_);
 }
@@ -60,6 +64,8 @@ void TdoaEstimator::CreateStages() {
   const EstimatorOptions& options = state_.options;
   time_scale_ = std::make_unique<internal::TimeScaleTracker>(state_);
   lag_search_ = CreateLagSearch(options.backend, options.threads, state_.num_sensors);
+  if (options.nearest_pairs >= 1)
+    candidate_search_ = std::make_unique<internal::CandidatePairSearch>();
   pair_statistics_ = CreatePairStatistics(options.method);
   mapper_ = CreateMapper(options.mapper, MapperOptions{options.neighbours});
 }
@@ -130,10 +136,16 @@ void TdoaEstimator::RunUpdate() {
   time_scale_->BeforeUpdate(&state_);
   const internal::TimeScale& scale = time_scale_->scale();
   internal::SearchedWindows(state_, scale.window, scale.max_lag, &windows_, &headings_);
-  lag_search_->Search(windows_, &last_);
+  const int64_t n = state_.num_sensors;
+  int64_t searched = n * (n - 1);
+  if (candidate_search_) {
+    searched = candidate_search_->Search(windows_, lag_search_.get(), &state_, &last_);
+  } else {
+    lag_search_->Search(windows_, &last_);
+  }
   pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_}, &state_);
   internal::UpdatePartStatistics(last_, &state_);
-  internal::CountLagDiagnostics(last_, scale.max_lag, &lag_diagnostics_);
+  internal::CountLagDiagnostics(last_, scale.max_lag, searched, &lag_diagnostics_);
   ++state_.updates;
 }
 

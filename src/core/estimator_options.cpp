@@ -58,12 +58,15 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     options.smoothing = *choices.smoothing;
   }
   options.neighbours = choices.neighbours.value_or(options.neighbours);
+  options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
-  options.mapper = ResolvedMapper(options);
-  if (choices.neighbours && options.mapper != MapperKind::kIsomap &&
+  // auto pairs: the estimator resolves the mapper when it knows the sensors
+  if (options.nearest_pairs != kAutoNearestPairs) options.mapper = ResolvedMapper(options);
+  if (choices.neighbours && ResolvedMapper(options) != MapperKind::kIsomap &&
       options.method != EstimatorMethod::kFused) {
     throw OptionError("neighbours", "neighbours needs the isomap mapper (mapper " +
-                                        MapperKindName(options.mapper) + " links every pair)");
+                                        MapperKindName(ResolvedMapper(options)) +
+                                        " links every pair)");
   }
   if (auto error = options.Problem()) throw *error;
   return options;
@@ -86,8 +89,15 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
 }
 
 MapperKind ResolvedMapper(const EstimatorOptions& options) {
-  return options.mapper == MapperKind::kMethodDefault ? DefaultMapper(options.method)
-                                                      : options.mapper;
+  if (options.mapper != MapperKind::kMethodDefault) return options.mapper;
+  const MapperKind mapper = DefaultMapper(options.method);
+  const bool metric = mapper == MapperKind::kClassicalMds || mapper == MapperKind::kWeightedSmacof;
+  return options.nearest_pairs >= 1 && metric ? MapperKind::kSparseSmacof : mapper;
+}
+
+int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors) {
+  if (options.nearest_pairs != kAutoNearestPairs) return options.nearest_pairs;
+  return num_sensors >= kNearestPairsFromSensors ? kAutoNearestPartners : 0;
 }
 
 EstimatorOptions EstimatorOptions::Khepera() {
@@ -146,6 +156,10 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
     return fail("neighbours", "neighbours " + std::to_string(neighbours) +
                                   " must be >= 1 (0: the default)");
   }
+  if (nearest_pairs < kAutoNearestPairs || nearest_pairs > 1 << 20) {
+    return fail("pairs", "nearest pairs " + std::to_string(nearest_pairs) +
+                             " must be >= 1 (0: all pairs, -1: auto)");
+  }
   // a buffer of more than 2^26 samples is surely a mistake (and near int's range)
   constexpr int64_t kMaxBuffer = int64_t{1} << 26;
   const bool robust = robust_lags();
@@ -168,6 +182,11 @@ std::optional<OptionError> EstimatorOptions::ProblemFor(int num_sensors) const {
   if (neighbours >= num_sensors) {
     return OptionError("neighbours", "neighbours " + std::to_string(neighbours) + " must be below " +
                                          "the " + std::to_string(num_sensors) + " sensors");
+  }
+  if (nearest_pairs >= num_sensors) {
+    return OptionError("pairs", "nearest pairs " + std::to_string(nearest_pairs) +
+                                    ": K must be 1 to " + std::to_string(num_sensors - 1) +
+                                    " (below the " + std::to_string(num_sensors) + " sensors)");
   }
   return std::nullopt;
 }

@@ -46,6 +46,9 @@ constexpr StateArray kBlocks[] = {{"block_level", &S::block_level},
                                   {"block_active_deviation", &S::block_active_deviation}};
 constexpr StateArray kActivityProducts[] = {{"activity_products", &S::activity_products}};
 constexpr StateScalar kActivityCount[] = {{"activity_count", nullptr, &S::activity_count}};
+constexpr StateArray kCandidates[] = {{"candidate_first", nullptr, &S::candidate_first},
+                                      {"candidate_second", nullptr, &S::candidate_second}};
+constexpr StateScalar kCandidateCount[] = {{"candidate_count", nullptr, &S::candidate_count}};
 
 const StateGroup kGroups[] = {
     {"the ring", kRing, {},
@@ -74,6 +77,14 @@ const StateGroup kGroups[] = {
      6},
     {"the activity products", kActivityProducts, kActivityCount,
      [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 6},
+    {"the candidate pairs", kCandidates, kCandidateCount,
+     [](const S& s) {
+       return s.options.nearest_pairs >= 1
+                  ? static_cast<size_t>(s.num_sensors) *
+                        (s.options.nearest_pairs + kCandidateFarPartners)
+                  : 0;
+     },
+     7},
 };
 
 }  // namespace

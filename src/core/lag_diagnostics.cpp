@@ -2,10 +2,11 @@
 
 namespace bodyschema::internal {
 
-void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, LagDiagnostics* counts) {
+void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, int64_t searched_pairs,
+                         LagDiagnostics* counts) {
   const int n = lags.num_sensors;
   ++counts->updates;
-  counts->pair_updates += static_cast<int64_t>(n) * (n - 1);
+  counts->pair_updates += searched_pairs;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;

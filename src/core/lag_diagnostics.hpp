@@ -19,8 +19,10 @@ inline PeakKind ClassifyPeak(int tdoa, double peak_correlation, int max_lag) {
   return PeakKind::kInRange;
 }
 
-// Adds one update's lags, searched over [-max_lag, max_lag], to `counts`.
-void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, LagDiagnostics* counts);
+// Adds one update's lags, searched over [-max_lag, max_lag], to `counts`;
+// searched_pairs: the ordered pairs searched (n (n - 1), or the candidates').
+void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, int64_t searched_pairs,
+                         LagDiagnostics* counts);
 
 }  // namespace bodyschema::internal
 

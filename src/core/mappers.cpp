@@ -1,8 +1,8 @@
 // The mappers: the paper's classical MDS of the dissimilarities, unknown
 // pairs filled with the mean of the known ones; landmark MDS, the same with
 // classical MDS on landmarks only, for thousands of sensors; weighted
-// SMACOF, the robust method's; Isomap, the similarity map's; nonmetric
-// SMACOF, the fused method's (fed one cue here, every cue by the method).
+// SMACOF, the robust method's, and its sparse form for candidate pairs; Isomap, the similarity
+// map's; nonmetric SMACOF, the fused method's (fed one cue here, every cue by the method).
 #include "core/mappers.hpp"
 
 #include "bodyschema/cue_fusion.hpp"
@@ -49,6 +49,24 @@ class IsomapMapper final : public Mapper {
   int neighbours_;
 };
 
+// The known pairs as a list, each once (i < j), with their weights.
+class SparseSmacofMapper final : public Mapper {
+ public:
+  MapperKind kind() const override { return MapperKind::kSparseSmacof; }
+  MappingResult Map(const Dissimilarities& dissimilarities, int dim) const override {
+    const int n = dissimilarities.num_sensors;
+    SparseDissimilarities pairs{n, {}};
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (!dissimilarities.is_known(i, j)) continue;
+        const size_t ij = static_cast<size_t>(i) * n + j;
+        pairs.pairs.push_back({i, j, dissimilarities.values(i, j), dissimilarities.weights[ij]});
+      }
+    }
+    return SparseWeightedSmacof(pairs, dim);
+  }
+};
+
 // One cue: from the metric fit's layout (weighted SMACOF), then nonmetric,
 // in the dissimilarities' unit.
 class NonmetricSmacofMapper final : public Mapper {
@@ -71,6 +89,10 @@ std::unique_ptr<Mapper> CreateNonmetricSmacofMapper() {
 
 std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours) {
   return std::make_unique<IsomapMapper>(neighbours);
+}
+
+std::unique_ptr<Mapper> CreateSparseSmacofMapper() {
+  return std::make_unique<SparseSmacofMapper>();
 }
 
 std::unique_ptr<Mapper> CreateWeightedSmacofMapper() {

@@ -13,6 +13,7 @@ namespace bodyschema::internal {
 std::unique_ptr<Mapper> CreateClassicalMdsMapper();
 std::unique_ptr<Mapper> CreateLandmarkMdsMapper();
 std::unique_ptr<Mapper> CreateWeightedSmacofMapper();
+std::unique_ptr<Mapper> CreateSparseSmacofMapper();
 std::unique_ptr<Mapper> CreateIsomapMapper(int neighbours);
 std::unique_ptr<Mapper> CreateNonmetricSmacofMapper();
 

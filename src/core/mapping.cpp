@@ -28,6 +28,8 @@ std::unique_ptr<Mapper> CreateMapper(MapperKind kind, const MapperOptions& optio
       return internal::CreateIsomapMapper(options.neighbours);
     case MapperKind::kNonmetricSmacof:
       return internal::CreateNonmetricSmacofMapper();
+    case MapperKind::kSparseSmacof:
+      return internal::CreateSparseSmacofMapper();
     case MapperKind::kMethodDefault:
       throw std::invalid_argument(
           "mapper 'default' is the estimator method's own: resolve it first (ResolvedMapper)");

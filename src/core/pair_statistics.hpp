@@ -64,6 +64,10 @@ std::unique_ptr<PairStatistics> CreateFusedStatistics();       // fused_statisti
 // samples_seen samples can hold.
 void CheckSimilaritySums(const EstimatorState& state);
 
+// The similarity method's correlations of every pair now (n x n; 0 for a
+// flat sensor's pairs): what it maps (similarity_statistics.cpp).
+Matrix SimilarityCorrelations(const EstimatorState& state);
+
 // Why a resumed state is refused.
 [[noreturn]] inline void Inconsistent(const std::string& what) {
   throw std::invalid_argument("estimator state: " + what);

@@ -24,12 +24,12 @@ class SimilarityStatistics final : public PairStatistics {
   void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
                           Matrix* correlation) const override;
   void Check(const EstimatorState& state) const override;
-
- private:
   // Pearson's r of every pair (n x n, 1 on the diagonal): of their
   // activity for two event-like sensors, else of their readings; and which
   // sensors are flat or at rest (0 for a pair with one).
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
+
+ private:
 
   std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
   RestLevels rest_;               // derived from the state's blocks, kept between them
@@ -184,6 +184,11 @@ void CheckSimilaritySums(const EstimatorState& s) {
     }
   }
   CheckActivationStatistics(s);
+}
+
+Matrix SimilarityCorrelations(const EstimatorState& state) {
+  std::vector<char> flat;
+  return SimilarityStatistics().Correlations(state, &flat);
 }
 
 std::unique_ptr<PairStatistics> CreateSimilarityStatistics() {

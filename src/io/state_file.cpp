@@ -135,6 +135,7 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   payload.U32(s.options.follow_changes ? 1 : 0);
   payload.I32(s.options.smoothing);
   payload.I32(s.options.neighbours);
+  payload.I32(s.options.nearest_pairs);
   payload.I32(s.num_sensors);
   for (const std::string& name : sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -232,6 +233,7 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
     s.options.smoothing = in.I32();
     s.options.neighbours = in.I32();
   }
+  if (version >= 7) s.options.nearest_pairs = in.I32();
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,

@@ -70,6 +70,10 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
   }
 }
 
+// pairs: None, "all" (0), "auto" (kAutoNearestPairs) or K >= 1, nearest K
+// (large_array_bindings.cpp).
+std::optional<int> PairsKeyword(const py::object& value);
+
 // The error measures, frames, scale and exports (geometry_bindings.cpp).
 void BindGeometry(py::module_& m);
 // The arrival times (arrivals_bindings.cpp).

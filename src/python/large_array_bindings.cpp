@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bodyschema/candidate_pairs.hpp"
+#include "bodyschema/estimator_options.hpp"
 #include "bodyschema/lag_search.hpp"
 #include "bodyschema/smacof.hpp"
 #include "python/conversions.hpp"
@@ -69,6 +70,20 @@ IntArray PairsArray(const std::vector<SensorPair>& pairs) {
 }
 
 }  // namespace
+
+std::optional<int> PairsKeyword(const py::object& value) {
+  if (value.is_none()) return std::nullopt;
+  if (py::isinstance<py::str>(value)) {
+    const std::string name = value.cast<std::string>();
+    if (name == "all") return 0;
+    if (name == "auto") return kAutoNearestPairs;
+  } else if (py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value)) {
+    const long long k = value.cast<long long>();
+    if (k >= 1 && k <= 1 << 20) return static_cast<int>(k);
+  }
+  throw py::value_error("pairs " + py::repr(value).cast<std::string>() +
+                        ": must be 'all', 'auto' or a whole number K >= 1 (nearest K)");
+}
 
 void BindLargeArrays(py::module_& m) {
   m.def(

@@ -30,6 +30,7 @@ namespace py = pybind11;
 using namespace bodyschema;
 using bodyschema::python::Array;
 using bodyschema::python::NumberKeyword;
+using bodyschema::python::PairsKeyword;
 using bodyschema::python::ParseKeyword;
 using bodyschema::python::ToMatrix;
 using bodyschema::python::ToNumpy;
@@ -186,7 +187,7 @@ class PyEstimator {
 PyEstimator MakeEstimator(int num_sensors, const std::string& preset, const py::kwargs& kwargs) {
   static const std::vector<std::string> kKeywords = {
       "window", "max_lag", "stride", "rate", "dim", "backend", "method",
-      "mapper", "follow_changes", "smoothing", "neighbours", "names"};
+      "mapper", "follow_changes", "smoothing", "neighbours", "pairs", "names"};
   for (const auto& item : kwargs) {
     const std::string key = py::str(item.first);
     if (std::find(kKeywords.begin(), kKeywords.end(), key) == kKeywords.end()) {
@@ -234,6 +235,7 @@ PyEstimator MakeEstimator(int num_sensors, const std::string& preset, const py::
   choices.method = ParseKeyword(kEstimatorMethodNames, "method", text("method", "paper"));
   choices.mapper = ParseKeyword(kMapperKindNames, "mapper", text("mapper", "default"));
   choices.follow_changes = follow_changes;
+  choices.nearest_pairs = PairsKeyword(get("pairs"));
   return PyEstimator(num_sensors, ResolveKeywords(choices), names);
 }
 
@@ -250,6 +252,7 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["follow_changes"] = o.robust_lags() && o.follow_changes;
   d["smoothing"] = o.smoothing;
   d["neighbours"] = o.neighbours;
+  d["pairs"] = o.nearest_pairs >= 1 ? py::object(py::int_(o.nearest_pairs)) : py::str("all");
   return d;
 }
 
@@ -278,7 +281,7 @@ sensor map (no lags; "The similarity map").
 
 Estimator(num_sensors, preset="khepera", *, window=None, max_lag=None, stride=None,
           rate=None, dim=None, backend="auto", method="paper", mapper="default",
-          follow_changes=None, smoothing=None, neighbours=None, names=None)
+          follow_changes=None, smoothing=None, neighbours=None, pairs=None, names=None)
 
 Lengths are in samples. `preset` is Table 1's khepera (w 60, T 90, stride 10, lambda 0.001,
 dim 2) or quadruped (w 80, T 200, dim 3); keywords override it. Raises ValueError on a bad

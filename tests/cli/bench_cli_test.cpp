@@ -61,11 +61,11 @@ TEST(BenchCli, BadSizesAreOneLineErrors) {
         {"--pairs some", "option --pairs some: must be all, auto or nearest K"},
         {"--pairs all 3", "option --pairs all 3: must be all, auto or nearest K"},
         {"--sensors 40 --pairs nearest 0",
-         "option --pairs nearest 0: K must be 1 to 39 (below the 40 sensors)"},
+         "option --pairs nearest 0: K must be a whole number >= 1"},
         {"--sensors 40 --pairs nearest 40",
          "option --pairs nearest 40: K must be 1 to 39 (below the 40 sensors)"},
         {"--sensors 40 --pairs nearest x",
-         "option --pairs nearest x: K must be 1 to 39 (below the 40 sensors)"}}) {
+         "option --pairs nearest x: K must be a whole number >= 1"}}) {
     const CommandResult r = RunCommand(kCli + " bench " + arguments, dir);
     EXPECT_EQ(r.exit_code, 2) << arguments;
     EXPECT_EQ(r.err, "bodyschema: error: " + message + "\n") << arguments;

@@ -134,6 +134,30 @@ TEST_F(EstimateCli, SignalsFlatMostOfTheTimeGetAWarningNamingTheSimilarityMethod
   EXPECT_EQ(swept.err.find("a pair was measured in"), std::string::npos) << swept.err;
 }
 
+// --pairs nearest K: named in the summary, kept in the saved state, and a
+// resumed run's --pairs must be the state's.
+TEST_F(EstimateCli, CandidatePairsAreNamedSavedAndHeldToOnResume) {
+  const std::string head = "estimate " + dir_ / "rec.csv" + " --truth " + dir_ / "truth.csv";
+  const CommandResult all = Run(head);
+  const CommandResult nearest = Run(head + " --pairs nearest 4 --save-state " + dir_ / "s.state");
+  ASSERT_EQ(nearest.exit_code, 0) << nearest.err;
+  EXPECT_NE(nearest.out.find(", dim 2, pairs nearest 4, mapper sparse-smacof\n"), std::string::npos)
+      << nearest.out;
+  EXPECT_EQ(all.out.find("pairs nearest"), std::string::npos);
+  // fewer pairs searched, and the map is still the layout (random places: about
+  // 0.9; here all pairs give 0.017, nearest 4 0.050)
+  EXPECT_LT(SummaryNumber(nearest.out, "procrustes error"), 0.1) << nearest.out;
+  const CommandResult again =
+      Run("estimate " + dir_ / "rec.csv" + " --resume " + dir_ / "s.state" + " --pairs all");
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_EQ(again.err, "bodyschema: error: option --pairs all: the state in " + dir_ / "s.state" +
+                           " has nearest 4\n");
+  EXPECT_EQ(
+      Run("estimate " + dir_ / "rec.csv" + " --resume " + dir_ / "s.state" + " --pairs nearest 4")
+          .exit_code,
+      0);
+}
+
 TEST_F(EstimateCli, TheRobustMethodSaysWhenEveryPairWasMeasuredTooRarely) {
   // a finger over a strip of 12 taxels, down 5% of the time: the robust
   // method's windows (3w + 6T) are flat in most updates
@@ -571,7 +595,13 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --backend fftw: must be auto, direct, float32, fft or reference"},
         BadInput{"Mapper", "", "estimate $D/rec.csv --mapper smacof", 2,
                  "option --mapper smacof: must be default, classical-mds, landmark-mds, "
-                 "weighted-smacof, isomap or nonmetric-smacof"},
+                 "weighted-smacof, sparse-smacof, isomap or nonmetric-smacof"},
+        BadInput{"PairsNearestAsManyAsTheSensors", "", "estimate $D/rec.csv --pairs nearest 10", 2,
+                 "option --pairs: nearest pairs 10: K must be 1 to 9 (below the 10 sensors)"},
+        BadInput{"PairsNearestZero", "", "estimate $D/rec.csv --pairs nearest 0", 2,
+                 "option --pairs nearest 0: K must be a whole number >= 1"},
+        BadInput{"PairsUnknown", "", "estimate $D/rec.csv --pairs some", 2,
+                 "option --pairs some: must be all, auto or nearest K"},
         BadInput{"Method", "", "estimate $D/rec.csv --method fast", 2,
                  "option --method fast: must be paper, robust, similarity or fused"},
         BadInput{"NeighboursAsManyAsTheSensors", "",

@@ -11,7 +11,9 @@
 # sums from the code before the estimator became stages; the state files
 # changed once more, and only they, when version 5 added two options, and
 # again when version 6 added the similarity sums' rest levels: the version,
-# and the three new groups' lengths, 0 for these methods).
+# and the three new groups' lengths, 0 for these methods; and when version 7
+# added the candidate pairs: the version, nearest_pairs 0 and the group's
+# length 0).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

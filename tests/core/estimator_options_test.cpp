@@ -33,7 +33,7 @@ void ExpectATable(const EnumName<Enum> (&table)[N], const std::string& choices) 
 TEST(EnumTable, EveryEnumsNamesParseBackAndListAsChoices) {
   ExpectATable(kLagSearchBackendNames, "auto, direct, float32, fft or reference");
   ExpectATable(kMapperKindNames,
-               "default, classical-mds, landmark-mds, weighted-smacof, isomap or nonmetric-smacof");
+               "default, classical-mds, landmark-mds, weighted-smacof, sparse-smacof, isomap or nonmetric-smacof");
   ExpectATable(kEstimatorMethodNames, "paper, robust, similarity or fused");
   ExpectATable(kMappingStatusNames, "ok, not enough data or failed");
   ExpectATable(kEstimatorPresetNames, "khepera or quadruped");

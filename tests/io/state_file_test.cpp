@@ -54,6 +54,29 @@ TEST(StateFile, RoundTripGivesTheSameStateAndTheSameBytes) {
   EXPECT_EQ(resumed.Positions(), TdoaEstimator(saved.state).Positions());
 }
 
+TEST(StateFile, CandidatePairsComeBackAndTheEstimatorGoesOnAsBefore) {
+  const Matrix layout = testing::RandomLayout(9, 2, 82);
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.nearest_pairs = 3;
+  TdoaEstimator estimator(9, options);
+  const std::vector<double> rows = testing::SweepRecording(layout, 900, 5);
+  estimator.AddBlock(std::span(rows).first(9 * 600));
+  const SavedState saved{estimator.state(), {"a", "b", "c", "d", "e", "f", "g", "h", "i"}};
+  ASSERT_GT(saved.state.candidate_count, 0);
+  const SavedState back = ParseState(SerializeState(saved), "s.bin");
+  EXPECT_EQ(back.state.options.nearest_pairs, 3);
+  EXPECT_EQ(back.state.options.mapper, MapperKind::kSparseSmacof);
+  EXPECT_EQ(back.state.candidate_first, saved.state.candidate_first);
+  EXPECT_EQ(back.state.candidate_second, saved.state.candidate_second);
+  EXPECT_EQ(back.state.candidate_count, saved.state.candidate_count);
+  TdoaEstimator resumed(back.state);
+  resumed.AddBlock(std::span(rows).subspan(9 * 600));
+  estimator.AddBlock(std::span(rows).subspan(9 * 600));
+  EXPECT_EQ(resumed.Positions(), estimator.Positions());
+  EXPECT_EQ(SerializeState({resumed.state(), saved.sensor_names}),
+            SerializeState({estimator.state(), saved.sensor_names}));
+}
+
 std::string StateErrorOf(const std::string& bytes) {
   try {
     ParseState(bytes, "s.bin");
@@ -87,7 +110,7 @@ TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
   EXPECT_EQ(StateErrorOf(bytes),
-            "s.bin: state file version 1; this bodyschema reads versions 4 to 6");
+            "s.bin: state file version 1; this bodyschema reads versions 4 to 7");
 }
 
 std::string FileErrorOf(const std::string& path) {

@@ -125,6 +125,25 @@ def test_the_similarity_method_is_the_command_lines_and_numpys_correlation(recor
         bodyschema.Estimator(6, method="similarity", neighbours=6)
 
 
+def test_candidate_pairs_are_the_command_lines(recording, tmp_path):
+    path, names, _ = recording
+    out = tmp_path / "pairs.csv"
+    result = cli("estimate", path, "--rate", "0.01", "--pairs", "nearest", "2", "-o", out)
+    assert result.returncode == 0, result.stderr
+    samples, _ = bodyschema.read_recording(str(path))
+    estimator = bodyschema.Estimator(6, rate=0.01, pairs=2)
+    assert estimator.options["pairs"] == 2
+    assert estimator.options["mapper"] == "sparse-smacof"
+    estimator.add_samples(samples)
+    assert positions_csv(names, estimator.snapshot()["positions"]) == out.read_text()
+    assert bodyschema.Estimator(6, pairs="auto").options["pairs"] == "all"  # below 2,048
+    for bad in (0, True, "some", 2.5):
+        with pytest.raises(ValueError, match=r"^pairs .*: must be 'all', 'auto' or a whole"):
+            bodyschema.Estimator(6, pairs=bad)
+    with pytest.raises(ValueError, match=r"^nearest pairs 6: K must be 1 to 5"):
+        bodyschema.Estimator(6, pairs=6)
+
+
 def test_the_fused_method_is_the_command_lines(recording, tmp_path):
     path, names, _ = recording
     out = tmp_path / "fused.csv"
