@@ -145,6 +145,9 @@ void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& n
   summary << "\n";
 }
 
+// The summary names this many sensors never measured, at most.
+constexpr size_t kListedUnmeasured = 20;
+
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   std::optional<double> sample_rate, const std::vector<std::string>& names,
                   const EstimatorOptions& options, const Snapshot& snapshot, const Matrix* truth) {
@@ -183,10 +186,16 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
     summary << "event-like sensors: " << snapshot.event_like_sensors.size() << " of " << n
             << " (at rest until touched: their activity is the similarity cue)\n";
   }
+  // the first kListedUnmeasured: thousands of untouched taxels are no summary
+  const std::vector<int>& unmeasured = snapshot.unmeasured_sensors;
   summary << "sensors never measured: ";
-  if (snapshot.unmeasured_sensors.empty()) summary << "none";
-  for (size_t k = 0; k < snapshot.unmeasured_sensors.size(); ++k) {
-    summary << (k ? ", " : "") << names[snapshot.unmeasured_sensors[k]];
+  if (unmeasured.empty()) summary << "none";
+  for (size_t k = 0; k < unmeasured.size() && k < kListedUnmeasured; ++k) {
+    summary << (k ? ", " : "") << names[unmeasured[k]];
+  }
+  if (unmeasured.size() > kListedUnmeasured) {
+    summary << ", and " << unmeasured.size() - kListedUnmeasured
+            << " more (--diagnostics lists them all)";
   }
   summary << "\n";
   if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
@@ -211,9 +220,9 @@ void WarnAboutUnmeasured(const std::vector<std::string>& names,
   std::cerr << "warning: " << unmeasured.size()
             << " sensors never got a measurement (their signals are flat): ";
   for (size_t k = 0; k < kNamedUnmeasured; ++k) std::cerr << names[unmeasured[k]] << ", ";
-  std::cerr << "and " << unmeasured.size() - kNamedUnmeasured
-            << " more (the summary lists them); they are placed at the centroid and left out "
-               "of the errors\n";
+  std::cerr << "and " << unmeasured.size() - kNamedUnmeasured << " more ("
+            << (unmeasured.size() > kListedUnmeasured ? "--diagnostics" : "the summary")
+            << " lists them); they are placed at the centroid and left out of the errors\n";
 }
 
 namespace {

@@ -1,3 +1,4 @@
+// The candidates' lag search: choose, search, scatter into an n x n result.
 #include "core/candidate_search.hpp"
 
 #include <algorithm>
@@ -26,8 +27,8 @@ int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* sea
   if (state->updates % kCandidateRefreshUpdates == 0) {
     const CandidatePairOptions options{state->options.nearest_pairs, kCandidateFarPartners,
                                        static_cast<uint64_t>(1 + state->updates)};
-    // the fused method's sums hold every sample so far: touches long past
-    // still name a taxel's neighbours; the buffer holds the last few seconds
+    // the similarity sums hold every sample so far: touches long past still
+    // name a taxel's neighbours; the buffer holds the last few seconds
     StoreCandidates(state->options.similarity_sums()
                         ? CandidatePairsFromCorrelations(SimilarityCorrelations(*state), options)
                         : CandidatePairs(windows, options),

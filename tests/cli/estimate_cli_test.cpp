@@ -480,6 +480,30 @@ TEST_F(EstimateCli, ManyDeadChannelsAreOneWarning) {
   EXPECT_NE(r.out.find("sensors never measured: s3, s4, s5, s6, s7, s8, s9"), std::string::npos);
 }
 
+// Thousands of untouched taxels: the summary names the first 20, and
+// --diagnostics every one.
+TEST_F(EstimateCli, ASkinOfDeadTaxelsNamesTwentyInTheSummary) {
+  const Matrix layout = testing::RandomLayout(40, 2, 6);
+  std::vector<double> rows = testing::SweepRecording(layout, 1200, 3);
+  for (size_t t = 0; t < rows.size() / 40; ++t) {
+    for (size_t s = 5; s < 40; ++s) rows[t * 40 + s] = 0.0;  // s6 .. s40 dead
+  }
+  WriteFile(dir_ / "skin.csv", RecordingCsv(layout, rows));
+  const CommandResult r =
+      Run("estimate " + dir_ / "skin.csv" + " --dim 2 --diagnostics " + dir_ / "d.json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: 35 sensors never got a measurement (their signals are flat): s6, "
+                       "s7, s8, s9, s10, and 30 more (--diagnostics lists them)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("sensors never measured: s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, "
+                       "s16, s17, s18, s19, s20, s21, s22, s23, s24, s25, and 15 more "
+                       "(--diagnostics lists them all)\n"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(ReadFile(dir_ / "d.json").find("\"s40\""), std::string::npos);
+}
+
 TEST_F(EstimateCli, DeadChannelWarnsAndStaysFinite) {
   std::vector<double> rows = testing::SweepRecording(layout_, 3000, 2);
   for (size_t t = 0; t < rows.size() / 10; ++t) rows[t * 10 + 3] = 0.0;
