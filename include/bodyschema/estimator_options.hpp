@@ -50,6 +50,15 @@ std::string EstimatorMethodName(EstimatorMethod method);
 // paper's, weighted SMACOF for the robust one, Isomap for the similarity map.
 MapperKind DefaultMapper(EstimatorMethod method);
 
+// EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
+// which sparse maps of the pairs overtake classical MDS of all: docs/results.md,
+// "Candidate pairs").
+inline constexpr int kAutoNearestPairs = -1;
+inline constexpr int kNearestPairsFromSensors = 2048;
+inline constexpr int kAutoNearestPartners = 16;
+inline constexpr int kCandidateFarPartners = 2;
+inline constexpr int kCandidateRefreshUpdates = 16;
+
 // Parameters of Table 1, and the stages' implementations. All lengths are in
 // samples.
 struct EstimatorOptions {
@@ -83,16 +92,16 @@ struct EstimatorOptions {
   // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
   // graph the data choose (isomap.hpp, ChooseNeighbourGraph).
   int neighbours = 0;
-  // Candidate pairs (candidate_pairs.hpp), for thousands of sensors: 0 (the
-  // default) searches every pair's lag; K >= 1 only each sensor's K partners
-  // of largest zero-lag correlation and 2 random far ones, chosen at the
-  // first update and again every kCandidateRefreshUpdates (from the buffer;
-  // the similarity and fused methods from their sums, the whole history), so that a
-  // lag search costs O(n K) instead of O(n^2); kAutoNearestPairs: all below
-  // kNearestPairsFromSensors sensors, else kAutoNearestPartners (the
-  // similarity method's lags are its body parts'). The statistics stay n x n
-  // (a pair searched once keeps its averages).
-  int nearest_pairs = 0;
+  // Candidate pairs (candidate_pairs.hpp), for thousands of sensors: 0
+  // searches every pair's lag; K >= 1 only each sensor's K partners of
+  // largest zero-lag correlation and 2 random far ones, chosen at the first
+  // update and again every kCandidateRefreshUpdates (from the buffer; the
+  // similarity and fused methods from their sums, the whole history), so
+  // that a lag search costs O(n K) instead of O(n^2); kAutoNearestPairs (the
+  // default): all below kNearestPairsFromSensors sensors, else
+  // kAutoNearestPartners (the similarity method's lags are its body parts').
+  // The statistics stay n x n (a pair searched once keeps its averages).
+  int nearest_pairs = kAutoNearestPairs;
 
   // Table 1, experiment I-a (Khepera) and I-b (quadruped).
   static EstimatorOptions Khepera();
@@ -129,15 +138,6 @@ struct EstimatorOptions {
   std::optional<std::string> RecordingLengthProblem(int64_t num_samples) const;
 };
 
-// EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
-// which sparse maps of the pairs overtake classical MDS of all: docs/results.md,
-// "Candidate pairs").
-inline constexpr int kAutoNearestPairs = -1;
-inline constexpr int kNearestPairsFromSensors = 2048;
-inline constexpr int kAutoNearestPartners = 16;
-inline constexpr int kCandidateFarPartners = 2;
-inline constexpr int kCandidateRefreshUpdates = 16;
-
 // The K an estimator of `num_sensors` sensors searches with these options:
 // options.nearest_pairs, auto resolved.
 int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors);
@@ -173,10 +173,12 @@ struct EstimatorChoices {
   std::optional<int> nearest_pairs;  // EstimatorOptions::nearest_pairs
 };
 
-// The preset, then the overrides, then the method's defaults (its mapper).
-// Throws OptionError: Problem()'s; field "follow_changes" when it is given
-// without the robust method (the others never adapt), "smoothing" without
-// the similarity method, "neighbours" with a mapper other than Isomap.
+// The preset, then the overrides, then the method's defaults (its mapper;
+// with the paper's or the robust method and pairs auto, the default, the
+// mapper stays kMethodDefault: it depends on the sensors, and the estimator
+// resolves it, TdoaEstimator::options()). Throws OptionError: Problem()'s; field "follow_changes"
+// when it is given without the robust method (the others never adapt), "smoothing" without the
+// similarity method, "neighbours" with a mapper other than Isomap.
 EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices);
 
 // The robust method's autocorrelation: lags 0, step, ... while at least w

@@ -204,7 +204,7 @@ int RunBench(const BenchArgs& args) {
   // --pairs is the bench's own choice of path (NearestOf): the estimator
   // timed on the all-pairs path searches every pair
   EstimatorFlags flags = args.flags;
-  flags.pairs.clear();
+  flags.pairs = {"all"};
   const EstimatorOptions options = ResolveEstimatorOptions(flags);
   CheckFollowChanges(args.flags, options);
   if (auto error = options.ProblemFor(args.sensors)) {

@@ -68,10 +68,10 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
       "With --mapper isomap (the similarity method's) or --method fused: nearest neighbours each "
       "sensor links to, below the sensor count (default: the graph of least residual "
       "variance among 8 and mutual 4 to 12)");
-  command->add_option("--pairs", flags->pairs, "Pairs whose lags are searched: all (estimate's "
-      "default), nearest K (each sensor's K partners most correlated at zero lag, 2 random far "
-      "ones; mapped by sparse-smacof) or auto (bench's: all below 2,048 sensors, else nearest 16)")
-      ->expected(1, 2);
+  const char* pairs_help = "Pairs whose lags are searched: all, nearest K (each sensor's K "
+      "partners most correlated at zero lag, 2 random far ones; mapped by sparse-smacof) or auto "
+      "(the default: all below 2,048 sensors, else nearest 16)";
+  command->add_option("--pairs", flags->pairs, pairs_help)->expected(1, 2);
   command->add_option(
       "--follow-changes", flags->follow_changes,
       "With --method robust or fused: on (the default) or off: a pair whose recent lags "
@@ -80,11 +80,11 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
   command->add_option("--mapper", flags->mapper,
                       "Mapping: default (the method's own: classical-mds for paper, "
                       "weighted-smacof for robust, isomap for similarity, nonmetric-smacof for "
-                      "fused, which takes no other), classical-mds (the "
-                      "paper's), landmark-mds (classical MDS of 64 landmarks, the rest "
-                      "triangulated: for thousands of sensors), weighted-smacof (the robust "
-                      "method's), sparse-smacof (of a list of pairs: --pairs nearest), isomap (classical MDS of shortest paths through each "
-                      "sensor's nearest pairs: for cues sure of near pairs only) or "
+                      "fused, which takes no other), classical-mds (the paper's), landmark-mds "
+                      "(classical MDS of 64 landmarks, the rest triangulated: for thousands of "
+                      "sensors), weighted-smacof (the robust method's), sparse-smacof (of a list "
+                      "of pairs: --pairs nearest), isomap (classical MDS of shortest paths "
+                      "through each sensor's nearest pairs: for cues sure of near pairs only) or "
                       "nonmetric-smacof (distances fitted to a monotone curve of the "
                       "dissimilarities: for cues whose rate of growth with distance is unknown)");
 }

@@ -60,8 +60,14 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
-  // auto pairs: the estimator resolves the mapper when it knows the sensors
-  if (options.nearest_pairs != kAutoNearestPairs) options.mapper = ResolvedMapper(options);
+  // with auto pairs the paper's and the robust method's own mapper depends on
+  // the sensors: the estimator resolves it when it knows them
+  EstimatorOptions with_pairs = options;
+  with_pairs.nearest_pairs = 1;
+  if (options.nearest_pairs != kAutoNearestPairs ||
+      ResolvedMapper(with_pairs) == DefaultMapper(options.method)) {
+    options.mapper = ResolvedMapper(options);
+  }
   if (choices.neighbours && ResolvedMapper(options) != MapperKind::kIsomap &&
       options.method != EstimatorMethod::kFused) {
     throw OptionError("neighbours", "neighbours needs the isomap mapper (mapper " +

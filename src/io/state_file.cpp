@@ -233,7 +233,8 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
     s.options.smoothing = in.I32();
     s.options.neighbours = in.I32();
   }
-  if (version >= 7) s.options.nearest_pairs = in.I32();
+  // older files searched every pair
+  s.options.nearest_pairs = version >= 7 ? in.I32() : 0;
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,

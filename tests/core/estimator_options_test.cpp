@@ -61,7 +61,21 @@ TEST(ResolveEstimatorOptions, ThePresetThenTheOverridesThenTheMethodsMapper) {
   EXPECT_EQ(khepera.window, 60);
   EXPECT_EQ(khepera.max_lag, 90);
   EXPECT_EQ(khepera.dim, 2);
-  EXPECT_EQ(khepera.mapper, MapperKind::kClassicalMds);
+  // pairs auto: the mapper waits for the sensors (classical MDS below 2,048,
+  // sparse SMACOF of the candidates from there)
+  EXPECT_EQ(khepera.nearest_pairs, kAutoNearestPairs);
+  EXPECT_EQ(khepera.mapper, MapperKind::kMethodDefault);
+  EXPECT_EQ(TdoaEstimator(10, khepera).options().mapper, MapperKind::kClassicalMds);
+  EstimatorOptions large = khepera;  // as an estimator of 2,048 sensors resolves it
+  large.nearest_pairs = ResolvedNearestPairs(khepera, kNearestPairsFromSensors);
+  EXPECT_EQ(large.nearest_pairs, kAutoNearestPartners);
+  EXPECT_EQ(ResolvedMapper(large), MapperKind::kSparseSmacof);
+  EstimatorChoices all_pairs;
+  all_pairs.nearest_pairs = 0;
+  EXPECT_EQ(ResolveEstimatorOptions(all_pairs).mapper, MapperKind::kClassicalMds);
+  all_pairs.method = EstimatorMethod::kSimilarity;  // its own mapper never depends on them
+  all_pairs.nearest_pairs = std::nullopt;
+  EXPECT_EQ(ResolveEstimatorOptions(all_pairs).mapper, MapperKind::kIsomap);
 
   EstimatorChoices choices;
   choices.preset = EstimatorPreset::kQuadruped;
@@ -72,7 +86,9 @@ TEST(ResolveEstimatorOptions, ThePresetThenTheOverridesThenTheMethodsMapper) {
   EXPECT_EQ(robust.max_lag, 200);  // the quadruped's
   EXPECT_EQ(robust.dim, 3);
   EXPECT_EQ(robust.method, EstimatorMethod::kRobust);
-  EXPECT_EQ(robust.mapper, MapperKind::kWeightedSmacof);
+  EXPECT_EQ(robust.mapper, MapperKind::kMethodDefault);
+  choices.nearest_pairs = 0;
+  EXPECT_EQ(ResolveEstimatorOptions(choices).mapper, MapperKind::kWeightedSmacof);
 
   choices.mapper = MapperKind::kLandmarkMds;
   EXPECT_EQ(ResolveEstimatorOptions(choices).mapper, MapperKind::kLandmarkMds);
