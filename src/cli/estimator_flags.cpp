@@ -78,7 +78,12 @@ void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& opt
 
 EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const EstimatorOptions& saved,
                                      int saved_sensors, const std::string& file) {
-  const EstimatorOptions given = ResolveEstimatorOptions(flags);
+  EstimatorOptions given = ResolveEstimatorOptions(flags);
+  // auto pairs, and the mapper that depends on them, resolve by the sensors:
+  // compared as the state resolved them
+  given.nearest_pairs = ResolvedNearestPairs(given, saved_sensors);
+  given.mapper = ResolvedMapper(given);
+  const int given_pairs = given.nearest_pairs;
   auto check = [&](bool asked, const std::string& flag, const std::string& value,
                    const std::string& saved_value) {
     if (asked && value != saved_value) {
@@ -110,10 +115,6 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.smoothing));
   check(flags.neighbours.has_value(), "--neighbours", std::to_string(given.neighbours),
         std::to_string(saved.neighbours));
-  // auto resolves by the sensors: compared as the state resolved it
-  const int given_pairs = given.nearest_pairs == kAutoNearestPairs
-                              ? ResolvedNearestPairs(given, saved_sensors)
-                              : given.nearest_pairs;
   auto pairs_name = [](int k) {
     return k == 0 ? std::string("all") : "nearest " + std::to_string(k);
   };

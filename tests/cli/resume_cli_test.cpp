@@ -104,6 +104,14 @@ TEST_F(Resume, TheRobustMethodResumesByteIdenticallyToo) {
   EXPECT_EQ(follow.err,
             "bodyschema: error: option --follow-changes off: the state in s.bin has on\n");
   EXPECT_EQ(Run("estimate whole.csv --resume s.bin --follow-changes on -o /dev/null").exit_code, 0);
+  // the method's own mapper and auto pairs, as the state resolved them, agree too
+  EXPECT_EQ(Run("estimate whole.csv --resume s.bin --method robust --mapper default --pairs auto "
+                "-o /dev/null")
+                .exit_code,
+            0);
+  const CommandResult mapper = Run("estimate whole.csv --resume s.bin --mapper isomap");
+  EXPECT_EQ(mapper.err,
+            "bodyschema: error: option --mapper isomap: the state in s.bin has weighted-smacof\n");
   ASSERT_EQ(Run("estimate whole.csv --method robust --follow-changes off --save-state off.bin "
                 "-o /dev/null").exit_code, 0);
   const CommandResult off = Run("estimate whole.csv --resume off.bin -o /dev/null");
