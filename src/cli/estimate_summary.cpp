@@ -145,8 +145,9 @@ void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& n
   summary << "\n";
 }
 
-// The summary names this many sensors never measured, at most.
+// The summary names this many sensors never measured; --diagnostics this many pairs.
 constexpr size_t kListedUnmeasured = 20;
+constexpr size_t kListedUnknownPairs = 1000;
 
 void PrintSummary(std::ostream& summary, const RecordingReader& recording,
                   std::optional<double> sample_rate, const std::vector<std::string>& names,
@@ -345,7 +346,9 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
   out << "{\n  \"recording\": " << JsonString(recording) << ",\n  \"sensors\": " << names.size()
       << ",\n  \"samples_seen\": " << snapshot.samples_seen << ",\n  \"updates\": "
       << snapshot.updates << ",\n  \"method\": " << JsonString(EstimatorMethodName(options.method))
-      << ",\n  \"mapper\": " << JsonString(MapperKindName(options.mapper))
+      << ",\n  \"mapper\": " << JsonString(MapperKindName(options.mapper)) << ",\n  \"pairs\": "
+      << (options.nearest_pairs >= 1 ? "\"nearest " + std::to_string(options.nearest_pairs) + "\""
+                                     : "\"all\"")
       << ",\n  \"time_scale\": {\"window\": " << snapshot.window_used
       << ", \"max_lag\": " << snapshot.max_lag_used << ", \"period\": "
       << FormatNumber(snapshot.period) << "},\n  \"lags\": {\"updates\": " << lags.updates
@@ -357,9 +360,11 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
       << FormatNumber(map_stress) << ",\n  \"status\": "
       << JsonString(MappingStatusName(snapshot.status)) << ",\n  \"message\": "
       << JsonString(snapshot.message) << ",\n  \"unmeasured_sensors\": "
-      << names_of(snapshot.unmeasured_sensors) << ",\n  \"unknown_pairs\": [";
+      << names_of(snapshot.unmeasured_sensors);
+  // the first kListedUnknownPairs: with candidate pairs most are never searched
   const std::vector<std::pair<int, int>> unknown = UnknownPairs(snapshot.dissimilarities);
-  for (size_t k = 0; k < unknown.size(); ++k) {
+  out << ",\n  \"unknown_pair_count\": " << unknown.size() << ",\n  \"unknown_pairs\": [";
+  for (size_t k = 0; k < unknown.size() && k < kListedUnknownPairs; ++k) {
     out << (k ? ", " : "") << names_of({unknown[k].first, unknown[k].second});
   }
   out << "],\n  \"warnings\": [";

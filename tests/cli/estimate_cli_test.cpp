@@ -271,11 +271,12 @@ TEST_F(EstimateCli, DiagnosticsSayHowTheLagsWentAndWarnWhenTheRangeIsShort) {
   EXPECT_NE(r.out.find("diagnostics written to " + dir_ / "d.json"), std::string::npos);
   EXPECT_EQ(r.err, "");
   std::string json = ReadFile(dir_ / "d.json");
-  for (const char* field :
-       {"\"recording\": ", "\"sensors\": 10,", "\"method\": \"paper\"",
-        "\"time_scale\": {\"window\": 60, \"max_lag\": 90", "\"lags\": {\"updates\": ",
-        "\"measured_share\": 1,", "\"map_stress\": ", "\"status\": \"ok\"",
-        "\"unmeasured_sensors\": []", "\"unknown_pairs\": []", "\"warnings\": []"}) {
+  for (const char* field : {"\"recording\": ", "\"sensors\": 10,", "\"method\": \"paper\"",
+                            "\"time_scale\": {\"window\": 60, \"max_lag\": 90",
+                            "\"lags\": {\"updates\": ", "\"measured_share\": 1,",
+                            "\"map_stress\": ", "\"status\": \"ok\"", "\"unmeasured_sensors\": []",
+                            "\"unknown_pair_count\": 0", "\"unknown_pairs\": []",
+                            "\"pairs\": \"all\"", "\"warnings\": []"}) {
     EXPECT_NE(json.find(field), std::string::npos) << field << " in " << json;
   }
   // the stress is the map's against what it was given, whatever the scale
@@ -483,25 +484,37 @@ TEST_F(EstimateCli, ManyDeadChannelsAreOneWarning) {
 // Thousands of untouched taxels: the summary names the first 20, and
 // --diagnostics every one.
 TEST_F(EstimateCli, ASkinOfDeadTaxelsNamesTwentyInTheSummary) {
-  const Matrix layout = testing::RandomLayout(40, 2, 6);
+  const Matrix layout = testing::RandomLayout(60, 2, 6);
   std::vector<double> rows = testing::SweepRecording(layout, 1200, 3);
-  for (size_t t = 0; t < rows.size() / 40; ++t) {
-    for (size_t s = 5; s < 40; ++s) rows[t * 40 + s] = 0.0;  // s6 .. s40 dead
+  for (size_t t = 0; t < rows.size() / 60; ++t) {
+    for (size_t s = 5; s < 60; ++s) rows[t * 60 + s] = 0.0;  // s6 .. s60 dead
   }
   WriteFile(dir_ / "skin.csv", RecordingCsv(layout, rows));
   const CommandResult r =
       Run("estimate " + dir_ / "skin.csv" + " --dim 2 --diagnostics " + dir_ / "d.json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: 35 sensors never got a measurement (their signals are flat): s6, "
-                       "s7, s8, s9, s10, and 30 more (--diagnostics lists them)"),
+  EXPECT_NE(r.err.find("warning: 55 sensors never got a measurement (their signals are flat): s6, "
+                       "s7, s8, s9, s10, and 50 more (--diagnostics lists them)"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("sensors never measured: s6, s7, s8, s9, s10, s11, s12, s13, s14, s15, "
-                       "s16, s17, s18, s19, s20, s21, s22, s23, s24, s25, and 15 more "
+                       "s16, s17, s18, s19, s20, s21, s22, s23, s24, s25, and 35 more "
                        "(--diagnostics lists them all)\n"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(ReadFile(dir_ / "d.json").find("\"s40\""), std::string::npos);
+  const std::string json = ReadFile(dir_ / "d.json");
+  EXPECT_NE(json.find("\"s60\""), std::string::npos);
+  // 1,485 pairs of two dead taxels and 275 of a dead and a live one: the
+  // count, and the first 1,000 listed
+  EXPECT_NE(json.find("\"unknown_pair_count\": 1760,"), std::string::npos);
+  const size_t list = json.find("\"unknown_pairs\": [");
+  ASSERT_NE(list, std::string::npos);
+  const std::string pairs = json.substr(list, json.find("]],", list) - list);
+  size_t listed = 1;
+  for (size_t at = pairs.find("], ["); at != std::string::npos; at = pairs.find("], [", at + 1)) {
+    ++listed;
+  }
+  EXPECT_EQ(listed, 1000u);
 }
 
 TEST_F(EstimateCli, DeadChannelWarnsAndStaysFinite) {
