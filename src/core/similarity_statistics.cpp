@@ -30,7 +30,6 @@ class SimilarityStatistics final : public PairStatistics {
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
 
  private:
-
   std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
   RestLevels rest_;               // derived from the state's blocks, kept between them
 };

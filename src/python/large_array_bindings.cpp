@@ -78,8 +78,8 @@ std::optional<int> PairsKeyword(const py::object& value) {
     if (name == "all") return 0;
     if (name == "auto") return kAutoNearestPairs;
   } else if (py::isinstance<py::int_>(value) && !py::isinstance<py::bool_>(value)) {
-    const long long k = value.cast<long long>();
-    if (k >= 1 && k <= 1 << 20) return static_cast<int>(k);
+    // compared as Python ints: a K past C's range is refused, not overflowed
+    if (py::int_(1) <= value && value <= py::int_(1 << 20)) return value.cast<int>();
   }
   throw py::value_error("pairs " + py::repr(value).cast<std::string>() +
                         ": must be 'all', 'auto' or a whole number K >= 1 (nearest K)");

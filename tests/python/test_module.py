@@ -137,7 +137,7 @@ def test_candidate_pairs_are_the_command_lines(recording, tmp_path):
     estimator.add_samples(samples)
     assert positions_csv(names, estimator.snapshot()["positions"]) == out.read_text()
     assert bodyschema.Estimator(6, pairs="auto").options["pairs"] == "all"  # below 2,048
-    for bad in (0, True, "some", 2.5):
+    for bad in (0, True, "some", 2.5, 10**20, -1):
         with pytest.raises(ValueError, match=r"^pairs .*: must be 'all', 'auto' or a whole"):
             bodyschema.Estimator(6, pairs=bad)
     with pytest.raises(ValueError, match=r"^nearest pairs 6: K must be 1 to 5"):
