@@ -45,10 +45,7 @@ int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* sea
     stale_ = false;
   }
   search->SearchPairs(windows, ordered_, &lags_);
-  result->Resize(n);
-  std::fill(result->valid.begin(), result->valid.end(), 0);
-  std::fill(result->tdoa.begin(), result->tdoa.end(), 0);
-  std::fill(result->peak_correlation.begin(), result->peak_correlation.end(), 0.0);
+  result->Resize(n);  // every entry 0, unmeasured
   for (size_t k = 0; k < ordered_.size(); ++k) {
     const size_t ij = static_cast<size_t>(ordered_[k].i) * n + ordered_[k].j;
     result->tdoa[ij] = lags_.tdoa[k];
