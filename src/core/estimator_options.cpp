@@ -26,6 +26,19 @@ MapperKind DefaultMapper(EstimatorMethod method) {
   return MapperKind::kClassicalMds;
 }
 
+namespace {
+
+// The method's own mapper, not a given one, and a metric fit of the known
+// pairs (the paper's and the robust method's): sparse SMACOF with nearest
+// pairs, as classical MDS would fill the pairs never searched with the mean.
+bool PairsChooseTheMapper(const EstimatorOptions& options) {
+  const MapperKind own = DefaultMapper(options.method);
+  return options.mapper == MapperKind::kMethodDefault &&
+         (own == MapperKind::kClassicalMds || own == MapperKind::kWeightedSmacof);
+}
+
+}  // namespace
+
 EstimatorOptions PresetOptions(EstimatorPreset preset) {
   return preset == EstimatorPreset::kQuadruped ? EstimatorOptions::Quadruped()
                                                : EstimatorOptions::Khepera();
@@ -60,12 +73,9 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
-  // with auto pairs the paper's and the robust method's own mapper depends on
-  // the sensors: the estimator resolves it when it knows them
-  EstimatorOptions with_pairs = options;
-  with_pairs.nearest_pairs = 1;
-  if (options.nearest_pairs != kAutoNearestPairs ||
-      ResolvedMapper(with_pairs) == DefaultMapper(options.method)) {
+  // with auto pairs such a mapper depends on the sensors: the estimator
+  // resolves it when it knows them
+  if (options.nearest_pairs != kAutoNearestPairs || !PairsChooseTheMapper(options)) {
     options.mapper = ResolvedMapper(options);
   }
   if (choices.neighbours && ResolvedMapper(options) != MapperKind::kIsomap &&
@@ -95,10 +105,9 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
 }
 
 MapperKind ResolvedMapper(const EstimatorOptions& options) {
-  if (options.mapper != MapperKind::kMethodDefault) return options.mapper;
-  const MapperKind mapper = DefaultMapper(options.method);
-  const bool metric = mapper == MapperKind::kClassicalMds || mapper == MapperKind::kWeightedSmacof;
-  return options.nearest_pairs >= 1 && metric ? MapperKind::kSparseSmacof : mapper;
+  if (options.nearest_pairs >= 1 && PairsChooseTheMapper(options)) return MapperKind::kSparseSmacof;
+  return options.mapper == MapperKind::kMethodDefault ? DefaultMapper(options.method)
+                                                      : options.mapper;
 }
 
 int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors) {
