@@ -38,6 +38,9 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorFlags& flags);
 // --pairs: 0 (all), kAutoNearestPairs or K >= 1 (below the sensors: checked
 // with them); unset if not given. Throws UsageError.
 std::optional<int> ParsePairsFlag(const std::vector<std::string>& pairs);
+// "all" or "nearest K", as the summary, --diagnostics and messages name a
+// resolved EstimatorOptions::nearest_pairs.
+std::string PairsName(int nearest_pairs);
 // --follow-changes given for options whose method does not adapt: UsageError.
 void CheckFollowChanges(const EstimatorFlags& flags, const EstimatorOptions& options);
 // The flag that sets an EstimatorOptions field ("max_lag" -> "--max-lag").

@@ -347,8 +347,7 @@ void WriteDiagnostics(std::ostream& out, const std::string& recording,
       << ",\n  \"samples_seen\": " << snapshot.samples_seen << ",\n  \"updates\": "
       << snapshot.updates << ",\n  \"method\": " << JsonString(EstimatorMethodName(options.method))
       << ",\n  \"mapper\": " << JsonString(MapperKindName(options.mapper)) << ",\n  \"pairs\": "
-      << (options.nearest_pairs >= 1 ? "\"nearest " + std::to_string(options.nearest_pairs) + "\""
-                                     : "\"all\"")
+      << JsonString(PairsName(options.nearest_pairs))
       << ",\n  \"time_scale\": {\"window\": " << snapshot.window_used
       << ", \"max_lag\": " << snapshot.max_lag_used << ", \"period\": "
       << FormatNumber(snapshot.period) << "},\n  \"lags\": {\"updates\": " << lags.updates

@@ -22,6 +22,10 @@ std::string FlagForField(const std::string& field) {
   return flag;
 }
 
+std::string PairsName(int nearest_pairs) {
+  return nearest_pairs >= 1 ? "nearest " + std::to_string(nearest_pairs) : std::string("all");
+}
+
 std::optional<int> ParsePairsFlag(const std::vector<std::string>& pairs) {
   if (pairs.empty()) return std::nullopt;
   std::string shown;
@@ -83,7 +87,6 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
   // compared as the state resolved them
   given.nearest_pairs = ResolvedNearestPairs(given, saved_sensors);
   given.mapper = ResolvedMapper(given);
-  const int given_pairs = given.nearest_pairs;
   auto check = [&](bool asked, const std::string& flag, const std::string& value,
                    const std::string& saved_value) {
     if (asked && value != saved_value) {
@@ -115,10 +118,8 @@ EstimatorOptions CheckResumedOptions(const EstimatorFlags& flags, const Estimato
         std::to_string(saved.smoothing));
   check(flags.neighbours.has_value(), "--neighbours", std::to_string(given.neighbours),
         std::to_string(saved.neighbours));
-  auto pairs_name = [](int k) {
-    return k == 0 ? std::string("all") : "nearest " + std::to_string(k);
-  };
-  check(!flags.pairs.empty(), "--pairs", pairs_name(given_pairs), pairs_name(saved.nearest_pairs));
+  check(!flags.pairs.empty(), "--pairs", PairsName(given.nearest_pairs),
+        PairsName(saved.nearest_pairs));
   EstimatorOptions resumed = saved;
   resumed.threads = given.threads;  // a speed, not part of the state
   return resumed;
@@ -134,7 +135,7 @@ std::string EstimatorOptionsLine(const EstimatorOptions& options,
          << MapperKindName(options.mapper);
   }
   if (options.nearest_pairs >= 1) {
-    line << ", pairs nearest " << options.nearest_pairs;
+    line << ", pairs " << PairsName(options.nearest_pairs);
     if (options.method == EstimatorMethod::kPaper) {
       line << ", mapper " << MapperKindName(options.mapper);
     }
