@@ -53,9 +53,13 @@ Matrix GeodesicDistances(const Dissimilarities& dissimilarities, NeighbourGraph 
 // are placed as if 1.5 times the largest geodesic away (their own layout
 // kept, their place against the rest unknown). Sensors with no known pair sit
 // at the origin (unmeasured_sensors); fewer than two others: kNotEnoughData.
-// The first form takes the graph ChooseNeighbourGraph gives.
+// The first form takes the graph ChooseNeighbourGraph gives; the last the
+// graph's geodesics (GeodesicDistances of these dissimilarities and graph)
+// from a caller that needs them too, so they are found once.
 MappingResult Isomap(const Dissimilarities& dissimilarities, int dim, int neighbours);
 MappingResult Isomap(const Dissimilarities& dissimilarities, int dim, NeighbourGraph graph);
+MappingResult Isomap(const Dissimilarities& dissimilarities, int dim, NeighbourGraph graph,
+                     const Matrix& geodesic);
 
 }  // namespace bodyschema
 

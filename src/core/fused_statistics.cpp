@@ -78,10 +78,10 @@ bool MostlyEventLike(const EstimatorState& state) {
 
 // The similarity as a cue that grows with distance beyond its neighbours:
 // the geodesics of Isomap's graph (a raw similarity saturates for far pairs).
-Dissimilarities GeodesicCue(const Dissimilarities& similarity, NeighbourGraph graph) {
-  const int n = similarity.num_sensors;
+Dissimilarities GeodesicCue(const Matrix& geodesic) {
+  const int n = geodesic.rows;
   Dissimilarities cue = NoneKnown(n);
-  cue.values = GeodesicDistances(similarity, graph);
+  cue.values = geodesic;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;
@@ -101,15 +101,16 @@ MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilar
   const int dim = state.options.dim;
   const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
   const NeighbourGraph graph = ChooseNeighbourGraph(similarity, dim, state.options.neighbours);
+  // once, for the Isomap start and the geodesic cue
+  const Matrix geodesic = GeodesicDistances(similarity, graph);
   const bool lags_start = LagShare(lags, similarity) >= kLagStartShare && !MostlyEventLike(state);
-  MappingResult start = lags_start ? WeightedSmacof(lags, dim) : Isomap(similarity, dim, graph);
-  if (start.status != MappingStatus::kOk) {
-    start = lags_start ? Isomap(similarity, dim, graph) : WeightedSmacof(lags, dim);
-  }
+  auto isomap = [&] { return Isomap(similarity, dim, graph, geodesic); };
+  MappingResult start = lags_start ? WeightedSmacof(lags, dim) : isomap();
+  if (start.status != MappingStatus::kOk) start = lags_start ? isomap() : WeightedSmacof(lags, dim);
   if (start.status != MappingStatus::kOk) return start;
   // FuseCues weighs every known pair alike: the lags' own weights grow with
   // the lag, and would hand the far pairs to one cue
-  const Dissimilarities cues[] = {lags, GeodesicCue(similarity, graph)};
+  const Dissimilarities cues[] = {lags, GeodesicCue(geodesic)};
   MappingResult fused = FuseCues(cues, start.positions, dim);
   fused.neighbour_graph = graph;
   if (fused.status == MappingStatus::kOk) ScaleToFit(lags, &fused.positions);

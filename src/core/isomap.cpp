@@ -305,7 +305,17 @@ MappingResult Isomap(const Dissimilarities& d, int dim, int neighbours) {
 MappingResult Isomap(const Dissimilarities& d, int dim, NeighbourGraph graph) {
   CheckSizes(d, graph.neighbours);
   if (dim < 1) throw std::invalid_argument("Isomap: dim >= 1");
+  return Isomap(d, dim, graph, GeodesicDistances(d, graph));
+}
+
+MappingResult Isomap(const Dissimilarities& d, int dim, NeighbourGraph graph,
+                     const Matrix& geodesic) {
+  CheckSizes(d, graph.neighbours);
+  if (dim < 1) throw std::invalid_argument("Isomap: dim >= 1");
   const int n = d.num_sensors;
+  if (geodesic.rows != n || geodesic.cols != n) {
+    throw std::invalid_argument("Isomap: the geodesics are not n x n");
+  }
   MappingResult result;
   result.positions = Matrix(n, dim);
   result.neighbour_graph = graph;
@@ -323,7 +333,6 @@ MappingResult Isomap(const Dissimilarities& d, int dim, NeighbourGraph graph) {
     result.message = "fewer than two sensors have a measured pair: no positions yet";
     return result;
   }
-  const Matrix geodesic = GeodesicDistances(d, graph);
   MappingResult mapped = ClassicalMds(Reduced(geodesic, active), dim);
   result.status = mapped.status;
   result.message = std::move(mapped.message);

@@ -283,6 +283,24 @@ TEST(Isomap, GeodesicsMatchTheSlowReferenceOnRandomInputs) {
   }
 }
 
+// The form that takes the geodesics (the fused method finds them once for
+// its start and its cue) gives the same map, bit for bit.
+TEST(Isomap, GivenGeodesicsGiveTheSameMapAsFoundOnes) {
+  std::mt19937_64 rng(19);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 4 + static_cast<int>(rng() % 12);
+    const Dissimilarities d = RandomDissimilarities(rng, n, 0.2);
+    const NeighbourGraph graph{1 + static_cast<int>(rng() % (n - 1)), trial % 2 == 1};
+    const MappingResult found = Isomap(d, 2, graph);
+    const MappingResult given = Isomap(d, 2, graph, GeodesicDistances(d, graph));
+    EXPECT_EQ(given.status, found.status) << trial;
+    EXPECT_EQ(given.positions.data, found.positions.data) << trial;
+    EXPECT_EQ(given.unmeasured_sensors, found.unmeasured_sensors) << trial;
+  }
+  const Dissimilarities d = RandomDissimilarities(rng, 6, 0.0);
+  EXPECT_THROW(Isomap(d, 2, NeighbourGraph{3, false}, Matrix(5, 5)), std::invalid_argument);
+}
+
 TEST(Isomap, UnrollsAnArcThatClassicalMdsFolds) {
   // 30 sensors on three quarters of a circle: along the arc they are a line
   const int n = 30;
