@@ -74,11 +74,10 @@ void MeasureBlock(EstimatorState* state, RestLevels* rest, std::vector<double>* 
 // Adds the activity of the sample `back` samples before the newest (0: the
 // newest) to the sums: the share of the `smoothing` samples ending there
 // beyond the band.
-void AddActivity(EstimatorState* state, const RestLevels& rest, int back,
-                 std::vector<double>* scratch) {
+void AddActivity(EstimatorState* state, const RestLevels& rest, int back, SampleScratch* scratch) {
   const int n = state->num_sensors, L = state->options.buffer_length();
   const int smoothing = state->options.smoothing;
-  std::vector<double>& activity = *scratch;
+  std::vector<double>& activity = scratch->values;
   activity.assign(static_cast<size_t>(n), 0.0);
   // the newest sample sits in the slot before ring_head
   for (int k = back + 1; k <= back + smoothing; ++k) {
@@ -92,15 +91,32 @@ void AddActivity(EstimatorState* state, const RestLevels& rest, int back,
     activity[c] /= smoothing;
     state->activity_sum[c] += activity[c];
   }
-  for (int i = 0; i < n; ++i) {
-    if (activity[i] == 0.0) continue;  // a row of zeros adds nothing
-    double* row = state->activity_products.data() + static_cast<size_t>(i) * n;
-    for (int j = i; j < n; ++j) row[j] += activity[i] * activity[j];
-  }
+  AddUpperProducts(activity, state->activity_products.data(), &scratch->nonzero);
   ++state->activity_count;
 }
 
 }  // namespace
+
+void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero) {
+  const size_t n = y.size();
+  nonzero->clear();
+  for (size_t c = 0; c < n; ++c) {
+    if (y[c] != 0.0) nonzero->push_back(static_cast<int>(c));
+  }
+  // past a quarter of the sensors the contiguous rows are the faster path
+  if (4 * nonzero->size() >= n) {
+    for (const int i : *nonzero) {
+      double* row = products + static_cast<size_t>(i) * n;
+      for (size_t j = i; j < n; ++j) row[j] += y[i] * y[j];
+    }
+    return;
+  }
+  for (size_t a = 0; a < nonzero->size(); ++a) {
+    const size_t i = (*nonzero)[a];
+    double* row = products + i * n;
+    for (size_t b = a; b < nonzero->size(); ++b) row[(*nonzero)[b]] += y[i] * y[(*nonzero)[b]];
+  }
+}
 
 RestLevels CurrentRestLevels(const EstimatorState& state) {
   RestLevels rest;
@@ -111,14 +127,14 @@ RestLevels CurrentRestLevels(const EstimatorState& state) {
   return rest;
 }
 
-void AddActivationSample(EstimatorState* state, RestLevels* rest, std::vector<double>* scratch) {
+void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch* scratch) {
   const int L = state->options.buffer_length(), smoothing = state->options.smoothing;
   if (rest->level.size() != static_cast<size_t>(state->num_sensors)) {
     *rest = CurrentRestLevels(*state);
   }
   if (state->samples_seen >= L && state->samples_seen % L == 0) {
     const bool first = state->rest_blocks == 0;
-    MeasureBlock(state, rest, scratch);
+    MeasureBlock(state, rest, &scratch->values);
     // the ring's earlier samples, oldest first, with the first block's band:
     // so the activity sums hold the samples the similarity's sums hold
     if (first) {

@@ -7,6 +7,7 @@
 #ifndef BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_ACTIVATION_STATISTICS_HPP_
 
+#include <span>
 #include <vector>
 
 #include "bodyschema/estimator_state.hpp"
@@ -49,11 +50,24 @@ struct RestLevels {
 };
 RestLevels CurrentRestLevels(const EstimatorState& state);
 
+// A stage's space for the per-sample path, so that it allocates nothing.
+struct SampleScratch {
+  std::vector<double> values;
+  std::vector<int> nonzero;
+};
+
 // After each sample is pushed and the similarity sums are added: measures a
 // block when one ends (and updates `rest`), then adds the sample to the
 // activity sums. `rest` empty (a stage new to a resumed state) is derived
-// first; `scratch` keeps allocations out of the per-sample path.
-void AddActivationSample(EstimatorState* state, RestLevels* rest, std::vector<double>* scratch);
+// first.
+void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch* scratch);
+
+// products[i * n + j] += y_i y_j for i <= j (the upper triangle of the
+// running sum of y y^T, row-major). Only the nonzero y's pairs are visited
+// when they are few (a skin's untouched taxels): a zero term adds +0 or -0,
+// which leaves a sum started at +0 the same bits, so either path gives the
+// same sums. `nonzero` is scratch.
+void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero);
 
 // Per sensor, by the rules above (all kContinuous before the first block).
 std::vector<SensorActivity> ClassifySensors(const EstimatorState& state);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include "core/principal_axes.hpp"
 
@@ -50,11 +51,14 @@ std::vector<double> IsotonicRegression(std::span<const double> values,
 
 namespace {
 
-// One cue's known pairs among the active sensors (a < b), sorted once by
-// value; ties are ordered by the current distances each iteration.
+// One cue's known pairs among the active sensors (a < b, in row-major
+// order), and their order by value found once: each iteration only orders
+// the runs of equal values (ties) by the current distances.
 struct CuePairs {
   std::vector<int> first, second;
   std::vector<double> value;
+  std::vector<size_t> by_value;                 // pair indices, by value then index
+  std::vector<std::pair<size_t, size_t>> ties;  // [begin, end) runs of by_value, >= 2 long
 };
 
 void CheckCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim) {
@@ -99,25 +103,45 @@ CuePairs KnownPairs(const Dissimilarities& cue, const std::vector<int>& active) 
       pairs.value.push_back(v);
     }
   }
+  pairs.by_value.resize(pairs.value.size());
+  std::iota(pairs.by_value.begin(), pairs.by_value.end(), size_t{0});
+  std::sort(pairs.by_value.begin(), pairs.by_value.end(), [&](size_t x, size_t y) {
+    if (pairs.value[x] != pairs.value[y]) return pairs.value[x] < pairs.value[y];
+    return x < y;
+  });
+  for (size_t begin = 0, end = 0; begin < pairs.by_value.size(); begin = end) {
+    end = begin + 1;
+    while (end < pairs.by_value.size() &&
+           pairs.value[pairs.by_value[end]] == pairs.value[pairs.by_value[begin]]) {
+      ++end;
+    }
+    if (end - begin >= 2) pairs.ties.emplace_back(begin, end);
+  }
   return pairs;
 }
 
 // The cue's disparities (scaled to the distances' sum of squares) into
-// `target` and `weight` with weight `alpha`; returns its normalised stress.
+// `target` and `weight` (lower triangles: (b, a) for the pair a < b) with
+// weight `alpha`; returns its normalised stress. The pairs are ordered by
+// value, ties by distance, then by index: one strict order, so the fit is
+// the same whatever sort finds it.
 double AddDisparities(const CuePairs& pairs, const Eigen::MatrixXd& distance, double alpha,
                       Eigen::MatrixXd* target, Eigen::MatrixXd* weight) {
   const size_t count = pairs.value.size();
   if (count == 0) return 0.0;
-  std::vector<size_t> order(count);
-  std::iota(order.begin(), order.end(), size_t{0});
-  auto d = [&](size_t k) { return distance(pairs.first[k], pairs.second[k]); };
-  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) {
-    if (pairs.value[x] != pairs.value[y]) return pairs.value[x] < pairs.value[y];
-    if (d(x) != d(y)) return d(x) < d(y);
-    return x < y;
-  });
+  std::vector<double> pair_distance(count);
+  for (size_t k = 0; k < count; ++k) pair_distance[k] = distance(pairs.second[k], pairs.first[k]);
+  std::vector<size_t> order = pairs.by_value;
+  for (const auto& [begin, end] : pairs.ties) {
+    std::sort(order.begin() + static_cast<ptrdiff_t>(begin),
+              order.begin() + static_cast<ptrdiff_t>(end), [&](size_t x, size_t y) {
+                if (pair_distance[x] != pair_distance[y])
+                  return pair_distance[x] < pair_distance[y];
+                return x < y;
+              });
+  }
   std::vector<double> sorted(count);
-  for (size_t k = 0; k < count; ++k) sorted[k] = d(order[k]);
+  for (size_t k = 0; k < count; ++k) sorted[k] = pair_distance[order[k]];
   const std::vector<double> ones(count, 1.0);
   const std::vector<double> fit = IsotonicRegression(sorted, ones);
   double distance_squares = 0.0, fit_squares = 0.0;
@@ -127,12 +151,18 @@ double AddDisparities(const CuePairs& pairs, const Eigen::MatrixXd& distance, do
   }
   const double scale = fit_squares > 0.0 ? std::sqrt(distance_squares / fit_squares) : 0.0;
   double misfit = 0.0;
+  // each pair's disparity by its index, then added in the pairs' order (the
+  // lower triangle's columns, contiguous): each pair once, so the same sums
+  std::vector<double> disparity(count);
   for (size_t k = 0; k < count; ++k) {
     const double h = fit[k] * scale;
     misfit += (h - sorted[k]) * (h - sorted[k]);
-    const int a = pairs.first[order[k]], b = pairs.second[order[k]];
-    (*target)(a, b) += alpha * h;
-    (*weight)(a, b) += alpha;
+    disparity[order[k]] = h;
+  }
+  for (size_t k = 0; k < count; ++k) {
+    const int a = pairs.first[k], b = pairs.second[k];
+    (*target)(b, a) += alpha * disparity[k];
+    (*weight)(b, a) += alpha;
   }
   return distance_squares > 0.0 ? misfit / distance_squares : 0.0;
 }
@@ -147,21 +177,21 @@ Eigen::MatrixXd Distances(const Eigen::MatrixXd& x) {
 }
 
 // One Guttman transform X <- V^+ B(X) X with the pairs' weights and targets
-// (upper triangles). False if V cannot be factored or X stops being finite.
+// (lower triangles). False if V cannot be factored or X stops being finite.
 bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
                  const Eigen::MatrixXd& distance, Eigen::MatrixXd* x) {
   const Eigen::Index m = x->rows();
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(m, m), b = Eigen::MatrixXd::Zero(m, m);
   for (Eigen::Index a = 0; a < m; ++a) {
     for (Eigen::Index c = a + 1; c < m; ++c) {
-      const double w = weight(a, c);
+      const double w = weight(c, a);
       if (w <= 0.0) continue;
       v(a, c) = v(c, a) = -w;
       v(a, a) += w;
       v(c, c) += w;
-      if (distance(a, c) <= 0.0) continue;
-      // the pair's mean disparity target(a, c) / w, times w, over the distance
-      const double entry = -target(a, c) / distance(a, c);
+      if (distance(c, a) <= 0.0) continue;
+      // the pair's mean disparity target(c, a) / w, times w, over the distance
+      const double entry = -target(c, a) / distance(c, a);
       b(a, c) = b(c, a) = entry;
       b(a, a) -= entry;
       b(c, c) -= entry;

@@ -30,8 +30,8 @@ class SimilarityStatistics final : public PairStatistics {
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
 
  private:
-  std::vector<double> smoothed_;  // AddSample's scratch: no allocation per sample
-  RestLevels rest_;               // derived from the state's blocks, kept between them
+  SampleScratch scratch_;  // AddSample's: no allocation per sample
+  RestLevels rest_;        // derived from the state's blocks, kept between them
 };
 
 void SimilarityStatistics::AddSample(EstimatorState* state) {
@@ -39,7 +39,7 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
   if (state->samples_seen < smoothing) return;
   const int L = state->options.buffer_length();
   // the newest `smoothing` samples end at the slot before ring_head
-  std::vector<double>& y = smoothed_;
+  std::vector<double>& y = scratch_.values;
   y.assign(static_cast<size_t>(n), 0.0);
   for (int k = 1; k <= smoothing; ++k) {
     const double* row =
@@ -53,12 +53,9 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
     y[c] -= state->similarity_shift[c];
     state->similarity_sum[c] += y[c];
   }
-  for (int i = 0; i < n; ++i) {
-    double* row = state->similarity_products.data() + static_cast<size_t>(i) * n;
-    for (int j = i; j < n; ++j) row[j] += y[i] * y[j];
-  }
+  AddUpperProducts(y, state->similarity_products.data(), &scratch_.nonzero);
   ++state->similarity_count;
-  AddActivationSample(state, &rest_, &smoothed_);
+  AddActivationSample(state, &rest_, &scratch_);
 }
 
 // Pearson's r of every pair from running sums over `count` samples (sums

@@ -313,5 +313,29 @@ TEST(ActivationStatistics, StatesItCannotHaveWrittenAreRefused) {
   EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
 }
 
+// The products' sparse path (few nonzero values) against the plain double
+// loop over every pair: the same bits, zeros and negative values included.
+TEST(AddUpperProducts, TheSameBitsAsEveryPairsProduct) {
+  std::mt19937_64 rng(77);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<int> scratch;
+  for (const double zero_share : {0.0, 0.5, 0.9, 0.99, 1.0}) {
+    const size_t n = 97;
+    std::vector<double> fast(n * n, 0.0), reference(n * n, 0.0), y(n);
+    for (int sample = 0; sample < 50; ++sample) {
+      for (double& v : y) v = u(rng) < zero_share ? (u(rng) < 0.5 ? 0.0 : -0.0) : normal(rng);
+      internal::AddUpperProducts(y, fast.data(), &scratch);
+      for (size_t i = 0; i < n; ++i) {
+        for (size_t j = i; j < n; ++j) reference[i * n + j] += y[i] * y[j];
+      }
+    }
+    for (size_t k = 0; k < n * n; ++k) {
+      ASSERT_EQ(std::signbit(fast[k]), std::signbit(reference[k])) << zero_share << " " << k;
+      ASSERT_EQ(fast[k], reference[k]) << zero_share << " " << k;
+    }
+  }
+}
+
 }  // namespace activation_test
 }  // namespace bodyschema
