@@ -33,6 +33,11 @@ struct CueFusionOptions {
   // weight each cue by 1 / sqrt(its stress) from the second iteration on
   // (a cue that fits the layout badly counts less); false: equal weights
   bool adapt_weights = true;
+  // from this many sensors with a known pair on, each Guttman transform is
+  // solved by conjugate gradients from the current layout (relative
+  // residual 1e-10; O(m^2) a step) instead of by factoring V (O(m^3):
+  // seconds an iteration at a few thousand sensors)
+  int iterative_from = 512;
 };
 
 struct CueFusionReport {

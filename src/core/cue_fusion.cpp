@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "core/principal_axes.hpp"
 
@@ -176,10 +177,57 @@ Eigen::MatrixXd Distances(const Eigen::MatrixXd& x) {
   return d;
 }
 
+// A Y = R for every column by conjugate gradients from Y = start, with
+// A's diagonal as the preconditioner, to a residual of kIterativeTolerance
+// times |R|. False if a column has not converged in m steps or A is not
+// positive definite along the way (the caller factors A then).
+constexpr double kIterativeTolerance = 1e-10;
+bool SolveByConjugateGradients(const Eigen::MatrixXd& a, const Eigen::MatrixXd& rhs,
+                               const Eigen::MatrixXd& start, Eigen::MatrixXd* solution) {
+  const Eigen::Index m = a.rows(), columns = rhs.cols();
+  const Eigen::VectorXd inverse_diagonal = a.diagonal().cwiseInverse();
+  Eigen::MatrixXd y = start, r = rhs - a * y;
+  Eigen::MatrixXd p = inverse_diagonal.asDiagonal() * r;
+  Eigen::VectorXd rz(columns), limit(columns);
+  for (Eigen::Index c = 0; c < columns; ++c) {
+    rz(c) = r.col(c).dot(p.col(c));
+    limit(c) = kIterativeTolerance * rhs.col(c).norm();
+  }
+  std::vector<char> done(static_cast<size_t>(columns), 0);
+  for (Eigen::Index step = 0; step <= m; ++step) {
+    bool all = true;
+    for (Eigen::Index c = 0; c < columns; ++c) {
+      done[c] = done[c] || r.col(c).norm() <= limit(c);
+      all = all && done[c];
+    }
+    if (all) {
+      *solution = std::move(y);
+      return true;
+    }
+    const Eigen::MatrixXd ap = a * p;
+    for (Eigen::Index c = 0; c < columns; ++c) {
+      if (done[c]) continue;
+      const double curvature = p.col(c).dot(ap.col(c));
+      if (!(curvature > 0.0)) return false;
+      const double step_length = rz(c) / curvature;
+      y.col(c) += step_length * p.col(c);
+      r.col(c) -= step_length * ap.col(c);
+      const Eigen::VectorXd z = inverse_diagonal.cwiseProduct(r.col(c));
+      const double next_rz = r.col(c).dot(z);
+      p.col(c) = z + (next_rz / rz(c)) * p.col(c);
+      rz(c) = next_rz;
+    }
+  }
+  return false;
+}
+
 // One Guttman transform X <- V^+ B(X) X with the pairs' weights and targets
-// (lower triangles). False if V cannot be factored or X stops being finite.
+// (lower triangles): from `iterative_from` active sensors on by conjugate
+// gradients from X (O(m^2) a step; V of near-complete cues is well
+// conditioned), else (or if they fail) by factoring V (O(m^3)). False if V
+// cannot be factored or X stops being finite.
 bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
-                 const Eigen::MatrixXd& distance, Eigen::MatrixXd* x) {
+                 const Eigen::MatrixXd& distance, int iterative_from, Eigen::MatrixXd* x) {
   const Eigen::Index m = x->rows();
   Eigen::MatrixXd v = Eigen::MatrixXd::Zero(m, m), b = Eigen::MatrixXd::Zero(m, m);
   for (Eigen::Index a = 0; a < m; ++a) {
@@ -199,9 +247,13 @@ bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
   }
   // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
   v.array() += 1.0 / static_cast<double>(m);
-  const Eigen::LDLT<Eigen::MatrixXd> solver(v);
-  if (solver.info() != Eigen::Success) return false;
-  Eigen::MatrixXd next = solver.solve(b * *x);
+  const Eigen::MatrixXd rhs = b * *x;
+  Eigen::MatrixXd next;
+  if (m < iterative_from || !SolveByConjugateGradients(v, rhs, *x, &next)) {
+    const Eigen::LDLT<Eigen::MatrixXd> solver(v);
+    if (solver.info() != Eigen::Success) return false;
+    next = solver.solve(rhs);
+  }
   if (!next.allFinite()) return false;
   *x = std::move(next);
   return true;
@@ -243,7 +295,7 @@ MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& star
       stress[c] = AddDisparities(pairs[c], distance, alpha[c], &target, &weight);
     }
     const Eigen::MatrixXd before = x;
-    if (!GuttmanStep(weight, target, distance, &x)) {
+    if (!GuttmanStep(weight, target, distance, options.iterative_from, &x)) {
       result.status = MappingStatus::kFailed;
       result.message = "nonmetric SMACOF: an iteration gave a value that is not finite";
       return result;

@@ -156,5 +156,36 @@ TEST(FuseCuesReference, TheSameBitsAsSortingEveryPairEveryIteration) {
   EXPECT_GT(ties_seen, 12);  // the inputs did tie
 }
 
+// Conjugate gradients (the default from 512 sensors) against the
+// factorisation on the same inputs: the same layout to the solver's
+// tolerance, with the cues' ties and missing pairs as above.
+TEST(FuseCuesReference, ConjugateGradientsGiveTheFactorisationsLayout) {
+  std::mt19937_64 rng(2027);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    const int n = 20 + trial * 15;
+    Matrix layout(n, 2), start(n, 2);
+    for (double& v : layout.data) v = normal(rng);
+    for (size_t k = 0; k < start.data.size(); ++k) start.data[k] = layout.data[k] + normal(rng);
+    const Dissimilarities cues[] = {TiedCue(layout, 0.05, 0.0, rng),
+                                    TiedCue(layout, 0.2, 0.6, rng)};
+    CueFusionReport iterative_report, direct_report;
+    const MappingResult iterative =
+        FuseCues(cues, start, 2, {.max_iterations = 30, .iterative_from = 2}, &iterative_report);
+    const MappingResult direct =
+        FuseCues(cues, start, 2, {.max_iterations = 30, .iterative_from = 1 << 30}, &direct_report);
+    ASSERT_EQ(iterative.status, MappingStatus::kOk) << iterative.message;
+    ASSERT_EQ(direct.status, MappingStatus::kOk) << direct.message;
+    EXPECT_EQ(iterative_report.iterations, direct_report.iterations) << "trial " << trial;
+    double size = 0.0, largest = 0.0;
+    for (size_t k = 0; k < direct.positions.data.size(); ++k) {
+      size = std::max(size, std::abs(direct.positions.data[k]));
+      largest = std::max(largest, std::abs(iterative.positions.data[k] - direct.positions.data[k]));
+    }
+    EXPECT_LT(largest, 1e-6 * size) << "trial " << trial;
+    EXPECT_NE(iterative.positions.data, direct.positions.data);  // the other solver did run
+  }
+}
+
 }  // namespace
 }  // namespace bodyschema
