@@ -63,7 +63,8 @@ Matrix TruthForEstimate(const Matrix& truth, int dim);
 // Both errors over the sensors not listed in `excluded` (for example those
 // that never got a measurement and sit at the origin by convention). `truth`
 // and `estimate` are n x d with the same d. `valid` is false, and the numbers
-// 0, when fewer than two sensors remain or their true positions coincide.
+// 0, when fewer than three sensors remain (any two align exactly: their
+// errors would be 0 whatever the estimate) or their true positions coincide.
 struct SchemaErrors {
   bool valid = false;
   double relative = 0.0;    // e_r, eq. (8)

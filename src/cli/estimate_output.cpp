@@ -85,7 +85,7 @@ void PrintErrors(std::ostream& summary, const SchemaErrors& errors,
                  "the whole frame; the Procrustes error fits the frame to every sensor)\n";
     }
   } else {
-    summary << "errors: not defined (fewer than two measured sensors)\n";
+    summary << "errors: not defined (fewer than three measured sensors; any two align exactly)\n";
   }
 }
 

@@ -191,7 +191,9 @@ SchemaErrors EvaluateSchema(const Matrix& truth, const Matrix& estimate,
   }
   SchemaErrors errors;
   const int m = static_cast<int>(keep.size());
-  if (m < 2) return errors;
+  // any two points align exactly (a similarity transform moves, turns and
+  // scales one pair onto another): their errors would be 0 for any estimate
+  if (m < 3) return errors;
   Matrix t(m, truth.cols), e(m, truth.cols);
   for (int k = 0; k < m; ++k) {
     for (int c = 0; c < truth.cols; ++c) {

@@ -247,6 +247,12 @@ TEST(EvaluateSchema, LeavesOutExcludedSensors) {
   EXPECT_EQ(errors.sensors_used, 4);
   EXPECT_NEAR(errors.procrustes, 0.0, 1e-9);
   EXPECT_FALSE(EvaluateSchema(truth, estimate, {0, 1, 2, 3}).valid);
+  // two sensors left: any estimate of them aligns exactly, so no error is
+  // given (a skin with two taxels measured once scored 0); three are enough
+  const Matrix wild = testing::RandomLayout(5, 2, 99);
+  EXPECT_FALSE(EvaluateSchema(truth, wild, {0, 1, 2}).valid);
+  EXPECT_TRUE(EvaluateSchema(truth, wild, {0, 1}).valid);
+  EXPECT_GT(EvaluateSchema(truth, wild, {0, 1}).procrustes, 0.01);
 }
 
 // Any finite scale of the truth or the estimate gives the errors of ordinary
