@@ -169,7 +169,8 @@ if(BODYSCHEMA_BUILD_SIM)
   bodyschema_library(experiment_report SOURCES
     src/report/statistics.cpp
     src/report/findings.cpp
-    src/report/report_writer.cpp)
+    src/report/report_writer.cpp
+    src/report/touch_section.cpp)
   target_link_libraries(bodyschema_experiment_report PUBLIC bodyschema_report
     bodyschema_experiment bodyschema_core PRIVATE bodyschema_io)
 endif()

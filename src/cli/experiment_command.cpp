@@ -97,7 +97,7 @@ int RunExperimentCommand(const ExperimentArgs& args) {
               << " (join the shards with: bodyschema experiment merge DIR... --out DIR)\n";
   } else {
     std::cout << "report: " << args.out << "/report.html (also report.md, errors.csv, "
-              << "fig5-fig9 .png/.svg)\n";
+              << "the figures as .png and .svg)\n";
   }
   return 0;
 }

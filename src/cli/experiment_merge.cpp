@@ -164,7 +164,7 @@ int RunExperimentMerge(const ExperimentMergeArgs& args) {
             << shards.size() << " shards (" << paper_runs << " of the paper's conditions, "
             << results.parts_runs.size() << " of the two-part robots)\n"
             << "report: " << args.out << "/report.html (also report.md, errors.csv, "
-            << "fig5-fig9 .png/.svg)\n";
+            << "the figures as .png and .svg)\n";
   return 0;
 }
 

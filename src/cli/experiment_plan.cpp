@@ -69,10 +69,11 @@ ShardSpec ParseShard(const std::string& text) {
 }
 
 // The paper's conditions and, for body parts, the two-part robots (with the
-// paper's method), as the arguments choose them.
+// paper's method), as the arguments choose them; or the touch conditions.
 ExperimentPlan PlanExperiment(const ExperimentArgs& args) {
-  if (args.which != "khepera" && args.which != "quadruped" && args.which != "all") {
-    throw UsageError("argument " + args.which + ": must be khepera, quadruped or all");
+  if (args.which != "khepera" && args.which != "quadruped" && args.which != "all" &&
+      args.which != "skin") {
+    throw UsageError("argument " + args.which + ": must be khepera, quadruped, all or skin");
   }
   if (args.runs < 1)
     throw UsageError("option --runs " + std::to_string(args.runs) + ": must be >= 1");
@@ -99,6 +100,9 @@ ExperimentPlan PlanExperiment(const ExperimentArgs& args) {
   }
   for (const experiment::Condition& c : experiment::PaperConditions()) {
     if (args.which == "all" || args.which == c.robot) options.conditions.push_back(c);
+  }
+  for (const experiment::Condition& c : experiment::SkinConditions()) {
+    if (args.which == c.robot) options.conditions.push_back(c);
   }
   // body parts: the two-part robots, with the paper's method
   experiment::ExperimentOptions parts_options;

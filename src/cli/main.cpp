@@ -318,9 +318,9 @@ CLI::App* AddExperimentCommand(CLI::App* app, bodyschema::cli::ExperimentArgs* e
       "experiment",
       "Reproduce the paper's experiment I (Figures 5-8): simulate every condition for several "
       "seeds, estimate the body schema as the robot moves, write a report.");
-  experiment_command->add_option("robots", experiment->which,
-                                 "khepera (conditions a, b, c and following), quadruped (d) or "
-                                 "all")
+  experiment_command
+      ->add_option("robots", experiment->which,
+                   "khepera (a, b, c and following), quadruped (d), all (both) or skin (touch)")
       ->capture_default_str();
   integer_options.Add(experiment_command, "--runs", &experiment->runs,
                       "Seeds per condition (1 to 100000)");

@@ -23,4 +23,12 @@ std::vector<Condition> TwoPartConditions() {
   };
 }
 
+std::vector<Condition> SkinConditions() {
+  return {
+      {"skin", "skin stroke, pressure", "skin-stroke", "skin", EstimatorOptions::Khepera(), 500},
+      {"skin-binary", "skin stroke, binary", "skin-stroke-binary", "skin",
+       EstimatorOptions::Khepera(), 500},
+  };
+}
+
 }  // namespace bodyschema::experiment

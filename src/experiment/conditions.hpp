@@ -14,6 +14,10 @@ std::vector<Condition> PaperConditions();
 // turret (khepera-turret, khepera preset) and two-part (quadruped-two-part,
 // quadruped preset).
 std::vector<Condition> TwoPartConditions();
+// Touch, beyond the paper: a finger stroking a patch of 256 taxels, its
+// pressure (skin-stroke) and binary readings (skin-stroke-binary), khepera
+// preset (`experiment skin`).
+std::vector<Condition> SkinConditions();
 
 }  // namespace bodyschema::experiment
 

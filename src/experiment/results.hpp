@@ -21,8 +21,14 @@ struct Condition {
   std::string name;      // "rotate", "random", "avoid", "follow", "quadruped"
   std::string label;     // "(a) rotation", ...
   std::string scenario;  // built-in scenario name
-  std::string robot;     // "khepera" or "quadruped"
+  std::string robot;     // "khepera", "quadruped" or "skin"
   EstimatorOptions options;
+  // steps between two error rows, or 0 for the experiment's error_every (a
+  // row is a map: a skin's 256 taxels make them costly)
+  int error_every = 0;
+  int ErrorEvery(int experiment_default) const {
+    return error_every > 0 ? error_every : experiment_default;
+  }
 };
 
 struct ExperimentOptions {
@@ -39,7 +45,7 @@ struct ExperimentOptions {
   // of the run length: Fig. 5 at 0, 2,000 and 10,000 of 10,000 steps; Fig. 8
   // at 0, 5,000 and 40,000 of 40,000
   std::map<std::string, std::vector<double>> snapshot_fractions = {
-      {"khepera", {0.0, 0.2, 1.0}}, {"quadruped", {0.0, 0.125, 1.0}}};
+      {"khepera", {0.0, 0.2, 1.0}}, {"quadruped", {0.0, 0.125, 1.0}}, {"skin", {0.0, 0.2, 1.0}}};
   // this process's share of the runs (experiment --shard I/N): job k, counted
   // in condition then run order from first_job, runs when
   // k % shard_count == shard_index; each run is the same whichever shard has it

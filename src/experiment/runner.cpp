@@ -159,10 +159,9 @@ std::vector<RunResult> RunExperiment(const ExperimentOptions& options,
       if (!skip) {
         try {
           const std::vector<double>& fractions = options.snapshot_fractions.at(condition.robot);
-          results[order[k]] = RunCondition(condition, job.run,
-                                           options.first_seed + static_cast<uint64_t>(job.run - 1),
-                                           options.steps, options.error_every, fractions,
-                                           options.methods);
+          results[order[k]] = RunCondition(
+              condition, job.run, options.first_seed + static_cast<uint64_t>(job.run - 1),
+              options.steps, condition.ErrorEvery(options.error_every), fractions, options.methods);
         } catch (...) {
           std::lock_guard<std::mutex> lock(mutex);
           if (!failure) failure = std::current_exception();

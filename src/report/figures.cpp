@@ -186,18 +186,24 @@ void PositionFigure(const fs::path& directory, const std::string& name, const st
            << " noenhanced\nset xlabel " << Quoted(plot.axis_labels[views[v].first])
            << "\nset ylabel "
            << Quoted(plot.axis_labels[views[v].second]) << "\n";
+      // without names, smaller marks: hundreds of sensors
+      const char* size = plot.label_sensors ? "1.6" : "0.8";
       if (has_truth) {
         body << "plot '" << data << "' using " << a << ":" << b << ":($" << ea << "-$" << a
              << "):($" << eb << "-$" << b << ") with vectors nohead lc rgb '#aaaaaa' notitle, \\\n"
-             << "     '' using " << a << ":" << b << " with points pt 6 ps 1.6 lw 2 lc rgb "
+             << "     '' using " << a << ":" << b << " with points pt 6 ps " << size
+             << " lw 2 lc rgb "
              << "'#1f77b4' title 'true (o)', \\\n     '' using ";
       } else {
         body << "plot '" << data << "' using ";
       }
-      body << ea << ":" << eb << " with points pt 2 ps 1.6 lw 2 lc rgb '#d62728' "
-           << "title 'estimated (x)', \\\n"
-           << "     '' using " << (has_truth ? a : ea) << ":" << (has_truth ? b : eb)
-           << ":1 with labels offset 1.2,0.8 font ',8' noenhanced notitle\n";
+      body << ea << ":" << eb << " with points pt 2 ps " << size << " lw 2 lc rgb '#d62728' "
+           << "title 'estimated (x)'";
+      if (plot.label_sensors) {
+        body << ", \\\n     '' using " << (has_truth ? a : ea) << ":" << (has_truth ? b : eb)
+             << ":1 with labels offset 1.2,0.8 font ',8' noenhanced notitle";
+      }
+      body << "\n";
       if (s == 0 && v == 0) body << "set key off\n";  // the legend on the first panel only
     }
   }

@@ -44,6 +44,7 @@ struct PositionPlot {
   std::vector<std::pair<std::string, Matrix>> panels;
   double scale = 1.0;                    // every coordinate is multiplied by it (1000: m to mm)
   std::vector<std::string> axis_labels;  // one per coordinate, units included
+  bool label_sensors = true;             // false: no names (hundreds of taxels)
 };
 
 // One panel per (snapshot, view). `views` are pairs of coordinate indices

@@ -14,6 +14,7 @@
 #include "report/figures.hpp"
 #include "report/findings.hpp"
 #include "report/statistics.hpp"
+#include "report/touch_section.hpp"
 
 namespace bodyschema::report {
 
@@ -22,11 +23,6 @@ using experiment::Condition;
 using experiment::RunResult;
 
 namespace {
-
-std::string MeanSdText(const MeanSd& m) {
-  if (m.count == 0) return "n/a";
-  return Fixed(m.mean) + " ± " + Fixed(m.sd);
-}
 
 std::vector<const Condition*> ConditionsOf(const ExperimentSummary& s, const std::string& robot) {
   std::vector<const Condition*> out;
@@ -91,13 +87,21 @@ void AddIntroduction(Document& doc, const ExperimentSummary& s) {
                      ? "` from " + std::to_string(s.results->shards) + " shards, the longest " +
                            Fixed(s.results->wall_seconds, 1) + " s of wall time."
                      : "` in " + Fixed(s.results->wall_seconds, 1) + " s of wall time."));
+  // the first condition's interval, and the others that differ from it
+  const int first_every =
+      o.conditions.empty() ? o.error_every : o.conditions.front().ErrorEvery(o.error_every);
+  std::string every = std::to_string(first_every) + " steps";
+  for (const Condition& c : o.conditions) {
+    if (c.ErrorEvery(o.error_every) != first_every)
+      every += ", " + c.label + " every " + std::to_string(c.ErrorEvery(o.error_every));
+  }
   doc.Paragraph("Each condition was simulated in MuJoCo for " + std::to_string(o.runs) +
                 " seeds (" + std::to_string(o.first_seed) + " to " +
                 std::to_string(o.first_seed + o.runs - 1) +
                 ") and its body schema estimated while the robot moved; errors were recorded "
                 "every " +
-                std::to_string(o.error_every) +
-                " steps (`errors.csv`). Before the first TDOA update (w + 2T samples) there is "
+                every +
+                " (`errors.csv`). Before the first TDOA update (w + 2T samples) there is "
                 "no estimate, and the error cells are empty.");
   if (s.methods.size() > 1) {
     std::string others;
@@ -118,9 +122,10 @@ void AddIntroduction(Document& doc, const ExperimentSummary& s) {
 
 // Table 1, with each robot's world as its runs had it.
 void AddParameters(Document& doc, const ExperimentSummary& s) {
-  doc.Heading(2, "Parameters (Table 1)");
   const RunResult* k = RobotRun(s, "khepera");
   const RunResult* q = RobotRun(s, "quadruped");
+  if (!k && !q) return;  // the touch conditions alone: their section says theirs
+  doc.Heading(2, "Parameters (Table 1)");
   const EstimatorOptions ko = EstimatorOptions::Khepera(), qo = EstimatorOptions::Quadruped();
   auto cell = [](const RunResult* run, auto text) { return run ? text(*run) : std::string("-"); };
   auto robot = [&](const RunResult* run, const char* name) {
@@ -156,9 +161,9 @@ void AddCheckpointErrors(Document& doc, const ExperimentSummary& s) {
   std::vector<std::vector<std::string>> rows;
   const bool both = s.methods.size() > 1;
   for (const Condition& c : s.results->options.conditions) {
-    const std::vector<int64_t> marks = c.robot == "khepera"
-                                           ? std::vector<int64_t>{2000, 5000, 10000}
-                                           : std::vector<int64_t>{5000, 10000, 40000};
+    const std::vector<int64_t> marks = c.robot == "quadruped"
+                                           ? std::vector<int64_t>{5000, 10000, 40000}
+                                           : std::vector<int64_t>{2000, 5000, 10000};
     for (EstimatorMethod method : s.methods) {
       const Curve& curve = s.method_curves.at(method).at(c.name);
       for (int64_t step : marks) {
@@ -188,12 +193,14 @@ void AddCheckpointErrors(Document& doc, const ExperimentSummary& s) {
 void AddSignal(Document& doc, const ExperimentSummary& s) {
   std::vector<std::vector<std::string>> rows;
   for (const Condition& c : s.results->options.conditions) {
+    if (c.robot == "skin") continue;  // no light
     std::vector<double> fractions;
     for (const RunResult* r : RunsOf(s.results->runs, c.name, s.primary)) {
       fractions.push_back(r->shadowed_fraction);
     }
     rows.push_back({c.label, Fixed(100 * Summarise(fractions).mean, 1) + "%"});
   }
+  if (rows.empty()) return;
   doc.Paragraph("How much of the signal is shadow: of all readings where a sensor faced the "
                 "light (n . l > 0), the share whose path to the light was blocked (mean over "
                 "runs). The rest of the change is the sensors turning with the robot.");
@@ -203,6 +210,7 @@ void AddSignal(Document& doc, const ExperimentSummary& s) {
 void AddRobotHealth(Document& doc, const ExperimentSummary& s) {
   std::vector<std::vector<std::string>> rows;
   for (const Condition& c : s.results->options.conditions) {
+    if (c.robot == "skin") continue;  // no robot
     double upright = 1.0, extent = 0.0;
     for (const RunResult* r : RunsOf(s.results->runs, c.name, s.primary)) {
       upright = std::min(upright, r->min_uprightness);
@@ -210,6 +218,7 @@ void AddRobotHealth(Document& doc, const ExperimentSummary& s) {
     }
     rows.push_back({c.label, Fixed(upright, 3), Fixed(extent, 3) + " m"});
   }
+  if (rows.empty()) return;
   doc.Paragraph("The robots over every run: the lowest uprightness (z component of the body's z "
                 "axis; 1 is upright, 0 on its side) and the farthest |x| or |y| from the world's "
                 "centre.");
@@ -410,6 +419,7 @@ void WriteReport(const std::string& directory_name, const experiment::Experiment
   AddRobotHealth(doc, summary);
   AddFindings(doc, summary);
   AddFigures(doc, summary, directory);
+  AddTouch(doc, summary, directory);
   AddBodyParts(doc, summary, directory);
   WriteReportFile(directory / "report.md", doc.Markdown());
   WriteReportFile(directory / "report.html",

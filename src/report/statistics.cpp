@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "report/document.hpp"
+
 namespace bodyschema::report {
 
 Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs) {
@@ -65,6 +67,11 @@ ExperimentSummary SummariseExperiment(const experiment::ExperimentResults& resul
   }
   summary.curves = summary.method_curves[summary.primary];
   return summary;
+}
+
+std::string MeanSdText(const MeanSd& m) {
+  if (m.count == 0) return "n/a";
+  return Fixed(m.mean) + " ± " + Fixed(m.sd);
 }
 
 }  // namespace bodyschema::report

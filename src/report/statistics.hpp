@@ -20,6 +20,9 @@ Curve MakeCurve(const std::vector<const experiment::RunResult*>& runs);
 // step when it never settles, 0 for an empty curve.
 int64_t SettlingStep(const Curve& curve, double absolute_band, double relative_band);
 
+// "0.123 ± 0.045" (Fixed), "n/a" for no values.
+std::string MeanSdText(const MeanSd& m);
+
 // The runs of one condition with one method, in run order.
 std::vector<const experiment::RunResult*> RunsOf(const std::vector<experiment::RunResult>& runs,
                                                  const std::string& condition,

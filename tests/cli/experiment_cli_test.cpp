@@ -230,11 +230,52 @@ TEST(ExperimentCli, AllFourMethodsSideBySide) {
   EXPECT_EQ(ErrorsRow(similarity, "rotate,1," + std::to_string(steps) + ","), expected);
 }
 
+// Touch: both skins, every method side by side in a section of their own
+// (a table, Fig. 10's curves, Fig. 11's maps), the lit robots' tables left
+// out, and the fused method's errors those of `estimate` on the recording.
+TEST(ExperimentCli, TheSkinsHaveTheirOwnSection) {
+  TempDir dir;
+  const int steps = 800;
+  const CommandResult r = RunCommand(kCli + " experiment skin --runs 1 --steps " +
+                                         std::to_string(steps) + " --out " + dir / "report",
+                                     dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string md = ReadFile(dir / "report/report.md");
+  const size_t touch = md.find("## Touch: a finger stroking a tactile skin");
+  ASSERT_NE(touch, std::string::npos) << md;
+  EXPECT_NE(md.find("| condition | paper | robust | similarity | fused |", touch),
+            std::string::npos);
+  EXPECT_NE(md.find("| skin stroke, pressure | ", touch), std::string::npos);
+  EXPECT_NE(md.find("| skin stroke, binary | ", touch), std::string::npos);
+  EXPECT_NE(md.find("![fig10.png](fig10.png)"), std::string::npos);
+  EXPECT_NE(md.find("![fig11.png](fig11.png)"), std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report/fig10.svg").find("skin stroke, binary, fused"),
+            std::string::npos);
+  EXPECT_NE(ReadFile(dir / "report/fig11.svg").find("fused, step 800"), std::string::npos);
+  // no light, no robot: neither the paper's Table 1 nor the shadow and health tables
+  for (const char* absent : {"Parameters (Table 1)", "facing readings in shadow", "uprightness"}) {
+    EXPECT_EQ(md.find(absent), std::string::npos) << absent;
+  }
+  const std::string rec = dir / "skin.csv", truth = dir / "skin_t.csv";
+  const CommandResult estimate =
+      RunCommand(kCli + " simulate skin-stroke-binary --seed 1 --steps " + std::to_string(steps) +
+                     " -o " + rec + " --truth " + truth + " && " + kCli + " estimate " + rec +
+                     " --method fused --truth " + truth,
+                 dir);
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.err;
+  const std::string expected =
+      testing::SummaryText(estimate.out, "relative error e_r \\(eq. 8\\)") + "," +
+      testing::SummaryText(estimate.out, "procrustes error");
+  EXPECT_EQ(ErrorsRow(ReadFile(dir / "report/errors-fused.csv"),
+                      "skin-binary,1," + std::to_string(steps) + ","),
+            expected);
+}
+
 TEST(ExperimentCli, BadOptionsAreOneLineErrors) {
   TempDir dir;
   struct Case { std::string arguments, message; };
   for (const Case& c :
-       {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped or all"},
+       {Case{"experiment kangaroo", "argument kangaroo: must be khepera, quadruped, all or skin"},
         Case{"experiment --runs 0", "option --runs 0: must be >= 1"},
         Case{"experiment --jobs -2", "option --jobs -2: must be >= 1"},
         Case{"experiment quadruped --steps 100 --method paper",
