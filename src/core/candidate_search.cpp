@@ -45,12 +45,27 @@ int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* sea
     stale_ = false;
   }
   search->SearchPairs(windows, ordered_, &lags_);
-  result->Resize(n);  // every entry 0, unmeasured
+  // every entry 0, unmeasured, but those searched now: all of them afresh,
+  // or only what the last search here wrote
+  const size_t nn = static_cast<size_t>(n) * n;
+  if (written_to_ != result || result->num_sensors != n || result->valid.size() != nn ||
+      result->tdoa.size() != nn || result->peak_correlation.size() != nn) {
+    result->Resize(n);
+  } else {
+    for (const size_t ij : written_) {
+      result->tdoa[ij] = 0;
+      result->peak_correlation[ij] = 0.0;
+      result->valid[ij] = 0;
+    }
+  }
+  written_.clear();
+  written_to_ = result;
   for (size_t k = 0; k < ordered_.size(); ++k) {
     const size_t ij = static_cast<size_t>(ordered_[k].i) * n + ordered_[k].j;
     result->tdoa[ij] = lags_.tdoa[k];
     result->peak_correlation[ij] = lags_.peak_correlation[k];
     result->valid[ij] = lags_.valid[k];
+    written_.push_back(ij);
   }
   return static_cast<int64_t>(ordered_.size());
 }

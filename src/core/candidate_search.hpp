@@ -6,6 +6,7 @@
 #define BODYSCHEMA_SRC_CORE_CANDIDATE_SEARCH_HPP_
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "bodyschema/estimator_state.hpp"
@@ -22,11 +23,17 @@ class CandidatePairSearch {
   // every other pair invalid). Returns the ordered pairs searched.
   int64_t Search(const SensorWindows& windows, LagSearch* search, EstimatorState* state,
                  LagSearchResult* result);
+  // The ordered pairs the last Search searched.
+  std::span<const SensorPair> searched() const { return ordered_; }
 
  private:
   std::vector<SensorPair> ordered_;  // both orders of the state's candidates
   bool stale_ = true;                // ordered_ not yet built from the state
   PairLagResult lags_;
+  // the entries of `result` the last Search wrote: only they need clearing
+  // (at thousands of sensors, clearing all n^2 took longer than the search)
+  std::vector<size_t> written_;
+  const LagSearchResult* written_to_ = nullptr;
 };
 
 // Throws std::invalid_argument (Inconsistent) unless a resumed state's

@@ -138,14 +138,16 @@ void TdoaEstimator::RunUpdate() {
   internal::SearchedWindows(state_, scale.window, scale.max_lag, &windows_, &headings_);
   const int64_t n = state_.num_sensors;
   int64_t searched = n * (n - 1);
+  std::span<const SensorPair> pairs;  // empty: every pair
   if (candidate_search_) {
     searched = candidate_search_->Search(windows_, lag_search_.get(), &state_, &last_);
+    pairs = candidate_search_->searched();
   } else {
     lag_search_->Search(windows_, &last_);
   }
-  pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_}, &state_);
-  internal::UpdatePartStatistics(last_, &state_);
-  internal::CountLagDiagnostics(last_, scale.max_lag, searched, &lag_diagnostics_);
+  pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_, pairs}, &state_);
+  internal::UpdatePartStatistics(last_, pairs, &state_);
+  internal::CountLagDiagnostics(last_, scale.max_lag, searched, pairs, &lag_diagnostics_);
   ++state_.updates;
 }
 

@@ -3,6 +3,8 @@
 #ifndef BODYSCHEMA_SRC_CORE_LAG_DIAGNOSTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_LAG_DIAGNOSTICS_HPP_
 
+#include <span>
+
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/lag_search.hpp"
 
@@ -20,9 +22,10 @@ inline PeakKind ClassifyPeak(int tdoa, double peak_correlation, int max_lag) {
 }
 
 // Adds one update's lags, searched over [-max_lag, max_lag], to `counts`;
-// searched_pairs: the ordered pairs searched (n (n - 1), or the candidates').
+// searched_pairs: the ordered pairs searched (n (n - 1), or the candidates');
+// `searched`: the candidates' list, or empty for all pairs.
 void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, int64_t searched_pairs,
-                         LagDiagnostics* counts);
+                         std::span<const SensorPair> searched, LagDiagnostics* counts);
 
 }  // namespace bodyschema::internal
 

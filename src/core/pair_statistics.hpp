@@ -27,6 +27,8 @@ struct MeasuredUpdate {
   // with ego_turn, the heading (radians) at each of the w + 2T searched
   // samples, oldest first; else empty
   std::span<const double> headings;
+  // the ordered pairs searched (candidate pairs), or empty: every pair
+  std::span<const SensorPair> searched;
 };
 
 class PairStatistics {

@@ -2,6 +2,7 @@
 // and the bias-corrected, symmetrised averages as dissimilarities.
 #include <cmath>
 
+#include "core/measured_pairs.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
@@ -18,20 +19,15 @@ class PaperStatistics final : public PairStatistics {
  public:
   void Update(const MeasuredUpdate& update, EstimatorState* state) const override {
     // only where the pair was measured
-    const int n = state->num_sensors;
     const double lambda = state->options.rate;
     const LagSearchResult& m = update.lags;
-    for (int i = 0; i < n; ++i) {
-      for (int j = 0; j < n; ++j) {
-        const size_t ij = static_cast<size_t>(i) * n + j;
-        if (i == j || !m.valid[ij]) continue;
-        state->tdoa_average[ij] =
-            (1.0 - lambda) * state->tdoa_average[ij] + lambda * std::abs(m.tdoa[ij]);
-        state->correlation_average[ij] =
-            (1.0 - lambda) * state->correlation_average[ij] + lambda * m.peak_correlation[ij];
-        ++state->valid_count[ij];
-      }
-    }
+    ForEachMeasuredPair(m, update.searched, [&](size_t ij) {
+      state->tdoa_average[ij] =
+          (1.0 - lambda) * state->tdoa_average[ij] + lambda * std::abs(m.tdoa[ij]);
+      state->correlation_average[ij] =
+          (1.0 - lambda) * state->correlation_average[ij] + lambda * m.peak_correlation[ij];
+      ++state->valid_count[ij];
+    });
   }
 
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override {

@@ -4,17 +4,17 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/measured_pairs.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
 
-void UpdatePartStatistics(const LagSearchResult& lags, EstimatorState* state) {
+void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPair> searched,
+                          EstimatorState* state) {
   // every measured lag, whatever the method makes of it: the same statistic
   // for both methods (its running mean as the robust method's, unclipped)
-  const size_t n = state->num_sensors;
   const double lambda = state->options.rate;
-  for (size_t ij = 0; ij < n * n; ++ij) {
-    if (!lags.valid[ij] || ij % (n + 1) == 0) continue;
+  ForEachMeasuredPair(lags, searched, [&](size_t ij) {
     const double x = std::abs(static_cast<double>(lags.tdoa[ij]));
     int64_t& count = state->part_count[ij];
     double& mean = state->part_lag_mean[ij];
@@ -27,7 +27,7 @@ void UpdatePartStatistics(const LagSearchResult& lags, EstimatorState* state) {
       mean += rate * (x - mean);
     }
     ++count;
-  }
+  });
 }
 
 Matrix PartLagSpread(const EstimatorState& state) {

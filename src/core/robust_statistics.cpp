@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "core/lag_diagnostics.hpp"
+#include "core/measured_pairs.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
@@ -55,7 +56,6 @@ class RobustStatistics final : public PairStatistics {
 };
 
 void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* state) const {
-  const int n = state->num_sensors;
   const LagSearchResult& m = update.lags;
   const int T = update.max_lag, w = update.window;
   // ego-motion: a lag as the angle turned between the two windows' middles
@@ -67,27 +67,23 @@ void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* stat
     spread_floor *= std::abs(heading[length - 1] - heading[0]) /
                     std::max<double>(1.0, static_cast<double>(length) - 1.0);
   }
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) {
-      const size_t ij = static_cast<size_t>(i) * n + j;
-      if (i == j || !m.valid[ij]) continue;
-      // edge and weak peaks are counted, not measured (ClassifyPeak)
-      const PeakKind peak = ClassifyPeak(m.tdoa[ij], m.peak_correlation[ij], T);
-      if (peak == PeakKind::kOnEdge) {
-        ++state->edge_count[ij];
-        continue;
-      }
-      if (peak == PeakKind::kWeak) {
-        ++state->weak_count[ij];
-        continue;
-      }
-      const double x = ego ? std::abs(std::remainder(heading[T + w / 2] -
-                                                         heading[T - m.tdoa[ij] + w / 2],
-                                                     2.0 * std::numbers::pi))
-                           : std::abs(m.tdoa[ij]);
-      Measure(update, x, ij, spread_floor, state);
+  ForEachMeasuredPair(m, update.searched, [&](size_t ij) {
+    // edge and weak peaks are counted, not measured (ClassifyPeak)
+    const PeakKind peak = ClassifyPeak(m.tdoa[ij], m.peak_correlation[ij], T);
+    if (peak == PeakKind::kOnEdge) {
+      ++state->edge_count[ij];
+      return;
     }
-  }
+    if (peak == PeakKind::kWeak) {
+      ++state->weak_count[ij];
+      return;
+    }
+    const double x =
+        ego ? std::abs(std::remainder(heading[T + w / 2] - heading[T - m.tdoa[ij] + w / 2],
+                                      2.0 * std::numbers::pi))
+            : std::abs(m.tdoa[ij]);
+    Measure(update, x, ij, spread_floor, state);
+  });
   if (state->options.follow_changes) RestartChangedSensors(state);
 }
 

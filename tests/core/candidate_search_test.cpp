@@ -120,6 +120,48 @@ TEST_P(CandidateSearch, KeptPairsGetTheAllPairsBitsAndTheOthersNone) {
   EXPECT_LE(pair_counts.measured, pair_counts.pair_updates);
 }
 
+// Update by update, the last search (TdoaEstimator::last_lag_search) holds
+// the current candidates' lags, the all-pairs search's bits, and nothing of
+// the pairs the candidates dropped (the stage clears only what it wrote).
+TEST_P(CandidateSearch, TheLastSearchHoldsTheCurrentCandidatesOnly) {
+  constexpr int n = 24;
+  const Matrix layout = testing::RandomLayout(n, 2, 5);
+  const std::vector<double> rows = testing::SweepRecording(layout, 1500, 6);
+  TdoaEstimator all(n, SmallOptions(GetParam(), 0));
+  TdoaEstimator nearest(n, SmallOptions(GetParam(), 4));
+  PairSet measured_before;
+  int dropped_and_cleared = 0, updates = 0;
+  for (size_t offset = 0; offset < rows.size(); offset += n) {
+    const std::span<const double> row = std::span(rows).subspan(offset, n);
+    all.AddSample(row);
+    if (!nearest.AddSample(row)) continue;
+    ++updates;
+    const PairSet candidates = CandidatesOf(nearest.state());
+    const LagSearchResult &a = all.last_lag_search(), &b = nearest.last_lag_search();
+    ASSERT_EQ(b.num_sensors, n);
+    PairSet measured;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        const size_t ij = static_cast<size_t>(i) * n + j;
+        const std::pair<int, int> p{std::min(i, j), std::max(i, j)};
+        if (!candidates.count(p)) {
+          ASSERT_EQ(b.valid[ij], 0) << "update " << updates << ": " << i << "," << j;
+          ASSERT_EQ(b.tdoa[ij], 0);
+          ASSERT_EQ(b.peak_correlation[ij], 0.0);
+          dropped_and_cleared += measured_before.count(p) ? 1 : 0;
+          continue;
+        }
+        ASSERT_EQ(b.valid[ij], a.valid[ij]) << "update " << updates << ": " << i << "," << j;
+        ASSERT_EQ(b.tdoa[ij], a.tdoa[ij]);
+        ASSERT_EQ(b.peak_correlation[ij], a.peak_correlation[ij]);
+        if (b.valid[ij]) measured.insert(p);
+      }
+    }
+    measured_before = measured;
+  }
+  EXPECT_GT(dropped_and_cleared, 0);  // pairs did leave the candidates
+}
+
 TEST_P(CandidateSearch, EveryPartnerKeptIsTheAllPairsEstimator) {
   constexpr int n = 10;
   const Matrix layout = testing::RandomLayout(n, 2, 8);
