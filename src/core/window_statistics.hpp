@@ -51,11 +51,21 @@ class WindowStatistics {
       }
       centred_sum2_[c] = buffer_var;
       const double flat = internal::FlatVarianceThreshold(buffer_var / L_, mean_square / L_);
+      double* scale = scale_.data() + static_cast<size_t>(c) * num_lags_;
+      double* a = template_.data() + static_cast<size_t>(c) * w_;
+      // a channel constant over the buffer (a skin's untouched taxel): every
+      // window is flat, as the loops below would find (their variances are
+      // rounding, 1e-30 of the threshold), at the cost of an exact two-pass
+      // variance per slide
+      if (std::all_of(x, x + L_, [&](double v) { return v == x[0]; })) {
+        std::fill(scale, scale + num_lags_, 0.0);
+        std::fill(a, a + w_, 0.0);
+        continue;
+      }
 
       // lagged windows of this channel, slide s = 0..2T: running sums, and
       // an exact two-pass variance wherever the running one is small enough
       // for its rounding to matter (so flat windows are decided exactly)
-      double* scale = scale_.data() + static_cast<size_t>(c) * num_lags_;
       double sum = 0.0, sum2 = 0.0;
       const double recheck = 1e-3 * buffer_var / L_;
       for (int s = 0; s < num_lags_; ++s) {
@@ -78,7 +88,6 @@ class WindowStatistics {
       }
 
       // the template: sensor c's own window in the middle of the buffer
-      double* a = template_.data() + static_cast<size_t>(c) * w_;
       double window_mean = 0.0;
       const double var = WindowVariance(xc + T_, &window_mean);
       if (var > flat) {
