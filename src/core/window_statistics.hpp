@@ -54,9 +54,9 @@ class WindowStatistics {
       double* scale = scale_.data() + static_cast<size_t>(c) * num_lags_;
       double* a = template_.data() + static_cast<size_t>(c) * w_;
       // a channel constant over the buffer (a skin's untouched taxel): every
-      // window is flat, as the loops below would find (their variances are
-      // rounding, 1e-30 of the threshold), at the cost of an exact two-pass
-      // variance per slide
+      // window is flat, as the loops below would find (its centred values
+      // are one constant, so their variances are rounding far below the
+      // threshold), at the cost of an exact two-pass variance per slide
       if (std::all_of(x, x + L_, [&](double v) { return v == x[0]; })) {
         std::fill(scale, scale + num_lags_, 0.0);
         std::fill(a, a + w_, 0.0);
