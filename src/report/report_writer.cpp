@@ -13,6 +13,7 @@
 #include "report/document.hpp"
 #include "report/figures.hpp"
 #include "report/findings.hpp"
+#include "report/report_parts.hpp"
 #include "report/statistics.hpp"
 #include "report/touch_section.hpp"
 
@@ -22,8 +23,6 @@ namespace fs = std::filesystem;
 using experiment::Condition;
 using experiment::RunResult;
 
-namespace {
-
 std::vector<const Condition*> ConditionsOf(const ExperimentSummary& s, const std::string& robot) {
   std::vector<const Condition*> out;
   for (const Condition& c : s.results->options.conditions) {
@@ -31,6 +30,27 @@ std::vector<const Condition*> ConditionsOf(const ExperimentSummary& s, const std
   }
   return out;
 }
+
+std::vector<CurveLabel> CurveLabels(const std::vector<const Condition*>& conditions) {
+  std::vector<CurveLabel> labels;
+  for (const Condition* c : conditions) labels.push_back({c->name, c->label});
+  return labels;
+}
+
+std::vector<CurveSet> MethodCurveSets(const ExperimentSummary& s) {
+  std::vector<CurveSet> sets;
+  for (EstimatorMethod method : s.methods) {
+    sets.push_back(
+        {method == s.primary ? "" : EstimatorMethodName(method), &s.method_curves.at(method)});
+  }
+  return sets;
+}
+
+std::string StepUnit(const RunResult* run) {
+  return run ? FormatNumber(1000 * run->setting.step_seconds, 6) + " ms each" : "";
+}
+
+namespace {
 
 // A method other than the paper's, for the report's prose.
 std::string MethodDescription(EstimatorMethod method) {
@@ -49,13 +69,6 @@ std::string MethodDescription(EstimatorMethod method) {
     case EstimatorMethod::kPaper: break;
   }
   return "the paper's method";
-}
-
-// A robot's conditions as an error figure's curves.
-std::vector<CurveLabel> CurveLabels(const std::vector<const Condition*>& conditions) {
-  std::vector<CurveLabel> labels;
-  for (const Condition* c : conditions) labels.push_back({c->name, c->label});
-  return labels;
 }
 
 // The run's snapshots as a PositionPlot: in millimetres, "step N" panels.
@@ -261,10 +274,6 @@ std::string SnapshotSteps(const RunResult& run) {
   return text;
 }
 
-std::string StepUnit(const RunResult* run) {
-  return run ? FormatNumber(1000 * run->setting.step_seconds, 6) + " ms each" : "";
-}
-
 // Draws Figs. 5-8 (those whose conditions ran) and adds them.
 void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& directory) {
   doc.Heading(2, "Figures");
@@ -281,10 +290,7 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                    "scale; Procrustes); grey lines join each sensor's two positions. Before the "
                    "first update the estimate is a single point, the centroid.");
   }
-  std::vector<CurveSet> sets;
-  for (EstimatorMethod method : s.methods) {
-    sets.push_back({method == s.primary ? "" : EstimatorMethodName(method), &s.method_curves.at(method)});
-  }
+  const std::vector<CurveSet> sets = MethodCurveSets(s);
   std::string methods_text;
   for (size_t k = 1; k < s.methods.size(); ++k) {
     methods_text += std::string(k == 1 ? " Solid lines: the paper's method; dashed: " : ", ") +

@@ -6,6 +6,7 @@
 
 #include "bodyschema/format.hpp"
 #include "report/figures.hpp"
+#include "report/report_parts.hpp"
 
 namespace bodyschema::report {
 
@@ -37,10 +38,7 @@ PositionPlot FinalMaps(const ExperimentSummary& s, const Condition& condition) {
 }  // namespace
 
 void AddTouch(Document& doc, const ExperimentSummary& s, const std::filesystem::path& directory) {
-  std::vector<const Condition*> skins;
-  for (const Condition& c : s.results->options.conditions) {
-    if (c.robot == "skin") skins.push_back(&c);
-  }
+  const std::vector<const Condition*> skins = ConditionsOf(s, "skin");
   if (skins.empty()) return;
   const RunResult* first = s.FirstRun(skins.front()->name);
   if (!first) return;
@@ -76,18 +74,13 @@ void AddTouch(Document& doc, const ExperimentSummary& s, const std::filesystem::
                 " runs, each method on the same runs (over those that placed three taxels or "
                 "more, when some did not; n/a: none did):");
   doc.Table(header, rows);
-  std::vector<CurveLabel> labels;
-  for (const Condition* c : skins) labels.push_back({c->name, c->label});
-  std::vector<CurveSet> sets;
   std::string dashed;
   for (EstimatorMethod method : s.methods) {
-    const bool primary = method == s.primary;
-    sets.push_back({primary ? "" : EstimatorMethodName(method), &s.method_curves.at(method)});
-    if (!primary) dashed += std::string(dashed.empty() ? "" : ", ") + EstimatorMethodName(method);
+    if (method != s.primary)
+      dashed += std::string(dashed.empty() ? "" : ", ") + EstimatorMethodName(method);
   }
-  ErrorFigure(directory, "fig10", "Fig. 10: touch, a finger on a skin",
-              FormatNumber(1000 * first->setting.step_seconds, 6) + " ms each", labels, sets,
-              s.results->options.runs);
+  ErrorFigure(directory, "fig10", "Fig. 10: touch, a finger on a skin", StepUnit(first),
+              CurveLabels(skins), MethodCurveSets(s), s.results->options.runs);
   doc.Figure("fig10.png",
              "Fig. 10: the skin, errors against steps, as Fig. 6" +
                  (dashed.empty() ? std::string(".")
