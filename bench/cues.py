@@ -12,9 +12,11 @@ case and method, one table; docs/results.md quotes it.
 Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
                      [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
                      [--methods paper,fused] [--pairs "all,nearest 16"]
-The large skin (32 x 32 taxels, three fingers; about a minute an estimate)
-runs only when --cases names it. --pairs runs each method with each of
-estimate's --pairs modes, side by side (a column per method and mode).
+A run that gives no positions, or places fewer than three sensors (whose
+errors are not defined), scores 1. The large skin (32 x 32 taxels, three
+fingers; about a minute an estimate) runs only when --cases names it.
+--pairs runs each method with each of estimate's --pairs modes, side by
+side (a column per method and mode).
 """
 import argparse
 import os
@@ -77,10 +79,11 @@ def run_case(args, case, seed):
             run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth",
                                   truth, "--method", method, "--pairs"] + pairs.split() +
                                  ["-o", "/dev/null"], capture_output=True, text=True)
-            # no positions at all (every pair unknown: exit 1) scores as a collapsed layout, 1
-            errors[column(method, pairs)] = (
-                float(re.search(r"procrustes error: (\S+)", run.stdout).group(1))
-                if run.returncode == 0 else FAILED)
+            # no positions at all (every pair unknown: exit 1), or fewer than three sensors
+            # placed (errors not defined), scores as a collapsed layout, 1
+            found = re.search(r"procrustes error: (\S+)", run.stdout)
+            errors[column(method, pairs)] = (float(found.group(1))
+                                             if run.returncode == 0 and found else FAILED)
     if args.peer:
         dim = 3 if preset == "quadruped" else 2
         for how in ("mds", "isomap"):

@@ -25,6 +25,25 @@ namespace bodyschema {
 std::vector<double> IsotonicRegression(std::span<const double> values,
                                        std::span<const double> weights);
 
+// The least-squares line h = a + b v through the points (values_k,
+// targets_k), each weighted alike, its slope b at least 0 (a flat line at
+// the targets' mean where the points fall, or every value is the same), and
+// each h_k at least 0 (a pair can be no nearer than coincident). O(m).
+// Throws std::invalid_argument if the sizes differ.
+std::vector<double> IntervalRegression(std::span<const double> values,
+                                       std::span<const double> targets);
+
+// How a cue's values become its disparities each iteration.
+enum class CueTransform {
+  // any non-decreasing curve of the values: their isotonic regression
+  // (Kruskal's nonmetric step; ties ordered by the current distances)
+  kOrdinal,
+  // a line with an offset, h = a + b v, b >= 0 (IntervalRegression; Borg and
+  // Groenen's interval MDS, ch. 9.1): few sensors fit any order of their
+  // pairs exactly in many layouts, a line in far fewer
+  kInterval,
+};
+
 struct CueFusionOptions {
   int max_iterations = 100;
   // stop once no position moves by more than this share of the layout's
@@ -38,6 +57,8 @@ struct CueFusionOptions {
   // residual 1e-10; O(m^2) a step) instead of by factoring V (O(m^3):
   // seconds an iteration at a few thousand sensors)
   int iterative_from = 512;
+  // one per cue; empty: every cue ordinal
+  std::vector<CueTransform> transforms = {};
 };
 
 struct CueFusionReport {
@@ -55,8 +76,8 @@ struct CueFusionReport {
 // - each iteration, for each cue c, the disparities h_c: the isotonic
 //   regression of the current distances on the order of the cue's values
 //   (ties ordered by the current distances: Kruskal's primary approach),
-//   each known pair weighted 1 (the cues' `weights` are not read), scaled so
-//   that sum h_c^2 = sum d^2;
+//   or with kInterval their line on the values, each known pair weighted 1
+//   (the cues' `weights` are not read), scaled so that sum h_c^2 = sum d^2;
 // - the cue's normalised stress s_c = sum (h_c - d)^2 / sum d^2 and its
 //   weight a_c (1, then 1 / sqrt(s_c) of the iteration before with
 //   adapt_weights);
@@ -67,7 +88,8 @@ struct CueFusionReport {
 // Sensors no cue knows a pair of sit at the origin (unmeasured_sensors);
 // fewer than two others: kNotEnoughData. O(m log m + n^3) an iteration (m
 // the known pairs). Throws std::invalid_argument for no cue, cues of
-// different sizes or a start of the wrong shape.
+// different sizes, transforms neither empty nor one per cue, or a start of
+// the wrong shape.
 MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
                        const CueFusionOptions& options = {}, CueFusionReport* report = nullptr);
 

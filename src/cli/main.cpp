@@ -57,8 +57,8 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "robot's motion needed), similarity (no lags: sensors whose smoothed "
                       "signals correlate sit close, mapped by isomap; Pierce and Kuipers' "
                       "sensor map) or fused (ours: the robust lags and the similarity as two "
-                      "cues, each through a monotone curve of its own, mapped together by "
-                      "nonmetric SMACOF; the most accurate on our simulated motions and on touch)");
+                      "cues, each through a line of its own (a rate and an offset), mapped "
+                      "together by SMACOF; the most accurate on our simulated motions and touch)");
   integer_options.Add(
       command, "--smoothing", &flags->smoothing,
       "With --method similarity or fused: samples each signal is averaged over before it "

@@ -50,6 +50,34 @@ std::vector<double> IsotonicRegression(std::span<const double> values,
   return fit;
 }
 
+std::vector<double> IntervalRegression(std::span<const double> values,
+                                       std::span<const double> targets) {
+  if (values.size() != targets.size()) {
+    throw std::invalid_argument("IntervalRegression: values and targets differ in size");
+  }
+  const size_t count = values.size();
+  if (count == 0) return {};
+  // two passes: the means, then the centred sums (no cancellation)
+  double value_mean = 0.0, target_mean = 0.0;
+  for (size_t k = 0; k < count; ++k) {
+    value_mean += values[k];
+    target_mean += targets[k];
+  }
+  value_mean /= static_cast<double>(count);
+  target_mean /= static_cast<double>(count);
+  double cross = 0.0, squares = 0.0;
+  for (size_t k = 0; k < count; ++k) {
+    cross += (values[k] - value_mean) * (targets[k] - target_mean);
+    squares += (values[k] - value_mean) * (values[k] - value_mean);
+  }
+  const double slope = squares > 0.0 && cross > 0.0 ? cross / squares : 0.0;
+  std::vector<double> fit(count);
+  for (size_t k = 0; k < count; ++k) {
+    fit[k] = std::max(0.0, target_mean + slope * (values[k] - value_mean));
+  }
+  return fit;
+}
+
 namespace {
 
 // One cue's known pairs among the active sensors (a < b, in row-major
@@ -62,7 +90,8 @@ struct CuePairs {
   std::vector<std::pair<size_t, size_t>> ties;  // [begin, end) runs of by_value, >= 2 long
 };
 
-void CheckCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim) {
+void CheckCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
+               const CueFusionOptions& options) {
   if (cues.empty()) throw std::invalid_argument("FuseCues: no cue");
   const int n = cues[0].num_sensors;
   for (const Dissimilarities& cue : cues) {
@@ -70,6 +99,9 @@ void CheckCues(std::span<const Dissimilarities> cues, const Matrix& start, int d
         cue.known.size() != static_cast<size_t>(n) * n) {
       throw std::invalid_argument("FuseCues: every cue must be n x n, of the same n");
     }
+  }
+  if (!options.transforms.empty() && options.transforms.size() != cues.size()) {
+    throw std::invalid_argument("FuseCues: give one transform per cue, or none");
   }
   if (dim < 1 || start.rows != n || start.cols != dim) {
     throw std::invalid_argument("FuseCues: the start must be n x dim, dim >= 1");
@@ -121,17 +153,51 @@ CuePairs KnownPairs(const Dissimilarities& cue, const std::vector<int>& active) 
   return pairs;
 }
 
-// The cue's disparities (scaled to the distances' sum of squares) into
-// `target` and `weight` (lower triangles: (b, a) for the pair a < b) with
-// weight `alpha`; returns its normalised stress. The pairs are ordered by
-// value, ties by distance, then by index: one strict order, so the fit is
-// the same whatever sort finds it.
-double AddDisparities(const CuePairs& pairs, const Eigen::MatrixXd& distance, double alpha,
-                      Eigen::MatrixXd* target, Eigen::MatrixXd* weight) {
+// A cue's fit (by pair index) scaled to the distances' sum of squares: the
+// disparities, added into `target` and `weight` (lower triangles: (b, a) for
+// the pair a < b, in the pairs' order: contiguous) with weight `alpha`;
+// returns the cue's normalised stress. The sums run in `order` (the
+// ordinal fit's: the bits of summing its sorted pairs).
+double AddFit(const std::vector<double>& fit, const std::vector<double>& pair_distance,
+              std::span<const size_t> order, const CuePairs& pairs, double alpha,
+              Eigen::MatrixXd* target, Eigen::MatrixXd* weight) {
+  double distance_squares = 0.0, fit_squares = 0.0;
+  for (size_t k : order) {
+    distance_squares += pair_distance[k] * pair_distance[k];
+    fit_squares += fit[k] * fit[k];
+  }
+  const double scale = fit_squares > 0.0 ? std::sqrt(distance_squares / fit_squares) : 0.0;
+  double misfit = 0.0;
+  for (size_t k : order) {
+    const double h = fit[k] * scale;
+    misfit += (h - pair_distance[k]) * (h - pair_distance[k]);
+  }
+  for (size_t k = 0; k < fit.size(); ++k) {
+    const int a = pairs.first[k], b = pairs.second[k];
+    (*target)(b, a) += alpha * (fit[k] * scale);
+    (*weight)(b, a) += alpha;
+  }
+  return distance_squares > 0.0 ? misfit / distance_squares : 0.0;
+}
+
+// The cue's disparities into `target` and `weight` (AddFit); returns its
+// normalised stress. kInterval: the line through the pairs' (value,
+// distance). kOrdinal: the pairs are ordered by value, ties by distance,
+// then by index (one strict order, so the fit is the same whatever sort
+// finds it), and the distances in that order get their isotonic fit.
+double AddDisparities(const CuePairs& pairs, CueTransform transform,
+                      const Eigen::MatrixXd& distance, double alpha, Eigen::MatrixXd* target,
+                      Eigen::MatrixXd* weight) {
   const size_t count = pairs.value.size();
   if (count == 0) return 0.0;
   std::vector<double> pair_distance(count);
   for (size_t k = 0; k < count; ++k) pair_distance[k] = distance(pairs.second[k], pairs.first[k]);
+  if (transform == CueTransform::kInterval) {
+    std::vector<size_t> by_index(count);
+    std::iota(by_index.begin(), by_index.end(), size_t{0});
+    return AddFit(IntervalRegression(pairs.value, pair_distance), pair_distance, by_index, pairs,
+                  alpha, target, weight);
+  }
   std::vector<size_t> order = pairs.by_value;
   for (const auto& [begin, end] : pairs.ties) {
     std::sort(order.begin() + static_cast<ptrdiff_t>(begin),
@@ -144,28 +210,11 @@ double AddDisparities(const CuePairs& pairs, const Eigen::MatrixXd& distance, do
   std::vector<double> sorted(count);
   for (size_t k = 0; k < count; ++k) sorted[k] = pair_distance[order[k]];
   const std::vector<double> ones(count, 1.0);
-  const std::vector<double> fit = IsotonicRegression(sorted, ones);
-  double distance_squares = 0.0, fit_squares = 0.0;
-  for (size_t k = 0; k < count; ++k) {
-    distance_squares += sorted[k] * sorted[k];
-    fit_squares += fit[k] * fit[k];
-  }
-  const double scale = fit_squares > 0.0 ? std::sqrt(distance_squares / fit_squares) : 0.0;
-  double misfit = 0.0;
-  // each pair's disparity by its index, then added in the pairs' order (the
-  // lower triangle's columns, contiguous): each pair once, so the same sums
-  std::vector<double> disparity(count);
-  for (size_t k = 0; k < count; ++k) {
-    const double h = fit[k] * scale;
-    misfit += (h - sorted[k]) * (h - sorted[k]);
-    disparity[order[k]] = h;
-  }
-  for (size_t k = 0; k < count; ++k) {
-    const int a = pairs.first[k], b = pairs.second[k];
-    (*target)(b, a) += alpha * disparity[k];
-    (*weight)(b, a) += alpha;
-  }
-  return distance_squares > 0.0 ? misfit / distance_squares : 0.0;
+  const std::vector<double> sorted_fit = IsotonicRegression(sorted, ones);
+  // back to the pairs' order: each pair once, so the same sums
+  std::vector<double> fit(count);
+  for (size_t k = 0; k < count; ++k) fit[order[k]] = sorted_fit[k];
+  return AddFit(fit, pair_distance, order, pairs, alpha, target, weight);
 }
 
 Eigen::MatrixXd Distances(const Eigen::MatrixXd& x) {
@@ -263,7 +312,7 @@ bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
 
 MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
                        const CueFusionOptions& options, CueFusionReport* report) {
-  CheckCues(cues, start, dim);
+  CheckCues(cues, start, dim, options);
   const int n = cues[0].num_sensors;
   MappingResult result;
   result.positions = Matrix(n, dim);
@@ -292,7 +341,9 @@ MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& star
     const Eigen::MatrixXd distance = Distances(x);
     Eigen::MatrixXd target = Eigen::MatrixXd::Zero(m, m), weight = Eigen::MatrixXd::Zero(m, m);
     for (size_t c = 0; c < cues.size(); ++c) {
-      stress[c] = AddDisparities(pairs[c], distance, alpha[c], &target, &weight);
+      const CueTransform transform =
+          options.transforms.empty() ? CueTransform::kOrdinal : options.transforms[c];
+      stress[c] = AddDisparities(pairs[c], transform, distance, alpha[c], &target, &weight);
     }
     const Eigen::MatrixXd before = x;
     if (!GuttmanStep(weight, target, distance, options.iterative_from, &x)) {

@@ -96,10 +96,24 @@ Dissimilarities GeodesicCue(const Matrix& geodesic) {
   return cue;
 }
 
+// The similarity cue in a scale that grows with distance: a smooth signal's
+// correlation falls like a Gaussian of the distance, so sqrt(-log rho) grows
+// linearly with it; rho = (1 + r) / 2 keeps opposite signals (r < 0: the
+// Khepera's sensors that face away from each other) in range. From
+// D = sqrt(1 - r): rho = 1 - D^2 / 2; near pairs keep D / sqrt(2).
+constexpr double kLeastCorrelationShare = 1e-12;  // r = -1 would be infinitely far
+Dissimilarities CorrelationDistance(Dissimilarities similarity) {
+  for (double& v : similarity.values.data) {
+    v = std::sqrt(-std::log(std::max(1.0 - 0.5 * v * v, kLeastCorrelationShare)));
+  }
+  return similarity;
+}
+
 MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilarities& lags,
                                    const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
   const int dim = state.options.dim;
-  const Dissimilarities similarity = similarity_->CurrentDissimilarities(state);
+  const Dissimilarities similarity =
+      CorrelationDistance(similarity_->CurrentDissimilarities(state));
   const NeighbourGraph graph = ChooseNeighbourGraph(similarity, dim, state.options.neighbours);
   // once, for the Isomap start and the geodesic cue
   const Matrix geodesic = GeodesicDistances(similarity, graph);
@@ -111,7 +125,11 @@ MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilar
   // FuseCues weighs every known pair alike: the lags' own weights grow with
   // the lag, and would hand the far pairs to one cue
   const Dissimilarities cues[] = {lags, GeodesicCue(geodesic)};
-  MappingResult fused = FuseCues(cues, start.positions, dim);
+  // lines, not any monotone curve: 8 sensors fit every order of their 28
+  // pairs in many layouts
+  MappingResult fused =
+      FuseCues(cues, start.positions, dim,
+               {.transforms = {CueTransform::kInterval, CueTransform::kInterval}});
   fused.neighbour_graph = graph;
   if (fused.status == MappingStatus::kOk) ScaleToFit(lags, &fused.positions);
   return fused;

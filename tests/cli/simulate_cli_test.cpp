@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <regex>
 #include <sstream>
 
@@ -316,6 +317,50 @@ INSTANTIATE_TEST_SUITE_P(
       for (char& ch : name) ch = ch == '-' ? '_' : ch;
       return name;
     });
+
+// The fused method against every other on each built-in motion (default
+// length, seed 1): never worse than the best of them, and within the
+// targets of docs/results.md ("Every method beside the signal-similarity
+// peer"; means over 10 seeds there).
+struct FusedCase {
+  std::string scenario, preset;
+  double max_procrustes;
+};
+void PrintTo(const FusedCase& c, std::ostream* os) { *os << c.scenario; }
+class FusedOnBuiltInLong : public ::testing::TestWithParam<FusedCase> {};
+
+TEST_P(FusedOnBuiltInLong, TheFusedMapIsTheBestOfTheMethods) {
+  TempDir dir;
+  const FusedCase& c = GetParam();
+  const std::string recording = testing::BuiltInRecording(c.scenario, dir);
+  ASSERT_FALSE(recording.empty());
+  std::map<std::string, double> procrustes;
+  for (const char* method : {"paper", "robust", "similarity", "fused"}) {
+    const CommandResult r =
+        RunCommand(kCli + " estimate " + recording + ".csv --preset " + c.preset + " --truth " +
+                       recording + ".truth.csv --method " + method + " -o " + dir / "p.csv",
+                   dir);
+    ASSERT_EQ(r.exit_code, 0) << method << ": " << r.err;
+    procrustes[method] = SummaryNumber(r.out, "procrustes error");
+    std::cout << c.scenario << ", " << method << ": procrustes " << procrustes[method] << "\n";
+  }
+  EXPECT_LT(procrustes["fused"], c.max_procrustes);
+  for (const char* other : {"paper", "robust", "similarity"}) {
+    EXPECT_LT(procrustes["fused"], procrustes[other]) << other;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(BuiltIn, FusedOnBuiltInLong,
+                         ::testing::Values(FusedCase{"khepera-rotate", "khepera", 0.02},
+                                           FusedCase{"khepera-random", "khepera", 0.06},
+                                           FusedCase{"khepera-avoid", "khepera", 0.06},
+                                           FusedCase{"khepera-follow", "khepera", 0.05},
+                                           FusedCase{"quadruped-walk", "quadruped", 0.2}),
+                         [](const auto& info) {
+                           std::string name = info.param.scenario;
+                           for (char& ch : name) ch = ch == '-' ? '_' : ch;
+                           return name;
+                         });
 
 TEST(SimulateCli, GenericBehavioursRunOnTheExamples) {
   TempDir dir;

@@ -2,7 +2,8 @@
 // iteration sorts every pair of every cue by (value, distance, index) and
 // builds its Guttman transform from the definition, on random cues with many
 // ties and missing pairs. FuseCues orders the values once and only the ties
-// each iteration; the layouts must be the same bits.
+// each iteration; the layouts must be the same bits. And the interval fit
+// (a line per cue) against a least-squares solve.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -23,11 +24,34 @@ struct ReferencePair {
   double value;
 };
 
+// The line by a least-squares solve of [1 v] [a b]^T = t (Householder QR),
+// slope at least 0 (else the mean), each fit at least 0.
+std::vector<double> ReferenceInterval(const std::vector<double>& v, const std::vector<double>& t) {
+  const Eigen::Index m = static_cast<Eigen::Index>(v.size());
+  Eigen::MatrixXd design(m, 2);
+  Eigen::VectorXd target(m);
+  for (Eigen::Index k = 0; k < m; ++k) {
+    design(k, 0) = 1.0;
+    design(k, 1) = v[k];
+    target(k) = t[k];
+  }
+  const bool spread = std::any_of(v.begin(), v.end(), [&](double x) { return x != v[0]; });
+  double offset = target.mean(), slope = 0.0;
+  if (spread) {
+    const Eigen::VectorXd solved = design.colPivHouseholderQr().solve(target);
+    if (solved(1) > 0.0) offset = solved(0), slope = solved(1);
+  }
+  std::vector<double> fit(v.size());
+  for (Eigen::Index k = 0; k < m; ++k) fit[k] = std::max(0.0, offset + slope * v[k]);
+  return fit;
+}
+
 // A transcription of Kruskal's step for several cues: per cue, the pairs
-// in (value, distance, index) order, their isotonic fit scaled to the
-// distances' sum of squares; then X <- (V + 11^T / m)^-1 B(X) X.
+// in (value, distance, index) order, their isotonic fit (or with `interval`
+// the least-squares line above) scaled to the distances' sum of squares;
+// then X <- (V + 11^T / m)^-1 B(X) X.
 Matrix ReferenceFuseCues(std::span<const Dissimilarities> cues, const Matrix& start, int dim,
-                         int iterations) {
+                         int iterations, bool interval = false) {
   const int n = cues[0].num_sensors;
   std::vector<int> active;
   for (int i = 0; i < n; ++i) {
@@ -69,10 +93,15 @@ Matrix ReferenceFuseCues(std::span<const Dissimilarities> cues, const Matrix& st
         if (d(p) != d(q)) return d(p) < d(q);
         return p < q;
       });
-      std::vector<double> sorted;
-      for (size_t k : order) sorted.push_back(d(k));
+      std::vector<double> sorted, sorted_values;
+      for (size_t k : order) {
+        sorted.push_back(d(k));
+        sorted_values.push_back(pairs[c][k].value);
+      }
+      // the interval fit: the line of the distances on the values, in any order
       const std::vector<double> fit =
-          IsotonicRegression(sorted, std::vector<double>(sorted.size(), 1.0));
+          interval ? ReferenceInterval(sorted_values, sorted)
+                   : IsotonicRegression(sorted, std::vector<double>(sorted.size(), 1.0));
       double distance_squares = 0.0, fit_squares = 0.0, misfit = 0.0;
       for (size_t k = 0; k < sorted.size(); ++k) {
         distance_squares += sorted[k] * sorted[k];
@@ -111,6 +140,34 @@ Matrix ReferenceFuseCues(std::span<const Dissimilarities> cues, const Matrix& st
   return positions;
 }
 
+TEST(IntervalRegression, MatchesALeastSquaresSolveOnRandomInputs) {
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> gauss;
+  int flat = 0, clipped = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    const size_t m = 1 + trial % 30;
+    // rising, falling (a flat fit), offset below zero (clipped), all equal
+    const double slope = trial % 4 == 1 ? -1.0 : 2.0, offset = trial % 4 == 2 ? -3.0 : 1.0;
+    std::vector<double> v(m), t(m);
+    for (size_t k = 0; k < m; ++k) {
+      v[k] = trial % 7 == 0 ? 0.5 : 3.0 * std::abs(gauss(rng));
+      t[k] = offset + slope * v[k] + 0.3 * gauss(rng);
+    }
+    const std::vector<double> fit = IntervalRegression(v, t), expected = ReferenceInterval(v, t);
+    ASSERT_EQ(fit.size(), m);
+    for (size_t k = 0; k < m; ++k) {
+      EXPECT_NEAR(fit[k], expected[k], 1e-9 * (1.0 + std::abs(expected[k]))) << trial << " " << k;
+    }
+    flat += m > 2 && fit.front() == fit.back() ? 1 : 0;
+    clipped += std::count(fit.begin(), fit.end(), 0.0) > 0 ? 1 : 0;
+  }
+  EXPECT_GT(flat, 20);     // the falling and the equal values did occur
+  EXPECT_GT(clipped, 20);  // and so did fits below zero
+  EXPECT_THROW(IntervalRegression(std::vector<double>(3, 1.0), std::vector<double>(2, 1.0)),
+               std::invalid_argument);
+  EXPECT_TRUE(IntervalRegression({}, {}).empty());
+}
+
 // A cue of noisy distances rounded to `step` (so many pairs tie), each pair
 // missing with probability `missing`.
 Dissimilarities TiedCue(const Matrix& layout, double step, double missing, std::mt19937_64& rng) {
@@ -132,15 +189,22 @@ Dissimilarities TiedCue(const Matrix& layout, double step, double missing, std::
   return cue;
 }
 
+// A random layout of n sensors in the plane and a start near it (each
+// coordinate moved by a unit normal).
+std::pair<Matrix, Matrix> LayoutAndStart(int n, std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  Matrix layout(n, 2), start(n, 2);
+  for (double& v : layout.data) v = normal(rng);
+  for (size_t k = 0; k < start.data.size(); ++k) start.data[k] = layout.data[k] + normal(rng);
+  return {layout, start};
+}
+
 TEST(FuseCuesReference, TheSameBitsAsSortingEveryPairEveryIteration) {
   std::mt19937_64 rng(2026);
-  std::normal_distribution<double> normal(0.0, 1.0);
   int ties_seen = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int n = 6 + trial * 3;
-    Matrix layout(n, 2), start(n, 2);
-    for (double& v : layout.data) v = normal(rng);
-    for (size_t k = 0; k < start.data.size(); ++k) start.data[k] = layout.data[k] + normal(rng);
+    const auto [layout, start] = LayoutAndStart(n, rng);
     // coarse steps: most values tie; the second cue misses a third of the pairs
     const Dissimilarities cues[] = {TiedCue(layout, 0.25 + 0.1 * (trial % 3), 0.0, rng),
                                     TiedCue(layout, 0.5, 0.35, rng)};
@@ -161,12 +225,9 @@ TEST(FuseCuesReference, TheSameBitsAsSortingEveryPairEveryIteration) {
 // tolerance, with the cues' ties and missing pairs as above.
 TEST(FuseCuesReference, ConjugateGradientsGiveTheFactorisationsLayout) {
   std::mt19937_64 rng(2027);
-  std::normal_distribution<double> normal(0.0, 1.0);
   for (int trial = 0; trial < 6; ++trial) {
     const int n = 20 + trial * 15;
-    Matrix layout(n, 2), start(n, 2);
-    for (double& v : layout.data) v = normal(rng);
-    for (size_t k = 0; k < start.data.size(); ++k) start.data[k] = layout.data[k] + normal(rng);
+    const auto [layout, start] = LayoutAndStart(n, rng);
     const Dissimilarities cues[] = {TiedCue(layout, 0.05, 0.0, rng),
                                     TiedCue(layout, 0.2, 0.6, rng)};
     CueFusionReport iterative_report, direct_report;
@@ -184,6 +245,33 @@ TEST(FuseCuesReference, ConjugateGradientsGiveTheFactorisationsLayout) {
     }
     EXPECT_LT(largest, 1e-6 * size) << "trial " << trial;
     EXPECT_NE(iterative.positions.data, direct.positions.data);  // the other solver did run
+  }
+}
+
+// The lines (CueTransform::kInterval, the fused method's) against the
+// reference with its QR solve: the same layouts to rounding, on the cues
+// above (ties do not matter to a line).
+TEST(FuseCuesReference, LinesGiveTheReferencesLayout) {
+  std::mt19937_64 rng(2028);
+  const CueFusionOptions lines = {.max_iterations = 7,
+                                  .tolerance = 0.0,
+                                  .transforms = {CueTransform::kInterval, CueTransform::kInterval}};
+  for (int trial = 0; trial < 12; ++trial) {
+    const int n = 6 + trial * 3;
+    const auto [layout, start] = LayoutAndStart(n, rng);
+    const Dissimilarities cues[] = {TiedCue(layout, 0.05, 0.0, rng),
+                                    TiedCue(layout, 0.2, 0.35, rng)};
+    const MappingResult fast = FuseCues(cues, start, 2, lines);
+    ASSERT_EQ(fast.status, MappingStatus::kOk) << fast.message;
+    const Matrix reference = ReferenceFuseCues(cues, start, 2, 7, /*interval=*/true);
+    double size = 0.0, largest = 0.0;
+    for (size_t k = 0; k < reference.data.size(); ++k) {
+      size = std::max(size, std::abs(reference.data[k]));
+      largest = std::max(largest, std::abs(fast.positions.data[k] - reference.data[k]));
+    }
+    EXPECT_LT(largest, 1e-9 * size) << "trial " << trial;
+    // and the lines are not the ordinal fit
+    EXPECT_NE(fast.positions.data, FuseCues(cues, start, 2, {.max_iterations = 7}).positions.data);
   }
 }
 

@@ -152,6 +152,32 @@ TEST(FuseCues, CuesThatKnowDifferentPairsMakeOneLayout) {
   EXPECT_LT(ProcrustesError(layout, result.positions), 0.02);
 }
 
+TEST(FuseCues, LinesPinAFewSensorsWhereTheOrderOfTheirPairsDoesNot) {
+  // 8 sensors, 28 pairs: many layouts keep every pair's order, so the
+  // ordinal fit stays near its start; lines with offsets (a lag's, a
+  // similarity's) pin the layout
+  std::mt19937_64 rng(61);
+  std::normal_distribution<double> gauss;
+  double ordinal_error = 0.0, interval_error = 0.0;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Matrix layout = testing::RandomLayout(8, 2, 62 + trial);
+    const Dissimilarities lags = CueOf(
+        layout, [&](double d) { return 0.5 + d + 0.02 * gauss(rng); }, every);
+    const Dissimilarities similarity = CueOf(
+        layout, [&](double d) { return 0.2 + 3.0 * d + 0.06 * gauss(rng); }, every);
+    const Dissimilarities cues[] = {lags, similarity};
+    const Matrix start = Jittered(layout, 0.4, 72 + trial);
+    const MappingResult ordinal = FuseCues(cues, start, 2);
+    const MappingResult interval = FuseCues(
+        cues, start, 2, {.transforms = {CueTransform::kInterval, CueTransform::kInterval}});
+    ASSERT_EQ(interval.status, MappingStatus::kOk) << interval.message;
+    ordinal_error += ProcrustesError(layout, ordinal.positions) / 10.0;
+    interval_error += ProcrustesError(layout, interval.positions) / 10.0;
+  }
+  EXPECT_LT(interval_error, 0.03);
+  EXPECT_LT(interval_error, 0.5 * ordinal_error) << ordinal_error;
+}
+
 TEST(FuseCues, UnmeasuredSensorsSitAtTheOriginAndTooFewAreSaid) {
   const Matrix layout = testing::RandomLayout(8, 2, 31);
   const Dissimilarities cue = CueOf(
@@ -181,6 +207,10 @@ TEST(FuseCues, BadArgumentsAreRefused) {
       testing::RandomLayout(7, 2, 1), [](double d) { return d; }, every);
   const Dissimilarities mixed[] = {cue, other};
   EXPECT_THROW(FuseCues(mixed, layout, 2), std::invalid_argument);
+  // a transform per cue, or none
+  EXPECT_THROW(FuseCues({&cue, 1}, layout, 2,
+                        {.transforms = {CueTransform::kInterval, CueTransform::kOrdinal}}),
+               std::invalid_argument);
   Matrix bad = layout;
   bad(0, 0) = NAN;
   EXPECT_THROW(FuseCues({&cue, 1}, bad, 2), std::invalid_argument);
