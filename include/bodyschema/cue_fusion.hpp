@@ -1,10 +1,11 @@
-// Nonmetric SMACOF of several cues at once: one layout whose distances fit,
-// for each cue, a monotone curve of that cue's dissimilarities (Kruskal
-// 1964, "Nonmetric multidimensional scaling: a numerical method"; Borg and
-// Groenen, "Modern Multidimensional Scaling", ch. 9). A cue need only grow
-// with distance: a TDOA that is offset or compressed for near pairs, a
-// signal similarity that saturates for far ones. The fused method's mapping
-// (docs/method.md, "The fused method").
+// SMACOF of several cues at once: one layout whose distances fit, for each
+// cue, a monotone curve of that cue's dissimilarities (Kruskal 1964,
+// "Nonmetric multidimensional scaling: a numerical method") or a line with
+// an offset (interval MDS; Borg and Groenen, "Modern Multidimensional
+// Scaling", ch. 9). A cue need only grow with distance: a TDOA that is
+// offset for near pairs, a signal similarity that saturates for far ones.
+// The fused method's mapping, with a line per cue (docs/method.md, "The
+// fused method").
 #ifndef BODYSCHEMA_CUE_FUSION_HPP_
 #define BODYSCHEMA_CUE_FUSION_HPP_
 

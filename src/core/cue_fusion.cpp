@@ -1,4 +1,4 @@
-// Nonmetric SMACOF of several cues: isotonic disparities per cue, cue
+// SMACOF of several cues: isotonic or interval disparities per cue, cue
 // weights from their stress, Guttman transforms (cue_fusion.hpp).
 #include "bodyschema/cue_fusion.hpp"
 

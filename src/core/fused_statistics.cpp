@@ -1,6 +1,6 @@
 // The fused method (docs/method.md, "The fused method"): the robust method's
 // lag statistics and the similarity map's running sums side by side, two
-// cues of each pair's distance, mapped together by nonmetric SMACOF
+// cues of each pair's distance, mapped together by SMACOF with a line per cue
 // (cue_fusion.hpp).
 #include <algorithm>
 #include <cmath>
