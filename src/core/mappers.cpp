@@ -2,7 +2,7 @@
 // pairs filled with the mean of the known ones; landmark MDS, the same with
 // classical MDS on landmarks only, for thousands of sensors; weighted
 // SMACOF, the robust method's, and its sparse form for candidate pairs; Isomap, the similarity
-// map's; nonmetric SMACOF, the fused method's (fed one cue here, every cue by the method).
+// map's; nonmetric SMACOF of one cue (the fused method fits its cues itself, a line each).
 #include "core/mappers.hpp"
 
 #include "bodyschema/cue_fusion.hpp"

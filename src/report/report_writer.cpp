@@ -64,8 +64,8 @@ std::string MethodDescription(EstimatorMethod method) {
              "sqrt(1 - r) of the smoothed signals, Isomap)";
     case EstimatorMethod::kFused:
       return "our fused method (`--method fused`, docs/method.md: the robust method's lags and "
-             "the similarity map's correlations as two cues, each through a monotone curve of "
-             "its own, mapped together by nonmetric SMACOF)";
+             "the similarity map's correlations as two cues, each through a line of its own, "
+             "mapped together by SMACOF)";
     case EstimatorMethod::kPaper: break;
   }
   return "the paper's method";
