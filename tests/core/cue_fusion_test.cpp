@@ -137,6 +137,16 @@ TEST(FuseCues, ACueOfNoiseIsOutweighed) {
   const MappingResult equal = FuseCues(cues, start, 2, {.adapt_weights = false});
   EXPECT_LT(ProcrustesError(layout, fused.positions), 0.05);
   EXPECT_LT(ProcrustesError(layout, fused.positions), ProcrustesError(layout, equal.positions));
+  // and so with a line per cue, of a cue that is a line (the noise's is flat, or nearly)
+  const Dissimilarities line_cues[] = {CueOf(
+                                           layout, [](double d) { return 2.0 * d + 0.3; }, every),
+                                       noise};
+  const MappingResult lines =
+      FuseCues(line_cues, start, 2,
+               {.transforms = {CueTransform::kInterval, CueTransform::kInterval}}, &report);
+  ASSERT_EQ(lines.status, MappingStatus::kOk) << lines.message;
+  EXPECT_GT(report.cue_weight[0], 3.0 * report.cue_weight[1]);
+  EXPECT_LT(ProcrustesError(layout, lines.positions), 0.05);
 }
 
 TEST(FuseCues, CuesThatKnowDifferentPairsMakeOneLayout) {
