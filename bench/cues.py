@@ -12,6 +12,7 @@ case and method, one table; docs/results.md quotes it.
 Usage: bench/cues.py BODYSCHEMA --python build/python [--peer similarity_map.py]
                      [--seeds 11-15] [--work DIR] [--jobs J] [--cases a,b]
                      [--methods paper,fused] [--pairs "all,nearest 16"]
+                     [--estimate-args "--smoothing 3"]
 A run that gives no positions, or places fewer than three sensors (whose
 errors are not defined), scores 1. The large skin (32 x 32 taxels, three
 fingers; about a minute an estimate) runs only when --cases names it.
@@ -78,7 +79,8 @@ def run_case(args, case, seed):
         for pairs in args.pairs:
             run = subprocess.run([args.binary, "estimate", rec, "--preset", preset, "--truth",
                                   truth, "--method", method, "--pairs"] + pairs.split() +
-                                 ["-o", "/dev/null"], capture_output=True, text=True)
+                                 args.estimate_args.split() + ["-o", "/dev/null"],
+                                 capture_output=True, text=True)
             # no positions at all (every pair unknown: exit 1), or fewer than three sensors
             # placed (errors not defined), scores as a collapsed layout, 1
             found = re.search(r"procrustes error: (\S+)", run.stdout)
@@ -110,6 +112,9 @@ def main():
                         help="comma-separated methods (default: all four)")
     parser.add_argument("--pairs", default="all",
                         help="comma-separated --pairs modes of estimate (default: all)")
+    parser.add_argument("--estimate-args", default="",
+                        help="more options for every estimate, e.g. \"--smoothing 3\" (with "
+                        "--methods that take them)")
     args = parser.parse_args()
     args.methods = args.methods.split(",")
     args.pairs = args.pairs.split(",")
@@ -132,8 +137,9 @@ def main():
         cells = [("**%.3f**" if m == best else "%.3f") % m + (" (%d failed)" % f if f else "")
                  for m, f in zip(means, failed)]
         print("| %s | %s |" % (case[0], " | ".join(cells)))
-    print("\nProcrustes error at 10,000 steps, mean of seeds %s, presets only; a run that gave "
-          "no positions counts as 1." % args.seeds)
+    options = "presets and " + args.estimate_args if args.estimate_args else "presets only"
+    print("\nProcrustes error at 10,000 steps, mean of seeds %s, %s; a run that gave no "
+          "positions counts as 1." % (args.seeds, options))
 
 
 if __name__ == "__main__":
