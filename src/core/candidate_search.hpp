@@ -30,9 +30,9 @@ class CandidatePairSearch {
   std::vector<SensorPair> ordered_;  // both orders of the state's candidates
   bool stale_ = true;                // ordered_ not yet built from the state
   PairLagResult lags_;
-  // the entries of `result` the last Search wrote: only they need clearing
-  // (at thousands of sensors, clearing all n^2 took longer than the search)
-  std::vector<size_t> written_;
+  // the result the last Search wrote ordered_'s entries into, whole: only
+  // they need clearing (at thousands of sensors, clearing all n^2 took
+  // longer than the search); null until one has
   const LagSearchResult* written_to_ = nullptr;
 };
 
