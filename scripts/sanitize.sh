@@ -16,8 +16,10 @@ jobs=${BODYSCHEMA_JOBS:-$(nproc)}
 bodyschema_generator() { [[ -f $1/CMakeCache.txt ]] || echo "-GNinja"; }
 
 # UBSan without object-size: ASan reports every access past an object that
-# check can see, and the check cost a tenth of the build.
+# check can see, and the check cost a tenth of the build. And on our code
+# only, not the system's headers (scripts/ubsan_ignorelist.txt).
 asan="-fsanitize=address,undefined -fno-sanitize=object-size -fno-sanitize-recover=all -fno-omit-frame-pointer -gline-tables-only"
+asan+=" -fsanitize-ignorelist=$PWD/scripts/ubsan_ignorelist.txt"
 # -O1: a quicker build; MuJoCo (not instrumented) does most of the tests' work
 # anyway. The command line and the reports at -O0 (both builds): CLI11's
 # templates at -O1 were a third of the build, and none of that code is hot.
