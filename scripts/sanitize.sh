@@ -33,7 +33,9 @@ cmake -S . -B build-asan $(bodyschema_generator build-asan) -DCMAKE_BUILD_TYPE=R
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CORE_ONLY_CHECK=OFF -DBODYSCHEMA_CLI_TESTS=OFF \
   -DBODYSCHEMA_REFERENCE_TEST_COMPILE_OPTIONS=-fno-sanitize=all -DBODYSCHEMA_CLI_COMPILE_OPTIONS=-O0 >/dev/null
 cmake --build build-asan -j "$jobs"
-cmake -S . -B build-tsan $(bodyschema_generator build-tsan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O1 -DNDEBUG" \
+# TSan at -O0: its runs take seconds either way (9 s at -O1), and the build
+# compiles in two thirds of the time (core: 30 s against 51 s).
+cmake -S . -B build-tsan $(bodyschema_generator build-tsan) -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS_RELEASE="-O0 -DNDEBUG" \
   -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_CXX_FLAGS="-fsanitize=thread -gline-tables-only" -DBODYSCHEMA_BUILD_TESTS=OFF -DBODYSCHEMA_BUILD_PYTHON=OFF \
   -DBODYSCHEMA_BUILD_BENCHMARKS=OFF -DBODYSCHEMA_CLI_COMPILE_OPTIONS=-O0 >/dev/null

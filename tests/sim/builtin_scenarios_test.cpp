@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <sstream>
 
+#include "bodyschema/io.hpp"
 #include "bodyschema/sim.hpp"
 #include "support/run_command.hpp"
 
@@ -27,9 +29,14 @@ WorldLimits LimitsFor(const std::string& name) {
 // leaves them out; shorter runs in the other tests execute the same code).
 class BuiltInScenarioLong : public ::testing::TestWithParam<std::string> {};
 
+// And the same seed gives the same bytes: this process's run, written as
+// `simulate` writes it, is the run's shared recording, which another process
+// made (one whole simulation per scenario, not two).
 TEST_P(BuiltInScenarioLong, StaysInItsWorldUprightAndEverySensorSeesLightAndDark) {
   const Scenario scenario = LoadScenario(GetParam());
   Simulation sim(scenario);
+  std::ostringstream recording;
+  RecordingWriter writer(recording, sim.sensor_names());
   const WorldLimits limits = LimitsFor(scenario.name);
   const size_t n = sim.sensor_names().size();
   ASSERT_GE(n, 8u);
@@ -37,6 +44,7 @@ TEST_P(BuiltInScenarioLong, StaysInItsWorldUprightAndEverySensorSeesLightAndDark
   double worst_up = 1.0, widest = 0.0;
   for (int64_t k = 0; k < scenario.steps; ++k) {
     if (k > 0) sim.Step();
+    writer.WriteRow(sim.time(), sim.readings());
     const Pose pose = sim.base_pose();
     widest = std::max({widest, std::abs(pose.position[0]), std::abs(pose.position[1])});
     worst_up = std::min(worst_up, sim.base_uprightness());
@@ -60,26 +68,32 @@ TEST_P(BuiltInScenarioLong, StaysInItsWorldUprightAndEverySensorSeesLightAndDark
   }
   std::cout << scenario.name << ": stayed within |x|,|y| < " << widest
             << " m, uprightness >= " << worst_up << "\n";
+  if (GetParam() == "quadruped-two-part") return;  // not among the shared recordings
+  testing::TempDir dir;
+  const std::string shared = testing::BuiltInRecording(GetParam(), dir);
+  ASSERT_FALSE(shared.empty());
+  const std::string a = testing::ReadFile(shared + ".csv");
+  EXPECT_GT(a.size(), 100000u);
+  EXPECT_TRUE(a == recording.str()) << "this process's run differs from the shared recording";
 }
 
+// A shorter run (another process) is the start of the whole one, its
+// trajectory too, and another seed's is not.
 TEST_P(BuiltInScenarioLong, SameSeedSameBytesOtherSeedOtherBytes) {
   if (GetParam() == "quadruped-two-part") {
     GTEST_SKIP() << "its behaviour and its seeds are quadruped-walk's (16 s for no new code)";
   }
   testing::TempDir dir;
-  // the run's shared recording (made by another process) against a new one
   const std::string shared = testing::BuiltInRecording(GetParam(), dir);
   ASSERT_FALSE(shared.empty());
-  const std::string base = std::string(BODYSCHEMA_CLI) + " simulate " + GetParam();
-  ASSERT_EQ(testing::RunCommand(base + " -o " + dir / "b.csv" + " --trajectory " + dir / "b.traj",
-                                dir)
-                .exit_code, 0);
   const std::string a = testing::ReadFile(shared + ".csv");
-  EXPECT_GT(a.size(), 100000u);
-  EXPECT_EQ(a, testing::ReadFile(dir / "b.csv"));
-  EXPECT_EQ(testing::ReadFile(shared + ".traj"), testing::ReadFile(dir / "b.traj"));
-  // a shorter run is the start of the whole one, and another seed's is not
-  ASSERT_EQ(testing::RunCommand(base + " --steps 1000 -o " + dir / "c.csv", dir).exit_code, 0);
+  const std::string base = std::string(BODYSCHEMA_CLI) + " simulate " + GetParam();
+  ASSERT_EQ(testing::RunCommand(
+                base + " --steps 1000 -o " + dir / "c.csv" + " --trajectory " + dir / "c.traj", dir)
+                .exit_code,
+            0);
+  const std::string traj = testing::ReadFile(dir / "c.traj");
+  EXPECT_EQ(traj, testing::ReadFile(shared + ".traj").substr(0, traj.size()));
   ASSERT_EQ(testing::RunCommand(base + " --steps 1000 --seed 7 -o " + dir / "d.csv", dir)
                 .exit_code, 0);
   const std::string c = testing::ReadFile(dir / "c.csv"), d = testing::ReadFile(dir / "d.csv");
