@@ -49,6 +49,10 @@ std::string EstimatorMethodName(EstimatorMethod method);
 // The method's own mapper, unless one is asked for: classical MDS for the
 // paper's, weighted SMACOF for the robust one, Isomap for the similarity map.
 MapperKind DefaultMapper(EstimatorMethod method);
+// The samples a signal is smoothed over before it is correlated, unless asked:
+// 5 for the similarity map (the peer's), 3 for the fused method (its lines
+// follow the near pairs' correlation better: docs/results.md, "Smoothing").
+int DefaultSmoothing(EstimatorMethod method);
 
 // EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
 // which sparse maps of the pairs overtake classical MDS of all: docs/results.md,
@@ -85,9 +89,10 @@ struct EstimatorOptions {
   // mean from them (docs/method.md, "Following a changed body"). The paper's
   // method never adapts, whatever this says.
   bool follow_changes = true;
-  // The similarity method: each signal is averaged over this many samples
-  // (1 = none) before it is correlated, 1..buffer_length().
-  int smoothing = 5;
+  // The similarity and the fused method: each signal is averaged over this
+  // many samples (1 = none) before it is correlated, 1..buffer_length();
+  // 0 = the method's own (DefaultSmoothing).
+  int smoothing = 0;
   // Isomap (MapperKind::kIsomap) and the fused method's geodesics: the
   // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
   // graph the data choose (isomap.hpp, ChooseNeighbourGraph).
@@ -152,6 +157,8 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
 // (nearest_pairs >= 1), sparse SMACOF for the paper's and the robust method
 // (classical MDS would fill the pairs never searched with the mean).
 MapperKind ResolvedMapper(const EstimatorOptions& options);
+// options.smoothing, or the method's own for 0.
+int ResolvedSmoothing(const EstimatorOptions& options);
 
 // The presets of Table 1 by name.
 enum class EstimatorPreset { kKhepera, kQuadruped };

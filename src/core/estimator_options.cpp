@@ -26,6 +26,8 @@ MapperKind DefaultMapper(EstimatorMethod method) {
   return MapperKind::kClassicalMds;
 }
 
+int DefaultSmoothing(EstimatorMethod method) { return method == EstimatorMethod::kFused ? 3 : 5; }
+
 namespace {
 
 // The method's own mapper, not a given one, and a metric fit of the known
@@ -70,6 +72,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     }
     options.smoothing = *choices.smoothing;
   }
+  options.smoothing = ResolvedSmoothing(options);
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
@@ -108,6 +111,10 @@ MapperKind ResolvedMapper(const EstimatorOptions& options) {
   if (options.nearest_pairs >= 1 && PairsChooseTheMapper(options)) return MapperKind::kSparseSmacof;
   return options.mapper == MapperKind::kMethodDefault ? DefaultMapper(options.method)
                                                       : options.mapper;
+}
+
+int ResolvedSmoothing(const EstimatorOptions& options) {
+  return options.smoothing == 0 ? DefaultSmoothing(options.method) : options.smoothing;
 }
 
 int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors) {
@@ -163,9 +170,10 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
     return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
   }
   // the ring holds the samples a smoothed value averages (unused by the others)
-  if (smoothing < 1 || (similarity_sums() && smoothing > buffer_length())) {
+  if (smoothing < 0 || (similarity_sums() && ResolvedSmoothing(*this) > buffer_length())) {
     return fail("smoothing", "smoothing " + std::to_string(smoothing) + " must be 1.." +
-                                 std::to_string(buffer_length()) + " (the buffer's length)");
+                                 std::to_string(buffer_length()) +
+                                 " (the buffer's length; 0: the method's own)");
   }
   if (neighbours < 0 || neighbours > 1 << 20) {
     return fail("neighbours", "neighbours " + std::to_string(neighbours) +

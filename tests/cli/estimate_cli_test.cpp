@@ -651,7 +651,8 @@ INSTANTIATE_TEST_SUITE_P(
                  "option --smoothing: smoothing needs the similarity or the fused method"},
         BadInput{"SmoothingLongerThanTheBuffer", "",
                  "estimate $D/rec.csv --method similarity --smoothing 241", 2,
-                 "option --smoothing: smoothing 241 must be 1..240 (the buffer's length)"},
+                 "option --smoothing: smoothing 241 must be 1..240 (the buffer's length; 0: the "
+                 "method's own)"},
         BadInput{"NoPairEverMeasured", FlatRecording(600), "estimate $D/bad.csv --dim 1", 1,
                  "$D/bad.csv: no pair of sensors was ever measured"},
         BadInput{"NoPairEverMeasuredBySimilarity", FlatRecording(600),

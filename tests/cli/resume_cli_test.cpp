@@ -140,7 +140,8 @@ TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
 // before the similarity sums gained their rest levels, from the first 1234
 // rows of `simulate khepera-rotate --steps 3000 --seed 3`): resumed, they
 // give one whole run's positions (the light sensors are not event-like, so
-// the sums the file lacks change nothing).
+// the sums the file lacks change nothing), with the smoothing they were saved
+// with (5: the fused method's own was 5 then, 3 now).
 TEST_F(Resume, StatesOfVersionFiveLoadAndResume) {
   const std::string states = std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/";
   ASSERT_EQ(Run("simulate khepera-rotate --steps 3000 --seed 3 -o sim.csv").exit_code, 0);
@@ -151,7 +152,9 @@ TEST_F(Resume, StatesOfVersionFiveLoadAndResume) {
   }
   WriteFile(dir() / "sim_rest.csv", rest);
   for (const std::string method : {"fused", "similarity"}) {
-    ASSERT_EQ(Run("estimate sim.csv --method " + method + " -o whole_pos.csv").exit_code, 0);
+    ASSERT_EQ(
+        Run("estimate sim.csv --method " + method + " --smoothing 5 -o whole_pos.csv").exit_code,
+        0);
     const CommandResult resumed =
         Run("estimate sim_rest.csv --resume '" + states + method + "-v5.state' -o rest_pos.csv");
     ASSERT_EQ(resumed.exit_code, 0) << resumed.err;

@@ -28,6 +28,7 @@ TEST(FusedMethod, KeepsTheRobustLagsAndTheSimilaritySums) {
   EstimatorOptions robust = FusedOptions(), similarity = FusedOptions();
   robust.method = EstimatorMethod::kRobust;
   similarity.method = EstimatorMethod::kSimilarity;
+  similarity.smoothing = DefaultSmoothing(EstimatorMethod::kFused);
   TdoaEstimator fused(6, FusedOptions()), lags(6, robust), sums(6, similarity);
   fused.AddBlock(rows);
   lags.AddBlock(rows);
@@ -39,6 +40,24 @@ TEST(FusedMethod, KeepsTheRobustLagsAndTheSimilaritySums) {
   const Snapshot snapshot = fused.TakeSnapshot();
   EXPECT_EQ(snapshot.dissimilarities.values.data, lags.TakeSnapshot().dissimilarities.values.data);
   EXPECT_EQ(fused.options().mapper, MapperKind::kNonmetricSmacof);
+}
+
+// Unset (0), each method smooths its signals over its own number of samples:
+// the fused method 3, the similarity map 5; a number given is kept.
+TEST(FusedMethod, SmoothsOverItsOwnSamplesUnlessAsked) {
+  EstimatorOptions similarity = FusedOptions(), asked = FusedOptions();
+  similarity.method = EstimatorMethod::kSimilarity;
+  asked.smoothing = 5;
+  EXPECT_EQ(FusedOptions().smoothing, 0);
+  EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().smoothing, 3);
+  EXPECT_EQ(TdoaEstimator(6, similarity).options().smoothing, 5);
+  EXPECT_EQ(TdoaEstimator(6, asked).options().smoothing, 5);
+  EstimatorChoices choices;
+  choices.method = EstimatorMethod::kFused;
+  EXPECT_EQ(ResolveEstimatorOptions(choices).smoothing, 3);
+  asked.smoothing = -1;
+  ASSERT_TRUE(asked.Problem().has_value());
+  EXPECT_EQ(asked.Problem()->field(), "smoothing");
 }
 
 TEST(FusedMethod, AResumedStateGivesTheBitsOfOneRun) {
