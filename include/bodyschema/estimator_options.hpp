@@ -53,6 +53,9 @@ MapperKind DefaultMapper(EstimatorMethod method);
 // 5 for the similarity map (the peer's), 3 for the fused method (its lines
 // follow the near pairs' correlation better: docs/results.md, "Smoothing").
 int DefaultSmoothing(EstimatorMethod method);
+// The activity window unless asked: touch stays with the 5 samples the
+// smoothing had (3 lost a tenth on the touch generator: docs/results.md).
+inline constexpr int kDefaultActivityWindow = 5;
 
 // EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
 // which sparse maps of the pairs overtake classical MDS of all: docs/results.md,
@@ -93,6 +96,11 @@ struct EstimatorOptions {
   // many samples (1 = none) before it is correlated, 1..buffer_length();
   // 0 = the method's own (DefaultSmoothing).
   int smoothing = 0;
+  // And an event-like channel's activity (activation_statistics.hpp) is the
+  // share of its newest `activity_window` readings that are active,
+  // 1..buffer_length(); 0 = `smoothing` when that is given, else
+  // kDefaultActivityWindow (the two were one number until state version 8).
+  int activity_window = 0;
   // Isomap (MapperKind::kIsomap) and the fused method's geodesics: the
   // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
   // graph the data choose (isomap.hpp, ChooseNeighbourGraph).
@@ -159,6 +167,9 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
 MapperKind ResolvedMapper(const EstimatorOptions& options);
 // options.smoothing, or the method's own for 0.
 int ResolvedSmoothing(const EstimatorOptions& options);
+// options.activity_window, or for 0 what it stands for (above); read it
+// before resolving the smoothing.
+int ResolvedActivityWindow(const EstimatorOptions& options);
 
 // The presets of Table 1 by name.
 enum class EstimatorPreset { kKhepera, kQuadruped };

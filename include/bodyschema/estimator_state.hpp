@@ -94,12 +94,12 @@ struct EstimatorState {
   // the slot's count and the sums of their offsets from similarity_shift and
   // of the offsets' squares; the others, active, the sum of their |reading -
   // rest level|.
-  // Per sample, as the similarity sums (from the smoothing-th on; those before
-  // the first block once it is measured, with its band): the running sums of
-  // each sensor's activity a = the share of its newest `smoothing` readings
-  // beyond that band (per sensor the sum of a; per pair, i <= j, n x n
-  // row-major, the sum of a_i a_j); activity_count the samples they hold
-  // (= similarity_count from the first block on) and rest_blocks the blocks
+  // Per sample from the activity_window-th on (those before the first block
+  // once it is measured, with its band): the running sums of each sensor's
+  // activity a = the share of its newest `activity_window` readings beyond
+  // that band (per sensor the sum of a; per pair, i <= j, n x n row-major,
+  // the sum of a_i a_j); activity_count the samples they hold (=
+  // samples_seen - activity_window + 1 from the first block on) and rest_blocks the blocks
   // measured (both 0 until the first block; in a state resumed from a file of
   // version 5 they start at its next block and hold fewer samples).
   std::vector<double> activity_sum;

@@ -7,7 +7,8 @@
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
 // max_lag, stride as int32; rate as float64; dim as int32; the backend,
 // mapper and method names as strings; ego_turn and follow_changes as uint32 0
-// or 1; smoothing, neighbours and nearest_pairs as int32), num_sensors, the sensor names,
+// or 1; smoothing, neighbours, nearest_pairs and activity_window as int32), num_sensors,
+// the sensor names,
 // ring_head, samples_seen, updates, then each group of StateGroups()
 // (estimator_state.hpp) in turn: the ring, the two averages (float64)
 // and the counts (int64), the part statistics (count as int64, mean and
@@ -30,7 +31,8 @@
 // statistics, version 4 an autocorrelation per sensor (it was their mean),
 // version 5 smoothing, neighbours and the similarity method's sums, version
 // 6 its blocks and activity sums, version 7 nearest_pairs and the candidate
-// pairs. Versions 4 to 7 are read (a version 4
+// pairs, version 8 activity_window (older files: the smoothing). Versions 4
+// to 8 are read (a version 4
 // file has the defaults of the options it lacks; a stage an older file lacks
 // starts from zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
@@ -44,7 +46,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 7;
+inline constexpr uint32_t kStateFileVersion = 8;
 inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {

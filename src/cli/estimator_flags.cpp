@@ -140,7 +140,11 @@ std::string EstimatorOptionsLine(const EstimatorOptions& options,
       line << ", mapper " << MapperKindName(options.mapper);
     }
   }
-  if (options.similarity_sums()) line << ", smoothing " << options.smoothing;
+  if (options.similarity_sums()) {
+    line << ", smoothing " << options.smoothing;
+    if (options.activity_window != options.smoothing)
+      line << " (activity " << options.activity_window << ")";
+  }
   if (graph) {
     line << ", neighbours " << graph->neighbours << (graph->mutual ? " mutual" : "");
   }

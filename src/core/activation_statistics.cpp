@@ -72,15 +72,15 @@ void MeasureBlock(EstimatorState* state, RestLevels* rest, std::vector<double>* 
 }
 
 // Adds the activity of the sample `back` samples before the newest (0: the
-// newest) to the sums: the share of the `smoothing` samples ending there
-// beyond the band.
+// newest) to the sums: the share of the `activity_window` samples ending
+// there beyond the band.
 void AddActivity(EstimatorState* state, const RestLevels& rest, int back, SampleScratch* scratch) {
   const int n = state->num_sensors, L = state->options.buffer_length();
-  const int smoothing = state->options.smoothing;
+  const int window = state->options.activity_window;
   std::vector<double>& activity = scratch->values;
   activity.assign(static_cast<size_t>(n), 0.0);
   // the newest sample sits in the slot before ring_head
-  for (int k = back + 1; k <= back + smoothing; ++k) {
+  for (int k = back + 1; k <= back + window; ++k) {
     const double* row =
         state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
     for (int c = 0; c < n; ++c) {
@@ -88,7 +88,7 @@ void AddActivity(EstimatorState* state, const RestLevels& rest, int back, Sample
     }
   }
   for (int c = 0; c < n; ++c) {
-    activity[c] /= smoothing;
+    activity[c] /= window;
     state->activity_sum[c] += activity[c];
   }
   AddUpperProducts(activity, state->activity_products.data(), &scratch->nonzero);
@@ -128,7 +128,7 @@ RestLevels CurrentRestLevels(const EstimatorState& state) {
 }
 
 void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch* scratch) {
-  const int L = state->options.buffer_length(), smoothing = state->options.smoothing;
+  const int L = state->options.buffer_length(), window = state->options.activity_window;
   if (rest->level.size() != static_cast<size_t>(state->num_sensors)) {
     *rest = CurrentRestLevels(*state);
   }
@@ -136,9 +136,9 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch*
     const bool first = state->rest_blocks == 0;
     MeasureBlock(state, rest, &scratch->values);
     // the ring's earlier samples, oldest first, with the first block's band:
-    // so the activity sums hold the samples the similarity's sums hold
+    // so the activity sums hold every sample from the window-th on
     if (first) {
-      for (int back = L - smoothing; back >= 1; --back) AddActivity(state, *rest, back, scratch);
+      for (int back = L - window; back >= 1; --back) AddActivity(state, *rest, back, scratch);
     }
   }
   if (state->rest_blocks > 0) AddActivity(state, *rest, 0, scratch);
@@ -187,8 +187,9 @@ void CheckActivationStatistics(const EstimatorState& s) {
   // a state resumed from a version-5 file starts these at its next block
   // (then the activity sums hold fewer samples than the similarity's)
   const bool fresh = s.rest_blocks > 0 && s.rest_blocks == s.samples_seen / L;
+  const int64_t all = std::max<int64_t>(0, s.samples_seen - s.options.activity_window + 1);
   if (s.rest_blocks < 0 || s.rest_blocks > s.samples_seen / L || s.activity_count < 0 ||
-      s.activity_count > s.similarity_count || (fresh && s.activity_count != s.similarity_count) ||
+      s.activity_count > all || (fresh && s.activity_count != all) ||
       (s.rest_blocks == 0) != (s.activity_count == 0)) {
     Inconsistent("rest_blocks or activity_count disagrees with samples_seen");
   }

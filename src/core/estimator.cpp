@@ -39,6 +39,7 @@ std::unique_ptr<internal::PairStatistics> CreatePairStatistics(EstimatorMethod m
 TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
   ThrowIfInvalid(options, num_sensors);
   state_.options = options;
+  state_.options.activity_window = ResolvedActivityWindow(options);
   state_.options.smoothing = ResolvedSmoothing(options);
   state_.options.nearest_pairs = ResolvedNearestPairs(options, num_sensors);
   state_.options.mapper = ResolvedMapper(state_.options);
@@ -49,6 +50,7 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
+  state_.options.activity_window = ResolvedActivityWindow(state_.options);
   state_.options.smoothing = ResolvedSmoothing(state_.options);
   state_.options.nearest_pairs = ResolvedNearestPairs(state_.options, state_.num_sensors);
   state_.options.mapper = ResolvedMapper(state_.options);

@@ -72,6 +72,7 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     }
     options.smoothing = *choices.smoothing;
   }
+  options.activity_window = ResolvedActivityWindow(options);
   options.smoothing = ResolvedSmoothing(options);
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
@@ -115,6 +116,11 @@ MapperKind ResolvedMapper(const EstimatorOptions& options) {
 
 int ResolvedSmoothing(const EstimatorOptions& options) {
   return options.smoothing == 0 ? DefaultSmoothing(options.method) : options.smoothing;
+}
+
+int ResolvedActivityWindow(const EstimatorOptions& options) {
+  if (options.activity_window != 0) return options.activity_window;
+  return options.smoothing != 0 ? options.smoothing : kDefaultActivityWindow;
 }
 
 int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors) {
@@ -174,6 +180,12 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
     return fail("smoothing", "smoothing " + std::to_string(smoothing) + " must be 1.." +
                                  std::to_string(buffer_length()) +
                                  " (the buffer's length; 0: the method's own)");
+  }
+  if (activity_window < 0 ||
+      (similarity_sums() && ResolvedActivityWindow(*this) > buffer_length())) {
+    return fail("activity_window", "activity window " + std::to_string(activity_window) +
+                                       " must be 1.." + std::to_string(buffer_length()) +
+                                       " (the buffer's length; 0: the default)");
   }
   if (neighbours < 0 || neighbours > 1 << 20) {
     return fail("neighbours", "neighbours " + std::to_string(neighbours) +

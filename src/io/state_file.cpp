@@ -136,6 +136,7 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   payload.I32(s.options.smoothing);
   payload.I32(s.options.neighbours);
   payload.I32(s.options.nearest_pairs);
+  payload.I32(s.options.activity_window);
   payload.I32(s.num_sensors);
   for (const std::string& name : sensor_names) payload.String(name);
   payload.I32(s.ring_head);
@@ -235,6 +236,8 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   }
   // older files searched every pair
   s.options.nearest_pairs = version >= 7 ? in.I32() : 0;
+  // before version 8 the activity's window was the smoothing
+  s.options.activity_window = version >= 8 ? in.I32() : s.options.smoothing;
   s.num_sensors = in.I32();
   if (s.num_sensors < 1) in.Fail("no sensors");
   saved.sensor_names = in.Values<std::string>(static_cast<uint64_t>(s.num_sensors), 4,

@@ -251,6 +251,7 @@ py::dict OptionsDict(const EstimatorOptions& o) {
   d["mapper"] = MapperKindName(o.mapper);
   d["follow_changes"] = o.robust_lags() && o.follow_changes;
   d["smoothing"] = o.smoothing;
+  d["activity_window"] = o.activity_window;
   d["neighbours"] = o.neighbours;
   d["pairs"] = o.nearest_pairs >= 1 ? py::object(py::int_(o.nearest_pairs)) : py::str("all");
   return d;

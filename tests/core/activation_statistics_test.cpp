@@ -62,14 +62,15 @@ double UpperMedian(std::vector<double> values) {
 }
 
 // The same sums the slow way: every block's statistics from the rows
-// themselves, each sample's activity from its newest `smoothing` rows.
+// themselves, each sample's activity from its newest `window` rows (the
+// similarity's shift from the first `smoothing` rows).
 struct ReferenceSums {
   std::vector<double> level, step, activity_sum, products, block_sum, block_square, block_beyond;
   std::vector<int64_t> block_count;
   int64_t samples = 0, blocks = 0;
 };
 
-ReferenceSums Reference(const std::vector<double>& rows, int n, int L, int smoothing) {
+ReferenceSums Reference(const std::vector<double>& rows, int n, int L, int smoothing, int window) {
   ReferenceSums r;
   r.level.assign(n, 0.0), r.step.assign(n, 0.0), r.activity_sum.assign(n, 0.0);
   r.products.assign(static_cast<size_t>(n) * n, 0.0);
@@ -116,14 +117,14 @@ ReferenceSums Reference(const std::vector<double>& rows, int n, int L, int smoot
       ++r.blocks;
     }
     if (r.blocks == 0) continue;
-    // at the first block, every sample from the smoothing-th on, with its band
-    for (int u = r.blocks == 1 && (t + 1) == L ? smoothing - 1 : t; u <= t; ++u) {
+    // at the first block, every sample from the window-th on, with its band
+    for (int u = r.blocks == 1 && (t + 1) == L ? window - 1 : t; u <= t; ++u) {
       std::vector<double> a(n, 0.0);
       for (int c = 0; c < n; ++c) {
-        for (int k = 0; k < smoothing; ++k) {
+        for (int k = 0; k < window; ++k) {
           if (std::abs(at(u - k, c) - r.level[c]) > band(c)) a[c] += 1.0;
         }
-        a[c] /= smoothing;
+        a[c] /= window;
         r.activity_sum[c] += a[c];
       }
       for (int i = 0; i < n; ++i) {
@@ -147,13 +148,18 @@ TEST(ActivationStatistics, MatchATwoPassReference) {
   for (int trial = 0; trial < 12; ++trial) {
     // up to 150 blocks: the history of 64 wraps
     const int n = 4 + trial % 4, smoothing = 1 + trial % 6, samples = 300 + 263 * trial;
+    // the activity's window the smoothing's (unset) or one of its own
+    const int window = trial % 3 == 0 ? smoothing : 1 + (5 * trial) % 7;
     const std::vector<double> rows = MixedChannels(n, samples, 40 + trial);
     const EstimatorMethod method =
         trial % 2 ? EstimatorMethod::kFused : EstimatorMethod::kSimilarity;
-    TdoaEstimator estimator(n, SmallOptions(method, smoothing));
+    EstimatorOptions options = SmallOptions(method, smoothing);
+    if (trial % 3 != 0) options.activity_window = window;
+    TdoaEstimator estimator(n, options);
     estimator.AddBlock(rows);
     const EstimatorState& s = estimator.state();
-    const ReferenceSums want = Reference(rows, n, s.options.buffer_length(), smoothing);
+    EXPECT_EQ(s.options.activity_window, window);
+    const ReferenceSums want = Reference(rows, n, s.options.buffer_length(), smoothing, window);
     EXPECT_EQ(s.rest_blocks, want.blocks);
     EXPECT_EQ(s.activity_count, want.samples);
     const internal::RestLevels rest = internal::CurrentRestLevels(s);

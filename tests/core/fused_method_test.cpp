@@ -43,18 +43,33 @@ TEST(FusedMethod, KeepsTheRobustLagsAndTheSimilaritySums) {
 }
 
 // Unset (0), each method smooths its signals over its own number of samples:
-// the fused method 3, the similarity map 5; a number given is kept.
+// the fused method 3, the similarity map 5, and both judge a taxel's activity
+// over 5; a smoothing given is kept, and is the activity's window unless that
+// is given too.
 TEST(FusedMethod, SmoothsOverItsOwnSamplesUnlessAsked) {
   EstimatorOptions similarity = FusedOptions(), asked = FusedOptions();
   similarity.method = EstimatorMethod::kSimilarity;
-  asked.smoothing = 5;
   EXPECT_EQ(FusedOptions().smoothing, 0);
   EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().smoothing, 3);
+  EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().activity_window, 5);
   EXPECT_EQ(TdoaEstimator(6, similarity).options().smoothing, 5);
-  EXPECT_EQ(TdoaEstimator(6, asked).options().smoothing, 5);
+  EXPECT_EQ(TdoaEstimator(6, similarity).options().activity_window, 5);
+  asked.smoothing = 4;
+  EXPECT_EQ(TdoaEstimator(6, asked).options().smoothing, 4);
+  EXPECT_EQ(TdoaEstimator(6, asked).options().activity_window, 4);
+  asked.activity_window = 2;
+  EXPECT_EQ(TdoaEstimator(6, asked).options().smoothing, 4);
+  EXPECT_EQ(TdoaEstimator(6, asked).options().activity_window, 2);
   EstimatorChoices choices;
   choices.method = EstimatorMethod::kFused;
   EXPECT_EQ(ResolveEstimatorOptions(choices).smoothing, 3);
+  EXPECT_EQ(ResolveEstimatorOptions(choices).activity_window, 5);
+  choices.smoothing = 4;
+  EXPECT_EQ(ResolveEstimatorOptions(choices).activity_window, 4);
+  asked.activity_window = asked.buffer_length() + 1;
+  ASSERT_TRUE(asked.Problem().has_value());
+  EXPECT_EQ(asked.Problem()->field(), "activity_window");
+  asked.activity_window = 0;
   asked.smoothing = -1;
   ASSERT_TRUE(asked.Problem().has_value());
   EXPECT_EQ(asked.Problem()->field(), "smoothing");

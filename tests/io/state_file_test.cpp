@@ -77,6 +77,28 @@ TEST(StateFile, CandidatePairsComeBackAndTheEstimatorGoesOnAsBefore) {
             SerializeState({estimator.state(), saved.sensor_names}));
 }
 
+// The fused method's smoothing and its activity's window, each its own
+// (version 8), come back, and the resumed estimator goes on as the original.
+TEST(StateFile, TheSmoothingAndTheActivityWindowComeBackEachItsOwn) {
+  const Matrix layout = testing::RandomLayout(6, 2, 83);
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.method = EstimatorMethod::kFused;
+  options.activity_window = 4;
+  TdoaEstimator estimator(6, options);
+  const std::vector<double> rows = testing::SweepRecording(layout, 900, 5);
+  estimator.AddBlock(std::span(rows).first(6 * 600));
+  const SavedState saved{estimator.state(), {"a", "b", "c", "d", "e", "f"}};
+  const SavedState back = ParseState(SerializeState(saved), "s.bin");
+  EXPECT_EQ(back.state.options.smoothing, 3);
+  EXPECT_EQ(back.state.options.activity_window, 4);
+  EXPECT_EQ(back.state.activity_count, saved.state.activity_count);
+  TdoaEstimator resumed(back.state);
+  resumed.AddBlock(std::span(rows).subspan(6 * 600));
+  estimator.AddBlock(std::span(rows).subspan(6 * 600));
+  EXPECT_EQ(SerializeState({resumed.state(), saved.sensor_names}),
+            SerializeState({estimator.state(), saved.sensor_names}));
+}
+
 std::string StateErrorOf(const std::string& bytes) {
   try {
     ParseState(bytes, "s.bin");
@@ -110,7 +132,7 @@ TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
   EXPECT_EQ(StateErrorOf(bytes),
-            "s.bin: state file version 1; this bodyschema reads versions 4 to 7");
+            "s.bin: state file version 1; this bodyschema reads versions 4 to 8");
 }
 
 std::string FileErrorOf(const std::string& path) {
