@@ -99,9 +99,10 @@ struct EstimatorState {
   // activity a = the share of its newest `activity_window` readings beyond
   // that band (per sensor the sum of a; per pair, i <= j, n x n row-major,
   // the sum of a_i a_j); activity_count the samples they hold (=
-  // samples_seen - activity_window + 1 from the first block on) and rest_blocks the blocks
-  // measured (both 0 until the first block; in a state resumed from a file of
-  // version 5 they start at its next block and hold fewer samples).
+  // samples_seen - activity_window + 1 from the first block on) and
+  // rest_blocks the blocks measured (both 0 until the first block; in a state
+  // resumed from a file of version 5 they start at its next block and hold
+  // fewer samples).
   std::vector<double> activity_sum;
   std::vector<double> block_level;
   std::vector<double> block_step;

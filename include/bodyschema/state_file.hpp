@@ -5,36 +5,34 @@
 // Layout (little-endian): the 8 bytes "BSSTATE\n", a uint32 version
 // (kStateFileVersion), a uint64 payload length, the payload, and the
 // FNV-1a-64 hash of the payload. The payload holds the options (window,
-// max_lag, stride as int32; rate as float64; dim as int32; the backend,
-// mapper and method names as strings; ego_turn and follow_changes as uint32 0
-// or 1; smoothing, neighbours, nearest_pairs and activity_window as int32), num_sensors,
-// the sensor names,
-// ring_head, samples_seen, updates, then each group of StateGroups()
-// (estimator_state.hpp) in turn: the ring, the two averages (float64)
-// and the counts (int64), the part statistics (count as int64, mean and
-// spread as float64); then the robust method's per-pair statistics
-// (location, spread, mean correlation as float64, edge and weak counts as
-// int64, the recent lag as float64, the age and the restarts as int64; none
-// for the paper's method), its autocorrelation sums (float64, one row of
-// lags per sensor) and their count (int64), and with ego_turn the heading of each ring slot
-// and the heading now (float64); the similarity method's sums (float64) and
-// its count (int64), its activity sums (float64) with the blocks' count
-// (int64), its 64 blocks a sensor (level and step as
-// float64, the count at rest as int64, the rest's sum and square and the
-// active readings' deviation as float64), and its activity products
-// (float64) with their count (int64); with candidate pairs their two
-// sensors (int64 each) and count (int64); last, the recording's last time (float64).
-// Each array is preceded by its uint64 length where
-// the layout does not fix it. Strings are a uint32 length and bytes. Doubles
-// are stored bit for bit. Version 2 added the method and the robust method's
-// statistics, version 3 follow_changes, its innovation test and the part
-// statistics, version 4 an autocorrelation per sensor (it was their mean),
-// version 5 smoothing, neighbours and the similarity method's sums, version
-// 6 its blocks and activity sums, version 7 nearest_pairs and the candidate
-// pairs, version 8 activity_window (older files: the smoothing). Versions 4
-// to 8 are read (a version 4
-// file has the defaults of the options it lacks; a stage an older file lacks
-// starts from zero); others are refused.
+// max_lag, stride as int32; rate as float64; dim as int32; the backend, mapper
+// and method names as strings; ego_turn and follow_changes as uint32 0 or 1;
+// smoothing, neighbours, nearest_pairs and activity_window as int32),
+// num_sensors, the sensor names, ring_head, samples_seen, updates, then each
+// group of StateGroups() (estimator_state.hpp) in turn: the ring, the two
+// averages (float64) and the counts (int64), the part statistics (count as
+// int64, mean and spread as float64); then the robust method's per-pair
+// statistics (location, spread, mean correlation as float64, edge and weak
+// counts as int64, the recent lag as float64, the age and the restarts as
+// int64; none for the paper's method), its autocorrelation sums (float64, one
+// row of lags per sensor) and their count (int64), and with ego_turn the
+// heading of each ring slot and the heading now (float64); the similarity
+// method's sums (float64) and its count (int64), its activity sums (float64)
+// with the blocks' count (int64), its 64 blocks a sensor (level and step as
+// float64, the count at rest as int64, the rest's sum and square and the active
+// readings' deviation as float64), and its activity products (float64) with
+// their count (int64); with candidate pairs their two sensors (int64 each) and
+// count (int64); last, the recording's last time (float64). Each array is
+// preceded by its uint64 length where the layout does not fix it. Strings are a
+// uint32 length and bytes. Doubles are stored bit for bit. Version 2 added the
+// method and the robust method's statistics, version 3 follow_changes, its
+// innovation test and the part statistics, version 4 an autocorrelation per
+// sensor (it was their mean), version 5 smoothing, neighbours and the
+// similarity method's sums, version 6 its blocks and activity sums, version 7
+// nearest_pairs and the candidate pairs, version 8 activity_window (older
+// files: the smoothing). Versions 4 to 8 are read (a version 4 file has the
+// defaults of the options it lacks; a stage an older file lacks starts from
+// zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 

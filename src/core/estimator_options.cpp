@@ -176,14 +176,19 @@ std::optional<OptionError> EstimatorOptions::Problem() const {
     return fail("threads", "threads " + std::to_string(threads) + " must be 1..1024");
   }
   // the ring holds the samples a smoothed value averages (unused by the others)
+  // 0 stands for a default, named as the number it stands for
+  const auto value = [](int given, int resolved) {
+    return given == 0 ? std::to_string(resolved) + " (the default)" : std::to_string(given);
+  };
   if (smoothing < 0 || (similarity_sums() && ResolvedSmoothing(*this) > buffer_length())) {
-    return fail("smoothing", "smoothing " + std::to_string(smoothing) + " must be 1.." +
-                                 std::to_string(buffer_length()) +
+    return fail("smoothing", "smoothing " + value(smoothing, ResolvedSmoothing(*this)) +
+                                 " must be 1.." + std::to_string(buffer_length()) +
                                  " (the buffer's length; 0: the method's own)");
   }
   if (activity_window < 0 ||
       (similarity_sums() && ResolvedActivityWindow(*this) > buffer_length())) {
-    return fail("activity_window", "activity window " + std::to_string(activity_window) +
+    return fail("activity_window", "activity window " +
+                                       value(activity_window, ResolvedActivityWindow(*this)) +
                                        " must be 1.." + std::to_string(buffer_length()) +
                                        " (the buffer's length; 0: the default)");
   }
