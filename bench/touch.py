@@ -3,7 +3,7 @@
 
 A rows x cols grid of taxels (pitch 1 cm, jittered by 1 mm); a finger (a disk
 of radius 1.5 cm) slides in random straight strokes at 5-15 cm/s, lifting
-between strokes (0.2-1 s); 30 samples a second. Binary readings (touched or
+between strokes (0.2-1 s); 30 samples a second (--rate). Binary readings (touched or
 not) or pressure (1 - (d / radius)^2 inside the disk), plus noise on pressure.
 Writes RECORDING.csv (t, taxel columns) and TRUTH.csv (sensor,x,y,z in m).
 With --estimate BODYSCHEMA, it then runs `bodyschema estimate --truth` with
@@ -13,7 +13,8 @@ With --peer SCRIPT --python build/python, the signal-similarity peer (mds and
 isomap) runs beside them, scored by the module.
 
 Usage: bench/touch.py OUT_PREFIX [--rows 12] [--cols 12] [--samples 10000]
-                      [--binary] [--seed S] [--estimate BODYSCHEMA --seeds N]
+                      [--rate 30] [--binary] [--seed S] [--estimate BODYSCHEMA --seeds N]
+                      [--methods similarity,fused] [--estimate-args "--smoothing 15"]
                       [--peer similarity_map.py --python build/python]
 """
 import argparse
@@ -25,9 +26,9 @@ import subprocess
 import sys
 
 
-def generate(prefix, rows, cols, samples, binary, seed):
+def generate(prefix, rows, cols, samples, binary, seed, rate=30.0):
     rng = random.Random(seed)
-    pitch, radius, rate = 0.01, 0.015, 30.0
+    pitch, radius = 0.01, 0.015
     taxels = [((c + rng.uniform(-0.1, 0.1)) * pitch, (r + rng.uniform(-0.1, 0.1)) * pitch)
               for r in range(rows) for c in range(cols)]
     width, height = (cols - 1) * pitch, (rows - 1) * pitch
@@ -85,23 +86,28 @@ def main():
     parser.add_argument("--rows", type=int, default=12)
     parser.add_argument("--cols", type=int, default=12)
     parser.add_argument("--samples", type=int, default=10000)
+    parser.add_argument("--rate", type=float, default=30.0, help="samples a second")
     parser.add_argument("--binary", action="store_true")
     parser.add_argument("--seed", type=int, default=1)
     parser.add_argument("--estimate")
     parser.add_argument("--seeds", type=int, default=1)
     parser.add_argument("--peer")
     parser.add_argument("--python")
+    parser.add_argument("--methods", default="paper,robust,similarity,fused")
+    parser.add_argument("--estimate-args", default="", help="more arguments of every estimate")
     args = parser.parse_args()
     if not args.estimate:
-        generate(args.prefix, args.rows, args.cols, args.samples, args.binary, args.seed)
+        generate(args.prefix, args.rows, args.cols, args.samples, args.binary, args.seed,
+                 args.rate)
         return
     errors = {}
     for seed in range(args.seed, args.seed + args.seeds):
         prefix = "%s-%d" % (args.prefix, seed)
-        generate(prefix, args.rows, args.cols, args.samples, args.binary, seed)
-        for method in ("paper", "robust", "similarity", "fused"):
+        generate(prefix, args.rows, args.cols, args.samples, args.binary, seed, args.rate)
+        for method in args.methods.split(","):
             out = subprocess.run([args.estimate, "estimate", prefix + ".csv", "--truth",
-                                  prefix + ".truth.csv", "--method", method, "-o", "/dev/null"],
+                                  prefix + ".truth.csv", "--method", method, "-o", "/dev/null"] +
+                                 args.estimate_args.split(),
                                  capture_output=True, text=True)
             match = re.search(r"procrustes error: (\S+)", out.stdout)
             errors.setdefault(method, []).append(float(match.group(1)) if match else float("nan"))

@@ -61,8 +61,8 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
                       "together by SMACOF; the most accurate on our simulated motions and touch)");
   integer_options.Add(
       command, "--smoothing", &flags->smoothing,
-      "With --method similarity or fused: samples each signal is averaged over before it "
-      "is correlated (default 5; 1 = none)");
+      "With --method similarity or fused: samples a signal is averaged over before it is "
+      "correlated (default 5, fused 3; 1 = none), and given, a taxel's activity (default 5)");
   integer_options.Add(
       command, "--neighbours", &flags->neighbours,
       "With --mapper isomap (the similarity method's) or --method fused: nearest neighbours each "
