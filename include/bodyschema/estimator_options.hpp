@@ -53,8 +53,8 @@ MapperKind DefaultMapper(EstimatorMethod method);
 // 5 for the similarity map (the peer's), 3 for the fused method (its lines
 // follow the near pairs' correlation better: docs/results.md, "Smoothing").
 int DefaultSmoothing(EstimatorMethod method);
-// The activity window unless asked: touch stays with the 5 samples the
-// smoothing had (3 lost a tenth on the touch generator: docs/results.md).
+// The activity window's least (and its value without taxels): the 5 samples
+// the smoothing had (3 lost a tenth on the touch generator: docs/results.md).
 inline constexpr int kDefaultActivityWindow = 5;
 
 // EstimatorOptions::nearest_pairs: "auto", and what it means (the sizes at
@@ -98,8 +98,10 @@ struct EstimatorOptions {
   int smoothing = 0;
   // And an event-like channel's activity (activation_statistics.hpp) is the
   // share of its newest `activity_window` readings that are active,
-  // 1..buffer_length(); 0 = `smoothing` when that is given, else
-  // kDefaultActivityWindow (the two were one number until state version 8).
+  // 1..buffer_length(); 0 = `smoothing` when that is given, else chosen at
+  // the first block from the taxels' contacts (the median length of their
+  // runs of active readings, at least kDefaultActivityWindow); the state
+  // keeps it (the two were one number until state version 8).
   int activity_window = 0;
   // Isomap (MapperKind::kIsomap) and the fused method's geodesics: the
   // nearest neighbours each sensor links to, 1..num_sensors - 1; 0 = the
@@ -167,8 +169,8 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options);
 MapperKind ResolvedMapper(const EstimatorOptions& options);
 // options.smoothing, or the method's own for 0.
 int ResolvedSmoothing(const EstimatorOptions& options);
-// options.activity_window, or for 0 what it stands for (above); read it
-// before resolving the smoothing.
+// options.activity_window, or the smoothing when that is given (read it
+// before resolving the smoothing); 0: chosen from the data.
 int ResolvedActivityWindow(const EstimatorOptions& options);
 
 // The presets of Table 1 by name.

@@ -260,9 +260,10 @@ void SeriesEstimate::CreateEstimator() {
       throw InputError(recording_->name(), 0, 0, e.what());
     }
   }
-  // what the estimator resolved for these sensors (auto pairs, and their mapper)
+  // what the estimator resolved (auto pairs, their mapper, the method's smoothing)
   options_.nearest_pairs = estimator_->state().options.nearest_pairs;
   options_.mapper = estimator_->state().options.mapper;
+  options_.smoothing = estimator_->state().options.smoothing;
   seen_before_ = estimator_->samples_seen();
   if (!args_.method.known_distance.empty()) {
     known_distance_ = ParseKnownDistance(args_.method.known_distance, names_, "recording");
@@ -394,6 +395,7 @@ int SeriesEstimate::Finish() {
   WarnAboutUnmeasured(names_, snapshot.unmeasured_sensors);
   const bool has_truth = !args_.input.truth.empty();
   std::ostringstream summary;
+  options_.activity_window = estimator_->state().options.activity_window;  // chosen by now
   PrintSummary(summary, *recording_, args_.input.sample_rate, names_, options_, snapshot,
                has_truth ? &truth_ : nullptr);
   if (has_truth && !truth_bodies_.empty()) {

@@ -142,7 +142,7 @@ std::string EstimatorOptionsLine(const EstimatorOptions& options,
   }
   if (options.similarity_sums()) {
     line << ", smoothing " << options.smoothing;
-    if (options.activity_window != options.smoothing)
+    if (options.activity_window > 0 && options.activity_window != options.smoothing)
       line << " (activity " << options.activity_window << ")";
   }
   if (graph) {

@@ -62,7 +62,7 @@ void AddEstimatorFlags(CLI::App* command, EstimatorFlags* flags) {
   integer_options.Add(
       command, "--smoothing", &flags->smoothing,
       "With --method similarity or fused: samples a signal is averaged over before it is "
-      "correlated (default 5, fused 3; 1 = none), and given, a taxel's activity (default 5)");
+      "correlated (5, fused 3; 1 = none), and given, a taxel's activity (default: contacts')");
   integer_options.Add(
       command, "--neighbours", &flags->neighbours,
       "With --mapper isomap (the similarity method's) or --method fused: nearest neighbours each "

@@ -95,6 +95,36 @@ void AddActivity(EstimatorState* state, const RestLevels& rest, int back, Sample
   ++state->activity_count;
 }
 
+// The activity's window from the first block (the ring, oldest first, with
+// its band): the median length of the runs of active readings of the sensors
+// at rest at least kRestShare of it (taxels; a light sensor's readings leave
+// its noise band most of the time), at least kDefaultActivityWindow. A
+// contact's length follows the skin's sample rate: 6 samples at 30 a second
+// on the touch generator, 16-21 at 100 (docs/results.md, "Smoothing").
+int ChooseActivityWindow(const EstimatorState& state, const RestLevels& rest) {
+  const int n = state.num_sensors, L = state.options.buffer_length();
+  std::vector<double> runs;
+  for (int c = 0; c < n; ++c) {
+    int at_rest = 0, run = 0;
+    std::vector<double> own;
+    for (int k = 0; k < L; ++k) {
+      const double v = state.ring[static_cast<size_t>((state.ring_head + k) % L) * n + c];
+      if (std::abs(v - rest.level[c]) > Band(rest, c)) {
+        ++run;
+        continue;
+      }
+      ++at_rest;
+      if (run > 0) own.push_back(run);
+      run = 0;
+    }
+    if (run > 0) own.push_back(run);
+    if (at_rest >= kRestShare * L) runs.insert(runs.end(), own.begin(), own.end());
+  }
+  const int least = std::min(kDefaultActivityWindow, L), most = std::max(least, L / 4);
+  if (runs.empty()) return least;
+  return std::clamp(static_cast<int>(UpperMedian(&runs)), least, most);
+}
+
 }  // namespace
 
 void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero) {
@@ -128,7 +158,7 @@ RestLevels CurrentRestLevels(const EstimatorState& state) {
 }
 
 void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch* scratch) {
-  const int L = state->options.buffer_length(), window = state->options.activity_window;
+  const int L = state->options.buffer_length();
   if (rest->level.size() != static_cast<size_t>(state->num_sensors)) {
     *rest = CurrentRestLevels(*state);
   }
@@ -138,6 +168,8 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch*
     // the ring's earlier samples, oldest first, with the first block's band:
     // so the activity sums hold every sample from the window-th on
     if (first) {
+      int& window = state->options.activity_window;
+      if (window == 0) window = ChooseActivityWindow(*state, *rest);
       for (int back = L - window; back >= 1; --back) AddActivity(state, *rest, back, scratch);
     }
   }
@@ -188,6 +220,10 @@ void CheckActivationStatistics(const EstimatorState& s) {
   // (then the activity sums hold fewer samples than the similarity's)
   const bool fresh = s.rest_blocks > 0 && s.rest_blocks == s.samples_seen / L;
   const int64_t all = std::max<int64_t>(0, s.samples_seen - s.options.activity_window + 1);
+  // the window is chosen at the first block, if not given
+  if (s.rest_blocks > 0 && s.options.activity_window < 1) {
+    Inconsistent("the activity window is unset after the first block");
+  }
   if (s.rest_blocks < 0 || s.rest_blocks > s.samples_seen / L || s.activity_count < 0 ||
       s.activity_count > all || (fresh && s.activity_count != all) ||
       (s.rest_blocks == 0) != (s.activity_count == 0)) {

@@ -50,7 +50,7 @@ TdoaEstimator::TdoaEstimator(int num_sensors, const EstimatorOptions& options) {
 
 TdoaEstimator::TdoaEstimator(EstimatorState state) : state_(std::move(state)) {
   ThrowIfInvalid(state_.options, state_.num_sensors);
-  state_.options.activity_window = ResolvedActivityWindow(state_.options);
+  // a saved window of 0 is chosen at the first block, as a fresh one's
   state_.options.smoothing = ResolvedSmoothing(state_.options);
   state_.options.nearest_pairs = ResolvedNearestPairs(state_.options, state_.num_sensors);
   state_.options.mapper = ResolvedMapper(state_.options);

@@ -72,8 +72,8 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
     }
     options.smoothing = *choices.smoothing;
   }
-  options.activity_window = ResolvedActivityWindow(options);
-  options.smoothing = ResolvedSmoothing(options);
+  // smoothing and activity_window stay as given (0: not): the estimator
+  // resolves them, the window from whether the smoothing was given
   options.neighbours = choices.neighbours.value_or(options.neighbours);
   options.nearest_pairs = choices.nearest_pairs.value_or(options.nearest_pairs);
   options.mapper = choices.mapper.value_or(MapperKind::kMethodDefault);
@@ -119,8 +119,7 @@ int ResolvedSmoothing(const EstimatorOptions& options) {
 }
 
 int ResolvedActivityWindow(const EstimatorOptions& options) {
-  if (options.activity_window != 0) return options.activity_window;
-  return options.smoothing != 0 ? options.smoothing : kDefaultActivityWindow;
+  return options.activity_window != 0 ? options.activity_window : options.smoothing;
 }
 
 int ResolvedNearestPairs(const EstimatorOptions& options, int num_sensors) {

@@ -263,19 +263,62 @@ TEST(ActivationStatistics, PressureTaxelsMapAsWellAsTheirBinaryReadings) {
 TEST(ActivationStatistics, AResumedStateGivesTheBitsOfOneRun) {
   const int n = 6;
   const std::vector<double> rows = MixedChannels(n, 1500, 11);
-  const EstimatorOptions options = SmallOptions(EstimatorMethod::kFused, 4);
-  TdoaEstimator whole(n, options);
-  whole.AddBlock(rows);
-  // before the first block, at a block's end, just after it, late
-  for (size_t cut : {7u, 20u, 21u, 1333u}) {
-    TdoaEstimator first(n, options);
-    first.AddBlock(std::span<const double>(rows).first(cut * n));
-    TdoaEstimator rest(first.state());
-    rest.AddBlock(std::span<const double>(rows).subspan(cut * n));
-    EXPECT_EQ(rest.state().activity_products, whole.state().activity_products) << cut;
-    EXPECT_EQ(rest.state().block_rest_square, whole.state().block_rest_square) << cut;
-    EXPECT_EQ(rest.TakeSnapshot().positions.data, whole.TakeSnapshot().positions.data) << cut;
+  // the window given (by the smoothing), and chosen at the first block
+  for (int smoothing : {4, 0}) {
+    const EstimatorOptions options = SmallOptions(EstimatorMethod::kFused, smoothing);
+    TdoaEstimator whole(n, options);
+    whole.AddBlock(rows);
+    // before the first block, at a block's end, just after it, late
+    for (size_t cut : {7u, 20u, 21u, 1333u}) {
+      TdoaEstimator first(n, options);
+      first.AddBlock(std::span<const double>(rows).first(cut * n));
+      TdoaEstimator rest(first.state());
+      rest.AddBlock(std::span<const double>(rows).subspan(cut * n));
+      EXPECT_EQ(rest.state().activity_products, whole.state().activity_products) << cut;
+      EXPECT_EQ(rest.state().block_rest_square, whole.state().block_rest_square) << cut;
+      EXPECT_EQ(rest.TakeSnapshot().positions.data, whole.TakeSnapshot().positions.data) << cut;
+      EXPECT_EQ(rest.options().activity_window, whole.options().activity_window) << cut;
+    }
   }
+}
+
+// Binary taxels touched for `contact` samples at a time, every `period`
+// samples, one after the other.
+std::vector<double> Contacts(int n, int samples, int contact, int period = 30) {
+  std::vector<double> rows(static_cast<size_t>(n) * samples, 0.0);
+  for (int t = 0; t < samples; ++t) {
+    for (int c = 0; c < n; ++c) {
+      rows[static_cast<size_t>(t) * n + c] = (t + 3 * c) % period < contact;
+    }
+  }
+  return rows;
+}
+
+// Unless given, the window is the taxels' median contact, at least 5 and at
+// most a quarter of the buffer; 5 where no sensor rests (a light sensor's
+// readings), and the smoothing where that is given.
+TEST(ActivationStatistics, TheWindowIsTheTaxelsContactUnlessGiven) {
+  const int n = 6;
+  EstimatorOptions options = SmallOptions(EstimatorMethod::kSimilarity, 0);
+  options.window = 20;
+  options.max_lag = 20;  // a buffer of 60 samples, a quarter 15
+  for (const auto& [contact, window] : {std::pair{12, 12}, {2, 5}, {14, 14}}) {
+    TdoaEstimator estimator(n, options);
+    estimator.AddBlock(Contacts(n, 200, contact));
+    EXPECT_EQ(estimator.options().activity_window, window) << contact;
+  }
+  TdoaEstimator long_contacts(n, options);
+  long_contacts.AddBlock(Contacts(n, 200, 18, 40));
+  EXPECT_EQ(long_contacts.options().activity_window, 15);
+  std::vector<double> sines(static_cast<size_t>(n) * 200);
+  for (size_t k = 0; k < sines.size(); ++k) sines[k] = std::sin(0.1 * static_cast<double>(k));
+  TdoaEstimator lights(n, options);
+  lights.AddBlock(sines);
+  EXPECT_EQ(lights.options().activity_window, 5);
+  options.smoothing = 4;
+  TdoaEstimator given(n, options);
+  given.AddBlock(Contacts(n, 200, 12));
+  EXPECT_EQ(given.options().activity_window, 4);
 }
 
 TEST(ActivationStatistics, AStateWithoutThemStartsThemAtTheNextBlock) {

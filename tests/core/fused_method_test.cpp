@@ -51,9 +51,9 @@ TEST(FusedMethod, SmoothsOverItsOwnSamplesUnlessAsked) {
   similarity.method = EstimatorMethod::kSimilarity;
   EXPECT_EQ(FusedOptions().smoothing, 0);
   EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().smoothing, 3);
-  EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().activity_window, 5);
+  EXPECT_EQ(TdoaEstimator(6, FusedOptions()).options().activity_window, 0);  // from the data
   EXPECT_EQ(TdoaEstimator(6, similarity).options().smoothing, 5);
-  EXPECT_EQ(TdoaEstimator(6, similarity).options().activity_window, 5);
+  EXPECT_EQ(TdoaEstimator(6, similarity).options().activity_window, 0);
   asked.smoothing = 4;
   EXPECT_EQ(TdoaEstimator(6, asked).options().smoothing, 4);
   EXPECT_EQ(TdoaEstimator(6, asked).options().activity_window, 4);
@@ -62,10 +62,10 @@ TEST(FusedMethod, SmoothsOverItsOwnSamplesUnlessAsked) {
   EXPECT_EQ(TdoaEstimator(6, asked).options().activity_window, 2);
   EstimatorChoices choices;
   choices.method = EstimatorMethod::kFused;
-  EXPECT_EQ(ResolveEstimatorOptions(choices).smoothing, 3);
-  EXPECT_EQ(ResolveEstimatorOptions(choices).activity_window, 5);
+  EXPECT_EQ(TdoaEstimator(6, ResolveEstimatorOptions(choices)).options().smoothing, 3);
+  EXPECT_EQ(TdoaEstimator(6, ResolveEstimatorOptions(choices)).options().activity_window, 0);
   choices.smoothing = 4;
-  EXPECT_EQ(ResolveEstimatorOptions(choices).activity_window, 4);
+  EXPECT_EQ(TdoaEstimator(6, ResolveEstimatorOptions(choices)).options().activity_window, 4);
   asked.activity_window = asked.buffer_length() + 1;
   ASSERT_TRUE(asked.Problem().has_value());
   EXPECT_EQ(asked.Problem()->field(), "activity_window");

@@ -153,7 +153,7 @@ def test_the_fused_method_is_the_command_lines(recording, tmp_path):
     positions = bodyschema.estimate(samples, names, method="fused")
     assert positions_csv(names, positions) == out.read_text()
     assert bodyschema.Estimator(6, method="fused").options["smoothing"] == 3
-    assert bodyschema.Estimator(6, method="fused").options["activity_window"] == 5
+    assert bodyschema.Estimator(6, method="fused").options["activity_window"] == 0  # from the data
     estimator = bodyschema.Estimator(6, method="fused", smoothing=4, follow_changes=False)
     assert estimator.options["activity_window"] == 4
     assert estimator.options["mapper"] == "nonmetric-smacof"
