@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/estimator_options.hpp"
 #include "bodyschema/estimator_state.hpp"
 #include "bodyschema/lag_search.hpp"
@@ -143,6 +144,12 @@ class TdoaEstimator {
   // mean of the measured ordered pairs' part_lag_spread, the largest of
   // those for a pair never measured; what body parts cluster (body_parts.hpp).
   Matrix LagSpread() const;
+  // What body parts are found on: under the similarity and fused methods each
+  // pair's correlation spread (unitless: the running mean absolute deviation
+  // of its correlation over the lag search's span, the largest for a pair
+  // never measured), else LagSpread(); with the silhouette a split of it
+  // needs. FindBodyParts(PartSpread()) splits the body.
+  PartEvidence PartSpread() const;
 
  private:
   void CreateStages();

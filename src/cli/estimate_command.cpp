@@ -235,8 +235,7 @@ void SeriesEstimate::OpenRecording() {
                      ": must be at most " + std::to_string(n) + " (the sensors of " +
                      recording_->name() + ")");
   }
-  // the first row before anything else, so that a header-only file or a bad
-  // first row is reported as such
+  // the first row before anything else: a header-only file or bad row is reported as such
   recording_->Next(&row_values_, &time_);
 }
 
@@ -333,8 +332,9 @@ Matrix SeriesEstimate::PartPositions(const Snapshot& snapshot, double scale,
                                      std::ostream& summary, std::vector<std::string>* part_labels) {
   if (!with_parts_) return snapshot.positions;
   const BodyParts parts =
-      FindBodyParts(estimator_->LagSpread(), args_.method.num_parts.value_or(0));
-  PrintParts(summary, names_, parts, args_.method.num_parts.has_value(), truth_bodies_);
+      FindBodyParts(estimator_->PartSpread(), args_.method.num_parts.value_or(0));
+  PrintParts(summary, names_, parts, args_.method.num_parts.has_value(), options_.similarity_sums(),
+             truth_bodies_);
   for (int p : parts.part) part_labels->push_back(std::to_string(p));
   if (parts.num_parts == 1) return snapshot.positions;
   MappingResult mapped =

@@ -72,19 +72,22 @@ void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>&
 // "body parts: 2 (...)" and a line per part; against the truth's bodies, the
 // adjusted Rand index.
 void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
-                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies) {
+                const BodyParts& parts, bool fixed, bool of_correlations,
+                const std::vector<std::string>& truth_bodies) {
   summary << "body parts: " << parts.num_parts;
   if (fixed) {
     summary << " (--num-parts)";
   } else {
-    summary << " (chosen by the mean silhouette of each split of the lag spreads: ";
+    summary << " (chosen by the mean silhouette of each split of the "
+            << (of_correlations ? "correlation" : "lag") << " spreads: ";
     for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
       const std::optional<double>& s = parts.silhouettes[k];
       summary << (k ? ", " : "") << k + 2 << " parts "
               << (s ? FormatNumber(*s, 3) : std::string("(a part of one sensor)"));
     }
     if (parts.silhouettes.empty()) summary << "too few sensors to split";
-    summary << "; a split needs " << FormatNumber(kPartSilhouette) << ")";
+    summary << "; a split needs " << FormatNumber(parts.silhouette_needed) << ", more parts "
+            << FormatNumber(kPartSilhouetteGain) << " above fewer)";
   }
   summary << "\n";
   for (int p = 1; p <= parts.num_parts; ++p) {

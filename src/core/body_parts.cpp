@@ -230,14 +230,19 @@ MappingResult MapPartsSeparately(const Dissimilarities& d, const std::vector<int
   return result;
 }
 
-BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
+BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts, double silhouette_needed) {
   CheckDissimilarity(dissimilarity);
+  if (!(silhouette_needed > -1.0 && silhouette_needed <= 1.0)) {
+    throw std::invalid_argument("body parts: a silhouette needed of " +
+                                std::to_string(silhouette_needed) + " is not in (-1, 1]");
+  }
   const int n = dissimilarity.rows;
   if (num_parts < 0 || num_parts > n) {
     throw std::invalid_argument("body parts: " + std::to_string(num_parts) +
                                 " parts of " + std::to_string(n) + " sensors");
   }
   BodyParts parts;
+  parts.silhouette_needed = silhouette_needed;
   std::vector<int> labels(static_cast<size_t>(n), 0);
   if (num_parts >= 1) {
     labels = AverageLinkageClusters(dissimilarity, num_parts);
@@ -255,7 +260,9 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
       }
       const double s = MeanSilhouette(dissimilarity, split);
       parts.silhouettes.push_back(s);
-      if (s >= kPartSilhouette && s > parts.silhouette) {
+      // more parts must score kPartSilhouetteGain above the split chosen
+      const bool first = parts.num_parts == 1;
+      if (s >= silhouette_needed && (first || s >= parts.silhouette + kPartSilhouetteGain)) {
         parts.silhouette = s;
         parts.num_parts = k;
         labels = split;
@@ -267,6 +274,10 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts) {
     parts.part[static_cast<size_t>(i)] = labels[static_cast<size_t>(i)] + 1;
   }
   return parts;
+}
+
+BodyParts FindBodyParts(const PartEvidence& evidence, int num_parts) {
+  return FindBodyParts(evidence.spread, num_parts, evidence.silhouette_needed);
 }
 
 }  // namespace bodyschema

@@ -103,8 +103,9 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   // the similarity method: its products, and Isomap's graph and geodesics
-  // (1,024 sensors: 167 MB measured, 178 MB estimated)
-  const double similarity = options.similarity_sums() ? 4.0 : 0.0;
+  // (1,024 sensors: 167 MB measured, 178 MB estimated), and since its body
+  // parts' correlation spreads three more (a count, a mean and a spread)
+  const double similarity = options.similarity_sums() ? 7.0 : 0.0;
   return 8.0 * ((matrices + similarity) * nn + ring + autocorrelation);
 }
 

@@ -46,6 +46,10 @@ constexpr StateArray kBlocks[] = {{"block_level", &S::block_level},
                                   {"block_active_deviation", &S::block_active_deviation}};
 constexpr StateArray kActivityProducts[] = {{"activity_products", &S::activity_products}};
 constexpr StateScalar kActivityCount[] = {{"activity_count", nullptr, &S::activity_count}};
+constexpr StateArray kPartSimilarities[] = {
+    {"part_similarity_count", nullptr, &S::part_similarity_count},
+    {"part_similarity_mean", &S::part_similarity_mean},
+    {"part_similarity_spread", &S::part_similarity_spread}};
 constexpr StateArray kCandidates[] = {{"candidate_first", nullptr, &S::candidate_first},
                                       {"candidate_second", nullptr, &S::candidate_second}};
 constexpr StateScalar kCandidateCount[] = {{"candidate_count", nullptr, &S::candidate_count}};
@@ -85,6 +89,8 @@ const StateGroup kGroups[] = {
                   : 0;
      },
      7},
+    {"the part similarities", kPartSimilarities, {},
+     [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 9},
 };
 
 }  // namespace

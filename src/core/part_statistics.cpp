@@ -1,39 +1,36 @@
-// Lag steadiness per pair: pairs on one rigid part keep a steady lag.
+// Steadiness per pair: pairs on one rigid part keep a steady lag and a
+// steady correlation.
 #include "core/part_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "core/flat_variance.hpp"
 #include "core/measured_pairs.hpp"
 #include "core/pair_statistics.hpp"
 
 namespace bodyschema::internal {
 
-void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPair> searched,
-                          EstimatorState* state) {
-  // every measured lag, whatever the method makes of it: the same statistic
-  // for both methods (its running mean as the robust method's, unclipped)
-  const double lambda = state->options.rate;
-  ForEachMeasuredPair(lags, searched, [&](size_t ij) {
-    const double x = std::abs(static_cast<double>(lags.tdoa[ij]));
-    int64_t& count = state->part_count[ij];
-    double& mean = state->part_lag_mean[ij];
-    double& spread = state->part_lag_spread[ij];
-    if (count == 0) {
-      mean = x;
-    } else {
-      const double rate = std::max(1.0 / static_cast<double>(count + 1), lambda);
-      spread += rate * (std::abs(x - mean) - spread);
-      mean += rate * (x - mean);
-    }
-    ++count;
-  });
+namespace {
+
+// The running mean of the first 1 / lambda, then eq. (7)'s rate, and the
+// running mean absolute deviation about it.
+void AddToRunningSpread(double x, double lambda, int64_t* count, double* mean, double* spread) {
+  if (*count == 0) {
+    *mean = x;
+  } else {
+    const double rate = std::max(1.0 / static_cast<double>(*count + 1), lambda);
+    *spread += rate * (std::abs(x - *mean) - *spread);
+    *mean += rate * (x - *mean);
+  }
+  ++*count;
 }
 
-Matrix PartLagSpread(const EstimatorState& state) {
-  // a pair never measured is no evidence of a rigid link: the largest spread
-  const int n = state.num_sensors;
-  Matrix spread(n, n);
+// The mean over the measured orders of each pair of `spread`, the largest of
+// those for a pair never measured.
+Matrix SymmetricSpread(const std::vector<int64_t>& count, const std::vector<double>& spread,
+                       int n) {
+  Matrix result(n, n);
   std::vector<char> measured(static_cast<size_t>(n) * n, 0);
   double largest = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -42,20 +39,99 @@ Matrix PartLagSpread(const EstimatorState& state) {
       double sum = 0.0;
       int orders = 0;
       for (size_t e : {ij, ji}) {
-        if (state.part_count[e] > 0) sum += state.part_lag_spread[e], ++orders;
+        if (count[e] > 0) sum += spread[e], ++orders;
       }
       if (orders == 0) continue;
-      spread(i, j) = spread(j, i) = sum / orders;
+      result(i, j) = result(j, i) = sum / orders;
       measured[ij] = measured[ji] = 1;
       largest = std::max(largest, sum / orders);
     }
   }
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
-      if (i != j && !measured[static_cast<size_t>(i) * n + j]) spread(i, j) = largest;
+      if (i != j && !measured[static_cast<size_t>(i) * n + j]) result(i, j) = largest;
     }
   }
-  return spread;
+  return result;
+}
+
+}  // namespace
+
+void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPair> searched,
+                          EstimatorState* state) {
+  // every measured lag, whatever the method makes of it: the same statistic
+  // for both methods (its running mean as the robust method's, unclipped)
+  const double lambda = state->options.rate;
+  ForEachMeasuredPair(lags, searched, [&](size_t ij) {
+    AddToRunningSpread(std::abs(static_cast<double>(lags.tdoa[ij])), lambda, &state->part_count[ij],
+                       &state->part_lag_mean[ij], &state->part_lag_spread[ij]);
+  });
+}
+
+void UpdatePartSimilarity(const SensorWindows& windows, std::span<const SensorPair> searched,
+                          EstimatorState* state) {
+  // each span centred and scaled to unit length: a pair's correlation is
+  // then the dot product of its two; a span constant to rounding is flat
+  const int n = windows.num_sensors;
+  const size_t length = windows.samples.size() / static_cast<size_t>(n);
+  std::vector<double> unit(windows.samples.size());
+  std::vector<char> flat(static_cast<size_t>(n), 0);
+  for (int c = 0; c < n; ++c) {
+    const double* x = windows.samples.data() + static_cast<size_t>(c) * length;
+    double* z = unit.data() + static_cast<size_t>(c) * length;
+    double sum = 0.0, square = 0.0;
+    for (size_t k = 0; k < length; ++k) sum += x[k], square += x[k] * x[k];
+    const double mean = sum / static_cast<double>(length);
+    double centred = 0.0;
+    for (size_t k = 0; k < length; ++k) z[k] = x[k] - mean, centred += z[k] * z[k];
+    flat[c] = !(centred > kFlatVarianceRounding * square);
+    const double scale = flat[c] ? 0.0 : 1.0 / std::sqrt(centred);
+    for (size_t k = 0; k < length; ++k) z[k] *= scale;
+  }
+  const double lambda = state->options.rate;
+  auto correlation = [&](size_t i, size_t j) {
+    // four sums, so that the compiler may vectorise; the same order for
+    // every pair and path, so the bits do not depend on which lists a pair
+    const double* a = unit.data() + i * length;
+    const double* b = unit.data() + j * length;
+    double sum[4] = {0.0, 0.0, 0.0, 0.0};
+    size_t k = 0;
+    for (; k + 4 <= length; k += 4) {
+      for (size_t q = 0; q < 4; ++q) sum[q] += a[k + q] * b[k + q];
+    }
+    for (; k < length; ++k) sum[0] += a[k] * b[k];
+    return std::clamp((sum[0] + sum[1]) + (sum[2] + sum[3]), -1.0, 1.0);  // rounding
+  };
+  auto add = [&](size_t ij, double r) {
+    AddToRunningSpread(r, lambda, &state->part_similarity_count[ij],
+                       &state->part_similarity_mean[ij], &state->part_similarity_spread[ij]);
+  };
+  const size_t count = static_cast<size_t>(n);
+  if (!searched.empty()) {
+    for (const SensorPair& p : searched) {
+      const size_t i = static_cast<size_t>(p.i), j = static_cast<size_t>(p.j);
+      if (!flat[i] && !flat[j]) add(i * count + j, correlation(i, j));
+    }
+    return;
+  }
+  for (size_t i = 0; i < count; ++i) {
+    for (size_t j = i + 1; j < count; ++j) {
+      if (flat[i] || flat[j]) continue;
+      const double r = correlation(i, j);  // the same for both orders
+      add(i * count + j, r);
+      add(j * count + i, r);
+    }
+  }
+}
+
+Matrix PartLagSpread(const EstimatorState& state) {
+  // a pair never measured is no evidence of a rigid link: the largest spread
+  return SymmetricSpread(state.part_count, state.part_lag_spread, state.num_sensors);
+}
+
+Matrix PartSimilaritySpread(const EstimatorState& state) {
+  return SymmetricSpread(state.part_similarity_count, state.part_similarity_spread,
+                         state.num_sensors);
 }
 
 void CheckPairCounts(const EstimatorState& s) {
@@ -73,6 +149,15 @@ void CheckPairCounts(const EstimatorState& s) {
         !(mean >= 0.0 && mean <= limit) || !(spread >= 0.0 && spread <= limit) ||
         (parts == 0 && (mean != 0.0 || spread != 0.0))) {
       Inconsistent("part statistics out of range");
+    }
+  }
+  for (size_t ij = 0; ij < s.part_similarity_count.size(); ++ij) {
+    const int64_t count = s.part_similarity_count[ij];
+    const double mean = s.part_similarity_mean[ij], spread = s.part_similarity_spread[ij];
+    if (count < 0 || count > s.updates || (ij % (n + 1) == 0 && count != 0) ||
+        !(mean >= -1.0 && mean <= 1.0) || !(spread >= 0.0 && spread <= 2.0) ||
+        (count == 0 && (mean != 0.0 || spread != 0.0))) {
+      Inconsistent("part similarity statistics out of range");
     }
   }
 }

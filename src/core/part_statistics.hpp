@@ -1,6 +1,7 @@
-// The statistics body parts cluster (body_parts.hpp), for both methods: per
+// The statistics body parts cluster (body_parts.hpp): for every method, per
 // ordered pair, the running mean of every measured |dT| (edge and weak peaks
-// too) and its mean absolute deviation. Internal.
+// too) and its mean absolute deviation; for the similarity and fused methods
+// the same of the pair's correlation over the lag search's span. Internal.
 #ifndef BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
 
@@ -22,6 +23,17 @@ void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPai
 // of the measured ordered pairs' part_lag_spread, the largest of those for a
 // pair never measured.
 Matrix PartLagSpread(const EstimatorState& state);
+
+// The similarity and fused methods' part statistics: adds one update's
+// correlations over each channel's span of `windows` (the lag search's, w +
+// 2T samples), for the ordered pairs in `searched` or, empty, all; a pair
+// with a flat span is not measured. Needs the state's part_similarity arrays.
+void UpdatePartSimilarity(const SensorWindows& windows, std::span<const SensorPair> searched,
+                          EstimatorState* state);
+
+// Each pair's correlation spread (unitless, symmetric n x n, zero diagonal),
+// as PartLagSpread of part_similarity_spread.
+Matrix PartSimilaritySpread(const EstimatorState& state);
 
 // Throws (Inconsistent) if a count or an average is out of range; checks
 // valid_count too, which every method keeps.

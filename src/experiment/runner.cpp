@@ -83,7 +83,7 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
             r.unmeasured_sensors = e.snapshot.unmeasured_sensors;
             r.final_dissimilarity = e.snapshot.dissimilarities.values;
             r.shadowed_fraction = simulation.shadowed_fraction();
-            r.parts = FindBodyParts(estimators[m].LagSpread()).part;
+            r.parts = FindBodyParts(estimators[m].PartSpread()).part;
           }
         }));
   }

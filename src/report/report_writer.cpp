@@ -334,8 +334,9 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
   doc.Paragraph(
       "The paper's abstract says sensors on one body part can be told apart. At the end of each "
       "run the sensors are clustered on the spread of each pair's lag (docs/method.md, \"Body "
-      "parts\"; the paper's method); the number of parts is that of the split with the best mean "
-      "silhouette, if it reaches " + FormatNumber(kPartSilhouette) + ", else one. The "
+      "parts\"; the paper's method); the number of parts is the fewest whose split's mean "
+      "silhouette reaches " + FormatNumber(kPartSilhouette) + " (more parts only if they score " +
+      FormatNumber(kPartSilhouetteGain) + " higher), else one. The "
       "adjusted Rand index (ARI) compares the parts with the bodies the sensors sit on in the "
       "model: 1 is the same grouping, about 0 chance. The two-part robots run for this table "
       "only, with the same seeds.");

@@ -136,6 +136,20 @@ TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
   }
 }
 
+// The recording the saved states of tests/data/states were written from
+// (`simulate khepera-rotate --steps 3000 --seed 3`: sim.csv) and its rows
+// after the first 1234 they hold (sim_rest.csv).
+bool SimulateTheSavedStatesRecording(Resume& t) {
+  if (t.Run("simulate khepera-rotate --steps 3000 --seed 3 -o sim.csv").exit_code != 0) return false;
+  std::istringstream in(ReadFile(t.dir() / "sim.csv"));
+  std::string line, rest;
+  for (int k = 0; std::getline(in, line); ++k) {
+    if (k == 0 || k > 1234) rest += line + "\n";
+  }
+  WriteFile(t.dir() / "sim_rest.csv", rest);
+  return true;
+}
+
 // States of file version 5 (tests/data/states, written by the version
 // before the similarity sums gained their rest levels, from the first 1234
 // rows of `simulate khepera-rotate --steps 3000 --seed 3`): resumed, they
@@ -144,13 +158,7 @@ TEST_F(Resume, StatesOfTheVersionBeforeLoadAndResume) {
 // with (5: the fused method's own was 5 then, 3 now).
 TEST_F(Resume, StatesOfVersionFiveLoadAndResume) {
   const std::string states = std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/";
-  ASSERT_EQ(Run("simulate khepera-rotate --steps 3000 --seed 3 -o sim.csv").exit_code, 0);
-  std::istringstream in(ReadFile(dir() / "sim.csv"));
-  std::string line, rest;
-  for (int k = 0; std::getline(in, line); ++k) {
-    if (k == 0 || k > 1234) rest += line + "\n";
-  }
-  WriteFile(dir() / "sim_rest.csv", rest);
+  ASSERT_TRUE(SimulateTheSavedStatesRecording(*this));
   for (const std::string method : {"fused", "similarity"}) {
     ASSERT_EQ(
         Run("estimate sim.csv --method " + method + " --smoothing 5 -o whole_pos.csv").exit_code,
@@ -161,6 +169,23 @@ TEST_F(Resume, StatesOfVersionFiveLoadAndResume) {
     EXPECT_NE(resumed.out.find("1234 samples seen before"), std::string::npos) << resumed.out;
     EXPECT_EQ(ReadFile(dir() / "rest_pos.csv"), ReadFile(dir() / "whole_pos.csv")) << method;
   }
+}
+
+// A fused state of file version 8 (tests/data/states, written by the version
+// before the correlation spreads of body parts, from the same 1234 rows):
+// resumed, it gives one whole run's positions; its parts' correlation
+// spreads start from the resumed rows, and the rotating Khepera stays one part.
+TEST_F(Resume, AStateOfVersionEightLoadsAndResumes) {
+  const std::string state =
+      std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/fused-v8.state";
+  ASSERT_TRUE(SimulateTheSavedStatesRecording(*this));
+  ASSERT_EQ(Run("estimate sim.csv --method fused --parts /dev/null -o whole_pos.csv").exit_code, 0);
+  const CommandResult resumed =
+      Run("estimate sim_rest.csv --resume '" + state + "' --parts parts.csv -o rest_pos.csv");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("1234 samples seen before"), std::string::npos) << resumed.out;
+  EXPECT_NE(resumed.out.find("body parts: 1 "), std::string::npos) << resumed.out;
+  EXPECT_EQ(ReadFile(dir() / "rest_pos.csv"), ReadFile(dir() / "whole_pos.csv"));
 }
 
 TEST_F(Resume, APaperStateRefusesFollowChanges) {
@@ -193,7 +218,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
   corrupted[200] ^= 0x40;
   WriteFile(dir_ / "corrupted.bin", corrupted);
   std::string version = state;
-  version[8] = 9;
+  version[8] = 10;
   WriteFile(dir_ / "version.bin", version);
   std::string four = "t,a,b,c,d\n";
   for (int t = 0; t < 300; ++t) four += std::to_string(t) + ",1,2,3," + std::to_string(t % 7) + "\n";
@@ -207,7 +232,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 9; this bodyschema reads versions 4 to 8", 1},
+                "version.bin: state file version 10; this bodyschema reads versions 4 to 9", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

@@ -240,6 +240,20 @@ TEST(SimulateCli, TheTurretsPartsAreFoundAndMappedEachOnItsOwn) {
     EXPECT_NEAR(x, 0.0, 1e-6) << part;
     EXPECT_NEAR(y, 0.0, 1e-6) << part;
   }
+  // a turret that scans on the rotating chassis: its lags swing with its
+  // speed; the fused method's correlation spreads find it
+  ASSERT_EQ(run("simulate '" + std::string(BODYSCHEMA_MODELS) +
+                "/examples/khepera-turret-scan.json' --steps 3000 -o s.csv --truth st.csv")
+                .exit_code,
+            0);
+  const CommandResult scan = run("estimate s.csv --truth st.csv --method fused --parts sp.csv");
+  ASSERT_EQ(scan.exit_code, 0) << scan.err;
+  EXPECT_NE(scan.out.find("body parts: 2 (chosen by the mean silhouette of each split of the "
+                          "correlation spreads"),
+            std::string::npos)
+      << scan.out;
+  EXPECT_NE(scan.out.find("parts against the truth's bodies: adjusted Rand index 1\n"),
+            std::string::npos);
   // a fixed count, and a one-part robot
   const CommandResult three = run("estimate t.csv --num-parts 3");
   EXPECT_NE(three.out.find("body parts: 3 (--num-parts)"), std::string::npos) << three.out;

@@ -205,6 +205,27 @@ TEST(FindBodyParts, ChoosesTheGroupsOrOnePartAndRefusesBadInput) {
   const BodyParts with_lone = FindBodyParts(lone);
   EXPECT_EQ(with_lone.num_parts, 1);
   EXPECT_EQ(with_lone.silhouettes, std::vector<std::optional<double>>{std::nullopt});
+  // a part whose sensors pair off a little (a scanning turret's opposite
+  // sensors: 0.05 apart, 0.1 from the other pair; the chassis' 0.03, 0.14
+  // across) stays whole: three parts score higher, but by less than the gain
+  Matrix paired(10, 10);
+  for (int i = 0; i < 10; ++i) {
+    for (int j = 0; j < 10; ++j) {
+      if (i == j) continue;
+      const bool chassis_i = i < 6, chassis_j = j < 6;
+      paired(i, j) = chassis_i && chassis_j   ? 0.03 + 0.001 * (i + j)
+                     : chassis_i != chassis_j ? 0.14 + 0.001 * (i + j)
+                     : (i - j) % 2 == 0       ? 0.05
+                                              : 0.10;
+    }
+  }
+  const BodyParts turret = FindBodyParts(paired);
+  EXPECT_EQ(turret.part, (std::vector<int>{1, 1, 1, 1, 1, 1, 2, 2, 2, 2}));
+  ASSERT_TRUE(turret.silhouettes[1].has_value());
+  EXPECT_GT(*turret.silhouettes[1], *turret.silhouettes[0]);
+  EXPECT_LT(*turret.silhouettes[1], *turret.silhouettes[0] + kPartSilhouetteGain);
+  EXPECT_EQ(FindBodyParts(paired, 0, 0.99).num_parts, 1);  // a higher bar: none
+  EXPECT_THROW(FindBodyParts(paired, 0, 1.5), std::invalid_argument);
   // a fixed count is obeyed
   EXPECT_EQ(FindBodyParts(steady, 3).num_parts, 3);
   EXPECT_THROW(FindBodyParts(Clustered(4, 1, 1.0, 6), 5), std::invalid_argument);
@@ -218,8 +239,9 @@ TEST(FindBodyParts, ChoosesTheGroupsOrOnePartAndRefusesBadInput) {
 }
 
 // Six sensors on a chassis turning at one rate, four on a turret turning at
-// another: each reads a bump of the angle it faces.
-std::vector<double> TwoPartRecording(int num_samples, unsigned seed) {
+// another (or, `scanning`, turning with the chassis and scanning +-1.2 rad on
+// it every 300 samples): each reads a bump of the angle it faces.
+std::vector<double> TwoPartRecording(int num_samples, unsigned seed, bool scanning = false) {
   const double base[6] = {0.0, 0.6, 1.2, 2.5, 3.6, 4.9};
   const double turret[4] = {0.0, 1.57, 3.14, 4.71};
   std::mt19937 random(seed);
@@ -227,7 +249,8 @@ std::vector<double> TwoPartRecording(int num_samples, unsigned seed) {
   std::vector<double> rows;
   for (int t = 0; t < num_samples; ++t) {
     const double chassis = 2.0 * std::numbers::pi * t / 210.0;
-    const double head = 2.0 * std::numbers::pi * t / 130.0;
+    const double head = scanning ? chassis + 1.2 * std::sin(2.0 * std::numbers::pi * t / 300.0)
+                                 : 2.0 * std::numbers::pi * t / 130.0;
     for (double a : base) rows.push_back(std::exp(2.0 * (std::cos(chassis + a) - 1.0)) + noise(random));
     for (double a : turret) rows.push_back(std::exp(2.0 * (std::cos(head + a) - 1.0)) + noise(random));
   }
@@ -282,6 +305,112 @@ TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
   }
   chassis.AddBlock(first_six);
   EXPECT_EQ(FindBodyParts(chassis.LagSpread()).num_parts, 1);
+}
+
+// The similarity and fused methods split on the pairs' correlation spreads:
+// a turret that scans on a turning chassis is found (its lags swing with
+// its speed, so their spread within it is as large as across), and the
+// chassis alone stays one part.
+TEST(FindBodyParts, TheCorrelationSpreadsFindAScanningTurret) {
+  const std::vector<int> truth = {1, 1, 1, 1, 1, 1, 2, 2, 2, 2};
+  for (EstimatorMethod method : {EstimatorMethod::kSimilarity, EstimatorMethod::kFused}) {
+    EstimatorOptions options = EstimatorOptions::Khepera();
+    options.method = method;
+    for (unsigned seed : {3u, 5u}) {
+      TdoaEstimator estimator(10, options);
+      const std::vector<double> rows = TwoPartRecording(8000, seed, true);
+      estimator.AddBlock(rows);
+      const PartEvidence evidence = estimator.PartSpread();
+      EXPECT_EQ(evidence.silhouette_needed, kPartSilhouetteCorrelation);
+      const BodyParts parts = FindBodyParts(evidence);
+      EXPECT_EQ(parts.part, truth) << "silhouette " << parts.silhouette;
+      EXPECT_LT(evidence.spread(0, 1), 0.5 * evidence.spread(0, 6));
+      std::vector<double> chassis_rows;
+      for (size_t t = 0; t < rows.size() / 10; ++t) {
+        chassis_rows.insert(chassis_rows.end(), rows.begin() + 10 * t, rows.begin() + 10 * t + 6);
+      }
+      TdoaEstimator chassis(6, options);
+      chassis.AddBlock(chassis_rows);
+      EXPECT_EQ(FindBodyParts(chassis.PartSpread()).num_parts, 1) << seed;
+    }
+  }
+  // the paper's method splits on the lag spreads, with their own threshold
+  TdoaEstimator paper(10, EstimatorOptions::Khepera());
+  paper.AddBlock(TwoPartRecording(3000, 3));
+  EXPECT_EQ(paper.PartSpread().spread.data, paper.LagSpread().data);
+  EXPECT_EQ(paper.PartSpread().silhouette_needed, kPartSilhouette);
+}
+
+// The correlation spreads against their definition, update by update: each
+// pair's Pearson correlation over the newest w + 2T samples (two passes), a
+// pair with a constant channel not measured, then the running mean (of the
+// first 1 / lambda, then at lambda) and mean absolute deviation about it.
+TEST(PartStatistics, TheCorrelationSpreadIsItsDefinition) {
+  constexpr int n = 5;
+  EstimatorOptions options = EstimatorOptions::Khepera();
+  options.method = EstimatorMethod::kSimilarity;
+  options.window = 10;
+  options.max_lag = 5;
+  options.stride = 3;
+  options.rate = 0.05;  // the rate takes over after 20 updates
+  TdoaEstimator estimator(n, options);
+  const size_t span = static_cast<size_t>(options.window + 2 * options.max_lag);
+  std::mt19937 random(8);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<std::vector<double>> kept;  // the newest rows
+  std::vector<int64_t> count(n * n, 0);
+  std::vector<double> mean(n * n, 0.0), spread(n * n, 0.0);
+  for (int t = 0; t < 400; ++t) {
+    // 3 constant throughout; 4 constant for the first 200 samples
+    std::vector<double> row = {normal(random), normal(random), 0.3 * normal(random) + 5.0, 2.0,
+                               t < 200 ? 1.0 : normal(random)};
+    row[1] += 0.5 * row[0];
+    kept.push_back(row);
+    if (kept.size() > span) kept.erase(kept.begin());
+    if (!estimator.AddSample(row)) continue;
+    for (int i = 0; i < n; ++i) {
+      for (int j = 0; j < n; ++j) {
+        double mi = 0.0, mj = 0.0;
+        for (const auto& r : kept) mi += r[i] / span, mj += r[j] / span;
+        double sij = 0.0, sii = 0.0, sjj = 0.0;
+        for (const auto& r : kept) {
+          sij += (r[i] - mi) * (r[j] - mj);
+          sii += (r[i] - mi) * (r[i] - mi);
+          sjj += (r[j] - mj) * (r[j] - mj);
+        }
+        if (i == j || sii < 1e-20 || sjj < 1e-20) continue;
+        const double x = sij / std::sqrt(sii * sjj);
+        const size_t ij = static_cast<size_t>(i) * n + j;
+        if (count[ij] == 0) {
+          mean[ij] = x;
+        } else {
+          const double rate = std::max(1.0 / (count[ij] + 1), options.rate);
+          spread[ij] += rate * (std::abs(x - mean[ij]) - spread[ij]);
+          mean[ij] += rate * (x - mean[ij]);
+        }
+        ++count[ij];
+      }
+    }
+  }
+  const EstimatorState& state = estimator.state();
+  ASSERT_GT(state.updates, 100);
+  EXPECT_EQ(state.part_similarity_count, count);
+  for (size_t ij = 0; ij < count.size(); ++ij) {
+    EXPECT_NEAR(state.part_similarity_mean[ij], mean[ij], 1e-12) << ij;
+    EXPECT_NEAR(state.part_similarity_spread[ij], spread[ij], 1e-12) << ij;
+  }
+  EXPECT_EQ(count[0 * n + 3], 0);                 // never measured
+  EXPECT_GT(count[0 * n + 4], 0);                 // from the 200th sample on
+  EXPECT_LT(count[0 * n + 4], count[0 * n + 1]);  // not before
+  EXPECT_GT(mean[0 * n + 1], 0.2);
+  // the symmetric spread: the mean of the two orders, the largest for the
+  // pairs never measured
+  const Matrix part = estimator.PartSpread().spread;
+  double largest = 0.0;
+  for (size_t ij = 0; ij < count.size(); ++ij) largest = std::max(largest, spread[ij]);
+  EXPECT_NEAR(part(0, 1), spread[0 * n + 1], 1e-12);  // both orders alike
+  EXPECT_NEAR(part(0, 3), largest, 1e-12);
+  EXPECT_EQ(part(3, 3), 0.0);
 }
 
 }  // namespace

@@ -220,6 +220,18 @@ def test_body_parts_are_the_command_lines(tmp_path):
     assert bodyschema.body_parts(spread, num_parts=3)["num_parts"] == 3
     with pytest.raises(ValueError, match=r"^body parts: 11 parts of 10 sensors$"):
         bodyschema.body_parts(spread, num_parts=11)
+    # the fused method splits on its correlation spreads, as its command line does
+    result = cli("estimate", path, "--method", "fused", "--parts", tmp_path / "fused.csv")
+    assert result.returncode == 0, result.stderr
+    fused = bodyschema.Estimator(10, method="fused")
+    fused.add_samples(np.loadtxt(path, delimiter=",", skiprows=1))
+    snapshot = fused.snapshot()
+    assert snapshot["part_silhouette_needed"] == 0.45
+    parts = bodyschema.body_parts(snapshot["part_spread"],
+                                  silhouette_needed=snapshot["part_silhouette_needed"])
+    assert list(parts["part"]) == [1] * 6 + [2] * 4
+    lines = (tmp_path / "fused.csv").read_text().splitlines()
+    assert [int(line.split(",")[1]) for line in lines[1:]] == list(parts["part"])
 
 
 def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):
