@@ -19,11 +19,10 @@ import statistics
 import subprocess
 from concurrent.futures import ThreadPoolExecutor
 
-MODELS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "models")
 # name, scenario, preset, bodies in the model
 CASES = [
     ("khepera-turret", "khepera-turret", "khepera", 2),
-    ("turret-scan", os.path.join(MODELS, "examples", "khepera-turret-scan.json"), "khepera", 2),
+    ("turret-scan", "khepera-turret-scan", "khepera", 2),
     ("quadruped-two-part", "quadruped-two-part", "quadruped", 2),
     ("khepera-rotate", "khepera-rotate", "khepera", 1),
     ("khepera-random", "khepera-random", "khepera", 1),

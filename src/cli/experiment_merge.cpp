@@ -160,9 +160,10 @@ int RunExperimentMerge(const ExperimentMergeArgs& args) {
   folder.Commit();
   // runs as `experiment` counts them: simulations, each estimated by every method
   const size_t paper_runs = results.runs.size() / plan.options.methods.size();
-  std::cout << "experiment merge: " << paper_runs + results.parts_runs.size() << " runs from "
+  const size_t parts_runs_done = results.parts_runs.size() / plan.parts_options.methods.size();
+  std::cout << "experiment merge: " << paper_runs + parts_runs_done << " runs from "
             << shards.size() << " shards (" << paper_runs << " of the paper's conditions, "
-            << results.parts_runs.size() << " of the two-part robots)\n"
+            << parts_runs_done << " of the two-part robots)\n"
             << "report: " << args.out << "/report.html (also report.md, errors.csv, "
             << "the figures as .png and .svg)\n";
   return 0;

@@ -69,7 +69,8 @@ ShardSpec ParseShard(const std::string& text) {
 }
 
 // The paper's conditions and, for body parts, the two-part robots (with the
-// paper's method), as the arguments choose them; or the touch conditions.
+// paper's method, and the fused one when it runs), as the arguments choose
+// them; or the touch conditions.
 ExperimentPlan PlanExperiment(const ExperimentArgs& args) {
   if (args.which != "khepera" && args.which != "quadruped" && args.which != "all" &&
       args.which != "skin") {
@@ -104,8 +105,12 @@ ExperimentPlan PlanExperiment(const ExperimentArgs& args) {
   for (const experiment::Condition& c : experiment::SkinConditions()) {
     if (args.which == c.robot) options.conditions.push_back(c);
   }
-  // body parts: the two-part robots, with the paper's method
+  // body parts: the two-part robots, with the paper's method and, when it
+  // runs, the fused one (its parts from the correlations)
   experiment::ExperimentOptions parts_options;
+  if (std::count(options.methods.begin(), options.methods.end(), EstimatorMethod::kFused)) {
+    parts_options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kFused};
+  }
   for (const experiment::Condition& c : experiment::TwoPartConditions()) {
     if (args.which == "all" || args.which == c.robot) parts_options.conditions.push_back(c);
   }

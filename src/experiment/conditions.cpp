@@ -16,7 +16,8 @@ std::vector<Condition> PaperConditions() {
 
 std::vector<Condition> TwoPartConditions() {
   return {
-      {"turret", "Khepera with a turret", "khepera-turret", "khepera",
+      {"turret", "Khepera with a turret", "khepera-turret", "khepera", EstimatorOptions::Khepera()},
+      {"turret-scan", "Khepera with a scanning turret", "khepera-turret-scan", "khepera",
        EstimatorOptions::Khepera()},
       {"two-part", "quadruped, torso and head", "quadruped-two-part", "quadruped",
        EstimatorOptions::Quadruped()},

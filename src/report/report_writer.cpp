@@ -325,28 +325,30 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                                                  : "."));
 }
 
-// Body parts: per condition, the parts found at the end of each run (the
-// paper's method) and, against the model's bodies, the adjusted Rand index;
-// and Fig. 9, the two-part robots' sensors coloured by part.
+// Body parts: per condition and method (the paper's, and the fused one when
+// it ran), the parts found at the end of each run and, against the model's
+// bodies, the adjusted Rand index; and Fig. 9, the two-part robots' sensors
+// coloured by part.
 void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& directory) {
   const experiment::ExperimentResults& results = *s.results;
   doc.Heading(2, "Body parts");
   doc.Paragraph(
       "The paper's abstract says sensors on one body part can be told apart. At the end of each "
-      "run the sensors are clustered on the spread of each pair's lag (docs/method.md, \"Body "
-      "parts\"; the paper's method); the number of parts is the fewest whose split's mean "
-      "silhouette reaches " + FormatNumber(kPartSilhouette) + " (more parts only if they score " +
-      FormatNumber(kPartSilhouetteGain) + " higher), else one. The "
-      "adjusted Rand index (ARI) compares the parts with the bodies the sensors sit on in the "
-      "model: 1 is the same grouping, about 0 chance. The two-part robots run for this table "
-      "only, with the same seeds.");
+      "run the sensors are clustered on the spread of each pair's lag (the paper's method) or "
+      "correlation (the fused method: a correlation does not swing with a part's speed, a lag "
+      "does; docs/method.md, \"Body parts\"); the number of parts is the fewest whose split's "
+      "mean silhouette reaches " + FormatNumber(kPartSilhouette) + " on the lags, " +
+      FormatNumber(kPartSilhouetteCorrelation) + " on the correlations (more parts only if they "
+      "score " + FormatNumber(kPartSilhouetteGain) + " higher), else one. The adjusted Rand index "
+      "(ARI) compares the parts with the bodies the sensors sit on in the model: 1 is the same "
+      "grouping, about 0 chance. The two-part robots run for this table only, same seeds.");
   std::vector<std::vector<std::string>> rows;
-  auto add = [&](const Condition& c, const std::vector<RunResult>& runs) {
+  auto add = [&](const Condition& c, const std::vector<RunResult>& runs, EstimatorMethod method) {
     std::map<int, int> found;
     std::vector<double> aris;
     std::set<std::string> bodies;
     for (const RunResult& r : runs) {
-      if (r.condition != c.name || r.method != EstimatorMethod::kPaper || r.parts.empty()) continue;
+      if (r.condition != c.name || r.method != method || r.parts.empty()) continue;
       const int k = *std::max_element(r.parts.begin(), r.parts.end());
       ++found[k];
       bodies.insert(r.bodies.begin(), r.bodies.end());
@@ -360,23 +362,33 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
     }
     double mean = 0.0;
     for (double a : aris) mean += a / static_cast<double>(aris.size());
-    rows.push_back({c.label, std::to_string(bodies.size()), std::to_string(aris.size()), counts,
+    rows.push_back({c.label, EstimatorMethodName(method), std::to_string(bodies.size()),
+                    std::to_string(aris.size()), counts,
                     FormatNumber(mean, 3) + " (" +
                         FormatNumber(*std::min_element(aris.begin(), aris.end()), 3) + " .. " +
                         FormatNumber(*std::max_element(aris.begin(), aris.end()), 3) + ")"});
   };
-  for (const Condition& c : results.options.conditions) add(c, results.runs);
-  for (const Condition& c : results.parts_conditions) add(c, results.parts_runs);
+  const EstimatorMethod methods[] = {EstimatorMethod::kPaper, EstimatorMethod::kFused};
+  for (const Condition& c : results.options.conditions) {
+    for (EstimatorMethod method : methods) add(c, results.runs, method);
+  }
+  for (const Condition& c : results.parts_conditions) {
+    for (EstimatorMethod method : methods) add(c, results.parts_runs, method);
+  }
   if (rows.empty()) {
     doc.Paragraph("(No run was long enough for a lag search.)");
     return;
   }
-  doc.Table({"condition", "bodies in the model", "runs", "parts found (runs)", "ARI, mean (range)"},
+  doc.Table({"condition", "method", "bodies in the model", "runs", "parts found (runs)",
+             "ARI, mean (range)"},
             rows);
+  // the figure shows the fused method's parts where it ran
+  EstimatorMethod shown = EstimatorMethod::kPaper;
+  for (const RunResult& r : results.parts_runs) shown = std::max(shown, r.method);
   std::vector<PartsPanel> panels;
   for (const Condition& c : results.parts_conditions) {
     for (const RunResult& r : results.parts_runs) {
-      if (r.condition != c.name || r.run != 1 || r.parts.empty()) continue;
+      if (r.condition != c.name || r.run != 1 || r.method != shown || r.parts.empty()) continue;
       panels.push_back({c.label + ", run 1", r.sensor_names, r.positions_in_body, r.parts});
     }
   }
@@ -384,8 +396,9 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
   PartsFigure(directory, "fig9", "Fig. 9: sensors coloured by their estimated body part", panels);
   doc.Figure("fig9.png",
              "Fig. 9: the two-part robots' sensors at their true positions, each in the frame of "
-             "the body it sits on (mm; seen from above), coloured by the part estimated at the end "
-             "of run 1.");
+             "the body it sits on (mm; seen from above), coloured by the part the " +
+                 std::string(shown == EstimatorMethod::kFused ? "fused" : "paper's") +
+                 " method estimated at the end of run 1.");
 }
 
 }  // namespace

@@ -69,12 +69,13 @@ TEST_F(ReducedExperiment, WritesEveryFile) {
 
 TEST_F(ReducedExperiment, TheBodyPartsTableHasEveryConditionAndTheTwoPartRobots) {
   ASSERT_EQ(result_->exit_code, 0) << result_->err;
-  EXPECT_NE(result_->out.find("and 4 of the two-part robots for body parts"), std::string::npos)
+  EXPECT_NE(result_->out.find("and 6 of the two-part robots for body parts"), std::string::npos)
       << result_->out;
   const std::string md = File("report.md");
-  for (const char* row : {"| (a) rotation | 1 | 2 | 1 part: 2 | 1 (1 .. 1) |",
-                          "| Khepera with a turret | 2 | 2 | 2 parts: 2 | 1 (1 .. 1) |",
-                          "| quadruped, torso and head | 2 | 2 |"}) {
+  for (const char* row : {"| (a) rotation | paper | 1 | 2 | 1 part: 2 | 1 (1 .. 1) |",
+                          "| Khepera with a turret | paper | 2 | 2 | 2 parts: 2 | 1 (1 .. 1) |",
+                          "| Khepera with a scanning turret | paper | 2 | 2 |",
+                          "| quadruped, torso and head | paper | 2 | 2 |"}) {
     EXPECT_NE(md.find(row), std::string::npos) << row;
   }
   // the two-part robots are not among Figs. 5-8's conditions

@@ -20,7 +20,7 @@ using testing::ReadFile;
 using testing::RunCommand;
 using testing::TempDir;
 
-// the four Khepera conditions and the turret, every method: 10 jobs
+// the four Khepera conditions and the two turrets, every method: 12 jobs
 const std::string kPlan = "experiment khepera --runs 2 --steps 800 --method all";
 
 // `arguments` run in `dir`, so that folders are named as a user names them.
@@ -73,7 +73,7 @@ TEST_F(ShardedExperiment, MergedShardsAreTheUnshardedReport) {
     const std::string out = std::string("merged-") + order[1];
     const CommandResult merged = Merge(order, out);
     ASSERT_EQ(merged.exit_code, 0) << merged.err;
-    EXPECT_NE(merged.out.find("10 runs from 4 shards"), std::string::npos) << merged.out;
+    EXPECT_NE(merged.out.find("12 runs from 4 shards"), std::string::npos) << merged.out;
     namespace fs = std::filesystem;
     const fs::path whole = dir_->path() / "whole", mine = dir_->path() / out;
     int files = 0;

@@ -34,14 +34,15 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
   TempDir dir;
   const CommandResult r = RunCommand(kCli + " simulate --list", dir);
   ASSERT_EQ(r.exit_code, 0);
-  for (const char* name : {"khepera-rotate ", "khepera-random ", "khepera-avoid ",
-                           "khepera-follow ", "quadruped-walk ", "khepera-turret ",
-                           "quadruped-two-part ", "skin-stroke ", "skin-stroke-binary "}) {
+  for (const char* name :
+       {"khepera-rotate ", "khepera-random ", "khepera-avoid ", "khepera-follow ",
+        "quadruped-walk ", "khepera-turret ", "khepera-turret-scan ", "quadruped-two-part ",
+        "skin-stroke ", "skin-stroke-binary "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
-  // a heading and nine scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
+  // a heading and ten scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
   EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 10);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 11);
   // then the example scenario files
   for (const char* file : {"tumbling-cube.json ", "waving-arm.json ", "khepera-kiks-rotate.json ",
                            "khepera-rotate-move.json "}) {
@@ -242,10 +243,7 @@ TEST(SimulateCli, TheTurretsPartsAreFoundAndMappedEachOnItsOwn) {
   }
   // a turret that scans on the rotating chassis: its lags swing with its
   // speed; the fused method's correlation spreads find it
-  ASSERT_EQ(run("simulate '" + std::string(BODYSCHEMA_MODELS) +
-                "/examples/khepera-turret-scan.json' --steps 3000 -o s.csv --truth st.csv")
-                .exit_code,
-            0);
+  ASSERT_EQ(run("simulate khepera-turret-scan --steps 3000 -o s.csv --truth st.csv").exit_code, 0);
   const CommandResult scan = run("estimate s.csv --truth st.csv --method fused --parts sp.csv");
   ASSERT_EQ(scan.exit_code, 0) << scan.err;
   EXPECT_NE(scan.out.find("body parts: 2 (chosen by the mean silhouette of each split of the "

@@ -102,6 +102,8 @@ TEST_P(BuiltInScenarioLong, SameSeedSameBytesOtherSeedOtherBytes) {
   EXPECT_NE(c, d);
 }
 
+// (khepera-turret-scan is khepera-turret's behaviour with other parameters:
+// tests/cli/simulate_cli_test.cpp runs it)
 INSTANTIATE_TEST_SUITE_P(All, BuiltInScenarioLong,
                          ::testing::Values("khepera-rotate", "khepera-random", "khepera-avoid",
                                            "khepera-follow", "quadruped-walk", "khepera-turret",

@@ -11,7 +11,7 @@ namespace {
 using testing::TempDir;
 using testing::WriteFile;
 
-TEST(BuiltInScenarios, AreTheFiveOfThePaperTwoOfTwoPartsAndTwoSkins) {
+TEST(BuiltInScenarios, AreTheFiveOfThePaperThreeOfTwoPartsAndTwoSkins) {
   std::vector<std::string> names;
   for (const BuiltInScenario& s : BuiltInScenarios()) {
     names.push_back(s.name);
@@ -19,8 +19,9 @@ TEST(BuiltInScenarios, AreTheFiveOfThePaperTwoOfTwoPartsAndTwoSkins) {
   }
   EXPECT_EQ(names,
             (std::vector<std::string>{"khepera-avoid", "khepera-follow", "khepera-random",
-                                      "khepera-rotate", "khepera-turret", "quadruped-two-part",
-                                      "quadruped-walk", "skin-stroke", "skin-stroke-binary"}));
+                                      "khepera-rotate", "khepera-turret", "khepera-turret-scan",
+                                      "quadruped-two-part", "quadruped-walk", "skin-stroke",
+                                      "skin-stroke-binary"}));
 }
 
 TEST(BuiltInScenarios, TheTwoPartRobotsCarrySensorsOnTwoBodies) {
@@ -28,6 +29,8 @@ TEST(BuiltInScenarios, TheTwoPartRobotsCarrySensorsOnTwoBodies) {
        {std::pair<std::string, std::vector<std::string>>{
             "khepera-turret", {"khepera", "khepera", "khepera", "khepera", "khepera", "khepera",
                                "khepera_head", "khepera_head", "khepera_head", "khepera_head"}},
+        {"khepera-turret-scan", {"khepera", "khepera", "khepera", "khepera", "khepera", "khepera",
+                                 "khepera_head", "khepera_head", "khepera_head", "khepera_head"}},
         {"quadruped-two-part", {"torso", "torso", "torso", "torso", "head", "head", "head", "head",
                                 "head", "head", "head", "head"}}}) {
     Scenario scenario = LoadScenario(name);
