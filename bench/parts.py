@@ -78,7 +78,8 @@ def main():
         for method in args.methods:
             runs = [found[method] for case, found in results if case == name]
             counts = collections.Counter("failed" if p is None else p for p, _ in runs)
-            cell = ", ".join("%s parts x%d" % (k, v) if k != "failed" else "failed x%d" % v
+            cell = ", ".join("%s part%s x%d" % (k, "" if k == 1 else "s", v)
+                             if k != "failed" else "failed x%d" % v
                              for k, v in sorted(counts.items(), key=str))
             aris = [a for _, a in runs if a is not None]
             if bodies > 1 and aris:
