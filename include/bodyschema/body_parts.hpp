@@ -5,8 +5,8 @@
 // with their relative pose. So the running spread of each pair's |TDOA|
 // (TdoaEstimator::LagSpread(), samples) is small within a part and large across
 // parts; and so is that of the pair's correlation, which unlike the lag does
-// not swing with a part's speed (the similarity and fused methods':
-// TdoaEstimator::PartSpread()). FindBodyParts clusters the sensors on it by
+// not swing with a part's speed (TdoaEstimator::PartSpread(), what the
+// command line splits on). FindBodyParts clusters the sensors on it by
 // average linkage and chooses the number of parts by the mean silhouette
 // (docs/method.md, "Body parts").
 //

@@ -142,13 +142,14 @@ class TdoaEstimator {
   Matrix Positions() const;
   // Each pair's lag spread (samples, symmetric n x n, zero diagonal): the
   // mean of the measured ordered pairs' part_lag_spread, the largest of
-  // those for a pair never measured; what body parts cluster (body_parts.hpp).
+  // those for a pair never measured (FindBodyParts takes it with
+  // kPartSilhouette; a lag swings with a part's speed, so PartSpread() is
+  // what the command line splits on).
   Matrix LagSpread() const;
-  // What body parts are found on: under the similarity and fused methods each
-  // pair's correlation spread (unitless: the running mean absolute deviation
-  // of its correlation over the lag search's span, the largest for a pair
-  // never measured), else LagSpread(); with the silhouette a split of it
-  // needs. FindBodyParts(PartSpread()) splits the body.
+  // What body parts are found on, every method: each pair's correlation
+  // spread (unitless: the running mean absolute deviation of its correlation
+  // over the lag search's span, the largest for a pair never measured), with
+  // the silhouette a split of it needs. FindBodyParts(PartSpread()) splits.
   PartEvidence PartSpread() const;
 
  private:

@@ -66,12 +66,13 @@ struct EstimatorState {
   std::vector<int64_t> part_count;
   std::vector<double> part_lag_mean;
   std::vector<double> part_lag_spread;
-  // The similarity and fused methods' body parts (empty for the others), per
-  // ordered pair: the updates in which neither sensor's span of the lag
-  // search (w + 2T samples) was flat, and over them the running mean of the
-  // span's Pearson correlation and its mean absolute deviation, at the rate
-  // above: pairs on one rigid part keep a steady correlation whatever the
-  // part's speed; across parts it changes with their relative pose.
+  // Every method, since state version 9, for what body parts split on
+  // (TdoaEstimator::PartSpread()), per ordered pair: the updates in which
+  // neither sensor's span of the lag search (w + 2T samples) was flat, and
+  // over them the running mean of the span's Pearson correlation and its
+  // mean absolute deviation, at the rate above: pairs on one rigid part keep
+  // a steady correlation whatever the part's speed; across parts it changes
+  // with their relative pose.
   std::vector<int64_t> part_similarity_count;
   std::vector<double> part_similarity_mean;
   std::vector<double> part_similarity_spread;

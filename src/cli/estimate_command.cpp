@@ -333,8 +333,7 @@ Matrix SeriesEstimate::PartPositions(const Snapshot& snapshot, double scale,
   if (!with_parts_) return snapshot.positions;
   const BodyParts parts =
       FindBodyParts(estimator_->PartSpread(), args_.method.num_parts.value_or(0));
-  PrintParts(summary, names_, parts, args_.method.num_parts.has_value(), options_.similarity_sums(),
-             truth_bodies_);
+  PrintParts(summary, names_, parts, args_.method.num_parts.has_value(), truth_bodies_);
   for (int p : parts.part) part_labels->push_back(std::to_string(p));
   if (parts.num_parts == 1) return snapshot.positions;
   MappingResult mapped =

@@ -72,14 +72,12 @@ void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>&
 // "body parts: 2 (...)" and a line per part; against the truth's bodies, the
 // adjusted Rand index.
 void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
-                const BodyParts& parts, bool fixed, bool of_correlations,
-                const std::vector<std::string>& truth_bodies) {
+                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies) {
   summary << "body parts: " << parts.num_parts;
   if (fixed) {
     summary << " (--num-parts)";
   } else {
-    summary << " (chosen by the mean silhouette of each split of the "
-            << (of_correlations ? "correlation" : "lag") << " spreads: ";
+    summary << " (chosen by the mean silhouette of each split of the correlation spreads: ";
     for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
       const std::optional<double>& s = parts.silhouettes[k];
       summary << (k ? ", " : "") << k + 2 << " parts "

@@ -16,10 +16,9 @@
 namespace bodyschema::cli {
 
 // "body parts: 2 (...)" and a line per part; against the truth's bodies, the
-// adjusted Rand index. `of_correlations`: split on the correlation spreads.
+// adjusted Rand index.
 void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
-                const BodyParts& parts, bool fixed, bool of_correlations,
-                const std::vector<std::string>& truth_bodies);
+                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies);
 // With a truth of several bodies: each body mapped alone, and its errors.
 void PrintErrorsPerBody(std::ostream& summary, const std::vector<std::string>& names,
                         const Matrix& truth, const std::vector<std::string>& bodies,

@@ -151,7 +151,7 @@ void TdoaEstimator::RunUpdate() {
   }
   pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_, pairs}, &state_);
   internal::UpdatePartStatistics(last_, pairs, &state_);
-  if (state_.options.similarity_sums()) internal::UpdatePartSimilarity(windows_, pairs, &state_);
+  internal::UpdatePartSimilarity(windows_, pairs, &state_);
   internal::CountLagDiagnostics(last_, scale.max_lag, searched, pairs, &lag_diagnostics_);
   ++state_.updates;
 }
@@ -198,7 +198,6 @@ Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
 Matrix TdoaEstimator::LagSpread() const { return internal::PartLagSpread(state_); }
 
 PartEvidence TdoaEstimator::PartSpread() const {
-  if (!state_.options.similarity_sums()) return {LagSpread(), kPartSilhouette};
   return {internal::PartSimilaritySpread(state_), kPartSilhouetteCorrelation};
 }
 

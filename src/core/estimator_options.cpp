@@ -95,17 +95,17 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
 double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double n = num_sensors, nn = n * n;
   const bool robust = options.robust_lags();
-  // the state's n x n arrays (6, and 9 more for the robust method), a
-  // snapshot's, the lag search's and a mapping's working copies: 17 and 30 in
-  // all, fitted to the peaks /usr/bin/time measured on 1,024 sensors
-  // (143 MB and 252 MB: docs/cli.md, --max-memory)
-  const double matrices = robust ? 30.0 : 17.0;
+  // the state's n x n arrays (9, and 9 more for the robust method), a
+  // snapshot's, the lag search's and a mapping's working copies: 20 and 33 in
+  // all, fitted to the peaks /usr/bin/time measured on 1,024 sensors (143 MB
+  // and 252 MB before the parts' three correlation arrays, 164 MB the paper's
+  // after: docs/cli.md, --max-memory)
+  const double matrices = robust ? 33.0 : 20.0;
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   // the similarity method: its products, and Isomap's graph and geodesics
-  // (1,024 sensors: 167 MB measured, 178 MB estimated), and since its body
-  // parts' correlation spreads three more (a count, a mean and a spread)
-  const double similarity = options.similarity_sums() ? 7.0 : 0.0;
+  // (1,024 sensors: 167 MB measured, 178 MB estimated, before the parts')
+  const double similarity = options.similarity_sums() ? 4.0 : 0.0;
   return 8.0 * ((matrices + similarity) * nn + ring + autocorrelation);
 }
 

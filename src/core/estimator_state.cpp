@@ -90,7 +90,7 @@ const StateGroup kGroups[] = {
      },
      7},
     {"the part similarities", kPartSimilarities, {},
-     [](const S& s) { return Similarity(s) ? Pairs(s) : 0; }, 9},
+     Pairs, 9},
 };
 
 }  // namespace

@@ -1,7 +1,8 @@
-// The statistics body parts cluster (body_parts.hpp): for every method, per
-// ordered pair, the running mean of every measured |dT| (edge and weak peaks
-// too) and its mean absolute deviation; for the similarity and fused methods
-// the same of the pair's correlation over the lag search's span. Internal.
+// The statistics of body parts (body_parts.hpp), for every method, per
+// ordered pair: the running mean of every measured |dT| (edge and weak peaks
+// too) and its mean absolute deviation, and the same of the pair's
+// correlation over the lag search's span, which the parts are split on.
+// Internal.
 #ifndef BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
 
@@ -24,7 +25,7 @@ void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPai
 // pair never measured.
 Matrix PartLagSpread(const EstimatorState& state);
 
-// The similarity and fused methods' part statistics: adds one update's
+// The parts' correlation statistics (every method's): adds one update's
 // correlations over each channel's span of `windows` (the lag search's, w +
 // 2T samples), for the ordered pairs in `searched` or, empty, all; a pair
 // with a flat span is not measured. Needs the state's part_similarity arrays.

@@ -69,7 +69,7 @@ TEST(ThreadLimits, ThreadsThatCannotStartGiveTheSameBytesNotAnAbort) {
   }
 }
 
-// A few rows of 20,000 columns would need about 54 GB of n x n statistics:
+// A few rows of 20,000 columns would need about 64 GB of n x n statistics:
 // refused up front, naming the limit and how to raise it.
 TEST(MemoryLimits, AnEstimatorTooLargeForTheLimitIsRefusedBeforeItAllocates) {
   TempDir dir;
@@ -83,7 +83,7 @@ TEST(MemoryLimits, AnEstimatorTooLargeForTheLimitIsRefusedBeforeItAllocates) {
   const CommandResult given = RunCommand(kCli + " estimate " + dir / "wide.csv" + " --max-memory 2", dir);
   EXPECT_EQ(given.exit_code, 1);
   EXPECT_EQ(given.err, "bodyschema: error: " + dir / "wide.csv" +
-                           ": 20000 sensors need about 54.4 GB for their n x n statistics, more "
+                           ": 20000 sensors need about 64 GB for their n x n statistics, more "
                            "than --max-memory (2 GB); give --max-memory GB to go on anyway\n");
   const CommandResult events = RunCommand(
       kCli + " estimate " + dir / "wide.csv" + " --format arrivals --max-memory 2", dir);

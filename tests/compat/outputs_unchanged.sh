@@ -15,8 +15,8 @@
 # added the candidate pairs: the version, nearest_pairs 0 and the group's
 # length 0; and when version 8 added the activity's window: the version and
 # activity_window 0: these methods keep no activity; and when version 9 added
-# the similarity methods' part statistics: the version and the group's
-# length 0).
+# the parts' correlation statistics: the version and the new group, which
+# every method keeps).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

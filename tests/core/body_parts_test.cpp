@@ -307,13 +307,14 @@ TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
   EXPECT_EQ(FindBodyParts(chassis.LagSpread()).num_parts, 1);
 }
 
-// The similarity and fused methods split on the pairs' correlation spreads:
-// a turret that scans on a turning chassis is found (its lags swing with
-// its speed, so their spread within it is as large as across), and the
-// chassis alone stays one part.
+// Every method splits on the pairs' correlation spreads: a turret that scans
+// on a turning chassis is found (its lags swing with its speed, so their
+// spread within it is as large as across), and the chassis alone stays one
+// part.
 TEST(FindBodyParts, TheCorrelationSpreadsFindAScanningTurret) {
   const std::vector<int> truth = {1, 1, 1, 1, 1, 1, 2, 2, 2, 2};
-  for (EstimatorMethod method : {EstimatorMethod::kSimilarity, EstimatorMethod::kFused}) {
+  for (EstimatorMethod method : {EstimatorMethod::kPaper, EstimatorMethod::kRobust,
+                                 EstimatorMethod::kSimilarity, EstimatorMethod::kFused}) {
     EstimatorOptions options = EstimatorOptions::Khepera();
     options.method = method;
     for (unsigned seed : {3u, 5u}) {
@@ -323,7 +324,7 @@ TEST(FindBodyParts, TheCorrelationSpreadsFindAScanningTurret) {
       const PartEvidence evidence = estimator.PartSpread();
       EXPECT_EQ(evidence.silhouette_needed, kPartSilhouetteCorrelation);
       const BodyParts parts = FindBodyParts(evidence);
-      EXPECT_EQ(parts.part, truth) << "silhouette " << parts.silhouette;
+      EXPECT_EQ(parts.part, truth) << EstimatorMethodName(method) << " " << parts.silhouette;
       EXPECT_LT(evidence.spread(0, 1), 0.5 * evidence.spread(0, 6));
       std::vector<double> chassis_rows;
       for (size_t t = 0; t < rows.size() / 10; ++t) {
@@ -331,14 +332,10 @@ TEST(FindBodyParts, TheCorrelationSpreadsFindAScanningTurret) {
       }
       TdoaEstimator chassis(6, options);
       chassis.AddBlock(chassis_rows);
-      EXPECT_EQ(FindBodyParts(chassis.PartSpread()).num_parts, 1) << seed;
+      EXPECT_EQ(FindBodyParts(chassis.PartSpread()).num_parts, 1)
+          << EstimatorMethodName(method) << " " << seed;
     }
   }
-  // the paper's method splits on the lag spreads, with their own threshold
-  TdoaEstimator paper(10, EstimatorOptions::Khepera());
-  paper.AddBlock(TwoPartRecording(3000, 3));
-  EXPECT_EQ(paper.PartSpread().spread.data, paper.LagSpread().data);
-  EXPECT_EQ(paper.PartSpread().silhouette_needed, kPartSilhouette);
 }
 
 // The correlation spreads against their definition, update by update: each

@@ -97,17 +97,16 @@ TEST_P(CandidateSearch, KeptPairsGetTheAllPairsBitsAndTheOthersNone) {
       const size_t ij = static_cast<size_t>(i) * n + j;
       if (!history.ever.count(p)) {
         EXPECT_EQ(b.part_count[ij], 0) << i << "," << j;
-        if (b.options.similarity_sums()) EXPECT_EQ(b.part_similarity_count[ij], 0);
+        EXPECT_EQ(b.part_similarity_count[ij], 0) << i << "," << j;
         EXPECT_EQ(counts_b[ij], 0) << i << "," << j;
       } else if (history.always.count(p)) {
         EXPECT_EQ(b.part_count[ij], a.part_count[ij]) << i << "," << j;
         EXPECT_EQ(counts_b[ij], counts_a[ij]) << i << "," << j;
         EXPECT_EQ(lag_b[ij], lag_a[ij]) << i << "," << j;
         EXPECT_EQ(b.part_lag_mean[ij], a.part_lag_mean[ij]) << i << "," << j;
-        if (b.options.similarity_sums()) {  // and their correlations' spreads
-          EXPECT_EQ(b.part_similarity_count[ij], a.part_similarity_count[ij]) << i << "," << j;
-          EXPECT_EQ(b.part_similarity_spread[ij], a.part_similarity_spread[ij]) << i << "," << j;
-        }
+        // and their correlations' spreads
+        EXPECT_EQ(b.part_similarity_count[ij], a.part_similarity_count[ij]) << i << "," << j;
+        EXPECT_EQ(b.part_similarity_spread[ij], a.part_similarity_spread[ij]) << i << "," << j;
         measured_always += counts_a[ij] > 0;
       } else {
         EXPECT_LE(b.part_count[ij], a.part_count[ij]) << i << "," << j;

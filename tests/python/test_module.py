@@ -220,7 +220,7 @@ def test_body_parts_are_the_command_lines(tmp_path):
     assert bodyschema.body_parts(spread, num_parts=3)["num_parts"] == 3
     with pytest.raises(ValueError, match=r"^body parts: 11 parts of 10 sensors$"):
         bodyschema.body_parts(spread, num_parts=11)
-    # the fused method splits on its correlation spreads, as its command line does
+    # every method splits on its correlation spreads, as the command line does
     result = cli("estimate", path, "--method", "fused", "--parts", tmp_path / "fused.csv")
     assert result.returncode == 0, result.stderr
     fused = bodyschema.Estimator(10, method="fused")
