@@ -106,7 +106,7 @@ ExperimentPlan PlanExperiment(const ExperimentArgs& args) {
     if (args.which == c.robot) options.conditions.push_back(c);
   }
   // body parts: the two-part robots, with the paper's method and, when it
-  // runs, the fused one (its parts from the correlations)
+  // runs, the fused one (whose span follows the motion's period)
   experiment::ExperimentOptions parts_options;
   if (std::count(options.methods.begin(), options.methods.end(), EstimatorMethod::kFused)) {
     parts_options.methods = {EstimatorMethod::kPaper, EstimatorMethod::kFused};

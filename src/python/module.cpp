@@ -368,8 +368,8 @@ option, with the command line's message.)doc")
       "its lag_spread, needing 0.35): a dict of num_parts, part (1..K per sensor, numbered in "
       "the order of their first sensor), silhouette and silhouettes (of each split tried, k = "
       "2.. parts; None where a part would be one sensor). num_parts 0 chooses the fewest parts "
-      "whose split reaches silhouette_needed (docs/method.md, \"Body parts\"). Raises "
-      "ValueError on a bad matrix, count or threshold.");
+      "whose split reaches silhouette_needed, more only if they score 0.1 higher "
+      "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix, count or threshold.");
   m.def("plot",
         [](const Array& positions, const std::string& path,
            std::optional<std::vector<std::string>> names, std::optional<Array> truth) {
