@@ -17,7 +17,11 @@ import os
 import re
 import statistics
 import subprocess
+import sys
 from concurrent.futures import ThreadPoolExecutor
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from cues import seeds  # noqa: E402  "11-20" as a range
 
 # name, scenario, preset, bodies in the model
 CASES = [
@@ -64,13 +68,11 @@ def main():
     parser.add_argument("--estimate-args", default="")
     args = parser.parse_args()
     args.methods = args.methods.split(",")
-    first, _, last = args.seeds.partition("-")
-    seeds = range(int(first), int(last or first) + 1)
     cases = [c for c in CASES if not args.cases or c[0] in args.cases.split(",")]
     os.makedirs(args.work, exist_ok=True)
     with ThreadPoolExecutor(args.jobs) as pool:
         results = list(pool.map(lambda cs: run_case(args, *cs),
-                                [(c, s) for c in cases for s in seeds]))
+                                [(c, s) for c in cases for s in seeds(args.seeds)]))
     print("| case | " + " | ".join(args.methods) + " |")
     print("|---|" + "---|" * len(args.methods))
     for name, _, _, bodies in cases:

@@ -23,6 +23,11 @@ double Band(const RestLevels& rest, int sensor) {
   return kActiveNoiseSigmas * kNoiseSigmaPerMedianStep * rest.step[sensor];
 }
 
+// Whether a reading of `sensor` is active: beyond its band about its rest level.
+bool Active(const RestLevels& rest, int sensor, double reading) {
+  return std::abs(reading - rest.level[sensor]) > Band(rest, sensor);
+}
+
 // Sensor c's rest level and step from its kept blocks.
 void RestOf(const EstimatorState& state, int c, RestLevels* rest, std::vector<double>* scratch) {
   const size_t first = static_cast<size_t>(c) * kRestHistory;
@@ -53,12 +58,11 @@ void MeasureBlock(EstimatorState* state, RestLevels* rest, std::vector<double>* 
     RestOf(*state, c, rest, scratch);
     // the readings at rest, as offsets from the similarity's shift (fixed
     // per sensor, so blocks of other rest levels pool)
-    const double level = rest->level[c], band = Band(*rest, c);
-    const double shift = state->similarity_shift[c];
+    const double level = rest->level[c], shift = state->similarity_shift[c];
     int64_t at_rest = 0;
     double sum = 0.0, square = 0.0, beyond = 0.0;
     for (double v : block) {
-      if (std::abs(v - level) > band) {
+      if (Active(*rest, c, v)) {
         beyond += std::abs(v - level);
         continue;
       }
@@ -84,7 +88,7 @@ void AddActivity(EstimatorState* state, const RestLevels& rest, int back, Sample
     const double* row =
         state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
     for (int c = 0; c < n; ++c) {
-      activity[c] += std::abs(row[c] - rest.level[c]) > Band(rest, c) ? 1.0 : 0.0;
+      activity[c] += Active(rest, c, row[c]) ? 1.0 : 0.0;
     }
   }
   for (int c = 0; c < n; ++c) {
@@ -109,7 +113,7 @@ int ChooseActivityWindow(const EstimatorState& state, const RestLevels& rest) {
     std::vector<double> own;
     for (int k = 0; k < L; ++k) {
       const double v = state.ring[static_cast<size_t>((state.ring_head + k) % L) * n + c];
-      if (std::abs(v - rest.level[c]) > Band(rest, c)) {
+      if (Active(rest, c, v)) {
         ++run;
         continue;
       }

@@ -137,26 +137,26 @@ Matrix PartSimilaritySpread(const EstimatorState& state) {
 void CheckPairCounts(const EstimatorState& s) {
   const size_t n = s.num_sensors;
   const double limit = s.options.searched_lag() * (1.0 + 1e-9);
+  // a running spread (AddToRunningSpread) of values in [low, high]: none on
+  // the diagonal, zeros until its first value
+  auto spread_in_range = [&](int64_t count, double mean, double spread, bool diagonal, double low,
+                             double high) {
+    return count >= 0 && count <= s.updates && !(diagonal && count != 0) && mean >= low &&
+           mean <= high && spread >= 0.0 && spread <= high - low &&
+           !(count == 0 && (mean != 0.0 || spread != 0.0));
+  };
   for (size_t ij = 0; ij < n * n; ++ij) {
     const bool diagonal = ij % (n + 1) == 0;
     const int64_t count = s.valid_count[ij];
     if (count < 0 || count > s.updates || (diagonal && count != 0)) {
       Inconsistent("valid_count out of range");
     }
-    const int64_t parts = s.part_count[ij];
-    const double mean = s.part_lag_mean[ij], spread = s.part_lag_spread[ij];
-    if (parts < 0 || parts > s.updates || (diagonal && parts != 0) ||
-        !(mean >= 0.0 && mean <= limit) || !(spread >= 0.0 && spread <= limit) ||
-        (parts == 0 && (mean != 0.0 || spread != 0.0))) {
+    if (!spread_in_range(s.part_count[ij], s.part_lag_mean[ij], s.part_lag_spread[ij], diagonal,
+                         0.0, limit)) {
       Inconsistent("part statistics out of range");
     }
-  }
-  for (size_t ij = 0; ij < s.part_similarity_count.size(); ++ij) {
-    const int64_t count = s.part_similarity_count[ij];
-    const double mean = s.part_similarity_mean[ij], spread = s.part_similarity_spread[ij];
-    if (count < 0 || count > s.updates || (ij % (n + 1) == 0 && count != 0) ||
-        !(mean >= -1.0 && mean <= 1.0) || !(spread >= 0.0 && spread <= 2.0) ||
-        (count == 0 && (mean != 0.0 || spread != 0.0))) {
+    if (!spread_in_range(s.part_similarity_count[ij], s.part_similarity_mean[ij],
+                         s.part_similarity_spread[ij], diagonal, -1.0, 1.0)) {
       Inconsistent("part similarity statistics out of range");
     }
   }

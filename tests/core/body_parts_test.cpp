@@ -257,6 +257,15 @@ std::vector<double> TwoPartRecording(int num_samples, unsigned seed, bool scanni
   return rows;
 }
 
+// The chassis' six sensors alone, of a TwoPartRecording's rows.
+std::vector<double> ChassisOnly(const std::vector<double>& rows) {
+  std::vector<double> six;
+  for (size_t t = 0; t < rows.size() / 10; ++t) {
+    six.insert(six.end(), rows.begin() + 10 * t, rows.begin() + 10 * t + 6);
+  }
+  return six;
+}
+
 TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
   // the paper's lag range, and the robust method's own: the median of the
 
@@ -298,12 +307,7 @@ TEST(FindBodyParts, SeparatesAChassisFromATurretThatTurnsOnIt) {
   // a one-part body: the chassis' six alone
   EstimatorOptions options = EstimatorOptions::Khepera();
   TdoaEstimator chassis(6, options);
-  const std::vector<double> rows = TwoPartRecording(8000, 4);
-  std::vector<double> first_six;
-  for (size_t t = 0; t < rows.size() / 10; ++t) {
-    first_six.insert(first_six.end(), rows.begin() + 10 * t, rows.begin() + 10 * t + 6);
-  }
-  chassis.AddBlock(first_six);
+  chassis.AddBlock(ChassisOnly(TwoPartRecording(8000, 4)));
   EXPECT_EQ(FindBodyParts(chassis.LagSpread()).num_parts, 1);
 }
 
@@ -326,12 +330,8 @@ TEST(FindBodyParts, TheCorrelationSpreadsFindAScanningTurret) {
       const BodyParts parts = FindBodyParts(evidence);
       EXPECT_EQ(parts.part, truth) << EstimatorMethodName(method) << " " << parts.silhouette;
       EXPECT_LT(evidence.spread(0, 1), 0.5 * evidence.spread(0, 6));
-      std::vector<double> chassis_rows;
-      for (size_t t = 0; t < rows.size() / 10; ++t) {
-        chassis_rows.insert(chassis_rows.end(), rows.begin() + 10 * t, rows.begin() + 10 * t + 6);
-      }
       TdoaEstimator chassis(6, options);
-      chassis.AddBlock(chassis_rows);
+      chassis.AddBlock(ChassisOnly(rows));
       EXPECT_EQ(FindBodyParts(chassis.PartSpread()).num_parts, 1)
           << EstimatorMethodName(method) << " " << seed;
     }
