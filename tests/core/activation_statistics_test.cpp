@@ -358,6 +358,7 @@ TEST(ActivationStatistics, StatesItCannotHaveWrittenAreRefused) {
        {"block statistics", [](EstimatorState& s) { s.block_rest_square[5] = -1.0; }},
        {"activity_products", [](EstimatorState& s) { s.activity_products[6 * 1 + 0] = 0.5; }},
        {"activity_products", [](EstimatorState& s) { s.activity_products[1] = -0.5; }},
+       {"activity window is unset", [](EstimatorState& s) { s.options.activity_window = 0; }},
        {"block_level", [](EstimatorState& s) { s.block_level.pop_back(); }}});
   EXPECT_NO_THROW(TdoaEstimator{estimator.state()});
 }

@@ -237,6 +237,12 @@ TEST(TdoaEstimator, InconsistentStateIsRefused) {
       {"tdoa_average", [](EstimatorState& s) { s.tdoa_average[2] = -1.0; }},
       {"correlation_average", [](EstimatorState& s) { s.correlation_average[3] = std::nan(""); }},
       {"robust method's statistics", [](EstimatorState& s) { s.edge_count.assign(25, 0); }},
+      {"part similarit", [](EstimatorState& s) { s.part_similarity_spread.pop_back(); }},
+      {"part similarity", [](EstimatorState& s) { s.part_similarity_mean[1] = 1.5; }},
+      {"part similarity", [](EstimatorState& s) { s.part_similarity_mean[2] = NAN; }},
+      {"part similarity", [](EstimatorState& s) { s.part_similarity_spread[3] = -0.1; }},
+      {"part similarity", [](EstimatorState& s) { s.part_similarity_count[0] = 1; }},
+      {"part similarity", [](EstimatorState& s) { s.part_similarity_count[1] = s.updates + 1; }},
   });
   EstimatorState bad_options = saved;
   bad_options.options.window = 1;
