@@ -103,6 +103,7 @@ bodyschema_library(core SOURCES
   src/core/arrival_model_choice.cpp
   src/core/motion_time_scale.cpp
   src/core/body_parts.cpp
+  src/core/part_cuts.cpp
   src/core/sensor_names.cpp
   src/core/nearest_name.cpp)
 target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
@@ -179,7 +180,7 @@ endif()
 # bodyschema_cli: the commands every build has; bodyschema_cli_sim: simulate
 # and experiment. main.cpp offers the second only with BODYSCHEMA_WITH_SIM.
 find_package(CLI11 CONFIG REQUIRED)
-bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp
+bodyschema_library(cli SOURCES src/cli/estimate_command.cpp src/cli/estimate_summary.cpp src/cli/parts_summary.cpp
   src/cli/estimator_flags.cpp src/cli/bench_command.cpp src/cli/outputs.cpp
   src/cli/progress.cpp src/cli/estimate_arrivals.cpp src/cli/arrival_models.cpp src/cli/estimate_output.cpp
   src/cli/output_frame.cpp src/cli/exit_codes.cpp)

@@ -28,11 +28,14 @@ CASES = [
     ("khepera-turret", "khepera-turret", "khepera", 2),
     ("turret-scan", "khepera-turret-scan", "khepera", 2),
     ("quadruped-two-part", "quadruped-two-part", "quadruped", 2),
+    ("skin-two-patch", "skin-two-patch", "khepera", 2),
     ("khepera-rotate", "khepera-rotate", "khepera", 1),
     ("khepera-random", "khepera-random", "khepera", 1),
     ("khepera-avoid", "khepera-avoid", "khepera", 1),
     ("khepera-follow", "khepera-follow", "khepera", 1),
     ("quadruped-walk", "quadruped-walk", "quadruped", 1),
+    ("skin-stroke", "skin-stroke", "khepera", 1),
+    ("skin-stroke-binary", "skin-stroke-binary", "khepera", 1),
 ]
 METHODS = ("paper", "robust", "similarity", "fused")
 

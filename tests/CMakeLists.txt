@@ -106,6 +106,7 @@ bodyschema_test(core_reference_test
   SOURCES core/mds_test.cpp core/far_field_test.cpp core/published_cases_test.cpp
           core/far_field_reference_test.cpp core/point_source_test.cpp
           core/arrival_model_choice_test.cpp core/cue_fusion_reference_test.cpp
+          core/part_cuts_test.cpp
   LIBS bodyschema_core Eigen3::Eigen LABELS fast)
 bodyschema_test(io_test SOURCES io/csv_test.cpp io/recording_writer_test.cpp io/hostile_input_test.cpp
           io/state_file_test.cpp io/arrivals_csv_test.cpp io/positions_formats_test.cpp

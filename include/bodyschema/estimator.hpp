@@ -158,6 +158,9 @@ class TdoaEstimator {
   void RunUpdate();
 
   EstimatorState state_;
+  // the part signals' sums' scratch (AddPartSignalSample): no allocation per sample
+  std::vector<double> part_signal_values_;
+  std::vector<int> part_signal_nonzero_;
   // the stages (docs/architecture.md): the ring is state_'s; then the time
   // scale, the lag search (of every pair, or of the candidates), the
   // method's pair statistics, the mapper

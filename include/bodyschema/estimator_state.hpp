@@ -76,6 +76,17 @@ struct EstimatorState {
   std::vector<int64_t> part_similarity_count;
   std::vector<double> part_similarity_mean;
   std::vector<double> part_similarity_spread;
+  // Every method, since state version 10, with at most kPartSignalSensors
+  // sensors (body_parts.hpp; else empty and 0), for the parts' cuts: running
+  // sums over every sample of each raw reading less a shift (its first
+  // reading) that keeps them free of cancellation, per sensor the shift and
+  // the sum, per pair (i <= j, n x n row-major, 0 below the diagonal) the
+  // sum of the products; and the samples they hold (= samples_seen, fewer in
+  // a state resumed from an older file: from its next sample).
+  std::vector<double> part_signal_shift;
+  std::vector<double> part_signal_sum;
+  std::vector<double> part_signal_products;
+  int64_t part_signal_count = 0;
   // With options.ego_turn (else empty and 0): the robot's heading (radians,
   // the sum of the turns given) at each slot of the ring, and now.
   std::vector<double> heading_ring;

@@ -100,13 +100,20 @@ struct TouchReading {
 // the cylinder at the angle (row - (rows - 1) / 2) pitch / radius from its
 // top, so neighbours along the surface stay `pitch` apart. More `fingers`
 // (finger, finger1, ...: each strokes on its own) pass through each other.
+// Two `patches` (flat only) make two bodies, side by side along x with a
+// seam of one missing column between them: "skin" holds taxels 0 .. rows x
+// cols - 1 (its patch centred at x = -(cols + 1) pitch / 2), "skin2" the
+// rest (at +(cols + 1) pitch / 2), on a slide joint along y with the
+// position servo skin2_y (finger-strokes shifts it to and fro: body parts).
 struct GeneratedSkin {
   int rows = 0;  // 0: none
   int cols = 0;
   double pitch = 0.01;  // m
   double radius = 0.0;  // m; 0 = flat
   int fingers = 1;
+  int patches = 1;  // 1 or 2
 };
+inline constexpr int kMaxSkinPatches = 2;
 inline constexpr int kMaxSkinTaxels = 65536;
 inline constexpr int kMaxSkinFingers = 10;
 // The rows may span at most this angle round a cylinder (radians, 120

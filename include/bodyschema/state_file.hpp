@@ -23,7 +23,9 @@
 // readings' deviation as float64), and its activity products (float64) with
 // their count (int64); with candidate pairs their two sensors (int64 each) and
 // count (int64); the parts' correlation statistics (count as int64, mean and
-// spread as float64); last, the recording's last time (float64). Each array is
+// spread as float64); up to kPartSignalSensors sensors, the part signals'
+// shift and sum (float64), products (float64) and count (int64); last, the
+// recording's last time (float64). Each array is
 // preceded by its uint64 length where the layout does not fix it. Strings are a
 // uint32 length and bytes. Doubles are stored bit for bit. Version 2 added the
 // method and the robust method's statistics, version 3 follow_changes, its
@@ -31,8 +33,8 @@
 // sensor (it was their mean), version 5 smoothing, neighbours and the
 // similarity method's sums, version 6 its blocks and activity sums, version 7
 // nearest_pairs and the candidate pairs, version 8 activity_window (older
-// files: the smoothing), version 9 the parts' correlation statistics.
-// Versions 4 to 9 are read (a version 4 file has the
+// files: the smoothing), version 9 the parts' correlation statistics,
+// version 10 the part signals' sums. Versions 4 to 10 are read (a version 4 file has the
 // defaults of the options it lacks; a stage an older file lacks starts from
 // zero); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
@@ -46,7 +48,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 9;
+inline constexpr uint32_t kStateFileVersion = 10;
 inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {

@@ -69,39 +69,6 @@ void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>&
 }
 }  // namespace
 
-// "body parts: 2 (...)" and a line per part; against the truth's bodies, the
-// adjusted Rand index.
-void PrintParts(std::ostream& summary, const std::vector<std::string>& names,
-                const BodyParts& parts, bool fixed, const std::vector<std::string>& truth_bodies) {
-  summary << "body parts: " << parts.num_parts;
-  if (fixed) {
-    summary << " (--num-parts)";
-  } else {
-    summary << " (chosen by the mean silhouette of each split of the correlation spreads: ";
-    for (size_t k = 0; k < parts.silhouettes.size(); ++k) {
-      const std::optional<double>& s = parts.silhouettes[k];
-      summary << (k ? ", " : "") << k + 2 << " parts "
-              << (s ? FormatNumber(*s, 3) : std::string("(a part of one sensor)"));
-    }
-    if (parts.silhouettes.empty()) summary << "too few sensors to split";
-    summary << "; a split needs " << FormatNumber(parts.silhouette_needed) << ", more parts "
-            << FormatNumber(kPartSilhouetteGain) << " above fewer)";
-  }
-  summary << "\n";
-  for (int p = 1; p <= parts.num_parts; ++p) {
-    summary << "  part " << p << ":";
-    for (size_t i = 0; i < names.size(); ++i) {
-      if (parts.part[i] == p) summary << ' ' << names[i];
-    }
-    summary << "\n";
-  }
-  if (!truth_bodies.empty()) {
-    summary << "parts against the truth's bodies: adjusted Rand index "
-            << FormatNumber(AdjustedRandIndex(parts.part, NumberedLabels(truth_bodies)), 3)
-            << "\n";
-  }
-}
-
 // With a truth of several bodies: each body's sensors mapped on their own
 // against their true positions (the bodies move relative to each other, so
 // one frame for all is no truth).

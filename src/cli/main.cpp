@@ -252,12 +252,12 @@ void AddEstimateInputOptions(CLI::App* estimate_command, bodyschema::cli::Estima
       "second of the time column, either sign; not a sensor): each lag is measured as the angle "
       "the robot turned over it, a pair's dissimilarity as its chord on a unit circle");
   estimate_command->add_option("--parts", estimate->outputs.parts,
-                               "Find the body parts (a rigid part's sensors keep steady "
-                               "correlations) and write sensor,part here; -o then gives each "
-                               "part's positions in a frame of its own");
+                               "Find the body parts (sensors of parts that move apart are "
+                               "uncorrelated given the others) and write sensor,part here; -o "
+                               "then gives each part's positions in a frame of its own");
   integer_options.Add(estimate_command, "--num-parts", &estimate->method.num_parts,
                       "Body parts: this many (>= 1) instead of the number chosen from the data "
-                      "(by the mean silhouette)");
+                      "(by the cuts, or the mean silhouette)");
   estimate_command->add_option("--resume", estimate->method.resume,
                                "Start from a state file written by --save-state, then read the "
                                "rest of the recording (same sensors; options from the file)");

@@ -69,6 +69,13 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch*
 // same sums. `nonzero` is scratch.
 void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero);
 
+// Pearson's r of every pair from running sums over `count` samples (sums
+// per sensor, products i <= j row-major; the values' shift cancels), 1 on the
+// diagonal; flat sensors (0 for a pair with one, 0 on their diagonal) marked
+// in `flat`.
+Matrix CorrelationsFromSums(int n, double count, const std::vector<double>& sum,
+                            const std::vector<double>& products, std::vector<char>* flat);
+
 // Per sensor, by the rules above (all kContinuous before the first block).
 std::vector<SensorActivity> ClassifySensors(const EstimatorState& state);
 

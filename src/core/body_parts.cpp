@@ -277,7 +277,20 @@ BodyParts FindBodyParts(const Matrix& dissimilarity, int num_parts, double silho
 }
 
 BodyParts FindBodyParts(const PartEvidence& evidence, int num_parts) {
-  return FindBodyParts(evidence.spread, num_parts, evidence.silhouette_needed);
+  BodyParts cut;
+  if (!evidence.signal_correlation.data.empty()) {
+    if (evidence.signal_correlation.rows != evidence.spread.rows) {
+      throw std::invalid_argument("body parts: the correlations and the spreads differ in size");
+    }
+    cut = CutBodyParts(evidence.signal_correlation, num_parts);
+    if (cut.by_cuts && (num_parts >= 1 || cut.num_parts > 1)) return cut;
+  }
+  BodyParts parts = FindBodyParts(evidence.spread, num_parts, evidence.silhouette_needed);
+  // what the cuts found, for the summary
+  parts.cut_tried = cut.cut_tried;
+  parts.link_share = cut.link_share;
+  parts.refused_cut = cut.refused_cut;
+  return parts;
 }
 
 }  // namespace bodyschema

@@ -114,6 +114,7 @@ bool TdoaEstimator::Add(std::span<const double> values, double turn) {
     }
   }
   internal::PushSample(values, turn, &state_);
+  internal::AddPartSignalSample(values, &state_, &part_signal_values_, &part_signal_nonzero_);
   pair_statistics_->AddSample(&state_);
   if (!internal::UpdateDue(state_)) return false;
   RunUpdate();
@@ -198,7 +199,8 @@ Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
 Matrix TdoaEstimator::LagSpread() const { return internal::PartLagSpread(state_); }
 
 PartEvidence TdoaEstimator::PartSpread() const {
-  return {internal::PartSimilaritySpread(state_), kPartSilhouetteCorrelation};
+  return {internal::PartSimilaritySpread(state_), kPartSilhouetteCorrelation,
+          internal::PartSignalCorrelations(state_)};
 }
 
 }  // namespace bodyschema

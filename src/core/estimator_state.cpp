@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "bodyschema/body_parts.hpp"
 #include "core/activation_statistics.hpp"
 #include "core/pair_statistics.hpp"
 
@@ -50,6 +51,11 @@ constexpr StateArray kPartSimilarities[] = {
     {"part_similarity_count", nullptr, &S::part_similarity_count},
     {"part_similarity_mean", &S::part_similarity_mean},
     {"part_similarity_spread", &S::part_similarity_spread}};
+constexpr StateArray kPartSignalSums[] = {{"part_signal_shift", &S::part_signal_shift},
+                                          {"part_signal_sum", &S::part_signal_sum}};
+constexpr StateArray kPartSignalProducts[] = {{"part_signal_products", &S::part_signal_products}};
+constexpr StateScalar kPartSignalCount[] = {{"part_signal_count", nullptr, &S::part_signal_count}};
+bool PartSignals(const S& s) { return s.num_sensors <= kPartSignalSensors; }
 constexpr StateArray kCandidates[] = {{"candidate_first", nullptr, &S::candidate_first},
                                       {"candidate_second", nullptr, &S::candidate_second}};
 constexpr StateScalar kCandidateCount[] = {{"candidate_count", nullptr, &S::candidate_count}};
@@ -91,6 +97,10 @@ const StateGroup kGroups[] = {
      7},
     {"the part similarities", kPartSimilarities, {},
      Pairs, 9},
+    {"the part signals' sums", kPartSignalSums, {},
+     [](const S& s) { return PartSignals(s) ? static_cast<size_t>(s.num_sensors) : 0; }, 10},
+    {"the part signals' products", kPartSignalProducts, kPartSignalCount,
+     [](const S& s) { return PartSignals(s) ? Pairs(s) : 0; }, 10},
 };
 
 }  // namespace

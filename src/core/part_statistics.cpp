@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/activation_statistics.hpp"
 #include "core/flat_variance.hpp"
 #include "core/measured_pairs.hpp"
 #include "core/pair_statistics.hpp"
@@ -134,6 +135,29 @@ Matrix PartSimilaritySpread(const EstimatorState& state) {
                          state.num_sensors);
 }
 
+void AddPartSignalSample(std::span<const double> values, EstimatorState* state,
+                         std::vector<double>* shifted, std::vector<int>* nonzero) {
+  if (state->part_signal_shift.empty()) return;
+  const size_t n = values.size();
+  std::vector<double>& shift = state->part_signal_shift;
+  if (state->part_signal_count == 0) shift.assign(values.begin(), values.end());
+  std::vector<double>& y = *shifted;
+  y.resize(n);
+  for (size_t c = 0; c < n; ++c) {
+    y[c] = values[c] - shift[c];
+    state->part_signal_sum[c] += y[c];
+  }
+  AddUpperProducts(y, state->part_signal_products.data(), nonzero);
+  ++state->part_signal_count;
+}
+
+Matrix PartSignalCorrelations(const EstimatorState& state) {
+  if (state.part_signal_shift.empty() || state.part_signal_count < 2) return {};
+  std::vector<char> flat;
+  return CorrelationsFromSums(state.num_sensors, static_cast<double>(state.part_signal_count),
+                              state.part_signal_sum, state.part_signal_products, &flat);
+}
+
 void CheckPairCounts(const EstimatorState& s) {
   const size_t n = s.num_sensors;
   const double limit = s.options.searched_lag() * (1.0 + 1e-9);
@@ -160,6 +184,19 @@ void CheckPairCounts(const EstimatorState& s) {
       Inconsistent("part similarity statistics out of range");
     }
   }
+  if (s.part_signal_shift.empty()) return;
+  bool sane = s.part_signal_count >= 0 && s.part_signal_count <= s.samples_seen;
+  for (size_t c = 0; c < n && sane; ++c) {
+    sane = std::isfinite(s.part_signal_shift[c]) && std::isfinite(s.part_signal_sum[c]);
+  }
+  for (size_t i = 0; i < n && sane; ++i) {
+    for (size_t j = 0; j < n && sane; ++j) {
+      const double p = s.part_signal_products[i * n + j];
+      sane = std::isfinite(p) && (j >= i || p == 0.0) && (j != i || p >= 0.0) &&
+             (s.part_signal_count > 0 || p == 0.0);
+    }
+  }
+  if (!sane) Inconsistent("part signal sums out of range");
 }
 
 }  // namespace bodyschema::internal

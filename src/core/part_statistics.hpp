@@ -7,6 +7,7 @@
 #define BODYSCHEMA_SRC_CORE_PART_STATISTICS_HPP_
 
 #include <span>
+#include <vector>
 
 #include "bodyschema/estimator_state.hpp"
 #include "bodyschema/lag_search.hpp"
@@ -35,6 +36,18 @@ void UpdatePartSimilarity(const SensorWindows& windows, std::span<const SensorPa
 // Each pair's correlation spread (unitless, symmetric n x n, zero diagonal),
 // as PartLagSpread of part_similarity_spread.
 Matrix PartSimilaritySpread(const EstimatorState& state);
+
+// The part signals' sums (every method, up to kPartSignalSensors sensors;
+// nothing beyond): adds one sample's raw readings. `shifted` and `nonzero`
+// are scratch.
+void AddPartSignalSample(std::span<const double> values, EstimatorState* state,
+                         std::vector<double>* shifted, std::vector<int>* nonzero);
+
+// Pearson's r of every pair's readings over the samples the sums hold (n x
+// n, 1 on the diagonal, a flat sensor's row 0, as PartEvidence's
+// signal_correlation); empty where the state keeps no sums or they hold
+// fewer than two samples.
+Matrix PartSignalCorrelations(const EstimatorState& state);
 
 // Throws (Inconsistent) if a count or an average is out of range; checks
 // valid_count too, which every method keeps.

@@ -58,9 +58,8 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
   AddActivationSample(state, &rest_, &scratch_);
 }
 
-// Pearson's r of every pair from running sums over `count` samples (sums
-// per sensor, products i <= j row-major; the values' shift cancels), 1 on the
-// diagonal; flat sensors (0 for a pair with one) marked in `flat`.
+}  // namespace
+
 Matrix CorrelationsFromSums(int n, double count, const std::vector<double>& sum,
                             const std::vector<double>& products, std::vector<char>* flat) {
   Matrix r(n, n);
@@ -85,6 +84,8 @@ Matrix CorrelationsFromSums(int n, double count, const std::vector<double>& sum,
   }
   return r;
 }
+
+namespace {
 
 Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
                                           std::vector<char>* flat) const {

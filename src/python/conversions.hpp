@@ -74,7 +74,7 @@ std::optional<T> NumberKeyword(const py::object& value, const std::string& keywo
 // (large_array_bindings.cpp).
 std::optional<int> PairsKeyword(const py::object& value);
 
-// The error measures, frames, scale and exports (geometry_bindings.cpp).
+// The error measures, frames, scale, exports and body parts (geometry_bindings.cpp).
 void BindGeometry(py::module_& m);
 // The arrival times (arrivals_bindings.cpp).
 void BindArrivals(py::module_& m);

@@ -1,6 +1,7 @@
 // The geometry of the Python module: the error measures (eq. 8, Procrustes),
 // the frames (frames.hpp), the known-distance scale and the export formats
-// (positions_formats.hpp), bound by BindGeometry.
+// (positions_formats.hpp) and the body parts (body_parts.hpp), bound by
+// BindGeometry.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bodyschema/body_parts.hpp"
 #include "bodyschema/error_measures.hpp"
 #include "bodyschema/frames.hpp"
 #include "bodyschema/output_file.hpp"
@@ -143,10 +145,50 @@ void BindExports(py::module_& m) {
       "`frame` is the sentence the header states (\"\": the estimate's own).");
 }
 
+void BindBodyParts(py::module_& m) {
+  m.def(
+      "body_parts",
+      [](const Array& spread, int num_parts, double silhouette_needed,
+         std::optional<Array> signal_correlation) {
+        PartEvidence evidence{ToMatrix(spread, "spread"), silhouette_needed, {}};
+        if (signal_correlation) {
+          evidence.signal_correlation = ToMatrix(*signal_correlation, "signal_correlation");
+        }
+        const BodyParts parts = signal_correlation
+                                    ? FindBodyParts(evidence, num_parts)
+                                    : FindBodyParts(evidence.spread, num_parts, silhouette_needed);
+        py::dict d;
+        d["num_parts"] = parts.num_parts;
+        py::array_t<int> labels(static_cast<py::ssize_t>(parts.part.size()));
+        std::copy(parts.part.begin(), parts.part.end(), labels.mutable_data());
+        d["part"] = labels;
+        d["silhouette"] = parts.silhouette;
+        d["silhouettes"] = parts.silhouettes;
+        d["by_cuts"] = parts.by_cuts;
+        d["link_share"] = parts.link_share;
+        d["cuts"] = parts.cuts;
+        d["refused_cut"] = parts.refused_cut;
+        return d;
+      },
+      py::arg("spread"), py::arg("num_parts") = 0, py::arg("silhouette_needed") = kPartSilhouette,
+      py::kw_only(), py::arg("signal_correlation") = py::none(),
+      "Body parts from a snapshot's part_spread (n x n) and its part_silhouette_needed (or "
+      "its lag_spread, needing 0.35): a dict of num_parts, part (1..K per sensor, numbered in "
+      "the order of their first sensor), silhouette and silhouettes (of each split tried, k = "
+      "2.. parts; None where a part would be one sensor). num_parts 0 chooses the fewest parts "
+      "whose split reaches silhouette_needed, more only if they score 0.1 higher "
+      "(docs/method.md, \"Body parts\"). With signal_correlation (a snapshot's "
+      "part_signal_correlation) the partial correlations are cut first, as estimate --parts "
+      "does: by_cuts says whether they decided, link_share, cuts (each cut made) and "
+      "refused_cut (the best refused, or None) what they found. Raises ValueError on a bad "
+      "matrix, count or threshold.");
+}
+
 }  // namespace
 
 void BindGeometry(py::module_& m) {
   BindErrorMeasures(m);
+  BindBodyParts(m);
   BindFrames(m);
   BindExports(m);
 }

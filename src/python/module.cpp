@@ -150,6 +150,9 @@ class PyEstimator {
     const PartEvidence parts = estimator_.PartSpread();
     d["part_spread"] = ToNumpy(parts.spread);
     d["part_silhouette_needed"] = parts.silhouette_needed;
+    d["part_signal_correlation"] = parts.signal_correlation.data.empty()
+                                       ? py::object(py::none())
+                                       : py::object(ToNumpy(parts.signal_correlation));
     d["status"] = MappingStatusName(s.status);
     d["message"] = s.message;
     if (!s.restart_count.empty()) {
@@ -349,27 +352,6 @@ option, with the command line's message.)doc")
   bodyschema::python::BindGeometry(m);
   bodyschema::python::BindArrivals(m);
   bodyschema::python::BindLargeArrays(m);
-  m.def(
-      "body_parts",
-      [](const Array& spread, int num_parts, double silhouette_needed) {
-        const BodyParts parts =
-            FindBodyParts(ToMatrix(spread, "spread"), num_parts, silhouette_needed);
-        py::dict d;
-        d["num_parts"] = parts.num_parts;
-        py::array_t<int> labels(static_cast<py::ssize_t>(parts.part.size()));
-        std::copy(parts.part.begin(), parts.part.end(), labels.mutable_data());
-        d["part"] = labels;
-        d["silhouette"] = parts.silhouette;
-        d["silhouettes"] = parts.silhouettes;
-        return d;
-      },
-      py::arg("spread"), py::arg("num_parts") = 0, py::arg("silhouette_needed") = kPartSilhouette,
-      "Body parts from a snapshot's part_spread (n x n) and its part_silhouette_needed (or "
-      "its lag_spread, needing 0.35): a dict of num_parts, part (1..K per sensor, numbered in "
-      "the order of their first sensor), silhouette and silhouettes (of each split tried, k = "
-      "2.. parts; None where a part would be one sensor). num_parts 0 chooses the fewest parts "
-      "whose split reaches silhouette_needed, more only if they score 0.1 higher "
-      "(docs/method.md, \"Body parts\"). Raises ValueError on a bad matrix, count or threshold.");
   m.def("plot",
         [](const Array& positions, const std::string& path,
            std::optional<std::vector<std::string>> names, std::optional<Array> truth) {

@@ -334,13 +334,15 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
   doc.Heading(2, "Body parts");
   doc.Paragraph(
       "The paper's abstract says sensors on one body part can be told apart. At the end of each "
-      "run the sensors are clustered on the spread of each pair's correlation over the lag "
-      "search's span (a correlation does not swing with a part's speed, a lag does; "
-      "docs/method.md, \"Body parts\"); the number of parts is the fewest whose split's mean "
-      "silhouette reaches " + FormatNumber(kPartSilhouetteCorrelation) + " (more parts only if "
-      "they score " + FormatNumber(kPartSilhouetteGain) + " higher), else one. The adjusted Rand "
-      "index (ARI) compares the parts with the bodies the sensors sit on in the model: 1 is the "
-      "same grouping, about 0 chance. The two-part robots run for this table only, same seeds.");
+      "run the sensors are cut on their signals' partial correlations (a light sensor reads "
+      "linearly the light seen from its part, so given the others two sensors of different parts "
+      "are uncorrelated; docs/method.md, \"Body parts\"): while the best normalized cut of a part "
+      "is below " + FormatNumber(kPartCutNeeded) + ", it is split. If none is, the sensors are "
+      "clustered on the spread of each pair's correlation over the lag search's span, into the "
+      "fewest parts whose mean silhouette reaches " + FormatNumber(kPartSilhouetteCorrelation) +
+      " (more only if " + FormatNumber(kPartSilhouetteGain) + " higher), else one. The adjusted "
+      "Rand index (ARI) compares the parts with the bodies the sensors sit on in the model: 1 is "
+      "the same grouping, about 0 chance. The two-part robots run for this table only.");
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const Condition& c, const std::vector<RunResult>& runs, EstimatorMethod method) {
     std::map<int, int> found;

@@ -137,7 +137,7 @@ std::string ResolveModel(const std::string& model, const fs::path& scenario_dir)
 
 GeneratedSkin ParseSkin(const json& value) {
   const Fields fields(value, "skin");
-  fields.RejectUnknown({"rows", "cols", "pitch", "radius", "fingers"});
+  fields.RejectUnknown({"rows", "cols", "pitch", "radius", "fingers", "patches"});
   if (!fields.Has("rows")) fields.Fail("rows", "missing");
   if (!fields.Has("cols")) fields.Fail("cols", "missing");
   GeneratedSkin skin;
@@ -146,6 +146,7 @@ GeneratedSkin ParseSkin(const json& value) {
   skin.pitch = fields.Positive("pitch", skin.pitch);
   skin.radius = fields.Number("radius", 0.0);
   skin.fingers = static_cast<int>(fields.Integer("fingers", 1, 1, kMaxSkinFingers));
+  skin.patches = static_cast<int>(fields.Integer("patches", 1, 1, kMaxSkinPatches));
   if (const std::string problem = GeneratedSkinProblem(skin); !problem.empty()) {
     throw sim::ConfigError("'skin': " + problem);
   }

@@ -36,7 +36,9 @@ class FingerStrokes final : public Behaviour {
         area_margin_(p.NonNegative("area_margin")),
         stroke_min_(p.Positive("stroke_min")),
         stroke_max_(p.Positive("stroke_max")),
-        touch_speed_(p.Positive("touch_speed")) {
+        touch_speed_(p.Positive("touch_speed")),
+        shift_(p.NonNegative("shift")),
+        shift_period_(p.Positive("shift_period")) {
     if (speed_max_ < speed_min_) p.Fail("speed_max", "must be >= speed_min");
     if (lift_max_ < lift_min_) p.Fail("lift_max", "must be >= lift_min");
     if (stroke_max_ < stroke_min_) p.Fail("stroke_max", "must be >= stroke_min");
@@ -46,6 +48,7 @@ class FingerStrokes final : public Behaviour {
     for (int f = 0; f == 0 || mj_name2id(m, mjOBJ_BODY, FingerName(f).c_str()) >= 0; ++f) {
       fingers_.push_back(MakeFinger(m, FingerName(f), top));
     }
+    shift_actuator_ = mj_name2id(m, mjOBJ_ACTUATOR, "skin2_y");
     if (area_half_ > 0.0) {
       area_ = {area_half_, area_half_};
     } else {  // the outermost taxels', less the margin
@@ -57,6 +60,7 @@ class FingerStrokes final : public Behaviour {
     }
   }
   void Reset(BehaviourContext& c) override {
+    Shift(c, 0.0);
     for (Finger& f : fingers_) {
       f.target = {0.0, 0.0, Contact(f, 0.0) + lift_height_};
       f.height = f.target[2];
@@ -66,6 +70,7 @@ class FingerStrokes final : public Behaviour {
     }
   }
   void Control(BehaviourContext& c) override {
+    Shift(c, c.time + c.step);
     for (Finger& f : fingers_) {
       Control(f, c);
       Apply(f, c);
@@ -84,6 +89,13 @@ class FingerStrokes final : public Behaviour {
     std::array<double, 2> direction{};
     double speed = 0.0, stroke_left = 0.0, lift_left = 0.0;
   };
+
+  // a second patch's servo (skin2_y), where the model has one: to and fro
+  // along y, shift * sin(2 pi t / shift_period), from the truth's pose at 0
+  void Shift(BehaviourContext& c, double time) const {
+    if (shift_actuator_ < 0) return;
+    c.data->ctrl[shift_actuator_] = shift_ * std::sin(2 * kPi * time / shift_period_);
+  }
 
   static std::string FingerName(int f) { return f == 0 ? "finger" : "finger" + std::to_string(f); }
 
@@ -165,14 +177,20 @@ class FingerStrokes final : public Behaviour {
     mju_rotVecQuat(z, local, quat);
     return std::abs(std::abs(z[0]) - 1.0) < 1e-6;
   }
-  // the largest |x| and |y| of the skin's taxel* sites, in its body's frame
+  // the largest |x| and |y| of the taxel* sites of the skin and of its
+  // children (a second patch), in the skin's frame at rest
   static std::array<double, 2> TaxelExtent(const mjModel* m, int skin) {
     std::array<double, 2> extent{0.0, 0.0};
     for (int s = 0; s < m->nsite; ++s) {
       const char* site = mj_id2name(m, mjOBJ_SITE, s);
-      if (m->site_bodyid[s] != skin || !site || std::string(site).rfind("taxel", 0) != 0) continue;
+      const int body = m->site_bodyid[s];
+      if ((body != skin && m->body_parentid[body] != skin) || !site ||
+          std::string(site).rfind("taxel", 0) != 0) {
+        continue;
+      }
       for (int axis = 0; axis < 2; ++axis) {
-        extent[axis] = std::max(extent[axis], std::abs(m->site_pos[3 * s + axis]));
+        const double offset = body == skin ? 0.0 : m->body_pos[3 * body + axis];
+        extent[axis] = std::max(extent[axis], std::abs(m->site_pos[3 * s + axis] + offset));
       }
     }
     return extent;
@@ -182,7 +200,8 @@ class FingerStrokes final : public Behaviour {
   }
 
   double speed_min_, speed_max_, lift_min_, lift_max_, press_depth_, lift_height_, area_half_,
-      area_margin_, stroke_min_, stroke_max_, touch_speed_;
+      area_margin_, stroke_min_, stroke_max_, touch_speed_, shift_, shift_period_;
+  int shift_actuator_ = -1;
   double radius_ = 0.0;           // the cylinder's, m; 0 = a box
   std::array<double, 2> area_{};  // half-sides of the rectangle strokes start in, m
   std::vector<Finger> fingers_;
@@ -201,7 +220,8 @@ std::vector<BehaviourEntry> SkinBehaviours() {
         "time between strokes. Needs the body 'skin' (a box geom, or a cylinder along x, "
         "taxel* sites with touch sensors), the body 'finger' on three slide joints and the "
         "position servos finger_x, finger_y and finger_z; finger1, finger2, ... with theirs "
-        "(finger1_x, ...) stroke too, each on its own.",
+        "(finger1_x, ...) stroke too, each on its own. A second patch's servo skin2_y, where "
+        "the model has one, shifts it by shift sin(2 pi t / shift_period).",
         {{"speed_min", 0.05, "m/s, the slowest stroke"},
          {"speed_max", 0.15, "m/s, the fastest stroke"},
          {"lift_min", 0.1, "s, the shortest pause between strokes"},
@@ -212,7 +232,9 @@ std::vector<BehaviourEntry> SkinBehaviours() {
          {"area_margin", 0.015, "m strokes start inside the outermost taxels, with area_half 0"},
          {"stroke_min", 0.05, "m, the shortest stroke"},
          {"stroke_max", 0.15, "m, the longest stroke"},
-         {"touch_speed", 0.05, "m/s the finger comes down and rises at"}}},
+         {"touch_speed", 0.05, "m/s the finger comes down and rises at"},
+         {"shift", 0.03, "m, the amplitude of a second patch's shift along y (servo skin2_y)"},
+         {"shift_period", 20, "s, the period of that shift"}}},
        MakeBehaviour<FingerStrokes>},
   };
 }

@@ -1,6 +1,7 @@
 // The MJCF of a generated tactile skin (GeneratedSkin, sim.hpp): taxels on a
 // flat patch or round a cylinder, and the finger finger-strokes drives. The
 // flat 16 x 16 patch 1 cm apart is models/skin_patch.xml, byte for byte.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -23,28 +24,36 @@ std::string Format(const char* format, Values... values) {
 
 double Arc(const GeneratedSkin& skin) { return skin.rows * skin.pitch / skin.radius; }
 
-std::string SkinBody(const GeneratedSkin& skin) {
-  const double half_x = skin.cols * skin.pitch / 2 + skin.pitch;
+// One patch's geom `geom` and taxels first .. first + rows x cols - 1,
+// shifted by `offset` along x, in the body being written.
+std::string PatchContents(const GeneratedSkin& skin, const std::string& geom, double offset,
+                          int first) {
+  const double half_x = skin.cols * skin.pitch / 2 + (skin.patches > 1 ? 0.5 : 1.0) * skin.pitch;
   const double half_y = skin.rows * skin.pitch / 2 + skin.pitch;
-  std::string xml = "    <body name=\"skin\" pos=\"0 0 0.05\">\n";
   const bool curved = skin.radius > 0.0;
   // the cylinder's axis along x, its top where the flat patch's is
   const double axis_z = kThickness - skin.radius;
+  std::string xml;
   if (curved) {
     xml += Format(
         "      <geom name=\"skin\" type=\"cylinder\" size=\"%g %g\" pos=\"0 0 %.6f\" "
         "quat=\"0.70710678 0 0.70710678 0\" rgba=\"0.8 0.7 0.6 1\"/>\n",
         skin.radius, half_x, axis_z);
+  } else if (offset == 0.0) {
+    xml +=
+        Format("      <geom name=\"%s\" type=\"box\" size=\"%g %g %g\" rgba=\"0.8 0.7 0.6 1\"/>\n",
+               geom.c_str(), half_x, half_y, kThickness);
   } else {
     xml += Format(
-        "      <geom name=\"skin\" type=\"box\" size=\"%g %g %g\" rgba=\"0.8 0.7 0.6 1\"/>\n",
-        half_x, half_y, kThickness);
+        "      <geom name=\"%s\" type=\"box\" size=\"%g %g %g\" pos=\"%.4f 0 0\" "
+        "rgba=\"0.8 0.7 0.6 1\"/>\n",
+        geom.c_str(), half_x, half_y, kThickness, offset);
   }
   for (int r = 0; r < skin.rows; ++r) {
     for (int c = 0; c < skin.cols; ++c) {
-      const double x = (c - (skin.cols - 1) / 2.0) * skin.pitch;
+      const double x = (c - (skin.cols - 1) / 2.0) * skin.pitch + offset;
       const double y = (r - (skin.rows - 1) / 2.0) * skin.pitch;
-      const int k = r * skin.cols + c;
+      const int k = first + r * skin.cols + c;
       if (!curved) {
         xml += Format(
             "      <site name=\"taxel%d\" type=\"box\" pos=\"%.4f %.4f %g\" size=\"%g %g %g\"/>\n",
@@ -61,7 +70,24 @@ std::string SkinBody(const GeneratedSkin& skin) {
           std::cos(angle / 2), -std::sin(angle / 2), skin.pitch / 2, skin.pitch / 2, kThickness);
     }
   }
-  return xml + "    </body>\n";
+  return xml;
+}
+
+// The patches: "skin" fixed in the world; a second one, "skin2", its child
+// on a slide joint along y (stiff servo, damped, so that the finger's
+// friction moves it by a fraction of a millimetre).
+std::string SkinBody(const GeneratedSkin& skin) {
+  std::string xml = "    <body name=\"skin\" pos=\"0 0 0.05\">\n";
+  if (skin.patches == 1) return xml + PatchContents(skin, "skin", 0.0, 0) + "    </body>\n";
+  const double offset = (skin.cols + 1) * skin.pitch / 2;
+  xml += PatchContents(skin, "skin", -offset, 0);
+  xml += "      <body name=\"skin2\">\n";
+  xml += "        <joint name=\"skin2_y\" type=\"slide\" axis=\"0 1 0\" damping=\"40\"/>\n";
+  const std::string second = PatchContents(skin, "skin2", offset, skin.rows * skin.cols);
+  for (size_t at = 0, end; (end = second.find('\n', at)) != std::string::npos; at = end + 1) {
+    xml += "  " + second.substr(at, end + 1 - at);  // indented in the child body
+  }
+  return xml + "      </body>\n    </body>\n";
 }
 
 // The fingertip: a dome of radius 1.5 cm as spheres of 2.5 mm, rim higher,
@@ -101,10 +127,15 @@ std::string FingerBody(const std::string& name, bool others) {
 
 std::string GeneratedSkinProblem(const GeneratedSkin& skin) {
   if (skin.rows < 1 || skin.cols < 1) return "rows and cols must be >= 1";
-  if (static_cast<int64_t>(skin.rows) * skin.cols > kMaxSkinTaxels) {
-    return "rows x cols is " + std::to_string(static_cast<int64_t>(skin.rows) * skin.cols) +
-           " taxels: at most " + std::to_string(kMaxSkinTaxels);
+  const int64_t taxels = static_cast<int64_t>(skin.rows) * skin.cols * std::max(skin.patches, 1);
+  if (taxels > kMaxSkinTaxels) {
+    return std::string(skin.patches > 1 ? "rows x cols x patches" : "rows x cols") + " is " +
+           std::to_string(taxels) + " taxels: at most " + std::to_string(kMaxSkinTaxels);
   }
+  if (skin.patches < 1 || skin.patches > kMaxSkinPatches) {
+    return "patches must be 1 or " + std::to_string(kMaxSkinPatches);
+  }
+  if (skin.patches > 1 && skin.radius > 0.0) return "two patches need a flat skin (radius 0)";
   if (skin.fingers < 1 || skin.fingers > kMaxSkinFingers) {
     return "fingers must be 1 to " + std::to_string(kMaxSkinFingers);
   }
@@ -127,6 +158,7 @@ std::string GeneratedSkinModel(const GeneratedSkin& skin) {
   std::string xml = "<mujoco model=\"skin_patch\">\n";
   xml += Format("  <!-- generated by bodyschema: a skin of %d x %d taxels %g m apart", skin.rows,
                 skin.cols, skin.pitch);
+  if (skin.patches > 1) xml += Format(" (%d patches)", skin.patches);
   if (skin.fingers > 1) xml += Format(", %d fingers", skin.fingers);
   xml += skin.radius > 0.0 ? Format(" round a cylinder of radius %g m -->\n", skin.radius)
                            : std::string(", flat -->\n");
@@ -153,8 +185,11 @@ std::string GeneratedSkinModel(const GeneratedSkin& skin) {
                     axis, name.c_str(), axis, kp);
     }
   }
+  if (skin.patches > 1) {
+    xml += "    <position name=\"skin2_y\" joint=\"skin2_y\" kp=\"1000\"/>\n";
+  }
   xml += "  </actuator>\n  <sensor>\n";
-  for (int k = 0; k < skin.rows * skin.cols; ++k) {
+  for (int k = 0; k < skin.rows * skin.cols * skin.patches; ++k) {
     xml += Format("    <touch name=\"touch%d\" site=\"taxel%d\"/>\n", k, k);
   }
   return xml + "  </sensor>\n</mujoco>\n";

@@ -37,12 +37,12 @@ TEST(SimulateCli, ListsTheBuiltInScenarios) {
   for (const char* name :
        {"khepera-rotate ", "khepera-random ", "khepera-avoid ", "khepera-follow ",
         "quadruped-walk ", "khepera-turret ", "khepera-turret-scan ", "quadruped-two-part ",
-        "skin-stroke ", "skin-stroke-binary "}) {
+        "skin-stroke ", "skin-stroke-binary ", "skin-two-patch "}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
-  // a heading and ten scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
+  // a heading and eleven scenarios, then the behaviours (tests/sim/behaviour_registry_test.cpp)
   EXPECT_EQ(r.out.substr(0, r.out.find("behaviours")).find("scenarios:"), 0u);
-  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 11);
+  EXPECT_EQ(std::count(r.out.begin(), r.out.begin() + r.out.find("behaviours"), '\n'), 12);
   // then the example scenario files
   for (const char* file : {"tumbling-cube.json ", "waving-arm.json ", "khepera-kiks-rotate.json ",
                            "khepera-rotate-move.json "}) {
@@ -217,7 +217,8 @@ TEST(SimulateCli, TheTurretsPartsAreFoundAndMappedEachOnItsOwn) {
   EXPECT_EQ(truth[10].substr(truth[10].rfind(',')), ",khepera_head");
   const CommandResult parts = run("estimate t.csv --truth truth.csv --parts parts.csv -o pos.csv");
   ASSERT_EQ(parts.exit_code, 0) << parts.err;
-  EXPECT_NE(parts.out.find("body parts: 2 (chosen by the mean silhouette"), std::string::npos)
+  EXPECT_NE(parts.out.find("body parts: 2 (the signals' partial correlations: links share 0."),
+            std::string::npos)
       << parts.out;
   EXPECT_NE(parts.out.find("  part 2: light6 light7 light8 light9\n"), std::string::npos);
   EXPECT_NE(parts.out.find("parts against the truth's bodies: adjusted Rand index 1\n"),
@@ -241,24 +242,37 @@ TEST(SimulateCli, TheTurretsPartsAreFoundAndMappedEachOnItsOwn) {
     EXPECT_NEAR(x, 0.0, 1e-6) << part;
     EXPECT_NEAR(y, 0.0, 1e-6) << part;
   }
-  // a turret that scans on the rotating chassis: its lags swing with its
-  // speed; the fused method's correlation spreads find it
+  // a turret that scans on the rotating chassis (its lags swing with its
+  // speed), and the quadruped's head on its torso: the cuts find both
   ASSERT_EQ(run("simulate khepera-turret-scan --steps 3000 -o s.csv --truth st.csv").exit_code, 0);
   const CommandResult scan = run("estimate s.csv --truth st.csv --method fused --parts sp.csv");
   ASSERT_EQ(scan.exit_code, 0) << scan.err;
-  EXPECT_NE(scan.out.find("body parts: 2 (chosen by the mean silhouette of each split of the "
-                          "correlation spreads"),
-            std::string::npos)
+  EXPECT_NE(scan.out.find("body parts: 2 (the signals' partial correlations"), std::string::npos)
       << scan.out;
   EXPECT_NE(scan.out.find("parts against the truth's bodies: adjusted Rand index 1\n"),
             std::string::npos);
-  // a fixed count, and a one-part robot
+  ASSERT_EQ(run("simulate quadruped-two-part --steps 10000 -o q.csv --truth qt.csv").exit_code, 0);
+  const CommandResult quadruped =
+      run("estimate q.csv --preset quadruped --truth qt.csv --parts qp.csv");
+  EXPECT_NE(quadruped.out.find("body parts: 2 (the signals' partial correlations"),
+            std::string::npos)
+      << quadruped.out;
+  EXPECT_NE(quadruped.out.find("parts against the truth's bodies: adjusted Rand index 1\n"),
+            std::string::npos);
+  // a fixed count, and a one-part robot: no cut, then the spreads' silhouettes
   const CommandResult three = run("estimate t.csv --num-parts 3");
-  EXPECT_NE(three.out.find("body parts: 3 (--num-parts)"), std::string::npos) << three.out;
+  EXPECT_NE(three.out.find("body parts: 3 (--num-parts, the signals' partial correlations: links "
+                           "share 0.363, cut at normalized cuts 0.0679, 0.837)"),
+            std::string::npos)
+      << three.out;
   ASSERT_EQ(run("simulate khepera-rotate --steps 3000 -o r.csv --truth rt.csv").exit_code, 0);
   EXPECT_EQ(Lines(ReadFile(dir / "rt.csv"))[0], "sensor,x,y,z");  // one body: no column
   const CommandResult one = run("estimate r.csv --parts one.csv");
-  EXPECT_NE(one.out.find("body parts: 1 (chosen"), std::string::npos) << one.out;
+  EXPECT_NE(one.out.find("body parts: 1 (the signals' partial correlations: links share 0.714, "
+                         "the best cut 0.858; a cut needs below 0.45; then chosen by the mean "
+                         "silhouette of each split of the correlation spreads: "),
+            std::string::npos)
+      << one.out;
   EXPECT_EQ(Lines(ReadFile(dir / "one.csv"))[8], "light7,1");
 }
 

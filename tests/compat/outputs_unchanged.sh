@@ -16,7 +16,8 @@
 # length 0; and when version 8 added the activity's window: the version and
 # activity_window 0: these methods keep no activity; and when version 9 added
 # the parts' correlation statistics: the version and the new group, which
-# every method keeps).
+# every method keeps; and when version 10 added the part signals' sums: the
+# version and the two new groups, which every method keeps up to 128 sensors).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

@@ -243,6 +243,12 @@ TEST(TdoaEstimator, InconsistentStateIsRefused) {
       {"part similarity", [](EstimatorState& s) { s.part_similarity_spread[3] = -0.1; }},
       {"part similarity", [](EstimatorState& s) { s.part_similarity_count[0] = 1; }},
       {"part similarity", [](EstimatorState& s) { s.part_similarity_count[1] = s.updates + 1; }},
+      {"part signal", [](EstimatorState& s) { s.part_signal_products.pop_back(); }},
+      {"part signal sums", [](EstimatorState& s) { s.part_signal_count = s.samples_seen + 1; }},
+      {"part signal sums", [](EstimatorState& s) { s.part_signal_count = -1; }},
+      {"part signal sums", [](EstimatorState& s) { s.part_signal_products[5] = 0.5; }},
+      {"part signal sums", [](EstimatorState& s) { s.part_signal_products[6] = -1.0; }},
+      {"part signal sums", [](EstimatorState& s) { s.part_signal_sum[2] = INFINITY; }},
   });
   EstimatorState bad_options = saved;
   bad_options.options.window = 1;

@@ -132,7 +132,7 @@ TEST(StateFile, AnotherVersionIsNamed) {
   std::string bytes = SerializeState(SomeState());
   bytes[8] = 1;  // the version's low byte
   EXPECT_EQ(StateErrorOf(bytes),
-            "s.bin: state file version 1; this bodyschema reads versions 4 to 9");
+            "s.bin: state file version 1; this bodyschema reads versions 4 to 10");
 }
 
 std::string FileErrorOf(const std::string& path) {

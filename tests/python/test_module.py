@@ -232,6 +232,18 @@ def test_body_parts_are_the_command_lines(tmp_path):
     assert list(parts["part"]) == [1] * 6 + [2] * 4
     lines = (tmp_path / "fused.csv").read_text().splitlines()
     assert [int(line.split(",")[1]) for line in lines[1:]] == list(parts["part"])
+    # with the signals' correlations the partial correlations are cut first,
+    # as the command line does: the same parts, and what the cuts found
+    r = snapshot["part_signal_correlation"]
+    assert r.shape == (10, 10) and np.allclose(np.diag(r), 1) and np.allclose(r, r.T)
+    cut = bodyschema.body_parts(snapshot["part_spread"],
+                                silhouette_needed=snapshot["part_silhouette_needed"],
+                                signal_correlation=r)
+    assert list(cut["part"]) == [int(line.split(",")[1]) for line in lines[1:]]
+    assert cut["link_share"] > 0.0 and isinstance(cut["by_cuts"], bool)
+    assert all(c < 0.45 for c in cut["cuts"]) and len(cut["cuts"]) == (1 if cut["by_cuts"] else 0)
+    with pytest.raises(ValueError, match=r"^body parts: the correlations and the spreads differ"):
+        bodyschema.body_parts(snapshot["part_spread"], signal_correlation=np.eye(3))
 
 
 def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recording):

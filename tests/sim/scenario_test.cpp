@@ -11,17 +11,16 @@ namespace {
 using testing::TempDir;
 using testing::WriteFile;
 
-TEST(BuiltInScenarios, AreTheFiveOfThePaperThreeOfTwoPartsAndTwoSkins) {
+TEST(BuiltInScenarios, AreTheFiveOfThePaperThreeOfTwoPartsAndThreeSkins) {
   std::vector<std::string> names;
   for (const BuiltInScenario& s : BuiltInScenarios()) {
     names.push_back(s.name);
     EXPECT_FALSE(s.description.empty()) << s.name;
   }
-  EXPECT_EQ(names,
-            (std::vector<std::string>{"khepera-avoid", "khepera-follow", "khepera-random",
-                                      "khepera-rotate", "khepera-turret", "khepera-turret-scan",
-                                      "quadruped-two-part", "quadruped-walk", "skin-stroke",
-                                      "skin-stroke-binary"}));
+  EXPECT_EQ(names, (std::vector<std::string>{
+                       "khepera-avoid", "khepera-follow", "khepera-random", "khepera-rotate",
+                       "khepera-turret", "khepera-turret-scan", "quadruped-two-part",
+                       "quadruped-walk", "skin-stroke", "skin-stroke-binary", "skin-two-patch"}));
 }
 
 TEST(BuiltInScenarios, TheTwoPartRobotsCarrySensorsOnTwoBodies) {

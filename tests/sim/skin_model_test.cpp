@@ -114,6 +114,43 @@ TEST(GeneratedSkin, SeveralFingersPressInSeveralPlacesAtOnce) {
   EXPECT_EQ(sim.warnings(), std::vector<std::string>{});
 }
 
+// Two patches: two bodies, the first's taxels first, the seam one missing
+// column wide; the second shifts along y as finger-strokes drives it (its
+// pose, read as the base body's), while the finger presses both.
+TEST(GeneratedSkin, TwoPatchesAreTwoBodiesAndTheSecondShifts) {
+  Scenario scenario = LoadScenario("skin-two-patch");
+  EXPECT_EQ(scenario.skin.patches, 2);
+  scenario.skin = {6, 3, 0.01, 0.0, 1, 2};
+  scenario.base_body = "skin2";
+  scenario.steps = 1500;
+  Simulation sim(scenario);
+  const std::vector<std::string> bodies = sim.sensor_bodies();
+  ASSERT_EQ(bodies.size(), 36u);
+  EXPECT_EQ(std::count(bodies.begin(), bodies.begin() + 18, "skin"), 18);
+  EXPECT_EQ(std::count(bodies.begin() + 18, bodies.end(), "skin2"), 18);
+  const Matrix p = sim.SensorPositionsInBody();  // each in its own body's frame
+  for (int k = 0; k < 36; ++k) {
+    const int c = k % 3, r = (k % 18) / 3;
+    EXPECT_NEAR(p(k, 0), (c - 1) * 0.01 + (k < 18 ? -0.02 : 0.02), 1e-9) << k;
+    EXPECT_NEAR(p(k, 1), (r - 2.5) * 0.01, 1e-9) << k;
+  }
+  double largest = 0.0, worst = 0.0;
+  std::set<int> touched;
+  for (int step = 0; step < 1500; ++step) {
+    sim.Step();
+    const double shift = 0.03 * std::sin(2 * std::acos(-1.0) * sim.time() / 20);
+    worst = std::max(worst, std::abs(sim.base_pose().position[1] - shift));
+    largest = std::max(largest, std::abs(sim.base_pose().position[1]));
+    for (int k = 0; k < 36; ++k) {
+      if (sim.clean_readings()[k] > 0.5) touched.insert(k < 18 ? 0 : 1);
+    }
+  }
+  EXPECT_GT(largest, 0.025) << "the second patch shifts by up to 3 cm";
+  EXPECT_LT(worst, 0.0015) << "and follows its servo's target";
+  EXPECT_EQ(touched.size(), 2u) << "the finger presses both patches";
+  EXPECT_EQ(GeneratedSkinModel({4, 3, 0.01, 0.0, 1, 1}), GeneratedSkinModel({4, 3, 0.01, 0.0}));
+}
+
 std::string SkinErrorOf(const std::string& skin, const TempDir& dir) {
   WriteFile(dir / "s.json",
             "{\"skin\": " + skin + ", \"behaviour\": {\"type\": \"finger-strokes\"}}");
@@ -143,6 +180,11 @@ TEST(GeneratedSkin, BadSizesAreRefusedNamingTheField) {
       {"{\"rows\": 4, \"cols\": 4, \"depth\": 1}", "'skin.depth': unknown key"},
       {"{\"rows\": 4, \"cols\": 4, \"fingers\": 0}", "'skin.fingers': must be >= 1"},
       {"{\"rows\": 4, \"cols\": 4, \"fingers\": 11}", "'skin.fingers': must be at most 10"},
+      {"{\"rows\": 4, \"cols\": 4, \"patches\": 3}", "'skin.patches': must be at most 2"},
+      {"{\"rows\": 4, \"cols\": 4, \"patches\": 2, \"radius\": 0.1}",
+       "'skin': two patches need a flat skin (radius 0)"},
+      {"{\"rows\": 200, \"cols\": 200, \"patches\": 2}",
+       "'skin': rows x cols x patches is 80000 taxels: at most 65536"},
   };
   for (const auto& [skin, message] : cases) {
     EXPECT_EQ(SkinErrorOf(skin, dir).substr(0, f.size() + 2 + message.size()), f + ": " + message)
