@@ -97,8 +97,9 @@ struct BodyParts {
   double silhouette = 0.0;
   double silhouette_needed = kPartSilhouette;
   std::vector<std::optional<double>> silhouettes;
-  // The partial correlations' cuts, where the evidence had correlations:
-  // their links' share (kPartLinkShare), whether the cuts decided the
+  // The partial correlations' cuts, where the evidence had correlations of
+  // 2 kPartCutSide sensors or more that changed (cut_tried): their links'
+  // share (kPartLinkShare), whether the cuts decided the
   // parts (the share reached, and a cut made or the count fixed), the
   // normalized cut of each split made, in order, and the best one refused
   // (none where no part could be split further).

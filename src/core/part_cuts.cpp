@@ -206,12 +206,12 @@ BodyParts CutBodyParts(const Matrix& correlation, int num_parts) {
   }
   BodyParts parts;
   parts.part.assign(static_cast<size_t>(n), 1);
-  parts.cut_tried = true;
   std::vector<int> live;
   for (int i = 0; i < n; ++i) {
     if (correlation(i, i) == 1.0) live.push_back(i);
   }
-  if (live.size() < 2 * kPartCutSide) return parts;  // nothing to cut
+  if (live.size() < 2 * kPartCutSide) return parts;  // nothing to cut: not tried
+  parts.cut_tried = true;
   const Matrix links = Links(Submatrix(correlation, live));
   parts.link_share = LinkShare(links);
   if (parts.link_share < kPartLinkShare) return parts;

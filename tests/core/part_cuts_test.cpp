@@ -280,6 +280,14 @@ TEST(CutBodyParts, LocalLinksAreNoEvidence) {
   EXPECT_TRUE(found.cut_tried);
   EXPECT_FALSE(found.by_cuts);
   EXPECT_EQ(found.num_parts, 1);
+  // five sensors that changed (of six) are too few to cut into three and three
+  Matrix five(6, 6, 0.3);
+  for (int i = 0; i < 6; ++i) five(i, i) = 1.0;
+  for (int j = 0; j < 6; ++j) five(5, j) = five(j, 5) = 0.0;
+  const BodyParts few = CutBodyParts(five);
+  EXPECT_FALSE(few.cut_tried);
+  EXPECT_FALSE(few.by_cuts);
+  EXPECT_EQ(few.part, std::vector<int>(6, 1));
 }
 
 TEST(CutBodyParts, AFixedCountIsCutTooAndDeadSensorsJoinPartOne) {

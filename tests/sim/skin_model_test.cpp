@@ -205,6 +205,11 @@ TEST(GeneratedSkin, SimulateSizesTheSkinAndRefusesBadSizesInOneLine) {
   const Recording recording = ReadRecordingCsv(dir / "r.csv");
   EXPECT_EQ(recording.sensor_names.size(), 48u);
   EXPECT_EQ(recording.num_samples(), 20);
+  // two patches: --taxels sizes each
+  const testing::CommandResult two = testing::RunCommand(
+      cli + " simulate skin-two-patch --taxels 6x4 --steps 20 -o " + dir / "t.csv", dir);
+  ASSERT_EQ(two.exit_code, 0) << two.err;
+  EXPECT_EQ(ReadRecordingCsv(dir / "t.csv").sensor_names.size(), 48u);
   // a skin too small for the strokes' margin: the scenario's error (exit 1)
   const testing::CommandResult tiny = testing::RunCommand(
       cli + " simulate skin-stroke --taxels 3x5 --steps 5 -o " + dir / "r2.csv", dir);
@@ -223,6 +228,10 @@ TEST(GeneratedSkin, SimulateSizesTheSkinAndRefusesBadSizesInOneLine) {
       {"khepera-rotate --taxels 4x4", "option --taxels: "},
       {"skin-stroke --fingers 0", "option --fingers 0: fingers must be 1 to 10"},
       {"skin-stroke --fingers 99999999999", "option --fingers 99999999999: fingers must be 1 to 10"},
+      {"skin-two-patch --skin-radius 0.05",
+       "option --skin-radius 0.05: two patches need a flat skin (radius 0)"},
+      {"skin-two-patch --taxels 200x200",
+       "option --taxels 200x200: rows x cols x patches is 80000 taxels"},
   };
   for (const auto& [args, message] : bad) {
     const testing::CommandResult r =
