@@ -10,6 +10,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/labels.hpp"
+
 namespace bodyschema {
 namespace {
 
@@ -26,18 +28,6 @@ void CheckDissimilarity(const Matrix& d) {
       }
     }
   }
-}
-
-// Labels renumbered 0.. in the order of their first member.
-template <typename Label>
-std::vector<int> InOrderOfFirst(const std::vector<Label>& labels) {
-  std::map<Label, int> renamed;
-  std::vector<int> out(labels.size());
-  for (size_t i = 0; i < labels.size(); ++i) {
-    auto [it, added] = renamed.emplace(labels[i], static_cast<int>(renamed.size()));
-    out[i] = it->second;
-  }
-  return out;
 }
 
 struct Merge {
@@ -117,7 +107,7 @@ std::vector<int> AverageLinkageClusters(const Matrix& dissimilarity, int k) {
   }
   std::vector<int> labels(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) labels[static_cast<size_t>(i)] = root(i);
-  return InOrderOfFirst(labels);
+  return internal::InOrderOfFirst(labels);
 }
 
 double MeanSilhouette(const Matrix& dissimilarity, const std::vector<int>& labels) {
@@ -126,7 +116,7 @@ double MeanSilhouette(const Matrix& dissimilarity, const std::vector<int>& label
   if (static_cast<int>(labels.size()) != n) {
     throw std::invalid_argument("body parts: one label per point is needed");
   }
-  const std::vector<int> l = InOrderOfFirst(labels);
+  const std::vector<int> l = internal::InOrderOfFirst(labels);
   const int k = *std::max_element(l.begin(), l.end()) + 1;
   if (k < 2) throw std::invalid_argument("body parts: a silhouette needs two clusters or more");
   std::vector<int> members(static_cast<size_t>(k), 0);
@@ -174,7 +164,7 @@ double AdjustedRandIndex(const std::vector<int>& a, const std::vector<int>& b) {
 }
 
 std::vector<int> NumberedLabels(const std::vector<std::string>& labels) {
-  std::vector<int> numbered = InOrderOfFirst(labels);
+  std::vector<int> numbered = internal::InOrderOfFirst(labels);
   for (int& v : numbered) ++v;
   return numbered;
 }

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "bodyschema/body_parts.hpp"
+#include "core/labels.hpp"
 
 namespace bodyschema {
 namespace {
@@ -86,20 +87,25 @@ struct CandidatePart {
   NormalizedCut cut;
 };
 
-CandidatePart WithBestCut(const Matrix& correlation, std::vector<int> members) {
+// `members` and their best cut on `links` (their |partial correlation|).
+CandidatePart WithBestCut(std::vector<int> members, const Matrix& links) {
   CandidatePart part{std::move(members), {}};
   part.cut.value = std::numeric_limits<double>::infinity();
-  if (part.members.size() >= 2 * kPartCutSide) {
-    const Matrix w = Links(Submatrix(correlation, part.members));
-    // a part whose sensors' links all vanished given the others: no cut
-    bool linked = true;
-    for (int i = 0; i < w.rows && linked; ++i) {
-      linked = std::accumulate(w.data.begin() + static_cast<size_t>(i) * w.cols,
-                               w.data.begin() + static_cast<size_t>(i + 1) * w.cols, 0.0) > 0.0;
-    }
-    if (linked) part.cut = BestNormalizedCut(w, kPartCutSide);
+  // a part whose sensors' links all vanished given the others: no cut
+  bool linked = true;
+  for (int i = 0; i < links.rows && linked; ++i) {
+    linked =
+        std::accumulate(links.data.begin() + static_cast<size_t>(i) * links.cols,
+                        links.data.begin() + static_cast<size_t>(i + 1) * links.cols, 0.0) > 0.0;
   }
+  if (linked) part.cut = BestNormalizedCut(links, kPartCutSide);
   return part;
+}
+
+// ... on the partial correlations among `members` alone.
+CandidatePart OnItsOwn(const Matrix& correlation, std::vector<int> members) {
+  const Matrix links = Links(Submatrix(correlation, members));
+  return WithBestCut(std::move(members), links);
 }
 
 }  // namespace
@@ -216,7 +222,7 @@ BodyParts CutBodyParts(const Matrix& correlation, int num_parts) {
   parts.link_share = LinkShare(links);
   if (parts.link_share < kPartLinkShare) return parts;
   parts.by_cuts = true;
-  std::vector<CandidatePart> found = {WithBestCut(correlation, live)};
+  std::vector<CandidatePart> found = {WithBestCut(live, links)};
   const int most = num_parts >= 1 ? num_parts : kMaxChosenParts;
   while (static_cast<int>(found.size()) < most) {
     auto lowest = std::min_element(found.begin(), found.end(), [](const auto& a, const auto& b) {
@@ -232,33 +238,24 @@ BodyParts CutBodyParts(const Matrix& correlation, int num_parts) {
       sides[lowest->cut.side[a]].push_back(lowest->members[a]);
     }
     parts.cuts.push_back(value);
-    *lowest = WithBestCut(correlation, std::move(sides[0]));
-    found.push_back(WithBestCut(correlation, std::move(sides[1])));
+    *lowest = OnItsOwn(correlation, std::move(sides[0]));
+    found.push_back(OnItsOwn(correlation, std::move(sides[1])));
   }
   if (num_parts >= 1 && static_cast<int>(found.size()) < num_parts) {
     parts.by_cuts = false;
     return parts;
   }
   // parts numbered in the order of their first sensor; a sensor that never
-  // changed stays in part 1 (of sensor 0's, if sensor 0 changed)
-  std::sort(found.begin(), found.end(),
-            [](const auto& a, const auto& b) { return a.members.front() < b.members.front(); });
-  std::vector<int> label(static_cast<size_t>(n), 0);
+  // changed joins the first live sensor's part, so part 1
+  std::vector<int> label(static_cast<size_t>(n), -1);
   for (size_t p = 0; p < found.size(); ++p) {
     for (int i : found[p].members) label[static_cast<size_t>(i)] = static_cast<int>(p);
   }
-  const int dead_label = live.empty() ? 0 : label[static_cast<size_t>(live.front())];
-  for (int i = 0; i < n; ++i) {
-    if (correlation(i, i) != 1.0) label[static_cast<size_t>(i)] = dead_label;
+  for (int& l : label) {
+    if (l < 0) l = label[static_cast<size_t>(live.front())];
   }
-  // renumber by first sensor over all sensors
-  std::vector<int> renamed(found.size() + 1, -1);
-  int next = 0;
-  for (int i = 0; i < n; ++i) {
-    int& to = renamed[static_cast<size_t>(label[static_cast<size_t>(i)])];
-    if (to < 0) to = next++;
-    parts.part[static_cast<size_t>(i)] = to + 1;
-  }
+  const std::vector<int> numbered = internal::InOrderOfFirst(label);
+  for (int i = 0; i < n; ++i) parts.part[static_cast<size_t>(i)] = numbered[i] + 1;
   parts.num_parts = static_cast<int>(found.size());
   return parts;
 }

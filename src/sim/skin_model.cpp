@@ -39,15 +39,11 @@ std::string PatchContents(const GeneratedSkin& skin, const std::string& geom, do
         "      <geom name=\"skin\" type=\"cylinder\" size=\"%g %g\" pos=\"0 0 %.6f\" "
         "quat=\"0.70710678 0 0.70710678 0\" rgba=\"0.8 0.7 0.6 1\"/>\n",
         skin.radius, half_x, axis_z);
-  } else if (offset == 0.0) {
-    xml +=
-        Format("      <geom name=\"%s\" type=\"box\" size=\"%g %g %g\" rgba=\"0.8 0.7 0.6 1\"/>\n",
-               geom.c_str(), half_x, half_y, kThickness);
-  } else {
+  } else {  // shifted unless the patch is alone (skin_patch.xml's text)
+    const std::string pos = offset == 0.0 ? "" : Format(" pos=\"%.4f 0 0\"", offset);
     xml += Format(
-        "      <geom name=\"%s\" type=\"box\" size=\"%g %g %g\" pos=\"%.4f 0 0\" "
-        "rgba=\"0.8 0.7 0.6 1\"/>\n",
-        geom.c_str(), half_x, half_y, kThickness, offset);
+        "      <geom name=\"%s\" type=\"box\" size=\"%g %g %g\"%s rgba=\"0.8 0.7 0.6 1\"/>\n",
+        geom.c_str(), half_x, half_y, kThickness, pos.c_str());
   }
   for (int r = 0; r < skin.rows; ++r) {
     for (int c = 0; c < skin.cols; ++c) {
