@@ -12,6 +12,41 @@
 
 namespace bodyschema::internal {
 
+namespace {
+
+// Lags a pass over the samples serves: independent sums, so the adds overlap
+// (one lag's sum is a chain of dependent adds, a few cycles each).
+constexpr int kLagBlock = 8;
+
+// Adds the normalised products at lags first, first + step, ... (`block` of
+// them, each below `length`) to sum[0 .. block). Each lag's products are
+// added in the order of t, as one lag at a time would: the same bits.
+void LagBlockProducts(const double* centred, int length, int first, int step, int block,
+                      double* sum, double power) {
+  double product[kLagBlock] = {};
+  const int last = first + (block - 1) * step;
+  // every lag of the block has the t below length - last
+  if (block == kLagBlock) {
+    for (int t = 0; t + last < length; ++t) {
+      const double* later = centred + t + first;
+      for (int j = 0; j < kLagBlock; ++j) product[j] += centred[t] * later[j * step];
+    }
+  } else {
+    for (int t = 0; t + last < length; ++t) {
+      for (int j = 0; j < block; ++j) product[j] += centred[t] * centred[t + first + j * step];
+    }
+  }
+  for (int j = 0; j < block; ++j) {
+    const int lag = first + j * step;
+    for (int t = std::max(0, length - last); t + lag < length; ++t) {
+      product[j] += centred[t] * centred[t + lag];
+    }
+    sum[j] += product[j] / (length - lag) / power;
+  }
+}
+
+}  // namespace
+
 bool AddAutocorrelation(const double* samples, int num_channels, int length, int step,
                         std::vector<double>* sums) {
   const int lags = static_cast<int>(sums->size()) / std::max(1, num_channels);
@@ -32,12 +67,10 @@ bool AddAutocorrelation(const double* samples, int num_channels, int length, int
     if (!(power > 1e-24 * (mean * mean + 1e-300))) continue;
     counted = true;
     double* sum = sums->data() + static_cast<size_t>(c) * lags;
-    for (int k = 0; k < lags; ++k) {
-      const int lag = k * step;
-      if (lag >= length) break;
-      double product = 0.0;
-      for (int t = 0; t + lag < length; ++t) product += centred[t] * centred[t + lag];
-      sum[k] += product / (length - lag) / power;
+    const int used = std::min(lags, (length - 1) / step + 1);  // lags below the length
+    for (int k = 0; k < used; k += kLagBlock) {
+      const int block = std::min(kLagBlock, used - k);
+      LagBlockProducts(centred.data(), length, k * step, step, block, sum + k, power);
     }
   }
   return counted;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -132,6 +133,49 @@ TEST(TimeScale, AutocorrelationMatchesItsDefinition) {
   std::vector<double> flat(2 * length, 0.25), none(8, 0.0);
   EXPECT_FALSE(internal::AddAutocorrelation(flat.data(), 2, length, 1, &none));
   EXPECT_EQ(none, std::vector<double>(8, 0.0));
+}
+
+// The sums one lag at a time, each lag's products added in the order of t:
+// the loop AddAutocorrelation blocks (its lags a pass), kept to its bits.
+void OneLagAtATime(const std::vector<double>& samples, int channels, int length, int step,
+                   std::vector<double>* sums) {
+  const int lags = static_cast<int>(sums->size()) / channels;
+  std::vector<double> centred(length);
+  for (int c = 0; c < channels; ++c) {
+    const double* x = samples.data() + static_cast<size_t>(c) * length;
+    double mean = 0.0;
+    for (int t = 0; t < length; ++t) mean += x[t];
+    mean /= length;
+    double power = 0.0;
+    for (int t = 0; t < length; ++t) {
+      centred[t] = x[t] - mean;
+      power += centred[t] * centred[t];
+    }
+    power /= length;
+    for (int k = 0; k < lags && k * step < length; ++k) {
+      double product = 0.0;
+      for (int t = 0; t + k * step < length; ++t) product += centred[t] * centred[t + k * step];
+      (*sums)[c * lags + k] += product / (length - k * step) / power;
+    }
+  }
+}
+
+TEST(TimeScale, AutocorrelationHasTheBitsOfOneLagAtATime) {
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  // lags that fill whole blocks, leave a part of one, and run past the length
+  for (const auto& [length, step, lags] : std::vector<std::array<int, 3>>{
+           {200, 3, 20}, {200, 1, 64}, {97, 2, 60}, {500, 4, 91}, {31, 1, 7}, {50, 7, 9}}) {
+    const int channels = 3;
+    std::vector<double> samples(static_cast<size_t>(channels) * length);
+    for (double& v : samples) v = uniform(random) + 2.0;
+    std::vector<double> fast(static_cast<size_t>(channels) * lags, 0.5), slow = fast;
+    ASSERT_TRUE(internal::AddAutocorrelation(samples.data(), channels, length, step, &fast));
+    OneLagAtATime(samples, channels, length, step, &slow);
+    for (size_t k = 0; k < fast.size(); ++k) {
+      EXPECT_EQ(fast[k], slow[k]) << length << " " << step << " " << lags << " at " << k;
+    }
+  }
 }
 
 // Autocorrelation sums of channels that are cosines of the given periods
