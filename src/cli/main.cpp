@@ -401,12 +401,8 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
 #ifdef M_TRIM_THRESHOLD
-  // Keep freed memory for the next update instead of giving it back to the system: with thousands
-  // of sensors every snapshot's n x n matrices would otherwise come back as fresh pages, faulted
-  // in one by one, which took three quarters of a snapshot at 1,024 sensors (docs/results.md).
-  // No block of the main thread is mapped on its own: one n x n matrix of 4,096 sensors (134 MB)
-  // is above the largest threshold glibc takes (32 MB), and each candidates' refresh paid its
-  // page faults afresh.
+  // Keep freed memory (every block in the heap, none given back) for the next update: n x n
+  // matrices would come back as fresh pages, faulted in one by one (docs/results.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

@@ -60,26 +60,49 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
 
 }  // namespace
 
+namespace {
+
+// Each sensor's mean and standard deviation from the sums (0 for a flat
+// one, marked in `flat`; every sensor flat with no sample).
+struct SumMoments {
+  std::vector<double> mean, deviation;
+};
+
+SumMoments MomentsFromSums(int n, double count, const std::vector<double>& sum,
+                           const std::vector<double>& products, std::vector<char>* flat) {
+  flat->assign(static_cast<size_t>(n), 1);
+  SumMoments m{std::vector<double>(n), std::vector<double>(n)};
+  if (count == 0.0) return m;
+  for (int i = 0; i < n; ++i) {
+    m.mean[i] = sum[i] / count;
+    const double square = products[static_cast<size_t>(i) * n + i] / count;
+    const double variance = square - m.mean[i] * m.mean[i];
+    (*flat)[i] = !(variance > kFlatShare * square);
+    m.deviation[i] = (*flat)[i] ? 0.0 : std::sqrt(variance);
+  }
+  return m;
+}
+
+// Pearson's r of sensors i < j, neither flat.
+double PairCorrelation(const SumMoments& m, double count, const std::vector<double>& products,
+                       int n, int i, int j) {
+  const double covariance =
+      products[static_cast<size_t>(i) * n + j] / count - m.mean[i] * m.mean[j];
+  return std::clamp(covariance / (m.deviation[i] * m.deviation[j]), -1.0, 1.0);
+}
+
+}  // namespace
+
 Matrix CorrelationsFromSums(int n, double count, const std::vector<double>& sum,
                             const std::vector<double>& products, std::vector<char>* flat) {
   Matrix r(n, n);
-  flat->assign(static_cast<size_t>(n), 1);
+  const SumMoments m = MomentsFromSums(n, count, sum, products, flat);
   if (count == 0.0) return r;
-  std::vector<double> mean(n), deviation(n);
-  for (int i = 0; i < n; ++i) {
-    mean[i] = sum[i] / count;
-    const double square = products[static_cast<size_t>(i) * n + i] / count;
-    const double variance = square - mean[i] * mean[i];
-    (*flat)[i] = !(variance > kFlatShare * square);
-    deviation[i] = (*flat)[i] ? 0.0 : std::sqrt(variance);
-  }
   for (int i = 0; i < n; ++i) {
     r(i, i) = (*flat)[i] ? 0.0 : 1.0;
     for (int j = i + 1; j < n; ++j) {
       if ((*flat)[i] || (*flat)[j]) continue;
-      const double covariance =
-          products[static_cast<size_t>(i) * n + j] / count - mean[i] * mean[j];
-      r(i, j) = r(j, i) = std::clamp(covariance / (deviation[i] * deviation[j]), -1.0, 1.0);
+      r(i, j) = r(j, i) = PairCorrelation(m, count, products, n, i, j);
     }
   }
   return r;
@@ -99,14 +122,19 @@ Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
                   [](SensorActivity k) { return k == SensorActivity::kContinuous; })) {
     return r;
   }
+  // the activity's r of the event-like pairs only, as CorrelationsFromSums
+  // would give it (no second n x n matrix)
   std::vector<char> inactive;
-  const Matrix activity =
-      CorrelationsFromSums(n, static_cast<double>(state.activity_count), state.activity_sum,
-                           state.activity_products, &inactive);
+  const double count = static_cast<double>(state.activity_count);
+  const SumMoments activity =
+      MomentsFromSums(n, count, state.activity_sum, state.activity_products, &inactive);
   auto event_like = [&](int i) { return kinds[i] == SensorActivity::kEventLike && !inactive[i]; };
   for (int i = 0; i < n; ++i) {
+    if (!event_like(i)) continue;
     for (int j = i + 1; j < n; ++j) {
-      if (event_like(i) && event_like(j)) r(i, j) = r(j, i) = activity(i, j);
+      if (event_like(j)) {
+        r(i, j) = r(j, i) = PairCorrelation(activity, count, state.activity_products, n, i, j);
+      }
     }
   }
   for (int i = 0; i < n; ++i) {

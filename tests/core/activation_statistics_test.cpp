@@ -198,6 +198,42 @@ TEST(ActivationStatistics, TaxelsAreEventLikeAndOtherSignalsAreNot) {
   EXPECT_TRUE(paper.TakeSnapshot().event_like_sensors.empty());
 }
 
+TEST(ActivationStatistics, EventLikePairsCorrelateByTheirActivity) {
+  const int n = 7, smoothing = 5;
+  const std::vector<double> rows = MixedChannels(n, 4000, 7);
+  TdoaEstimator estimator(n, SmallOptions(EstimatorMethod::kSimilarity, smoothing));
+  estimator.AddBlock(rows);
+  const Snapshot snapshot = estimator.TakeSnapshot();
+  const EstimatorState& s = estimator.state();
+  const ReferenceSums want =
+      Reference(rows, n, s.options.buffer_length(), smoothing, s.options.activity_window);
+  // Pearson's r of the activities, from the two-pass reference's sums
+  const double count = static_cast<double>(want.samples);
+  auto activity_r = [&](int i, int j) {
+    auto product = [&](int a, int b) { return want.products[static_cast<size_t>(a) * n + b]; };
+    const double mi = want.activity_sum[i] / count, mj = want.activity_sum[j] / count;
+    const double vi = product(i, i) / count - mi * mi, vj = product(j, j) / count - mj * mj;
+    return (product(i, j) / count - mi * mj) / std::sqrt(vi * vj);
+  };
+  const std::vector<int> event_like = snapshot.event_like_sensors;  // 0, 1, 4, 5
+  ASSERT_EQ(event_like, (std::vector<int>{0, 1, 4, 5}));
+  for (int i : event_like) {
+    for (int j : event_like) {
+      if (j <= i) continue;
+      EXPECT_NEAR(snapshot.correlation_statistic(i, j), activity_r(i, j), 1e-9) << i << " " << j;
+      EXPECT_EQ(snapshot.correlation_statistic(j, i), snapshot.correlation_statistic(i, j));
+    }
+  }
+  // an event-like sensor beside a continuous one (the sine wave, 3): their
+  // readings' r, not the activity's
+  for (int i : event_like) {
+    EXPECT_GT(
+        std::abs(snapshot.correlation_statistic(i, 3) - activity_r(std::min(i, 3), std::max(i, 3))),
+        1e-6)
+        << i;
+  }
+}
+
 // A finger of radius 1.5 stroking a patch of taxels about 1 apart (as
 // bench/touch.py: straight strokes at 0.17-0.5 a sample, lifted 6-30 samples
 // between them). Its force (random per stroke) goes to the taxels under it
