@@ -401,8 +401,8 @@ std::optional<int> ParseCommandLine(CLI::App& app, int argc, char** argv) {
 
 int main(int argc, char** argv) {
 #ifdef M_TRIM_THRESHOLD
-  // Keep freed memory (every block in the heap, none given back) for the next update: n x n
-  // matrices would come back as fresh pages, faulted in one by one (docs/results.md).
+  // Keep freed memory for the next update (every block in the heap, up to 1 GB kept when freed):
+  // n x n matrices would come back as fresh pages, faulted in one by one (docs/results.md).
   mallopt(M_MMAP_THRESHOLD, 32 << 20);
   mallopt(M_MMAP_MAX, 0);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
