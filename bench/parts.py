@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Body parts: every method's split beside the truth's bodies, on the simulator's scenarios.
 
-For each scenario and seed: simulates the recording (the scenario's own length), runs
+For each scenario and seed: simulates the recording (the scenario's own length, or
+--steps), runs
 `bodyschema estimate --truth --parts` with the preset and each --method, and reads the
 summary's "body parts: K" and, where the truth has bodies, its adjusted Rand index.
 Prints, per scenario and method, how many runs found each number of parts and the mean
@@ -9,7 +10,7 @@ ARI (two-part scenarios); docs/results.md quotes it.
 
 Usage: bench/parts.py BODYSCHEMA [--seeds 1-10] [--work DIR] [--jobs 2]
                       [--cases khepera-turret,turret-scan] [--methods paper,fused]
-                      [--estimate-args "--num-parts 2"]
+                      [--estimate-args "--num-parts 2"] [--steps 10000]
 """
 import argparse
 import collections
@@ -42,11 +43,13 @@ METHODS = ("paper", "robust", "similarity", "fused")
 
 def run_case(args, case, seed):
     name, scenario, preset, _ = case
-    rec = os.path.join(args.work, "%s-%d.csv" % (name, seed))
+    length = "-%dsteps" % args.steps if args.steps else ""
+    rec = os.path.join(args.work, "%s-%d%s.csv" % (name, seed, length))
     truth = rec[:-4] + ".truth.csv"
     if not os.path.exists(rec):
+        steps = ["--steps", str(args.steps)] if args.steps else []
         subprocess.run([args.binary, "simulate", scenario, "--seed", str(seed), "-o", rec + ".part",
-                        "--truth", truth], check=True, capture_output=True)
+                        "--truth", truth] + steps, check=True, capture_output=True)
         os.replace(rec + ".part", rec)
     found = {}
     for method in args.methods:
@@ -69,7 +72,10 @@ def main():
     parser.add_argument("--cases", help="comma-separated case names (default: all)")
     parser.add_argument("--methods", default=",".join(METHODS))
     parser.add_argument("--estimate-args", default="")
+    parser.add_argument("--steps", type=int, help="steps per recording (default: the scenario's)")
     args = parser.parse_args()
+    if args.steps is not None and args.steps < 1:
+        parser.error(f"--steps {args.steps}: must be 1 or more")
     args.methods = args.methods.split(",")
     cases = [c for c in CASES if not args.cases or c[0] in args.cases.split(",")]
     os.makedirs(args.work, exist_ok=True)

@@ -19,8 +19,11 @@ std::vector<Condition> TwoPartConditions() {
       {"turret", "Khepera with a turret", "khepera-turret", "khepera", EstimatorOptions::Khepera()},
       {"turret-scan", "Khepera with a scanning turret", "khepera-turret-scan", "khepera",
        EstimatorOptions::Khepera()},
+      // 10,000 steps, not the walk's 40,000: the parts are found by then
+      // (bench/parts.py --steps 10000: every method, 20 of 20 seeds), and the
+      // runs were a quarter of the main job's time
       {"two-part", "quadruped, torso and head", "quadruped-two-part", "quadruped",
-       EstimatorOptions::Quadruped()},
+       EstimatorOptions::Quadruped(), 0, 10000},
   };
 }
 

@@ -12,7 +12,7 @@ namespace bodyschema::experiment {
 std::vector<Condition> PaperConditions();
 // Robots of two parts that move relative to each other, for body parts:
 // turret (khepera-turret, khepera preset), turret-scan (khepera-turret-scan)
-// and two-part (quadruped-two-part, quadruped preset).
+// and two-part (quadruped-two-part, quadruped preset, 10,000 steps).
 std::vector<Condition> TwoPartConditions();
 // Touch, beyond the paper: a finger stroking a patch of 256 taxels, its
 // pressure (skin-stroke) and binary readings (skin-stroke-binary), khepera

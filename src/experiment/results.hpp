@@ -29,6 +29,9 @@ struct Condition {
   int ErrorEvery(int experiment_default) const {
     return error_every > 0 ? error_every : experiment_default;
   }
+  // steps per run, or 0 for the scenario's; the experiment's --steps, when
+  // given, is every run's
+  int64_t steps = 0;
 };
 
 struct ExperimentOptions {

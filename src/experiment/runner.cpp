@@ -33,7 +33,7 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
                                     const std::vector<EstimatorMethod>& methods) {
   Scenario scenario = LoadScenario(condition.scenario);
   scenario.seed = seed;
-  if (steps) scenario.steps = *steps;
+  if (steps || condition.steps > 0) scenario.steps = steps ? *steps : condition.steps;
   Simulation simulation(scenario);
 
   RunResult common;

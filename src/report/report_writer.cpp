@@ -325,10 +325,9 @@ void AddFigures(Document& doc, const ExperimentSummary& s, const fs::path& direc
                                                  : "."));
 }
 
-// Body parts: per condition and method (the paper's, and the fused one when
-// it ran), the parts found at the end of each run and, against the model's
-// bodies, the adjusted Rand index; and Fig. 9, the two-part robots' sensors
-// coloured by part.
+// Body parts: per condition and method (the paper's, and the fused one when it ran), the
+// parts found at the end of each run and, against the model's bodies, the adjusted Rand
+// index; and Fig. 9, the two-part robots' sensors coloured by part.
 void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& directory) {
   const experiment::ExperimentResults& results = *s.results;
   doc.Heading(2, "Body parts");
@@ -342,7 +341,8 @@ void AddBodyParts(Document& doc, const ExperimentSummary& s, const fs::path& dir
       "fewest parts whose mean silhouette reaches " + FormatNumber(kPartSilhouetteCorrelation) +
       " (more only if " + FormatNumber(kPartSilhouetteGain) + " higher), else one. The adjusted "
       "Rand index (ARI) compares the parts with the bodies the sensors sit on in the model: 1 is "
-      "the same grouping, about 0 chance. The two-part robots run for this table only.");
+      "the same grouping, about 0 chance. The two-part robots run for this table only, 10,000 "
+      "steps each unless --steps is given.");
   std::vector<std::vector<std::string>> rows;
   auto add = [&](const Condition& c, const std::vector<RunResult>& runs, EstimatorMethod method) {
     std::map<int, int> found;
