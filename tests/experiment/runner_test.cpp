@@ -42,6 +42,21 @@ TEST(RunCondition, ErrorRowsSnapshotsAndFinalStateFollowTheSchedule) {
   EXPECT_GT(r.min_uprightness, 0.9);
 }
 
+TEST(RunCondition, AConditionsStepsUnlessTheExperimentGivesItsOwn) {
+  // the two-part quadruped: 10,000 steps, not its scenario's 40,000
+  const std::vector<Condition> parts = TwoPartConditions();
+  const auto two_part = std::find_if(parts.begin(), parts.end(),
+                                     [](const Condition& c) { return c.name == "two-part"; });
+  ASSERT_NE(two_part, parts.end());
+  EXPECT_EQ(two_part->steps, 10000);
+  EXPECT_EQ(LoadScenario(two_part->scenario).steps, 40000);
+  Condition rotate = ConditionNamed("rotate");
+  EXPECT_EQ(rotate.steps, 0);  // the paper's: the scenario's own
+  rotate.steps = 420;
+  EXPECT_EQ(RunCondition(rotate, 1, 4, std::nullopt, 100, {}).front().steps, 420);
+  EXPECT_EQ(RunCondition(rotate, 1, 4, 380, 100, {}).front().steps, 380);  // --steps
+}
+
 TEST(RunCondition, SameSeedSameResultAndTheNumbersOfAnEstimateByHand) {
   const Condition& avoid = ConditionNamed("avoid");
   const RunResult a = RunCondition(avoid, 1, 9, 400, 50, {}).front();
