@@ -152,6 +152,16 @@ void AddUpperProducts(std::span<const double> y, double* products, std::vector<i
   }
 }
 
+void AddShiftedSample(std::span<double> y, bool first, double* shift, double* sum, double* products,
+                      std::vector<int>* nonzero) {
+  for (size_t c = 0; c < y.size(); ++c) {
+    if (first) shift[c] = y[c];
+    y[c] -= shift[c];
+    sum[c] += y[c];
+  }
+  AddUpperProducts(y, products, nonzero);
+}
+
 RestLevels CurrentRestLevels(const EstimatorState& state) {
   RestLevels rest;
   rest.level.assign(static_cast<size_t>(state.num_sensors), 0.0);

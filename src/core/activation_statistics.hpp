@@ -69,6 +69,12 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch*
 // same sums. `nonzero` is scratch.
 void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero);
 
+// One sample into running sums kept free of cancellation: y less the shift
+// (y itself at the `first` sample), per sensor to `sum`, per pair to
+// `products` (AddUpperProducts). Leaves y shifted; `nonzero` is scratch.
+void AddShiftedSample(std::span<double> y, bool first, double* shift, double* sum, double* products,
+                      std::vector<int>* nonzero);
+
 // Pearson's r of every pair from running sums over `count` samples (sums
 // per sensor, products i <= j row-major; the values' shift cancels), 1 on the
 // diagonal; flat sensors (0 for a pair with one, 0 on their diagonal) marked

@@ -138,16 +138,9 @@ Matrix PartSimilaritySpread(const EstimatorState& state) {
 void AddPartSignalSample(std::span<const double> values, EstimatorState* state,
                          std::vector<double>* shifted, std::vector<int>* nonzero) {
   if (state->part_signal_shift.empty()) return;
-  const size_t n = values.size();
-  std::vector<double>& shift = state->part_signal_shift;
-  if (state->part_signal_count == 0) shift.assign(values.begin(), values.end());
-  std::vector<double>& y = *shifted;
-  y.resize(n);
-  for (size_t c = 0; c < n; ++c) {
-    y[c] = values[c] - shift[c];
-    state->part_signal_sum[c] += y[c];
-  }
-  AddUpperProducts(y, state->part_signal_products.data(), nonzero);
+  shifted->assign(values.begin(), values.end());
+  AddShiftedSample(*shifted, state->part_signal_count == 0, state->part_signal_shift.data(),
+                   state->part_signal_sum.data(), state->part_signal_products.data(), nonzero);
   ++state->part_signal_count;
 }
 

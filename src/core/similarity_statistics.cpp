@@ -46,14 +46,10 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
         state->ring.data() + static_cast<size_t>((state->ring_head - k + L) % L) * n;
     for (int c = 0; c < n; ++c) y[c] += row[c];
   }
-  const bool first = state->similarity_count == 0;
-  for (int c = 0; c < n; ++c) {
-    y[c] /= smoothing;
-    if (first) state->similarity_shift[c] = y[c];
-    y[c] -= state->similarity_shift[c];
-    state->similarity_sum[c] += y[c];
-  }
-  AddUpperProducts(y, state->similarity_products.data(), &scratch_.nonzero);
+  for (int c = 0; c < n; ++c) y[c] /= smoothing;
+  AddShiftedSample(y, state->similarity_count == 0, state->similarity_shift.data(),
+                   state->similarity_sum.data(), state->similarity_products.data(),
+                   &scratch_.nonzero);
   ++state->similarity_count;
   AddActivationSample(state, &rest_, &scratch_);
 }
