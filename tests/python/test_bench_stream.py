@@ -1,4 +1,5 @@
-# bench/stream.py: what it reports of a streamed estimate, against the binary.
+# bench/stream.py (what it reports of a streamed estimate, against the binary) and the
+# bad options of it and of bench/parts.py.
 import os
 import subprocess
 import sys
@@ -39,3 +40,21 @@ def test_a_failed_estimate_is_named_with_its_message(tmp_path):
                 cwd=tmp_path)
     assert run.returncode == 1
     assert "option --method nope: must be paper, robust, similarity or fused" in run.stderr
+
+
+def test_a_rate_or_a_time_column_it_cannot_use_is_named(tmp_path):
+    recording = tmp_path / "r.csv"
+    recording.write_text("a,b\nx,2\n1,3\n")
+    no_time = bench("stream.py", str(recording), CLI, cwd=tmp_path)
+    assert no_time.returncode == 1
+    assert f"{recording}:2: the first column is not a time; give --rate" in no_time.stderr
+    zero = bench("stream.py", str(recording), CLI, "--rate", "0", cwd=tmp_path)
+    assert zero.returncode == 2
+    assert "--rate 0.0: must be above 0" in zero.stderr
+
+
+def test_parts_refuses_steps_below_one(tmp_path):
+    run = bench("parts.py", CLI, "--steps", "0", "--work", str(tmp_path), cwd=tmp_path)
+    assert run.returncode == 2
+    assert "--steps 0: must be 1 or more" in run.stderr
+    assert os.listdir(tmp_path) == []  # nothing simulated
