@@ -68,6 +68,7 @@ bodyschema_library(core SOURCES
   src/core/lag_search.cpp
   src/core/float32_lag_search.cpp
   src/core/fft_lag_search.cpp
+  src/core/product_kernels.cpp
   src/core/estimator_options.cpp
   src/core/estimator.cpp
   src/core/estimator_state.cpp
@@ -111,13 +112,15 @@ target_link_libraries(bodyschema_core PRIVATE Eigen3::Eigen)
 # (the symmetric eigensolver in three of them), once per batch; one batch
 # compiles in 52 s against 62 s for four (GCC)
 set_target_properties(bodyschema_core PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
-# the FFT kernels' lanes must run the same operations whatever the vector
-# width: no fused multiply-adds (fft_lag_search.cpp)
-set_source_files_properties(src/core/fft_lag_search.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
+# the FFT kernels' and the running products' lanes must run the same
+# operations whatever the vector width: no fused multiply-adds
+set_source_files_properties(src/core/fft_lag_search.cpp src/core/product_kernels.cpp
+  PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # the lag search kernels (target_clones: one clone per instruction set) each
 # alone, so that no code of another file is inlined into a clone
 set_source_files_properties(src/core/lag_search.cpp src/core/float32_lag_search.cpp
-  src/core/fft_lag_search.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  src/core/fft_lag_search.cpp src/core/product_kernels.cpp
+  PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # --- io: file formats ----------------------------------------------------------
 bodyschema_library(io SOURCES src/io/csv.cpp src/io/csv_cells.cpp src/io/arrivals_csv.cpp src/io/positions_formats.cpp src/io/recording_writer.cpp src/io/output_file.cpp

@@ -13,6 +13,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -128,7 +129,8 @@ class TdoaEstimator {
   int64_t samples_seen() const { return state_.samples_seen; }
   int64_t updates() const { return state_.updates; }
   const EstimatorOptions& options() const { return state_.options; }
-  const EstimatorState& state() const { return state_; }
+  // The state now (the sums the similarity defers to batches settled first).
+  const EstimatorState& state() const;
   // The SEM result of the latest update (empty before the first).
   const LagSearchResult& last_lag_search() const { return last_; }
 
@@ -156,8 +158,12 @@ class TdoaEstimator {
   void CreateStages();
   bool Add(std::span<const double> values, double turn);
   void RunUpdate();
+  // Adds what the stages' per-sample path left waiting to state_ (logically
+  // const: the state already describes those samples), once, whoever calls.
+  void Settle() const;
 
   EstimatorState state_;
+  std::unique_ptr<std::mutex> settle_mutex_ = std::make_unique<std::mutex>();
   // the part signals' sums' scratch (AddPartSignalSample): no allocation per sample
   std::vector<double> part_signal_values_;
   std::vector<int> part_signal_nonzero_;

@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "core/pair_statistics.hpp"
+#include "core/product_kernels.hpp"
 
 namespace bodyschema::internal {
 namespace {
@@ -95,7 +96,7 @@ void AddActivity(EstimatorState* state, const RestLevels& rest, int back, Sample
     activity[c] /= window;
     state->activity_sum[c] += activity[c];
   }
-  AddUpperProducts(activity, state->activity_products.data(), &scratch->nonzero);
+  scratch->activity.Add(activity, state->activity_products.data());
   ++state->activity_count;
 }
 
@@ -152,13 +153,67 @@ void AddUpperProducts(std::span<const double> y, double* products, std::vector<i
   }
 }
 
-void AddShiftedSample(std::span<double> y, bool first, double* shift, double* sum, double* products,
-                      std::vector<int>* nonzero) {
+void PendingProducts::Add(std::span<const double> y, double* products) {
+  if (count_ == 0) {
+    n_ = y.size();
+    samples_.resize(n_ * kMostSamples);
+    begin_.assign(1, 0);
+    nonzero_.clear();
+    sparse_.clear();
+  }
+  std::copy(y.begin(), y.end(), samples_.begin() + static_cast<std::ptrdiff_t>(count_ * n_));
+  const size_t first = nonzero_.size();
+  for (size_t c = 0; c < n_; ++c) {
+    if (y[c] != 0.0) nonzero_.push_back(static_cast<int>(c));
+  }
+  // as AddUpperProducts: past a quarter of the sensors, whole rows
+  const bool sparse = 4 * (nonzero_.size() - first) < n_;
+  if (!sparse) nonzero_.resize(first);
+  sparse_.push_back(sparse);
+  begin_.push_back(nonzero_.size());
+  if (++count_ == kMostSamples) AddTo(products);
+}
+
+void PendingProducts::AddTo(double* products) {
+  if (count_ == 0) return;
+  cursor_.assign(begin_.begin(), begin_.end() - 1);
+  const double* dense[kMostSamples];
+  double scale[kMostSamples];
+  for (size_t i = 0; i < n_; ++i) {
+    double* row = products + i * n_;
+    // row i of each sample in turn, so that each sum adds them in order:
+    // a run of dense samples in one pass over the row
+    int run = 0;
+    for (int s = 0; s < count_; ++s) {
+      const double* y = samples_.data() + static_cast<size_t>(s) * n_;
+      if (y[i] == 0.0) continue;  // a zero row adds +0 or -0 only
+      if (!sparse_[s]) {
+        dense[run] = y + i;
+        scale[run++] = y[i];
+        continue;
+      }
+      AddScaledRows(row + i, dense, scale, run, n_ - i);
+      run = 0;
+      size_t& b = cursor_[s];
+      while (nonzero_[b] < static_cast<int>(i)) ++b;  // y[i] != 0: i is among them
+      for (size_t k = b; k < begin_[s + 1]; ++k) row[nonzero_[k]] += y[i] * y[nonzero_[k]];
+    }
+    AddScaledRows(row + i, dense, scale, run, n_ - i);
+  }
+  count_ = 0;
+}
+
+void ShiftSample(std::span<double> y, bool first, double* shift, double* sum) {
   for (size_t c = 0; c < y.size(); ++c) {
     if (first) shift[c] = y[c];
     y[c] -= shift[c];
     sum[c] += y[c];
   }
+}
+
+void AddShiftedSample(std::span<double> y, bool first, double* shift, double* sum, double* products,
+                      std::vector<int>* nonzero) {
+  ShiftSample(y, first, shift, sum);
   AddUpperProducts(y, products, nonzero);
 }
 

@@ -50,16 +50,45 @@ struct RestLevels {
 };
 RestLevels CurrentRestLevels(const EstimatorState& state);
 
-// A stage's space for the per-sample path, so that it allocates nothing.
+// Samples whose products wait to be added to the upper triangle of a running
+// sum of y y^T, as AddUpperProducts would add each: a batch goes in row by
+// row, so the n x n sums (far larger than the caches at thousands of
+// sensors) are read and written once per batch instead of once per sample.
+// Each sum still adds its terms in the order of the samples, so it keeps its
+// bits whatever the batch.
+class PendingProducts {
+ public:
+  // the most samples that wait: their values stay within the caches
+  static constexpr int kMostSamples = 32;
+  // Copies y (n values) as the newest sample, and adds the batch to
+  // `products` when it is full.
+  void Add(std::span<const double> y, double* products);
+  // Adds every waiting sample's products to `products`; then none wait.
+  void AddTo(double* products);
+  bool empty() const { return count_ == 0; }
+
+ private:
+  size_t n_ = 0;
+  int count_ = 0;
+  std::vector<double> samples_;  // count_ x n_
+  std::vector<int> nonzero_;     // each sparse sample's nonzero columns, in turn
+  std::vector<size_t> begin_;    // where a sample's columns start in nonzero_ (count_ + 1)
+  std::vector<char> sparse_;     // a sample with nonzero values at under a quarter of n_
+  std::vector<size_t> cursor_;   // AddTo's scratch
+};
+
+// A stage's space for the per-sample path, so that it allocates nothing,
+// and the activity's products that wait (PendingProducts).
 struct SampleScratch {
   std::vector<double> values;
   std::vector<int> nonzero;
+  PendingProducts activity;
 };
 
 // After each sample is pushed and the similarity sums are added: measures a
 // block when one ends (and updates `rest`), then adds the sample to the
-// activity sums. `rest` empty (a stage new to a resumed state) is derived
-// first.
+// activity sums, its products to those that wait in scratch->activity.
+// `rest` empty (a stage new to a resumed state) is derived first.
 void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch* scratch);
 
 // products[i * n + j] += y_i y_j for i <= j (the upper triangle of the
@@ -70,8 +99,11 @@ void AddActivationSample(EstimatorState* state, RestLevels* rest, SampleScratch*
 void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero);
 
 // One sample into running sums kept free of cancellation: y less the shift
-// (y itself at the `first` sample), per sensor to `sum`, per pair to
-// `products` (AddUpperProducts). Leaves y shifted; `nonzero` is scratch.
+// (y itself at the `first` sample), per sensor to `sum`. Leaves y shifted.
+void ShiftSample(std::span<double> y, bool first, double* shift, double* sum);
+
+// ShiftSample, then y's products per pair to `products` (AddUpperProducts;
+// `nonzero` is scratch).
 void AddShiftedSample(std::span<double> y, bool first, double* shift, double* sum, double* products,
                       std::vector<int>* nonzero);
 

@@ -60,6 +60,7 @@ std::vector<SensorPair> ChoosePartners(int n, const CandidatePairOptions& option
   chosen.reserve(static_cast<size_t>(n) * (options.nearest + options.far));
   constexpr int kRowsPerBlock = 256;
   std::vector<int> order(n);
+  std::vector<double> row(n);
   for (int first = 0; first < n; first += kRowsPerBlock) {
     const int rows = std::min(kRowsPerBlock, n - first);
     const Eigen::MatrixXd r = correlations(first, rows);
@@ -67,11 +68,10 @@ std::vector<SensorPair> ChoosePartners(int n, const CandidatePairOptions& option
       const int i = first + b;
       order.clear();
       for (int j = 0; j < n; ++j) {
+        row[j] = r(b, j);  // contiguous: the block is column-major
         if (j != i) order.push_back(j);
       }
-      auto better = [&](int a, int c) {
-        return r(b, a) > r(b, c) || (r(b, a) == r(b, c) && a < c);
-      };
+      auto better = [&](int a, int c) { return row[a] > row[c] || (row[a] == row[c] && a < c); };
       std::nth_element(order.begin(), order.begin() + (options.nearest - 1), order.end(), better);
       for (int k = 0; k < options.nearest; ++k)
         chosen.push_back({std::min(i, order[k]), std::max(i, order[k])});

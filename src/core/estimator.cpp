@@ -137,7 +137,22 @@ int64_t TdoaEstimator::AddBlock(std::span<const double> rows) {
   return updates;
 }
 
+const EstimatorState& TdoaEstimator::state() const {
+  Settle();
+  return state_;
+}
+
+void TdoaEstimator::Settle() const {
+  if (!settle_mutex_) return;  // moved from
+  std::lock_guard<std::mutex> lock(*settle_mutex_);
+  // only an estimator that took samples has any waiting, and such a one is
+  // not const itself
+  auto* self = const_cast<TdoaEstimator*>(this);
+  self->pair_statistics_->Settle(&self->state_);
+}
+
 void TdoaEstimator::RunUpdate() {
+  pair_statistics_->Settle(&state_);
   time_scale_->BeforeUpdate(&state_);
   const internal::TimeScale& scale = time_scale_->scale();
   internal::SearchedWindows(state_, scale.window, scale.max_lag, &windows_, &headings_);
@@ -158,10 +173,12 @@ void TdoaEstimator::RunUpdate() {
 }
 
 Dissimilarities TdoaEstimator::CurrentDissimilarities() const {
+  Settle();
   return pair_statistics_->CurrentDissimilarities(state_);
 }
 
 Snapshot TdoaEstimator::TakeSnapshot() const {
+  Settle();
   Snapshot snapshot;
   snapshot.num_sensors = state_.num_sensors;
   snapshot.samples_seen = state_.samples_seen;
@@ -169,7 +186,8 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
   snapshot.valid_count = state_.valid_count;
   pair_statistics_->SnapshotStatistics(state_, &snapshot.lag_statistic,
                                        &snapshot.correlation_statistic);
-  snapshot.dissimilarities = CurrentDissimilarities();
+  snapshot.dissimilarities =
+      pair_statistics_->SnapshotDissimilarities(state_, snapshot.correlation_statistic);
   const internal::TimeScale& scale = time_scale_->scale();
   snapshot.window_used = scale.window;
   snapshot.max_lag_used = scale.max_lag;
@@ -196,9 +214,13 @@ Snapshot TdoaEstimator::TakeSnapshot() const {
 
 Matrix TdoaEstimator::Positions() const { return TakeSnapshot().positions; }
 
-Matrix TdoaEstimator::LagSpread() const { return internal::PartLagSpread(state_); }
+Matrix TdoaEstimator::LagSpread() const {
+  Settle();
+  return internal::PartLagSpread(state_);
+}
 
 PartEvidence TdoaEstimator::PartSpread() const {
+  Settle();
   return {internal::PartSimilaritySpread(state_), kPartSilhouetteCorrelation,
           internal::PartSignalCorrelations(state_)};
 }

@@ -25,6 +25,7 @@ class FusedStatistics final : public PairStatistics {
  public:
   FusedStatistics() : lags_(CreateRobustStatistics()), similarity_(CreateSimilarityStatistics()) {}
   void AddSample(EstimatorState* state) override { similarity_->AddSample(state); }
+  void Settle(EstimatorState* state) override { similarity_->Settle(state); }
   void Update(const MeasuredUpdate& update, EstimatorState* state) const override {
     lags_->Update(update, state);
   }

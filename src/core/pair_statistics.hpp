@@ -37,6 +37,10 @@ class PairStatistics {
   // After each sample is stored in the ring (most methods use updates only;
   // not const: a stage may keep scratch space for it).
   virtual void AddSample(EstimatorState* /*state*/) {}
+  // Adds to `state` what AddSample left waiting (the similarity's products,
+  // PendingProducts): the estimator calls it before an update and before
+  // anything reads its state.
+  virtual void Settle(EstimatorState* /*state*/) {}
   // Adds one update's measurements to the method's statistics in `state`.
   virtual void Update(const MeasuredUpdate& update, EstimatorState* state) const = 0;
   // What the mapping stage gets now.
@@ -44,6 +48,13 @@ class PairStatistics {
   // Snapshot::lag_statistic and correlation_statistic (n x n).
   virtual void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
                                   Matrix* correlation) const = 0;
+  // Snapshot::dissimilarities (CurrentDissimilarities), once `correlation`
+  // is SnapshotStatistics': a method may derive them from it instead of again
+  // from the state (the similarity's n x n correlations).
+  virtual Dissimilarities SnapshotDissimilarities(const EstimatorState& state,
+                                                  const Matrix& /*correlation*/) const {
+    return CurrentDissimilarities(state);
+  }
   // Throws std::invalid_argument (through Inconsistent) if the method's
   // statistics in a resumed state are out of the range it can produce; the
   // arrays' sizes are checked before (CheckStateLayout).

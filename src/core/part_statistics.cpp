@@ -109,9 +109,15 @@ void UpdatePartSimilarity(const SensorWindows& windows, std::span<const SensorPa
   };
   const size_t count = static_cast<size_t>(n);
   if (!searched.empty()) {
-    for (const SensorPair& p : searched) {
-      const size_t i = static_cast<size_t>(p.i), j = static_cast<size_t>(p.j);
-      if (!flat[i] && !flat[j]) add(i * count + j, correlation(i, j));
+    double r = 0.0;
+    for (size_t k = 0; k < searched.size(); ++k) {
+      const size_t i = static_cast<size_t>(searched[k].i), j = static_cast<size_t>(searched[k].j);
+      if (flat[i] || flat[j]) continue;
+      // (j, i) right after (i, j), as BothOrders lists them: the same r
+      const bool reversed =
+          k > 0 && searched[k - 1].i == searched[k].j && searched[k - 1].j == searched[k].i;
+      if (!reversed) r = correlation(i, j);
+      add(i * count + j, r);
     }
     return;
   }

@@ -18,9 +18,17 @@ constexpr double kFlatShare = 1e-12;
 class SimilarityStatistics final : public PairStatistics {
  public:
   void AddSample(EstimatorState* state) override;
+  void Settle(EstimatorState* state) override {
+    similarity_products_.AddTo(state->similarity_products.data());
+    scratch_.activity.AddTo(state->activity_products.data());
+  }
   // the lags go to the part statistics only
   void Update(const MeasuredUpdate& /*update*/, EstimatorState* /*state*/) const override {}
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
+  Dissimilarities SnapshotDissimilarities(const EstimatorState& state,
+                                          const Matrix& correlation) const override {
+    return FromCorrelations(correlation, static_cast<double>(state.similarity_count));
+  }
   void SnapshotStatistics(const EstimatorState& state, Matrix* lag,
                           Matrix* correlation) const override;
   void Check(const EstimatorState& state) const override;
@@ -28,9 +36,13 @@ class SimilarityStatistics final : public PairStatistics {
   // activity for two event-like sensors, else of their readings; and which
   // sensors are flat or at rest (0 for a pair with one).
   Matrix Correlations(const EstimatorState& state, std::vector<char>* flat) const;
+  // sqrt(1 - r) of Correlations' r over `count` samples, for every pair of
+  // sensors neither flat nor at rest (those with r = 0 on the diagonal).
+  static Dissimilarities FromCorrelations(const Matrix& r, double count);
 
  private:
   SampleScratch scratch_;  // AddSample's: no allocation per sample
+  PendingProducts similarity_products_;  // the products that wait (Settle)
   RestLevels rest_;        // derived from the state's blocks, kept between them
 };
 
@@ -47,9 +59,9 @@ void SimilarityStatistics::AddSample(EstimatorState* state) {
     for (int c = 0; c < n; ++c) y[c] += row[c];
   }
   for (int c = 0; c < n; ++c) y[c] /= smoothing;
-  AddShiftedSample(y, state->similarity_count == 0, state->similarity_shift.data(),
-                   state->similarity_sum.data(), state->similarity_products.data(),
-                   &scratch_.nonzero);
+  ShiftSample(y, state->similarity_count == 0, state->similarity_shift.data(),
+              state->similarity_sum.data());
+  similarity_products_.Add(y, state->similarity_products.data());
   ++state->similarity_count;
   AddActivationSample(state, &rest_, &scratch_);
 }
@@ -142,14 +154,17 @@ Matrix SimilarityStatistics::Correlations(const EstimatorState& state,
 }
 
 Dissimilarities SimilarityStatistics::CurrentDissimilarities(const EstimatorState& state) const {
-  const int n = state.num_sensors;
-  Dissimilarities d = NoneKnown(n);
   std::vector<char> flat;
-  const Matrix r = Correlations(state, &flat);
-  const double count = static_cast<double>(state.similarity_count);
+  return FromCorrelations(Correlations(state, &flat), static_cast<double>(state.similarity_count));
+}
+
+Dissimilarities SimilarityStatistics::FromCorrelations(const Matrix& r, double count) {
+  const int n = r.rows;
+  Dissimilarities d = NoneKnown(n);
   for (int i = 0; i < n; ++i) {
+    if (r(i, i) == 0.0) continue;  // flat, or at rest
     for (int j = i + 1; j < n; ++j) {
-      if (flat[i] || flat[j]) continue;
+      if (r(j, j) == 0.0) continue;
       const size_t ij = static_cast<size_t>(i) * n + j, ji = static_cast<size_t>(j) * n + i;
       d.values(i, j) = d.values(j, i) = std::sqrt(1.0 - r(i, j));
       d.weights[ij] = d.weights[ji] = count;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -296,6 +297,38 @@ TEST(ActivationStatistics, PressureTaxelsMapAsWellAsTheirBinaryReadings) {
       << "pressure " << errors[0] << ", binary " << errors[1];
 }
 
+// The products wait in batches (PendingProducts) between updates: a state
+// read often (batches of one to seven) holds the bits of one read at the
+// end, and a read holds every sample so far (resumed from it mid-stride, the
+// rest of the samples give the bits of one run).
+TEST(ActivationStatistics, TheStateReadBetweenUpdatesHoldsEverySample) {
+  constexpr int kSide = 6, n = kSide * kSide, kSamples = 1500;
+  Matrix layout(n, 2);
+  for (int i = 0; i < n; ++i) layout(i, 0) = i % kSide, layout(i, 1) = i / kSide;
+  const std::vector<double> rows = StrokedPatch(layout, kSide - 1, kSamples, false, 4);
+  for (const EstimatorMethod method : {EstimatorMethod::kSimilarity, EstimatorMethod::kFused}) {
+    EstimatorOptions options = SmallOptions(method, 5);
+    options.window = 30, options.max_lag = 30, options.stride = 50;  // 50 > a batch's 32
+    TdoaEstimator read_often(n, options), read_once(n, options);
+    read_once.AddBlock(rows);
+    for (int t = 0; t < kSamples; ++t) {
+      read_often.AddSample(std::span<const double>(rows).subspan(static_cast<size_t>(t) * n, n));
+      if (t % 7 != 3 && t != 1013) continue;
+      const EstimatorState& now = read_often.state();
+      if (t != 1013) continue;  // 1014 samples: those since the update at 990 wait
+      ASSERT_NE(now.activity_products, std::vector<double>(now.activity_products.size(), 0.0));
+      TdoaEstimator resumed(now);
+      resumed.AddBlock(std::span<const double>(rows).subspan(static_cast<size_t>(t + 1) * n));
+      EXPECT_EQ(resumed.state().similarity_products, read_once.state().similarity_products);
+      EXPECT_EQ(resumed.state().activity_products, read_once.state().activity_products);
+    }
+    const EstimatorState &often = read_often.state(), &once = read_once.state();
+    EXPECT_EQ(often.similarity_products, once.similarity_products);
+    EXPECT_EQ(often.activity_products, once.activity_products);
+    EXPECT_EQ(read_often.TakeSnapshot().positions.data, read_once.TakeSnapshot().positions.data);
+  }
+}
+
 TEST(ActivationStatistics, AResumedStateGivesTheBitsOfOneRun) {
   const int n = 6;
   const std::vector<double> rows = MixedChannels(n, 1500, 11);
@@ -419,6 +452,39 @@ TEST(AddUpperProducts, TheSameBitsAsEveryPairsProduct) {
     for (size_t k = 0; k < n * n; ++k) {
       ASSERT_EQ(std::signbit(fast[k]), std::signbit(reference[k])) << zero_share << " " << k;
       ASSERT_EQ(fast[k], reference[k]) << zero_share << " " << k;
+    }
+  }
+}
+
+// A batch of samples' products (PendingProducts), added when full and when
+// asked, against AddUpperProducts of each sample in turn: the same bits,
+// whatever the batch's length and its mix of sparse and dense samples.
+TEST(PendingProducts, TheSameBitsAsEachSampleInTurn) {
+  std::mt19937_64 rng(78);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<int> scratch;
+  const size_t n = 61;
+  for (const int settle_every : {1, 3, internal::PendingProducts::kMostSamples, 1000}) {
+    std::vector<double> batched(n * n, 0.0), reference(n * n, 0.0), y(n);
+    internal::PendingProducts pending;
+    for (int sample = 0; sample < 150; ++sample) {
+      // dense, sparse (a few taxels touched) and all-zero samples, mixed
+      const double zero_share = std::array{0.0, 0.6, 0.9, 0.99, 1.0}[sample % 5];
+      for (double& v : y) v = u(rng) < zero_share ? (u(rng) < 0.5 ? 0.0 : -0.0) : normal(rng);
+      pending.Add(y, batched.data());
+      internal::AddUpperProducts(y, reference.data(), &scratch);
+      if ((sample + 1) % settle_every == 0) pending.AddTo(batched.data());
+    }
+    const int batch = std::min(settle_every, internal::PendingProducts::kMostSamples);
+    if (150 % batch != 0) {
+      EXPECT_NE(batched, reference) << settle_every << ": some still wait";
+    }
+    pending.AddTo(batched.data());
+    EXPECT_TRUE(pending.empty());
+    for (size_t k = 0; k < n * n; ++k) {
+      ASSERT_EQ(std::signbit(batched[k]), std::signbit(reference[k])) << settle_every << " " << k;
+      ASSERT_EQ(batched[k], reference[k]) << settle_every << " " << k;
     }
   }
 }
