@@ -41,9 +41,9 @@ class SimilarityStatistics final : public PairStatistics {
   static Dissimilarities FromCorrelations(const Matrix& r, double count);
 
  private:
-  SampleScratch scratch_;  // AddSample's: no allocation per sample
+  SampleScratch scratch_;                // AddSample's: no allocation per sample
   PendingProducts similarity_products_;  // the products that wait (Settle)
-  RestLevels rest_;        // derived from the state's blocks, kept between them
+  RestLevels rest_;                      // derived from the state's blocks, kept between them
 };
 
 void SimilarityStatistics::AddSample(EstimatorState* state) {
