@@ -176,6 +176,20 @@ void PendingProducts::Add(std::span<const double> y, double* products) {
 
 void PendingProducts::AddTo(double* products) {
   if (count_ == 0) return;
+  // sparse samples only (a skin touched in a few places): each one's pairs in
+  // turn, as AddUpperProducts, touch little of the sums
+  if (std::all_of(sparse_.begin(), sparse_.end(), [](char sparse) { return sparse != 0; })) {
+    for (int s = 0; s < count_; ++s) {
+      const double* y = samples_.data() + static_cast<size_t>(s) * n_;
+      for (size_t a = begin_[s]; a < begin_[s + 1]; ++a) {
+        const size_t i = static_cast<size_t>(nonzero_[a]);
+        double* row = products + i * n_;
+        for (size_t b = a; b < begin_[s + 1]; ++b) row[nonzero_[b]] += y[i] * y[nonzero_[b]];
+      }
+    }
+    count_ = 0;
+    return;
+  }
   cursor_.assign(begin_.begin(), begin_.end() - 1);
   const double* dense[kMostSamples];
   double scale[kMostSamples];

@@ -18,6 +18,18 @@ __attribute__((always_inline)) inline void ScaledRows(double* row, const double*
                                                       const double* scale, int count,
                                                       size_t length) {
   size_t j = 0;
+  // four vectors at a time: each sum's adds wait on one another (in order,
+  // for the bits), so four independent ones keep the adder busy
+  for (; j + 32 <= length; j += 32) {
+    Eight sum[4];
+    std::memcpy(sum, row + j, sizeof(sum));
+    for (int s = 0; s < count; ++s) {
+      Eight v[4];
+      std::memcpy(v, y[s] + j, sizeof(v));
+      for (int q = 0; q < 4; ++q) sum[q] += scale[s] * v[q];
+    }
+    std::memcpy(row + j, sum, sizeof(sum));
+  }
   for (; j + 8 <= length; j += 8) {
     Eight sum;
     std::memcpy(&sum, row + j, sizeof(sum));
