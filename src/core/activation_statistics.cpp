@@ -130,6 +130,19 @@ int ChooseActivityWindow(const EstimatorState& state, const RestLevels& rest) {
   return std::clamp(static_cast<int>(UpperMedian(&runs)), least, most);
 }
 
+// Past a quarter of the sensors nonzero, the contiguous rows are the faster
+// path for a sample's products; below, its nonzero pairs only.
+bool FewNonzero(size_t nonzero, size_t n) { return 4 * nonzero < n; }
+
+// products[i * n + j] += y_i y_j for the pairs i <= j of the sorted `columns`.
+void AddPairProducts(const double* y, std::span<const int> columns, size_t n, double* products) {
+  for (size_t a = 0; a < columns.size(); ++a) {
+    const size_t i = static_cast<size_t>(columns[a]);
+    double* row = products + i * n;
+    for (size_t b = a; b < columns.size(); ++b) row[columns[b]] += y[i] * y[columns[b]];
+  }
+}
+
 }  // namespace
 
 void AddUpperProducts(std::span<const double> y, double* products, std::vector<int>* nonzero) {
@@ -138,18 +151,13 @@ void AddUpperProducts(std::span<const double> y, double* products, std::vector<i
   for (size_t c = 0; c < n; ++c) {
     if (y[c] != 0.0) nonzero->push_back(static_cast<int>(c));
   }
-  // past a quarter of the sensors the contiguous rows are the faster path
-  if (4 * nonzero->size() >= n) {
-    for (const int i : *nonzero) {
-      double* row = products + static_cast<size_t>(i) * n;
-      for (size_t j = i; j < n; ++j) row[j] += y[i] * y[j];
-    }
+  if (FewNonzero(nonzero->size(), n)) {
+    AddPairProducts(y.data(), *nonzero, n, products);
     return;
   }
-  for (size_t a = 0; a < nonzero->size(); ++a) {
-    const size_t i = (*nonzero)[a];
-    double* row = products + i * n;
-    for (size_t b = a; b < nonzero->size(); ++b) row[(*nonzero)[b]] += y[i] * y[(*nonzero)[b]];
+  for (const int i : *nonzero) {
+    double* row = products + static_cast<size_t>(i) * n;
+    for (size_t j = i; j < n; ++j) row[j] += y[i] * y[j];
   }
 }
 
@@ -166,8 +174,7 @@ void PendingProducts::Add(std::span<const double> y, double* products) {
   for (size_t c = 0; c < n_; ++c) {
     if (y[c] != 0.0) nonzero_.push_back(static_cast<int>(c));
   }
-  // as AddUpperProducts: past a quarter of the sensors, whole rows
-  const bool sparse = 4 * (nonzero_.size() - first) < n_;
+  const bool sparse = FewNonzero(nonzero_.size() - first, n_);  // as AddUpperProducts
   if (!sparse) nonzero_.resize(first);
   sparse_.push_back(sparse);
   begin_.push_back(nonzero_.size());
@@ -180,12 +187,9 @@ void PendingProducts::AddTo(double* products) {
   // turn, as AddUpperProducts, touch little of the sums
   if (std::all_of(sparse_.begin(), sparse_.end(), [](char sparse) { return sparse != 0; })) {
     for (int s = 0; s < count_; ++s) {
-      const double* y = samples_.data() + static_cast<size_t>(s) * n_;
-      for (size_t a = begin_[s]; a < begin_[s + 1]; ++a) {
-        const size_t i = static_cast<size_t>(nonzero_[a]);
-        double* row = products + i * n_;
-        for (size_t b = a; b < begin_[s + 1]; ++b) row[nonzero_[b]] += y[i] * y[nonzero_[b]];
-      }
+      AddPairProducts(samples_.data() + static_cast<size_t>(s) * n_,
+                      std::span<const int>(nonzero_).subspan(begin_[s], begin_[s + 1] - begin_[s]),
+                      n_, products);
     }
     count_ = 0;
     return;

@@ -81,7 +81,6 @@ class PendingProducts {
 // and the activity's products that wait (PendingProducts).
 struct SampleScratch {
   std::vector<double> values;
-  std::vector<int> nonzero;
   PendingProducts activity;
 };
 

@@ -33,7 +33,7 @@ std::vector<RunResult> RunCondition(const Condition& condition, int run, uint64_
                                     const std::vector<EstimatorMethod>& methods) {
   Scenario scenario = LoadScenario(condition.scenario);
   scenario.seed = seed;
-  if (steps || condition.steps > 0) scenario.steps = steps ? *steps : condition.steps;
+  if (const int64_t length = steps ? *steps : condition.steps; length > 0) scenario.steps = length;
   Simulation simulation(scenario);
 
   RunResult common;
