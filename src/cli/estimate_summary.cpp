@@ -43,7 +43,7 @@ std::vector<std::pair<int, int>> UnknownPairs(const Dissimilarities& d) {
 // The pairs a change restarted, and the sensor in most of them (the one that
 // moved, when one did).
 void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>& names,
-                          const std::vector<int64_t>& restart_count) {
+                          const std::vector<int64_t>& restart_count, int nearest_pairs) {
   const size_t n = names.size();
   std::vector<int64_t> per_sensor(n, 0);
   int64_t pairs = 0, restarts = 0;
@@ -59,7 +59,14 @@ void PrintChangesFollowed(std::ostream& summary, const std::vector<std::string>&
   }
   summary << "changes followed: ";
   if (restarts == 0) {
-    summary << "none\n";
+    // the rule needs half of a sensor's 2 (n - 1) ordered pairs changed:
+    // beyond the reach of a few dozen candidates (docs/method.md)
+    summary << "none";
+    if (nearest_pairs >= 1 && static_cast<size_t>(nearest_pairs) < n - 1) {
+      summary << " (with candidate pairs a sensor that moved is caught only where most of its "
+                 "pairs are candidates: docs/method.md, \"Following a changed body\")";
+    }
+    summary << "\n";
     return;
   }
   const size_t most = static_cast<size_t>(
@@ -167,7 +174,9 @@ void PrintSummary(std::ostream& summary, const RecordingReader& recording,
             << " more (--diagnostics lists them all)";
   }
   summary << "\n";
-  if (!snapshot.restart_count.empty()) PrintChangesFollowed(summary, names, snapshot.restart_count);
+  if (!snapshot.restart_count.empty()) {
+    PrintChangesFollowed(summary, names, snapshot.restart_count, options.nearest_pairs);
+  }
   if (!truth) return;
   PrintErrors(summary, EvaluateSchema(*truth, snapshot.positions, snapshot.unmeasured_sensors),
               names);

@@ -199,7 +199,16 @@ TEST(SimulateCli, AMovedSensorChangesTheRecordingFromItsStepAndIsFollowed) {
       << followed.out;
   const CommandResult steady =
       run("estimate unmoved.csv --method robust --truth unmoved_truth.csv");
-  EXPECT_NE(steady.out.find("changes followed: none"), std::string::npos) << steady.out;
+  EXPECT_NE(steady.out.find("changes followed: none\n"), std::string::npos) << steady.out;
+  // with candidate pairs the rule's half of light6's 14 ordered pairs is out
+  // of reach, and the summary says so rather than a bare "none"
+  const CommandResult candidates =
+      run("estimate moved.csv --method robust --pairs nearest 2 --truth after.csv");
+  ASSERT_EQ(candidates.exit_code, 0) << candidates.err;
+  EXPECT_NE(candidates.out.find("changes followed: none (with candidate pairs a sensor that "
+                                "moved is caught only where most of its pairs are candidates"),
+            std::string::npos)
+      << candidates.out;
 }
 
 // The Khepera whose turret turns on it: two parts, found, each mapped in a
