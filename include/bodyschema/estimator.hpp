@@ -131,8 +131,10 @@ class TdoaEstimator {
   const EstimatorOptions& options() const { return state_.options; }
   // The state now (the sums the similarity defers to batches settled first).
   const EstimatorState& state() const;
-  // The SEM result of the latest update (empty before the first).
-  const LagSearchResult& last_lag_search() const { return last_; }
+  // The SEM result of the latest update (empty before the first). With
+  // candidate pairs only theirs are kept, and this n x n result is built
+  // from them on its first call after an update (every other pair invalid).
+  const LagSearchResult& last_lag_search() const;
 
   // The dissimilarities the mapping stage would get now.
   Dissimilarities CurrentDissimilarities() const;
@@ -178,7 +180,10 @@ class TdoaEstimator {
   std::unique_ptr<const Mapper> mapper_;
   SensorWindows windows_;
   std::vector<double> headings_;
-  LagSearchResult last_;
+  // every pair's last search; with candidate pairs built on demand from
+  // theirs (last_lag_search), scattered_ once it holds the latest
+  mutable LagSearchResult last_;
+  mutable bool scattered_ = true;
   LagDiagnostics lag_diagnostics_;
 };
 

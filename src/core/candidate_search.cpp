@@ -22,23 +22,7 @@ void StoreCandidates(const std::vector<SensorPair>& pairs, EstimatorState* state
 }  // namespace
 
 int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* search,
-                                    EstimatorState* state, LagSearchResult* result) {
-  const int n = state->num_sensors;
-  // every entry 0, unmeasured: all of them afresh, or only those the last
-  // search here wrote (ordered_, before the candidates may change below)
-  const size_t nn = static_cast<size_t>(n) * n;
-  if (written_to_ != result || result->num_sensors != n || result->valid.size() != nn ||
-      result->tdoa.size() != nn || result->peak_correlation.size() != nn) {
-    result->Resize(n);
-  } else {
-    for (const SensorPair& p : ordered_) {
-      const size_t ij = static_cast<size_t>(p.i) * n + p.j;
-      result->tdoa[ij] = 0;
-      result->peak_correlation[ij] = 0.0;
-      result->valid[ij] = 0;
-    }
-  }
-  written_to_ = nullptr;  // until this search has written
+                                    EstimatorState* state) {
   if (state->updates % kCandidateRefreshUpdates == 0) {
     const CandidatePairOptions options{state->options.nearest_pairs, kCandidateFarPartners,
                                        static_cast<uint64_t>(1 + state->updates)};
@@ -60,14 +44,18 @@ int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* sea
     stale_ = false;
   }
   search->SearchPairs(windows, ordered_, &lags_);
-  for (size_t k = 0; k < ordered_.size(); ++k) {
-    const size_t ij = static_cast<size_t>(ordered_[k].i) * n + ordered_[k].j;
+  return static_cast<int64_t>(ordered_.size());
+}
+
+void CandidatePairSearch::Scatter(int num_sensors, LagSearchResult* result) const {
+  result->Resize(num_sensors);
+  const size_t n = static_cast<size_t>(num_sensors);
+  for (size_t k = 0; k < ordered_.size() && k < lags_.valid.size(); ++k) {
+    const size_t ij = static_cast<size_t>(ordered_[k].i) * n + static_cast<size_t>(ordered_[k].j);
     result->tdoa[ij] = lags_.tdoa[k];
     result->peak_correlation[ij] = lags_.peak_correlation[k];
     result->valid[ij] = lags_.valid[k];
   }
-  written_to_ = result;
-  return static_cast<int64_t>(ordered_.size());
 }
 
 void CheckCandidates(const EstimatorState& state) {

@@ -11,6 +11,7 @@
 
 #include "bodyschema/estimator_state.hpp"
 #include "bodyschema/lag_search.hpp"
+#include "core/measured_pairs.hpp"
 
 namespace bodyschema::internal {
 
@@ -19,21 +20,24 @@ class CandidatePairSearch {
   // At the first update and every kCandidateRefreshUpdates, chooses the
   // state's candidates (CandidatePairs of the buffer, seed 1 + updates; the
   // similarity and fused methods' from their sums); then searches both orders of
-  // each into `result` (n x n, the same bits Search gives on those entries;
-  // every other pair invalid). Returns the ordered pairs searched.
-  int64_t Search(const SensorWindows& windows, LagSearch* search, EstimatorState* state,
-                 LagSearchResult* result);
+  // each (the same bits LagSearch::Search gives on those pairs). Returns the
+  // ordered pairs searched.
+  int64_t Search(const SensorWindows& windows, LagSearch* search, EstimatorState* state);
+  // The last Search's lags, entry k of pair searched()[k]: no n x n result,
+  // which at thousands of sensors outweighed the candidates' statistics.
+  MeasuredLags lags(int num_sensors) const {
+    return MeasuredLags::Listed(num_sensors, ordered_, lags_);
+  }
   // The ordered pairs the last Search searched.
   std::span<const SensorPair> searched() const { return ordered_; }
+  // The last Search as an n x n result: its pairs' entries, every other pair
+  // invalid (TdoaEstimator::last_lag_search).
+  void Scatter(int num_sensors, LagSearchResult* result) const;
 
  private:
   std::vector<SensorPair> ordered_;  // both orders of the state's candidates
   bool stale_ = true;                // ordered_ not yet built from the state
   PairLagResult lags_;
-  // the result the last Search wrote ordered_'s entries into, whole: only
-  // they need clearing (at thousands of sensors, clearing all n^2 took
-  // longer than the search); null until one has
-  const LagSearchResult* written_to_ = nullptr;
 };
 
 // Throws std::invalid_argument (Inconsistent) unless a resumed state's

@@ -159,17 +159,32 @@ void TdoaEstimator::RunUpdate() {
   const int64_t n = state_.num_sensors;
   int64_t searched = n * (n - 1);
   std::span<const SensorPair> pairs;  // empty: every pair
+  internal::MeasuredLags lags;
   if (candidate_search_) {
-    searched = candidate_search_->Search(windows_, lag_search_.get(), &state_, &last_);
+    searched = candidate_search_->Search(windows_, lag_search_.get(), &state_);
     pairs = candidate_search_->searched();
+    lags = candidate_search_->lags(state_.num_sensors);
+    scattered_ = false;
   } else {
     lag_search_->Search(windows_, &last_);
+    lags = internal::MeasuredLags::Every(last_);  // its size is the search's
   }
-  pair_statistics_->Update({last_, scale.window, scale.max_lag, headings_, pairs}, &state_);
-  internal::UpdatePartStatistics(last_, pairs, &state_);
+  pair_statistics_->Update({lags, scale.window, scale.max_lag, headings_}, &state_);
+  internal::UpdatePartStatistics(lags, &state_);
   internal::UpdatePartSimilarity(windows_, pairs, &state_);
-  internal::CountLagDiagnostics(last_, scale.max_lag, searched, pairs, &lag_diagnostics_);
+  internal::CountLagDiagnostics(lags, scale.max_lag, searched, &lag_diagnostics_);
   ++state_.updates;
+}
+
+const LagSearchResult& TdoaEstimator::last_lag_search() const {
+  if (settle_mutex_) {  // not moved from
+    std::lock_guard<std::mutex> lock(*settle_mutex_);
+    if (!scattered_) {
+      candidate_search_->Scatter(state_.num_sensors, &last_);
+      scattered_ = true;
+    }
+  }
+  return last_;
 }
 
 Dissimilarities TdoaEstimator::CurrentDissimilarities() const {

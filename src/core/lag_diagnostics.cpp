@@ -4,13 +4,13 @@
 
 namespace bodyschema::internal {
 
-void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, int64_t searched_pairs,
-                         std::span<const SensorPair> searched, LagDiagnostics* counts) {
+void CountLagDiagnostics(const MeasuredLags& lags, int max_lag, int64_t searched_pairs,
+                         LagDiagnostics* counts) {
   ++counts->updates;
   counts->pair_updates += searched_pairs;
-  ForEachMeasuredPair(lags, searched, [&](size_t ij) {
+  ForEachMeasuredPair(lags, [&](size_t /*ij*/, int tdoa, double peak) {
     ++counts->measured;
-    switch (ClassifyPeak(lags.tdoa[ij], lags.peak_correlation[ij], max_lag)) {
+    switch (ClassifyPeak(tdoa, peak, max_lag)) {
       case PeakKind::kOnEdge:
         ++counts->on_edge;
         break;

@@ -3,10 +3,10 @@
 #ifndef BODYSCHEMA_SRC_CORE_LAG_DIAGNOSTICS_HPP_
 #define BODYSCHEMA_SRC_CORE_LAG_DIAGNOSTICS_HPP_
 
-#include <span>
 
 #include "bodyschema/estimator.hpp"
 #include "bodyschema/lag_search.hpp"
+#include "core/measured_pairs.hpp"
 
 namespace bodyschema::internal {
 
@@ -21,11 +21,11 @@ inline PeakKind ClassifyPeak(int tdoa, double peak_correlation, int max_lag) {
   return PeakKind::kInRange;
 }
 
-// Adds one update's lags, searched over [-max_lag, max_lag], to `counts`;
-// searched_pairs: the ordered pairs searched (n (n - 1), or the candidates');
-// `searched`: the candidates' list, or empty for all pairs.
-void CountLagDiagnostics(const LagSearchResult& lags, int max_lag, int64_t searched_pairs,
-                         std::span<const SensorPair> searched, LagDiagnostics* counts);
+// Adds one update's lags (every pair's, or the candidates': MeasuredLags),
+// searched over [-max_lag, max_lag], to `counts`; searched_pairs: the ordered
+// pairs searched (n (n - 1), or the candidates').
+void CountLagDiagnostics(const MeasuredLags& lags, int max_lag, int64_t searched_pairs,
+                         LagDiagnostics* counts);
 
 }  // namespace bodyschema::internal
 

@@ -11,23 +11,42 @@
 
 namespace bodyschema::internal {
 
-// Calls visit(ij) for each entry ij = i * n + j, i != j, that `lags` holds
-// as measured: among `searched` (the pairs the update searched; every other
-// entry is unmeasured) or, with none listed, among all n^2. Each pair's
-// statistics are its own, so the order of the walk leaves the bits alone.
+// One update's lags: every pair's (n x n, `all`) or a list's, entry k of
+// `listed` the lag of ordered pair `pairs[k]` (candidate pairs: no n x n
+// result is kept, at thousands of sensors it was 218 MB).
+struct MeasuredLags {
+  int num_sensors = 0;
+  const LagSearchResult* all = nullptr;
+  std::span<const SensorPair> pairs;
+  const PairLagResult* listed = nullptr;
+
+  static MeasuredLags Every(const LagSearchResult& lags) {
+    return {lags.num_sensors, &lags, {}, nullptr};
+  }
+  static MeasuredLags Listed(int n, std::span<const SensorPair> pairs, const PairLagResult& lags) {
+    return {n, nullptr, pairs, &lags};
+  }
+};
+
+// Calls visit(ij, tdoa, peak_correlation) for each ordered pair ij = i * n +
+// j, i != j, that `lags` holds as measured, with its dT (samples) and R
+// (eqs. 3-6). Each pair's statistics are its own, so the order of the walk
+// leaves the bits alone.
 template <typename Visit>
-void ForEachMeasuredPair(const LagSearchResult& lags, std::span<const SensorPair> searched,
-                         Visit visit) {
+void ForEachMeasuredPair(const MeasuredLags& lags, Visit visit) {
   const size_t n = static_cast<size_t>(lags.num_sensors);
-  if (!searched.empty()) {
-    for (const SensorPair& p : searched) {
-      const size_t ij = static_cast<size_t>(p.i) * n + static_cast<size_t>(p.j);
-      if (lags.valid[ij]) visit(ij);
+  if (lags.listed) {
+    for (size_t k = 0; k < lags.pairs.size(); ++k) {
+      if (!lags.listed->valid[k]) continue;
+      const SensorPair& p = lags.pairs[k];
+      visit(static_cast<size_t>(p.i) * n + static_cast<size_t>(p.j), lags.listed->tdoa[k],
+            lags.listed->peak_correlation[k]);
     }
     return;
   }
+  const LagSearchResult& m = *lags.all;
   for (size_t ij = 0; ij < n * n; ++ij) {
-    if (lags.valid[ij] && ij % (n + 1) != 0) visit(ij);
+    if (m.valid[ij] && ij % (n + 1) != 0) visit(ij, m.tdoa[ij], m.peak_correlation[ij]);
   }
 }
 

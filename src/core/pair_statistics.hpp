@@ -16,19 +16,19 @@
 #include "bodyschema/lag_search.hpp"
 #include "bodyschema/mapping.hpp"
 #include "bodyschema/matrix.hpp"
+#include "core/measured_pairs.hpp"
 
 namespace bodyschema::internal {
 
 // What one update measured.
 struct MeasuredUpdate {
-  const LagSearchResult& lags;
+  // every pair's lags, or the candidate pairs' (ForEachMeasuredPair)
+  MeasuredLags lags;
   int window = 0;   // w searched, samples
   int max_lag = 0;  // T searched, samples
   // with ego_turn, the heading (radians) at each of the w + 2T searched
   // samples, oldest first; else empty
   std::span<const double> headings;
-  // the ordered pairs searched (candidate pairs), or empty: every pair
-  std::span<const SensorPair> searched;
 };
 
 class PairStatistics {

@@ -20,12 +20,10 @@ class PaperStatistics final : public PairStatistics {
   void Update(const MeasuredUpdate& update, EstimatorState* state) const override {
     // only where the pair was measured
     const double lambda = state->options.rate;
-    const LagSearchResult& m = update.lags;
-    ForEachMeasuredPair(m, update.searched, [&](size_t ij) {
-      state->tdoa_average[ij] =
-          (1.0 - lambda) * state->tdoa_average[ij] + lambda * std::abs(m.tdoa[ij]);
+    ForEachMeasuredPair(update.lags, [&](size_t ij, int tdoa, double peak) {
+      state->tdoa_average[ij] = (1.0 - lambda) * state->tdoa_average[ij] + lambda * std::abs(tdoa);
       state->correlation_average[ij] =
-          (1.0 - lambda) * state->correlation_average[ij] + lambda * m.peak_correlation[ij];
+          (1.0 - lambda) * state->correlation_average[ij] + lambda * peak;
       ++state->valid_count[ij];
     });
   }

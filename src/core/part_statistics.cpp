@@ -58,13 +58,12 @@ Matrix SymmetricSpread(const std::vector<int64_t>& count, const std::vector<doub
 
 }  // namespace
 
-void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPair> searched,
-                          EstimatorState* state) {
+void UpdatePartStatistics(const MeasuredLags& lags, EstimatorState* state) {
   // every measured lag, whatever the method makes of it: the same statistic
   // for both methods (its running mean as the robust method's, unclipped)
   const double lambda = state->options.rate;
-  ForEachMeasuredPair(lags, searched, [&](size_t ij) {
-    AddToRunningSpread(std::abs(static_cast<double>(lags.tdoa[ij])), lambda, &state->part_count[ij],
+  ForEachMeasuredPair(lags, [&](size_t ij, int tdoa, double /*peak*/) {
+    AddToRunningSpread(std::abs(static_cast<double>(tdoa)), lambda, &state->part_count[ij],
                        &state->part_lag_mean[ij], &state->part_lag_spread[ij]);
   });
 }

@@ -12,14 +12,13 @@
 #include "bodyschema/estimator_state.hpp"
 #include "bodyschema/lag_search.hpp"
 #include "bodyschema/matrix.hpp"
+#include "core/measured_pairs.hpp"
 
 namespace bodyschema::internal {
 
-// Adds one update's lags: the mean of the first 1 / lambda, then eq. (7)'s
-// rate. `searched`: the ordered pairs searched, or empty for all
-// (ForEachMeasuredPair).
-void UpdatePartStatistics(const LagSearchResult& lags, std::span<const SensorPair> searched,
-                          EstimatorState* state);
+// Adds one update's lags (every pair's, or the candidates': MeasuredLags):
+// the mean of the first 1 / lambda, then eq. (7)'s rate.
+void UpdatePartStatistics(const MeasuredLags& lags, EstimatorState* state);
 
 // Each pair's lag spread (samples, symmetric n x n, zero diagonal): the mean
 // of the measured ordered pairs' part_lag_spread, the largest of those for a

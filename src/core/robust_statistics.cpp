@@ -49,14 +49,12 @@ class RobustStatistics final : public PairStatistics {
   void Check(const EstimatorState& state) const override;
 
  private:
-  void Measure(const MeasuredUpdate& update, double x, size_t ij, double spread_floor,
-               EstimatorState* state) const;
+  void Measure(double x, double peak, size_t ij, double spread_floor, EstimatorState* state) const;
   void RestartChangedSensors(EstimatorState* state) const;
   RobustTuning tuning_;
 };
 
 void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* state) const {
-  const LagSearchResult& m = update.lags;
   const int T = update.max_lag, w = update.window;
   // ego-motion: a lag as the angle turned between the two windows' middles
   const std::span<const double> heading = update.headings;
@@ -67,9 +65,9 @@ void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* stat
     spread_floor *= std::abs(heading[length - 1] - heading[0]) /
                     std::max<double>(1.0, static_cast<double>(length) - 1.0);
   }
-  ForEachMeasuredPair(m, update.searched, [&](size_t ij) {
+  ForEachMeasuredPair(update.lags, [&](size_t ij, int tdoa, double correlation) {
     // edge and weak peaks are counted, not measured (ClassifyPeak)
-    const PeakKind peak = ClassifyPeak(m.tdoa[ij], m.peak_correlation[ij], T);
+    const PeakKind peak = ClassifyPeak(tdoa, correlation, T);
     if (peak == PeakKind::kOnEdge) {
       ++state->edge_count[ij];
       return;
@@ -78,17 +76,16 @@ void RobustStatistics::Update(const MeasuredUpdate& update, EstimatorState* stat
       ++state->weak_count[ij];
       return;
     }
-    const double x =
-        ego ? std::abs(std::remainder(heading[T + w / 2] - heading[T - m.tdoa[ij] + w / 2],
-                                      2.0 * std::numbers::pi))
-            : std::abs(m.tdoa[ij]);
-    Measure(update, x, ij, spread_floor, state);
+    const double x = ego ? std::abs(std::remainder(heading[T + w / 2] - heading[T - tdoa + w / 2],
+                                                   2.0 * std::numbers::pi))
+                         : std::abs(tdoa);
+    Measure(x, correlation, ij, spread_floor, state);
   });
   if (state->options.follow_changes) RestartChangedSensors(state);
 }
 
-void RobustStatistics::Measure(const MeasuredUpdate& update, double x, size_t ij,
-                               double spread_floor, EstimatorState* state) const {
+void RobustStatistics::Measure(double x, double peak, size_t ij, double spread_floor,
+                               EstimatorState* state) const {
   const double lambda = state->options.rate;
   const int64_t count = state->valid_count[ij];
   int64_t& age = state->lag_age[ij];
@@ -119,8 +116,8 @@ void RobustStatistics::Measure(const MeasuredUpdate& update, double x, size_t ij
       state->options.follow_changes && age > tuning_.test_from_age &&
       std::abs(recent - location) > tuning_.change_threshold * std::max(spread, spread_floor);
   evidence = std::clamp<int64_t>(evidence + (changed ? 1 : -1), 0, tuning_.change_persistence);
-  state->correlation_mean[ij] += std::max(1.0 / static_cast<double>(count + 1), lambda) *
-                                 (update.lags.peak_correlation[ij] - state->correlation_mean[ij]);
+  state->correlation_mean[ij] +=
+      std::max(1.0 / static_cast<double>(count + 1), lambda) * (peak - state->correlation_mean[ij]);
   ++state->valid_count[ij];
 }
 
