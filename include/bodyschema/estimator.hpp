@@ -68,7 +68,9 @@ struct Snapshot {
   // the peak correlation R_ij (zero start); the robust method its running
   // mean; the similarity method Pearson's r of the smoothed signals
   Matrix correlation_statistic;
-  std::vector<int64_t> valid_count;  // n x n, row-major
+  // the updates in which each ordered pair was measured, n x n row-major
+  // (empty for the similarity method, which keeps no such counts)
+  std::vector<int64_t> valid_count;
   // what the mapping stage got: the symmetrised, bias-corrected averages
   // D_ij = (F_hat_ij / c_ij + F_hat_ji / c_ji) / 2, c = 1 - (1 - lambda)^count
   // (over the ordered pairs that were measured), samples; the robust method:

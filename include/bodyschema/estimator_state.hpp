@@ -26,16 +26,18 @@ struct EstimatorState {
   int64_t samples_seen = 0;
   int64_t updates = 0;
   // eq. (7) with F_hat(0) = 0, applied to |dT_ij| and to R_ij, per ordered
-  // pair, and only on updates where the pair had a measurement.
+  // pair, and only on updates where the pair had a measurement (the paper's
+  // method's; empty for the others). And the updates in which the pair was
+  // measured (the methods of lags'; empty for the similarity method's).
   std::vector<double> tdoa_average;
   std::vector<double> correlation_average;
-  std::vector<int64_t> valid_count;  // updates in which the pair was measured
+  std::vector<int64_t> valid_count;
 
   // The robust method's (empty for the paper's). Per ordered pair: the
   // clipped running mean of |dT| over the measured updates (samples), the
   // running mean absolute deviation about it (samples), the running mean of
   // the peak correlation, and the updates whose peak sat on the range's edge
-  // or was too weak; tdoa_average and correlation_average stay zero. And,
+  // or was too weak (tdoa_average and correlation_average are empty). And,
   // per sensor, the sum of the buffers' normalised autocorrelations at lags
   // 0, s, 2s, ... (s = AutocorrelationStep(options); num_sensors x
   // AutocorrelationLags(options), sensor-major; a buffer a sensor was flat in
@@ -143,12 +145,15 @@ struct EstimatorState {
   int64_t candidate_count = 0;
 };
 
-// One array of a state: a name for messages, and the member that holds it
-// (exactly one of `reals` and `counts` is set).
+// One array of a state: a name for messages, the member that holds it
+// (exactly one of `reals` and `counts` is set), and whether a state keeps it
+// (null: wherever its group runs; else a state whose method never writes it
+// holds it empty, since state file version 11).
 struct StateArray {
   const char* name;
   std::vector<double> EstimatorState::*reals = nullptr;
   std::vector<int64_t> EstimatorState::*counts = nullptr;
+  bool (*kept)(const EstimatorState& state) = nullptr;
 };
 
 // A number saved after a group's arrays.
@@ -173,6 +178,10 @@ struct StateGroup {
 
 // The groups, in the order a state file holds them.
 std::span<const StateGroup> StateGroups();
+
+// The length `array` of `group` has in `state`: the group's, or 0 where the
+// state does not keep it.
+size_t ArrayLength(const StateGroup& group, const StateArray& array, const EstimatorState& state);
 
 // Sizes one group's arrays for the state's options and sensors, zeroed, and
 // zeroes its scalars (a stage an older state file lacks starts so).

@@ -9,8 +9,11 @@
 // and method names as strings; ego_turn and follow_changes as uint32 0 or 1;
 // smoothing, neighbours, nearest_pairs and activity_window as int32),
 // num_sensors, the sensor names, ring_head, samples_seen, updates, then each
-// group of StateGroups() (estimator_state.hpp) in turn: the ring, the two
-// averages (float64) and the counts (int64), the part statistics (count as
+// group of StateGroups() (estimator_state.hpp) in turn, each its uint64
+// length and then those of its arrays the state keeps (StateArray::kept;
+// before version 11 every array): the ring, the two
+// averages (float64; the paper's method only) and the counts (int64; not the
+// similarity method), the part statistics (count as
 // int64, mean and spread as float64); then the robust method's per-pair
 // statistics (location, spread, mean correlation as float64, edge and weak
 // counts as int64, the recent lag as float64, the age and the restarts as
@@ -25,8 +28,7 @@
 // count (int64); the parts' correlation statistics (count as int64, mean and
 // spread as float64); up to kPartSignalSensors sensors, the part signals'
 // shift and sum (float64), products (float64) and count (int64); last, the
-// recording's last time (float64). Each array is
-// preceded by its uint64 length where the layout does not fix it. Strings are a
+// recording's last time (float64). Strings are a
 // uint32 length and bytes. Doubles are stored bit for bit. Version 2 added the
 // method and the robust method's statistics, version 3 follow_changes, its
 // innovation test and the part statistics, version 4 an autocorrelation per
@@ -34,9 +36,12 @@
 // similarity method's sums, version 6 its blocks and activity sums, version 7
 // nearest_pairs and the candidate pairs, version 8 activity_window (older
 // files: the smoothing), version 9 the parts' correlation statistics,
-// version 10 the part signals' sums. Versions 4 to 10 are read (a version 4 file has the
-// defaults of the options it lacks; a stage an older file lacks starts from
-// zero); others are refused.
+// version 10 the part signals' sums, version 11 leaves out the arrays a
+// method never writes (the robust, similarity and fused methods' eq. (7)
+// averages, the similarity method's counts: n^2 zeros each). Versions 4 to 11
+// are read (a version 4 file has the defaults of the options it lacks; a stage
+// an older file lacks starts from zero; an older file's arrays the method does
+// not keep must be zeros, and are dropped); others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
@@ -48,7 +53,7 @@
 
 namespace bodyschema {
 
-inline constexpr uint32_t kStateFileVersion = 10;
+inline constexpr uint32_t kStateFileVersion = 11;
 inline constexpr uint32_t kOldestStateFileVersion = 4;
 
 struct SavedState {

@@ -288,7 +288,8 @@ void PrintVerboseDiagnostics(std::ostream& summary, const std::vector<std::strin
   }
   if (unknown.size() > kPairsShown) summary << ", ...";
   summary << (unknown.empty() ? "\n" : ")\n");
-  if (snapshot.updates == 0) return;
+  // (the similarity method counts no measured lags)
+  if (snapshot.updates == 0 || snapshot.valid_count.empty()) return;
   // each sensor's share of its pair updates that were measured, over the state's updates
   std::vector<std::pair<double, int>> shares;
   for (int i = 0; i < n; ++i) {

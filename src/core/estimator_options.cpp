@@ -100,7 +100,13 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   // all, fitted to the peaks /usr/bin/time measured on 1,024 sensors (143 MB
   // and 252 MB before the parts' three correlation arrays, 164 MB the paper's
   // after: docs/cli.md, --max-memory)
-  const double matrices = robust ? 33.0 : 20.0;
+  // (less those a method does not keep, since state file version 11: the
+  // eq. (7) averages but for the paper's method, the counts for the
+  // similarity method's)
+  const double unkept = options.method == EstimatorMethod::kPaper        ? 0.0
+                        : options.method == EstimatorMethod::kSimilarity ? 3.0
+                                                                         : 2.0;
+  const double matrices = (robust ? 33.0 : 20.0) - unkept;
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   // the similarity method: its products, and Isomap's graph and geodesics

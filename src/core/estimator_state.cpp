@@ -15,13 +15,19 @@ using S = EstimatorState;
 size_t Pairs(const S& s) { return static_cast<size_t>(s.num_sensors) * s.num_sensors; }
 bool Robust(const S& s) { return s.options.robust_lags(); }
 bool Similarity(const S& s) { return s.options.similarity_sums(); }
+// the methods that write them (the others would hold n^2 zeros)
+bool PaperAverages(const S& s) { return s.options.method == EstimatorMethod::kPaper; }
+bool MeasuredCounts(const S& s) { return s.options.method != EstimatorMethod::kSimilarity; }
 
 constexpr StateArray kRing[] = {{"ring", &S::ring}};
 // eq. (7)'s averages and the part statistics: both methods
 constexpr StateArray kPairs[] = {
-    {"tdoa_average", &S::tdoa_average},   {"correlation_average", &S::correlation_average},
-    {"valid_count", nullptr, &S::valid_count}, {"part_count", nullptr, &S::part_count},
-    {"part_lag_mean", &S::part_lag_mean}, {"part_lag_spread", &S::part_lag_spread}};
+    {"tdoa_average", &S::tdoa_average, nullptr, PaperAverages},
+    {"correlation_average", &S::correlation_average, nullptr, PaperAverages},
+    {"valid_count", nullptr, &S::valid_count, MeasuredCounts},
+    {"part_count", nullptr, &S::part_count},
+    {"part_lag_mean", &S::part_lag_mean},
+    {"part_lag_spread", &S::part_lag_spread}};
 constexpr StateArray kRobustPairs[] = {
     {"lag_location", &S::lag_location},     {"lag_spread", &S::lag_spread},
     {"correlation_mean", &S::correlation_mean}, {"edge_count", nullptr, &S::edge_count},
@@ -107,9 +113,13 @@ const StateGroup kGroups[] = {
 
 std::span<const StateGroup> StateGroups() { return kGroups; }
 
+size_t ArrayLength(const StateGroup& group, const StateArray& array, const EstimatorState& state) {
+  return array.kept && !array.kept(state) ? 0 : group.length(state);
+}
+
 void AllocateGroup(const StateGroup& group, EstimatorState* state) {
-  const size_t length = group.length(*state);
   for (const StateArray& array : group.arrays) {
+    const size_t length = ArrayLength(group, array, *state);
     if (array.reals) (state->*array.reals).assign(length, 0.0);
     if (array.counts) (state->*array.counts).assign(length, 0);
   }
@@ -127,10 +137,14 @@ namespace internal {
 
 void CheckStateLayout(const EstimatorState& state) {
   for (const StateGroup& group : kGroups) {
-    const size_t length = group.length(state);
     for (const StateArray& array : group.arrays) {
+      const size_t length = ArrayLength(group, array, state);
       const size_t size =
           array.reals ? (state.*array.reals).size() : (state.*array.counts).size();
+      if (size != length && array.kept && !array.kept(state)) {
+        Inconsistent(std::string(array.name) + " holds " + std::to_string(size) +
+                     " values where this state's method keeps none");
+      }
       if (size != length) {
         Inconsistent(std::string(array.name) + " holds " + std::to_string(size) +
                      " values where " + group.name + " of this state hold " +

@@ -169,7 +169,8 @@ void CheckPairCounts(const EstimatorState& s) {
   };
   for (size_t ij = 0; ij < n * n; ++ij) {
     const bool diagonal = ij % (n + 1) == 0;
-    const int64_t count = s.valid_count[ij];
+    // (the similarity method keeps no counts)
+    const int64_t count = s.valid_count.empty() ? 0 : s.valid_count[ij];
     if (count < 0 || count > s.updates || (diagonal && count != 0)) {
       Inconsistent("valid_count out of range");
     }

@@ -212,9 +212,6 @@ void RobustStatistics::Check(const EstimatorState& s) const {
   for (size_t ij = 0; ij < n * n; ++ij) {
     const bool diagonal = ij % (n + 1) == 0;
     const int64_t count = s.valid_count[ij];
-    if (s.tdoa_average[ij] != 0.0 || s.correlation_average[ij] != 0.0) {
-      Inconsistent("the robust method keeps no eq. (7) averages");
-    }
     const double location = s.lag_location[ij], spread = s.lag_spread[ij];
     if (!(location >= 0.0 && location <= tdoa_limit) || (count == 0 && location != 0.0)) {
       Inconsistent("lag_location out of range");

@@ -183,14 +183,9 @@ void SimilarityStatistics::SnapshotStatistics(const EstimatorState& state, Matri
   *correlation = Correlations(state, &flat);
 }
 
-void SimilarityStatistics::Check(const EstimatorState& s) const {
-  CheckSimilaritySums(s);
-  for (size_t ij = 0; ij < s.tdoa_average.size(); ++ij) {
-    if (s.tdoa_average[ij] != 0.0 || s.correlation_average[ij] != 0.0 || s.valid_count[ij] != 0) {
-      Inconsistent("the similarity method keeps no eq. (7) averages");
-    }
-  }
-}
+// (it keeps no eq. (7) averages nor counts: their arrays are empty, which
+// the layout checked)
+void SimilarityStatistics::Check(const EstimatorState& s) const { CheckSimilaritySums(s); }
 
 }  // namespace
 

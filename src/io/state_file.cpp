@@ -115,7 +115,9 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   // the header first, its length patched in at the end, in one buffer of the
   // file's size: no copy of the payload, no doubling past it
   size_t values = 0;
-  for (const StateGroup& group : StateGroups()) values += group.arrays.size() * group.length(s);
+  for (const StateGroup& group : StateGroups()) {
+    for (const StateArray& array : group.arrays) values += ArrayLength(group, array, s);
+  }
   size_t name_bytes = 0;
   for (const std::string& name : sensor_names) name_bytes += 4 + name.size();
   Writer payload;
@@ -142,11 +144,11 @@ std::string SerializeState(const EstimatorState& s, const std::vector<std::strin
   payload.I32(s.ring_head);
   payload.I64(s.samples_seen);
   payload.I64(s.updates);
-  // each stage's group: its length, its arrays, its scalars
+  // each stage's group: its length, the arrays the state keeps, its scalars
   for (const StateGroup& group : StateGroups()) {
-    const StateArray& first = group.arrays.front();
-    payload.U64(first.reals ? (s.*first.reals).size() : (s.*first.counts).size());
+    payload.U64(group.length(s));
     for (const StateArray& array : group.arrays) {
+      if (ArrayLength(group, array, s) == 0) continue;
       if (array.reals) {
         for (double v : s.*array.reals) payload.F64(v);
       } else {
@@ -194,6 +196,47 @@ uint64_t PayloadLength(const std::string& bytes, const std::string& name,
   if (length > kMaxPayloadBytes) throw InputError(name, 0, 0, "truncated state file");
   if (file_version) *file_version = version;
   return length;
+}
+
+// Each group of StateGroups() the file's version holds, into `s` (whose
+// options are read): the others start from zero.
+void ReadGroups(uint32_t version, Reader* reader, EstimatorState* state) {
+  Reader& in = *reader;
+  EstimatorState& s = *state;
+  for (const StateGroup& group : StateGroups()) {
+    if (group.version > version) {
+      AllocateGroup(group, &s);  // a stage the file's version did not keep
+      continue;
+    }
+    const uint64_t length = in.U64();
+    for (const StateArray& array : group.arrays) {
+      const bool kept = !array.kept || array.kept(s);
+      // since version 11 an array the state does not keep is not written;
+      // before, it was, all zeros (what a method that never writes it holds)
+      if (!kept && version >= 11) continue;
+      if (array.reals) {
+        s.*array.reals = in.Values<double>(length, 8, [&] { return in.F64(); });
+      } else {
+        s.*array.counts = in.Values<int64_t>(length, 8, [&] { return in.I64(); });
+      }
+      if (kept) continue;
+      const bool zeros = array.reals
+                             ? std::all_of((s.*array.reals).begin(), (s.*array.reals).end(),
+                                           [](double v) { return v == 0.0; })
+                             : std::all_of((s.*array.counts).begin(), (s.*array.counts).end(),
+                                           [](int64_t v) { return v == 0; });
+      if (!zeros) in.Fail(std::string(array.name) + " holds values its method never writes");
+      if (array.reals) (s.*array.reals).clear(), (s.*array.reals).shrink_to_fit();
+      if (array.counts) (s.*array.counts).clear(), (s.*array.counts).shrink_to_fit();
+    }
+    for (const StateScalar& scalar : group.scalars) {
+      if (scalar.real) {
+        s.*scalar.real = in.F64();
+      } else {
+        s.*scalar.count = in.I64();
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -246,27 +289,7 @@ SavedState ParseState(const std::string& bytes, const std::string& name) {
   s.ring_head = in.I32();
   s.samples_seen = in.I64();
   s.updates = in.I64();
-  for (const StateGroup& group : StateGroups()) {
-    if (group.version > version) {
-      AllocateGroup(group, &s);  // a stage the file's version did not keep
-      continue;
-    }
-    const uint64_t length = in.U64();
-    for (const StateArray& array : group.arrays) {
-      if (array.reals) {
-        s.*array.reals = in.Values<double>(length, 8, [&] { return in.F64(); });
-      } else {
-        s.*array.counts = in.Values<int64_t>(length, 8, [&] { return in.I64(); });
-      }
-    }
-    for (const StateScalar& scalar : group.scalars) {
-      if (scalar.real) {
-        s.*scalar.real = in.F64();
-      } else {
-        s.*scalar.count = in.I64();
-      }
-    }
-  }
+  ReadGroups(version, &in, &s);
   saved.last_time = in.F64();
   if (!std::isfinite(saved.last_time)) in.Fail("last time is not finite");
   if (!in.done()) in.Fail("bytes after the state");

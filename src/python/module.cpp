@@ -119,7 +119,9 @@ class PyEstimator {
     // their earlier names, kept for the scripts that use them
     d["tdoa_average"] = d["lag_statistic"];
     d["correlation_average"] = d["correlation_statistic"];
+    // n x n for every method: zeros for the similarity method, which keeps none
     py::array_t<int64_t> counts({n, n});
+    std::fill_n(counts.mutable_data(), static_cast<size_t>(n) * static_cast<size_t>(n), 0);
     std::copy(s.valid_count.begin(), s.valid_count.end(), counts.mutable_data());
     d["counts"] = counts;
     d["dissimilarities"] = ToNumpy(s.dissimilarities.values);
@@ -315,7 +317,8 @@ option, with the command line's message.)doc")
            "averages for the paper's method; tdoa_average and correlation_average are their "
            "old names), lag_diagnostics (how this run's lag searches went: updates, "
            "pair_updates, measured, on_edge, weak), counts "
-           "(measured updates per ordered pair), dissimilarities, weights and known (what the mapper got), "
+           "(measured updates per ordered pair; zeros for the similarity method), "
+           "dissimilarities, weights and known (what the mapper got), "
            "unmeasured_sensors, event_like_sensors (the similarity and fused methods: sensors "
            "at rest until touched), neighbour_graph (Isomap's graph, the similarity and fused "
            "methods: a dict of neighbours and mutual; else None), samples_seen, updates, "

@@ -218,7 +218,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
   corrupted[200] ^= 0x40;
   WriteFile(dir_ / "corrupted.bin", corrupted);
   std::string version = state;
-  version[8] = 11;
+  version[8] = 12;
   WriteFile(dir_ / "version.bin", version);
   std::string four = "t,a,b,c,d\n";
   for (int t = 0; t < 300; ++t) four += std::to_string(t) + ",1,2,3," + std::to_string(t % 7) + "\n";
@@ -232,7 +232,7 @@ TEST_F(Resume, BadStateFilesAndContradictingOptionsAreOneLineErrors) {
            Case{"whole.csv --resume corrupted.bin",
                 "corrupted.bin: corrupted state file (checksum mismatch)", 1},
            Case{"whole.csv --resume version.bin",
-                "version.bin: state file version 11; this bodyschema reads versions 4 to 10", 1},
+                "version.bin: state file version 12; this bodyschema reads versions 4 to 11", 1},
            Case{"whole.csv --resume whole.csv", "whole.csv: not a bodyschema state file", 1},
            Case{"four.csv --resume s.bin",
                 "s.bin: the state is of 6 sensors (a, b, c, d, e, f) but the recording has 4 "

@@ -17,7 +17,9 @@
 # activity_window 0: these methods keep no activity; and when version 9 added
 # the parts' correlation statistics: the version and the new group, which
 # every method keeps; and when version 10 added the part signals' sums: the
-# version and the two new groups, which every method keeps up to 128 sensors).
+# version and the two new groups, which every method keeps up to 128 sensors;
+# and when version 11 left out the arrays a method never writes: the version,
+# and the robust method's two eq. (7) averages, n^2 zeros each).
 #
 # usage: outputs_unchanged.sh BODYSCHEMA_BINARY WORK_DIR [--write]
 set -euo pipefail

@@ -483,7 +483,9 @@ TEST(RobustMethod, OptionsStateAndResume) {
           {"autocorrelation", [](EstimatorState& s) { s.autocorrelation.pop_back(); }},
           {"autocorrelation", [](EstimatorState& s) { s.autocorrelation[0] = 0.5; }},
           {"autocorrelation_count", [](EstimatorState& s) { s.autocorrelation_count = s.updates; }},
-          {"eq. (7)", [](EstimatorState& s) { s.tdoa_average[1] = 1.0; }},
+          // it keeps no eq. (7) averages: their arrays stay empty
+          {"tdoa_average holds 64 values where this state's method keeps none",
+           [](EstimatorState& s) { s.tdoa_average.assign(64, 0.0); }},
       });
   EstimatorState paper_with_robust = saved;
   paper_with_robust.options.method = EstimatorMethod::kPaper;
