@@ -79,10 +79,10 @@ bool MostlyEventLike(const EstimatorState& state) {
 
 // The similarity as a cue that grows with distance beyond its neighbours:
 // the geodesics of Isomap's graph (a raw similarity saturates for far pairs).
-Dissimilarities GeodesicCue(const Matrix& geodesic) {
+Dissimilarities GeodesicCue(Matrix geodesic) {
   const int n = geodesic.rows;
   Dissimilarities cue = NoneKnown(n);
-  cue.values = geodesic;
+  cue.values = std::move(geodesic);
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       const size_t ij = static_cast<size_t>(i) * n + j;
@@ -113,19 +113,21 @@ Dissimilarities CorrelationDistance(Dissimilarities similarity) {
 MappingResult FusedStatistics::Map(const EstimatorState& state, const Dissimilarities& lags,
                                    const Mapper& /*mapper: nonmetric SMACOF, below*/) const {
   const int dim = state.options.dim;
-  const Dissimilarities similarity =
-      CorrelationDistance(similarity_->CurrentDissimilarities(state));
+  Dissimilarities similarity = CorrelationDistance(similarity_->CurrentDissimilarities(state));
   const NeighbourGraph graph = ChooseNeighbourGraph(similarity, dim, state.options.neighbours);
   // once, for the Isomap start and the geodesic cue
-  const Matrix geodesic = GeodesicDistances(similarity, graph);
+  Matrix geodesic = GeodesicDistances(similarity, graph);
   const bool lags_start = LagShare(lags, similarity) >= kLagStartShare && !MostlyEventLike(state);
   auto isomap = [&] { return Isomap(similarity, dim, graph, geodesic); };
   MappingResult start = lags_start ? WeightedSmacof(lags, dim) : isomap();
   if (start.status != MappingStatus::kOk) start = lags_start ? isomap() : WeightedSmacof(lags, dim);
   if (start.status != MappingStatus::kOk) return start;
+  // the similarity's n x n arrays are done with, and the geodesics become a
+  // cue: neither is kept beside the fit (at 4,096 sensors about 420 MB)
+  similarity = Dissimilarities();
   // FuseCues weighs every known pair alike: the lags' own weights grow with
   // the lag, and would hand the far pairs to one cue
-  const Dissimilarities cues[] = {lags, GeodesicCue(geodesic)};
+  const Dissimilarities cues[] = {lags, GeodesicCue(std::move(geodesic))};
   // lines, not any monotone curve: 8 sensors fit every order of their 28
   // pairs in many layouts
   MappingResult fused =
