@@ -61,8 +61,8 @@ struct Snapshot {
   int64_t updates = 0;
   // Each ordered pair's statistic of its lags |dT_ij| (samples, or radians
   // with ego turns), n x n: the paper's method F_hat of eq. (7) (an EMA, zero
-  // start); the robust method its running location; the similarity method
-  // the mean lag measured (for body parts)
+  // start); the robust method its running location; empty for the
+  // similarity method, which searches no lags
   Matrix lag_statistic;
   // ... and of the signals' likeness, n x n: the paper's method the EMA of
   // the peak correlation R_ij (zero start); the robust method its running
@@ -133,7 +133,8 @@ class TdoaEstimator {
   const EstimatorOptions& options() const { return state_.options; }
   // The state now (the sums the similarity defers to batches settled first).
   const EstimatorState& state() const;
-  // The SEM result of the latest update (empty before the first). With
+  // The SEM result of the latest update (empty before the first, and for the
+  // similarity method, which searches no lags). With
   // candidate pairs only theirs are kept, and this n x n result is built
   // from them on its first call after an update (every other pair invalid).
   const LagSearchResult& last_lag_search() const;
@@ -150,7 +151,8 @@ class TdoaEstimator {
   // mean of the measured ordered pairs' part_lag_spread, the largest of
   // those for a pair never measured (FindBodyParts takes it with
   // kPartSilhouette; a lag swings with a part's speed, so PartSpread() is
-  // what the command line splits on).
+  // what the command line splits on). Zeros for the similarity method,
+  // which searches no lags.
   Matrix LagSpread() const;
   // What body parts are found on, every method: each pair's correlation
   // spread (unitless: the running mean absolute deviation of its correlation

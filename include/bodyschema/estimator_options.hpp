@@ -127,6 +127,9 @@ struct EstimatorOptions {
   bool robust_lags() const {
     return method == EstimatorMethod::kRobust || method == EstimatorMethod::kFused;
   }
+  // Each update searches the pairs' lags (every method but the similarity
+  // map, whose positions and body parts take none).
+  bool searches_lags() const { return method != EstimatorMethod::kSimilarity; }
   // The similarity map's running sums run (the similarity and the fused method).
   bool similarity_sums() const {
     return method == EstimatorMethod::kSimilarity || method == EstimatorMethod::kFused;

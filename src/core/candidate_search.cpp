@@ -23,6 +23,12 @@ void StoreCandidates(const std::vector<SensorPair>& pairs, EstimatorState* state
 
 int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* search,
                                     EstimatorState* state) {
+  Choose(windows, state);
+  search->SearchPairs(windows, ordered_, &lags_);
+  return static_cast<int64_t>(ordered_.size());
+}
+
+void CandidatePairSearch::Choose(const SensorWindows& windows, EstimatorState* state) {
   if (state->updates % kCandidateRefreshUpdates == 0) {
     const CandidatePairOptions options{state->options.nearest_pairs, kCandidateFarPartners,
                                        static_cast<uint64_t>(1 + state->updates)};
@@ -43,8 +49,6 @@ int64_t CandidatePairSearch::Search(const SensorWindows& windows, LagSearch* sea
     ordered_ = BothOrders(pairs);
     stale_ = false;
   }
-  search->SearchPairs(windows, ordered_, &lags_);
-  return static_cast<int64_t>(ordered_.size());
 }
 
 void CandidatePairSearch::Scatter(int num_sensors, LagSearchResult* result) const {

@@ -23,6 +23,9 @@ class CandidatePairSearch {
   // each (the same bits LagSearch::Search gives on those pairs). Returns the
   // ordered pairs searched.
   int64_t Search(const SensorWindows& windows, LagSearch* search, EstimatorState* state);
+  // The choice alone, for a method that searches no lags but measures its
+  // candidates otherwise (the similarity method's body parts).
+  void Choose(const SensorWindows& windows, EstimatorState* state);
   // The last Search's lags, entry k of pair searched()[k]: no n x n result,
   // which at thousands of sensors outweighed the candidates' statistics.
   MeasuredLags lags(int num_sensors) const {

@@ -159,6 +159,16 @@ void TdoaEstimator::RunUpdate() {
   const int64_t n = state_.num_sensors;
   int64_t searched = n * (n - 1);
   std::span<const SensorPair> pairs;  // empty: every pair
+  if (!state_.options.searches_lags()) {
+    // the similarity map: its body parts' correlations over the spans only
+    if (candidate_search_) {
+      candidate_search_->Choose(windows_, &state_);
+      pairs = candidate_search_->searched();
+    }
+    internal::UpdatePartSimilarity(windows_, pairs, &state_);
+    ++state_.updates;
+    return;
+  }
   internal::MeasuredLags lags;
   if (candidate_search_) {
     searched = candidate_search_->Search(windows_, lag_search_.get(), &state_);

@@ -101,10 +101,10 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   // and 252 MB before the parts' three correlation arrays, 164 MB the paper's
   // after: docs/cli.md, --max-memory)
   // (less those a method does not keep, since state file version 11: the
-  // eq. (7) averages but for the paper's method, the counts for the
-  // similarity method's)
+  // eq. (7) averages but for the paper's method, the counts and the parts'
+  // lag statistics for the similarity method, which searches no lags)
   const double unkept = options.method == EstimatorMethod::kPaper        ? 0.0
-                        : options.method == EstimatorMethod::kSimilarity ? 3.0
+                        : options.method == EstimatorMethod::kSimilarity ? 6.0
                                                                          : 2.0;
   const double matrices = (robust ? 33.0 : 20.0) - unkept;
   const double ring = static_cast<double>(options.buffer_length()) * n;

@@ -17,17 +17,17 @@ bool Robust(const S& s) { return s.options.robust_lags(); }
 bool Similarity(const S& s) { return s.options.similarity_sums(); }
 // the methods that write them (the others would hold n^2 zeros)
 bool PaperAverages(const S& s) { return s.options.method == EstimatorMethod::kPaper; }
-bool MeasuredCounts(const S& s) { return s.options.method != EstimatorMethod::kSimilarity; }
+bool SearchesLags(const S& s) { return s.options.searches_lags(); }
 
 constexpr StateArray kRing[] = {{"ring", &S::ring}};
 // eq. (7)'s averages and the part statistics: both methods
 constexpr StateArray kPairs[] = {
     {"tdoa_average", &S::tdoa_average, nullptr, PaperAverages},
     {"correlation_average", &S::correlation_average, nullptr, PaperAverages},
-    {"valid_count", nullptr, &S::valid_count, MeasuredCounts},
-    {"part_count", nullptr, &S::part_count},
-    {"part_lag_mean", &S::part_lag_mean},
-    {"part_lag_spread", &S::part_lag_spread}};
+    {"valid_count", nullptr, &S::valid_count, SearchesLags},
+    {"part_count", nullptr, &S::part_count, SearchesLags},
+    {"part_lag_mean", &S::part_lag_mean, nullptr, SearchesLags},
+    {"part_lag_spread", &S::part_lag_spread, nullptr, SearchesLags}};
 constexpr StateArray kRobustPairs[] = {
     {"lag_location", &S::lag_location},     {"lag_spread", &S::lag_spread},
     {"correlation_mean", &S::correlation_mean}, {"edge_count", nullptr, &S::edge_count},

@@ -32,6 +32,7 @@ void AddToRunningSpread(double x, double lambda, int64_t* count, double* mean, d
 Matrix SymmetricSpread(const std::vector<int64_t>& count, const std::vector<double>& spread,
                        int n) {
   Matrix result(n, n);
+  if (count.empty()) return result;  // a method that measures none (no lags): zeros
   std::vector<char> measured(static_cast<size_t>(n) * n, 0);
   double largest = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -169,13 +170,14 @@ void CheckPairCounts(const EstimatorState& s) {
   };
   for (size_t ij = 0; ij < n * n; ++ij) {
     const bool diagonal = ij % (n + 1) == 0;
-    // (the similarity method keeps no counts)
-    const int64_t count = s.valid_count.empty() ? 0 : s.valid_count[ij];
+    // (the similarity method searches no lags: it keeps no counts nor lag spreads)
+    const bool lags = !s.valid_count.empty();
+    const int64_t count = lags ? s.valid_count[ij] : 0;
     if (count < 0 || count > s.updates || (diagonal && count != 0)) {
       Inconsistent("valid_count out of range");
     }
-    if (!spread_in_range(s.part_count[ij], s.part_lag_mean[ij], s.part_lag_spread[ij], diagonal,
-                         0.0, limit)) {
+    if (lags && !spread_in_range(s.part_count[ij], s.part_lag_mean[ij], s.part_lag_spread[ij],
+                                 diagonal, 0.0, limit)) {
       Inconsistent("part statistics out of range");
     }
     if (!spread_in_range(s.part_similarity_count[ij], s.part_similarity_mean[ij],

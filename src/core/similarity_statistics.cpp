@@ -176,9 +176,8 @@ Dissimilarities SimilarityStatistics::FromCorrelations(const Matrix& r, double c
 
 void SimilarityStatistics::SnapshotStatistics(const EstimatorState& state, Matrix* lag,
                                               Matrix* correlation) const {
-  // the lags measured (for body parts), and the signals' correlations
-  lag->rows = lag->cols = state.num_sensors;
-  lag->data = state.part_lag_mean;
+  // no lags (it searches none: empty), and the signals' correlations
+  *lag = Matrix();
   std::vector<char> flat;
   *correlation = Correlations(state, &flat);
 }

@@ -212,7 +212,8 @@ void ReadGroups(uint32_t version, Reader* reader, EstimatorState* state) {
     for (const StateArray& array : group.arrays) {
       const bool kept = !array.kept || array.kept(s);
       // since version 11 an array the state does not keep is not written;
-      // before, it was, all zeros (what a method that never writes it holds)
+      // before, it was (zeros, or the similarity method's lag statistics of
+      // body parts, which no longer run): read and dropped
       if (!kept && version >= 11) continue;
       if (array.reals) {
         s.*array.reals = in.Values<double>(length, 8, [&] { return in.F64(); });
@@ -220,12 +221,6 @@ void ReadGroups(uint32_t version, Reader* reader, EstimatorState* state) {
         s.*array.counts = in.Values<int64_t>(length, 8, [&] { return in.I64(); });
       }
       if (kept) continue;
-      const bool zeros = array.reals
-                             ? std::all_of((s.*array.reals).begin(), (s.*array.reals).end(),
-                                           [](double v) { return v == 0.0; })
-                             : std::all_of((s.*array.counts).begin(), (s.*array.counts).end(),
-                                           [](int64_t v) { return v == 0; });
-      if (!zeros) in.Fail(std::string(array.name) + " holds values its method never writes");
       if (array.reals) (s.*array.reals).clear(), (s.*array.reals).shrink_to_fit();
       if (array.counts) (s.*array.counts).clear(), (s.*array.counts).shrink_to_fit();
     }

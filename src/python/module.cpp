@@ -114,7 +114,8 @@ class PyEstimator {
     diagnostics["on_edge"] = lags.on_edge;
     diagnostics["weak"] = lags.weak;
     d["lag_diagnostics"] = diagnostics;
-    d["lag_statistic"] = ToNumpy(s.lag_statistic);
+    // n x n for every method: zeros for the similarity method, which searches no lags
+    d["lag_statistic"] = ToNumpy(s.lag_statistic.data.empty() ? Matrix(n, n) : s.lag_statistic);
     d["correlation_statistic"] = ToNumpy(s.correlation_statistic);
     // their earlier names, kept for the scripts that use them
     d["tdoa_average"] = d["lag_statistic"];

@@ -77,15 +77,16 @@ TEST_P(CandidateSearch, KeptPairsGetTheAllPairsBitsAndTheOthersNone) {
   ASSERT_FALSE(history.always.empty());
   const EstimatorState &a = all.state(), &b = nearest.state();
   // the lags' statistics each method keeps per ordered pair (the similarity
-  // method's lags: its body parts')
+  // method searches none: its body parts' correlations)
   const EstimatorMethod method = GetParam();
+  const bool lags = method != EstimatorMethod::kSimilarity;
   auto counts_of = [&](const EstimatorState& s) -> const std::vector<int64_t>& {
     if (s.options.robust_lags()) return s.lag_age;
-    return method == EstimatorMethod::kPaper ? s.valid_count : s.part_count;
+    return lags ? s.valid_count : s.part_similarity_count;
   };
   auto lags_of = [&](const EstimatorState& s) -> const std::vector<double>& {
     if (s.options.robust_lags()) return s.lag_location;
-    return method == EstimatorMethod::kPaper ? s.tdoa_average : s.part_lag_mean;
+    return lags ? s.tdoa_average : s.part_similarity_mean;
   };
   const std::vector<int64_t>&counts_a = counts_of(a), &counts_b = counts_of(b);
   const std::vector<double>&lag_a = lags_of(a), &lag_b = lags_of(b);
@@ -96,20 +97,28 @@ TEST_P(CandidateSearch, KeptPairsGetTheAllPairsBitsAndTheOthersNone) {
       const std::pair<int, int> p{std::min(i, j), std::max(i, j)};
       const size_t ij = static_cast<size_t>(i) * n + j;
       if (!history.ever.count(p)) {
-        EXPECT_EQ(b.part_count[ij], 0) << i << "," << j;
+        if (lags) {
+          EXPECT_EQ(b.part_count[ij], 0) << i << "," << j;
+        }
         EXPECT_EQ(b.part_similarity_count[ij], 0) << i << "," << j;
         EXPECT_EQ(counts_b[ij], 0) << i << "," << j;
       } else if (history.always.count(p)) {
-        EXPECT_EQ(b.part_count[ij], a.part_count[ij]) << i << "," << j;
+        if (lags) {
+          EXPECT_EQ(b.part_count[ij], a.part_count[ij]) << i << "," << j;
+        }
         EXPECT_EQ(counts_b[ij], counts_a[ij]) << i << "," << j;
         EXPECT_EQ(lag_b[ij], lag_a[ij]) << i << "," << j;
-        EXPECT_EQ(b.part_lag_mean[ij], a.part_lag_mean[ij]) << i << "," << j;
+        if (lags) {
+          EXPECT_EQ(b.part_lag_mean[ij], a.part_lag_mean[ij]) << i << "," << j;
+        }
         // and their correlations' spreads
         EXPECT_EQ(b.part_similarity_count[ij], a.part_similarity_count[ij]) << i << "," << j;
         EXPECT_EQ(b.part_similarity_spread[ij], a.part_similarity_spread[ij]) << i << "," << j;
         measured_always += counts_a[ij] > 0;
       } else {
-        EXPECT_LE(b.part_count[ij], a.part_count[ij]) << i << "," << j;
+        EXPECT_LE(lags ? b.part_count[ij] : b.part_similarity_count[ij],
+                  lags ? a.part_count[ij] : a.part_similarity_count[ij])
+            << i << "," << j;
       }
     }
   }
@@ -119,6 +128,10 @@ TEST_P(CandidateSearch, KeptPairsGetTheAllPairsBitsAndTheOthersNone) {
   // the diagnostics count the pairs searched, not n (n - 1)
   const LagDiagnostics all_counts = all.TakeSnapshot().lag_diagnostics;
   const LagDiagnostics pair_counts = nearest.TakeSnapshot().lag_diagnostics;
+  if (!lags) {  // none searched
+    EXPECT_EQ(all_counts.pair_updates + pair_counts.pair_updates, 0);
+    return;
+  }
   EXPECT_EQ(pair_counts.updates, all_counts.updates);
   EXPECT_LT(pair_counts.pair_updates, all_counts.pair_updates / 2);
   EXPECT_LE(pair_counts.measured, pair_counts.pair_updates);
@@ -133,6 +146,15 @@ TEST_P(CandidateSearch, TheLastSearchHoldsTheCurrentCandidatesOnly) {
   const std::vector<double> rows = testing::SweepRecording(layout, 1500, 6);
   TdoaEstimator all(n, SmallOptions(GetParam(), 0));
   TdoaEstimator nearest(n, SmallOptions(GetParam(), 4));
+  if (GetParam() == EstimatorMethod::kSimilarity) {
+    // the similarity map searches no lags: there is no last search to hold
+    nearest.AddBlock(rows);
+    EXPECT_GT(nearest.updates(), 0);
+    EXPECT_GT(nearest.state().candidate_count, 0);
+    EXPECT_EQ(nearest.last_lag_search().num_sensors, 0);
+    EXPECT_EQ(nearest.TakeSnapshot().lag_diagnostics.pair_updates, 0);
+    return;
+  }
   PairSet measured_before;
   int dropped_and_cleared = 0, updates = 0;
   for (size_t offset = 0; offset < rows.size(); offset += n) {

@@ -129,44 +129,31 @@ TEST(StateFile, EveryTruncationAndEveryFlippedByteIsRefused) {
   EXPECT_EQ(StateErrorOf("sensor,x,y\n"), "s.bin: not a bodyschema state file");
 }
 
-// A file of version 10 or older holds n^2 zeros for each array its method
-// never writes (tests/data/states/similarity-v5.state: the similarity
-// method's eq. (7) averages and counts): they are dropped; one that is not
-// zeros is refused.
-TEST(StateFile, AnOlderFilesArraysTheMethodNeverWritesAreDroppedOrRefused) {
+// A file of version 10 or older holds every array of its groups, those its
+// method no longer writes too (tests/data/states/similarity-v5.state: the
+// similarity method's eq. (7) averages and counts, zeros, and the lag
+// statistics of body parts, which it no longer searches): they are dropped,
+// and the state resumes.
+TEST(StateFile, AnOlderFilesArraysTheMethodNoLongerWritesAreDropped) {
   std::ifstream in(std::string(BODYSCHEMA_SOURCE_DIR) + "/tests/data/states/similarity-v5.state",
                    std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_EQ(bytes[8], 5);
   const SavedState saved = ParseState(bytes, "s.bin");
   const EstimatorState& s = saved.state;
-  EXPECT_TRUE(s.tdoa_average.empty() && s.correlation_average.empty() && s.valid_count.empty());
-  EXPECT_EQ(s.part_count.size(), static_cast<size_t>(s.num_sensors * s.num_sensors));
-  EXPECT_NO_THROW(TdoaEstimator{s});
-  // the first average sits after the header, the options, the names, three
-  // numbers, the ring's length and values, and the averages' length
-  size_t at = 20 + 4 * 4 + 8;
-  auto u32 = [&](size_t k) {
-    uint32_t v = 0;
-    for (int b = 3; b >= 0; --b) v = v << 8 | static_cast<unsigned char>(bytes[k + b]);
-    return v;
-  };
-  for (int k = 0; k < 3; ++k) at += 4 + u32(at);  // backend, mapper, method
-  at += 4 + 4 + 4 + 4 + 4;                        // ego, follow, smoothing, neighbours, n
-  for (int k = 0; k < s.num_sensors; ++k) at += 4 + u32(at);
-  at += 4 + 8 + 8;
-  at += 8 + 8 * static_cast<size_t>(u32(at));  // the ring (< 2^32 values)
-  at += 8;
-  ASSERT_EQ(u32(at) | u32(at + 4), 0u);
-  bytes[at + 7] = 0x3f, bytes[at + 6] = static_cast<char>(0xf0);  // 1.0
-  // the FNV-1a-64 of the payload, again
-  uint64_t hash = 0xcbf29ce484222325ull;
-  for (size_t k = 20; k + 8 < bytes.size(); ++k) {
-    hash = (hash ^ static_cast<unsigned char>(bytes[k])) * 0x100000001b3ull;
+  for (const auto* dropped :
+       {&s.tdoa_average, &s.correlation_average, &s.part_lag_mean, &s.part_lag_spread}) {
+    EXPECT_TRUE(dropped->empty());
   }
-  for (int b = 0; b < 8; ++b) bytes[bytes.size() - 8 + b] = static_cast<char>(hash >> (8 * b));
-  EXPECT_EQ(StateErrorOf(bytes),
-            "s.bin: bad state file: tdoa_average holds values its method never writes");
+  EXPECT_TRUE(s.valid_count.empty() && s.part_count.empty());
+  const size_t nn = static_cast<size_t>(s.num_sensors) * static_cast<size_t>(s.num_sensors);
+  EXPECT_EQ(s.similarity_products.size(), nn);
+  EXPECT_EQ(s.part_similarity_count.size(), nn);  // version 9's, from zero
+  EXPECT_NO_THROW(TdoaEstimator{s});
+  // written again (version 11, none of them) it reads back the same
+  const std::string again = SerializeState(saved);
+  EXPECT_EQ(again[8], static_cast<char>(kStateFileVersion));
+  EXPECT_EQ(SerializeState(ParseState(again, "s.bin")), again);
 }
 
 TEST(StateFile, AnotherVersionIsNamed) {
