@@ -270,6 +270,16 @@ def test_estimator_in_blocks_equals_one_call_and_snapshot_has_the_arrays(recordi
     assert snapshot["unmeasured_sensors"] == []
     # a sensible layout (a scrambled one scores about 1)
     assert bodyschema.procrustes_error(layout, snapshot["positions"]) < 0.1
+    # the similarity method searches no lags: the same arrays, of zeros
+    similarity = bodyschema.Estimator(6, "khepera", names=names, method="similarity")
+    similarity.add_samples(samples)
+    snapshot = similarity.snapshot()
+    for key in ("lag_statistic", "counts", "lag_spread"):
+        assert snapshot[key].shape == (6, 6), key
+        assert not snapshot[key].any(), key
+    assert snapshot["lag_diagnostics"]["pair_updates"] == 0
+    assert snapshot["correlation_statistic"].shape == (6, 6)
+    assert snapshot["part_spread"].any()
 
 
 def test_every_backend_gives_the_command_lines_numbers(recording, tmp_path):
