@@ -60,7 +60,8 @@ struct EstimatorState {
   std::vector<int64_t> lag_age;
   std::vector<int64_t> restart_count;
   std::vector<int64_t> change_evidence;
-  // Both methods, for body parts (body_parts.hpp), per ordered pair: the
+  // The methods of lags (empty for the similarity method, which searches
+  // none), for body parts (body_parts.hpp), per ordered pair: the
   // updates in which the pair was measured (any peak, edge or weak ones
   // too), the running mean of its |dT| over them (the mean of the first
   // 1 / lambda, then eq. (7)'s rate) and the running mean absolute deviation

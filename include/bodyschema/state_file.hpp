@@ -12,9 +12,9 @@
 // group of StateGroups() (estimator_state.hpp) in turn, each its uint64
 // length and then those of its arrays the state keeps (StateArray::kept;
 // before version 11 every array): the ring, the two
-// averages (float64; the paper's method only) and the counts (int64; not the
-// similarity method), the part statistics (count as
-// int64, mean and spread as float64); then the robust method's per-pair
+// averages (float64; the paper's method only) and the counts (int64), the
+// part statistics (count as int64, mean and spread as float64; these two not
+// for the similarity method); then the robust method's per-pair
 // statistics (location, spread, mean correlation as float64, edge and weak
 // counts as int64, the recent lag as float64, the age and the restarts as
 // int64; none for the paper's method), its autocorrelation sums (float64, one
@@ -38,10 +38,11 @@
 // files: the smoothing), version 9 the parts' correlation statistics,
 // version 10 the part signals' sums, version 11 leaves out the arrays a
 // method never writes (the robust, similarity and fused methods' eq. (7)
-// averages, the similarity method's counts: n^2 zeros each). Versions 4 to 11
-// are read (a version 4 file has the defaults of the options it lacks; a stage
-// an older file lacks starts from zero; an older file's arrays the method does
-// not keep must be zeros, and are dropped); others are refused.
+// averages; the similarity method's counts and lag statistics of body parts,
+// since it searches no lags). Versions 4 to 11 are read (a version 4 file has
+// the defaults of the options it lacks; a stage an older file lacks starts
+// from zero; an older file's arrays the method does not keep are dropped);
+// others are refused.
 #ifndef BODYSCHEMA_STATE_FILE_HPP_
 #define BODYSCHEMA_STATE_FILE_HPP_
 
