@@ -217,13 +217,14 @@ double AddDisparities(const CuePairs& pairs, CueTransform transform,
   return AddFit(fit, pair_distance, order, pairs, alpha, target, weight);
 }
 
-Eigen::MatrixXd Distances(const Eigen::MatrixXd& x) {
+// Every pair's distance into `d` (m x m, allocated by the caller once).
+void Distances(const Eigen::MatrixXd& x, Eigen::MatrixXd* distance) {
   const Eigen::Index m = x.rows();
-  Eigen::MatrixXd d = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd& d = *distance;
   for (Eigen::Index a = 0; a < m; ++a) {
+    d(a, a) = 0.0;
     for (Eigen::Index b = a + 1; b < m; ++b) d(a, b) = d(b, a) = (x.row(a) - x.row(b)).norm();
   }
-  return d;
 }
 
 // A Y = R for every column by conjugate gradients from Y = start, with
@@ -275,10 +276,16 @@ bool SolveByConjugateGradients(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
 // gradients from X (O(m^2) a step; V of near-complete cues is well
 // conditioned), else (or if they fail) by factoring V (O(m^3)). False if V
 // cannot be factored or X stops being finite.
+// `v` and `b` are m x m scratch the caller allocates once: at thousands of
+// sensors each is over 100 MB, and a fresh one every iteration cost a page
+// fault per page.
 bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
-                 const Eigen::MatrixXd& distance, int iterative_from, Eigen::MatrixXd* x) {
+                 const Eigen::MatrixXd& distance, int iterative_from, Eigen::MatrixXd* x,
+                 Eigen::MatrixXd* v_scratch, Eigen::MatrixXd* b_scratch) {
   const Eigen::Index m = x->rows();
-  Eigen::MatrixXd v = Eigen::MatrixXd::Zero(m, m), b = Eigen::MatrixXd::Zero(m, m);
+  Eigen::MatrixXd &v = *v_scratch, &b = *b_scratch;
+  v.setZero();
+  b.setZero();
   for (Eigen::Index a = 0; a < m; ++a) {
     for (Eigen::Index c = a + 1; c < m; ++c) {
       const double w = weight(c, a);
@@ -336,17 +343,20 @@ MappingResult FuseCues(std::span<const Dissimilarities> cues, const Matrix& star
     }
   }
   std::vector<double> alpha(cues.size(), 1.0), used = alpha, stress(cues.size(), 0.0);
+  // each iteration's m x m arrays, allocated once (GuttmanStep)
+  Eigen::MatrixXd distance(m, m), target(m, m), weight(m, m), v(m, m), b(m, m);
   int iteration = 0;
   while (iteration < options.max_iterations) {
-    const Eigen::MatrixXd distance = Distances(x);
-    Eigen::MatrixXd target = Eigen::MatrixXd::Zero(m, m), weight = Eigen::MatrixXd::Zero(m, m);
+    Distances(x, &distance);
+    target.setZero();
+    weight.setZero();
     for (size_t c = 0; c < cues.size(); ++c) {
       const CueTransform transform =
           options.transforms.empty() ? CueTransform::kOrdinal : options.transforms[c];
       stress[c] = AddDisparities(pairs[c], transform, distance, alpha[c], &target, &weight);
     }
     const Eigen::MatrixXd before = x;
-    if (!GuttmanStep(weight, target, distance, options.iterative_from, &x)) {
+    if (!GuttmanStep(weight, target, distance, options.iterative_from, &x, &v, &b)) {
       result.status = MappingStatus::kFailed;
       result.message = "nonmetric SMACOF: an iteration gave a value that is not finite";
       return result;
