@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/principal_axes.hpp"
+#include "core/thin_product.hpp"
 
 namespace bodyschema {
 
@@ -236,7 +237,7 @@ bool SolveByConjugateGradients(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
                                const Eigen::MatrixXd& start, Eigen::MatrixXd* solution) {
   const Eigen::Index m = a.rows(), columns = rhs.cols();
   const Eigen::VectorXd inverse_diagonal = a.diagonal().cwiseInverse();
-  Eigen::MatrixXd y = start, r = rhs - a * y;
+  Eigen::MatrixXd y = start, r = rhs - internal::ThinProduct(a, y);
   Eigen::MatrixXd p = inverse_diagonal.asDiagonal() * r;
   Eigen::VectorXd rz(columns), limit(columns);
   for (Eigen::Index c = 0; c < columns; ++c) {
@@ -254,7 +255,7 @@ bool SolveByConjugateGradients(const Eigen::MatrixXd& a, const Eigen::MatrixXd& 
       *solution = std::move(y);
       return true;
     }
-    const Eigen::MatrixXd ap = a * p;
+    const Eigen::MatrixXd ap = internal::ThinProduct(a, p);
     for (Eigen::Index c = 0; c < columns; ++c) {
       if (done[c]) continue;
       const double curvature = p.col(c).dot(ap.col(c));
@@ -303,7 +304,7 @@ bool GuttmanStep(const Eigen::MatrixXd& weight, const Eigen::MatrixXd& target,
   }
   // V + 11^T / m, whose inverse acts as V^+ on B(X) X (its columns sum to zero)
   v.array() += 1.0 / static_cast<double>(m);
-  const Eigen::MatrixXd rhs = b * *x;
+  const Eigen::MatrixXd rhs = internal::ThinProduct(b, *x);
   Eigen::MatrixXd next;
   if (m < iterative_from || !SolveByConjugateGradients(v, rhs, *x, &next)) {
     const Eigen::LDLT<Eigen::MatrixXd> solver(v);

@@ -15,6 +15,7 @@
 #include "bodyschema/cue_fusion.hpp"
 #include "core/pair_statistics.hpp"
 #include "core/principal_axes.hpp"
+#include "core/thin_product.hpp"
 
 namespace bodyschema {
 namespace {
@@ -197,6 +198,35 @@ std::pair<Matrix, Matrix> LayoutAndStart(int n, std::mt19937_64& rng) {
   for (double& v : layout.data) v = normal(rng);
   for (size_t k = 0; k < start.data.size(); ++k) start.data[k] = layout.data[k] + normal(rng);
   return {layout, start};
+}
+
+// The fits' product of a square matrix and a thin one against Eigen's and
+// against the sum by its definition, on random inputs from a few rows to
+// past where Eigen blocks its product: the same to rounding.
+TEST(ThinProduct, MatchesEigensProductAndTheColumnSum) {
+  std::mt19937_64 rng(2029);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  for (const int m : {1, 2, 7, 40, 333, 700}) {
+    for (const int k : {1, 2, 3}) {
+      Eigen::MatrixXd a(m, m), y(m, k);
+      for (Eigen::Index e = 0; e < a.size(); ++e) a.data()[e] = normal(rng);
+      for (Eigen::Index e = 0; e < y.size(); ++e) y.data()[e] = normal(rng);
+      const Eigen::MatrixXd fast = internal::ThinProduct(a, y), eigen = a * y;
+      ASSERT_EQ(fast.rows(), m);
+      ASSERT_EQ(fast.cols(), k);
+      EXPECT_LT((fast - eigen).cwiseAbs().maxCoeff(),
+                1e-12 * std::sqrt(m) * a.cwiseAbs().maxCoeff())
+          << m << " x " << k;
+      for (int i = 0; i < m; i += std::max(1, m / 5)) {
+        for (int c = 0; c < k; ++c) {
+          double sum = 0.0;
+          for (int j = 0; j < m; ++j) sum += a(i, j) * y(j, c);
+          EXPECT_NEAR(fast(i, c), sum, 1e-12 * std::sqrt(m) * a.cwiseAbs().maxCoeff())
+              << m << " x " << k << " at " << i << ", " << c;
+        }
+      }
+    }
+  }
 }
 
 TEST(FuseCuesReference, TheSameBitsAsSortingEveryPairEveryIteration) {
