@@ -20,7 +20,8 @@ bool PaperAverages(const S& s) { return s.options.method == EstimatorMethod::kPa
 bool SearchesLags(const S& s) { return s.options.searches_lags(); }
 
 constexpr StateArray kRing[] = {{"ring", &S::ring}};
-// eq. (7)'s averages and the part statistics: both methods
+// eq. (7)'s averages (the paper's method), the measured counts and the
+// parts' lag statistics (every method that searches lags)
 constexpr StateArray kPairs[] = {
     {"tdoa_average", &S::tdoa_average, nullptr, PaperAverages},
     {"correlation_average", &S::correlation_average, nullptr, PaperAverages},

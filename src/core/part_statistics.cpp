@@ -168,10 +168,10 @@ void CheckPairCounts(const EstimatorState& s) {
            mean <= high && spread >= 0.0 && spread <= high - low &&
            !(count == 0 && (mean != 0.0 || spread != 0.0));
   };
+  // (the similarity method searches no lags: it keeps no counts nor lag spreads)
+  const bool lags = !s.valid_count.empty();
   for (size_t ij = 0; ij < n * n; ++ij) {
     const bool diagonal = ij % (n + 1) == 0;
-    // (the similarity method searches no lags: it keeps no counts nor lag spreads)
-    const bool lags = !s.valid_count.empty();
     const int64_t count = lags ? s.valid_count[ij] : 0;
     if (count < 0 || count > s.updates || (diagonal && count != 0)) {
       Inconsistent("valid_count out of range");
