@@ -156,33 +156,31 @@ void TdoaEstimator::RunUpdate() {
   time_scale_->BeforeUpdate(&state_);
   const internal::TimeScale& scale = time_scale_->scale();
   internal::SearchedWindows(state_, scale.window, scale.max_lag, &windows_, &headings_);
-  const int64_t n = state_.num_sensors;
-  int64_t searched = n * (n - 1);
   std::span<const SensorPair> pairs;  // empty: every pair
   if (!state_.options.searches_lags()) {
-    // the similarity map: its body parts' correlations over the spans only
+    // the similarity map: its candidates are for its body parts' correlations
     if (candidate_search_) {
       candidate_search_->Choose(windows_, &state_);
       pairs = candidate_search_->searched();
     }
-    internal::UpdatePartSimilarity(windows_, pairs, &state_);
-    ++state_.updates;
-    return;
-  }
-  internal::MeasuredLags lags;
-  if (candidate_search_) {
-    searched = candidate_search_->Search(windows_, lag_search_.get(), &state_);
-    pairs = candidate_search_->searched();
-    lags = candidate_search_->lags(state_.num_sensors);
-    scattered_ = false;
   } else {
-    lag_search_->Search(windows_, &last_);
-    lags = internal::MeasuredLags::Every(last_);  // its size is the search's
+    const int64_t n = state_.num_sensors;
+    int64_t searched = n * (n - 1);
+    internal::MeasuredLags lags;
+    if (candidate_search_) {
+      searched = candidate_search_->Search(windows_, lag_search_.get(), &state_);
+      pairs = candidate_search_->searched();
+      lags = candidate_search_->lags(state_.num_sensors);
+      scattered_ = false;
+    } else {
+      lag_search_->Search(windows_, &last_);
+      lags = internal::MeasuredLags::Every(last_);  // its size is the search's
+    }
+    pair_statistics_->Update({lags, scale.window, scale.max_lag, headings_}, &state_);
+    internal::UpdatePartStatistics(lags, &state_);
+    internal::CountLagDiagnostics(lags, scale.max_lag, searched, &lag_diagnostics_);
   }
-  pair_statistics_->Update({lags, scale.window, scale.max_lag, headings_}, &state_);
-  internal::UpdatePartStatistics(lags, &state_);
   internal::UpdatePartSimilarity(windows_, pairs, &state_);
-  internal::CountLagDiagnostics(lags, scale.max_lag, searched, &lag_diagnostics_);
   ++state_.updates;
 }
 

@@ -22,7 +22,7 @@ class SimilarityStatistics final : public PairStatistics {
     similarity_products_.AddTo(state->similarity_products.data());
     scratch_.activity.AddTo(state->activity_products.data());
   }
-  // the lags go to the part statistics only
+  // never called: the similarity method searches no lags (RunUpdate)
   void Update(const MeasuredUpdate& /*update*/, EstimatorState* /*state*/) const override {}
   Dissimilarities CurrentDissimilarities(const EstimatorState& state) const override;
   Dissimilarities SnapshotDissimilarities(const EstimatorState& state,
