@@ -92,6 +92,26 @@ EstimatorOptions ResolveEstimatorOptions(const EstimatorChoices& choices) {
   return options;
 }
 
+namespace {
+
+// The n x n arrays a state of these options does not keep (StateArray::kept),
+// in units of n^2 values.
+double UnkeptPairArrays(int num_sensors, const EstimatorOptions& options) {
+  EstimatorState probe;
+  probe.options = options;
+  probe.num_sensors = num_sensors;
+  const double nn = static_cast<double>(num_sensors) * num_sensors;
+  double unkept = 0.0;
+  for (const StateGroup& group : StateGroups()) {
+    for (const StateArray& array : group.arrays) {
+      if (array.kept && !array.kept(probe)) unkept += static_cast<double>(group.length(probe)) / nn;
+    }
+  }
+  return unkept;
+}
+
+}  // namespace
+
 double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   const double n = num_sensors, nn = n * n;
   const bool robust = options.robust_lags();
@@ -103,10 +123,7 @@ double EstimatorMemoryBytes(int num_sensors, const EstimatorOptions& options) {
   // (less those a method does not keep, since state file version 11: the
   // eq. (7) averages but for the paper's method, the counts and the parts'
   // lag statistics for the similarity method, which searches no lags)
-  const double unkept = options.method == EstimatorMethod::kPaper        ? 0.0
-                        : options.method == EstimatorMethod::kSimilarity ? 6.0
-                                                                         : 2.0;
-  const double matrices = (robust ? 33.0 : 20.0) - unkept;
+  const double matrices = (robust ? 33.0 : 20.0) - UnkeptPairArrays(num_sensors, options);
   const double ring = static_cast<double>(options.buffer_length()) * n;
   const double autocorrelation = robust ? AutocorrelationLags(options) * n : 0.0;
   // the similarity method: its products, and Isomap's graph and geodesics
