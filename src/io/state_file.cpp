@@ -74,6 +74,11 @@ class Reader {
     for (T& v : out) v = read();
     return out;
   }
+  // passes over `count` values, after checking that they fit the payload
+  void Skip(uint64_t count, size_t bytes_each) {
+    if (count > (end_ - at_) / bytes_each) Fail("sizes disagree with the file's length");
+    at_ += count * bytes_each;
+  }
   bool done() const { return at_ == end_; }
   [[noreturn]] void Fail(const std::string& what) const {
     throw InputError(name_, 0, 0, "bad state file: " + what);
@@ -210,19 +215,18 @@ void ReadGroups(uint32_t version, Reader* reader, EstimatorState* state) {
     }
     const uint64_t length = in.U64();
     for (const StateArray& array : group.arrays) {
-      const bool kept = !array.kept || array.kept(s);
       // since version 11 an array the state does not keep is not written;
       // before, it was (zeros, or the similarity method's lag statistics of
-      // body parts, which no longer run): read and dropped
-      if (!kept && version >= 11) continue;
+      // body parts, which no longer run): passed over, it stays empty
+      if (array.kept && !array.kept(s)) {
+        if (version < 11) in.Skip(length, 8);
+        continue;
+      }
       if (array.reals) {
         s.*array.reals = in.Values<double>(length, 8, [&] { return in.F64(); });
       } else {
         s.*array.counts = in.Values<int64_t>(length, 8, [&] { return in.I64(); });
       }
-      if (kept) continue;
-      if (array.reals) (s.*array.reals).clear(), (s.*array.reals).shrink_to_fit();
-      if (array.counts) (s.*array.counts).clear(), (s.*array.counts).shrink_to_fit();
     }
     for (const StateScalar& scalar : group.scalars) {
       if (scalar.real) {
